@@ -1,0 +1,48 @@
+cmake_minimum_required(VERSION 3.16)
+project(wsr VERSION 0.1.0 LANGUAGES CXX)
+
+# wsr: WiFi relative-bearing sensor for robot teams (see README.md).
+# Every module is its own target; no global compile flags are set here.
+
+option(WSR_BUILD_TESTS "Build the unit, CLI, robustness and integration tests" ON)
+option(WSR_BUILD_DDS "Build the DDS adaptor, the IDL types and the five services" ON)
+option(WSR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+include(GNUInstallDirs)
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(WsrTargetDefaults)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(PNG REQUIRED)
+
+add_subdirectory(common)
+if(WSR_BUILD_DDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps 2.9 REQUIRED)
+  find_package(yaml-cpp REQUIRED)
+  find_package(spdlog REQUIRED)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+  add_subdirectory(idl)
+  add_subdirectory(common/dds)
+  add_subdirectory(services)
+endif()
+add_subdirectory(tools)
+add_subdirectory(bench)
+
+if(WSR_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  add_subdirectory(tests)
+endif()
+
+install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/wsr
+        FILES_MATCHING PATTERN "*.yaml")

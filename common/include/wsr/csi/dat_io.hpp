@@ -1,0 +1,101 @@
+#pragma once
+// Reading and writing CSI-tool .dat logs: a concatenation of [BE16 L][code][L−1 bytes] records.
+// Reading never stops at the first problem: every bad record is reported with its byte offset,
+// counted, and skipped; parsing resumes at the next record boundary.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wsr/csi/csi_record.hpp"
+
+namespace wsr {
+
+enum class DatIssueKind {
+  kTornTail,       // last record shorter than its length field says
+  kZeroPadding,    // zero length field(s): padding until the end or the next non-zero length
+  kBadLength,      // a length that no record can have (L < 2 or L > kMaxRecordLength)
+  kUnknownCode,    // a record with a code other than 0xBB (skipped, not an error in itself)
+  kBadRecord,      // a 0xBB record whose body does not decode (len vs Nrx/Ntx, sizes)
+};
+const char* ToString(DatIssueKind kind);
+
+struct DatIssue {
+  std::size_t offset = 0;  // byte offset of the record's length field
+  DatIssueKind kind = DatIssueKind::kBadRecord;
+  std::string message;
+};
+
+struct DatStats {
+  std::size_t records_ok = 0;
+  std::size_t torn_tail = 0;
+  std::size_t zero_padding_bytes = 0;
+  std::size_t bad_length = 0;
+  std::size_t unknown_code = 0;
+  std::size_t bad_record = 0;
+  std::size_t stock_records = 0;
+  std::size_t wsr_records = 0;
+};
+
+struct DatRecordRef {
+  std::size_t offset = 0;  // offset of the length field
+  std::size_t size = 0;    // 2 + L bytes, the exact on-disk span
+};
+
+struct DatReadResult {
+  std::vector<CsiRecord> records;
+  std::vector<DatRecordRef> spans;  // one per record, for byte-exact round trips
+  std::vector<DatIssue> issues;
+  DatStats stats;
+};
+
+// Largest legal L: a 3×3 WSR record (591) with headroom for unknown codes of a connector message.
+inline constexpr std::size_t kMaxRecordLength = 4096;
+
+DatReadResult ParseDat(const uint8_t* data, std::size_t size);
+// Throws InputError naming the file when it cannot be opened or read.
+DatReadResult ReadDatFile(const std::string& path);
+
+// Incremental reader for replay/streaming: feed bytes as they arrive, pull complete records.
+class DatStreamParser {
+ public:
+  // Appends bytes; parses every complete record now available.
+  void Feed(const uint8_t* data, std::size_t size);
+  // Declares end of input: a pending partial record becomes a torn-tail issue.
+  void Finish();
+  // Moves out the records and issues parsed so far.
+  std::vector<CsiRecord> TakeRecords();
+  std::vector<DatIssue> TakeIssues();
+  const DatStats& stats() const { return stats_; }
+
+ private:
+  void Parse();
+  std::vector<uint8_t> buffer_;
+  std::size_t consumed_offset_ = 0;  // absolute offset of buffer_[0]
+  std::vector<CsiRecord> records_;
+  std::vector<DatIssue> issues_;
+  DatStats stats_;
+};
+
+// Writes records in .dat framing; Flush() after each record keeps a killed logger from tearing one.
+class DatWriter {
+ public:
+  // Throws InputError naming the file when it cannot be created.
+  explicit DatWriter(const std::string& path, bool append = false);
+  ~DatWriter();
+  DatWriter(const DatWriter&) = delete;
+  DatWriter& operator=(const DatWriter&) = delete;
+  void Write(const CsiRecord& record);
+  // Writes an already framed record ([BE16 L][code][body]) unchanged.
+  void WriteRaw(const uint8_t* data, std::size_t size);
+  void Flush();
+  std::size_t bytes_written() const { return bytes_written_; }
+
+ private:
+  int fd_ = -1;
+  std::string path_;
+  std::size_t bytes_written_ = 0;
+};
+
+}  // namespace wsr

@@ -1,0 +1,39 @@
+#pragma once
+// Localization from bearings: the point closest, in the weighted least-squares sense, to a set of
+// rays cast from neighbours with known positions along the reversed bearings.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace wsr {
+
+struct BearingRay {
+  Eigen::Vector2d neighbour_position_m{0, 0};  // known position of neighbour j (world frame)
+  double azimuth_rad = 0.0;  // bearing from the robot to j, CCW from +x (world frame)
+  double weight = 1.0;       // quality weight (e.g. 1 − profile variance), > 0
+};
+
+struct LocalizationResult {
+  bool ok = false;
+  std::string status;                 // why it failed, when !ok
+  Eigen::Vector2d position_m{0, 0};
+  Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
+  int rays_used = 0;
+  double rms_residual_m = 0.0;        // perpendicular distance of the solution to the rays
+};
+
+struct LocalizationOptions {
+  int min_rays = 2;
+  // A ray is usable only where the solution lies in front of the neighbour along the reversed
+  // bearing (a bearing never points away): rays behind are dropped and the solve repeated.
+  double max_behind_m = 0.0;
+  double min_angle_spread_deg = 5.0;  // reject nearly parallel ray sets (ill-conditioned)
+};
+
+LocalizationResult IntersectRays(const std::vector<BearingRay>& rays,
+                                 const LocalizationOptions& options = {});
+
+}  // namespace wsr

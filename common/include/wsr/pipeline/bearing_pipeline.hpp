@@ -1,0 +1,118 @@
+#pragma once
+// From one link's records and the moving robot's trajectory to a bearing: pairing, CFO-free channel,
+// displacement at packet times, profile, peaks, variance. Stages are separate functions so that the
+// services can run them in different processes (pairing-service builds apertures, aoa-engine
+// estimates).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "wsr/aoa/bartlett_profile.hpp"
+#include "wsr/aoa/peaks.hpp"
+#include "wsr/channel/pairing.hpp"
+#include "wsr/csi/csi_record.hpp"
+#include "wsr/trajectory/trajectory.hpp"
+
+namespace wsr {
+
+// How the steering is set up.
+enum class SteeringMethod {
+  // Planar motion, 3D steering over a polar window around the horizon: sinθ acts as a free aperture
+  // scale that absorbs odometry scale error (the default for ground robots).
+  kPlanarFreeScale,
+  kPlanar,   // planar motion, u = (cosφ, sinφ, 0): exact when displacement is exact
+  kSpatial,  // 3D motion (drones): full sphere, elevation reported
+};
+const char* ToString(SteeringMethod m);
+
+enum class SubcarrierMode {
+  kCentre,       // one interpolated centre value per packet
+  kAllSlopeRemoved,  // 30 subcarriers with the per-packet delay slope removed, profiles summed
+};
+
+struct BearingConfig {
+  bool compat = false;  // reproduce the published toolbox (grid, κ, elevation sign, variance, peaks)
+  int channel = 108;    // 5 GHz channel number; the steering frequency follows from it
+  SteeringMethod method = SteeringMethod::kPlanarFreeScale;
+  SubcarrierMode subcarriers = SubcarrierMode::kCentre;
+  AngleGrid grid = FullSphereGrid(360, 180);
+  double planar_polar_min_deg = 50.0;  // kPlanarFreeScale polar window
+  double planar_polar_max_deg = 130.0;
+  PeakOptions peaks;
+  double variance_threshold = 0.9;  // τ
+  int min_packets = 50;             // fewer usable pairs → kTooFewPackets
+  int max_packets = 0;              // 0 = no cap; else keep this many, evenly spread over the window
+  double motion_threshold_m = 0.006;
+  int threads = 1;
+};
+
+// Failure reasons a caller reports per link; kOk means the estimate is valid.
+enum class BearingStatus {
+  kOk,
+  kNoForwardPackets,   // no record from the neighbour in my log
+  kNoReversePackets,   // no record from me in the neighbour's log
+  kNoPairs,            // records on both sides but no common packet id
+  kTooFewPackets,      // pairs, but fewer than min_packets inside the motion window
+  kNoMotion,           // the trajectory never leaves its start position
+  kTrajectoryGap,      // the trajectory does not cover the packets' time span
+};
+const char* ToString(BearingStatus s);
+
+// The aperture of one link and how it was built.
+struct LinkAperture {
+  BearingStatus status = BearingStatus::kOk;
+  std::string detail;
+  ApertureData data;
+  std::vector<double> packet_times_s;
+  Eigen::Vector3d start_position_m{0, 0, 0};  // antenna position at the start of the motion window
+  std::size_t packets_forward = 0;
+  std::size_t packets_reverse = 0;
+  std::size_t pairs = 0;
+  std::size_t packets_used = 0;
+  PairingStats pairing;
+};
+
+// Pairs forward/reverse (records already filtered to this link), selects the pairs inside the
+// trajectory's motion window, interpolates displacement and forms channel values.
+LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward,
+                               const std::vector<CsiRecord>& reverse,
+                               const std::vector<PoseSample>& trajectory,
+                               const BearingConfig& config);
+
+// The same from already paired channel values (used by the services, where pairing happens in
+// another process): packets are (t, product) with positions interpolated from 'trajectory'.
+struct PairedPacket {
+  double t_s = 0.0;
+  std::array<std::complex<double>, 30> product{};  // F[s]·R[s]
+};
+LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets,
+                                    const std::vector<PoseSample>& trajectory,
+                                    const BearingConfig& config);
+
+struct BearingEstimate {
+  BearingStatus status = BearingStatus::kOk;
+  std::string detail;
+  double azimuth_deg = 0.0;    // CCW from +x of the trajectory frame
+  double polar_deg = 90.0;     // polar angle from +z (90° = horizon)
+  double elevation_deg() const { return 90.0 - polar_deg; }
+  double profile_variance = 1.0;
+  bool rejected = true;
+  std::vector<ProfilePeak> top_peaks;
+  int peaks_above_threshold = 0;
+  AoaProfile profile;  // the profile the estimate came from
+};
+
+// Profile, peaks and variance of a built aperture.
+BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config);
+
+// Ground-truth bearing from 'from' to 'to' in degrees: azimuth CCW from +x, polar angle from +z.
+struct TrueBearing {
+  double azimuth_deg = 0.0;
+  double polar_deg = 90.0;
+};
+TrueBearing BearingBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
+
+}  // namespace wsr

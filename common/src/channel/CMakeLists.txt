@@ -1,0 +1,4 @@
+add_library(wsr_channel STATIC pairing.cpp)
+target_link_libraries(wsr_channel PUBLIC wsr_base wsr_csi)
+set_target_properties(wsr_channel PROPERTIES POSITION_INDEPENDENT_CODE ON)
+wsr_target_defaults(wsr_channel)

@@ -1,0 +1,4 @@
+add_library(wsr_localization STATIC ray_intersection.cpp)
+target_link_libraries(wsr_localization PUBLIC wsr_base)
+set_target_properties(wsr_localization PROPERTIES POSITION_INDEPENDENT_CODE ON)
+wsr_target_defaults(wsr_localization)

@@ -1,0 +1,1 @@
+# The multi-robot CSI simulator (issue: csi-capture without a robot).

@@ -1,0 +1,1 @@
+# IDL → fastddsgen at build time (target wsr_idl).
