@@ -66,6 +66,7 @@ class DatStreamParser {
   void Finish();
   // Moves out the records and issues parsed so far.
   std::vector<CsiRecord> TakeRecords();
+  std::vector<DatRecordRef> TakeSpans();  // on-disk span of each record taken, same order
   std::vector<DatIssue> TakeIssues();
   const DatStats& stats() const { return stats_; }
 
@@ -74,6 +75,7 @@ class DatStreamParser {
   std::vector<uint8_t> buffer_;
   std::size_t consumed_offset_ = 0;  // absolute offset of buffer_[0]
   std::vector<CsiRecord> records_;
+  std::vector<DatRecordRef> spans_;
   std::vector<DatIssue> issues_;
   DatStats stats_;
 };
@@ -89,6 +91,7 @@ class DatWriter {
   void Write(const CsiRecord& record);
   // Writes an already framed record ([BE16 L][code][body]) unchanged.
   void WriteRaw(const uint8_t* data, std::size_t size);
+  // Forces the data to disk (fdatasync); every Write() already hands whole records to the kernel.
   void Flush();
   std::size_t bytes_written() const { return bytes_written_; }
 

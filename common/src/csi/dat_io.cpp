@@ -1,0 +1,213 @@
+#include "wsr/csi/dat_io.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+
+#include "wsr/core/error.hpp"
+
+namespace wsr {
+namespace {
+
+bool IsBfeeLength(std::size_t l) {
+  for (int streams : {1, 2, 3, 4, 6, 9}) {
+    const std::size_t len = CsiPayloadBytes(streams);
+    if (l == 1 + kStockHeaderBytes + len || l == 1 + kWsrHeaderBytes + len) return true;
+  }
+  return false;
+}
+
+std::size_t ReadBe16(const uint8_t* p) { return static_cast<std::size_t>((p[0] << 8) | p[1]); }
+
+// True when a valid 0xBB record starts at p (with 'avail' bytes available).
+bool PlausibleRecordAt(const uint8_t* p, std::size_t avail) {
+  if (avail < 3) return false;
+  const std::size_t l = ReadBe16(p);
+  if (!IsBfeeLength(l) || p[2] != kBfeeCode || avail < 2 + l) return false;
+  return DecodeRecordBody(p + 3, l - 1).record.has_value();
+}
+
+std::string Hex(std::size_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "0x%zx", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* ToString(DatIssueKind kind) {
+  switch (kind) {
+    case DatIssueKind::kTornTail: return "torn tail";
+    case DatIssueKind::kZeroPadding: return "zero padding";
+    case DatIssueKind::kBadLength: return "bad length";
+    case DatIssueKind::kUnknownCode: return "unknown code";
+    case DatIssueKind::kBadRecord: return "bad record";
+  }
+  return "unknown";
+}
+
+void DatStreamParser::Feed(const uint8_t* data, std::size_t size) {
+  buffer_.insert(buffer_.end(), data, data + size);
+  Parse();
+}
+
+void DatStreamParser::Finish() {
+  Parse();
+  bool all_zero = !buffer_.empty();
+  for (uint8_t b : buffer_) all_zero = all_zero && b == 0;
+  if (all_zero) {  // an odd trailing zero byte is padding, not a record
+    stats_.zero_padding_bytes += buffer_.size();
+    issues_.push_back({consumed_offset_, DatIssueKind::kZeroPadding,
+                       "1 byte of zero padding at offset " + std::to_string(consumed_offset_)});
+    consumed_offset_ += buffer_.size();
+    buffer_.clear();
+  }
+  if (!buffer_.empty()) {
+    ++stats_.torn_tail;
+    std::string what = "record at offset " + std::to_string(consumed_offset_) + " is cut off: ";
+    if (buffer_.size() >= 2) {
+      what += std::to_string(buffer_.size() - 2) + " of " + std::to_string(ReadBe16(buffer_.data())) +
+              " bytes present";
+    } else {
+      what += "only 1 byte of its length field present";
+    }
+    issues_.push_back({consumed_offset_, DatIssueKind::kTornTail, what});
+    consumed_offset_ += buffer_.size();
+    buffer_.clear();
+  }
+}
+
+std::vector<CsiRecord> DatStreamParser::TakeRecords() { return std::move(records_); }
+std::vector<DatRecordRef> DatStreamParser::TakeSpans() { return std::move(spans_); }
+std::vector<DatIssue> DatStreamParser::TakeIssues() { return std::move(issues_); }
+
+void DatStreamParser::Parse() {
+  std::size_t pos = 0;
+  const uint8_t* d = buffer_.data();
+  const std::size_t n = buffer_.size();
+  // Scans forward from 'from' for the next plausible record; returns n when none is complete yet.
+  auto resync = [&](std::size_t from) {
+    for (std::size_t p = from; p + 3 <= n; ++p) {
+      if (PlausibleRecordAt(d + p, n - p)) return p;
+      // A plausible header whose body is not all here yet: wait for more bytes.
+      if (IsBfeeLength(ReadBe16(d + p)) && d[p + 2] == kBfeeCode && n - p < 2 + ReadBe16(d + p)) return p;
+    }
+    return n;
+  };
+  while (pos + 2 <= n) {
+    const std::size_t offset = consumed_offset_ + pos;
+    const std::size_t l = ReadBe16(d + pos);
+    if (l == 0) {
+      // Zero padding: skip zero length fields two bytes at a time, as the CSI tool's readers do.
+      std::size_t end = pos;
+      while (end + 2 <= n && d[end] == 0 && d[end + 1] == 0) end += 2;
+      stats_.zero_padding_bytes += end - pos;
+      issues_.push_back({offset, DatIssueKind::kZeroPadding,
+                         std::to_string(end - pos) + " bytes of zero padding at offset " +
+                             std::to_string(offset)});
+      pos = end;
+      continue;
+    }
+    if (l < 2 || l > kMaxRecordLength) {
+      ++stats_.bad_length;
+      const std::size_t next = resync(pos + 1);
+      issues_.push_back({offset, DatIssueKind::kBadLength,
+                         "length field " + std::to_string(l) + " (" + Hex(l) + ") at offset " +
+                             std::to_string(offset) + " is impossible; skipped " +
+                             std::to_string(next - pos) + " bytes to the next record"});
+      pos = next;
+      continue;
+    }
+    if (pos + 2 + l > n) break;  // incomplete: wait for more (or Finish() reports a torn tail)
+    const uint8_t code = d[pos + 2];
+    if (code != kBfeeCode) {
+      ++stats_.unknown_code;
+      issues_.push_back({offset, DatIssueKind::kUnknownCode,
+                         "record code " + Hex(code) + " at offset " + std::to_string(offset) +
+                             " is not CSI (0xbb); skipped"});
+      pos += 2 + l;
+      continue;
+    }
+    DecodeResult decoded = DecodeRecordBody(d + pos + 3, l - 1);
+    if (!decoded.record) {
+      ++stats_.bad_record;
+      const std::size_t next = resync(pos + 1);
+      issues_.push_back({offset, DatIssueKind::kBadRecord,
+                         "CSI record at offset " + std::to_string(offset) + ": " +
+                             ToString(*decoded.error) + " (" + decoded.detail + "); skipped " +
+                             std::to_string(next - pos) + " bytes"});
+      pos = next;
+      continue;
+    }
+    ++stats_.records_ok;
+    if (decoded.record->format == RecordFormat::kStock) {
+      ++stats_.stock_records;
+    } else {
+      ++stats_.wsr_records;
+    }
+    records_.push_back(std::move(*decoded.record));
+    spans_.push_back({offset, 2 + l});
+    pos += 2 + l;
+  }
+  buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(pos));
+  consumed_offset_ += pos;
+}
+
+DatReadResult ParseDat(const uint8_t* data, std::size_t size) {
+  DatStreamParser parser;
+  parser.Feed(data, size);
+  parser.Finish();
+  DatReadResult out;
+  out.stats = parser.stats();
+  out.spans = parser.TakeSpans();
+  out.records = parser.TakeRecords();
+  out.issues = parser.TakeIssues();
+  return out;
+}
+
+DatReadResult ReadDatFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot open CSI log: " + std::strerror(errno));
+  std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": read error");
+  return ParseDat(bytes.data(), bytes.size());
+}
+
+DatWriter::DatWriter(const std::string& path, bool append) : path_(path) {
+  fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
+  if (fd_ < 0) throw InputError(path + ": cannot create CSI log: " + std::strerror(errno));
+}
+
+DatWriter::~DatWriter() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+void DatWriter::Write(const CsiRecord& record) {
+  const std::vector<uint8_t> bytes = EncodeDatRecord(record);
+  WriteRaw(bytes.data(), bytes.size());
+}
+
+void DatWriter::WriteRaw(const uint8_t* data, std::size_t size) {
+  // One write() per record: a record is either wholly in the file or not at all (no stdio buffer
+  // that a SIGTERM would leave half-written).
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t w = ::write(fd_, data + done, size - done);
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      throw InputError(path_ + ": write failed: " + std::strerror(errno));
+    }
+    done += static_cast<std::size_t>(w);
+  }
+  bytes_written_ += size;
+}
+
+void DatWriter::Flush() {
+  if (fd_ >= 0) ::fdatasync(fd_);
+}
+
+}  // namespace wsr

@@ -1,0 +1,4 @@
+#include "commands.hpp"
+namespace wsr::cli {
+void RegisterEvalCommand(CLI::App&) {}
+}  // namespace wsr::cli
