@@ -1,1 +1,267 @@
-// (being written)
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "wsr/aoa/reference_compat.hpp"
+#include "wsr/core/angles.hpp"
+#include "wsr/core/constants.hpp"
+
+namespace wsr {
+namespace {
+
+// The reference steers its interpolated column with f_c + (15.5 − 30)·20 MHz/30 (its quirk §7.2).
+constexpr double kCompatFrequencyShiftHz = (15.5 - 30.0) * 20e6 / 30.0;
+
+AngleGrid CompatGrid() { return AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, true}; }
+
+std::string Fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.3f", v);
+  return buf;
+}
+
+}  // namespace
+
+const char* ToString(SteeringMethod m) {
+  switch (m) {
+    case SteeringMethod::kPlanarFreeScale: return "planar-free-scale";
+    case SteeringMethod::kPlanar: return "planar";
+    case SteeringMethod::kSpatial: return "spatial";
+  }
+  return "unknown";
+}
+
+const char* ToString(BearingStatus s) {
+  switch (s) {
+    case BearingStatus::kOk: return "ok";
+    case BearingStatus::kNoForwardPackets: return "no_forward_packets";
+    case BearingStatus::kNoReversePackets: return "no_reverse_packets";
+    case BearingStatus::kNoPairs: return "no_pairs";
+    case BearingStatus::kTooFewPackets: return "too_few_packets";
+    case BearingStatus::kNoMotion: return "no_motion";
+    case BearingStatus::kTrajectoryGap: return "trajectory_gap";
+  }
+  return "unknown";
+}
+
+LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+                               const std::vector<PoseSample>& trajectory, const BearingConfig& config) {
+  LinkAperture out;
+  out.packets_forward = forward.size();
+  out.packets_reverse = reverse.size();
+  if (forward.empty()) {
+    out.status = BearingStatus::kNoForwardPackets;
+    out.detail = "no CSI from the neighbour in the moving robot's log";
+    return out;
+  }
+  if (reverse.empty()) {
+    out.status = BearingStatus::kNoReversePackets;
+    out.detail = "no CSI from the moving robot in the neighbour's log";
+    return out;
+  }
+  const PairingResult pairing = PairByPacketId(forward, reverse);
+  if (pairing.pairs.empty()) {
+    out.pairing = pairing.stats;
+    out.status = BearingStatus::kNoPairs;
+    out.detail = std::to_string(forward.size()) + " forward and " + std::to_string(reverse.size()) +
+                 " reverse records share no packet id";
+    return out;
+  }
+  std::vector<PairedPacket> packets;
+  packets.reserve(pairing.pairs.size());
+  for (const PacketPair& pair : pairing.pairs) {
+    packets.push_back({pair.t_s, ChannelProduct(forward[pair.forward], reverse[pair.reverse])});
+  }
+  LinkAperture built = BuildApertureFromPairs(packets, trajectory, config);
+  built.packets_forward = forward.size();
+  built.packets_reverse = reverse.size();
+  built.pairing = pairing.stats;
+  return built;
+}
+
+LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
+                                    const std::vector<PoseSample>& trajectory_in, const BearingConfig& config) {
+  LinkAperture out;
+  out.pairs = packets_in.size();
+  if (packets_in.empty()) {
+    out.status = BearingStatus::kNoPairs;
+    out.detail = "no paired packets";
+    return out;
+  }
+  std::vector<PoseSample> trajectory = trajectory_in;
+  std::stable_sort(trajectory.begin(), trajectory.end(),
+                   [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+  std::vector<PairedPacket> packets = packets_in;
+  std::stable_sort(packets.begin(), packets.end(),
+                   [](const PairedPacket& a, const PairedPacket& b) { return a.t_s < b.t_s; });
+
+  const MotionSegment seg = DetectMotionSegment(trajectory, config.motion_threshold_m);
+  if (seg.empty()) {
+    out.status = BearingStatus::kNoMotion;
+    out.detail = "the trajectory never moves more than " + Fmt(config.motion_threshold_m) + " m";
+    return out;
+  }
+  const std::vector<PoseSample> moving(trajectory.begin() + static_cast<std::ptrdiff_t>(seg.begin),
+                                       trajectory.begin() + static_cast<std::ptrdiff_t>(seg.end));
+  out.start_position_m = moving.front().position_m;
+  const double t0 = moving.front().t_s, t1 = moving.back().t_s;
+
+  // Packets inside the motion window. The reference keeps [first with t > t0, last with t ≤ t1)
+  // (dropping the last eligible packet); the default keeps the closed window.
+  std::size_t first = 0, last = packets.size();
+  if (config.compat) {
+    while (first < packets.size() && !(packets[first].t_s > t0)) ++first;
+    std::size_t end_idx = packets.size();
+    for (std::size_t i = packets.size(); i-- > 0;) {
+      if (packets[i].t_s <= t1) {
+        end_idx = i;
+        break;
+      }
+    }
+    last = end_idx == packets.size() ? first : std::max(first, end_idx);
+  } else {
+    while (first < packets.size() && packets[first].t_s < t0) ++first;
+    last = first;
+    while (last < packets.size() && packets[last].t_s <= t1) ++last;
+  }
+  out.packets_used = last - first;
+  if (out.packets_used == 0) {
+    out.status = BearingStatus::kTrajectoryGap;
+    out.detail = "no packet inside the motion window [" + Fmt(t0) + ", " + Fmt(t1) + "] s; packets span [" +
+                 Fmt(packets.front().t_s) + ", " + Fmt(packets.back().t_s) + "] s (clock or file mismatch?)";
+    return out;
+  }
+  if (static_cast<int>(out.packets_used) < std::max(1, config.min_packets)) {
+    out.status = BearingStatus::kTooFewPackets;
+    out.detail = std::to_string(out.packets_used) + " packets inside the motion window, need " +
+                 std::to_string(config.min_packets);
+    return out;
+  }
+  std::vector<std::size_t> selected;
+  const std::size_t cap = config.max_packets > 0 ? static_cast<std::size_t>(config.max_packets) : out.packets_used;
+  if (out.packets_used <= cap) {
+    for (std::size_t i = first; i < last; ++i) selected.push_back(i);
+  } else if (config.compat) {
+    for (std::size_t i = first; i < first + cap; ++i) selected.push_back(i);  // the reference truncates
+  } else {
+    // Keep the aperture's full extent: spread the kept packets evenly over the window.
+    for (std::size_t j = 0; j < cap; ++j) selected.push_back(first + j * out.packets_used / cap);
+  }
+
+  const double fc = ChannelCentreHz(config.channel);
+  const bool all_subcarriers = !config.compat && config.subcarriers == SubcarrierMode::kAllSlopeRemoved;
+  out.data.channels.assign(all_subcarriers ? 30 : 1, SubcarrierChannel{});
+  const double kappa = TwoWayWavenumberRadPerM(config.compat ? fc + kCompatFrequencyShiftHz : fc);
+  for (SubcarrierChannel& c : out.data.channels) c.wavenumber_rad_per_m = kappa;
+  std::size_t hint = 0;
+  for (std::size_t idx : selected) {
+    const PairedPacket& p = packets[idx];
+    const std::optional<Eigen::Vector3d> pos = InterpolatePosition(moving, p.t_s, &hint);
+    if (!pos) continue;  // cannot happen inside the window; kept defensive
+    out.data.displacement_m.push_back(*pos - out.start_position_m);
+    out.packet_times_s.push_back(p.t_s);
+    if (all_subcarriers) {
+      const auto flat = RemoveDelaySlope(p.product);
+      for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(flat[s]);
+    } else {
+      out.data.channels[0].values.push_back(
+          CentreValue(p.product, config.compat ? CentreValueRule::kCompat : CentreValueRule::kFix));
+    }
+  }
+  return out;
+}
+
+BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config) {
+  BearingEstimate est;
+  est.status = aperture.status;
+  est.detail = aperture.detail;
+  if (aperture.status != BearingStatus::kOk) return est;
+
+  ProfileOptions options;
+  options.threads = std::max(1, config.threads);
+  options.normalize_max = true;
+
+  if (config.compat) {
+    // The reference's 2D mode: inclusive grid, planar steering, its peak and variance rules.
+    options.dimension = ProfileDimension::kPlanar;
+    est.profile = ComputeProfile(aperture.data, CompatGrid(), options);
+    const std::vector<double>& v = est.profile.values;
+    const int radius = std::max(1, static_cast<int>(std::lround(config.peaks.min_separation_deg)));
+    const std::vector<int> rows = compat::TopPeakRows(v, config.peaks.max_peaks, radius);
+    for (int r : rows) {
+      ProfilePeak p;
+      p.azimuth_index = r;
+      p.azimuth_deg = est.profile.grid.AzimuthDeg(r);
+      p.magnitude = v[r];
+      est.top_peaks.push_back(p);
+    }
+    est.azimuth_deg = est.top_peaks.front().azimuth_deg;
+    est.polar_deg = 90.0;
+    est.peaks_above_threshold =
+        compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
+    est.profile_variance = compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
+    est.rejected = RejectByVariance(est.profile_variance, config.variance_threshold);
+    return est;
+  }
+
+  AngleGrid grid = config.grid;
+  AoaProfile azimuth_profile;
+  switch (config.method) {
+    case SteeringMethod::kPlanar:
+      options.dimension = ProfileDimension::kPlanar;
+      est.profile = ComputeProfile(aperture.data, grid, options);
+      azimuth_profile = est.profile;
+      break;
+    case SteeringMethod::kPlanarFreeScale: {
+      // sinθ scales the whole planar phase: searching θ near the horizon is an aperture-scale search.
+      const double step = grid.n_polar > 0 ? (grid.polar_max_deg - grid.polar_min_deg) / grid.n_polar : 1.0;
+      grid.polar_min_deg = config.planar_polar_min_deg;
+      grid.polar_max_deg = config.planar_polar_max_deg;
+      grid.n_polar = std::max(1, static_cast<int>(std::lround((grid.polar_max_deg - grid.polar_min_deg) / step)));
+      options.dimension = ProfileDimension::kSpatial;
+      est.profile = ComputeProfile(aperture.data, grid, options);
+      azimuth_profile.grid = grid;
+      azimuth_profile.grid.n_polar = 1;
+      azimuth_profile.grid.polar_min_deg = azimuth_profile.grid.polar_max_deg = 90.0;
+      azimuth_profile.values.assign(static_cast<std::size_t>(grid.n_azimuth), 0.0);
+      for (int k = 0; k < grid.n_polar; ++k) {
+        for (int i = 0; i < grid.n_azimuth; ++i) {
+          azimuth_profile.values[i] = std::max(azimuth_profile.values[i], est.profile.At(i, k));
+        }
+      }
+      break;
+    }
+    case SteeringMethod::kSpatial:
+      options.dimension = ProfileDimension::kSpatial;
+      est.profile = ComputeProfile(aperture.data, grid, options);
+      break;
+  }
+
+  if (config.method == SteeringMethod::kSpatial) {
+    est.top_peaks = FindTopPeaks(est.profile, config.peaks);
+    est.profile_variance = ProfileVariance(est.profile, VarianceDomain::kFull);
+  } else {
+    est.top_peaks = FindTopPeaks(azimuth_profile, config.peaks);
+    est.profile_variance = ProfileVariance(azimuth_profile, VarianceDomain::kAzimuth);
+  }
+  if (est.top_peaks.empty()) {
+    const AoaProfile& p = config.method == SteeringMethod::kSpatial ? est.profile : azimuth_profile;
+    est.top_peaks.push_back(FindMaximum(p));
+  }
+  est.azimuth_deg = est.top_peaks.front().azimuth_deg;
+  est.polar_deg = config.method == SteeringMethod::kSpatial ? est.top_peaks.front().polar_deg : 90.0;
+  est.peaks_above_threshold = static_cast<int>(est.top_peaks.size());
+  est.rejected = RejectByVariance(est.profile_variance, config.variance_threshold);
+  return est;
+}
+
+TrueBearing BearingBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to) {
+  const Eigen::Vector3d d = to - from;
+  TrueBearing b;
+  b.azimuth_deg = RadToDeg(std::atan2(d.y(), d.x()));
+  b.polar_deg = 90.0 - RadToDeg(std::atan2(d.z(), std::hypot(d.x(), d.y())));
+  return b;
+}
+
+}  // namespace wsr

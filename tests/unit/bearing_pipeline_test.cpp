@@ -1,0 +1,192 @@
+// The pipeline against the published toolbox's regression anchors (reference-algorithm.md §16) in
+// compat mode, and against physics (a simulated plane wave) in the default mode.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <random>
+
+#include "test_data.hpp"
+#include "wsr/core/angles.hpp"
+#include "wsr/core/constants.hpp"
+#include "wsr/csi/dat_io.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+namespace {
+
+const char* kLosRun = "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/";
+const char* kLosStamp = "2021-06-27_202550";
+const char* kNlosRun = "/Dataset/2D-Displacement_raw_data/NLOS_Set_A/0627_2D-multi-link_NLOS_A_L1/";
+const char* kNlosStamp = "2021-06-28_193409";
+const wsr::MacAddress kSarMac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
+const wsr::MacAddress kTxMac[3] = {{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A},   // tx2
+                                   {0x00, 0x21, 0x6A, 0x30, 0xD2, 0x3C},   // tx3
+                                   {0x00, 0x21, 0x6A, 0xB2, 0x6E, 0xFA}};  // tx4
+
+struct Anchor {
+  const char* run;
+  const char* stamp;
+  wsr::TrajectoryFormat format;
+  int tx;  // 2..4
+  int channel;
+  int n_polar_ref;
+  double aoa_max_deg;
+  double variance;  // < 0: not given
+  int pairs;        // < 0: not given
+  int packets_used;
+};
+
+wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::LinkAperture* aperture_out) {
+  const std::string dir = root + a.run;
+  const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + a.stamp + ".dat");
+  const auto tx = wsr::ReadDatFile(dir + "csi_tx" + std::to_string(a.tx) + "_" + a.stamp + ".dat");
+  const char* prefix = a.format == wsr::TrajectoryFormat::kMocap ? "rx_trajectory_"
+                       : a.format == wsr::TrajectoryFormat::kT265 ? "t265_rx_trajectory_"
+                                                                  : "odom_rx_trajectory_";
+  auto poses = wsr::ReadTrajectoryFile(dir + prefix + a.stamp + "_.csv", a.format);
+  // Antenna offsets of the shipped config_3D_SAR.json.
+  const Eigen::Vector3d offset = a.format == wsr::TrajectoryFormat::kMocap  ? Eigen::Vector3d(0, 0, 0)
+                                 : a.format == wsr::TrajectoryFormat::kT265 ? Eigen::Vector3d(0, 0, 0.06)
+                                                                            : Eigen::Vector3d(0, 0.16, 0.14);
+  poses = wsr::ApplyAntennaOffset(poses, offset);
+  wsr::BearingConfig config;
+  config.compat = true;
+  config.channel = a.channel;
+  config.grid.n_polar = a.n_polar_ref;
+  config.min_packets = 1;
+  config.max_packets = 2500;
+  config.peaks.max_peaks = 5;
+  config.peaks.min_separation_deg = 4;
+  const auto forward = wsr::FilterByMac(rx.records, kTxMac[a.tx - 2]);
+  const auto reverse = wsr::FilterByMac(tx.records, kSarMac);
+  const wsr::LinkAperture aperture = wsr::BuildLinkAperture(forward, reverse, poses, config);
+  if (aperture_out) *aperture_out = aperture;
+  return wsr::EstimateBearing(aperture, config);
+}
+
+}  // namespace
+
+TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104)") {
+  const std::string root = wsr::test::RequireDataset();
+  // Table of §16: AOA_max, profile variance, pairs and packets used; top-5 azimuths too.
+  const Anchor anchors[] = {
+      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 3, 104, 90, -36.6016713, 0.4905, 1546, 874},
+      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 2, 104, 90, 132.8690808, 0.6034, 1544, 873},
+      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 4, 104, 90, -167.9665738, 0.6403, 1544, 872},
+  };
+  const std::vector<std::vector<double>> top5 = {{-36.60, -27.58, -53.65, -15.54, -4.51},
+                                                 {132.87, 109.81, 123.84, 146.91, 155.93},
+                                                 {-167.97, 172.98, 160.95, 54.65, -43.62}};
+  for (std::size_t n = 0; n < 3; ++n) {
+    const Anchor& a = anchors[n];
+    INFO("tx" << a.tx);
+    wsr::LinkAperture aperture;
+    const wsr::BearingEstimate est = RunCompat(root, a, &aperture);
+    REQUIRE(est.status == wsr::BearingStatus::kOk);
+    CHECK(aperture.pairs == static_cast<std::size_t>(a.pairs));
+    CHECK(aperture.packets_used == static_cast<std::size_t>(a.packets_used));
+    CHECK(est.azimuth_deg == Approx(a.aoa_max_deg).margin(1e-6));
+    CHECK(est.profile_variance == Approx(a.variance).margin(1e-4));
+    REQUIRE(est.top_peaks.size() == 5);
+    for (int p = 0; p < 5; ++p) CHECK(est.top_peaks[p].azimuth_deg == Approx(top5[n][p]).margin(0.006));
+  }
+}
+
+TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both channels") {
+  const std::string root = wsr::test::RequireDataset();
+  using F = wsr::TrajectoryFormat;
+  // "Other AOA_max values (same config)" of §16, channel 104; then the dataset's channel 108 / θ 180.
+  const Anchor anchors[] = {
+      {kLosRun, kLosStamp, F::kT265, 2, 104, 90, 125.850, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kT265, 3, 104, 90, -31.588, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kT265, 4, 104, 90, -163.955, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kOdom, 2, 104, 90, 132.869, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kOdom, 3, 104, 90, -38.607, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kOdom, 4, 104, 90, -166.964, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kMocap, 2, 104, 90, 54.652, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kMocap, 3, 104, 90, -71.699, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kMocap, 4, 104, 90, 32.591, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kT265, 2, 104, 90, 119.833, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kT265, 3, 104, 90, -45.627, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kT265, 4, 104, 90, 19.554, -1, -1, -1},
+      // Channel 108, θ 0..180/180: only these three change.
+      {kLosRun, kLosStamp, F::kT265, 3, 108, 180, -25.571, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kMocap, 3, 108, 180, -70.696, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kT265, 3, 108, 180, -74.708, -1, -1, -1},
+      {kLosRun, kLosStamp, F::kMocap, 3, 108, 180, -36.6016713, -1, -1, -1},
+      {kNlosRun, kNlosStamp, F::kMocap, 2, 108, 180, 54.652, -1, -1, -1},
+  };
+  for (const Anchor& a : anchors) {
+    INFO(a.stamp << " " << wsr::ToString(a.format) << " tx" << a.tx << " channel " << a.channel);
+    const wsr::BearingEstimate est = RunCompat(root, a, nullptr);
+    REQUIRE(est.status == wsr::BearingStatus::kOk);
+    CHECK(est.azimuth_deg == Approx(a.aoa_max_deg).margin(1.5e-3));  // anchors are given to 1e-3°
+  }
+}
+
+TEST_CASE("A neighbour with no pairs is reported as such, never with another link's data") {
+  const std::string root = wsr::test::RequireDataset();
+  const std::string dir = root + kLosRun;
+  const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + std::string(kLosStamp) + ".dat");
+  const auto poses = wsr::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv",
+                                             wsr::TrajectoryFormat::kMocap);
+  wsr::BearingConfig config;
+  const wsr::MacAddress unknown{1, 2, 3, 4, 5, 6};
+  const auto est = wsr::EstimateBearing(
+      wsr::BuildLinkAperture(wsr::FilterByMac(rx.records, unknown), rx.records, poses, config), config);
+  CHECK(est.status == wsr::BearingStatus::kNoForwardPackets);
+  CHECK(est.profile.values.empty());
+  // Records on both sides but no common id (reverse taken from the wrong robot's file ids shifted).
+  auto forward = wsr::FilterByMac(rx.records, kTxMac[1]);
+  auto reverse = forward;
+  for (auto& r : reverse) r.packet_id += 10'000'000;
+  const auto est2 = wsr::EstimateBearing(wsr::BuildLinkAperture(forward, reverse, poses, config), config);
+  CHECK(est2.status == wsr::BearingStatus::kNoPairs);
+}
+
+TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular aperture") {
+  // Forward/reverse products of a plane wave from azimuth 40°, on the horizon: P_t = e^{+jκ d_t·û}
+  // (the two-way phase, reference-algorithm.md §4 and §7.4), random per-packet phase cancelled.
+  const double az_true_deg = 40.0;
+  const double kappa = wsr::TwoWayWavenumberRadPerM(wsr::ChannelCentreHz(108));
+  const Eigen::Vector3d u(std::cos(wsr::DegToRad(az_true_deg)), std::sin(wsr::DegToRad(az_true_deg)), 0);
+  std::vector<wsr::PoseSample> traj;
+  for (int i = 0; i <= 400; ++i) {
+    const double t = i * 0.02;
+    wsr::PoseSample p;
+    p.t_s = 100.0 + t;
+    const double a = wsr::kPi * std::clamp((t - 0.5) / 7.0, 0.0, 1.0);  // still, semicircle, still
+    p.position_m = Eigen::Vector3d(0.3 * std::cos(a) - 0.3, 0.3 * std::sin(a), 0);
+    traj.push_back(p);
+  }
+  std::vector<wsr::PairedPacket> packets;
+  std::mt19937 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.05);
+  for (int n = 0; n < 300; ++n) {
+    wsr::PairedPacket pk;
+    pk.t_s = 100.0 + 0.6 + n * 0.0225;
+    std::size_t hint = 0;
+    const Eigen::Vector3d pos = *wsr::InterpolatePosition(traj, pk.t_s, &hint) - traj.front().position_m;
+    const double delay_slope = 0.05 * noise(rng);
+    for (int s = 0; s < 30; ++s) {
+      const double f = wsr::ChannelCentreHz(108) + wsr::SubcarrierOffsetHz(s);
+      const double phase = wsr::TwoWayWavenumberRadPerM(f) * pos.dot(u) + delay_slope * wsr::kHt20SubcarrierIndex[s];
+      pk.product[s] = std::polar(1.0, phase) + std::complex<double>(noise(rng), noise(rng));
+    }
+    packets.push_back(pk);
+  }
+  (void)kappa;
+  for (auto method : {wsr::SteeringMethod::kPlanar, wsr::SteeringMethod::kPlanarFreeScale}) {
+    for (auto sub : {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved}) {
+      wsr::BearingConfig config;
+      config.method = method;
+      config.subcarriers = sub;
+      const auto aperture = wsr::BuildApertureFromPairs(packets, traj, config);
+      REQUIRE(aperture.status == wsr::BearingStatus::kOk);
+      const auto est = wsr::EstimateBearing(aperture, config);
+      INFO(wsr::ToString(method));
+      CHECK(std::abs(wsr::WrapDeg180(est.azimuth_deg - az_true_deg)) <= 1.0);
+      CHECK(est.profile_variance < 0.5);
+      CHECK_FALSE(est.rejected);
+    }
+  }
+}
