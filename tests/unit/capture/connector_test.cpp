@@ -117,8 +117,8 @@ TEST_CASE("bfee gap counter: u16 wrap, repeats and resets") {
   CHECK(c.Observe(1) == 2);      // 65535, 0 missing across the wrap
   CHECK(c.Observe(1) == 0);
   CHECK(c.repeats() == 1);
-  CHECK(c.Observe(40000) == 39998);  // forward step < 2^15: counted as loss
-  CHECK(c.Observe(100) == 0);        // backward: a driver reload, not 25 k lost
+  CHECK(c.Observe(30000) == 29998);  // forward step < 2^15: counted as loss
+  CHECK(c.Observe(100) == 0);        // backward (step 35636 > 2^15): a driver reload, not 35 k lost
   CHECK(c.resets() == 1);
-  CHECK(c.gaps() == 2 + 2 + 39998);
+  CHECK(c.gaps() == 2 + 2 + 29998);
 }

@@ -136,6 +136,7 @@ TEST_CASE("guardrails: refuse even, short, duplicate and own lengths") {
 
 TEST_CASE("guardrails: warn when a reply length (L+1 or L+5) is someone's length") {
   auto t = Three();
+  t[2].request_length = 65;
   t[1].request_length = 62;  // = 57 + 5: b's replies look like requests for c (and 62 is even)
   const auto r = CheckNeighbourTable(t, 0, kOwn);
   CHECK_FALSE(r.ok());

@@ -1,0 +1,86 @@
+#pragma once
+// The capture logger: connector messages in .dat framing ([BE16 L][code][body], exactly what
+// log_to_file writes), one write + flush per record so that a SIGTERM never leaves a torn record,
+// rotation by size or time, and a JSON-lines sidecar holding what .dat cannot: role, frame length,
+// monotonic time, overrun counters. Times are passed in; nothing here reads a clock.
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wsr/csi/csi_record.hpp"
+#include "wsr/csi/dat_io.hpp"
+
+namespace wsr::capture {
+
+struct RotationPolicy {
+  uint64_t max_bytes = 0;        // 0 = no size limit
+  int64_t max_duration_ns = 0;   // 0 = no time limit
+  bool rotates() const { return max_bytes > 0 || max_duration_ns > 0; }
+};
+
+// True when the next record must go into a new file: the file has content and writing
+// 'next_record_bytes' would exceed max_bytes, or it has been open for max_duration_ns.
+bool ShouldRotate(const RotationPolicy& policy, uint64_t bytes_in_file, int64_t opened_ns, int64_t now_ns,
+                  std::size_t next_record_bytes);
+
+// File name of part 'index': "<prefix>.dat" without rotation, else "<prefix>-0000.dat", "-0001", ...
+std::string DatPartName(const std::string& prefix, int index, bool rotating);
+
+// .dat framing of one connector message.
+std::vector<uint8_t> FrameDatRecord(uint8_t code, const std::vector<uint8_t>& body);
+
+// One sidecar line per logged record (or per event such as a sent request).
+struct SidecarEntry {
+  std::string event = "record";   // "record", "request_sent", "reply_sent", "overrun", ...
+  std::string role;               // "reply" (forward), "request" (reverse), "overheard_request",
+                                  // "overheard_reply", "foreign", "" = unknown
+  int64_t monotonic_ns = 0;
+  int64_t realtime_ns = 0;
+  std::optional<uint32_t> frame_length;
+  std::optional<MacAddress> mac;
+  std::optional<uint32_t> packet_id;
+  std::optional<std::string> neighbour;
+  std::optional<double> latency_us;
+  uint64_t overruns = 0;
+  uint64_t bfee_gaps = 0;
+  std::string file;               // .dat part the record went to ("" for events)
+  uint64_t offset = 0;            // byte offset of the record in that part
+};
+std::string FormatSidecarLine(const SidecarEntry& entry);  // one JSON object, no newline
+
+class RotatingDatLogger {
+ public:
+  // Creates 'directory' files named from 'prefix'; a sidecar "<prefix>.jsonl" when 'sidecar'.
+  // Throws InputError naming the file when one cannot be created.
+  RotatingDatLogger(std::string directory, std::string prefix, RotationPolicy policy, bool sidecar);
+  ~RotatingDatLogger();
+
+  // Logs one record (rotating first when due) and flushes it. 'side' (optional) is completed with
+  // file/offset/times and written to the sidecar.
+  void Write(uint8_t code, const std::vector<uint8_t>& body, int64_t monotonic_ns, int64_t realtime_ns,
+             SidecarEntry* side = nullptr);
+  // Writes a sidecar-only event line.
+  void WriteEvent(const SidecarEntry& entry);
+  void Close();
+
+  const std::vector<std::string>& files() const { return files_; }
+  uint64_t records() const { return records_; }
+
+ private:
+  void Open(int64_t now_ns);
+  std::string directory_;
+  std::string prefix_;
+  RotationPolicy policy_;
+  std::unique_ptr<DatWriter> writer_;
+  int sidecar_fd_ = -1;
+  int64_t opened_ns_ = 0;
+  int part_ = 0;
+  uint64_t records_ = 0;
+  std::vector<std::string> files_;
+};
+
+}  // namespace wsr::capture
