@@ -1,1 +1,1 @@
-# The five services, one subdirectory each.
+# The five services, one subdirectory each, plus their shared shell (config, logging, signals, sd_notify).

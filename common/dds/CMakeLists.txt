@@ -1,1 +1,11 @@
-# DDS adaptor target (wsr_dds): conversions between core types and the IDL types.
+# DDS adaptor target (wsr_dds): participant/QoS helpers, typed endpoints, status heartbeat and the
+# conversions between core types and the IDL types. Besides services/, the only code that sees Fast DDS.
+add_library(wsr_dds STATIC
+  src/codes.cpp
+  src/conversions.cpp
+  src/participant.cpp
+  src/qos.cpp
+  src/status.cpp)
+target_include_directories(wsr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
+target_link_libraries(wsr_dds PUBLIC wsr_idl wsr_core Threads::Threads fastrtps fastcdr)
+wsr_target_defaults(wsr_dds)

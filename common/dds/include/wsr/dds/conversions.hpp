@@ -1,0 +1,106 @@
+#pragma once
+// Conversions between core types (wsr::) and the IDL types (wsr::msg::, geometry_msgs::msg:: ...).
+// The only place where the two meet (style rule 4). FromMsg functions validate and return an error string
+// naming the field instead of throwing: the services log, count and drop such samples.
+
+#include <array>
+#include <complex>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wsr/capture/csi_source.hpp"
+#include "wsr/csi/csi_record.hpp"
+#include "wsr/dds/codes.hpp"
+#include "wsr/localization/ray_intersection.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+#include "wsr/trajectory/trajectory.hpp"
+#include "wsr_idl/wsr_interfacesPubSubTypes.h"
+
+namespace wsr::dds {
+
+// ---- time --------------------------------------------------------------------------------------
+// Seconds → ROS Time. The nanoseconds are chosen so that FromTimeMsg(ToTimeMsg(t)) == t bit for bit
+// whenever such a value exists (it does for every t with a µs or ns decimal fraction in the dataset),
+// so poses and CSI times survive the wire exactly and the DDS pipeline reproduces the offline numbers.
+builtin_interfaces::msg::Time ToTimeMsg(double t_s);
+double FromTimeMsg(const builtin_interfaces::msg::Time& t);
+builtin_interfaces::msg::Time TimeFromNs(int64_t ns);
+int64_t TimeToNs(const builtin_interfaces::msg::Time& t);
+builtin_interfaces::msg::Time WallClockNow();
+
+// ---- CSI ---------------------------------------------------------------------------------------
+// A 0xBB connector message into a CsiFrame: the body is decoded once so that the header fields are
+// filled in; nullopt (and 'error') when the body does not decode.
+std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message,
+                                                const std::string& robot, uint32_t frame_seq,
+                                                SourceKind source, std::string* error);
+// Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx, host time).
+struct CsiFrameDecode {
+  std::optional<CsiRecord> record;
+  std::string error;  // names the field: "payload: kLenMismatch ...", "packet_id 12 != payload 13"
+};
+CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame);
+
+// ---- poses -------------------------------------------------------------------------------------
+// Orientation identity when the sample has none (mocap position-only rows).
+geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::string& frame_id);
+// Rejects NaN/Inf positions and a non-unit quaternion (|q| outside [0.9, 1.1]); a zero quaternion
+// is accepted as "no orientation".
+std::optional<PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error);
+std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error);
+
+// ---- link windows (pairing-service → aoa-engine) ----------------------------------------------
+struct LinkWindowData {
+  std::string robot;
+  std::string neighbour;
+  uint32_t window_id = 0;
+  double window_start_s = 0.0;
+  double window_end_s = 0.0;
+  int64_t last_packet_received_ns = 0;
+  BearingCode status = BearingCode::kOk;
+  std::string status_message;
+  uint32_t packets_forward = 0;
+  uint32_t packets_reverse = 0;
+  uint32_t duplicate_forward = 0;
+  uint32_t duplicate_reverse = 0;
+  uint32_t restarts = 0;
+  std::vector<PairedPacket> packets;
+  std::vector<Eigen::Vector3d> packet_positions_m;  // interpolated; NaN outside the trajectory
+  std::vector<PoseSample> trajectory;
+};
+wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& data);
+std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& msg, std::string* error);
+
+// ---- results -----------------------------------------------------------------------------------
+struct BearingContext {
+  uint32_t request_id = 0;
+  std::string requester;
+  std::string robot;
+  std::string neighbour;
+  uint32_t window_id = 0;
+  double window_start_s = 0.0;
+  double window_end_s = 0.0;
+  int64_t last_packet_received_ns = 0;
+  std::string frame_id = "world";
+};
+wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstimate& estimate,
+                               const LinkAperture& aperture, double compute_time_ms);
+// A failure answer (status != 0): no angles, the reason in status_message.
+wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code,
+                                   const std::string& message);
+wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const AoaProfile& profile);
+
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
+                                         const LocalizationResult& result,
+                                         const std::vector<std::string>& neighbours_used);
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& result,
+                                                                const std::string& frame_id);
+
+// Checks a request; "" when usable, else the reason.
+std::string ValidateRequest(const wsr::msg::BearingRequest& request);
+// Checks a bearing's numbers (used by the localizer and the CLI).
+std::string ValidateBearing(const wsr::msg::Bearing& bearing);
+
+}  // namespace wsr::dds

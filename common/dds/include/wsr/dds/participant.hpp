@@ -1,0 +1,249 @@
+#pragma once
+// A DomainParticipant with its publisher/subscriber, typed writers and queue-backed readers.
+// Readers never do work in the DDS thread: the listener takes samples and pushes them into a bounded
+// SampleQueue that the service's worker thread drains (style rule 5).
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <utility>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include "wsr/dds/qos.hpp"
+
+namespace wsr::dds {
+
+// How a participant is configured. With a profiles file, its participant profile is used (and its
+// "wsr.<kind>" endpoint profiles override the built-in QoS); without one, a loopback-only participant
+// is built in code (UDPv4 on 127.0.0.1, unicast discovery), never the library defaults, which send
+// multicast out of every interface.
+struct ParticipantOptions {
+  int domain_id = 0;
+  std::string name = "wsr";
+  std::string profiles_file;                   // Fast DDS XML; "" = built-in loopback participant
+  std::string participant_profile = "wsr_participant";
+  int max_initial_peers_range = 32;            // built-in loopback: processes per host to announce to
+};
+
+// Wakes a worker thread when any reader has data. Shared by all readers of one service.
+class Notifier {
+ public:
+  void Notify() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++events_;
+    }
+    cv_.notify_all();
+  }
+  // Waits until Notify() has been called since the last Wait(), or 'timeout'. True if notified.
+  bool Wait(std::chrono::milliseconds timeout) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    const bool got = cv_.wait_for(lock, timeout, [&] { return events_ != seen_; });
+    seen_ = events_;
+    return got;
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  uint64_t events_ = 0;
+  uint64_t seen_ = 0;
+};
+
+// Bounded FIFO; when full the oldest sample is dropped and counted.
+template <typename T>
+class SampleQueue {
+ public:
+  SampleQueue(std::size_t capacity, Notifier* notifier) : capacity_(capacity), notifier_(notifier) {}
+  void Push(T&& sample, int64_t received_ns) {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (queue_.size() >= capacity_) {
+        queue_.pop_front();
+        ++overflow_;
+      }
+      queue_.emplace_back(std::move(sample), received_ns);
+    }
+    if (notifier_) notifier_->Notify();
+  }
+  // Moves out everything queued: (sample, wall-clock ns when taken from DDS).
+  std::deque<std::pair<T, int64_t>> TakeAll() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::deque<std::pair<T, int64_t>> out;
+    out.swap(queue_);
+    return out;
+  }
+  uint64_t overflow() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return overflow_;
+  }
+
+ private:
+  const std::size_t capacity_;
+  Notifier* notifier_;
+  mutable std::mutex mutex_;
+  std::deque<std::pair<T, int64_t>> queue_;
+  uint64_t overflow_ = 0;
+};
+
+int64_t WallClockNs();
+
+class Participant;
+
+// A typed DataWriter. T is the generated type, PubSub its PubSubType.
+template <typename T>
+class Writer {
+ public:
+  Writer(eprosima::fastdds::dds::Publisher* publisher, eprosima::fastdds::dds::DataWriter* writer)
+      : publisher_(publisher), writer_(writer) {}
+  ~Writer() {
+    if (writer_) publisher_->delete_datawriter(writer_);
+  }
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // False when the middleware refused the sample (it is then counted by the caller).
+  bool Write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
+  int MatchedReaders() const {
+    eprosima::fastdds::dds::PublicationMatchedStatus status;
+    writer_->get_publication_matched_status(status);
+    return status.current_count;
+  }
+  // Waits until at least 'count' readers matched (dds-notes §2.4: VOLATILE samples written before the
+  // match are lost). True when reached.
+  bool WaitForReaders(int count, std::chrono::milliseconds timeout,
+                      const std::function<bool()>& keep_waiting = {}) const {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (MatchedReaders() < count) {
+      if (std::chrono::steady_clock::now() >= deadline) return false;
+      if (keep_waiting && !keep_waiting()) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+    return true;
+  }
+  // Blocks until every matched reliable reader acknowledged what was written, or 'timeout'.
+  bool WaitForAcks(std::chrono::milliseconds timeout) {
+    eprosima::fastrtps::Duration_t d(static_cast<double>(timeout.count()) / 1000.0);
+    return writer_->wait_for_acknowledgments(d) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK;
+  }
+
+ private:
+  eprosima::fastdds::dds::Publisher* publisher_;
+  eprosima::fastdds::dds::DataWriter* writer_;
+};
+
+// A typed DataReader whose listener moves every valid sample into a SampleQueue.
+template <typename T>
+class Reader : public eprosima::fastdds::dds::DataReaderListener {
+ public:
+  Reader(std::size_t capacity, Notifier* notifier) : queue_(capacity, notifier) {}
+  ~Reader() override {
+    if (reader_) subscriber_->delete_datareader(reader_);
+  }
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  void Attach(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader) {
+    subscriber_ = subscriber;
+    reader_ = reader;
+  }
+  SampleQueue<T>& queue() { return queue_; }
+  int MatchedWriters() const {
+    eprosima::fastdds::dds::SubscriptionMatchedStatus status;
+    reader_->get_subscription_matched_status(status);
+    return status.current_count;
+  }
+  // Samples the middleware itself found unusable (deserialization failures are dropped inside Fast DDS
+  // and reported as lost).
+  uint64_t lost() const { return lost_; }
+
+  void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
+    T sample;
+    eprosima::fastdds::dds::SampleInfo info;
+    while (reader->take_next_sample(&sample, &info) ==
+           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      if (info.valid_data) queue_.Push(std::move(sample), WallClockNs());
+      sample = T();
+    }
+  }
+  void on_sample_lost(eprosima::fastdds::dds::DataReader*,
+                      const eprosima::fastdds::dds::SampleLostStatus& status) override {
+    lost_ = status.total_count;
+  }
+
+ private:
+  SampleQueue<T> queue_;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  uint64_t lost_ = 0;
+};
+
+class Participant {
+ public:
+  // Throws std::runtime_error naming what failed (profiles file, participant, ...).
+  explicit Participant(const ParticipantOptions& options);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // PubSub is the fastddsgen PubSubType of T. Throws when the topic or endpoint cannot be created.
+  template <typename T, typename PubSub>
+  std::unique_ptr<Writer<T>> CreateWriter(const std::string& topic, TopicKind kind) {
+    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto* writer = publisher_->create_datawriter(topic_ptr, WriterQos(kind));
+    if (!writer) throw std::runtime_error("cannot create a DataWriter on " + topic);
+    return std::make_unique<Writer<T>>(publisher_, writer);
+  }
+  template <typename T, typename PubSub>
+  std::unique_ptr<Reader<T>> CreateReader(const std::string& topic, TopicKind kind, std::size_t capacity,
+                                          Notifier* notifier) {
+    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto reader = std::make_unique<Reader<T>>(capacity, notifier);
+    auto* dr = subscriber_->create_datareader(topic_ptr, ReaderQos(kind), reader.get(),
+                                              eprosima::fastdds::dds::StatusMask::data_available() |
+                                                  eprosima::fastdds::dds::StatusMask::sample_lost());
+    if (!dr) throw std::runtime_error("cannot create a DataReader on " + topic);
+    reader->Attach(subscriber_, dr);
+    return reader;
+  }
+
+  // QoS for a kind: the XML profile "wsr.<kind>" when the loaded profiles define it, else the default.
+  eprosima::fastdds::dds::DataWriterQos WriterQos(TopicKind kind) const;
+  eprosima::fastdds::dds::DataReaderQos ReaderQos(TopicKind kind) const;
+  int domain_id() const { return domain_id_; }
+
+ private:
+  eprosima::fastdds::dds::Topic* GetTopic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
+
+  int domain_id_ = 0;
+  bool have_profiles_ = false;
+  eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
+  eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
+  eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  std::mutex topics_mutex_;
+  std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
+};
+
+// Builds the loopback-only participant QoS described in ParticipantOptions (also used by tests).
+eprosima::fastdds::dds::DomainParticipantQos LoopbackParticipantQos(const std::string& name,
+                                                                    int max_initial_peers_range);
+
+}  // namespace wsr::dds

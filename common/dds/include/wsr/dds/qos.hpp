@@ -1,0 +1,30 @@
+#pragma once
+// QoS per topic kind (docs/dds.md explains the choices). Each kind has a built-in default and may be
+// overridden by an XML data_writer/data_reader profile named "wsr.<kind>" (deploy/dds/*.xml ship
+// exactly the defaults; tests/integration checks that they agree).
+
+#include <string>
+
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+namespace wsr::dds {
+
+enum class TopicKind {
+  kCsi,             // sensor stream: every frame matters for pairing (RELIABLE, deep KEEP_LAST)
+  kPose,            // sensor stream at 30-200 Hz
+  kOdometry,        // input from a ROS 2 robot (reader only, BEST_EFFORT: matches any writer)
+  kLinkWindow,      // large (up to ~1 MB) result handed to the engine; late-joining engine gets it
+  kBearingRequest,  // small; a restarted engine must still see pending requests
+  kBearing,         // results; late joiners see the recent answers
+  kAoaProfile,      // large, on request only
+  kLocalization,    // latest result matters
+  kPoseEstimate,    // latest result matters (ROS PoseWithCovarianceStamped)
+  kStatus,          // heartbeats
+};
+const char* ProfileName(TopicKind kind);  // "wsr.csi", ...
+
+eprosima::fastdds::dds::DataWriterQos DefaultWriterQos(TopicKind kind);
+eprosima::fastdds::dds::DataReaderQos DefaultReaderQos(TopicKind kind);
+
+}  // namespace wsr::dds

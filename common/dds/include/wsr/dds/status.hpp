@@ -1,0 +1,50 @@
+#pragma once
+// The status heartbeat every service publishes on rt/wsr/status: state, counters, service-specific
+// counters. Counters are atomics so that any thread may bump them.
+
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include "wsr/dds/codes.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr_idl/wsr_interfacesPubSubTypes.h"
+
+namespace wsr::dds {
+
+struct ServiceCounters {
+  std::atomic<uint64_t> received{0};
+  std::atomic<uint64_t> published{0};
+  std::atomic<uint64_t> dropped{0};   // malformed / out of range
+  std::atomic<uint64_t> rejected{0};  // valid but refused
+  std::atomic<uint64_t> errors{0};
+};
+
+class StatusReporter {
+ public:
+  StatusReporter(Participant& participant, std::string robot, std::string service);
+  ServiceCounters& counters() { return counters_; }
+  // Sets a named service-specific counter (shown by `wsr status`).
+  void SetCounter(const std::string& name, uint64_t value);
+  // Publishes now when the state changed, or when 'period' passed since the last heartbeat.
+  void Tick(ServiceState state, const std::string& detail, std::chrono::milliseconds period);
+  void PublishNow(ServiceState state, const std::string& detail);
+
+ private:
+  std::unique_ptr<Writer<wsr::msg::ServiceStatus>> writer_;
+  std::string robot_;
+  std::string service_;
+  ServiceCounters counters_;
+  std::mutex mutex_;
+  std::map<std::string, uint64_t> extra_;
+  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
+  std::chrono::steady_clock::time_point last_;
+  bool have_last_ = false;
+  ServiceState last_state_ = ServiceState::kStarting;
+};
+
+}  // namespace wsr::dds

@@ -1,0 +1,26 @@
+#pragma once
+// DDS topic names. ROS 2 maps the ROS topic /wsr/x to the DDS topic rt/wsr/x, so every name here starts
+// with "rt/": a ROS 2 node subscribes to /wsr/bearing, /wsr/<robot>/pose, ... directly.
+// Per-robot topics carry the robot name as a path element; shared topics carry it in a field.
+
+#include <string>
+
+namespace wsr::dds {
+
+inline constexpr const char* kBearingRequestTopic = "rt/wsr/bearing_request";
+inline constexpr const char* kBearingTopic = "rt/wsr/bearing";
+inline constexpr const char* kAoaProfileTopic = "rt/wsr/aoa_profile";
+inline constexpr const char* kLocalizationTopic = "rt/wsr/localization";
+inline constexpr const char* kStatusTopic = "rt/wsr/status";
+
+inline std::string CsiTopic(const std::string& robot) { return "rt/wsr/" + robot + "/csi"; }
+inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose"; }
+inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
+inline std::string PoseEstimateTopic(const std::string& robot) {
+  return "rt/wsr/" + robot + "/pose_estimate";
+}
+
+// A robot name usable in a ROS topic: [A-Za-z][A-Za-z0-9_]*.
+bool IsValidRobotName(const std::string& name);
+
+}  // namespace wsr::dds

@@ -1,0 +1,475 @@
+#include "wsr/dds/conversions.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::dds {
+namespace {
+
+bool Finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+}  // namespace
+
+// ---- time --------------------------------------------------------------------------------------
+
+double FromTimeMsg(const builtin_interfaces::msg::Time& t) {
+  return static_cast<double>(t.sec()) + static_cast<double>(t.nanosec()) * 1e-9;
+}
+
+builtin_interfaces::msg::Time ToTimeMsg(double t_s) {
+  builtin_interfaces::msg::Time out;
+  if (!std::isfinite(t_s)) return out;
+  double sec = std::floor(t_s);
+  int64_t ns = std::llround((t_s - sec) * 1e9);
+  // One ulp of a 2021 epoch time is ~240 ns: search the neighbourhood for the exact round trip.
+  int64_t best = ns;
+  for (int64_t d = 0; d <= 300; ++d) {
+    bool found = false;
+    for (int64_t cand : {ns - d, ns + d}) {
+      if (cand < 0 || cand >= 1000000000) continue;
+      if (sec + static_cast<double>(cand) * 1e-9 == t_s) {
+        best = cand;
+        found = true;
+        break;
+      }
+    }
+    if (found) break;
+  }
+  if (best >= 1000000000) {
+    best -= 1000000000;
+    sec += 1.0;
+  }
+  out.sec(static_cast<int32_t>(sec));
+  out.nanosec(static_cast<uint32_t>(best < 0 ? 0 : best));
+  return out;
+}
+
+builtin_interfaces::msg::Time TimeFromNs(int64_t ns) {
+  builtin_interfaces::msg::Time t;
+  t.sec(static_cast<int32_t>(ns / 1000000000));
+  t.nanosec(static_cast<uint32_t>(ns % 1000000000));
+  return t;
+}
+
+int64_t TimeToNs(const builtin_interfaces::msg::Time& t) {
+  return static_cast<int64_t>(t.sec()) * 1000000000 + t.nanosec();
+}
+
+builtin_interfaces::msg::Time WallClockNow() { return TimeFromNs(WallClockNs()); }
+
+// ---- CSI ---------------------------------------------------------------------------------------
+
+std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message,
+                                                const std::string& robot, uint32_t frame_seq,
+                                                SourceKind source, std::string* error) {
+  if (message.code != kBfeeCode) {
+    if (error) *error = "connector code " + std::to_string(message.code) + " is not a CSI record (0xBB)";
+    return std::nullopt;
+  }
+  const DecodeResult decoded = DecodeRecordBody(message.body.data(), message.body.size());
+  if (!decoded.record) {
+    if (error) *error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") +
+                        " " + decoded.detail;
+    return std::nullopt;
+  }
+  const CsiRecord& r = *decoded.record;
+  wsr::msg::CsiFrame f;
+  builtin_interfaces::msg::Time host;
+  if (r.format == RecordFormat::kWsr) {
+    host.sec(static_cast<int32_t>(r.host_time_sec));
+    host.nanosec(r.host_time_usec * 1000u);
+  } else {
+    host = TimeFromNs(message.host_realtime_ns);
+  }
+  f.header().stamp(host);
+  f.header().frame_id(robot);
+  f.robot(robot);
+  f.frame_seq(frame_seq);
+  f.source_kind(static_cast<uint8_t>(source));
+  f.format(r.format == RecordFormat::kWsr ? 1 : 0);
+  f.peer_mac(r.format == RecordFormat::kWsr ? FormatMac(r.mac) : std::string());
+  f.packet_id(r.packet_id);
+  f.host_time(host);
+  f.host_monotonic_ns(message.host_monotonic_ns);
+  f.nic_timestamp_us(r.timestamp_low_us);
+  f.bfee_count(r.bfee_count);
+  f.nrx(r.nrx);
+  f.ntx(r.ntx);
+  f.rssi_a_db(r.rssi_a_db);
+  f.rssi_b_db(r.rssi_b_db);
+  f.rssi_c_db(r.rssi_c_db);
+  f.noise_dbm(r.noise_dbm);
+  f.agc_db(r.agc_db);
+  f.antenna_sel(r.antenna_sel);
+  const auto perm = r.Permutation();
+  f.permutation({static_cast<uint8_t>(perm[0]), static_cast<uint8_t>(perm[1]), static_cast<uint8_t>(perm[2])});
+  f.rate_flags(r.rate_flags);
+  f.payload(message.body);
+  return f;
+}
+
+CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
+  CsiFrameDecode out;
+  const auto& payload = frame.payload();
+  if (payload.empty()) {
+    out.error = "payload: empty";
+    return out;
+  }
+  const DecodeResult decoded = DecodeRecordBody(payload.data(), payload.size());
+  if (!decoded.record) {
+    out.error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " +
+                decoded.detail;
+    return out;
+  }
+  const CsiRecord& r = *decoded.record;
+  if (r.packet_id != frame.packet_id()) {
+    out.error = "packet_id " + std::to_string(frame.packet_id()) + " != payload's " +
+                std::to_string(r.packet_id);
+    return out;
+  }
+  if (r.nrx != frame.nrx() || r.ntx != frame.ntx()) {
+    out.error = "nrx/ntx " + std::to_string(frame.nrx()) + "/" + std::to_string(frame.ntx()) +
+                " != payload's " + std::to_string(r.nrx) + "/" + std::to_string(r.ntx);
+    return out;
+  }
+  if (r.format == RecordFormat::kWsr && Upper(frame.peer_mac()) != FormatMac(r.mac)) {
+    out.error = "peer_mac '" + frame.peer_mac() + "' != payload's " + FormatMac(r.mac);
+    return out;
+  }
+  out.record = r;
+  return out;
+}
+
+// ---- poses -------------------------------------------------------------------------------------
+
+geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::string& frame_id) {
+  geometry_msgs::msg::PoseStamped msg;
+  msg.header().stamp(ToTimeMsg(pose.t_s));
+  msg.header().frame_id(frame_id);
+  msg.pose().position().x(pose.position_m.x());
+  msg.pose().position().y(pose.position_m.y());
+  msg.pose().position().z(pose.position_m.z());
+  const Eigen::Quaterniond q = pose.orientation.value_or(Eigen::Quaterniond::Identity());
+  msg.pose().orientation().x(q.x());
+  msg.pose().orientation().y(q.y());
+  msg.pose().orientation().z(q.z());
+  msg.pose().orientation().w(q.w());
+  return msg;
+}
+
+namespace {
+std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp,
+                                   const geometry_msgs::msg::Pose& pose, std::string* error) {
+  const auto& p = pose.position();
+  const auto& o = pose.orientation();
+  if (!Finite3(p.x(), p.y(), p.z())) {
+    if (error) *error = "position is not finite";
+    return std::nullopt;
+  }
+  if (stamp.nanosec() >= 1000000000u) {
+    if (error) *error = "stamp.nanosec " + std::to_string(stamp.nanosec()) + " >= 1e9";
+    return std::nullopt;
+  }
+  PoseSample s;
+  s.t_s = FromTimeMsg(stamp);
+  s.position_m = Eigen::Vector3d(p.x(), p.y(), p.z());
+  const double norm = std::sqrt(o.x() * o.x() + o.y() * o.y() + o.z() * o.z() + o.w() * o.w());
+  if (!std::isfinite(norm)) {
+    if (error) *error = "orientation is not finite";
+    return std::nullopt;
+  }
+  if (norm > 0.0) {
+    if (std::abs(norm - 1.0) > 0.1) {
+      if (error) *error = "orientation |q| = " + std::to_string(norm) + " is not a unit quaternion";
+      return std::nullopt;
+    }
+    s.orientation = Eigen::Quaterniond(o.w() / norm, o.x() / norm, o.y() / norm, o.z() / norm);
+  }
+  return s;
+}
+}  // namespace
+
+std::optional<PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error) {
+  return PoseFrom(msg.header().stamp(), msg.pose(), error);
+}
+
+std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error) {
+  return PoseFrom(msg.header().stamp(), msg.pose().pose(), error);
+}
+
+// ---- link windows ------------------------------------------------------------------------------
+
+wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& d) {
+  wsr::msg::LinkWindow m;
+  m.header().stamp(WallClockNow());
+  m.header().frame_id(d.robot);
+  m.robot(d.robot);
+  m.neighbour(d.neighbour);
+  m.window_id(d.window_id);
+  m.window_start(ToTimeMsg(d.window_start_s));
+  m.window_end(ToTimeMsg(d.window_end_s));
+  m.last_packet_received(TimeFromNs(d.last_packet_received_ns));
+  m.status(static_cast<int32_t>(d.status));
+  m.status_message(d.status_message);
+  m.packets_forward(d.packets_forward);
+  m.packets_reverse(d.packets_reverse);
+  m.duplicate_forward(d.duplicate_forward);
+  m.duplicate_reverse(d.duplicate_reverse);
+  m.restarts(d.restarts);
+  auto& t = m.packet_time_s();
+  auto& prod = m.product();
+  auto& pos = m.packet_position_m();
+  t.reserve(d.packets.size());
+  prod.reserve(d.packets.size() * 60);
+  pos.reserve(d.packets.size() * 3);
+  for (std::size_t i = 0; i < d.packets.size(); ++i) {
+    t.push_back(d.packets[i].t_s);
+    for (const auto& c : d.packets[i].product) {
+      prod.push_back(c.real());
+      prod.push_back(c.imag());
+    }
+    const Eigen::Vector3d p = i < d.packet_positions_m.size()
+                                  ? d.packet_positions_m[i]
+                                  : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    pos.push_back(p.x());
+    pos.push_back(p.y());
+    pos.push_back(p.z());
+  }
+  for (const auto& s : d.trajectory) {
+    m.pose_time_s().push_back(s.t_s);
+    m.pose_position_m().push_back(s.position_m.x());
+    m.pose_position_m().push_back(s.position_m.y());
+    m.pose_position_m().push_back(s.position_m.z());
+  }
+  return m;
+}
+
+std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return std::optional<LinkWindowData>();
+  };
+  const std::size_t n = m.packet_time_s().size();
+  if (m.product().size() != 60 * n) {
+    return fail("product has " + std::to_string(m.product().size()) + " values, expected 60 x " +
+                std::to_string(n));
+  }
+  if (!m.packet_position_m().empty() && m.packet_position_m().size() != 3 * n) {
+    return fail("packet_position_m has " + std::to_string(m.packet_position_m().size()) +
+                " values, expected 3 x " + std::to_string(n));
+  }
+  const std::size_t np = m.pose_time_s().size();
+  if (m.pose_position_m().size() != 3 * np) {
+    return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) +
+                " values, expected 3 x " + std::to_string(np));
+  }
+  LinkWindowData d;
+  d.robot = m.robot();
+  d.neighbour = m.neighbour();
+  d.window_id = m.window_id();
+  d.window_start_s = FromTimeMsg(m.window_start());
+  d.window_end_s = FromTimeMsg(m.window_end());
+  d.last_packet_received_ns = TimeToNs(m.last_packet_received());
+  d.status = static_cast<BearingCode>(m.status());
+  d.status_message = m.status_message();
+  d.packets_forward = m.packets_forward();
+  d.packets_reverse = m.packets_reverse();
+  d.duplicate_forward = m.duplicate_forward();
+  d.duplicate_reverse = m.duplicate_reverse();
+  d.restarts = m.restarts();
+  d.packets.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    d.packets[i].t_s = m.packet_time_s()[i];
+    if (!std::isfinite(d.packets[i].t_s)) return fail("packet_time_s[" + std::to_string(i) + "] is not finite");
+    for (std::size_t s = 0; s < 30; ++s) {
+      const double re = m.product()[60 * i + 2 * s];
+      const double im = m.product()[60 * i + 2 * s + 1];
+      if (!std::isfinite(re) || !std::isfinite(im)) {
+        return fail("product[" + std::to_string(i) + "][" + std::to_string(s) + "] is not finite");
+      }
+      d.packets[i].product[s] = {re, im};
+    }
+  }
+  if (!m.packet_position_m().empty()) {
+    d.packet_positions_m.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      d.packet_positions_m[i] = Eigen::Vector3d(m.packet_position_m()[3 * i], m.packet_position_m()[3 * i + 1],
+                                                m.packet_position_m()[3 * i + 2]);
+    }
+  }
+  d.trajectory.resize(np);
+  for (std::size_t i = 0; i < np; ++i) {
+    PoseSample& s = d.trajectory[i];
+    s.t_s = m.pose_time_s()[i];
+    s.position_m = Eigen::Vector3d(m.pose_position_m()[3 * i], m.pose_position_m()[3 * i + 1],
+                                   m.pose_position_m()[3 * i + 2]);
+    if (!std::isfinite(s.t_s) || !Finite3(s.position_m.x(), s.position_m.y(), s.position_m.z())) {
+      return fail("pose " + std::to_string(i) + " is not finite");
+    }
+    if (i > 0 && s.t_s < d.trajectory[i - 1].t_s) {
+      return fail("pose_time_s goes backwards at pose " + std::to_string(i));
+    }
+  }
+  return d;
+}
+
+// ---- results -----------------------------------------------------------------------------------
+
+namespace {
+wsr::msg::Bearing BearingHeader(const BearingContext& c) {
+  wsr::msg::Bearing b;
+  b.header().stamp(WallClockNow());
+  b.header().frame_id(c.frame_id);
+  b.request_id(c.request_id);
+  b.requester(c.requester);
+  b.robot(c.robot);
+  b.neighbour(c.neighbour);
+  b.window_id(c.window_id);
+  b.window_start(ToTimeMsg(c.window_start_s));
+  b.window_end(ToTimeMsg(c.window_end_s));
+  b.last_packet_received(TimeFromNs(c.last_packet_received_ns));
+  return b;
+}
+}  // namespace
+
+wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstimate& estimate,
+                               const LinkAperture& aperture, double compute_time_ms) {
+  wsr::msg::Bearing b = BearingHeader(context);
+  const BearingStatus core_status = aperture.status != BearingStatus::kOk ? aperture.status : estimate.status;
+  b.status(static_cast<int32_t>(FromCore(core_status)));
+  if (core_status != BearingStatus::kOk) {
+    b.status_message(!aperture.detail.empty() ? aperture.detail : estimate.detail);
+    b.accepted(false);
+    b.profile_variance(1.0);
+  } else {
+    b.azimuth_deg(estimate.azimuth_deg);
+    b.elevation_deg(estimate.elevation_deg());
+    b.profile_variance(estimate.profile_variance);
+    b.accepted(!estimate.rejected);
+    for (const auto& p : estimate.top_peaks) {
+      wsr::msg::BearingPeak peak;
+      peak.azimuth_deg(p.azimuth_deg);
+      peak.elevation_deg(90.0 - p.polar_deg);
+      peak.magnitude(p.magnitude);
+      b.top_peaks().push_back(peak);
+    }
+  }
+  b.packets_forward(static_cast<uint32_t>(aperture.packets_forward));
+  b.packets_reverse(static_cast<uint32_t>(aperture.packets_reverse));
+  b.packets_used(static_cast<uint32_t>(aperture.packets_used));
+  b.compute_time_ms(compute_time_ms);
+  b.start_position().x(aperture.start_position_m.x());
+  b.start_position().y(aperture.start_position_m.y());
+  b.start_position().z(aperture.start_position_m.z());
+  return b;
+}
+
+wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message) {
+  wsr::msg::Bearing b = BearingHeader(context);
+  b.status(static_cast<int32_t>(code));
+  b.status_message(message);
+  b.accepted(false);
+  b.profile_variance(1.0);
+  return b;
+}
+
+wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const AoaProfile& profile) {
+  wsr::msg::AoaProfile m;
+  m.header().stamp(WallClockNow());
+  m.header().frame_id(c.frame_id);
+  m.request_id(c.request_id);
+  m.robot(c.robot);
+  m.neighbour(c.neighbour);
+  m.window_id(c.window_id);
+  m.n_azimuth(static_cast<uint32_t>(profile.grid.n_azimuth));
+  m.n_polar(static_cast<uint32_t>(profile.grid.n_polar));
+  m.azimuth_min_deg(profile.grid.azimuth_min_deg);
+  m.azimuth_max_deg(profile.grid.azimuth_max_deg);
+  m.polar_min_deg(profile.grid.polar_min_deg);
+  m.polar_max_deg(profile.grid.polar_max_deg);
+  m.inclusive_endpoints(profile.grid.inclusive_endpoints);
+  m.values().reserve(profile.values.size());
+  for (double v : profile.values) m.values().push_back(static_cast<float>(v));
+  return m;
+}
+
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
+                                         const LocalizationResult& r,
+                                         const std::vector<std::string>& neighbours_used) {
+  wsr::msg::Localization m;
+  m.header().stamp(WallClockNow());
+  m.header().frame_id("world");
+  m.robot(robot);
+  m.window_id(window_id);
+  m.ok(r.ok);
+  m.status_message(r.status);
+  m.x_m(r.position_m.x());
+  m.y_m(r.position_m.y());
+  m.covariance_m2({r.covariance_m2(0, 0), r.covariance_m2(0, 1), r.covariance_m2(1, 0), r.covariance_m2(1, 1)});
+  m.rays_used(r.rays_used);
+  m.rms_residual_m(r.rms_residual_m);
+  m.neighbours_used(neighbours_used);
+  return m;
+}
+
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& r,
+                                                                const std::string& frame_id) {
+  geometry_msgs::msg::PoseWithCovarianceStamped m;
+  m.header().stamp(WallClockNow());
+  m.header().frame_id(frame_id);
+  m.pose().pose().position().x(r.position_m.x());
+  m.pose().pose().position().y(r.position_m.y());
+  m.pose().pose().orientation().w(1.0);
+  std::array<double, 36> cov{};
+  cov[0] = r.covariance_m2(0, 0);
+  cov[1] = r.covariance_m2(0, 1);
+  cov[6] = r.covariance_m2(1, 0);
+  cov[7] = r.covariance_m2(1, 1);
+  // z and the rotations are not estimated: a large variance, as ROS conventions suggest.
+  cov[14] = cov[21] = cov[28] = cov[35] = 1e6;
+  m.pose().covariance(cov);
+  return m;
+}
+
+std::string ValidateRequest(const wsr::msg::BearingRequest& r) {
+  if (r.robot().empty()) return "robot is empty";
+  if (!IsValidRobotName(r.robot())) return "robot '" + r.robot() + "' is not a valid robot name";
+  if (!r.neighbour().empty() && !IsValidRobotName(r.neighbour())) {
+    return "neighbour '" + r.neighbour() + "' is not a valid robot name";
+  }
+  if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow)) return "mode " + std::to_string(r.mode()) + " is unknown";
+  if (!std::isfinite(r.timeout_s()) || r.timeout_s() < 0.0 || r.timeout_s() > 3600.0) {
+    return "timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]";
+  }
+  if (r.header().stamp().nanosec() >= 1000000000u) return "header.stamp.nanosec >= 1e9";
+  if (r.mode() == static_cast<uint8_t>(RequestMode::kTimeWindow) &&
+      FromTimeMsg(r.window_end()) < FromTimeMsg(r.window_start())) {
+    return "window_end is before window_start";
+  }
+  return "";
+}
+
+std::string ValidateBearing(const wsr::msg::Bearing& b) {
+  if (!IsValidRobotName(b.robot())) return "robot '" + b.robot() + "' is not a valid robot name";
+  if (!IsValidRobotName(b.neighbour())) return "neighbour '" + b.neighbour() + "' is not a valid robot name";
+  if (b.status() == 0) {
+    if (!std::isfinite(b.azimuth_deg()) || b.azimuth_deg() < -360.0 || b.azimuth_deg() > 360.0) {
+      return "azimuth_deg " + std::to_string(b.azimuth_deg()) + " is out of range";
+    }
+    if (!std::isfinite(b.profile_variance()) || b.profile_variance() < 0.0 || b.profile_variance() > 10.0) {
+      return "profile_variance " + std::to_string(b.profile_variance()) + " is out of range";
+    }
+  }
+  return "";
+}
+
+}  // namespace wsr::dds

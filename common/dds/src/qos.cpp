@@ -1,0 +1,84 @@
+#include "wsr/dds/qos.hpp"
+
+namespace wsr::dds {
+namespace {
+
+using eprosima::fastdds::dds::DataReaderQos;
+using eprosima::fastdds::dds::DataWriterQos;
+
+struct Choice {
+  bool reliable;
+  bool transient_local;
+  int depth;
+  bool large;  // samples of hundreds of KB: no heartbeat piggyback (dds-notes §7)
+};
+
+// The per-topic table that docs/dds.md and deploy/dds/*.xml restate.
+Choice ChoiceFor(TopicKind kind) {
+  switch (kind) {
+    case TopicKind::kCsi: return {true, false, 4096, false};
+    case TopicKind::kPose: return {true, false, 256, false};
+    case TopicKind::kOdometry: return {false, false, 100, false};
+    case TopicKind::kLinkWindow: return {true, true, 16, true};
+    case TopicKind::kBearingRequest: return {true, true, 64, false};
+    case TopicKind::kBearing: return {true, true, 64, false};
+    case TopicKind::kAoaProfile: return {true, false, 4, true};
+    case TopicKind::kLocalization: return {true, true, 8, false};
+    case TopicKind::kPoseEstimate: return {true, true, 8, false};
+    case TopicKind::kStatus: return {true, true, 4, false};
+  }
+  return {true, false, 10, false};
+}
+
+template <typename Qos>
+void ApplyCommon(Qos& qos, const Choice& c) {
+  qos.reliability().kind = c.reliable ? eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS
+                                      : eprosima::fastdds::dds::BEST_EFFORT_RELIABILITY_QOS;
+  qos.durability().kind = c.transient_local ? eprosima::fastdds::dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                            : eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  qos.history().kind = eprosima::fastdds::dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = c.depth;
+  // Unkeyed topics have one instance; the limits must admit the depth.
+  qos.resource_limits().max_instances = 1;
+  qos.resource_limits().max_samples_per_instance = c.depth;
+  qos.resource_limits().max_samples = c.depth;
+  qos.resource_limits().allocated_samples = c.depth < 64 ? c.depth : 64;
+}
+
+}  // namespace
+
+const char* ProfileName(TopicKind kind) {
+  switch (kind) {
+    case TopicKind::kCsi: return "wsr.csi";
+    case TopicKind::kPose: return "wsr.pose";
+    case TopicKind::kOdometry: return "wsr.odometry";
+    case TopicKind::kLinkWindow: return "wsr.link_window";
+    case TopicKind::kBearingRequest: return "wsr.bearing_request";
+    case TopicKind::kBearing: return "wsr.bearing";
+    case TopicKind::kAoaProfile: return "wsr.aoa_profile";
+    case TopicKind::kLocalization: return "wsr.localization";
+    case TopicKind::kPoseEstimate: return "wsr.pose_estimate";
+    case TopicKind::kStatus: return "wsr.status";
+  }
+  return "wsr.unknown";
+}
+
+DataWriterQos DefaultWriterQos(TopicKind kind) {
+  const Choice c = ChoiceFor(kind);
+  DataWriterQos qos;
+  ApplyCommon(qos, c);
+  // A best-effort topic still gets a reliable writer: it matches readers of either kind.
+  qos.reliability().kind = eprosima::fastdds::dds::RELIABLE_RELIABILITY_QOS;
+  qos.reliable_writer_qos().disable_heartbeat_piggyback = c.large;
+  // Faster repair of lost fragments than the 3 s default heartbeat.
+  qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  return qos;
+}
+
+DataReaderQos DefaultReaderQos(TopicKind kind) {
+  DataReaderQos qos;
+  ApplyCommon(qos, ChoiceFor(kind));
+  return qos;
+}
+
+}  // namespace wsr::dds

@@ -1,0 +1,57 @@
+#include "wsr/dds/status.hpp"
+
+#include <unistd.h>
+
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::dds {
+
+StatusReporter::StatusReporter(Participant& participant, std::string robot, std::string service)
+    : writer_(participant.CreateWriter<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+          kStatusTopic, TopicKind::kStatus)),
+      robot_(std::move(robot)),
+      service_(std::move(service)) {}
+
+void StatusReporter::SetCounter(const std::string& name, uint64_t value) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  extra_[name] = value;
+}
+
+void StatusReporter::Tick(ServiceState state, const std::string& detail, std::chrono::milliseconds period) {
+  const auto now = std::chrono::steady_clock::now();
+  if (!have_last_ || state != last_state_ || now - last_ >= period) PublishNow(state, detail);
+}
+
+void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
+  wsr::msg::ServiceStatus s;
+  s.header().stamp(WallClockNow());
+  s.header().frame_id(robot_);
+  s.robot(robot_);
+  s.service(service_);
+  s.pid(static_cast<uint32_t>(::getpid()));
+  s.state(static_cast<uint8_t>(state));
+  s.detail(detail);
+  const auto now = std::chrono::steady_clock::now();
+  s.uptime_s(std::chrono::duration<double>(now - start_).count());
+  s.received(counters_.received.load());
+  s.published(counters_.published.load());
+  s.dropped(counters_.dropped.load());
+  s.rejected(counters_.rejected.load());
+  s.errors(counters_.errors.load());
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [name, value] : extra_) {
+      wsr::msg::Counter c;
+      c.name(name);
+      c.value(value);
+      s.counters().push_back(c);
+    }
+  }
+  writer_->Write(s);
+  last_ = now;
+  have_last_ = true;
+  last_state_ = state;
+}
+
+}  // namespace wsr::dds
