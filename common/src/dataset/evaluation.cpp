@@ -1,1 +1,202 @@
-// (being written)
+#include "wsr/dataset/evaluation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <set>
+
+#include "wsr/core/angles.hpp"
+#include "wsr/core/error.hpp"
+#include "wsr/csi/dat_io.hpp"
+
+namespace wsr::dataset {
+
+RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options) {
+  RunResult result;
+  result.files = run;
+  const auto traj_it = run.trajectories.find(options.displacement);
+  if (traj_it == run.trajectories.end()) {
+    throw InputError(run.dir + ": run " + run.run + " has no " + ToString(options.displacement) + " trajectory");
+  }
+  const auto mocap_it = run.trajectories.find(TrajectoryFormat::kMocap);
+  if (mocap_it == run.trajectories.end()) {
+    throw InputError(run.dir + ": run " + run.run + " has no motion-capture trajectory (rx_trajectory_" + run.run +
+                     "_.csv) for the ground truth");
+  }
+  if (run.groundtruth_path.empty()) throw InputError(run.dir + ": missing groundtruth_positions.json");
+  const GroundTruth gt = ReadGroundTruth(run.groundtruth_path);
+
+  const DatReadResult rx = ReadDatFile(run.rx_csi_path);
+  std::vector<DatReadResult> tx_logs;
+  for (const NeighbourFiles& n : run.neighbours) tx_logs.push_back(ReadDatFile(n.csi_path));
+  MacAddress rx_mac;
+  if (config.rx_mac) {
+    rx_mac = *config.rx_mac;
+  } else {
+    std::vector<std::vector<CsiRecord>> logs;
+    for (const auto& l : tx_logs) logs.push_back(l.records);
+    rx_mac = InferRxMac(logs);
+  }
+
+  const Eigen::Vector3d offset = config.antenna_offset_m.count(options.displacement)
+                                     ? config.antenna_offset_m.at(options.displacement)
+                                     : DefaultAntennaOffset(options.displacement);
+  const std::vector<PoseSample> poses =
+      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement), offset);
+  const Eigen::Vector3d mocap_offset = config.antenna_offset_m.count(TrajectoryFormat::kMocap)
+                                           ? config.antenna_offset_m.at(TrajectoryFormat::kMocap)
+                                           : Eigen::Vector3d::Zero();
+  const std::vector<PoseSample> mocap =
+      ApplyAntennaOffset(ReadTrajectoryFile(mocap_it->second, TrajectoryFormat::kMocap), mocap_offset);
+  // Ground truth is the bearing from the mocap start pose (the released convention).
+  const MotionSegment mocap_seg = DetectMotionSegment(mocap, options.bearing.motion_threshold_m);
+  const Eigen::Vector3d rx_start = mocap[mocap_seg.empty() ? 0 : mocap_seg.begin].position_m;
+  const MotionSegment seg = DetectMotionSegment(poses, options.bearing.motion_threshold_m);
+  const Eigen::Vector3d est_start = poses[seg.empty() ? 0 : seg.begin].position_m;
+
+  BearingConfig bearing = options.bearing;
+  if (options.channel_from_groundtruth) bearing.channel = gt.channel;
+
+  for (std::size_t n = 0; n < run.neighbours.size(); ++n) {
+    const NeighbourFiles& nf = run.neighbours[n];
+    Sample s;
+    s.set = run.set;
+    s.location = run.location;
+    s.run = run.run;
+    s.neighbour = nf.name;
+    s.rx_id = gt.rx_id;
+    s.nlos = run.nlos();
+    s.rx_start_position_m = rx_start;
+    s.estimated_start_position_m = est_start;
+    const auto pos_it = gt.neighbour_positions_m.find(nf.name);
+    if (pos_it == gt.neighbour_positions_m.end()) {
+      result.problems.push_back(nf.name + ": no ground-truth position in " + run.groundtruth_path + "; skipped");
+      continue;
+    }
+    s.neighbour_position_m = pos_it->second;
+    std::optional<MacAddress> mac;
+    const auto mac_it = config.neighbour_macs.find(nf.name);
+    if (mac_it != config.neighbour_macs.end()) {
+      mac = mac_it->second;
+    } else {
+      mac = InferNeighbourMac(rx.records, tx_logs[n].records, rx_mac);
+    }
+    if (!mac) {
+      s.status = BearingStatus::kNoPairs;
+      s.detail = "cannot identify " + nf.name + "'s MAC: no records pair with " + nf.csi_path;
+      result.problems.push_back(nf.name + ": " + s.detail);
+      result.samples.push_back(s);
+      continue;
+    }
+    s.mac = FormatMac(*mac);
+    const TrueBearing truth = BearingBetween(rx_start, s.neighbour_position_m);
+    s.groundtruth_azimuth_deg = truth.azimuth_deg;
+    s.groundtruth_polar_deg = truth.polar_deg;
+
+    const auto t_begin = std::chrono::steady_clock::now();
+    const LinkAperture aperture =
+        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(tx_logs[n].records, rx_mac), poses, bearing);
+    const BearingEstimate est = EstimateBearing(aperture, bearing);
+    s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin).count();
+    s.status = est.status;
+    s.detail = est.detail;
+    s.packets_forward = aperture.packets_forward;
+    s.packets_reverse = aperture.packets_reverse;
+    s.packets_used = aperture.packets_used;
+    if (est.status == BearingStatus::kOk) {
+      s.estimated_azimuth_deg = est.azimuth_deg;
+      s.estimated_elevation_deg = est.elevation_deg();
+      s.azimuth_error_deg = WrapDeg180(truth.azimuth_deg - est.azimuth_deg);
+      s.profile_variance = est.profile_variance;
+      s.rejected = est.rejected;
+      s.top_peaks = est.top_peaks;
+      s.peaks_above_threshold = est.peaks_above_threshold;
+      if (options.keep_profiles) s.profile = est.profile;
+    } else {
+      result.problems.push_back(nf.name + ": " + ToString(est.status) + ": " + est.detail);
+    }
+    result.samples.push_back(std::move(s));
+  }
+  std::vector<const Sample*> ptrs;
+  for (const Sample& s : result.samples) ptrs.push_back(&s);
+  result.localization = LocalizeFromSamples(ptrs, LocalizationOptions{});
+  result.localization.set = run.set;
+  result.localization.location = run.location;
+  result.localization.run = run.run;
+  result.localization.nlos = run.nlos();
+  return result;
+}
+
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options) {
+  RunLocalization loc;
+  std::vector<BearingRay> rays;
+  Eigen::Vector2d truth(0, 0);
+  std::set<std::string> runs;
+  int n_truth = 0;
+  for (const Sample* s : samples) {
+    if (!runs.count(s->set + "/" + s->run)) {
+      runs.insert(s->set + "/" + s->run);
+      truth += s->rx_start_position_m.head<2>();
+      ++n_truth;
+    }
+    if (s->status != BearingStatus::kOk || s->rejected) continue;
+    rays.push_back({s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
+                    std::max(0.05, 1.0 - s->profile_variance)});
+  }
+  if (n_truth > 0) loc.rx_true_m = truth / n_truth;
+  const LocalizationResult r = IntersectRays(rays, options);
+  loc.ok = r.ok;
+  loc.status = r.ok ? "ok" : r.status;
+  loc.rays_used = r.rays_used;
+  if (r.ok) {
+    loc.rx_est_m = r.position_m;
+    loc.error_m = (r.position_m - loc.rx_true_m).norm();
+  }
+  return loc;
+}
+
+std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive) {
+  // (nlos, rx_id) → set → runs of that location in time order.
+  std::map<std::pair<bool, int>, std::map<std::string, std::vector<const RunResult*>>> groups;
+  for (const RunResult& r : runs) {
+    if (r.samples.empty()) continue;
+    groups[{r.files.nlos(), r.samples.front().rx_id}][r.files.set].push_back(&r);
+  }
+  std::vector<RunLocalization> out;
+  for (auto& [key, sets] : groups) {
+    std::size_t max_runs = 0;
+    for (auto& [set, list] : sets) {
+      std::sort(list.begin(), list.end(), [](const RunResult* a, const RunResult* b) { return a->files.run < b->files.run; });
+      max_runs = std::max(max_runs, list.size());
+    }
+    for (std::size_t i = 0; i < max_runs; ++i) {
+      std::vector<const Sample*> samples;
+      std::string set_names;
+      std::string location;
+      for (auto& [set, list] : sets) {
+        if (i >= list.size()) continue;
+        set_names += (set_names.empty() ? "" : "+") + set;
+        location = list[i]->files.location;
+        for (const Sample& s : list[i]->samples) samples.push_back(&s);
+      }
+      int kept = 0;
+      for (const Sample* s : samples) kept += s->status == BearingStatus::kOk && !s->rejected;
+      RunLocalization loc;
+      if (kept > min_rays_exclusive) {
+        loc = LocalizeFromSamples(samples, LocalizationOptions{});
+      } else {
+        loc.status = "only " + std::to_string(kept) + " kept rays (the protocol needs more than " +
+                     std::to_string(min_rays_exclusive) + ")";
+        loc.rays_used = kept;
+      }
+      loc.set = set_names;
+      loc.location = "rx" + std::to_string(key.second);
+      loc.run = std::to_string(i + 1);
+      loc.nlos = key.first;
+      out.push_back(loc);
+    }
+  }
+  return out;
+}
+
+}  // namespace wsr::dataset

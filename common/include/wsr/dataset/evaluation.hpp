@@ -1,0 +1,76 @@
+#pragma once
+// Offline evaluation on the published dataset layout: bearings for every (run, neighbour) against
+// the motion-capture ground truth, and localization per run and by the published protocol.
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wsr/aoa/peaks.hpp"
+#include "wsr/dataset/dataset_layout.hpp"
+#include "wsr/localization/ray_intersection.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+namespace wsr::dataset {
+
+struct EvalOptions {
+  TrajectoryFormat displacement = TrajectoryFormat::kT265;
+  BearingConfig bearing;          // channel is taken from each location's groundtruth file
+  bool channel_from_groundtruth = true;
+  bool keep_profiles = false;     // keep each sample's profile (for PNG / profile output)
+};
+
+struct Sample {
+  std::string set, location, run, neighbour, mac;
+  int rx_id = 0;
+  bool nlos = false;
+  BearingStatus status = BearingStatus::kOk;
+  std::string detail;
+  double groundtruth_azimuth_deg = 0.0;
+  double groundtruth_polar_deg = 90.0;
+  double estimated_azimuth_deg = 0.0;
+  double estimated_elevation_deg = 0.0;
+  double azimuth_error_deg = 0.0;  // wrap(true − estimate), ∈ [−180, 180)
+  double profile_variance = 1.0;
+  bool rejected = true;
+  int peaks_above_threshold = 0;
+  std::vector<ProfilePeak> top_peaks;
+  std::size_t packets_forward = 0, packets_reverse = 0, packets_used = 0;
+  double compute_ms = 0.0;
+  Eigen::Vector3d neighbour_position_m{0, 0, 0};
+  Eigen::Vector3d rx_start_position_m{0, 0, 0};       // mocap, start of motion
+  Eigen::Vector3d estimated_start_position_m{0, 0, 0};  // in the displacement's own frame
+  std::optional<AoaProfile> profile;
+};
+
+struct RunLocalization {
+  std::string set, location, run;  // for protocol trials: sets joined with '+', run = index
+  bool ok = false;
+  std::string status;
+  Eigen::Vector2d rx_true_m{0, 0};
+  Eigen::Vector2d rx_est_m{0, 0};
+  double error_m = 0.0;
+  int rays_used = 0;
+  bool nlos = false;
+};
+
+struct RunResult {
+  RunFiles files;
+  std::vector<Sample> samples;
+  RunLocalization localization;
+  std::vector<std::string> problems;  // per-neighbour problems, already reflected in sample status
+};
+
+// Evaluates one run. Throws InputError (naming the file) when the run cannot be evaluated at all:
+// unreadable rx log, missing trajectory or ground truth.
+RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options);
+
+// Localization from a set of samples (rays from accepted, valid bearings).
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options);
+
+// The published protocol: the i-th run of each location (by rx_id), combined across the sets of the
+// same class (LOS A+B, NLOS A+B+C), rays kept when not rejected, a trial needing more than
+// 'min_rays_exclusive' kept rays.
+std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive = 5);
+
+}  // namespace wsr::dataset
