@@ -2,3 +2,11 @@
 wsr_add_catch_test(unit_capture
   SOURCES connector_test.cpp mpdu_test.cpp scheduler_test.cpp stock_pairing_test.cpp dat_logger_test.cpp
   LIBS wsr_capture nlohmann_json::nlohmann_json)
+
+# The OS adaptors live with the service; add them here when the service tree has not (yet).
+if(NOT TARGET wsr_capture_sources)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/services/csi-capture/src/sources
+                   ${CMAKE_BINARY_DIR}/capture_os/sources)
+endif()
+wsr_add_catch_test(unit_capture_os SOURCES netlink_source_test.cpp
+  LIBS wsr_capture_sources Threads::Threads)
