@@ -1,4 +1,27 @@
-add_library(wsr_aoa STATIC bartlett_profile.cpp fast_bartlett.cpp peaks.cpp reference_compat.cpp)
+# AOA: Bartlett profiles (direct sum and the fast engine), peaks and the reference-compat rules.
+# The fast engine's kernels are one source written over vector extensions, compiled once per ISA:
+# the portable one with the default flags (SSE2 on x86-64, NEON on aarch64), and on x86-64 also
+# AVX2+FMA and AVX-512F variants that the driver selects at run time (WSR_AOA_ISA forces one).
+# WSR_AOA_ISA_KERNELS=OFF builds the portable kernel only.
+option(WSR_AOA_ISA_KERNELS "Build the AVX2/AVX-512 fast AOA kernels (run-time dispatch) on x86-64" ON)
+
+add_library(wsr_aoa STATIC
+  bartlett_profile.cpp
+  peaks.cpp
+  reference_compat.cpp
+  fast_bartlett.cpp
+  fast_bartlett_portable.cpp
+  fast_bartlett_avx2.cpp
+  fast_bartlett_avx512.cpp)
 target_link_libraries(wsr_aoa PUBLIC wsr_base Threads::Threads)
 set_target_properties(wsr_aoa PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_aoa)
+
+# Kernels: contract a·b + c into FMA where the ISA has it; never -ffast-math (the range reduction
+# relies on IEEE rounding).
+set_property(SOURCE fast_bartlett_portable.cpp fast_bartlett_avx2.cpp fast_bartlett_avx512.cpp
+             APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=fast)
+if(WSR_AOA_ISA_KERNELS AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set_property(SOURCE fast_bartlett_avx2.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2 -mfma)
+  set_property(SOURCE fast_bartlett_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx512f -mavx2 -mfma)
+endif()

@@ -1,0 +1,58 @@
+#pragma once
+// The interface between the fast Bartlett driver (fast_bartlett.cpp) and its per-ISA kernels
+// (fast_bartlett_{portable,avx2,avx512}.cpp). The kernel files are compiled with different target
+// flags, so this header holds plain data and function-pointer types only: no inline functions and
+// no standard-library templates, which would otherwise be instantiated with AVX-512 code in one
+// object and could be picked by the linker for code that runs on any x86-64.
+
+namespace wsr::fast_aoa {
+
+// Packet and azimuth-job arrays are zero-padded to a multiple of this (the widest vector).
+constexpr int kPacketPad = 16;
+
+// One polar row job: the complex sums over packets for the azimuth jobs of polar angle θ_k and,
+// when g_mirror_re is not null, of its mirror 180° − θ_k.
+//   a_t(j) = x_t·A_j + y_t·B_j   (turns; A_j = sinθ cosφ_j, B_j = sinθ sinφ_j)
+//   C = Σ g_t cos 2πa_t,  S = Σ g_t sin 2πa_t   (complex, g_t the z-weighted channel)
+// so that Σ g_t e^{−j2πa_t} = C − jS (cell φ_j) and Σ g_t e^{+j2πa_t} = C + jS (cell φ_j + 180°).
+struct RowArgs {
+  int n_packets = 0;
+  const float* x_turns = nullptr;      // κ·x_t/2π
+  const float* y_turns = nullptr;      // κ·y_t/2π
+  const float* g_re = nullptr;         // h_t·e^{−j2π b_t}, b_t = κ·s_z·cosθ·z_t/2π
+  const float* g_im = nullptr;
+  const float* g_mirror_re = nullptr;  // h_t·e^{+j2π b_t} (θ mirrored), or null
+  const float* g_mirror_im = nullptr;
+  int n_phi_padded = 0;                // multiple of kPacketPad; padded jobs have A = B = 0
+  const float* coef_a = nullptr;       // A_j
+  const float* coef_b = nullptr;       // B_j
+  // Accumulated (+=) planes of n_phi_padded floats: C.re, C.im, S.re, S.im, then the same for the
+  // mirror row (8 planes with a mirror, 4 without).
+  float* sums = nullptr;
+};
+
+// g_t = h_t·e^{−j2π z_t c}, and the mirror h_t·e^{+j2π z_t c} (when g_mirror_re is not null).
+struct ZFactorArgs {
+  int n_packets_padded = 0;
+  const float* z_turns = nullptr;  // κ·z_t/2π
+  float c = 0.0f;                  // s_z·cosθ
+  const float* h_re = nullptr;
+  const float* h_im = nullptr;
+  float* g_re = nullptr;
+  float* g_im = nullptr;
+  float* g_mirror_re = nullptr;
+  float* g_mirror_im = nullptr;
+};
+
+struct KernelTable {
+  const char* name;
+  void (*row)(const RowArgs& args);
+  void (*z_factor)(const ZFactorArgs& args);
+};
+
+// Each returns its table, or null when that kernel was not compiled into this build.
+const KernelTable* PortableKernels();
+const KernelTable* Avx2Kernels();
+const KernelTable* Avx512Kernels();
+
+}  // namespace wsr::fast_aoa

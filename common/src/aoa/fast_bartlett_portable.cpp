@@ -1,0 +1,13 @@
+// Portable fast Bartlett kernels: 4 float lanes, which the compiler maps to the baseline vector unit
+// (SSE2 on any x86-64, NEON on aarch64) with the project's default flags.
+#define WSR_FAST_AOA_LANES 4
+#include "fast_bartlett_kernel_impl.hpp"
+
+namespace wsr::fast_aoa {
+namespace {
+constexpr KernelTable kPortableTable{"portable", &Row, &ZFactor};
+}  // namespace
+
+const KernelTable* PortableKernels() { return &kPortableTable; }
+
+}  // namespace wsr::fast_aoa
