@@ -4,14 +4,19 @@ add_library(wsr_cli_commands STATIC
   cmd_eval.cpp
   cmd_bench.cpp
   cmd_simulate.cpp
+  bearing_options.cpp
+  results_json.cpp
   png_writer.cpp
   progress_bar.cpp)
 target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset CLI11::CLI11
-                                       nlohmann_json::nlohmann_json PNG::PNG)
+                                       nlohmann_json::nlohmann_json PNG::PNG yaml-cpp)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
 if(TARGET wsr_sim)
   target_link_libraries(wsr_cli_commands PUBLIC wsr_sim)
+endif()
+if(TARGET wsr_sim_scenario)  # YAML scenarios for 'wsr simulate'
+  target_link_libraries(wsr_cli_commands PUBLIC wsr_sim_scenario)
 endif()
 
 add_executable(wsr main.cpp)

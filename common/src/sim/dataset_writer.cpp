@@ -1,0 +1,299 @@
+#include "wsr/sim/dataset_writer.hpp"
+
+#include <cmath>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <nlohmann/json.hpp>
+
+#include "wsr/core/angles.hpp"
+#include "wsr/core/error.hpp"
+
+namespace wsr::sim {
+
+namespace fs = std::filesystem;
+using json = nlohmann::ordered_json;
+using ordered_json = nlohmann::ordered_json;
+
+std::string RunNameFromEpoch(double epoch_s) {
+  const std::time_t t = static_cast<std::time_t>(std::floor(epoch_s));
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%d_%H%M%S", &tm);
+  return buf;
+}
+
+std::vector<uint8_t> EncodeLog(const std::vector<CsiRecord>& records, bool torn_tail) {
+  std::vector<uint8_t> bytes;
+  std::vector<std::size_t> boundaries{0};
+  for (const CsiRecord& r : records) {
+    const std::vector<uint8_t> framed = EncodeDatRecord(r);
+    bytes.insert(bytes.end(), framed.begin(), framed.end());
+    boundaries.push_back(bytes.size());
+  }
+  if (!torn_tail || records.empty()) return bytes;
+  auto on_boundary = [&](std::size_t cut) {
+    return std::binary_search(boundaries.begin(), boundaries.end(), cut);
+  };
+  constexpr std::size_t kPage = 4096;
+  std::size_t cut = bytes.size() / kPage * kPage;
+  while (cut > 0 && on_boundary(cut)) cut -= kPage;
+  if (cut == 0) {
+    // Shorter than a page: tear the last record in the middle instead.
+    const std::size_t last = boundaries[boundaries.size() - 2];
+    cut = last + (bytes.size() - last) / 2;
+  }
+  bytes.resize(cut);
+  return bytes;
+}
+
+namespace {
+
+void WriteFile(const fs::path& path, const void* data, std::size_t size) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  if (!f) throw InputError("cannot create " + path.string());
+  f.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  f.close();
+  if (!f) throw InputError("cannot write " + path.string());
+}
+
+void WriteText(const fs::path& path, const std::string& text) { WriteFile(path, text.data(), text.size()); }
+
+json DescValue(const std::string& desc, json value) { return json{{"desc", desc}, {"value", std::move(value)}}; }
+
+json Xyz(const Eigen::Vector3d& v) { return json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}}; }
+
+// The published dataset.json's keys and values (grid, top-N, pairing settings), with this team's MACs,
+// channel, antenna offsets and neighbour positions. Unknown to the simulator: kept as published.
+ordered_json BaseDatasetConfig() {
+  ordered_json c;
+  c["c"] = DescValue("Speed of light, default 3e8 m/s", 3e8);
+  c["bandwidth"] = DescValue("20 MHz", 20e6);
+  c["channel"] = DescValue("wireless channel used in the 5.0 GHz range", 108);
+  c["subCarrier"] = DescValue("subcarrier for the channel [1,..,30]. Default is 15.5 that corresponds to the center freqency.", 15.5);
+  c["scnum_start"] = DescValue("starting subcarrier number for forward-reverse music/bartlett", 15);
+  c["scnum_end"] = DescValue("end subcarrier number for forward-reverse music/bartlett", 16);
+  c["multiple_sub_carriers"] = DescValue("Use multiple sub-carriers", false);
+  c["nphi"] = DescValue("resolution of phi angle", 360);
+  c["ntheta"] = DescValue("resolution of theta angle", 180);
+  c["phi_min"] = DescValue("Minimum azimuth angle", -180);
+  c["phi_max"] = DescValue("Maximum azimuth angle", 180);
+  c["theta_min"] = DescValue("Minumum elevation angle", 0);
+  c["theta_max"] = DescValue("Maximum elevation angle", 180);
+  c["normalize_profile"] = DescValue("Normalize the profile", true);
+  c["topN_count"] = DescValue("Top N AOA angles to return from AOA profile", 5);
+  c["Magic_MAC_ID"] = DescValue("MAC ID of RX_SAR robot", "00:16:EA:12:34:56");
+  c["use_magic_mac"] = DescValue("Flag to use magic mac-id or not", false);
+  c["true_tx_positions"] = DescValue("True groundtruth positions of TX for checking accuracy", json::object());
+  c["input_TX_channel_csi_fn"] = DescValue("Forward channel csi File for each of the neighboring TX robots", json::object());
+  c["input_RX_channel_csi_fn"] = DescValue("Reverse channel csi File stored on the RX robot which is performing 3D SAR", json::object());
+  c["max_packets_to_process"] = DescValue("Maximum number of csi packets to process", 1500);
+  c["min_packets_to_process"] = DescValue("Minimum number of csi packets to process", 1);
+  c["use_max_packets_threshold"] = DescValue("Flag to enable/disable max packet threshold", true);
+  c["use_relative_trajectory"] = DescValue("Flag to enable/disbale usage of relative trajectory", false);
+  c["interpolate_phase"] = DescValue("flag for phase angle interpolation", true);
+  c["time_offset"] = DescValue("offset for time diff on different robots", 1e-05);
+  c["time_threshold"] = DescValue("threshold for paring forward and backward channel", 0.0006);
+  c["peak_radius"] = DescValue("radius of patch to ignore neighbor peak in degree", 4);
+  c["trajectory_type"] = DescValue("Trajectory of robots (2D or 3D). Impacts AOA error calculation", "2D");
+  c["sub_sample_channel_data"] = DescValue("flag for enabling subsampling of channle data to reduce packet count", false);
+  c["antenna_position_offset"] = json{{"desc", "offset between center of displacement center and antenna tip (meters)"},
+                                      {"mocap_offset", {0.0, 0.0, 0.0}},
+                                      {"t265_offset", {0.0, 0.0, 0.06}},
+                                      {"odom_offset", {-0.15, -0.07, 0.06}}};
+  c["get_mean_pose_RX"] = DescValue("Get mean pose of the RX along its sub-trajectory", false);
+  c["use_packet_id"] = DescValue("Match forward-reverse packets using packet id instead of timestamps", true);
+  c["top_N_magnitude"] = DescValue("Minumum realtive magnitude of a peak with respect to the top peak (in precentage) in order to be considered in top N peaks", 40);
+  c["simulated"] = DescValue("written by 'wsr simulate' (not part of the published file)", true);
+  return c;
+}
+
+json Vec(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+
+}  // namespace
+
+RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedRecord>& records) {
+  RunTruth t;
+  const Scenario& s = team.scenario();
+  const std::size_t rq = team.requester();
+  // Motion window of the requester, sampled on a fine grid.
+  const double end = team.EndTimeS();
+  const int n = std::max(2, static_cast<int>(end * 1000.0));
+  bool seen = false;
+  Eigen::Vector3d sum(0, 0, 0);
+  int count = 0;
+  const Eigen::Vector3d p0 = team.TrueState(rq, 0.0).position_m;
+  const Eigen::Vector3d p_end = team.TrueState(rq, end).position_m;
+  for (int k = 0; k <= n; ++k) {
+    const double ts = end * k / n;
+    const Eigen::Vector3d p = team.TrueState(rq, ts).position_m;
+    // The same rule as the consumer's motion detection: left the start, not yet at the end (6 mm).
+    const bool left = ((p - p0).cwiseAbs().maxCoeff() > 0.006);
+    const bool not_settled = ((p - p_end).cwiseAbs().maxCoeff() > 0.006);
+    if (left && !seen) {
+      seen = true;
+      t.motion_start_sim_s = ts;
+    }
+    if (seen && not_settled) {
+      t.motion_end_sim_s = ts;
+      sum += p;
+      ++count;
+    }
+  }
+  t.rx_start_m = team.TrueState(rq, t.motion_start_sim_s).position_m;
+  const Eigen::Vector3d centroid = count > 0 ? Eigen::Vector3d(sum / count) : t.rx_start_m;
+  for (std::size_t nb : team.neighbours()) {
+    LinkTruth l;
+    l.name = s.robots[nb].name;
+    l.mac = s.robots[nb].mac;
+    l.position_m = team.TrueState(nb, t.motion_start_sim_s).position_m;
+    for (const LoggedRecord& r : records) {
+      if (r.robot == rq && r.transmitter == nb) ++l.forward_records;
+      if (r.robot == nb && r.transmitter == rq) ++l.reverse_records;
+    }
+    auto bearing = [&](const Eigen::Vector3d& from, double* az, double* polar) {
+      const Eigen::Vector3d d = l.position_m - from;
+      *az = RadToDeg(std::atan2(d.y(), d.x()));
+      *polar = RadToDeg(std::atan2(d.head<2>().norm(), d.z()));
+    };
+    bearing(t.rx_start_m, &l.azimuth_from_start_deg, &l.polar_from_start_deg);
+    bearing(centroid, &l.azimuth_from_centroid_deg, &l.polar_from_centroid_deg);
+    t.links.push_back(l);
+  }
+  t.stats = team.stats();
+  return t;
+}
+
+RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, const std::string& run_name) {
+  SimulatedTeam team(scenario);
+  StepOutput all = team.RunToEnd();
+  RunTruth truth = ComputeRunTruth(team, all.records);
+  truth.run_name = !run_name.empty() ? run_name
+                   : !scenario.output.run_name.empty() ? scenario.output.run_name
+                                                       : RunNameFromEpoch(scenario.start_epoch_s);
+  const std::string& run = truth.run_name;
+  const fs::path root(out_dir);
+  const fs::path loc = root / "Dataset" / "2D-Displacement_raw_data" / scenario.output.set_name /
+                       scenario.output.location_name;
+  std::error_code ec;
+  fs::create_directories(loc, ec);
+  if (ec) throw InputError("cannot create " + loc.string() + ": " + ec.message());
+  fs::create_directories(root / "config_files", ec);
+  if (ec) throw InputError("cannot create " + (root / "config_files").string() + ": " + ec.message());
+  truth.location_dir = loc.string();
+
+  // CSI logs, one per robot, in reception order.
+  const std::size_t rq = team.requester();
+  std::vector<std::vector<CsiRecord>> logs(scenario.robots.size());
+  for (LoggedRecord& r : all.records) logs[r.robot].push_back(std::move(r.record));
+  auto log_name = [&](std::size_t i) {
+    return (i == rq ? std::string("csi_rx_") : "csi_" + scenario.robots[i].name + "_") + run + ".dat";
+  };
+  for (std::size_t i = 0; i < logs.size(); ++i) {
+    const std::vector<uint8_t> bytes = EncodeLog(logs[i], scenario.radio.torn_tail);
+    const fs::path p = loc / log_name(i);
+    WriteFile(p, bytes.data(), bytes.size());
+    truth.files.push_back(p.string());
+  }
+
+  // Trajectories of the moving robot.
+  std::map<PoseSensor, std::vector<PoseSample>> poses;
+  for (const PoseOutput& p : all.poses) poses[p.sensor].push_back(p.sample);
+  const std::pair<PoseSensor, std::pair<const char*, TrajectoryFormat>> csvs[] = {
+      {PoseSensor::kMocap, {"rx_trajectory_", TrajectoryFormat::kMocap}},
+      {PoseSensor::kT265, {"t265_rx_trajectory_", TrajectoryFormat::kT265}},
+      {PoseSensor::kOdom, {"odom_rx_trajectory_", TrajectoryFormat::kOdom}}};
+  for (const auto& [sensor, file] : csvs) {
+    if (!poses.count(sensor)) continue;
+    const fs::path p = loc / (std::string(file.first) + run + "_.csv");
+    WriteText(p, FormatTrajectoryCsv(poses[sensor], file.second));
+    truth.files.push_back(p.string());
+  }
+
+  // groundtruth_positions.json, the real file's structure.
+  ordered_json gt;
+  gt["channel"] = DescValue("wireless channel used in the 5.0 GHz range", scenario.radio.channel);
+  gt["true_rx_position"] = DescValue("Position of RX_SAR robot as per the dataset map", scenario.output.true_rx_position);
+  json tx = json::object();
+  for (const LinkTruth& l : truth.links) {
+    tx[l.name] = json{{"position", Xyz(l.position_m)}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 0}}}};
+  }
+  gt["true_tx_positions"] = DescValue("True groundtruth positions of TX for checking accuracy", tx);
+  WriteText(loc / "groundtruth_positions.json", gt.dump(2) + "\n");
+  truth.files.push_back((loc / "groundtruth_positions.json").string());
+
+  // dataset.json: merged with an existing one (several scenarios into one DIR) when MACs agree.
+  const fs::path cfg_path = root / "config_files" / "dataset.json";
+  ordered_json cfg = BaseDatasetConfig();
+  if (fs::exists(cfg_path)) {
+    std::ifstream in(cfg_path);
+    try {
+      cfg = ordered_json::parse(in);
+    } catch (const std::exception& e) {
+      throw InputError(cfg_path.string() + ": not valid JSON (" + e.what() + "); remove it or choose another --out");
+    }
+  }
+  auto check_mac = [&](const ordered_json& entry, const std::string& who, const MacAddress& mac) {
+    if (!entry.contains("mac_id")) return;
+    const auto old = ParseMac(entry["mac_id"].get<std::string>());
+    if (!old || *old != mac) {
+      throw InputError(cfg_path.string() + ": " + who + " has MAC " + entry["mac_id"].get<std::string>() +
+                       " but scenario '" + scenario.name + "' gives " + FormatMac(mac) +
+                       "; use another --out or the same MACs");
+    }
+  };
+  const fs::path rel = fs::path("Dataset") / "2D-Displacement_raw_data" / scenario.output.set_name / scenario.output.location_name;
+  ordered_json& rx_entry = cfg["input_RX_channel_csi_fn"]["value"];
+  check_mac(rx_entry, "input_RX_channel_csi_fn", scenario.robots[rq].mac);
+  rx_entry["mac_id"] = FormatMac(scenario.robots[rq].mac);
+  rx_entry["mac_id_val"] = "00:16:EA:12:34:56";
+  rx_entry["csi_fn"] = (rel / log_name(rq)).string();
+  for (std::size_t nb : team.neighbours()) {
+    const std::string& name = scenario.robots[nb].name;
+    ordered_json& e = cfg["input_TX_channel_csi_fn"]["value"][name];
+    check_mac(e, "input_TX_channel_csi_fn." + name, scenario.robots[nb].mac);
+    e["mac_id"] = FormatMac(scenario.robots[nb].mac);
+    e["mac_id_val"] = "00:16:EA:12:34:56";
+    e["csi_fn"] = (rel / log_name(nb)).string();
+  }
+  cfg["channel"]["value"] = scenario.radio.channel;
+  cfg["antenna_position_offset"]["mocap_offset"] = Vec(scenario.sensors.mocap.antenna_offset_m);
+  cfg["antenna_position_offset"]["t265_offset"] = Vec(scenario.sensors.t265.antenna_offset_m);
+  cfg["antenna_position_offset"]["odom_offset"] = Vec(scenario.sensors.odom.antenna_offset_m);
+  for (const LinkTruth& l : truth.links) {
+    cfg["true_tx_positions"]["value"][l.name] = json{{"position", Xyz(l.position_m)}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 0}}}};
+  }
+  WriteText(cfg_path, cfg.dump(4) + "\n");
+
+  // The simulator's own truth, for tests and the accuracy table.
+  ordered_json st;
+  st["scenario"] = scenario.name;
+  st["seed"] = scenario.seed;
+  st["run"] = run;
+  st["motion_start_host_s"] = team.HostTimeS(rq, truth.motion_start_sim_s);
+  st["motion_end_host_s"] = team.HostTimeS(rq, truth.motion_end_sim_s);
+  st["rx_start_position_m"] = Vec(truth.rx_start_m);
+  st["requests"] = truth.stats.requests;
+  st["requests_lost"] = truth.stats.requests_lost;
+  st["replies_lost"] = truth.stats.replies_lost;
+  st["snr_db"] = scenario.radio.snr_db;
+  st["loss_probability"] = scenario.radio.loss_probability;
+  for (const LinkTruth& l : truth.links) {
+    st["links"][l.name] = ordered_json{{"mac", FormatMac(l.mac)},
+                                       {"position_m", Vec(l.position_m)},
+                                       {"forward_records", l.forward_records},
+                                       {"reverse_records", l.reverse_records},
+                                       {"azimuth_from_start_deg", l.azimuth_from_start_deg},
+                                       {"polar_from_start_deg", l.polar_from_start_deg},
+                                       {"azimuth_from_centroid_deg", l.azimuth_from_centroid_deg},
+                                       {"polar_from_centroid_deg", l.polar_from_centroid_deg}};
+  }
+  WriteText(loc / ("sim_truth_" + run + ".json"), st.dump(2) + "\n");
+  truth.files.push_back((loc / ("sim_truth_" + run + ".json")).string());
+  return truth;
+}
+
+}  // namespace wsr::sim

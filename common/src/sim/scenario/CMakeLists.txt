@@ -1,0 +1,12 @@
+# wsr_sim_scenario: loads config/scenarios/*.yaml into wsr::sim::Scenario with named errors.
+if(NOT TARGET yaml-cpp)
+  find_package(yaml-cpp QUIET)
+endif()
+if(TARGET yaml-cpp)
+  add_library(wsr_sim_scenario STATIC scenario_loader.cpp)
+  target_link_libraries(wsr_sim_scenario PUBLIC wsr_sim PRIVATE yaml-cpp)
+  set_target_properties(wsr_sim_scenario PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  wsr_target_defaults(wsr_sim_scenario)
+else()
+  message(STATUS "yaml-cpp not found: wsr_sim_scenario (YAML scenarios) is not built")
+endif()

@@ -1,0 +1,216 @@
+#include "wsr/sim/simulated_team.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <Eigen/Geometry>
+
+#include "wsr/core/angles.hpp"
+
+namespace wsr::sim {
+
+namespace {
+
+Eigen::Matrix3d Rz(double yaw_rad) { return Eigen::AngleAxisd(yaw_rad, Eigen::Vector3d::UnitZ()).toRotationMatrix(); }
+
+bool EarlierRecord(const LoggedRecord& a, const LoggedRecord& b) { return a.sim_time_s < b.sim_time_s; }
+
+}  // namespace
+
+const char* ToString(PoseSensor sensor) {
+  switch (sensor) {
+    case PoseSensor::kMocap: return "mocap";
+    case PoseSensor::kT265: return "t265";
+    case PoseSensor::kOdom: return "odom";
+  }
+  return "?";
+}
+
+SimulatedTeam::SimulatedTeam(const Scenario& scenario)
+    : scenario_(scenario),
+      channel_(scenario.room, scenario.walls, scenario.radio.channel),
+      synth_(scenario.radio),
+      packet_rng_(scenario.seed, 1),
+      noise_rng_(scenario.seed, 2) {
+  ValidateScenario(scenario_);
+  requester_ = scenario_.RequesterIndex();
+  neighbours_ = scenario_.NeighbourIndices();
+  end_s_ = scenario_.EffectiveDurationS();
+  for (const RobotSpec& r : scenario_.robots) paths_.emplace_back(r.trajectory);
+
+  Rng setup(scenario_.seed, 0);
+  const std::size_t n = scenario_.robots.size();
+  nic_offset_us_.resize(n);
+  bfee_count_.resize(n);
+  chain_phase_rad_.resize(n);
+  stats_.records_logged.assign(n, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    nic_offset_us_[i] = static_cast<uint32_t>(setup.NextU64());
+    bfee_count_[i] = static_cast<uint16_t>(setup.NextU64());
+    chain_phase_rad_[i] = {0.0, setup.Uniform(0, 2 * kPi), setup.Uniform(0, 2 * kPi)};
+  }
+
+  const PoseSensorSpec* specs[3] = {&scenario_.sensors.mocap, &scenario_.sensors.t265,
+                                    &scenario_.sensors.odom};
+  const PoseSensor kinds[3] = {PoseSensor::kMocap, PoseSensor::kT265, PoseSensor::kOdom};
+  for (int i = 0; i < 3; ++i) {
+    if (!specs[i]->enabled) continue;
+    SensorState s{kinds[i], specs[i], Rng(scenario_.seed, 10 + static_cast<uint64_t>(i))};
+    s.next_t_s = specs[i]->start_delay_s;
+    sensors_.push_back(s);
+  }
+  next_request_t_s_ = std::max(0.0, packet_rng_.Uniform(-1.0, 1.0) * scenario_.radio.request_jitter_ms * 1e-3);
+}
+
+double SimulatedTeam::HostTimeS(std::size_t robot, double sim_t_s) const {
+  const RobotSpec& r = scenario_.robots[robot];
+  return scenario_.start_epoch_s + r.clock_offset_s + sim_t_s * (1.0 + 1e-6 * r.clock_drift_ppm);
+}
+
+double SimulatedTeam::SimTimeOfRequesterHostS(double host_t_s) const {
+  const RobotSpec& r = scenario_.robots[requester_];
+  return (host_t_s - scenario_.start_epoch_s - r.clock_offset_s) / (1.0 + 1e-6 * r.clock_drift_ppm);
+}
+
+LoggedRecord SimulatedTeam::MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s,
+                                       double t_rx_s, double phase_rad, uint32_t id) {
+  const RadioSpec& radio = scenario_.radio;
+  const Eigen::Vector3d p_tx = paths_[tx].At(t_tx_s).position_m;
+  const Eigen::Vector3d p_rx = paths_[rx].At(t_rx_s).position_m;
+  FrameImpairments imp;
+  imp.common_phase_rad = phase_rad;
+  imp.detection_delay_s = noise_rng_.Normal(0.0, radio.phase_slope_std_ns * 1e-9);
+  LoggedRecord out;
+  out.robot = rx;
+  out.transmitter = tx;
+  out.kind = kind;
+  out.sim_time_s = t_rx_s;
+  out.record = synth_.Synthesize(channel_.Response(p_tx, p_rx), imp, chain_phase_rad_[rx].data(), noise_rng_);
+
+  CsiRecord& r = out.record;
+  const double host = HostTimeS(rx, t_rx_s);
+  double sec = std::floor(host);
+  long usec = std::lround((host - sec) * 1e6);
+  if (usec >= 1000000) {
+    usec -= 1000000;
+    sec += 1.0;
+  }
+  r.host_time_sec = static_cast<uint32_t>(sec);
+  r.host_time_usec = static_cast<uint32_t>(usec);
+  r.timestamp_low_us = nic_offset_us_[rx] + static_cast<uint32_t>(std::llround(t_rx_s * 1e6) & 0xffffffffLL);
+  r.bfee_count = bfee_count_[rx]++;
+  r.mac = scenario_.robots[tx].mac;
+  r.packet_id = id;
+  ++stats_.records_logged[rx];
+  return out;
+}
+
+void SimulatedTeam::GenerateRequest(std::vector<LoggedRecord>* out) {
+  const RadioSpec& radio = scenario_.radio;
+  const uint64_t k = next_request_;
+  const std::size_t target = neighbours_[k % neighbours_.size()];
+  const uint32_t id = radio.first_packet_id + static_cast<uint32_t>(k);
+  const double t_tx = next_request_t_s_;
+  const double airtime = radio.airtime_us * 1e-6;
+  ++stats_.requests;
+
+  // The same oscillator offset φ seen with opposite signs in the two directions.
+  const double phi = packet_rng_.Uniform(0.0, 2.0 * kPi);
+  const bool request_lost = packet_rng_.Bernoulli(radio.loss_probability);
+  if (request_lost) {
+    ++stats_.requests_lost;
+  } else {
+    out->push_back(MakeRecord(requester_, target, FrameKind::kRequest, t_tx, t_tx + airtime, -phi, id));
+    const double t_reply = t_tx + airtime + radio.turnaround_us * 1e-6 +
+                           packet_rng_.Uniform(-1.0, 1.0) * radio.turnaround_jitter_us * 1e-6;
+    if (packet_rng_.Bernoulli(radio.loss_probability)) {
+      ++stats_.replies_lost;
+    } else {
+      out->push_back(MakeRecord(target, requester_, FrameKind::kReply, t_reply, t_reply + airtime, phi, id));
+    }
+    if (radio.log_overheard) {
+      for (std::size_t other : neighbours_) {
+        if (other == target) continue;
+        // Another radio pair: its own oscillator offset.
+        if (!packet_rng_.Bernoulli(radio.loss_probability)) {
+          out->push_back(MakeRecord(requester_, other, FrameKind::kOverheardRequest, t_tx, t_tx + airtime,
+                                    packet_rng_.Uniform(0.0, 2.0 * kPi), id));
+        }
+        if (!packet_rng_.Bernoulli(radio.loss_probability)) {
+          out->push_back(MakeRecord(target, other, FrameKind::kOverheardReply, t_reply, t_reply + airtime,
+                                    packet_rng_.Uniform(0.0, 2.0 * kPi), id));
+        }
+      }
+    }
+  }
+  ++next_request_;
+  next_request_t_s_ = static_cast<double>(next_request_) * radio.request_period_ms * 1e-3 +
+                      packet_rng_.Uniform(-1.0, 1.0) * radio.request_jitter_ms * 1e-3;
+}
+
+void SimulatedTeam::SamplePose(SensorState* s, double t_s, std::vector<PoseOutput>* out) {
+  const PoseSensorSpec& spec = *s->spec;
+  const MotionState truth = paths_[requester_].At(t_s);
+  const double psi0 = paths_[requester_].At(0.0).heading_rad;
+  const double frame_yaw = 0.0;  // sensor frames share the world's axes (documented)
+  // The sensor sits at antenna − R(heading change)·offset, so that the consumer's ApplyAntennaOffset
+  // recovers the antenna.
+  const Eigen::Vector3d body = truth.position_m - Rz(frame_yaw + truth.heading_rad - psi0) * spec.antenna_offset_m;
+  const bool world_frame = s->kind == PoseSensor::kMocap;
+  if (!s->started) {
+    s->started = true;
+    s->last_body_m = body;
+    s->last_distance_m = truth.distance_m;
+    s->estimate_m = world_frame ? body : spec.frame_origin_m;
+    s->yaw_error_rad = 0.0;
+  } else {
+    const double ds = std::max(0.0, truth.distance_m - s->last_distance_m);
+    s->yaw_error_rad += s->rng.Normal(0.0, DegToRad(spec.yaw_drift_std_deg_per_sqrt_m) * std::sqrt(ds));
+    Eigen::Vector3d step = Rz(s->yaw_error_rad) * ((1.0 + spec.scale_error_ratio) * (body - s->last_body_m));
+    const double drift = spec.drift_std_m_per_sqrt_m * std::sqrt(ds);
+    step += Eigen::Vector3d(s->rng.Normal(0.0, drift), s->rng.Normal(0.0, drift),
+                            s->kind == PoseSensor::kOdom ? 0.0 : s->rng.Normal(0.0, drift));
+    s->estimate_m += Rz(-frame_yaw) * step;
+    s->last_body_m = body;
+    s->last_distance_m = truth.distance_m;
+  }
+  PoseOutput p;
+  p.sensor = s->kind;
+  p.sim_time_s = t_s;
+  p.sample.t_s = HostTimeS(requester_, t_s);
+  p.sample.position_m = s->estimate_m + Eigen::Vector3d(s->rng.Normal(0.0, spec.noise_std_m),
+                                                        s->rng.Normal(0.0, spec.noise_std_m),
+                                                        s->rng.Normal(0.0, spec.noise_std_m));
+  if (s->kind == PoseSensor::kOdom) p.sample.position_m.z() = 0.0;  // wheel odometry is planar
+  p.sample.orientation = Eigen::Quaterniond(
+      Eigen::AngleAxisd(truth.heading_rad - frame_yaw + s->yaw_error_rad, Eigen::Vector3d::UnitZ()));
+  out->push_back(p);
+}
+
+StepOutput SimulatedTeam::Step(double t_s) {
+  StepOutput out;
+  if (!(t_s > now_s_)) return out;
+  const double until = std::min(t_s, end_s_);
+  while (next_request_t_s_ <= until) GenerateRequest(&pending_);
+  std::stable_sort(pending_.begin(), pending_.end(), EarlierRecord);
+  // Records of frames sent before the end but received just after it still belong to the run.
+  const double release = t_s >= end_s_ ? 1e300 : t_s;
+  auto split = std::partition_point(pending_.begin(), pending_.end(),
+                                    [release](const LoggedRecord& r) { return r.sim_time_s <= release; });
+  out.records.assign(std::make_move_iterator(pending_.begin()), std::make_move_iterator(split));
+  pending_.erase(pending_.begin(), split);
+
+  for (SensorState& s : sensors_) {
+    while (s.next_t_s <= until) {
+      SamplePose(&s, s.next_t_s, &out.poses);
+      const double period = 1.0 / s.spec->rate_hz;
+      s.next_t_s += period * (1.0 + s.rng.Uniform(-1.0, 1.0) * s.spec->period_jitter_ratio);
+    }
+  }
+  std::stable_sort(out.poses.begin(), out.poses.end(),
+                   [](const PoseOutput& a, const PoseOutput& b) { return a.sim_time_s < b.sim_time_s; });
+  now_s_ = t_s;
+  return out;
+}
+
+}  // namespace wsr::sim

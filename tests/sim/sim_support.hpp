@@ -1,0 +1,109 @@
+#pragma once
+// Shared by the simulator tests and the accuracy-table program: run a scenario and compute every
+// link's bearing with the production pipeline (pairing → aperture → Bartlett → peaks), against the
+// simulator's geometry.
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "wsr/core/angles.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+#include "wsr/sim/dataset_writer.hpp"
+#include "wsr/sim/simulated_team.hpp"
+#include "wsr/channel/pairing.hpp"
+
+namespace wsr::simtest {
+
+struct LinkResult {
+  std::string name;
+  BearingStatus status = BearingStatus::kOk;
+  std::string detail;
+  double true_azimuth_deg = 0.0;  // from the requester's antenna at the start of its motion
+  double true_polar_deg = 90.0;
+  double est_azimuth_deg = 0.0;
+  double est_polar_deg = 90.0;
+  double azimuth_error_deg = 0.0;  // wrap(true − estimate)
+  double polar_error_deg = 0.0;
+  std::size_t pairs = 0;
+  std::size_t packets_used = 0;
+  double profile_variance = 1.0;
+};
+
+struct RunOutput {
+  sim::StepOutput out;
+  sim::RunTruth truth;
+};
+
+inline RunOutput RunScenario(const sim::Scenario& scenario) {
+  sim::SimulatedTeam team(scenario);
+  RunOutput r;
+  r.out = team.RunToEnd();
+  r.truth = sim::ComputeRunTruth(team, r.out.records);
+  return r;
+}
+
+inline std::vector<CsiRecord> RecordsOf(const sim::StepOutput& out, std::size_t robot) {
+  std::vector<CsiRecord> v;
+  for (const sim::LoggedRecord& r : out.records) {
+    if (r.robot == robot) v.push_back(r.record);
+  }
+  return v;
+}
+
+inline std::vector<PoseSample> PosesOf(const sim::StepOutput& out, sim::PoseSensor sensor) {
+  std::vector<PoseSample> v;
+  for (const sim::PoseOutput& p : out.poses) {
+    if (p.sensor == sensor) v.push_back(p.sample);
+  }
+  return v;
+}
+
+inline BearingConfig ConfigFor(const sim::Scenario& s, bool spatial) {
+  BearingConfig c;
+  c.channel = s.radio.channel;
+  c.method = spatial ? SteeringMethod::kSpatial : SteeringMethod::kPlanarFreeScale;
+  return c;
+}
+
+// Bearings of every link of a finished run, with displacement from 'sensor'.
+inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutput& run,
+                                           sim::PoseSensor sensor, const BearingConfig& config) {
+  const sim::PoseSensorSpec& spec = sensor == sim::PoseSensor::kMocap ? s.sensors.mocap
+                                    : sensor == sim::PoseSensor::kT265 ? s.sensors.t265
+                                                                       : s.sensors.odom;
+  const std::vector<PoseSample> traj = ApplyAntennaOffset(PosesOf(run.out, sensor), spec.antenna_offset_m);
+  const std::size_t rq = s.RequesterIndex();
+  const std::vector<CsiRecord> rx_log = RecordsOf(run.out, rq);
+  std::vector<LinkResult> results;
+  const auto nbs = s.NeighbourIndices();
+  for (std::size_t k = 0; k < nbs.size(); ++k) {
+    const std::size_t nb = nbs[k];
+    const sim::LinkTruth& truth = run.truth.links[k];
+    LinkResult lr;
+    lr.name = s.robots[nb].name;
+    lr.true_azimuth_deg = truth.azimuth_from_start_deg;
+    lr.true_polar_deg = truth.polar_from_start_deg;
+    const auto forward = FilterByMac(rx_log, s.robots[nb].mac);
+    const auto reverse = FilterByMac(RecordsOf(run.out, nb), s.robots[rq].mac);
+    const LinkAperture ap = BuildLinkAperture(forward, reverse, traj, config);
+    lr.pairs = ap.pairs;
+    lr.packets_used = ap.packets_used;
+    lr.status = ap.status;
+    lr.detail = ap.detail;
+    if (ap.status == BearingStatus::kOk) {
+      const BearingEstimate est = EstimateBearing(ap, config);
+      lr.status = est.status;
+      lr.detail = est.detail;
+      lr.est_azimuth_deg = est.azimuth_deg;
+      lr.est_polar_deg = est.polar_deg;
+      lr.profile_variance = est.profile_variance;
+      lr.azimuth_error_deg = WrapDeg180(lr.true_azimuth_deg - est.azimuth_deg);
+      lr.polar_error_deg = lr.true_polar_deg - est.polar_deg;
+    }
+    results.push_back(lr);
+  }
+  return results;
+}
+
+}  // namespace wsr::simtest
