@@ -217,9 +217,9 @@ class Participant {
                                           Notifier* notifier) {
     auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
     auto reader = std::make_unique<Reader<T>>(capacity, notifier);
-    auto* dr = subscriber_->create_datareader(topic_ptr, ReaderQos(kind), reader.get(),
-                                              eprosima::fastdds::dds::StatusMask::data_available() |
-                                                  eprosima::fastdds::dds::StatusMask::sample_lost());
+    eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
+    mask << eprosima::fastdds::dds::StatusMask::sample_lost();
+    auto* dr = subscriber_->create_datareader(topic_ptr, ReaderQos(kind), reader.get(), mask);
     if (!dr) throw std::runtime_error("cannot create a DataReader on " + topic);
     reader->Attach(subscriber_, dr);
     return reader;

@@ -1,0 +1,66 @@
+#pragma once
+// The shell every service main() shares: arguments, one named spdlog logger, SIGINT/SIGTERM → Stop(),
+// sd_notify READY/WATCHDOG/STOPPING, and startup errors → exit code (style rule 5, 15).
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <spdlog/spdlog.h>
+
+#include "wsr/dds/participant.hpp"
+#include "wsr/service/config.hpp"
+
+namespace wsr::service {
+
+// systemd notification; every call is a no-op when not started by systemd ($NOTIFY_SOCKET unset).
+class SystemdNotifier {
+ public:
+  SystemdNotifier();
+  void Ready(const std::string& status);
+  void Status(const std::string& status);
+  void Stopping();
+  // Sends WATCHDOG=1 when half the watchdog interval has passed since the last ping. Call it from the
+  // worker loop, so that a stuck worker stops the pings and systemd restarts the service.
+  void Tick();
+  bool watchdog_enabled() const { return watchdog_period_.count() > 0; }
+
+ private:
+  std::chrono::microseconds watchdog_period_{0};
+  std::chrono::steady_clock::time_point last_ping_{};
+};
+
+// What a service app receives.
+struct ServiceContext {
+  std::string service;  // "csi-capture", ...
+  ConfigNode root;
+  RobotConfig robot;
+  DdsConfig dds;
+  std::shared_ptr<spdlog::logger> logger;
+  SystemdNotifier* notifier = nullptr;
+  dds::ParticipantOptions ParticipantOptions() const;
+};
+
+class ServiceApp {
+ public:
+  virtual ~ServiceApp() = default;
+  //! Runs until Stop() (or a finite job ends); returns the process exit code.
+  virtual int Run() = 0;
+  //! Thread-safe; Run() returns within ~100 ms.
+  virtual void Stop() = 0;
+};
+
+using AppFactory = std::function<std::unique_ptr<ServiceApp>(const ServiceContext&)>;
+
+// Usage: wsr-<service> --config FILE [--domain N] [--profiles FILE] [--log-level L].
+// Environment fallbacks (systemd EnvironmentFile): WSR_CONFIG, WSR_DDS_DOMAIN, WSR_DDS_PROFILES_FILE,
+// WSR_LOG_LEVEL. Exit codes: 0 clean stop, 1 runtime failure, 2 usage or config error.
+int RunService(int argc, char** argv, const std::string& service, const AppFactory& make_app);
+
+// Sleep-free wait helper for loops: true when 'stop' was set.
+inline bool Stopped(const std::atomic<bool>& stop) { return stop.load(std::memory_order_relaxed); }
+
+}  // namespace wsr::service

@@ -1,0 +1,53 @@
+#pragma once
+// A .dat log replayed as if the netlink connector delivered it: every framed record (any code) becomes
+// one ConnectorMessage, paced by the records' host time (WSR records) or NIC clock (stock records)
+// scaled by a speed factor, or as fast as possible. Torn tails and zero padding are skipped and
+// counted as 'invalid', exactly as a reader of the file would.
+
+#include <chrono>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wsr/capture/csi_source.hpp"
+
+namespace wsr::capture {
+
+struct DatReplayConfig {
+  std::string path;
+  double speed_factor = 1.0;     // 1 = recorded pace, 2 = twice as fast, 0 = as fast as possible
+  double reference_time_s = 0.0; // recorded time shown at the start instant; 0 = the first record's
+  int64_t start_at_unix_ms = 0;  // wall-clock start instant; 0 = the first call to Next()
+  double max_gap_s = 2.0;        // longer recorded gaps (clock steps) are shortened to this
+  bool loop = false;             // start over at the end (a soak test source)
+};
+
+class DatReplaySource : public CsiSource {
+ public:
+  // Reads the whole file; throws InputError naming it when it cannot be read.
+  explicit DatReplaySource(DatReplayConfig config);
+
+  std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
+  bool AtEnd() const override { return !config_.loop && next_ >= messages_.size(); }
+  SourceStats stats() const override { return stats_; }
+  std::string Describe() const override;
+
+  std::size_t size() const { return messages_.size(); }
+  double first_time_s() const { return first_time_s_; }
+
+ private:
+  struct Item {
+    ConnectorMessage message;
+    double t_s = 0.0;  // pacing time (recorded), monotone after gap shortening
+  };
+  DatReplayConfig config_;
+  std::vector<Item> messages_;
+  std::size_t next_ = 0;
+  bool started_ = false;
+  std::chrono::system_clock::time_point start_wall_;
+  double first_time_s_ = 0.0;
+  SourceStats stats_;
+};
+
+}  // namespace wsr::capture

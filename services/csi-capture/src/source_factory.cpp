@@ -1,0 +1,64 @@
+#include "source_factory.hpp"
+
+#include "dat_replay_source.hpp"
+#ifdef WSR_HAVE_NETLINK_SOURCE
+#include "sources/netlink_connector_source.hpp"
+#endif
+
+namespace wsr::capture {
+
+const std::vector<std::string>& KnownSourceKinds() {
+  static const std::vector<std::string> kinds{"dat_replay", "netlink", "simulated", "loopback_radio"};
+  return kinds;
+}
+
+namespace {
+
+std::unique_ptr<CsiSource> MakeReplay(const service::ConfigNode& section) {
+  const service::ConfigNode r = section.Child("dat_replay");
+  DatReplayConfig c;
+  c.path = r.Path("file");
+  c.speed_factor = r.Double("speed_factor", 1.0, 0.0, 1000.0);
+  c.reference_time_s = r.Double("reference_time_s", 0.0, 0.0, 1e10);
+  c.start_at_unix_ms = static_cast<int64_t>(r.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  c.max_gap_s = r.Double("max_gap_s", 2.0, 0.001, 3600.0);
+  c.loop = r.Bool("loop", false);
+  return std::make_unique<DatReplaySource>(c);
+}
+
+#ifdef WSR_HAVE_NETLINK_SOURCE
+std::unique_ptr<CsiSource> MakeNetlink(const service::ConfigNode& section) {
+  NetlinkSourceConfig c;
+  if (const auto n = section.OptionalChild("netlink")) {
+    c.group = static_cast<uint32_t>(n->Int("group", static_cast<int>(c.group), 1, 31));
+    c.receive_buffer_bytes = n->Int("receive_buffer_bytes", c.receive_buffer_bytes, 65536, 1 << 30);
+    c.only_csi = n->Bool("only_csi", c.only_csi);
+  }
+  return MakeNetlinkSource(c);
+}
+#endif
+
+}  // namespace
+
+std::unique_ptr<CsiSource> MakeCsiSource(const service::ConfigNode& section, const service::RobotConfig&,
+                                         dds::SourceKind* kind) {
+  const std::string source = section.Enum("source", KnownSourceKinds(), "dat_replay");
+  if (source == "dat_replay") {
+    *kind = dds::SourceKind::kDatReplay;
+    return MakeReplay(section);
+  }
+  if (source == "netlink") {
+#ifdef WSR_HAVE_NETLINK_SOURCE
+    *kind = dds::SourceKind::kNetlink;
+    return MakeNetlink(section);
+#endif
+  }
+  section.Fail("source", "source kind '" + source +
+                             "' is not available in this build yet (built in: dat_replay"
+#ifdef WSR_HAVE_NETLINK_SOURCE
+                             ", netlink"
+#endif
+                             ")");
+}
+
+}  // namespace wsr::capture

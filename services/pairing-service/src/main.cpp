@@ -1,0 +1,9 @@
+// wsr-pairing-service: joins forward and reverse CSI by packet id into motion windows for the aoa-engine.
+#include "pairing_app.hpp"
+#include "wsr/service/service_main.hpp"
+
+int main(int argc, char** argv) {
+  return wsr::service::RunService(argc, argv, "pairing-service", [](const wsr::service::ServiceContext& context) {
+    return std::make_unique<wsr::pairing::PairingApp>(context);
+  });
+}

@@ -1,0 +1,118 @@
+#include "pairing_app.hpp"
+
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::pairing {
+
+PairingApp::PairingApp(const service::ServiceContext& context)
+    : context_(context),
+      config_(LoadPairingConfig(context.root.Child("pairing_service"))),
+      assembler_(config_, context.robot) {
+  const std::size_t cap = static_cast<std::size_t>(config_.max_frames_per_stream);
+  participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
+  status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
+  writer_ = participant_->CreateWriter<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
+      dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow);
+  own_csi_ = participant_->CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+      dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi, cap, &notifier_);
+  for (const auto& nb : context.robot.neighbours) {
+    neighbour_csi_[nb.name] = participant_->CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+        dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
+  }
+  poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.max_poses), &notifier_);
+  statuses_ = participant_->CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+      dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
+}
+
+void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns) {
+  auto& counters = status_->counters();
+  ++counters.received;
+  const bool own = stream_robot == context_.robot.name;
+  if (own) {
+    assembler_.CountOwnMessage();
+  } else {
+    assembler_.CountNeighbourMessage(stream_robot);
+  }
+  if (frame.robot() != stream_robot) {
+    ++counters.rejected;
+    if (logged_drops_++ < 20) {
+      context_.logger->warn("frame on {}'s topic claims robot '{}': rejected", stream_robot, frame.robot());
+    }
+    return;
+  }
+  const dds::CsiFrameDecode decoded = dds::FromCsiFrameMsg(frame);
+  if (!decoded.record) {
+    ++counters.dropped;
+    if (logged_drops_++ < 20) {
+      context_.logger->warn("malformed frame {} from {} dropped: {}", frame.frame_seq(), stream_robot, decoded.error);
+    }
+    return;
+  }
+  if (own) {
+    assembler_.AddOwnFrame(*decoded.record, rx_ns);
+  } else {
+    assembler_.AddNeighbourFrame(stream_robot, *decoded.record, rx_ns);
+  }
+}
+
+void PairingApp::Drain() {
+  for (auto& [frame, rx_ns] : own_csi_->queue().TakeAll()) HandleFrame(context_.robot.name, frame, rx_ns);
+  for (auto& [name, reader] : neighbour_csi_) {
+    for (auto& [frame, rx_ns] : reader->queue().TakeAll()) HandleFrame(name, frame, rx_ns);
+  }
+  for (auto& [msg, rx_ns] : poses_->queue().TakeAll()) {
+    ++status_->counters().received;
+    assembler_.CountPoseMessage();
+    std::string error;
+    const auto pose = dds::FromPoseMsg(msg, &error);
+    if (!pose) {
+      ++status_->counters().dropped;
+      if (logged_drops_++ < 20) context_.logger->warn("malformed pose dropped: {}", error);
+      continue;
+    }
+    assembler_.AddPose(*pose, rx_ns);
+  }
+  for (auto& [s, rx_ns] : statuses_->queue().TakeAll()) {
+    (void)rx_ns;
+    const StreamEnd end{s.state() == static_cast<uint8_t>(dds::ServiceState::kFinished), s.published()};
+    if (s.robot() == context_.robot.name && s.service() == "csi-capture") assembler_.SetOwnCsiEnd(end);
+    if (s.robot() == context_.robot.name && s.service() == "pose-provider") assembler_.SetPoseEnd(end);
+    if (s.service() == "csi-capture" && context_.robot.FindNeighbour(s.robot())) assembler_.SetNeighbourEnd(s.robot(), end);
+  }
+}
+
+int PairingApp::Run() {
+  const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
+  status_->PublishNow(dds::ServiceState::kRunning, "pairing");
+  context_.notifier->Ready("pairing " + std::to_string(context_.robot.neighbours.size()) + " links");
+  while (!stop_) {
+    notifier_.Wait(std::chrono::milliseconds(20));
+    Drain();
+    for (const dds::LinkWindowData& w : assembler_.Poll(dds::WallClockNs())) {
+      if (writer_->Write(dds::ToLinkWindowMsg(w))) {
+        ++status_->counters().published;
+      } else {
+        ++status_->counters().errors;
+      }
+      context_.logger->info("window {} {}->{}: {} forward, {} reverse, {} pairs{}{}", w.window_id, w.robot, w.neighbour,
+                            w.packets_forward, w.packets_reverse, w.packets.size(),
+                            w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
+    }
+    const AssemblerStats& st = assembler_.stats();
+    status_->SetCounter("own_frames", st.own_frames);
+    status_->SetCounter("reverse_frames", st.neighbour_frames);
+    status_->SetCounter("foreign_frames", st.foreign_frames);
+    status_->SetCounter("poses", st.poses);
+    status_->SetCounter("buffer_overflow", st.overflow);
+    status_->SetCounter("windows", st.windows);
+    status_->SetCounter("queue_overflow", own_csi_->queue().overflow() + poses_->queue().overflow());
+    status_->Tick(dds::ServiceState::kRunning, assembler_.window_open() ? "window open" : "idle", period);
+    context_.notifier->Tick();
+  }
+  status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
+  return 0;
+}
+
+}  // namespace wsr::pairing

@@ -1,0 +1,45 @@
+#pragma once
+// pairing-service: subscribes to this robot's CSI, each neighbour's CSI, this robot's poses and the
+// status heartbeats (end-of-stream marks); a WindowAssembler turns them into link windows published on
+// rt/wsr/<robot>/link_window for the aoa-engine.
+
+#include <atomic>
+#include <map>
+#include <memory>
+
+#include "window_assembler.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/status.hpp"
+#include "wsr/service/service_main.hpp"
+
+namespace wsr::pairing {
+
+class PairingApp : public service::ServiceApp {
+ public:
+  explicit PairingApp(const service::ServiceContext& context);
+  int Run() override;
+  void Stop() override {
+    stop_ = true;
+    notifier_.Notify();
+  }
+
+ private:
+  void Drain();
+  void HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns);
+
+  service::ServiceContext context_;
+  PairingConfig config_;
+  WindowAssembler assembler_;
+  dds::Notifier notifier_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::StatusReporter> status_;
+  std::unique_ptr<dds::Writer<wsr::msg::LinkWindow>> writer_;
+  std::unique_ptr<dds::Reader<wsr::msg::CsiFrame>> own_csi_;
+  std::map<std::string, std::unique_ptr<dds::Reader<wsr::msg::CsiFrame>>> neighbour_csi_;
+  std::unique_ptr<dds::Reader<geometry_msgs::msg::PoseStamped>> poses_;
+  std::unique_ptr<dds::Reader<wsr::msg::ServiceStatus>> statuses_;
+  std::atomic<bool> stop_{false};
+  uint64_t logged_drops_ = 0;
+};
+
+}  // namespace wsr::pairing

@@ -1,0 +1,230 @@
+#include "window_assembler.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "wsr/channel/pairing.hpp"
+
+namespace wsr::pairing {
+
+namespace {
+constexpr double kNsPerS = 1e9;
+double SecondsBetween(int64_t later_ns, int64_t earlier_ns) { return (later_ns - earlier_ns) / kNsPerS; }
+bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshold_m) {
+  return ((a - b).cwiseAbs().array() > threshold_m).any();
+}
+}  // namespace
+
+PairingConfig LoadPairingConfig(const service::ConfigNode& s) {
+  PairingConfig c;
+  c.idle_close_s = s.Double("idle_close_s", c.idle_close_s, 0.0, 3600.0);
+  c.settle_s = s.Double("settle_s", c.settle_s, 0.0, 3600.0);
+  c.motion_threshold_m = s.Double("motion_threshold_m", c.motion_threshold_m, 1e-6, 10.0);
+  c.reverse_wait_s = s.Double("reverse_wait_s", c.reverse_wait_s, 0.0, 3600.0);
+  c.stale_neighbour_s = s.Double("stale_neighbour_s", c.stale_neighbour_s, 0.0, 3600.0);
+  c.max_frames_per_stream = s.Int("max_frames_per_stream", c.max_frames_per_stream, 100, 10000000);
+  c.max_poses = s.Int("max_poses", c.max_poses, 10, 10000000);
+  c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
+  if (c.idle_close_s == 0.0 && c.settle_s == 0.0) {
+    s.Fail("idle_close_s", "idle_close_s and settle_s are both 0: windows would only close at a replay's end");
+  }
+  return c;
+}
+
+WindowAssembler::WindowAssembler(PairingConfig config, service::RobotConfig robot)
+    : config_(config), robot_(std::move(robot)) {}
+
+void WindowAssembler::AddOwnFrame(const CsiRecord& record, int64_t now_ns) {
+  own_frames_.push_back({record, now_ns});
+  if (own_frames_.size() > static_cast<std::size_t>(config_.max_frames_per_stream)) {
+    own_frames_.pop_front();
+    ++stats_.overflow;
+  }
+  last_own_rx_ns_ = now_ns;
+  ++stats_.own_frames;
+}
+
+void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const CsiRecord& record, int64_t now_ns) {
+  last_neighbour_rx_ns_[neighbour] = now_ns;
+  // Only the neighbour's records of my transmissions are reverse frames of my links.
+  if (record.format != RecordFormat::kWsr || record.mac != robot_.mac) {
+    ++stats_.foreign_frames;
+    return;
+  }
+  auto& buffer = reverse_[neighbour];
+  buffer.push_back({record, now_ns});
+  if (buffer.size() > static_cast<std::size_t>(config_.max_frames_per_stream)) {
+    buffer.pop_front();
+    ++stats_.overflow;
+  }
+  ++stats_.neighbour_frames;
+}
+
+void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
+  if (!poses_.empty() && pose.t_s < poses_.back().t_s) {
+    ++stats_.overflow;  // out of order: the trajectory must stay sorted (counted with the drops)
+    return;
+  }
+  if (poses_.empty()) {
+    still_since_ns_ = now_ns;
+  } else {
+    if (Departs(pose.position_m, poses_.front().position_m, config_.motion_threshold_m)) moved_ = true;
+    if (Departs(pose.position_m, poses_.back().position_m, config_.motion_threshold_m)) still_since_ns_ = now_ns;
+  }
+  poses_.push_back(pose);
+  if (poses_.size() > static_cast<std::size_t>(config_.max_poses)) {
+    poses_.pop_front();
+    ++stats_.overflow;
+  }
+  last_pose_rx_ns_ = now_ns;
+  ++stats_.poses;
+}
+
+bool WindowAssembler::ShouldClose(int64_t now_ns) const {
+  if (own_frames_.empty() && poses_.empty()) return false;
+  // A finite source announced its end and every frame it published has arrived.
+  if (!ends_consumed_ && own_csi_end_.finished && pose_end_.finished && own_messages_ >= own_csi_end_.published &&
+      pose_messages_ >= pose_end_.published) {
+    return true;
+  }
+  if (config_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= config_.settle_s) return true;
+  if (config_.idle_close_s > 0.0) {
+    const int64_t last = std::max(last_own_rx_ns_, last_pose_rx_ns_);
+    if (SecondsBetween(now_ns, last) >= config_.idle_close_s) return true;
+  }
+  return false;
+}
+
+void WindowAssembler::Close(int64_t now_ns) {
+  ClosedWindow w;
+  w.id = next_window_id_++;
+  w.closed_ns = now_ns;
+  w.poses.assign(poses_.begin(), poses_.end());
+  for (const auto& nb : robot_.neighbours) {
+    ClosedLink link;
+    link.neighbour = nb.name;
+    for (const Timed& f : own_frames_) {
+      if (f.record.format != RecordFormat::kWsr || f.record.mac != nb.mac) continue;
+      link.forward.push_back(f.record);
+      link.last_forward_rx_ns = std::max(link.last_forward_rx_ns, f.rx_ns);
+      link.max_forward_id = std::max(link.max_forward_id, f.record.packet_id);
+    }
+    w.links.push_back(std::move(link));
+  }
+  if (own_csi_end_.finished && pose_end_.finished) ends_consumed_ = true;
+  own_frames_.clear();
+  poses_.clear();
+  moved_ = false;
+  ++stats_.windows;
+  closed_.push_back(std::move(w));
+}
+
+bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) const {
+  const auto end = neighbour_end_.find(link.neighbour);
+  const auto count = neighbour_messages_.find(link.neighbour);
+  if (end != neighbour_end_.end() && end->second.finished &&
+      (count == neighbour_messages_.end() ? 0 : count->second) >= end->second.published) {
+    return true;
+  }
+  const auto rev = reverse_.find(link.neighbour);
+  if (rev != reverse_.end()) {
+    for (auto it = rev->second.rbegin(); it != rev->second.rend(); ++it) {
+      if (it->record.packet_id >= link.max_forward_id) return true;
+    }
+  }
+  const auto last = last_neighbour_rx_ns_.find(link.neighbour);
+  if (last == last_neighbour_rx_ns_.end() || SecondsBetween(now_ns, last->second) >= config_.idle_close_s) {
+    // Silent neighbour: waiting longer only helps if it is merely late.
+    if (SecondsBetween(now_ns, closed_ns) >= std::min(config_.reverse_wait_s, config_.idle_close_s)) return true;
+  }
+  return SecondsBetween(now_ns, closed_ns) >= config_.reverse_wait_s;
+}
+
+dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, const ClosedLink& link, int64_t now_ns) {
+  dds::LinkWindowData d;
+  d.robot = robot_.name;
+  d.neighbour = link.neighbour;
+  d.window_id = w.id;
+  d.trajectory = w.poses;
+  if (!w.poses.empty()) {
+    d.window_start_s = w.poses.front().t_s;
+    d.window_end_s = w.poses.back().t_s;
+  }
+  std::vector<CsiRecord> reverse;
+  std::vector<int64_t> reverse_rx;
+  uint32_t max_reverse_id = 0;
+  auto& buffer = reverse_[link.neighbour];
+  for (const Timed& t : buffer) {
+    reverse.push_back(t.record);
+    reverse_rx.push_back(t.rx_ns);
+    max_reverse_id = std::max(max_reverse_id, t.record.packet_id);
+  }
+  d.packets_forward = static_cast<uint32_t>(link.forward.size());
+  d.packets_reverse = static_cast<uint32_t>(reverse.size());
+  d.last_packet_received_ns = link.last_forward_rx_ns;
+
+  const PairingResult pr = PairByPacketId(link.forward, reverse);
+  d.duplicate_forward = static_cast<uint32_t>(pr.stats.duplicate_forward);
+  d.duplicate_reverse = static_cast<uint32_t>(pr.stats.duplicate_reverse);
+  d.restarts = static_cast<uint32_t>(pr.stats.restarts);
+  d.packets.reserve(pr.pairs.size());
+  std::size_t hint = 0;
+  for (const PacketPair& p : pr.pairs) {
+    PairedPacket packet;
+    packet.t_s = p.t_s;
+    packet.product = ChannelProduct(link.forward[p.forward], reverse[p.reverse]);
+    d.packets.push_back(packet);
+    d.last_packet_received_ns = std::max(d.last_packet_received_ns, reverse_rx[p.reverse]);
+    const auto pos = InterpolatePosition(w.poses, p.t_s, &hint);
+    d.packet_positions_m.push_back(pos ? *pos : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
+  }
+
+  // A neighbour whose stream went silent before covering the window is reported as such, instead of
+  // whatever the remaining packets would give.
+  const auto last = last_neighbour_rx_ns_.find(link.neighbour);
+  const double silent_s = last == last_neighbour_rx_ns_.end() ? std::numeric_limits<double>::infinity()
+                                                              : SecondsBetween(now_ns, last->second);
+  const auto end = neighbour_end_.find(link.neighbour);
+  const bool finished = end != neighbour_end_.end() && end->second.finished;
+  uint32_t min_forward_id = link.max_forward_id;
+  for (const auto& f : link.forward) min_forward_id = std::min(min_forward_id, f.packet_id);
+  const bool short_coverage =
+      reverse.empty() || max_reverse_id + (link.max_forward_id - min_forward_id) / 10 < link.max_forward_id;
+  if (link.forward.empty()) {
+    d.status = dds::BearingCode::kNoForwardPackets;
+    d.status_message = "no frames from " + link.neighbour + " in " + robot_.name + "'s CSI during window " +
+                       std::to_string(w.id);
+  } else if (short_coverage && !finished && silent_s >= config_.stale_neighbour_s) {
+    d.status = dds::BearingCode::kNeighbourStreamStopped;
+    d.status_message = link.neighbour + "'s CSI stream stopped: " +
+                       (std::isfinite(silent_s) ? "silent for " + std::to_string(silent_s) + " s"
+                                                : std::string("never received")) +
+                       ", " + std::to_string(reverse.size()) + " reverse frames (last id " +
+                       std::to_string(max_reverse_id) + ") for forward ids up to " +
+                       std::to_string(link.max_forward_id);
+  }
+  // Reverse frames up to this window's last id are used up.
+  while (!buffer.empty() && buffer.front().record.packet_id <= link.max_forward_id) buffer.pop_front();
+  ++stats_.links_published;
+  return d;
+}
+
+std::vector<dds::LinkWindowData> WindowAssembler::Poll(int64_t now_ns) {
+  if (ShouldClose(now_ns)) Close(now_ns);
+  std::vector<dds::LinkWindowData> out;
+  for (auto& w : closed_) {
+    for (auto it = w.links.begin(); it != w.links.end();) {
+      if (ReverseComplete(*it, now_ns, w.closed_ns)) {
+        out.push_back(Build(w, *it, now_ns));
+        it = w.links.erase(it);
+      } else {
+        ++it;
+      }
+    }
+  }
+  while (!closed_.empty() && closed_.front().links.empty()) closed_.pop_front();
+  return out;
+}
+
+}  // namespace wsr::pairing

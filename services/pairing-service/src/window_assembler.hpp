@@ -1,0 +1,118 @@
+#pragma once
+// The pairing logic of one robot, without DDS: buffers its own CSI (forward frames from each neighbour),
+// each neighbour's CSI of this robot (reverse frames) and its own poses; decides when a motion window is
+// complete; then pairs forward/reverse by packet id (wsr::PairByPacketId), forms F·R products
+// (wsr::ChannelProduct), attaches interpolated positions and hands one LinkWindowData per neighbour.
+// Memory is bounded: every buffer has a cap and drops its oldest entries (counted).
+// Time is passed in (wall-clock ns); nothing here reads a clock.
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "wsr/csi/csi_record.hpp"
+#include "wsr/dds/conversions.hpp"
+#include "wsr/service/config.hpp"
+#include "wsr/trajectory/trajectory.hpp"
+
+namespace wsr::pairing {
+
+struct PairingConfig {
+  double idle_close_s = 0.5;       // close when own CSI and poses have both been silent this long
+  double settle_s = 0.0;           // close after moving, once still for this long (0 = off: replays)
+  double motion_threshold_m = 0.006;
+  double reverse_wait_s = 2.0;     // after closing, wait at most this long for neighbours' frames
+  double stale_neighbour_s = 1.0;  // a neighbour silent this long at close "stopped"
+  int max_frames_per_stream = 50000;
+  int max_poses = 100000;
+  double status_period_s = 1.0;
+};
+PairingConfig LoadPairingConfig(const service::ConfigNode& section);
+
+// End-of-stream announcement of a finite source (its FINISHED heartbeat with the published count).
+struct StreamEnd {
+  bool finished = false;
+  uint64_t published = 0;
+};
+
+struct AssemblerStats {
+  uint64_t own_frames = 0;
+  uint64_t neighbour_frames = 0;
+  uint64_t foreign_frames = 0;   // a neighbour's frames from someone else (not reverse for me)
+  uint64_t poses = 0;
+  uint64_t overflow = 0;         // dropped by a buffer cap
+  uint64_t windows = 0;
+  uint64_t links_published = 0;
+};
+
+class WindowAssembler {
+ public:
+  WindowAssembler(PairingConfig config, service::RobotConfig robot);
+
+  // Every frame received on a stream counts towards that stream's end-of-stream total, valid or not.
+  void CountOwnMessage() { ++own_messages_; }
+  void CountNeighbourMessage(const std::string& neighbour) { ++neighbour_messages_[neighbour]; }
+  void CountPoseMessage() { ++pose_messages_; }
+
+  void AddOwnFrame(const CsiRecord& record, int64_t now_ns);
+  void AddNeighbourFrame(const std::string& neighbour, const CsiRecord& record, int64_t now_ns);
+  void AddPose(const PoseSample& pose, int64_t now_ns);
+  void SetOwnCsiEnd(StreamEnd end) { own_csi_end_ = end; }
+  void SetPoseEnd(StreamEnd end) { pose_end_ = end; }
+  void SetNeighbourEnd(const std::string& neighbour, StreamEnd end) { neighbour_end_[neighbour] = end; }
+
+  // Closes the open window when complete and returns every link window that is ready.
+  std::vector<dds::LinkWindowData> Poll(int64_t now_ns);
+
+  const AssemblerStats& stats() const { return stats_; }
+  bool window_open() const { return !own_frames_.empty() || !poses_.empty(); }
+
+ private:
+  struct Timed {
+    CsiRecord record;
+    int64_t rx_ns = 0;
+  };
+  struct ClosedLink {
+    std::string neighbour;
+    std::vector<CsiRecord> forward;
+    int64_t last_forward_rx_ns = 0;
+    uint32_t max_forward_id = 0;
+  };
+  struct ClosedWindow {
+    uint32_t id = 0;
+    int64_t closed_ns = 0;
+    std::vector<PoseSample> poses;
+    std::vector<ClosedLink> links;
+  };
+
+  bool ShouldClose(int64_t now_ns) const;
+  void Close(int64_t now_ns);
+  bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) const;
+  dds::LinkWindowData Build(const ClosedWindow& window, const ClosedLink& link, int64_t now_ns);
+
+  PairingConfig config_;
+  service::RobotConfig robot_;
+  std::deque<Timed> own_frames_;
+  std::deque<PoseSample> poses_;
+  int64_t last_own_rx_ns_ = 0;
+  int64_t last_pose_rx_ns_ = 0;
+  int64_t still_since_ns_ = 0;  // settle detection
+  bool moved_ = false;
+  std::map<std::string, std::deque<Timed>> reverse_;  // per neighbour: its frames of me
+  std::map<std::string, int64_t> last_neighbour_rx_ns_;
+  std::map<std::string, StreamEnd> neighbour_end_;
+  std::map<std::string, uint64_t> neighbour_messages_;
+  uint64_t own_messages_ = 0;
+  uint64_t pose_messages_ = 0;
+  StreamEnd own_csi_end_;
+  StreamEnd pose_end_;
+  bool ends_consumed_ = false;  // a window was already closed by these end-of-stream marks
+  std::deque<ClosedWindow> closed_;
+  uint32_t next_window_id_ = 1;
+  AssemblerStats stats_;
+};
+
+}  // namespace wsr::pairing

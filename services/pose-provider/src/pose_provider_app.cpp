@@ -1,0 +1,167 @@
+#include "pose_provider_app.hpp"
+
+#include <chrono>
+#include <thread>
+
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::pose {
+
+PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
+  PoseProviderConfig c;
+  const std::string source = s.Enum("source", {"trajectory_file", "odometry_topic", "static"}, "trajectory_file");
+  c.frame_id = s.String("frame_id", "world");
+  c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
+  c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
+  c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
+  c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
+  if (source == "trajectory_file") {
+    c.source = PoseSourceKind::kTrajectoryFile;
+    const service::ConfigNode t = s.Child("trajectory_file");
+    c.trajectory_path = t.Path("file");
+    const std::string format = t.Enum("format", {"mocap", "t265", "odom", "generic"}, "mocap");
+    c.trajectory_format = *ParseTrajectoryFormat(format);
+    c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
+    c.reference_time_s = t.Double("reference_time_s", 0.0, 0.0, 1e10);
+    c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  } else if (source == "odometry_topic") {
+    c.source = PoseSourceKind::kOdometryTopic;
+    c.odometry_topic = s.Child("odometry_topic").String("topic");
+    if (c.odometry_topic.rfind("rt/", 0) != 0) {
+      s.Fail("odometry_topic.topic", "'" + c.odometry_topic + "' must be a DDS topic name (ROS /x/odom is rt/x/odom)");
+    }
+  } else {
+    c.source = PoseSourceKind::kStatic;
+    const service::ConfigNode t = s.Child("static");
+    c.static_position_m = t.Vector3("position_m");
+    c.static_rate_hz = t.Double("rate_hz", 5.0, 0.1, 1000.0);
+  }
+  return c;
+}
+
+PoseProviderApp::PoseProviderApp(const service::ServiceContext& context) : context_(context) {
+  config_ = LoadPoseProviderConfig(context.root.Child("pose_provider"));
+  if (config_.source == PoseSourceKind::kTrajectoryFile) {
+    trajectory_ = ApplyAntennaOffset(ReadTrajectoryFile(config_.trajectory_path, config_.trajectory_format),
+                                     config_.antenna_offset_m);
+    if (trajectory_.empty()) throw std::runtime_error(config_.trajectory_path + ": no poses");
+    if (config_.reference_time_s <= 0.0) config_.reference_time_s = trajectory_.front().t_s;
+  }
+  participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
+  status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
+  writer_ = participant_->CreateWriter<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose);
+  if (config_.source == PoseSourceKind::kOdometryTopic) {
+    odometry_ = participant_->CreateReader<nav_msgs::msg::Odometry, nav_msgs::msg::OdometryPubSubType>(
+        config_.odometry_topic, dds::TopicKind::kOdometry, 1000, &notifier_);
+  }
+}
+
+void PoseProviderApp::Heartbeat(dds::ServiceState state, const std::string& detail) {
+  status_->Tick(state, detail, std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000)));
+  context_.notifier->Tick();
+}
+
+bool PoseProviderApp::Publish(const PoseSample& pose) {
+  if (writer_->Write(dds::ToPoseMsg(pose, config_.frame_id))) {
+    ++status_->counters().published;
+    return true;
+  }
+  ++status_->counters().errors;
+  return false;
+}
+
+int PoseProviderApp::Run() {
+  status_->PublishNow(dds::ServiceState::kStarting, "starting");
+  if (config_.wait_for_readers > 0) {
+    writer_->WaitForReaders(config_.wait_for_readers,
+                            std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
+                            [&] {
+                              Heartbeat(dds::ServiceState::kStarting, "waiting for readers");
+                              return !stop_.load();
+                            });
+  }
+  context_.notifier->Ready("publishing " + dds::PoseTopic(context_.robot.name));
+  switch (config_.source) {
+    case PoseSourceKind::kTrajectoryFile: RunTrajectory(); break;
+    case PoseSourceKind::kOdometryTopic: RunOdometry(); break;
+    case PoseSourceKind::kStatic: RunStatic(); break;
+  }
+  status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
+  return 0;
+}
+
+void PoseProviderApp::RunTrajectory() {
+  using Clock = std::chrono::system_clock;
+  const auto start = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                                                  : Clock::now();
+  const std::string detail = "replay " + config_.trajectory_path;
+  std::size_t next = 0;
+  while (!stop_ && next < trajectory_.size()) {
+    const PoseSample& p = trajectory_[next];
+    const double offset_s = config_.speed_factor > 0 ? (p.t_s - config_.reference_time_s) / config_.speed_factor : 0.0;
+    const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, offset_s)));
+    const auto now = Clock::now();
+    if (due > now + std::chrono::milliseconds(50)) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    } else {
+      if (due > now) std::this_thread::sleep_until(due);
+      ++status_->counters().received;
+      Publish(p);
+      ++next;
+    }
+    Heartbeat(dds::ServiceState::kRunning, detail);
+  }
+  if (stop_) return;
+  writer_->WaitForAcks(std::chrono::milliseconds(500));
+  context_.logger->info("trajectory finished: {} poses published", status_->counters().published.load());
+  status_->PublishNow(dds::ServiceState::kFinished, detail);
+  while (!stop_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    Heartbeat(dds::ServiceState::kFinished, detail);
+  }
+}
+
+void PoseProviderApp::RunOdometry() {
+  const std::string detail = "from " + config_.odometry_topic;
+  uint64_t logged = 0;
+  while (!stop_) {
+    notifier_.Wait(std::chrono::milliseconds(100));
+    for (auto& [msg, rx_ns] : odometry_->queue().TakeAll()) {
+      (void)rx_ns;
+      ++status_->counters().received;
+      std::string error;
+      auto pose = dds::FromOdometryMsg(msg, &error);
+      if (!pose) {
+        ++status_->counters().dropped;
+        if (logged++ < 20) context_.logger->warn("dropped odometry sample: {}", error);
+        continue;
+      }
+      if (!first_odometry_) first_odometry_ = *pose;
+      // The offset is measured in the first pose's frame: rotate it by the heading change since then.
+      const auto with_offset = ApplyAntennaOffset({*first_odometry_, *pose}, config_.antenna_offset_m);
+      Publish(with_offset.back());
+    }
+    status_->SetCounter("odometry_writers", static_cast<uint64_t>(odometry_->MatchedWriters()));
+    Heartbeat(dds::ServiceState::kRunning, detail);
+  }
+}
+
+void PoseProviderApp::RunStatic() {
+  const auto period = std::chrono::duration<double>(1.0 / config_.static_rate_hz);
+  auto next = std::chrono::steady_clock::now();
+  while (!stop_) {
+    if (std::chrono::steady_clock::now() >= next) {
+      PoseSample p;
+      p.t_s = static_cast<double>(dds::WallClockNs()) * 1e-9;
+      p.position_m = config_.static_position_m;
+      Publish(p);
+      next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    Heartbeat(dds::ServiceState::kRunning, "static position");
+  }
+}
+
+}  // namespace wsr::pose
