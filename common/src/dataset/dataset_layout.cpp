@@ -128,7 +128,9 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
     }
   }
   if (j.contains("input_TX_channel_csi_fn")) {
-    for (const auto& [name, entry] : j["input_TX_channel_csi_fn"].value("value", nlohmann::json::object()).items()) {
+    // Named: iterating items() of the temporary that value() returns would dangle.
+    const nlohmann::json tx_value = j["input_TX_channel_csi_fn"].value("value", nlohmann::json::object());
+    for (const auto& [name, entry] : tx_value.items()) {
       if (!entry.contains("mac_id") || !entry["mac_id"].is_string()) continue;
       const auto mac = ParseMac(entry["mac_id"].get<std::string>());
       if (!mac) throw InputError(path + ": input_TX_channel_csi_fn.value." + name + ".mac_id is not a MAC address");
