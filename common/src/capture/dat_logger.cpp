@@ -80,6 +80,7 @@ void RotatingDatLogger::Open(int64_t now_ns) {
   writer_ = std::make_unique<DatWriter>(directory_ + "/" + name);
   files_.push_back(name);
   opened_ns_ = now_ns;
+  synced_ns_ = now_ns;
 }
 
 void RotatingDatLogger::Write(uint8_t code, const std::vector<uint8_t>& body, int64_t monotonic_ns,
@@ -90,7 +91,10 @@ void RotatingDatLogger::Write(uint8_t code, const std::vector<uint8_t>& body, in
   }
   const uint64_t offset = writer_->bytes_written();
   writer_->WriteRaw(framed.data(), framed.size());
-  writer_->Flush();
+  if (monotonic_ns - synced_ns_ >= policy_.sync_interval_ns) {
+    writer_->Flush();
+    synced_ns_ = monotonic_ns;
+  }
   ++records_;
   if (side) {
     side->file = files_.back();

@@ -37,6 +37,12 @@ std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int
   return out;
 }
 
+const char* ClassifyFrame(const FrameContext& frame, uint32_t my_ack_len, bool i_am_requester) {
+  if (frame.addr1 != kMagicMac) return "foreign";
+  if (frame.length % 2 == 1) return frame.length == my_ack_len ? "request" : "overheard_request";
+  return i_am_requester ? "reply" : "overheard_reply";
+}
+
 std::optional<ConnectorMessage> StockModePairer::Feed(const ConnectorMessage& msg) {
   if (msg.code == kCodeRxMpdu) {
     ++stats_.mpdus;

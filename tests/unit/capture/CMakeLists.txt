@@ -4,9 +4,14 @@ wsr_add_catch_test(unit_capture
   LIBS wsr_capture nlohmann_json::nlohmann_json)
 
 # The OS adaptors live with the service; add them here when the service tree has not (yet).
-if(NOT TARGET wsr_capture_sources)
-  add_subdirectory(${CMAKE_SOURCE_DIR}/services/csi-capture/src/sources
-                   ${CMAKE_BINARY_DIR}/capture_os/sources)
+if(NOT TARGET wsr_capture_radio)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/services/csi-capture/src/radio ${CMAKE_BINARY_DIR}/capture_os/radio)
 endif()
 wsr_add_catch_test(unit_capture_os SOURCES netlink_source_test.cpp
   LIBS wsr_capture_sources Threads::Threads)
+
+# Until tests/integration/CMakeLists.txt exists (it will add_subdirectory(capture) itself), build
+# the capture protocol test from here.
+if(NOT EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/CMakeLists.txt)
+  add_subdirectory(${CMAKE_SOURCE_DIR}/tests/integration/capture ${CMAKE_BINARY_DIR}/tests/integration/capture)
+endif()

@@ -107,3 +107,16 @@ TEST_CASE("stock mode: WSR-extended bodies pass unchanged, repeats still dropped
   CHECK_FALSE(p.Feed(m));  // duplicated frame on air: same (MAC, id)
   CHECK(p.stats().csi_already_wsr == 2);
 }
+
+TEST_CASE("frame roles for the sidecar") {
+  FrameContext f;
+  f.addr1 = kMagicMac;
+  f.length = 57;
+  CHECK(std::string(ClassifyFrame(f, 57, false)) == "request");
+  CHECK(std::string(ClassifyFrame(f, 61, false)) == "overheard_request");
+  f.length = 62;
+  CHECK(std::string(ClassifyFrame(f, 59, true)) == "reply");
+  CHECK(std::string(ClassifyFrame(f, 61, false)) == "overheard_reply");
+  f.addr1 = kPeer;
+  CHECK(std::string(ClassifyFrame(f, 57, false)) == "foreign");
+}

@@ -3,6 +3,8 @@
 // log_to_file writes), one write + flush per record so that a SIGTERM never leaves a torn record,
 // rotation by size or time, and a JSON-lines sidecar holding what .dat cannot: role, frame length,
 // monotonic time, overrun counters. Times are passed in; nothing here reads a clock.
+// "Flushed per record" means written to the kernel per record (one write(), no user-space buffer);
+// the data survives SIGTERM/SIGKILL of the process. fdatasync is rate-limited (sync_interval_ns).
 
 #include <cstddef>
 #include <cstdint>
@@ -19,6 +21,10 @@ namespace wsr::capture {
 struct RotationPolicy {
   uint64_t max_bytes = 0;        // 0 = no size limit
   int64_t max_duration_ns = 0;   // 0 = no time limit
+  // Every record is handed to the kernel with one write() at once (a killed process loses nothing);
+  // fdatasync (power loss) runs at most this often, and on rotation and close. Syncing every
+  // record costs milliseconds each on a disk and stalls a 1 kHz capture loop.
+  int64_t sync_interval_ns = 50'000'000;
   bool rotates() const { return max_bytes > 0 || max_duration_ns > 0; }
 };
 
@@ -78,6 +84,7 @@ class RotatingDatLogger {
   std::unique_ptr<DatWriter> writer_;
   int sidecar_fd_ = -1;
   int64_t opened_ns_ = 0;
+  int64_t synced_ns_ = 0;
   int part_ = 0;
   uint64_t records_ = 0;
   std::vector<std::string> files_;

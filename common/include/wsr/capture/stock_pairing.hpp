@@ -51,6 +51,11 @@ class StockModePairer {
   StockPairingStats stats_;
 };
 
+// Role of a record's frame for the sidecar: "foreign" (addr1 not magic), "request" (odd length =
+// my ack_len), "overheard_request" (odd, another length), "reply" (even, I am the requester),
+// "overheard_reply" (even, I am a responder).
+const char* ClassifyFrame(const FrameContext& frame, uint32_t my_ack_len, bool i_am_requester);
+
 // Inserts the 18 WSR bytes (tv_sec, tv_usec, MAC, id; little-endian) after the 20-byte stock header.
 std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns,
                                      const MacAddress& mac, uint32_t packet_id);
