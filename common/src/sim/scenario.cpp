@@ -72,6 +72,7 @@ Scenario DefaultScenario() {
   s.name = "default";
   s.output.set_name = "LOS_Set_Sim";
   s.output.location_name = "sim_default_L1";
+  s.radio.loss_probability = 0.02;
   auto robot = [](const std::string& name, Role role, const char* mac, double clock_offset_s,
                   Eigen::Vector3d start_m) {
     RobotSpec r;

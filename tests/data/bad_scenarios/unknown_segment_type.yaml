@@ -1,0 +1,4 @@
+# Bad scenario: a spiral segment (use helix). Loading must fail with error "unknown_segment_type".
+robots:
+  - {name: rx, role: requester, mac: "00:21:6A:53:89:D2", trajectory: {start_m: [0, 0, 0.2], segments: [{type: spiral, radius_m: 0.5}]}}
+  - {name: tx2, role: neighbour, mac: "00:21:6A:3F:17:5A", trajectory: {start_m: [3, 0, 0.5]}}

@@ -1,0 +1,86 @@
+// Scenario files: the shipped ones load; every documented failure has an example that fails with
+// exactly that error name.
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <set>
+
+#include "sim_support.hpp"
+#include "wsr/sim/scenario_loader.hpp"
+
+using namespace wsr;
+namespace fs = std::filesystem;
+
+namespace {
+const std::string kSource = WSR_SOURCE_DIR;
+}
+
+TEST_CASE("every bad scenario fails with the error it is named after, naming the file") {
+  const fs::path dir = fs::path(kSource) / "tests/data/bad_scenarios";
+  std::set<std::string> seen;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const std::string expected = entry.path().stem().string();
+    INFO(entry.path().string());
+    try {
+      sim::LoadScenarioFile(entry.path().string());
+      FAIL("loaded without error");
+    } catch (const sim::ScenarioError& e) {
+      CHECK(std::string(sim::ToString(e.code())) == expected);
+      CHECK(std::string(e.what()).find(entry.path().string()) != std::string::npos);
+    }
+    seen.insert(expected);
+  }
+  // One example per error code (file_not_found is a missing file, tested below).
+  for (int c = 0; c <= static_cast<int>(sim::ScenarioErrorCode::kBadChains); ++c) {
+    const auto code = static_cast<sim::ScenarioErrorCode>(c);
+    if (code == sim::ScenarioErrorCode::kFileNotFound) continue;
+    INFO(sim::ToString(code));
+    CHECK(seen.count(sim::ToString(code)) == 1);
+  }
+}
+
+TEST_CASE("a missing scenario file is file_not_found") {
+  try {
+    sim::LoadScenarioFile(kSource + "/config/scenarios/no_such_scenario.yaml");
+    FAIL("loaded");
+  } catch (const sim::ScenarioError& e) {
+    CHECK(e.code() == sim::ScenarioErrorCode::kFileNotFound);
+  }
+}
+
+TEST_CASE("the shipped scenarios load, and default.yaml is the built-in default team") {
+  for (const char* name : {"default", "nlos_office", "drone_3d"}) {
+    INFO(name);
+    const sim::Scenario s = sim::LoadScenarioFile(kSource + "/config/scenarios/" + name + ".yaml");
+    CHECK(s.name == name);
+    CHECK(s.NeighbourIndices().size() == 3);
+  }
+  // Same team, same seed → the same bytes: the YAML documents the code's default exactly.
+  sim::Scenario from_yaml = sim::LoadScenarioFile(kSource + "/config/scenarios/default.yaml");
+  sim::Scenario built_in = sim::DefaultScenario();
+  from_yaml.duration_s = built_in.duration_s = 2.5;
+  const auto a = simtest::RunScenario(from_yaml), b = simtest::RunScenario(built_in);
+  REQUIRE(a.out.records.size() == b.out.records.size());
+  for (std::size_t i = 0; i < a.out.records.size(); ++i) {
+    REQUIRE(EncodeDatRecord(a.out.records[i].record) == EncodeDatRecord(b.out.records[i].record));
+  }
+  REQUIRE(a.out.poses.size() == b.out.poses.size());
+  for (std::size_t i = 0; i < a.out.poses.size(); ++i) {
+    CHECK(a.out.poses[i].sample.position_m == b.out.poses[i].sample.position_m);
+  }
+}
+
+TEST_CASE("the NLOS scenario's walls block the direct paths of tx2 and tx3 only") {
+  const sim::Scenario s = sim::LoadScenarioFile(kSource + "/config/scenarios/nlos_office.yaml");
+  sim::SimulatedTeam team(s);
+  const Eigen::Vector3d rx = team.TrueState(team.requester(), 0.0).position_m;
+  int blocked = 0;
+  for (std::size_t nb : team.neighbours()) {
+    int crossings = 0;
+    team.channel().WallLossDb(rx, team.TrueState(nb, 0.0).position_m, &crossings);
+    CHECK(crossings == (s.robots[nb].name == "tx4" ? 0 : 1));
+    blocked += crossings;
+  }
+  CHECK(blocked == 2);
+}
