@@ -63,7 +63,7 @@ std::vector<std::string> RobotArgs(int base_port) {
     const Robot& r = kTeam[i];
     std::string spec = "name=" + r.name + ",mac=" + r.mac + ",len=" + std::to_string(r.len) +
                        ",port=" + std::to_string(base_port + static_cast<int>(i)) + ",x=" + std::to_string(r.x) +
-                       ",y=" + std::to_string(r.y) + ",nic_offset_us=" + std::to_string(1000000 * i);
+                       ",y=" + std::to_string(r.y) + ",z=0.3,nic_offset_us=" + std::to_string(1000000 * i);
     if (!r.motion.empty()) spec += "," + r.motion;
     a.push_back("--robot");
     a.push_back(spec);
@@ -236,6 +236,8 @@ std::map<std::string, LinkFigures> PairLinks(const RunResult& r) {
 }
 
 #ifdef WSR_HAVE_PIPELINE
+// tolerance_deg <= 0: print only (figures for the physical channel, whose near-field and reflections
+// move the estimate by a few degrees from the start-to-start bearing).
 void CheckBearings(const RunResult& r, double tolerance_deg) {
   // The requester's antenna path on its host clock (the records' tv_sec/tv_usec clock).
   wsr::capture::RobotMotion motion;
@@ -247,7 +249,7 @@ void CheckBearings(const RunResult& r, double tolerance_deg) {
   for (double t = 0.0; t <= 12.0; t += 0.01) {
     wsr::PoseSample p;
     p.t_s = 1e-9 * static_cast<double>(r.t0_ns) + t;
-    p.position_m = motion.PositionAt(t);
+    p.position_m = motion.PositionAt(t) + Eigen::Vector3d(0, 0, 0.3);
     trajectory.push_back(p);
   }
   wsr::BearingConfig cfg;
@@ -261,14 +263,14 @@ void CheckBearings(const RunResult& r, double tolerance_deg) {
     REQUIRE(aperture.status == wsr::BearingStatus::kOk);
     const auto est = wsr::EstimateBearing(aperture, cfg);
     // Ground truth: the direction of the neighbour's plane wave, from A's start to its position.
-    const auto truth = wsr::BearingBetween(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(robot.x, robot.y, 0));
+    const auto truth = wsr::BearingBetween(Eigen::Vector3d(0, 0, 0.3), Eigen::Vector3d(robot.x, robot.y, 0.3));
     const double err = std::abs(wsr::WrapDeg180(est.azimuth_deg - truth.azimuth_deg));
     std::printf("  bearing A->%s: estimated %.2f deg, true %.2f deg, |error| %.2f deg (%zu packets)\n",
                 robot.name.c_str(), est.azimuth_deg, truth.azimuth_deg, err, aperture.packets_used);
     for (const auto& pk : est.top_peaks) {
       std::printf("    peak azimuth %.1f polar %.1f magnitude %.3f\n", pk.azimuth_deg, pk.polar_deg, pk.magnitude);
     }
-    CHECK(err < tolerance_deg);
+    if (tolerance_deg > 0) CHECK(err < tolerance_deg);
   }
 }
 #endif
@@ -279,6 +281,10 @@ TEST_CASE("protocol: 4 robots, WSR kernel, 10 s, no loss") {
   RunOptions o;
   o.tag = "wsr";
   o.duration_s = 10.0;
+  // The plane-wave channel: each neighbour's wave arrives from a fixed direction, so the bearing
+  // ground truth is exact (the simulator's spherical, reflecting channel is used by the other runs;
+  // its accuracy against geometry is the simulator's own test).
+  o.air_args = {"--channel-model", "plane"};
   const RunResult r = RunTeam(o);
   const auto sent = SentIds(r);
   std::printf("WSR kernel, 10 s: %zu requests sent (ids %u..%u), %llu slots skipped\n", sent.size(),
@@ -320,6 +326,10 @@ TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
                 resp["latency"]["max_us"].get<double>());
     CHECK(resp["replies"].get<uint64_t>() == r.summary.at("A")["requests"]["per_neighbour"][n].get<uint64_t>());
   }
+#ifdef WSR_HAVE_PIPELINE
+  std::printf("  bearings over the simulator's channel (room reflections, spherical waves), for information:\n");
+  CheckBearings(r, 0.0);
+#endif
 }
 
 TEST_CASE("protocol: loss, duplication, jitter, foreign frames, SIGTERM of a responder") {

@@ -15,3 +15,4 @@ wsr_add_catch_test(unit_capture_os SOURCES netlink_source_test.cpp
 if(NOT EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/CMakeLists.txt)
   add_subdirectory(${CMAKE_SOURCE_DIR}/tests/integration/capture ${CMAKE_BINARY_DIR}/tests/integration/capture)
 endif()
+wsr_add_catch_test(unit_capture_radio SOURCES radio_test.cpp LIBS wsr_capture_radio)

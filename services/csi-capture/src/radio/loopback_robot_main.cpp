@@ -18,6 +18,9 @@
 
 #include "radio/packet_id_state_file.hpp"
 #include "radio/responder_runner.hpp"
+#ifdef WSR_CAPTURE_HAVE_SIM
+#include "radio/sim_air_channel.hpp"
+#endif
 #include "radio/udp_loopback_radio.hpp"
 #include "sources/capture_error.hpp"
 #include "wsr/capture/connector.hpp"
@@ -92,7 +95,12 @@ int main(int argc, char** argv) {
   int per_visit = 1;
   int64_t t0_ns = 0;
   LoopbackAirConfig air;
-  bool strict_kernel = false, log_all_codes = false;
+  bool strict_kernel = false, log_all_codes = false, no_room = false;
+#ifdef WSR_CAPTURE_HAVE_SIM
+  std::string channel_model = "sim";
+#else
+  std::string channel_model = "plane";
+#endif
   uint64_t rotate_bytes = 0;
   double rotate_s = 0.0;
   app.add_option("--robot", robot_specs, "robot on the air: name=,mac=,len=,port=,x=,y=,z=,heading=,wait=,radius=,sweep=,speed=")->required();
@@ -120,6 +128,10 @@ int main(int argc, char** argv) {
   app.add_option("--seed", air.seed, "random seed");
   app.add_option("--snr-db", air.channel.snr_db, "CSI SNR");
   app.add_option("--channel", air.channel.channel, "5 GHz channel number");
+  app.add_option("--channel-model", channel_model,
+                 "sim (simulator: spherical waves + room reflections) | plane (plane-wave LOS, exact bearing truth)")
+      ->check(CLI::IsMember({"sim", "plane"}));
+  app.add_flag("--no-room", no_room, "sim model: free space (no image-source reflections)");
   app.add_flag("--log-all-codes", log_all_codes, "also log 0xC1 messages to the .dat");
   app.add_option("--rotate-bytes", rotate_bytes, ".dat rotation size (0 = off)");
   app.add_option("--rotate-s", rotate_s, ".dat rotation period (0 = off)");
@@ -149,7 +161,21 @@ int main(int argc, char** argv) {
     sigaction(SIGTERM, &sa, nullptr);
     sigaction(SIGINT, &sa, nullptr);
 
-    UdpLoopbackRadio radio(air, std::make_unique<PlaneWaveLosChannel>(air.channel));
+    std::unique_ptr<AirChannel> channel;
+    if (channel_model == "plane") {
+      channel = std::make_unique<PlaneWaveLosChannel>(air.channel);
+    } else {
+#ifdef WSR_CAPTURE_HAVE_SIM
+      SimChannelOptions so;
+      so.room.enabled = !no_room;
+      so.radio.channel = air.channel.channel;
+      so.radio.snr_db = air.channel.snr_db;
+      channel = std::make_unique<SimAirChannel>(so);
+#else
+      throw std::invalid_argument("--channel-model sim: this build has no simulator (wsr_sim)");
+#endif
+    }
+    UdpLoopbackRadio radio(air, std::move(channel));
     // Monotonic time of t0 and of the end.
     const int64_t mono_t0 = Now(CLOCK_MONOTONIC) + (t0_ns - Now(CLOCK_REALTIME));
     const int64_t mono_end = mono_t0 + static_cast<int64_t>(duration_s * 1e9);
@@ -258,6 +284,7 @@ int main(int argc, char** argv) {
     s["name"] = me.name;
     s["role"] = role;
     s["kernel"] = kernel;
+    s["channel_model"] = radio.Describe();
     s["mac"] = wsr::FormatMac(me.mac);
     s["stopped_by_signal"] = g_stop.load();
     s["records_logged"] = logged;

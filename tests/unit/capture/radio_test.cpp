@@ -1,0 +1,143 @@
+// OS adaptors of the requester/responder side: packet-id state file, user-space responder runner,
+// and two loopback radios in one process (the emulated kernel's reply rule and record stamping).
+
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+#include "radio/packet_id_state_file.hpp"
+#include "radio/responder_runner.hpp"
+#include "radio/udp_loopback_radio.hpp"
+#include "sources/capture_error.hpp"
+#include "wsr/capture/connector.hpp"
+#include "wsr/capture/mpdu.hpp"
+#include "wsr/capture/scheduler.hpp"
+#include "wsr/core/constants.hpp"
+
+using namespace wsr::capture;
+
+namespace {
+std::string TempDir() {
+  char tmpl[] = "/tmp/wsr_cap_radio_XXXXXX";
+  return std::string(::mkdtemp(tmpl));
+}
+int64_t MonoNs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+const wsr::MacAddress kA{0x00, 0x16, 0xea, 0x00, 0x00, 0x0a};
+const wsr::MacAddress kB{0x00, 0x16, 0xea, 0x00, 0x00, 0x0b};
+}  // namespace
+
+TEST_CASE("packet-id state: absent = 2, stored values survive, malformed files are refused") {
+  const std::string dir = TempDir();
+  PacketIdStateFile f(dir + "/ids.state");
+  CHECK(f.Load() == kFirstPacketId);
+  f.Store(123456);
+  CHECK(f.Load() == 123456u);
+  CHECK(PacketIdStateFile(dir + "/ids.state").Load() == 123456u);  // a new process reads the same
+  CHECK(::access((dir + "/ids.state.tmp").c_str(), F_OK) != 0);    // replaced atomically, no leftovers
+
+  for (const char* bad : {"next_packet_id\n", "next_packet_id 1\n", "next_packet_id 4294967295\n",
+                          "garbage 7\n", "next_packet_id 12 extra\n"}) {
+    std::ofstream(dir + "/bad.state") << bad;
+    try {
+      PacketIdStateFile(dir + "/bad.state").Load();
+      FAIL("accepted '" << bad << "'");
+    } catch (const CaptureSetupError& e) {
+      CHECK(std::string(e.what()).find(dir + "/bad.state") != std::string::npos);
+    }
+  }
+}
+
+TEST_CASE("responder runner: replies once per matching frame, latency recorded") {
+  NullSink sink;
+  ResponderConfig cfg;
+  cfg.my_length = 57;
+  cfg.my_mac = kB;
+  ResponderRunner runner(cfg, &sink);
+  const auto req = BuildRequestMpdu(kA, 10, 57);
+  double latency = -1;
+  CHECK(runner.OnFrame(req, MonoNs() - 200'000, &latency));  // received 200 µs ago
+  CHECK(latency >= 200.0);
+  CHECK(latency < 1e6);
+  CHECK_FALSE(runner.OnFrame(BuildRequestMpdu(kA, 11, 59), MonoNs()));
+  CHECK(runner.replies() == 1);
+  CHECK(sink.frames() == 1);
+  CHECK(runner.rejected(ResponderVerdict::kWrongLength) == 1);
+  CHECK(runner.latency().count() == 1);
+
+  LatencyStats s;
+  for (int i = 1; i <= 100; ++i) s.Add(i);  // 1..100 µs
+  CHECK(s.mean_us() == Approx(50.5));
+  // Bins are [5k, 5k+5): the 50th value (50) lies in [50, 55); the upper edge is reported.
+  CHECK(s.Quantile(0.5) == Approx(55.0));
+  CHECK(s.Quantile(0.99) == Approx(100.0));
+  CHECK(s.max_us() == 100.0);
+}
+
+TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to its length") {
+  const int port = 30000 + static_cast<int>(::getpid() % 20000) / 4 * 4;
+  LoopbackAirConfig cfg;
+  cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
+                {"B", kB, 57, static_cast<uint16_t>(port + 1), {}, 0}};
+  cfg.robots[1].motion.start_m = {3, 4, 0};
+  cfg.t0_realtime_ns = 0;
+  cfg.turnaround_jitter_us = 0.0;
+  cfg.channel.delay_std_ns = 0.0;  // no detection-delay slope: the product phase is exactly two-way
+  LoopbackAirConfig cb = cfg;
+  cb.self = 1;
+  UdpLoopbackRadio a(cfg, std::make_unique<PlaneWaveLosChannel>(cfg.channel));
+  UdpLoopbackRadio b(cb, std::make_unique<PlaneWaveLosChannel>(cb.channel));
+
+  const auto request = BuildRequestMpdu(kA, 4242, 57);
+  REQUIRE(a.Inject(request));
+  REQUIRE(a.Inject(BuildRequestMpdu(kA, 4243, 61)));  // for someone else: overheard, no reply
+
+  std::vector<ConnectorMessage> at_b;
+  const int64_t end = MonoNs() + 300'000'000;
+  while (at_b.size() < 4 && MonoNs() < end) {
+    if (auto m = b.NextUntil(MonoNs() + 10'000'000)) at_b.push_back(*m);
+  }
+  REQUIRE(at_b.size() == 4);  // 0xC1 + 0xBB per frame
+  CHECK(at_b[0].code == kCodeRxMpdu);
+  CHECK(at_b[0].body == request);
+  REQUIRE(at_b[1].code == kCodeCsi);
+  const auto rec = wsr::DecodeRecordBody(at_b[1].body.data(), at_b[1].body.size());
+  REQUIRE(rec.record);
+  CHECK(rec.record->format == wsr::RecordFormat::kWsr);
+  CHECK(rec.record->mac == kA);
+  CHECK(rec.record->packet_id == 4242);
+  CHECK(rec.record->nrx == 3);
+  CHECK(wsr::DecodeRecordBody(at_b[3].body.data(), at_b[3].body.size()).record->packet_id == 4243);
+
+  // B's kernel replied once (to 4242 only), L + 5 bytes, addr3 = B, same id.
+  std::vector<ConnectorMessage> at_a;
+  const int64_t end_a = MonoNs() + 300'000'000;
+  while (at_a.size() < 2 && MonoNs() < end_a) {
+    b.NextUntil(MonoNs() + 1'000'000);  // lets B's pending reply go out
+    if (auto m = a.NextUntil(MonoNs() + 1'000'000)) at_a.push_back(*m);
+  }
+  REQUIRE(at_a.size() == 2);
+  CHECK(at_a[0].body == BuildReplyMpdu(request.data(), request.size(), kB));
+  const auto fwd = wsr::DecodeRecordBody(at_a[1].body.data(), at_a[1].body.size());
+  CHECK(fwd.record->mac == kB);
+  CHECK(fwd.record->packet_id == 4242);
+  CHECK(b.air_stats().kernel_replies == 1);
+
+  // Reciprocity and CFO cancellation: forward × reverse has the two-way phase −4πf·d/c, d = 5 m,
+  // whatever φ was (noise at 30 dB SNR: a few degrees).
+  const auto& f = *fwd.record;
+  const auto& r = *rec.record;
+  for (int s = 0; s < 30; ++s) {
+    const std::complex<double> p = f.Raw(s, 0, 0) * r.Raw(s, 0, 0);
+    const double fs = wsr::ChannelCentreHz(108) + wsr::SubcarrierOffsetHz(s);
+    const double expected = -4.0 * wsr::kPi * fs * 5.0 / wsr::kSpeedOfLightMps;
+    const double diff = std::remainder(std::arg(p) - expected, 2.0 * wsr::kPi);
+    CHECK(std::abs(diff) < 0.25);
+  }
+}
