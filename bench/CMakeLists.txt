@@ -1,1 +1,32 @@
 # Benchmarks print figures; they never fail a build or a test on timing.
+#
+# wsr-bench: 'wsr bench' as a standalone program linking only the AOA core.
+add_executable(wsr-bench bench_main.cpp ${PROJECT_SOURCE_DIR}/tools/wsr/cmd_bench.cpp)
+target_include_directories(wsr-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/wsr)
+target_link_libraries(wsr-bench PRIVATE wsr_aoa CLI11::CLI11 nlohmann_json::nlohmann_json)
+wsr_target_defaults(wsr-bench)
+
+# Smoke tests of 'wsr bench': they check the JSON fields and the exactness bound
+# (max_abs_diff_rel ≤ 1e-4, the same argmax), never timing. (No spaces in names: CMP0110.)
+if(WSR_BUILD_TESTS AND TARGET wsr)
+  enable_testing()
+  set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
+  add_test(NAME bench_smoke_3d
+           COMMAND ${CMAKE_COMMAND} -DWSR=$<TARGET_FILE:wsr> "-DARGS=bench;--reps;3;--baseline-reps;1"
+                   -DPROFILE_OUT=${CMAKE_CURRENT_BINARY_DIR}/bench_smoke_profile.bin -DNPHI=360 -DNTHETA=180
+                   -DEXPECT_PHI=40 -DEXPECT_THETA=70
+                   -P ${_check})
+  add_test(NAME bench_smoke_2d_threads_portable
+           COMMAND ${CMAKE_COMMAND} -DWSR=$<TARGET_FILE:wsr>
+                   "-DARGS=bench;--mode;2d;--threads;1,2;--reps;3;--packets;220,441;--incremental"
+                   -DEXPECT_LINES=4 -DEXPECT_ISA=portable -P ${_check})
+  set_tests_properties(bench_smoke_2d_threads_portable PROPERTIES
+                       ENVIRONMENT "WSR_AOA_ISA=portable")
+  add_test(NAME bench_smoke_input_multigrid
+           COMMAND ${CMAKE_COMMAND} -DWSR=$<TARGET_FILE:wsr>
+                   "-DARGS=bench;--grid;360x180,72x36;--reps;3;--input;${CMAKE_CURRENT_SOURCE_DIR}/data/helix_200.csv"
+                   -DEXPECT_LINES=2 -DEXPECT_PHI=-75 -DEXPECT_THETA=120 "-DEXPECT_STDERR=helix_200.csv:104: field 'y'.*1 bad record"
+                   -P ${_check})
+  set_tests_properties(bench_smoke_3d bench_smoke_2d_threads_portable
+                       bench_smoke_input_multigrid PROPERTIES TIMEOUT 300)
+endif()

@@ -1,5 +1,349 @@
-// wsr bench — placeholder until the fast AOA engine lands.
+// wsr bench — times the fast Bartlett engine against the double-precision direct sum in the same
+// process and prints one JSON line per configuration (docs/performance.md):
+//   {"mode","grid","packets","threads","reps","median_ms","p10_ms","baseline_median_ms","speedup",
+//    "max_abs_diff_rel","argmax_phi_deg","argmax_theta_deg","rss_mb", …extras}
+// Extras: "isa", "subcarriers", "combine", "same_argmax", "baseline_reps" and, with --incremental,
+// "incremental_median_ms"/"incremental_p10_ms" (last packet → finished profile).
+// --grid, --packets and --threads take comma-separated lists (one line per combination).
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <complex>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
 #include "commands.hpp"
+#include "wsr/aoa/fast_bartlett.hpp"
+#include "wsr/aoa/peaks.hpp"
+#include "wsr/core/angles.hpp"
+#include "wsr/core/constants.hpp"
+
 namespace wsr::cli {
-void RegisterBenchCommand(CLI::App&) {}
+namespace {
+
+struct BenchArgs {
+  std::string mode = "3d";
+  std::vector<std::string> grids{"360x180"};
+  std::vector<int> packets{880};
+  std::string input;
+  std::vector<int> threads{1};
+  int reps = 50;
+  int baseline_reps = 3;
+  bool no_baseline = false;
+  bool incremental = false;
+  int block_packets = 64;
+  int subcarriers = 1;
+  std::string combine = "sum";
+  std::string isa = "auto";
+  std::string profile_out;
+};
+
+[[noreturn]] void Fail(const std::string& message) {
+  std::fprintf(stderr, "wsr bench: %s\n", message.c_str());
+  throw CLI::RuntimeError(2);
+}
+
+double NowMs() {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+// Sorted-sample statistics: the median and the 10th percentile (nearest rank).
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double P10(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[static_cast<std::size_t>(std::floor(0.1 * (v.size() - 1)))];
+}
+
+double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
+}
+
+AngleGrid ParseGrid(const std::string& text) {
+  int n_az = 0, n_pol = 0;
+  char x = 0, extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &n_az, &x, &n_pol, &extra) != 3 || (x != 'x' && x != 'X') || n_az < 1 ||
+      n_pol < 1) {
+    Fail("--grid '" + text + "': expected <azimuth cells>x<polar cells>, e.g. 360x180");
+  }
+  return FullSphereGrid(n_az, n_pol);
+}
+
+// The synthetic aperture: helix of radius 0.3 m, rise 0.3 m, one turn (relative to the first
+// pose), a plane wave from azimuth 40°, polar angle 70°; channel s at the s-th of 'subcarriers'
+// HT20 subcarriers spread over the 30 reported ones around 5.54 GHz.
+ApertureData SyntheticAperture(int n, int subcarriers) {
+  ApertureData data;
+  for (int i = 0; i < n; ++i) {
+    const double s = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
+    data.displacement_m.emplace_back(0.3 * (std::cos(2 * kPi * s) - 1.0), 0.3 * std::sin(2 * kPi * s), 0.3 * s);
+  }
+  const double az = DegToRad(40.0), pol = DegToRad(70.0);
+  const Eigen::Vector3d u(std::sin(pol) * std::cos(az), std::sin(pol) * std::sin(az), std::cos(pol));
+  for (int c = 0; c < subcarriers; ++c) {
+    const int index = subcarriers > 1 ? static_cast<int>(std::lround(c * (kNumSubcarriers - 1.0) / (subcarriers - 1)))
+                                      : -1;
+    const double f = ChannelCentreHz(108) + (index >= 0 ? SubcarrierOffsetHz(index) : 0.0);
+    SubcarrierChannel ch;
+    ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(f);
+    for (const Eigen::Vector3d& p : data.displacement_m) ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u)));
+    data.channels.push_back(std::move(ch));
+  }
+  return data;
+}
+
+// --input: lines "t,x,y,z,re,im" (displacement in metres from the first pose, channel value).
+// Blank lines, '#' comments and a non-numeric header are skipped; a bad record is reported with
+// its line and field, counted and skipped.
+ApertureData ReadInput(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) Fail("cannot open --input " + path);
+  static const char* const kFields[] = {"t", "x", "y", "z", "re", "im"};
+  ApertureData data;
+  SubcarrierChannel ch;
+  ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(ChannelCentreHz(108));
+  std::string line;
+  int line_no = 0, bad = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const std::size_t first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::stringstream ss(line);
+    std::string cell;
+    double v[6];
+    int field = 0;
+    bool ok = true;
+    for (; field < 6 && std::getline(ss, cell, ','); ++field) {
+      char* end = nullptr;
+      v[field] = std::strtod(cell.c_str(), &end);
+      while (end && (*end == ' ' || *end == '\t' || *end == '\r')) ++end;
+      if (end == cell.c_str() || (end && *end != '\0') || !std::isfinite(v[field])) {
+        ok = false;
+        break;
+      }
+    }
+    if (ok && (field < 6 || std::getline(ss, cell, ','))) {
+      ok = false;
+      field = field < 6 ? field : 6;
+    }
+    if (!ok) {
+      const bool header = line_no == 1 && data.displacement_m.empty() &&
+                          std::any_of(line.begin(), line.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)); });
+      if (header) continue;
+      ++bad;
+      std::fprintf(stderr, "wsr bench: %s:%d: %s; record skipped\n", path.c_str(), line_no,
+                   field < 6 ? ("field '" + std::string(kFields[field]) + "' is missing or not a finite number").c_str()
+                             : "more than 6 fields");
+      continue;
+    }
+    data.displacement_m.emplace_back(v[1], v[2], v[3]);
+    ch.values.emplace_back(v[4], v[5]);
+  }
+  if (bad > 0) std::fprintf(stderr, "wsr bench: %s: %d bad record(s) skipped\n", path.c_str(), bad);
+  if (data.displacement_m.empty()) Fail("--input " + path + ": no packets");
+  data.channels.push_back(std::move(ch));
+  return data;
+}
+
+void WriteProfile(const std::string& path, const AoaProfile& profile) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) Fail("cannot write --profile-out " + path);
+  const std::int32_t dims[2] = {profile.grid.n_azimuth, profile.grid.n_polar};
+  out.write(reinterpret_cast<const char*>(dims), sizeof(dims));
+  out.write(reinterpret_cast<const char*>(profile.values.data()),
+            static_cast<std::streamsize>(profile.values.size() * sizeof(double)));
+  if (!out) Fail("write error on --profile-out " + path);
+}
+
+double MaxAbsDiffRel(const AoaProfile& a, const AoaProfile& ref) {
+  const double scale = ref.values.empty() ? 0.0 : *std::max_element(ref.values.begin(), ref.values.end());
+  double m = 0.0;
+  for (std::size_t i = 0; i < a.values.size() && i < ref.values.size(); ++i) {
+    m = std::max(m, std::abs(a.values[i] - ref.values[i]));
+  }
+  return scale > 0.0 ? m / scale : m;
+}
+
+// Last packet → finished profile: all but the last packet are fed untimed.
+std::vector<double> TimeIncremental(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options,
+                                    const BenchArgs& args, int reps, const AoaProfile* reference, double* diff) {
+  std::vector<double> kappas;
+  for (const SubcarrierChannel& ch : data.channels) kappas.push_back(ch.wavenumber_rad_per_m);
+  std::vector<double> times;
+  const std::size_t n = data.displacement_m.size();
+  std::vector<std::complex<double>> values(kappas.size());
+  IncrementalBartlett inc(grid, options, kappas, args.block_packets, args.isa);
+  for (int r = 0; r < reps; ++r) {
+    inc.Reset();
+    for (std::size_t t = 0; t + 1 < n; ++t) {
+      for (std::size_t c = 0; c < kappas.size(); ++c) values[c] = data.channels[c].values[t];
+      inc.AddPacket(data.displacement_m[t], values);
+    }
+    for (std::size_t c = 0; c < kappas.size(); ++c) values[c] = data.channels[c].values[n - 1];
+    const double t0 = NowMs();
+    inc.AddPacket(data.displacement_m[n - 1], values);
+    const AoaProfile profile = inc.Finish();
+    times.push_back(NowMs() - t0);
+    if (reference != nullptr && r == 0) *diff = MaxAbsDiffRel(profile, *reference);
+  }
+  return times;
+}
+
+void RunBench(const BenchArgs& args) {
+  if (args.mode != "3d" && args.mode != "2d") Fail("--mode must be 3d or 2d, not '" + args.mode + "'");
+  if (args.combine != "sum" && args.combine != "product") Fail("--combine must be sum or product");
+  if (args.reps < 1 || args.baseline_reps < 1) Fail("--reps and --baseline-reps must be ≥ 1");
+  if (args.subcarriers < 1 || args.subcarriers > kNumSubcarriers) Fail("--subcarriers must be in 1..30");
+  if (!args.input.empty() && args.subcarriers != 1) Fail("--input carries one channel value per packet: --subcarriers 1");
+  const std::vector<std::string> isas = AvailableFastIsas();
+  if (args.isa != "auto" && std::find(isas.begin(), isas.end(), args.isa) == isas.end()) {
+    Fail("--isa " + args.isa + " is not available on this CPU/build");
+  }
+  const std::string isa_name = args.isa == "auto" ? ActiveFastIsa() : args.isa;
+
+  std::vector<std::pair<int, ApertureData>> apertures;
+  if (!args.input.empty()) {
+    ApertureData data = ReadInput(args.input);
+    const int n = static_cast<int>(data.displacement_m.size());
+    apertures.emplace_back(n, std::move(data));
+  } else {
+    for (int n : args.packets) {
+      if (n < 1) Fail("--packets must be ≥ 1");
+      apertures.emplace_back(n, SyntheticAperture(n, args.subcarriers));
+    }
+  }
+
+  ProfileOptions options;
+  options.dimension = args.mode == "2d" ? ProfileDimension::kPlanar : ProfileDimension::kSpatial;
+  options.combine = args.combine == "product" ? ChannelCombine::kProduct : ChannelCombine::kSum;
+  options.normalize_max = true;
+
+  AoaProfile last_profile;
+  for (const std::string& grid_text : args.grids) {
+    const AngleGrid grid = ParseGrid(grid_text);
+    for (const auto& [n_packets, data] : apertures) {
+      if (!FastEngineSupports(data, grid, options)) {
+        std::fprintf(stderr, "wsr bench: note: this aperture is outside the fast engine's range; timing the direct sum\n");
+      }
+      // The baseline does not depend on the thread count: once per grid × aperture.
+      AoaProfile baseline;
+      double baseline_median = 0.0;
+      if (!args.no_baseline) {
+        std::vector<double> times;
+        for (int r = 0; r < args.baseline_reps; ++r) {
+          const double t0 = NowMs();
+          baseline = ComputeProfileDirect(data, grid, options);
+          times.push_back(NowMs() - t0);
+        }
+        baseline_median = Median(times);
+      }
+      for (int threads : args.threads) {
+        if (threads < 1) Fail("--threads must be ≥ 1");
+        options.threads = threads;
+        AoaProfile fast = ComputeProfileFast(data, grid, options, args.isa);  // warm-up (pages, threads)
+        std::vector<double> times;
+        for (int r = 0; r < args.reps; ++r) {
+          const double t0 = NowMs();
+          fast = ComputeProfileFast(data, grid, options, args.isa);
+          times.push_back(NowMs() - t0);
+        }
+        const ProfilePeak top = FindMaximum(fast);
+        const double median = Median(times);
+        nlohmann::ordered_json line;
+        line["mode"] = args.mode;
+        line["grid"] = grid_text;
+        line["packets"] = n_packets;
+        line["threads"] = threads;
+        line["reps"] = args.reps;
+        line["median_ms"] = median;
+        line["p10_ms"] = P10(times);
+        if (args.no_baseline) {
+          line["baseline_median_ms"] = nullptr;
+          line["speedup"] = nullptr;
+          line["max_abs_diff_rel"] = nullptr;
+        } else {
+          line["baseline_median_ms"] = baseline_median;
+          line["speedup"] = median > 0.0 ? baseline_median / median : 0.0;
+          line["max_abs_diff_rel"] = MaxAbsDiffRel(fast, baseline);
+        }
+        line["argmax_phi_deg"] = top.azimuth_deg;
+        line["argmax_theta_deg"] = top.polar_deg;
+        line["rss_mb"] = PeakRssMb();
+        line["isa"] = isa_name;
+        line["subcarriers"] = static_cast<int>(data.channels.size());
+        line["combine"] = args.combine;
+        line["baseline_reps"] = args.no_baseline ? 0 : args.baseline_reps;
+        if (!args.no_baseline) {
+          const ProfilePeak ref_top = FindMaximum(baseline);
+          line["same_argmax"] = ref_top.azimuth_index == top.azimuth_index && ref_top.polar_index == top.polar_index;
+        } else {
+          line["same_argmax"] = nullptr;
+        }
+        if (args.incremental) {
+          double inc_diff = 0.0;
+          const std::vector<double> inc = TimeIncremental(data, grid, options, args, std::min(args.reps, 50),
+                                                          args.no_baseline ? nullptr : &baseline, &inc_diff);
+          line["incremental_block_packets"] = args.block_packets;
+          line["incremental_median_ms"] = Median(inc);
+          line["incremental_p10_ms"] = P10(inc);
+          if (!args.no_baseline) line["incremental_max_abs_diff_rel"] = inc_diff;
+        }
+        std::printf("%s\n", line.dump().c_str());
+        std::fflush(stdout);
+        last_profile = std::move(fast);
+      }
+    }
+  }
+  if (!args.profile_out.empty()) WriteProfile(args.profile_out, last_profile);
+}
+
+}  // namespace
+
+void RegisterBenchCommand(CLI::App& app) {
+  auto args = std::make_shared<BenchArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "bench", "Time the fast AOA engine against the double direct sum (one JSON line per configuration)");
+  cmd->add_option("--mode", args->mode, "3d (full sphere) or 2d (planar)")->capture_default_str();
+  cmd->add_option("--grid", args->grids, "azimuth x polar cells, e.g. 360x180 (comma-separated list allowed)")
+      ->delimiter(',')
+      ->capture_default_str();
+  CLI::Option* packets = cmd->add_option("--packets", args->packets,
+                                         "synthetic helix packets (comma-separated list allowed)")
+                             ->delimiter(',')
+                             ->capture_default_str();
+  cmd->add_option("--input", args->input, "aperture file: lines t,x,y,z,re,im (displacement m, channel value)")
+      ->excludes(packets);
+  cmd->add_option("--threads", args->threads, "worker threads (comma-separated list allowed)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--reps", args->reps, "timed repetitions of the fast engine")->capture_default_str();
+  cmd->add_option("--baseline-reps", args->baseline_reps, "timed repetitions of the direct sum")->capture_default_str();
+  cmd->add_flag("--no-baseline", args->no_baseline, "skip the direct sum (no speedup/exactness figures)");
+  cmd->add_flag("--incremental", args->incremental, "also time last packet -> finished profile (IncrementalBartlett)");
+  cmd->add_option("--block-packets", args->block_packets, "incremental block size")->capture_default_str();
+  cmd->add_option("--subcarriers", args->subcarriers, "synthetic channels per packet (1..30)")->capture_default_str();
+  cmd->add_option("--combine", args->combine, "sum or product of per-subcarrier profiles")->capture_default_str();
+  cmd->add_option("--isa", args->isa, "fast kernel: auto|portable|avx2|avx512")->capture_default_str();
+  cmd->add_option("--profile-out", args->profile_out,
+                  "write the last fast profile: int32 n_phi, int32 n_theta, n_theta*n_phi float64 (phi fastest)");
+  cmd->callback([args] { RunBench(*args); });
+}
+
 }  // namespace wsr::cli
