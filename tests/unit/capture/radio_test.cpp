@@ -9,6 +9,7 @@
 #include <fstream>
 
 #include "radio/packet_id_state_file.hpp"
+#include "radio/requester_runner.hpp"
 #include "radio/responder_runner.hpp"
 #include "radio/udp_loopback_radio.hpp"
 #include "sources/capture_error.hpp"
@@ -140,4 +141,70 @@ TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to
     const double diff = std::remainder(std::arg(p) - expected, 2.0 * wsr::kPi);
     CHECK(std::abs(diff) < 0.25);
   }
+}
+
+namespace {
+// A sink that checks, at every injection, that the id on air is covered by the state file.
+class CheckingSink : public FrameSink {
+ public:
+  explicit CheckingSink(std::string path) : path_(std::move(path)) {}
+  bool Inject(const std::vector<uint8_t>& frame) override {
+    const auto v = ParseMpdu(frame.data(), frame.size());
+    ids.push_back(v->packet_id);
+    lengths.push_back(frame.size());
+    covered = covered && v->packet_id < PacketIdStateFile(path_).Load();
+    return true;
+  }
+  std::string Describe() const override { return "checking sink"; }
+  std::vector<uint32_t> ids;
+  std::vector<std::size_t> lengths;
+  bool covered = true;
+
+ private:
+  std::string path_;
+};
+}  // namespace
+
+TEST_CASE("requester runner: guardrails, ids persisted before use, slot token") {
+  const std::string dir = TempDir();
+  const std::string state = dir + "/ids.state";
+  SchedulerConfig cfg;
+  cfg.own_mac = kA;
+  cfg.neighbours = {{"b", kB, 57}, {"c", {0, 0x16, 0xea, 0, 0, 0x0c}, 61}};
+  cfg.slot_period_ns = 1'000'000;
+  cfg.id_block = 10;
+
+  SchedulerConfig bad = cfg;
+  bad.neighbours[1].request_length = 57;
+  CheckingSink sink(state);
+  try {
+    RequesterRunner r(bad, 59, PacketIdStateFile(state), &sink, 0);
+    FAIL("duplicate length accepted");
+  } catch (const CaptureSetupError& e) {
+    CHECK(std::string(e.what()).find("already used by 'b'") != std::string::npos);
+  }
+  CHECK_THROWS_AS(RequesterRunner(cfg, 61, PacketIdStateFile(state), &sink, 0), CaptureSetupError);
+
+  {
+    RequesterRunner r(cfg, 59, PacketIdStateFile(state), &sink, 0);
+    for (int64_t t = 0; t < 25'000'000; t += 500'000) r.Tick(t, t);
+    CHECK(r.scheduler().sent() == 25);
+    r.SetEnabled(false);  // another requester holds the channel
+    for (int64_t t = 25'000'000; t < 35'000'000; t += 500'000) CHECK_FALSE(r.Tick(t, t));
+    r.SetEnabled(true);
+    auto s = r.Tick(35'000'000, 0);
+    REQUIRE(s);
+    CHECK(s->packet_id == 27);
+    CHECK(r.scheduler().skipped_slots() == 10);  // the slots without the token
+  }
+  CHECK(sink.covered);
+  CHECK(sink.ids.front() == 2);
+  CHECK(sink.lengths[0] == 57);
+  CHECK(sink.lengths[1] == 61);
+  // Restart: the new process continues past everything the old one could have used.
+  RequesterRunner again(cfg, 59, PacketIdStateFile(state), &sink, 0);
+  const auto s = again.Tick(0, 0);
+  REQUIRE(s);
+  CHECK(s->packet_id > sink.ids[sink.ids.size() - 2]);
+  CHECK(s->packet_id == 32);  // 26 ids used of the blocks [2,12) [12,22) [22,32): resume at 32
 }

@@ -4,7 +4,8 @@ if(NOT TARGET wsr_capture_sources)
   add_subdirectory(${CMAKE_CURRENT_SOURCE_DIR}/../sources ${CMAKE_CURRENT_BINARY_DIR}/sources)
 endif()
 add_library(wsr_capture_radio STATIC mon0_injector.cpp responder_runner.cpp packet_id_state_file.cpp
-                                     air_channel.cpp udp_loopback_radio.cpp)
+                                     air_channel.cpp udp_loopback_radio.cpp requester_runner.cpp
+                                     air_channel_factory.cpp)
 target_include_directories(wsr_capture_radio PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(wsr_capture_radio PUBLIC wsr_capture_sources wsr_capture wsr_csi)
 wsr_target_defaults(wsr_capture_radio)

@@ -16,11 +16,10 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "radio/air_channel_factory.hpp"
 #include "radio/packet_id_state_file.hpp"
+#include "radio/requester_runner.hpp"
 #include "radio/responder_runner.hpp"
-#ifdef WSR_CAPTURE_HAVE_SIM
-#include "radio/sim_air_channel.hpp"
-#endif
 #include "radio/udp_loopback_radio.hpp"
 #include "sources/capture_error.hpp"
 #include "wsr/capture/connector.hpp"
@@ -161,29 +160,14 @@ int main(int argc, char** argv) {
     sigaction(SIGTERM, &sa, nullptr);
     sigaction(SIGINT, &sa, nullptr);
 
-    std::unique_ptr<AirChannel> channel;
-    if (channel_model == "plane") {
-      channel = std::make_unique<PlaneWaveLosChannel>(air.channel);
-    } else {
-#ifdef WSR_CAPTURE_HAVE_SIM
-      SimChannelOptions so;
-      so.room.enabled = !no_room;
-      so.radio.channel = air.channel.channel;
-      so.radio.snr_db = air.channel.snr_db;
-      channel = std::make_unique<SimAirChannel>(so);
-#else
-      throw std::invalid_argument("--channel-model sim: this build has no simulator (wsr_sim)");
-#endif
-    }
-    UdpLoopbackRadio radio(air, std::move(channel));
+    auto radio_ptr = MakeLoopbackRadio(air, channel_model, !no_room);
+    UdpLoopbackRadio& radio = *radio_ptr;
     // Monotonic time of t0 and of the end.
     const int64_t mono_t0 = Now(CLOCK_MONOTONIC) + (t0_ns - Now(CLOCK_REALTIME));
     const int64_t mono_end = mono_t0 + static_cast<int64_t>(duration_s * 1e9);
 
-    std::optional<RoundRobinScheduler> scheduler;
-    std::optional<PacketIdStateFile> ids;
-    std::map<std::size_t, uint64_t> sent_per_neighbour;
-    uint32_t first_id = 0, last_id = 0;
+    std::optional<RequesterRunner> requester_runner;
+    std::map<std::string, uint64_t> sent_per_neighbour;
     if (requester) {
       SchedulerConfig sc;
       sc.own_mac = me.mac;
@@ -195,14 +179,10 @@ int main(int argc, char** argv) {
             std::find(neighbour_names.begin(), neighbour_names.end(), r.name) == neighbour_names.end()) continue;
         sc.neighbours.push_back({r.name, r.mac, r.ack_len});
       }
-      const GuardrailReport rep = CheckNeighbourTable(sc.neighbours, me.ack_len, me.mac);
-      for (const auto& w : rep.warnings) std::fprintf(stderr, "warning: %s\n", w.c_str());
-      if (!rep.ok()) {
-        for (const auto& e : rep.errors) std::fprintf(stderr, "error: %s\n", e.c_str());
-        return 2;
-      }
-      ids.emplace(id_state.empty() ? out_dir + "/packet_id_" + me.name + ".state" : id_state);
-      scheduler.emplace(sc, ids->Load(), mono_t0 + static_cast<int64_t>(start_delay_s * 1e9));
+      requester_runner.emplace(sc, me.ack_len,
+                               PacketIdStateFile(id_state.empty() ? out_dir + "/packet_id_" + me.name + ".state" : id_state),
+                               &radio, mono_t0 + static_cast<int64_t>(start_delay_s * 1e9));
+      for (const auto& w : requester_runner->warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
 
     RotationPolicy rotation{rotate_bytes, static_cast<int64_t>(rotate_s * 1e9)};
@@ -251,28 +231,23 @@ int main(int argc, char** argv) {
     while (!g_stop) {
       const int64_t now = Now(CLOCK_MONOTONIC);
       if (now >= mono_end) break;
-      const bool requesting = scheduler && now < mono_end - static_cast<int64_t>(drain_s * 1e9);
+      const bool requesting = requester_runner && now < mono_end - static_cast<int64_t>(drain_s * 1e9);
       if (requesting) {
-        while (auto req = scheduler->Poll(Now(CLOCK_MONOTONIC))) {
-          if (auto p = scheduler->TakePersistRequest()) ids->Store(*p);  // before the id goes out
-          const Neighbour& n = scheduler->config().neighbours[req->neighbour];
-          radio.Inject(BuildRequestMpdu(me.mac, req->packet_id, req->length));
-          if (first_id == 0) first_id = req->packet_id;
-          last_id = req->packet_id;
-          ++sent_per_neighbour[req->neighbour];
+        while (auto sent = requester_runner->Tick(Now(CLOCK_MONOTONIC), Now(CLOCK_REALTIME))) {
+          ++sent_per_neighbour[sent->neighbour];
           SidecarEntry e;
           e.event = "request_sent";
-          e.monotonic_ns = Now(CLOCK_MONOTONIC);
-          e.realtime_ns = Now(CLOCK_REALTIME);
-          e.neighbour = n.name;
-          e.mac = n.mac;
-          e.packet_id = req->packet_id;
-          e.frame_length = req->length;
+          e.monotonic_ns = sent->monotonic_ns;
+          e.realtime_ns = sent->realtime_ns;
+          e.neighbour = sent->neighbour;
+          e.mac = sent->mac;
+          e.packet_id = sent->packet_id;
+          e.frame_length = sent->length;
           logger.WriteEvent(e);
         }
       }
       int64_t deadline = std::min(mono_end, now + 20'000'000);
-      if (requesting) deadline = std::min(deadline, scheduler->next_slot_ns());
+      if (requesting) deadline = std::min(deadline, requester_runner->next_slot_ns());
       while (auto m = radio.NextUntil(deadline)) {
         handle(*m);
         if (g_stop) break;
@@ -299,12 +274,12 @@ int main(int argc, char** argv) {
     s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
                    {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};
     s["bfee_gaps"] = gaps.gaps();
-    if (scheduler) {
-      nlohmann::json per;
-      for (const auto& [k, v] : sent_per_neighbour) per[scheduler->config().neighbours[k].name] = v;
-      s["requests"] = {{"sent", scheduler->sent()}, {"first_id", first_id}, {"last_id", last_id},
-                       {"skipped_slots", scheduler->skipped_slots()}, {"per_neighbour", per},
-                       {"reserved_until", scheduler->reserved_until()}};
+    if (requester_runner) {
+      const RoundRobinScheduler& sch = requester_runner->scheduler();
+      s["requests"] = {{"sent", sch.sent()}, {"first_id", requester_runner->first_id()},
+                       {"last_id", requester_runner->last_id()}, {"skipped_slots", sch.skipped_slots()},
+                       {"per_neighbour", sent_per_neighbour}, {"reserved_until", sch.reserved_until()},
+                       {"inject_failures", requester_runner->inject_failures()}};
     }
     if (stock && !requester) {
       s["responder"] = {{"replies", responder.replies()}, {"inject_failures", responder.inject_failures()},
