@@ -21,6 +21,7 @@ find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
+find_package(yaml-cpp REQUIRED)
 
 add_subdirectory(common)
 if(WSR_BUILD_DDS)

@@ -41,13 +41,22 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   const Eigen::Vector3d offset = config.antenna_offset_m.count(options.displacement)
                                      ? config.antenna_offset_m.at(options.displacement)
                                      : DefaultAntennaOffset(options.displacement);
+  TrajectoryReport traj_report, mocap_report;
   const std::vector<PoseSample> poses =
-      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement), offset);
+      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement, &traj_report), offset);
   const Eigen::Vector3d mocap_offset = config.antenna_offset_m.count(TrajectoryFormat::kMocap)
                                            ? config.antenna_offset_m.at(TrajectoryFormat::kMocap)
                                            : Eigen::Vector3d::Zero();
   const std::vector<PoseSample> mocap =
-      ApplyAntennaOffset(ReadTrajectoryFile(mocap_it->second, TrajectoryFormat::kMocap), mocap_offset);
+      ApplyAntennaOffset(ReadTrajectoryFile(mocap_it->second, TrajectoryFormat::kMocap, &mocap_report), mocap_offset);
+  auto report_order = [&](const std::string& path, const TrajectoryReport& rep) {
+    if (rep.rows_out_of_order == 0) return;
+    result.problems.push_back(path + ": " + std::to_string(rep.rows_out_of_order) + " of " + std::to_string(rep.rows) +
+                              " rows out of time order (first at line " + std::to_string(rep.first_out_of_order_line) +
+                              "); sorted by time");
+  };
+  report_order(traj_it->second, traj_report);
+  if (mocap_it->second != traj_it->second) report_order(mocap_it->second, mocap_report);
   // Ground truth is the bearing from the mocap start pose (the released convention).
   const MotionSegment mocap_seg = DetectMotionSegment(mocap, options.bearing.motion_threshold_m);
   const Eigen::Vector3d rx_start = mocap[mocap_seg.empty() ? 0 : mocap_seg.begin].position_m;

@@ -243,7 +243,17 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
     est.profile_variance = ProfileVariance(est.profile, VarianceDomain::kFull);
   } else {
     est.top_peaks = FindTopPeaks(azimuth_profile, config.peaks);
-    est.profile_variance = ProfileVariance(azimuth_profile, VarianceDomain::kAzimuth);
+    if (config.variance_domain == VarianceDomain::kSphere) {
+      // The spread of the whole-sphere profile, as the published revision measured it (θ 0..180°).
+      ProfileOptions sphere = options;
+      sphere.dimension = ProfileDimension::kSpatial;
+      const AoaProfile full = ComputeProfile(aperture.data, FullSphereGrid(config.grid.n_azimuth, 180), sphere);
+      est.profile_variance = ProfileVariance(full, VarianceDomain::kFull);
+    } else if (config.variance_domain == VarianceDomain::kFull) {
+      est.profile_variance = ProfileVariance(est.profile, VarianceDomain::kFull);
+    } else {
+      est.profile_variance = ProfileVariance(azimuth_profile, VarianceDomain::kAzimuth);
+    }
   }
   if (est.top_peaks.empty()) {
     const AoaProfile& p = config.method == SteeringMethod::kSpatial ? est.profile : azimuth_profile;

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -51,7 +53,10 @@ std::optional<TrajectoryFormat> ParseTrajectoryFormat(const std::string& name) {
 }
 
 std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFormat format,
-                                           const std::string& source_name) {
+                                           const std::string& source_name, TrajectoryReport* report) {
+  TrajectoryReport local;
+  TrajectoryReport& rep = report ? *report : local;
+  rep = TrajectoryReport{};
   const std::size_t want = ColumnCount(format);
   std::vector<PoseSample> poses;
   std::istringstream in(text);
@@ -100,22 +105,25 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
       p.orientation = q.normalized();
     }
     if (!poses.empty() && p.t_s < poses.back().t_s) {
-      throw InputError(source_name + ":" + std::to_string(line_no) + ": time goes backwards (" +
-                       std::to_string(p.t_s) + " s after " + std::to_string(poses.back().t_s) +
-                       " s): rows must be in time order");
+      if (rep.rows_out_of_order++ == 0) rep.first_out_of_order_line = line_no;
     }
     poses.push_back(p);
   }
   if (poses.empty()) throw InputError(source_name + ": no trajectory rows");
+  rep.rows = poses.size();
+  if (rep.rows_out_of_order > 0) {
+    std::stable_sort(poses.begin(), poses.end(), [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+  }
   return poses;
 }
 
-std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format) {
+std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format,
+                                           TrajectoryReport* report) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open trajectory: " + std::strerror(errno));
   std::stringstream ss;
   ss << in.rdbuf();
-  return ParseTrajectoryCsv(ss.str(), format, path);
+  return ParseTrajectoryCsv(ss.str(), format, path, report);
 }
 
 std::string FormatTrajectoryCsv(const std::vector<PoseSample>& poses, TrajectoryFormat format) {

@@ -33,7 +33,7 @@ std::vector<ProfilePeak> FindTopPeaks(const AoaProfile& profile, const PeakOptio
 // divided by that of a uniform profile, in grid-index units with azimuth distance wrapped.
 // kAzimuth: on the azimuth marginal (max over polar per azimuth), the default for planar motion;
 // kFull: over the whole (φ, θ) grid.
-enum class VarianceDomain { kAzimuth, kFull };
+enum class VarianceDomain { kAzimuth, kFull, kSphere };  // kSphere: kFull of a full-sphere profile
 double ProfileVariance(const AoaProfile& profile, VarianceDomain domain);
 
 // Outlier decision: reject when variance ≥ τ.

@@ -37,12 +37,19 @@ struct BearingConfig {
   bool compat = false;  // reproduce the published toolbox (grid, κ, elevation sign, variance, peaks)
   int channel = 108;    // 5 GHz channel number; the steering frequency follows from it
   SteeringMethod method = SteeringMethod::kPlanarFreeScale;
-  SubcarrierMode subcarriers = SubcarrierMode::kCentre;
+  // All 30 subcarriers with each packet's delay slope removed: frequency diversity against multipath
+  // (with exact displacement it lowers the NLOS median error on the real data; accuracy-notes.md §2).
+  SubcarrierMode subcarriers = SubcarrierMode::kAllSlopeRemoved;
   AngleGrid grid = FullSphereGrid(360, 180);
-  double planar_polar_min_deg = 50.0;  // kPlanarFreeScale polar window
-  double planar_polar_max_deg = 130.0;
+  // kPlanarFreeScale polar window: sinθ ≥ sin 65° = 0.906 absorbs odometry scale errors up to ~10 %
+  // (the T265's is ~4 %) without letting the fit wander further.
+  double planar_polar_min_deg = 65.0;
+  double planar_polar_max_deg = 115.0;
   PeakOptions peaks;
   double variance_threshold = 0.9;  // τ
+  // Where the profile variance is measured for planar methods: the azimuth marginal (the paper's 2D
+  // metric) or the whole steered (φ, θ) grid.
+  VarianceDomain variance_domain = VarianceDomain::kAzimuth;
   int min_packets = 50;             // fewer usable pairs → kTooFewPackets
   int max_packets = 0;              // 0 = no cap; else keep this many, evenly spread over the window
   double motion_threshold_m = 0.006;

@@ -26,12 +26,21 @@ enum class TrajectoryFormat {
 const char* ToString(TrajectoryFormat format);
 std::optional<TrajectoryFormat> ParseTrajectoryFormat(const std::string& name);
 
+// What parsing found that the caller should report (it is not fatal).
+struct TrajectoryReport {
+  std::size_t rows = 0;
+  std::size_t rows_out_of_order = 0;  // rows whose time is before the previous row's
+  std::size_t first_out_of_order_line = 0;
+};
+
 // Parses CSV text; trailing commas and blank lines are accepted. Throws InputError naming
-// 'source_name', the line and the column for malformed rows, NaN/Inf values, a quaternion of
-// zero norm, and time going backwards (the rows must be in time order; duplicates are allowed).
+// 'source_name', the line and the column for malformed rows, NaN/Inf values and a quaternion of
+// zero norm. Rows out of time order (real mocap logs have a few) are counted in 'report' and the
+// result is stably sorted by time, as the reference does.
 std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFormat format,
-                                           const std::string& source_name);
-std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format);
+                                           const std::string& source_name, TrajectoryReport* report = nullptr);
+std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format,
+                                           TrajectoryReport* report = nullptr);
 // Writes 'poses' in 'format' (mocap: t,0,x,y,z; others: the 15/9-column layouts), trailing comma
 // on every line like the dataset.
 std::string FormatTrajectoryCsv(const std::vector<PoseSample>& poses, TrajectoryFormat format);
