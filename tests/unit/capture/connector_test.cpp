@@ -122,3 +122,32 @@ TEST_CASE("bfee gap counter: u16 wrap, repeats and resets") {
   CHECK(c.resets() == 1);
   CHECK(c.gaps() == 2 + 2 + 29998);
 }
+
+TEST_CASE("connector datagram: random and bit-flipped datagrams never crash or over-read") {
+  // Deterministic LCG so that a failure reproduces.
+  uint64_t x = 12345;
+  auto next = [&x] { return x = x * 6364136223846793005ULL + 1442695040888963407ULL; };
+  const auto body = Body(230, 5);
+  const auto good = BuildConnectorDatagram(kCodeCsi, body.data(), body.size());
+  std::size_t parsed_ok = 0;
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<uint8_t> d;
+    if (i % 2 == 0) {
+      d.resize(next() % 700);
+      for (auto& b : d) b = static_cast<uint8_t>(next() >> 32);
+    } else {
+      d = good;
+      const int flips = 1 + static_cast<int>(next() % 4);
+      for (int k = 0; k < flips; ++k) d[next() % d.size()] ^= static_cast<uint8_t>(1u << (next() % 8));
+      if (next() % 3 == 0) d.resize(next() % d.size());
+    }
+    const auto r = ParseConnectorDatagram(d.data(), d.size());
+    for (const auto& m : r.messages) {
+      CHECK(m.body.size() + 1 + kNlMsgHdrBytes + kCnMsgBytes <= d.size());
+      ++parsed_ok;
+    }
+    for (const auto& p : r.problems) CHECK(p.offset < d.size());
+  }
+  // Flips in the body or in fields that are not checked (seq, pid, flags) still parse.
+  CHECK(parsed_ok > 0);
+}
