@@ -1,5 +1,264 @@
+// wsr aoa — bearings for every neighbour of one run; wsr profile-png — a profile as a picture.
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "bearing_options.hpp"
 #include "commands.hpp"
+#include "png_writer.hpp"
+#include "results_json.hpp"
+#include "wsr/core/error.hpp"
+#include "wsr/csi/dat_io.hpp"
+#include "wsr/core/angles.hpp"
+
 namespace wsr::cli {
-void RegisterAoaCommand(CLI::App&) {}
-void RegisterProfilePngCommand(CLI::App&) {}
+namespace {
+
+namespace fs = std::filesystem;
+
+struct AoaArgs {
+  std::string rx_csi;
+  std::vector<std::string> tx_csi;      // NAME=FILE
+  std::string trajectory;               // FORMAT:FILE
+  std::string rx_mac;
+  std::vector<std::string> tx_mac;      // NAME=MAC
+  std::vector<std::string> positions;   // NAME=x,y,z
+  std::string groundtruth;              // groundtruth_positions.json
+  std::string profile_out;
+  std::string png_dir;
+  std::string json_out;
+  BearingFlags bearing;
+};
+
+std::pair<std::string, std::string> SplitAt(const std::string& s, char sep, const std::string& flag) {
+  const auto p = s.find(sep);
+  if (p == std::string::npos || p == 0 || p + 1 == s.size()) {
+    throw InputError(flag + ": expected NAME" + std::string(1, sep) + "VALUE, got '" + s + "'");
+  }
+  return {s.substr(0, p), s.substr(p + 1)};
+}
+
+int RunAoa(const AoaArgs& a) {
+  const OfflineConfig offline = MakeOfflineConfig(a.bearing);
+  BearingConfig config = offline.bearing;
+  const auto [fmt_name, traj_path] = SplitAt(a.trajectory, ':', "--trajectory");
+  const auto format = ParseTrajectoryFormat(fmt_name);
+  if (!format) throw InputError("--trajectory: unknown format '" + fmt_name + "' (mocap, t265, odom, generic)");
+
+  std::map<std::string, Eigen::Vector3d> positions;
+  if (!a.groundtruth.empty()) {
+    const dataset::GroundTruth gt = dataset::ReadGroundTruth(a.groundtruth);
+    positions = gt.neighbour_positions_m;
+    if (!a.bearing.channel) config.channel = gt.channel;
+  }
+  for (const std::string& p : a.positions) {
+    const auto [name, xyz] = SplitAt(p, '=', "--neighbour-position");
+    double x, y, z;
+    char tail;
+    if (std::sscanf(xyz.c_str(), "%lf,%lf,%lf%c", &x, &y, &z, &tail) != 3) {
+      throw InputError("--neighbour-position " + name + ": expected x,y,z in metres, got '" + xyz + "'");
+    }
+    positions[name] = Eigen::Vector3d(x, y, z);
+  }
+
+  const DatReadResult rx = ReadDatFile(a.rx_csi);
+  for (const DatIssue& issue : rx.issues) {
+    if (issue.kind != DatIssueKind::kTornTail) std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), issue.message.c_str());
+  }
+  const Eigen::Vector3d offset = offline.antenna_offset_m.value_or(dataset::DefaultAntennaOffset(*format));
+  TrajectoryReport report;
+  const std::vector<PoseSample> poses = ApplyAntennaOffset(ReadTrajectoryFile(traj_path, *format, &report), offset);
+  if (report.rows_out_of_order) {
+    std::fprintf(stderr, "wsr aoa: %s: %zu rows out of time order (first at line %zu); sorted by time\n",
+                 traj_path.c_str(), report.rows_out_of_order, report.first_out_of_order_line);
+  }
+  const MotionSegment seg = DetectMotionSegment(poses, config.motion_threshold_m);
+  const Eigen::Vector3d start = poses[seg.empty() ? 0 : seg.begin].position_m;
+
+  std::vector<std::pair<std::string, DatReadResult>> tx;
+  for (const std::string& t : a.tx_csi) {
+    const auto [name, path] = SplitAt(t, '=', "--tx-csi");
+    tx.emplace_back(name, ReadDatFile(path));
+  }
+  if (tx.empty()) throw InputError("--tx-csi: at least one NAME=FILE is needed");
+  MacAddress rx_mac;
+  if (!a.rx_mac.empty()) {
+    const auto m = ParseMac(a.rx_mac);
+    if (!m) throw InputError("--rx-mac: not a MAC address: '" + a.rx_mac + "'");
+    rx_mac = *m;
+  } else {
+    std::vector<std::vector<CsiRecord>> logs;
+    for (const auto& [name, log] : tx) logs.push_back(log.records);
+    rx_mac = dataset::InferRxMac(logs);
+  }
+  std::map<std::string, MacAddress> tx_macs;
+  for (const std::string& t : a.tx_mac) {
+    const auto [name, mac] = SplitAt(t, '=', "--tx-mac");
+    const auto m = ParseMac(mac);
+    if (!m) throw InputError("--tx-mac " + name + ": not a MAC address: '" + mac + "'");
+    tx_macs[name] = *m;
+  }
+
+  nlohmann::json samples = nlohmann::json::array();
+  std::vector<dataset::Sample> kept;
+  if (!a.profile_out.empty()) fs::create_directories(a.profile_out);
+  if (!a.png_dir.empty()) fs::create_directories(a.png_dir);
+  for (const auto& [name, log] : tx) {
+    dataset::Sample s;
+    s.neighbour = name;
+    s.run = fs::path(a.rx_csi).stem().string();
+    s.estimated_start_position_m = s.rx_start_position_m = start;
+    std::optional<MacAddress> mac = tx_macs.count(name) ? std::optional<MacAddress>(tx_macs[name])
+                                                        : dataset::InferNeighbourMac(rx.records, log.records, rx_mac);
+    if (!mac) {
+      s.status = BearingStatus::kNoPairs;
+      s.detail = "cannot identify " + name + "'s MAC (no records pair by id); give --tx-mac " + name + "=MAC";
+      std::fprintf(stderr, "wsr aoa: %s: %s\n", name.c_str(), s.detail.c_str());
+      samples.push_back(SampleToJson(s));
+      continue;
+    }
+    s.mac = FormatMac(*mac);
+    const auto t0 = std::chrono::steady_clock::now();
+    const LinkAperture ap = BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, rx_mac), poses, config);
+    const BearingEstimate est = EstimateBearing(ap, config);
+    s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    s.status = est.status;
+    s.detail = est.detail;
+    s.packets_forward = ap.packets_forward;
+    s.packets_reverse = ap.packets_reverse;
+    s.packets_used = ap.packets_used;
+    const auto pos = positions.find(name);
+    if (pos != positions.end()) {
+      s.neighbour_position_m = pos->second;
+      const TrueBearing tb = BearingBetween(start, pos->second);
+      s.groundtruth_azimuth_deg = tb.azimuth_deg;
+      s.groundtruth_polar_deg = tb.polar_deg;
+    }
+    if (est.status == BearingStatus::kOk) {
+      s.estimated_azimuth_deg = est.azimuth_deg;
+      s.estimated_elevation_deg = est.elevation_deg();
+      s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
+      s.profile_variance = est.profile_variance;
+      s.rejected = est.rejected;
+      s.top_peaks = est.top_peaks;
+      if (!a.profile_out.empty()) {
+        std::ofstream out(a.profile_out + "/" + name + "_profile.json");
+        out << ProfileToJson(est.profile).dump() << "\n";
+      }
+      if (!a.png_dir.empty()) {
+        const double truth = s.groundtruth_azimuth_deg;
+        DrawProfilePng(est.profile, est.top_peaks, pos != positions.end() ? &truth : nullptr,
+                       name + " AZIMUTH " + std::to_string(static_cast<int>(std::lround(est.azimuth_deg))),
+                       a.png_dir + "/" + name + "_profile.png");
+      }
+    } else {
+      std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
+    }
+    nlohmann::json j = SampleToJson(s);
+    if (pos == positions.end()) {
+      j["groundtruth_azimuth_deg"] = nullptr;
+      j["groundtruth_elevation_deg"] = nullptr;
+      j["azimuth_error_deg"] = nullptr;
+    }
+    samples.push_back(j);
+    if (pos != positions.end()) kept.push_back(s);
+  }
+  nlohmann::json out = {{"samples", samples}};
+  if (kept.size() >= 2) {
+    std::vector<const dataset::Sample*> ptrs;
+    for (const auto& s : kept) ptrs.push_back(&s);
+    const dataset::RunLocalization loc = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{});
+    nlohmann::json l = LocalizationToJson(loc);
+    // Without an independent ground truth of the robot, rx_true is the trajectory's start pose.
+    out["localizations"] = nlohmann::json::array({l});
+  }
+  if (a.json_out == "-") {
+    std::printf("%s\n", out.dump(1).c_str());
+  } else {
+    std::ofstream f(a.json_out);
+    f << out.dump(1) << "\n";
+    if (!f) throw InputError(a.json_out + ": write failed");
+  }
+  return 0;
+}
+
+struct PngArgs {
+  std::string profile;
+  std::string out;
+  std::optional<double> truth_deg;
+  std::string title;
+};
+
+AoaProfile ProfileFromJson(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open profile");
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.contains("azimuth_deg") || !j.contains("polar_deg") || !j.contains("values")) {
+    throw InputError(path + ": not a wsr profile (needs azimuth_deg, polar_deg, values)");
+  }
+  AoaProfile p;
+  const auto& az = j["azimuth_deg"];
+  const auto& pol = j["polar_deg"];
+  if (az.size() < 2 || pol.empty() || j["values"].size() != pol.size()) throw InputError(path + ": inconsistent profile sizes");
+  p.grid.n_azimuth = static_cast<int>(az.size());
+  p.grid.n_polar = static_cast<int>(pol.size());
+  p.grid.azimuth_min_deg = az[0].get<double>();
+  p.grid.azimuth_max_deg = p.grid.azimuth_min_deg + (az[1].get<double>() - az[0].get<double>()) * az.size();
+  p.grid.polar_min_deg = pol[0].get<double>();
+  p.grid.polar_max_deg = pol.size() > 1 ? p.grid.polar_min_deg + (pol[1].get<double>() - pol[0].get<double>()) * pol.size()
+                                        : p.grid.polar_min_deg;
+  for (const auto& row : j["values"]) {
+    if (row.size() != az.size()) throw InputError(path + ": a profile row has the wrong length");
+    for (const auto& v : row) p.values.push_back(v.get<double>());
+  }
+  return p;
+}
+
+}  // namespace
+
+void RegisterAoaCommand(CLI::App& app) {
+  auto a = std::make_shared<AoaArgs>();
+  CLI::App* cmd = app.add_subcommand("aoa", "bearings to every neighbour of one recorded run");
+  cmd->add_option("--rx-csi", a->rx_csi, "the moving robot's CSI log (csi_rx_*.dat)")->required();
+  cmd->add_option("--tx-csi", a->tx_csi, "NAME=FILE: a neighbour's log (repeat per neighbour)")->required();
+  cmd->add_option("--trajectory", a->trajectory, "FORMAT:FILE with FORMAT mocap, t265, odom or generic")->required();
+  cmd->add_option("--rx-mac", a->rx_mac, "the moving robot's MAC (default: inferred from the neighbours' logs)");
+  cmd->add_option("--tx-mac", a->tx_mac, "NAME=MAC (default: inferred by channel reciprocity)");
+  cmd->add_option("--neighbour-position", a->positions, "NAME=x,y,z in metres (for errors and localization)");
+  cmd->add_option("--groundtruth", a->groundtruth, "groundtruth_positions.json (positions and channel)");
+  cmd->add_option("--profile-out", a->profile_out, "directory for each neighbour's profile (JSON)");
+  cmd->add_option("--png", a->png_dir, "directory for each neighbour's profile as a PNG heat map");
+  cmd->add_option("--json", a->json_out, "output file ('-' = stdout)")->required();
+  AddBearingFlags(cmd, a->bearing);
+  cmd->callback([a] {
+    try {
+      RunAoa(*a);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "wsr aoa: error: %s\n", e.what());
+      throw CLI::RuntimeError(2);
+    }
+  });
+}
+
+void RegisterProfilePngCommand(CLI::App& app) {
+  auto a = std::make_shared<PngArgs>();
+  CLI::App* cmd = app.add_subcommand("profile-png", "draw a profile written by 'wsr aoa --profile-out' as a PNG");
+  cmd->add_option("--profile", a->profile, "profile JSON")->required();
+  cmd->add_option("--out", a->out, "PNG file")->required();
+  cmd->add_option("--truth-azimuth", a->truth_deg, "ground-truth azimuth to mark (deg)");
+  cmd->add_option("--title", a->title, "title (upper-case letters and digits)");
+  cmd->callback([a] {
+    try {
+      const AoaProfile p = ProfileFromJson(a->profile);
+      PeakOptions options;
+      const auto peaks = FindTopPeaks(p, options);
+      DrawProfilePng(p, peaks, a->truth_deg ? &*a->truth_deg : nullptr, a->title.empty() ? "AOA PROFILE" : a->title, a->out);
+    } catch (const InputError& e) {
+      std::fprintf(stderr, "wsr profile-png: error: %s\n", e.what());
+      throw CLI::RuntimeError(2);
+    }
+  });
+}
+
 }  // namespace wsr::cli
