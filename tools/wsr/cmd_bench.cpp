@@ -2,10 +2,12 @@
 // process and prints one JSON line per configuration (docs/performance.md):
 //   {"mode","grid","packets","threads","reps","median_ms","p10_ms","baseline_median_ms","speedup",
 //    "max_abs_diff_rel","argmax_phi_deg","argmax_theta_deg","rss_mb", …extras}
-// Extras: "isa", "subcarriers", "combine", "same_argmax", "baseline_reps" and, with --incremental,
+// Extras: "isa", "cpu_median_ms"/"cpu_p10_ms" (process CPU time), "subcarriers", "combine",
+// "same_argmax", "baseline_reps" and, with --incremental,
 // "incremental_median_ms"/"incremental_p10_ms" (last packet → finished profile).
 // --grid, --packets and --threads take comma-separated lists (one line per combination).
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <cctype>
@@ -68,6 +70,14 @@ double Median(std::vector<double> v) {
 double P10(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   return v[static_cast<std::size_t>(std::floor(0.1 * (v.size() - 1)))];
+}
+
+// Process CPU time (all threads): with one thread, the compute time even when other processes
+// share the cores (wall-clock figures then include waiting).
+double CpuMs() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
 }
 
 double PeakRssMb() {
@@ -258,11 +268,12 @@ void RunBench(const BenchArgs& args) {
         if (threads < 1) Fail("--threads must be ≥ 1");
         options.threads = threads;
         AoaProfile fast = ComputeProfileFast(data, grid, options, args.isa);  // warm-up (pages, threads)
-        std::vector<double> times;
+        std::vector<double> times, cpu_times;
         for (int r = 0; r < args.reps; ++r) {
-          const double t0 = NowMs();
+          const double t0 = NowMs(), c0 = CpuMs();
           fast = ComputeProfileFast(data, grid, options, args.isa);
           times.push_back(NowMs() - t0);
+          cpu_times.push_back(CpuMs() - c0);
         }
         const ProfilePeak top = FindMaximum(fast);
         const double median = Median(times);
@@ -287,6 +298,8 @@ void RunBench(const BenchArgs& args) {
         line["argmax_theta_deg"] = top.polar_deg;
         line["rss_mb"] = PeakRssMb();
         line["isa"] = isa_name;
+        line["cpu_median_ms"] = Median(cpu_times);
+        line["cpu_p10_ms"] = P10(cpu_times);
         line["subcarriers"] = static_cast<int>(data.channels.size());
         line["combine"] = args.combine;
         line["baseline_reps"] = args.no_baseline ? 0 : args.baseline_reps;

@@ -287,34 +287,54 @@ void AccumulateRow(const Plan& plan, const PackedPackets& packets, const KernelT
   kernels.row(a);
 }
 
-inline void Combine(double& cell, double power, ChannelCombine combine, bool first) {
-  if (first) {
+enum class CombineMode { kAssign, kSum, kProduct };
+
+template <CombineMode kMode>
+inline void Combine(double& cell, double power) {
+  if (kMode == CombineMode::kAssign) {
     cell = power;
-  } else if (combine == ChannelCombine::kSum) {
+  } else if (kMode == CombineMode::kSum) {
     cell += power;
   } else {
     cell *= power;
   }
 }
 
-// Squares the complex sums of 'row' (layout of AccumulateRow) into the profile cells.
-void WriteRowPowers(const Plan& plan, const PolarRow& row, const float* sums, double power_scale,
-                    ChannelCombine combine, bool first, std::vector<double>& values) {
+template <CombineMode kMode>
+void WriteRowPowersImpl(const Plan& plan, const PolarRow& row, const float* sums, double power_scale,
+                        std::vector<double>& values) {
   const int n_az = plan.grid.n_azimuth;
   const std::size_t plane = plan.n_phi_padded();
+  const int* first = plan.phi_first.data();
+  const int* second = plan.phi_second.data();
   for (int m = 0; m < (row.mirror >= 0 ? 2 : 1); ++m) {
     double* out = values.data() + static_cast<std::size_t>(m == 0 ? row.k : row.mirror) * n_az;
-    const float* s = sums + 4 * m * plane;
+    const float* c_re = sums + 4 * m * plane;
+    const float* c_im = c_re + plane;
+    const float* s_re = c_im + plane;
+    const float* s_im = s_re + plane;
     for (int j = 0; j < plan.n_phi(); ++j) {
-      const double c_re = s[j], c_im = s[plane + j], s_re = s[2 * plane + j], s_im = s[3 * plane + j];
       // Σ g e^{−j2πa} = C − jS at φ, Σ g e^{+j2πa} = C + jS at φ + 180°.
-      const double p1 = ((c_re + s_im) * (c_re + s_im) + (c_im - s_re) * (c_im - s_re)) * power_scale;
-      Combine(out[plan.phi_first[j]], p1, combine, first);
-      if (plan.phi_second[j] >= 0) {
-        const double p2 = ((c_re - s_im) * (c_re - s_im) + (c_im + s_re) * (c_im + s_re)) * power_scale;
-        Combine(out[plan.phi_second[j]], p2, combine, first);
+      const double a = static_cast<double>(c_re[j]) + s_im[j], b = static_cast<double>(c_im[j]) - s_re[j];
+      Combine<kMode>(out[first[j]], (a * a + b * b) * power_scale);
+      if (second[j] >= 0) {
+        const double c = static_cast<double>(c_re[j]) - s_im[j], d = static_cast<double>(c_im[j]) + s_re[j];
+        Combine<kMode>(out[second[j]], (c * c + d * d) * power_scale);
       }
     }
+  }
+}
+
+// Squares the complex sums of 'row' (layout of AccumulateRow) into the profile cells: the first
+// channel assigns, later ones add or multiply.
+void WriteRowPowers(const Plan& plan, const PolarRow& row, const float* sums, double power_scale,
+                    ChannelCombine combine, bool first, std::vector<double>& values) {
+  if (first) {
+    WriteRowPowersImpl<CombineMode::kAssign>(plan, row, sums, power_scale, values);
+  } else if (combine == ChannelCombine::kSum) {
+    WriteRowPowersImpl<CombineMode::kSum>(plan, row, sums, power_scale, values);
+  } else {
+    WriteRowPowersImpl<CombineMode::kProduct>(plan, row, sums, power_scale, values);
   }
 }
 
