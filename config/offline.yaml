@@ -1,0 +1,36 @@
+# Settings for 'wsr aoa --config' and 'wsr eval --config'. Every key is optional; the values shown
+# are the defaults. Units are in the key names.
+bearing:
+  # 5 GHz channel number; the steering frequency is 5000 + 5·channel MHz. 'wsr eval' takes it from
+  # each location's groundtruth_positions.json unless --channel is given.
+  channel: 108
+  # planar-free-scale (ground robots: 3D steering over a polar window, which absorbs odometry
+  # scale error), planar (exact planar steering), spatial (3D motion: full sphere, elevation).
+  method: planar-free-scale
+  # centre (one interpolated value per packet) or all (30 subcarriers, delay slope removed, summed).
+  subcarriers: all
+  # Profile grid: azimuth bins over 360° (half-open from −180°) and polar bins over 0..180°.
+  azimuth_bins: 360
+  polar_bins: 180
+  # Polar window of planar-free-scale, degrees: sin(65°) = 0.906 allows ~10 % odometry scale error.
+  planar_polar_min_deg: 65
+  planar_polar_max_deg: 115
+  # Outlier rejection: a bearing whose profile variance is at least this is rejected (0 = delta, 1 = flat).
+  variance_threshold: 0.9
+  # Where the variance is measured for planar methods: azimuth (marginal, default), full (the steered
+  # grid) or sphere (a full-sphere profile: a stronger outlier test with a higher natural scale).
+  variance_domain: azimuth
+  # Fewer paired packets inside the motion window than this: status too_few_packets.
+  min_packets: 50
+  # Cap on packets (0 = none); kept packets are spread evenly over the motion window.
+  max_packets: 0
+  # The robot counts as moving once it is this far (per axis) from its start / end position.
+  motion_threshold_m: 0.006
+  peaks:
+    max_count: 5               # top-N multipath peaks reported
+    min_relative_magnitude: 0.4  # a peak must reach this fraction of the maximum
+    min_separation_deg: 4      # peaks closer than this are one peak
+  # Antenna position relative to the trajectory's origin, metres, in the robot frame at the start
+  # pose (overrides the dataset's per-sensor offsets when given).
+  # antenna_offset_m: [0.0, 0.0, 0.06]
+  threads: 1                   # worker threads per profile

@@ -1,0 +1,18 @@
+#!/usr/bin/env bash
+# Installs everything wsr needs to build, run and test, from Debian 12's own archive.
+# Run as root (or through sudo). Safe to run again.
+set -euo pipefail
+if [ "$(id -u)" -ne 0 ]; then
+  echo "install-deps: needs root for apt-get (run: sudo $0)" >&2
+  exit 1
+fi
+export DEBIAN_FRONTEND=noninteractive
+apt-get update -qq
+apt-get install -y -qq --no-install-recommends \
+  cmake g++ make pkg-config \
+  libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
+  libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2 libcli11-dev nlohmann-json3-dev \
+  libsystemd-dev libpng-dev \
+  cyclonedds-dev cyclonedds-tools \
+  iproute2 python3 >/dev/null
+echo "install-deps: done"

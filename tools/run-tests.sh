@@ -1,0 +1,13 @@
+#!/usr/bin/env bash
+# One command on a fresh Debian 12 machine: install, build, run every test; then the same core,
+# CLI and robustness tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
+# Tests that need ../shared/data skip (ctest reports them as skipped) when it is absent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+tools/install-deps.sh
+BUILD_DIR=build tools/build.sh -DWSR_BUILD_TESTS=ON
+(cd build && ctest --output-on-failure -j"$(nproc)" --timeout 900)
+# Sanitizer build: the pure core, the CLI and their tests (the DDS services are exercised above).
+BUILD_DIR=build-asan tools/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWSR_SANITIZE=ON -DWSR_BUILD_DDS=OFF -DWSR_BUILD_TESTS=ON
+(cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --output-on-failure -j"$(nproc)" --timeout 900)
