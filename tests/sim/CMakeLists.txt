@@ -11,6 +11,11 @@ endforeach()
 if(TARGET wsr_sim_scenario AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_scenario_test.cpp)
   wsr_add_catch_test(sim_scenario SOURCES sim_scenario_test.cpp LIBS ${WSR_SIM_LIBS} wsr_sim_scenario)
 endif()
+# The real binary: wsr simulate, then wsr eval on its output.
+if(TARGET wsr AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_cli_test.cpp)
+  wsr_add_catch_test(sim_cli SOURCES sim_cli_test.cpp LIBS wsr_dataset)
+  add_dependencies(sim_cli wsr)
+endif()
 # Not a test: prints the accuracy table of docs/simulation.md.
 if(TARGET wsr_sim_scenario AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_accuracy_table.cpp)
   add_executable(sim_accuracy_table sim_accuracy_table.cpp)
