@@ -81,3 +81,30 @@ TEST_CASE("LOS far links: mean azimuth error from the start pose below 2 degrees
   std::printf("far LOS mean |azimuth error| (start pose) = %.3f deg over %d links\n", sum_abs / n, n);
   CHECK(sum_abs / n < 2.0);
 }
+
+// 3D: the drone's helix (0.8 m across, 0.6 m climb) resolves elevation. The ground neighbours are
+// 10–11° below the horizon (polar ≈ 100°); the mirrored answer (polar ≈ 80°, what a wrong z sign
+// gives) would be 20° off, so a 10° bound separates the two with margin for near-field bias.
+TEST_CASE("3D drone helix: azimuth and elevation of ground neighbours") {
+  sim::Scenario s = sim::LoadScenarioFile(ScenarioPath("drone_3d"));
+  double az = 0.0, polar = 0.0;
+  int n = 0;
+  for (uint64_t seed = 1; seed <= 3; ++seed) {
+    s.seed = seed;
+    const auto run = simtest::RunScenario(s);
+    const auto links = simtest::EvaluateRun(s, run, sim::PoseSensor::kMocap, simtest::ConfigFor(s, true));
+    for (std::size_t k = 0; k < links.size(); ++k) {
+      REQUIRE(links[k].status == BearingStatus::kOk);
+      const auto& t = run.truth.links[k];
+      CHECK(t.polar_from_centroid_deg > 95.0);  // below the drone
+      const double e_az = WrapDeg180(t.azimuth_from_centroid_deg - links[k].est_azimuth_deg);
+      const double e_polar = t.polar_from_centroid_deg - links[k].est_polar_deg;
+      CHECK(std::abs(e_az) < 10.0);
+      CHECK(std::abs(e_polar) < 10.0);
+      az += std::abs(e_az);
+      polar += std::abs(e_polar);
+      ++n;
+    }
+  }
+  std::printf("3D mean |azimuth error| %.2f deg, mean |polar error| %.2f deg (vs aperture centroid)\n", az / n, polar / n);
+}
