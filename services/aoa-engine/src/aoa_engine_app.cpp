@@ -1,0 +1,282 @@
+#include "aoa_engine_app.hpp"
+
+#include <chrono>
+
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::engine {
+
+namespace {
+constexpr int64_t kNsPerS = 1000000000;
+}
+
+AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& s) {
+  AoaEngineConfig c;
+  BearingConfig& b = c.bearing;
+  b.compat = s.Bool("compat", b.compat);
+  b.channel = s.Int("channel", b.channel, 1, 196);
+  const std::string method = s.Enum("method", {"planar_free_scale", "planar", "spatial"}, "planar_free_scale");
+  b.method = method == "planar" ? SteeringMethod::kPlanar
+             : method == "spatial" ? SteeringMethod::kSpatial
+                                   : SteeringMethod::kPlanarFreeScale;
+  const std::string sub = s.Enum("subcarriers", {"centre", "all_slope_removed"}, "centre");
+  b.subcarriers = sub == "centre" ? SubcarrierMode::kCentre : SubcarrierMode::kAllSlopeRemoved;
+  if (const auto g = s.OptionalChild("grid")) {
+    b.grid = FullSphereGrid(g->Int("n_azimuth_cells", 360, 8, 7200), g->Int("n_polar_cells", 180, 1, 3600));
+  }
+  b.planar_polar_min_deg = s.Double("planar_polar_min_deg", b.planar_polar_min_deg, 0.0, 90.0);
+  b.planar_polar_max_deg = s.Double("planar_polar_max_deg", b.planar_polar_max_deg, 90.0, 180.0);
+  if (const auto p = s.OptionalChild("peaks")) {
+    b.peaks.max_peaks = p->Int("max_peaks", b.peaks.max_peaks, 1, 100);
+    b.peaks.min_relative_magnitude = p->Double("min_relative_magnitude", b.peaks.min_relative_magnitude, 0.0, 1.0);
+    b.peaks.min_separation_deg = p->Double("min_separation_deg", b.peaks.min_separation_deg, 0.0, 180.0);
+  }
+  b.variance_threshold = s.Double("variance_threshold", b.variance_threshold, 0.0, 10.0);
+  b.min_packets = s.Int("min_packets", b.min_packets, 1, 1000000);
+  b.max_packets = s.Int("max_packets", b.max_packets, 0, 1000000);
+  b.motion_threshold_m = s.Double("motion_threshold_m", b.motion_threshold_m, 1e-6, 10.0);
+  b.threads = s.Int("threads", b.threads, 1, 256);
+  c.auto_publish = s.Bool("auto_publish", c.auto_publish);
+  c.default_timeout_s = s.Double("default_timeout_s", c.default_timeout_s, 0.1, 3600.0);
+  c.max_pending_requests = s.Int("max_pending_requests", c.max_pending_requests, 1, 100000);
+  c.windows_per_neighbour = s.Int("windows_per_neighbour", c.windows_per_neighbour, 1, 1000);
+  c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
+  c.frame_id = s.String("frame_id", c.frame_id);
+  return c;
+}
+
+AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
+    : context_(context), config_(LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
+  participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
+  status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
+  bearings_ = participant_->CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(dds::kBearingTopic,
+                                                                                       dds::TopicKind::kBearing);
+  profiles_ = participant_->CreateWriter<wsr::msg::AoaProfile, wsr::msg::AoaProfilePubSubType>(
+      dds::kAoaProfileTopic, dds::TopicKind::kAoaProfile);
+  windows_in_ = participant_->CreateReader<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
+      dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow, 64, &notifier_);
+  requests_in_ = participant_->CreateReader<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+      dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest, 1024, &notifier_);
+}
+
+void AoaEngineApp::Publish(const wsr::msg::Bearing& b) {
+  if (bearings_->Write(b)) {
+    ++status_->counters().published;
+  } else {
+    ++status_->counters().errors;
+  }
+}
+
+void AoaEngineApp::Fail(const wsr::msg::BearingRequest& r, const std::string& neighbour, dds::BearingCode code,
+                        const std::string& message) {
+  dds::BearingContext c;
+  c.request_id = r.request_id();
+  c.requester = r.requester();
+  c.robot = context_.robot.name;
+  c.neighbour = neighbour;
+  c.frame_id = config_.frame_id;
+  Publish(dds::ToBearingFailure(c, code, message));
+  ++answered_;
+}
+
+void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
+  ++status_->counters().received;
+  std::string error;
+  auto data = dds::FromLinkWindowMsg(msg, &error);
+  if (!data) {
+    ++status_->counters().dropped;
+    if (logged_++ < 20) context_.logger->warn("malformed link window dropped: {}", error);
+    return;
+  }
+  if (data->robot != context_.robot.name || !context_.robot.FindNeighbour(data->neighbour)) {
+    ++status_->counters().rejected;
+    if (logged_++ < 20) {
+      context_.logger->warn("link window {}->{} is not one of this robot's links: rejected", data->robot, data->neighbour);
+    }
+    return;
+  }
+  auto& list = windows_[data->neighbour];
+  for (const Window& w : list) {
+    if (w.data.window_id == data->window_id) return;  // a re-delivery (late-joiner history)
+  }
+  list.push_back({std::move(*data), std::nullopt});
+  while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
+  Window& w = list.back();
+  context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.data.packets.size());
+  if (config_.auto_publish) {
+    Pending unasked;
+    unasked.request.robot(context_.robot.name);
+    unasked.neighbour = w.data.neighbour;
+    Answer(unasked, w);
+  }
+}
+
+const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
+  if (w.computed) return *w.computed;
+  const auto begin = std::chrono::steady_clock::now();
+  Computed c;
+  c.aperture = BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
+  // The pairing-service's counts are the link's; the aperture only sees the pairs.
+  c.aperture.packets_forward = w.data.packets_forward;
+  c.aperture.packets_reverse = w.data.packets_reverse;
+  c.estimate = EstimateBearing(c.aperture, config_.bearing);
+  c.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+  c.aperture.data = ApertureData();  // keep the counts, not the samples
+  last_compute_ms_ = c.compute_ms;
+  ++computed_;
+  context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms)",
+                        context_.robot.name, w.data.neighbour, w.data.window_id, ToString(c.estimate.status),
+                        c.estimate.azimuth_deg, c.estimate.profile_variance, c.aperture.packets_used, c.compute_ms);
+  w.computed = std::move(c);
+  return *w.computed;
+}
+
+void AoaEngineApp::Answer(const Pending& p, Window& w) {
+  dds::BearingContext c;
+  c.request_id = p.request.request_id();
+  c.requester = p.request.requester();
+  c.robot = context_.robot.name;
+  c.neighbour = p.neighbour;
+  c.window_id = w.data.window_id;
+  c.window_start_s = w.data.window_start_s;
+  c.window_end_s = w.data.window_end_s;
+  c.last_packet_received_ns = w.data.last_packet_received_ns;
+  c.frame_id = config_.frame_id;
+  if (w.data.status != dds::BearingCode::kOk) {
+    // The window itself is unusable (e.g. the neighbour's stream stopped): say so, compute nothing.
+    wsr::msg::Bearing b = dds::ToBearingFailure(c, w.data.status, w.data.status_message);
+    b.packets_forward(w.data.packets_forward);
+    b.packets_reverse(w.data.packets_reverse);
+    Publish(b);
+  } else {
+    const Computed& r = Compute(w);
+    Publish(dds::ToBearingMsg(c, r.estimate, r.aperture, r.compute_ms));
+    if (p.request.want_profile() && r.estimate.status == BearingStatus::kOk) {
+      if (profiles_->Write(dds::ToAoaProfileMsg(c, r.estimate.profile))) ++status_->counters().published;
+    }
+  }
+  if (p.request.request_id() != 0) ++answered_;
+}
+
+void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& r) {
+  ++status_->counters().received;
+  const std::string invalid = dds::ValidateRequest(r);
+  if (!invalid.empty()) {
+    ++status_->counters().dropped;
+    if (logged_++ < 20) context_.logger->warn("malformed request {} from '{}' dropped: {}", r.request_id(), r.requester(), invalid);
+    // Answer only when it is recognisably addressed to this robot.
+    if (r.robot() == context_.robot.name) Fail(r, r.neighbour(), dds::BearingCode::kBadRequest, invalid);
+    return;
+  }
+  if (r.robot() != context_.robot.name) {
+    ++other_robot_;
+    return;
+  }
+  const auto key = std::make_pair(r.requester(), r.request_id());
+  if (!seen_requests_.insert(key).second) return;  // re-delivered
+  seen_order_.push_back(key);
+  if (seen_order_.size() > 4096) {
+    seen_requests_.erase(seen_order_.front());
+    seen_order_.pop_front();
+  }
+  const double timeout_s = r.timeout_s() > 0.0 ? r.timeout_s() : config_.default_timeout_s;
+  const int64_t deadline = dds::TimeToNs(r.header().stamp()) + static_cast<int64_t>(timeout_s * kNsPerS);
+  if (deadline < dds::WallClockNs()) {
+    // Already past its deadline (history replayed to a restarted engine): answered before, or moot.
+    ++expired_;
+    return;
+  }
+  std::vector<std::string> targets;
+  if (r.neighbour().empty()) {
+    for (const auto& nb : context_.robot.neighbours) targets.push_back(nb.name);
+  } else if (context_.robot.FindNeighbour(r.neighbour())) {
+    targets.push_back(r.neighbour());
+  } else {
+    Fail(r, r.neighbour(), dds::BearingCode::kUnknownNeighbour,
+         "'" + r.neighbour() + "' is not a neighbour of " + context_.robot.name);
+    return;
+  }
+  for (const auto& nb : targets) {
+    if (pending_.size() >= static_cast<std::size_t>(config_.max_pending_requests)) {
+      ++status_->counters().rejected;
+      Fail(r, nb, dds::BearingCode::kInternalError, "too many pending requests");
+      continue;
+    }
+    pending_.push_back({r, nb, deadline});
+  }
+}
+
+AoaEngineApp::Window* AoaEngineApp::Match(const Pending& p) {
+  auto it = windows_.find(p.neighbour);
+  if (it == windows_.end() || it->second.empty()) return nullptr;
+  auto& list = it->second;
+  switch (static_cast<dds::RequestMode>(p.request.mode())) {
+    case dds::RequestMode::kLatest:
+      return &list.back();
+    case dds::RequestMode::kNextMotion: {
+      const int64_t asked = dds::TimeToNs(p.request.header().stamp());
+      for (Window& w : list) {
+        if (w.data.last_packet_received_ns > asked) return &w;
+      }
+      return nullptr;
+    }
+    case dds::RequestMode::kTimeWindow: {
+      const double a = dds::FromTimeMsg(p.request.window_start());
+      const double b = dds::FromTimeMsg(p.request.window_end());
+      for (auto w = list.rbegin(); w != list.rend(); ++w) {
+        if (w->data.window_start_s <= b && w->data.window_end_s >= a) return &*w;
+      }
+      return nullptr;
+    }
+  }
+  return nullptr;
+}
+
+void AoaEngineApp::ServicePending(int64_t now_ns) {
+  for (auto it = pending_.begin(); it != pending_.end();) {
+    if (Window* w = Match(*it)) {
+      Answer(*it, *w);
+      it = pending_.erase(it);
+    } else if (now_ns >= it->deadline_ns) {
+      const bool any = windows_.count(it->neighbour) && !windows_[it->neighbour].empty();
+      Fail(it->request, it->neighbour, any ? dds::BearingCode::kTimeout : dds::BearingCode::kNoWindow,
+           std::string(any ? "no matching" : "no") + " motion window of " + context_.robot.name + " for " +
+               it->neighbour + " completed before the request's deadline");
+      ++timeouts_;
+      it = pending_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+int AoaEngineApp::Run() {
+  const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
+  status_->PublishNow(dds::ServiceState::kRunning, "ready");
+  context_.notifier->Ready("answering bearing requests for " + context_.robot.name);
+  while (!stop_) {
+    notifier_.Wait(std::chrono::milliseconds(50));
+    for (auto& [msg, rx_ns] : windows_in_->queue().TakeAll()) {
+      (void)rx_ns;
+      HandleWindow(std::move(msg));
+    }
+    for (auto& [msg, rx_ns] : requests_in_->queue().TakeAll()) {
+      (void)rx_ns;
+      HandleRequest(msg);
+    }
+    ServicePending(dds::WallClockNs());
+    status_->SetCounter("pending_requests", pending_.size());
+    status_->SetCounter("answered_requests", answered_);
+    status_->SetCounter("timeouts", timeouts_);
+    status_->SetCounter("expired_requests", expired_);
+    status_->SetCounter("bearings_computed", computed_);
+    status_->SetCounter("requests_for_other_robots", other_robot_);
+    status_->SetCounter("last_compute_us", static_cast<uint64_t>(last_compute_ms_ * 1000));
+    status_->Tick(dds::ServiceState::kRunning, std::to_string(pending_.size()) + " pending", period);
+    context_.notifier->Tick();
+  }
+  status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
+  return 0;
+}
+
+}  // namespace wsr::engine

@@ -1,0 +1,92 @@
+#pragma once
+// aoa-engine: keeps the latest link windows of its robot (rt/wsr/<robot>/link_window), answers
+// BearingRequests (rt/wsr/bearing_request) with wsr::EstimateBearing, publishes Bearings
+// (rt/wsr/bearing) and, on request, AOA profiles; optionally one bearing per link after every window.
+// Requests wait (bounded) until a matching window exists or their deadline passes; a failure is
+// always answered with a status code, never with an older window's numbers.
+
+#include <atomic>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/status.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+#include "wsr/service/service_main.hpp"
+
+namespace wsr::engine {
+
+struct AoaEngineConfig {
+  BearingConfig bearing;
+  bool auto_publish = true;           // a bearing (request_id 0) per link after every motion window
+  double default_timeout_s = 30.0;    // for requests with timeout_s = 0
+  int max_pending_requests = 256;
+  int windows_per_neighbour = 4;
+  double status_period_s = 1.0;
+  std::string frame_id = "world";     // the trajectory frame the azimuths are in
+};
+AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& section);
+
+class AoaEngineApp : public service::ServiceApp {
+ public:
+  explicit AoaEngineApp(const service::ServiceContext& context);
+  int Run() override;
+  void Stop() override {
+    stop_ = true;
+    notifier_.Notify();
+  }
+
+ private:
+  struct Computed {
+    BearingEstimate estimate;
+    LinkAperture aperture;  // counts and start position (aperture data released after use)
+    double compute_ms = 0.0;
+  };
+  struct Window {
+    dds::LinkWindowData data;
+    std::optional<Computed> computed;
+  };
+  struct Pending {
+    wsr::msg::BearingRequest request;
+    std::string neighbour;  // resolved: one entry per neighbour
+    int64_t deadline_ns = 0;
+  };
+
+  void HandleWindow(wsr::msg::LinkWindow&& msg);
+  void HandleRequest(const wsr::msg::BearingRequest& request);
+  // The window a request is satisfied by, or nullptr (still pending).
+  Window* Match(const Pending& pending);
+  const Computed& Compute(Window& window);
+  void Answer(const Pending& pending, Window& window);
+  void Fail(const wsr::msg::BearingRequest& request, const std::string& neighbour, dds::BearingCode code,
+            const std::string& message);
+  void Publish(const wsr::msg::Bearing& bearing);
+  void ServicePending(int64_t now_ns);
+
+  service::ServiceContext context_;
+  AoaEngineConfig config_;
+  dds::Notifier notifier_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::StatusReporter> status_;
+  std::unique_ptr<dds::Writer<wsr::msg::Bearing>> bearings_;
+  std::unique_ptr<dds::Writer<wsr::msg::AoaProfile>> profiles_;
+  std::unique_ptr<dds::Reader<wsr::msg::LinkWindow>> windows_in_;
+  std::unique_ptr<dds::Reader<wsr::msg::BearingRequest>> requests_in_;
+  std::map<std::string, std::deque<Window>> windows_;
+  std::vector<Pending> pending_;
+  std::set<std::pair<std::string, uint32_t>> seen_requests_;
+  std::deque<std::pair<std::string, uint32_t>> seen_order_;
+  std::atomic<bool> stop_{false};
+  uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0;
+  double last_compute_ms_ = 0.0;
+  uint64_t logged_ = 0;
+};
+
+}  // namespace wsr::engine

@@ -1,0 +1,142 @@
+#include "localizer_app.hpp"
+
+#include "wsr/core/angles.hpp"
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::localizer {
+
+LocalizerConfig LoadLocalizerConfig(const service::ConfigNode& s, const service::RobotConfig& robot) {
+  LocalizerConfig c;
+  const std::string src = s.Enum("neighbour_positions", {"config", "pose_topics"}, "config");
+  c.positions_from_pose_topics = src == "pose_topics";
+  if (!c.positions_from_pose_topics) {
+    bool any = false;
+    for (const auto& nb : robot.neighbours) any = any || nb.position_m.has_value();
+    // Neighbours without a known position (other moving robots) simply give no ray.
+    if (!any && !robot.neighbours.empty()) {
+      s.Fail("neighbour_positions", "'config' needs robot.neighbours[].position_m for at least one neighbour");
+    }
+  }
+  c.variance_threshold = s.Double("variance_threshold", c.variance_threshold, 0.0, 10.0);
+  c.azimuth_offset_deg = s.Double("azimuth_offset_deg", 0.0, -360.0, 360.0);
+  c.options.min_rays = s.Int("min_rays", c.options.min_rays, 2, 1000);
+  c.options.min_angle_spread_deg = s.Double("min_angle_spread_deg", c.options.min_angle_spread_deg, 0.0, 180.0);
+  c.options.max_behind_m = s.Double("max_behind_m", c.options.max_behind_m, 0.0, 1000.0);
+  c.windows_kept = s.Int("windows_kept", c.windows_kept, 1, 1000);
+  c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
+  c.frame_id = s.String("frame_id", c.frame_id);
+  return c;
+}
+
+LocalizerApp::LocalizerApp(const service::ServiceContext& context)
+    : context_(context), config_(LoadLocalizerConfig(context.root.Child("localizer"), context.robot)) {
+  participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
+  status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
+  localization_ = participant_->CreateWriter<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(
+      dds::kLocalizationTopic, dds::TopicKind::kLocalization);
+  pose_estimate_ = participant_->CreateWriter<geometry_msgs::msg::PoseWithCovarianceStamped,
+                                              geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>(
+      dds::PoseEstimateTopic(context.robot.name), dds::TopicKind::kPoseEstimate);
+  bearings_ = participant_->CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+      dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier_);
+  for (const auto& nb : context.robot.neighbours) {
+    if (config_.positions_from_pose_topics) {
+      neighbour_poses_[nb.name] =
+          participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+              dds::PoseTopic(nb.name), dds::TopicKind::kPose, 16, &notifier_);
+    } else if (nb.position_m) {
+      positions_m_[nb.name] = *nb.position_m;
+    }
+  }
+}
+
+void LocalizerApp::HandleBearing(const wsr::msg::Bearing& b) {
+  if (b.robot() != context_.robot.name) return;  // another robot's bearing
+  ++status_->counters().received;
+  const std::string invalid = dds::ValidateBearing(b);
+  if (!invalid.empty()) {
+    ++status_->counters().dropped;
+    if (logged_++ < 20) context_.logger->warn("malformed bearing dropped: {}", invalid);
+    return;
+  }
+  if (!context_.robot.FindNeighbour(b.neighbour())) {
+    ++status_->counters().rejected;
+    return;
+  }
+  if (b.status() != 0 || !b.accepted() || b.profile_variance() >= config_.variance_threshold) {
+    ++status_->counters().rejected;  // failed or an outlier by the variance threshold
+    return;
+  }
+  auto& window = windows_[b.window_id()];
+  window[b.neighbour()] = Ray{b.azimuth_deg() + config_.azimuth_offset_deg, b.profile_variance()};
+  while (windows_.size() > static_cast<std::size_t>(config_.windows_kept)) windows_.erase(windows_.begin());
+  Solve(b.window_id());
+}
+
+void LocalizerApp::Solve(uint32_t window_id) {
+  std::vector<BearingRay> rays;
+  std::vector<std::string> used;
+  for (const auto& [nb, ray] : windows_[window_id]) {
+    const auto pos = positions_m_.find(nb);
+    if (pos == positions_m_.end()) continue;  // position not known (yet)
+    rays.push_back({pos->second.head<2>(), DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance)});
+    used.push_back(nb);
+  }
+  if (static_cast<int>(rays.size()) < config_.options.min_rays) {
+    wsr::msg::Localization m;
+    LocalizationResult r;
+    r.status = std::to_string(rays.size()) + " usable bearing(s) in window " + std::to_string(window_id) + ", " +
+               std::to_string(config_.options.min_rays) + " needed";
+    m = dds::ToLocalizationMsg(context_.robot.name, window_id, r, used);
+    if (localization_->Write(m)) ++status_->counters().published;
+    return;
+  }
+  const LocalizationResult r = IntersectRays(rays, config_.options);
+  if (localization_->Write(dds::ToLocalizationMsg(context_.robot.name, window_id, r, used))) {
+    ++status_->counters().published;
+  }
+  if (r.ok) {
+    ++solved_;
+    if (pose_estimate_->Write(dds::ToPoseEstimateMsg(r, config_.frame_id))) ++status_->counters().published;
+    context_.logger->info("window {}: position ({:.3f}, {:.3f}) m from {} rays, rms {:.3f} m", window_id,
+                          r.position_m.x(), r.position_m.y(), r.rays_used, r.rms_residual_m);
+  } else {
+    ++failed_;
+    context_.logger->info("window {}: no position: {}", window_id, r.status);
+  }
+}
+
+int LocalizerApp::Run() {
+  const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
+  status_->PublishNow(dds::ServiceState::kRunning, "ready");
+  context_.notifier->Ready("localizing " + context_.robot.name);
+  while (!stop_) {
+    notifier_.Wait(std::chrono::milliseconds(50));
+    for (auto& [name, reader] : neighbour_poses_) {
+      for (auto& [msg, rx_ns] : reader->queue().TakeAll()) {
+        (void)rx_ns;
+        std::string error;
+        const auto pose = dds::FromPoseMsg(msg, &error);
+        if (pose) {
+          positions_m_[name] = pose->position_m;
+        } else {
+          ++status_->counters().dropped;
+        }
+      }
+    }
+    for (auto& [msg, rx_ns] : bearings_->queue().TakeAll()) {
+      (void)rx_ns;
+      HandleBearing(msg);
+    }
+    status_->SetCounter("solved", solved_);
+    status_->SetCounter("failed", failed_);
+    status_->SetCounter("known_positions", positions_m_.size());
+    status_->Tick(dds::ServiceState::kRunning, "ready", period);
+    context_.notifier->Tick();
+  }
+  status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
+  return 0;
+}
+
+}  // namespace wsr::localizer

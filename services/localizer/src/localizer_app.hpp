@@ -1,0 +1,63 @@
+#pragma once
+// localizer: collects this robot's accepted bearings (rt/wsr/bearing, robot == me) per motion window,
+// casts rays from the neighbours' known positions (config, or their rt/wsr/<nb>/pose topics) and
+// publishes wsr::IntersectRays' position with covariance: rt/wsr/localization (with diagnostics) and
+// rt/wsr/<robot>/pose_estimate (geometry_msgs/PoseWithCovarianceStamped, only when it succeeded).
+
+#include <atomic>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/status.hpp"
+#include "wsr/localization/ray_intersection.hpp"
+#include "wsr/service/service_main.hpp"
+
+namespace wsr::localizer {
+
+struct LocalizerConfig {
+  bool positions_from_pose_topics = false;  // else robot.neighbours[].position_m
+  double variance_threshold = 0.9;          // reject bearings with profile variance >= this
+  double azimuth_offset_deg = 0.0;          // trajectory frame → world frame rotation
+  LocalizationOptions options;
+  int windows_kept = 8;
+  double status_period_s = 1.0;
+  std::string frame_id = "world";
+};
+LocalizerConfig LoadLocalizerConfig(const service::ConfigNode& section, const service::RobotConfig& robot);
+
+class LocalizerApp : public service::ServiceApp {
+ public:
+  explicit LocalizerApp(const service::ServiceContext& context);
+  int Run() override;
+  void Stop() override {
+    stop_ = true;
+    notifier_.Notify();
+  }
+
+ private:
+  struct Ray {
+    double azimuth_deg = 0.0;
+    double variance = 1.0;
+  };
+  void HandleBearing(const wsr::msg::Bearing& b);
+  void Solve(uint32_t window_id);
+
+  service::ServiceContext context_;
+  LocalizerConfig config_;
+  dds::Notifier notifier_;
+  std::unique_ptr<dds::Participant> participant_;
+  std::unique_ptr<dds::StatusReporter> status_;
+  std::unique_ptr<dds::Writer<wsr::msg::Localization>> localization_;
+  std::unique_ptr<dds::Writer<geometry_msgs::msg::PoseWithCovarianceStamped>> pose_estimate_;
+  std::unique_ptr<dds::Reader<wsr::msg::Bearing>> bearings_;
+  std::map<std::string, std::unique_ptr<dds::Reader<geometry_msgs::msg::PoseStamped>>> neighbour_poses_;
+  std::map<std::string, Eigen::Vector3d> positions_m_;
+  std::map<uint32_t, std::map<std::string, Ray>> windows_;  // window id → neighbour → accepted bearing
+  std::atomic<bool> stop_{false};
+  uint64_t solved_ = 0, failed_ = 0, logged_ = 0;
+};
+
+}  // namespace wsr::localizer
