@@ -1,8 +1,8 @@
 # One test file per core header.
 wsr_add_catch_test(unit_csi SOURCES csi_record_test.cpp dat_io_test.cpp LIBS wsr_csi)
-#wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp LIBS wsr_trajectory)
-#wsr_add_catch_test(unit_channel SOURCES pairing_test.cpp LIBS wsr_channel)
-#wsr_add_catch_test(unit_aoa SOURCES bartlett_profile_test.cpp peaks_test.cpp LIBS wsr_aoa)
+wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp LIBS wsr_trajectory)
+wsr_add_catch_test(unit_channel SOURCES pairing_test.cpp LIBS wsr_channel)
+wsr_add_catch_test(unit_aoa SOURCES bartlett_profile_test.cpp peaks_test.cpp LIBS wsr_aoa)
 wsr_add_catch_test(unit_localization SOURCES ray_intersection_test.cpp LIBS wsr_localization)
 wsr_add_catch_test(unit_pipeline SOURCES bearing_pipeline_test.cpp LIBS wsr_pipeline)
 # Fast engine (owned with common/src/aoa/fast_bartlett*):
