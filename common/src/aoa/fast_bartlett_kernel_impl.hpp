@@ -3,11 +3,9 @@
 // linkage (anonymous namespace) so that objects compiled for different ISAs never share a symbol.
 // Deliberately includes no headers but the plain kernel interface.
 //
-// sin/cos of a phase in turns: r = a − round(a) ∈ [−½, ½] is exact in float, then the half angle
-// πr ∈ [−π/2, π/2] takes short polynomials (√2·sin πr = r·P(r²), √2·cos πr = Q(r²), near-minimax
-// fits with |error| < 5e-9 and 7e-8), and the double-angle formulas give
-//   sin 2πr = (√2 sin πr)(√2 cos πr),  cos 2πr = (√2 cos πr)² − 1,
-// with an absolute error ≈ 2e-7, i.e. float rounding level.
+// sin/cos of a phase in half-turns h: r = h − round(h) ∈ [−½, ½] is exact in float, πr ∈ [−π/2, π/2]
+// takes short polynomials (sin πr = r·P(r²), cos πr = Q(r²), near-minimax fits with |error| < 4e-9
+// and 5e-8, i.e. below float rounding), and the parity of round(h) gives the sign.
 
 #ifndef WSR_FAST_AOA_LANES
 #error "define WSR_FAST_AOA_LANES before including fast_bartlett_kernel_impl.hpp"
@@ -15,9 +13,6 @@
 
 #include "fast_bartlett_kernel.hpp"
 
-#if defined(__AVX__)
-#include <immintrin.h>  // rounding instructions (inline intrinsics only)
-#endif
 
 namespace wsr::fast_aoa {
 namespace {
@@ -43,29 +38,26 @@ inline Vf Splat(float s) { return Vf{} + s; }
 // semantics: this code is never compiled with -ffast-math.
 constexpr float kRoundMagic = 12582912.0f;  // 1.5·2^23
 
-inline Vf RoundNearest(Vf a) {
-#if defined(__AVX512F__) && WSR_FAST_AOA_LANES == 16
-  // The masked form: the plain one trips a GCC 12 -Wmaybe-uninitialized false positive.
-  return _mm512_mask_roundscale_ps(a, static_cast<__mmask16>(0xFFFF), a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#elif defined(__AVX__) && WSR_FAST_AOA_LANES == 8
-  return _mm256_round_ps(a, _MM_FROUND_TO_NEAREST_INT | _MM_FROUND_NO_EXC);
-#else
-  return (a + kRoundMagic) - kRoundMagic;
-#endif
+typedef int Vi __attribute__((vector_size(sizeof(float) * WSR_FAST_AOA_LANES)));
+
+// sin 2πa and cos 2πa from h = 2a in half-turns: h = n + r with n = round(h), r ∈ [−½, ½], so
+// sin/cos 2πa = (−1)^n · sin/cos πr. The magic-number rounding leaves n's parity in the lowest
+// mantissa bit of (h + 1.5·2^23), which becomes the sign bit; only adds, a shift and xors besides
+// the two polynomials, so the FMA units are left for the sums.
+inline void SinCosHalfTurns(Vf h, Vf& sin_out, Vf& cos_out) {
+  const Vf shifted = h + kRoundMagic;
+  const Vf r = h - (shifted - kRoundMagic);
+  const Vi sign = (Vi)shifted << 31;
+  const Vf u = r * r;
+  const Vf s = r * (3.141592580045e+00f + u * (-5.167706878926e+00f + u * (2.550031377276e+00f + u * (-5.980451741010e-01f + u * 7.722012891564e-02f))));
+  const Vf c = 9.999999534666e-01f + u * (-4.934792858675e+00f + u * (4.058411914160e+00f + u * (-1.331880161207e+00f + u * 2.196967985200e-01f)));
+  const Vi s_bits = (Vi)s ^ sign;
+  const Vi c_bits = (Vi)c ^ sign;
+  sin_out = (Vf)s_bits;
+  cos_out = (Vf)c_bits;
 }
 
-inline void SinCos2Pi(Vf a_turns, Vf& sin_out, Vf& cos_out) {
-  const Vf r = a_turns - RoundNearest(a_turns);
-  const Vf u = r * r;
-  const Vf s = r * (4.442882834150e+00f +
-                    u * (-7.308241154546e+00f +
-                         u * (3.606288958221e+00f + u * (-8.457635961254e-01f + u * 1.092057536007e-01f))));
-  const Vf c = 1.414213496565e+00f +
-               u * (-6.978850988240e+00f +
-                    u * (5.739461170702e+00f + u * (-1.883562987434e+00f + u * 3.106981920769e-01f)));
-  sin_out = s * c;
-  cos_out = c * c - 1.0f;
-}
+inline void SinCos2Pi(Vf a_turns, Vf& sin_out, Vf& cos_out) { SinCosHalfTurns(a_turns + a_turns, sin_out, cos_out); }
 
 // Vectorized over azimuth jobs (lanes = consecutive j), looping over packets: no horizontal sums,
 // and the per-packet values enter as broadcasts. kBlocks vectors of jobs per pass share those
@@ -75,8 +67,8 @@ inline void RowBlocks(const RowArgs& p, int j) {
   constexpr int kPlanes = kMirror ? 8 : 4;
   Vf coef_a[kBlocks], coef_b[kBlocks], acc[kBlocks][kPlanes];
   for (int b = 0; b < kBlocks; ++b) {
-    coef_a[b] = Load(p.coef_a + j + b * kLanes);
-    coef_b[b] = Load(p.coef_b + j + b * kLanes);
+    coef_a[b] = 2.0f * Load(p.coef_a + j + b * kLanes);  // exact: a power of two
+    coef_b[b] = 2.0f * Load(p.coef_b + j + b * kLanes);
     for (int q = 0; q < kPlanes; ++q) acc[b][q] = Vf{};
   }
   const int n = p.n_packets;
@@ -86,7 +78,7 @@ inline void RowBlocks(const RowArgs& p, int j) {
     const float m_re = kMirror ? p.g_mirror_re[t] : 0.0f, m_im = kMirror ? p.g_mirror_im[t] : 0.0f;
     for (int b = 0; b < kBlocks; ++b) {
       Vf sn, cs;
-      SinCos2Pi(x * coef_a[b] + y * coef_b[b], sn, cs);
+      SinCosHalfTurns(x * coef_a[b] + y * coef_b[b], sn, cs);  // coefficients ×2: half-turns
       acc[b][0] += g_re * cs;
       acc[b][1] += g_im * cs;
       acc[b][2] += g_re * sn;
