@@ -10,7 +10,7 @@ start_epoch_s: 1624839912.0     # requester's host clock (Unix s) at simulation 
 duration_s: 0                   # simulated time in s; 0 = until the last trajectory ends + tail_s
 tail_s: 0.5                     # s simulated after the last trajectory ends (when duration_s is 0)
 
-radio:
+radio:                          # radio and exchange protocol (defaults in default.yaml)
   channel: 108                  # 5 GHz channel number, centre 5000 + 5·channel MHz (108 → 5.54 GHz), 1..196
   tx_power_dbm: 5.0             # transmit power in dBm (−30..30); sets rssi/agc, not the SNR
   snr_db: 20.0                  # SNR of every record in dB: mean signal power per subcarrier / noise (−20..80)
@@ -33,9 +33,9 @@ radio:
 room:                           # rectangular room whose walls reflect (image sources)
   enabled: true                 # false = free space (direct path only, walls below still attenuate)
   x_min_m: -5.0                 # room extent in m (world = motion-capture frame)
-  x_max_m: 5.0
-  y_min_m: -4.5
-  y_max_m: 4.5
+  x_max_m: 5.0                  # room extent in m
+  y_min_m: -4.5                 # room extent in m
+  y_max_m: 4.5                  # room extent in m
   floor_z_m: 0.0                # floor height in m
   ceiling_z_m: 3.0              # ceiling height in m (> floor_z_m)
   floor_and_ceiling_reflect: true   # include floor/ceiling images
@@ -60,24 +60,24 @@ robots:                         # REQUIRED: exactly one requester and at least o
         - {type: arc, radius_m: 0.32, sweep_deg: 180}  # circle arc, + = left turn (1.005 m of arc)
         - {type: wait, duration_s: 0.5}
   - name: tx2                   # neighbours are named tx<N>: their logs are csi_tx<N>_<run>.dat
-    role: neighbour
-    mac: "00:21:6A:3F:17:5A"
+    role: neighbour             # requester | neighbour
+    mac: "00:21:6A:3F:17:5A"    # six hex bytes, unique in the team
     clock_offset_s: -38.4       # unsynchronised, like the dataset (pairing is by packet id)
-    trajectory: {start_m: [-2.42, 2.65, 0.72]}
-  - name: tx3
-    role: neighbour
-    mac: "00:21:6A:30:D2:3C"
-    clock_offset_s: -56.3
-    trajectory: {start_m: [2.53, -2.65, 0.85]}
-  - name: tx4
-    role: neighbour
-    mac: "00:21:6A:B2:6E:FA"
-    clock_offset_s: -0.0004
-    trajectory: {start_m: [-3.73, -1.49, 0.35]}
+    trajectory: {start_m: [-2.42, 2.65, 0.72]}  # static antenna position [x, y, z], m
+  - name: tx3                   # neighbours are tx<N> (log file names)
+    role: neighbour             # requester | neighbour
+    mac: "00:21:6A:30:D2:3C"    # six hex bytes, unique in the team
+    clock_offset_s: -56.3       # host clock − simulation clock, s
+    trajectory: {start_m: [2.53, -2.65, 0.85]}  # static antenna position [x, y, z], m
+  - name: tx4                   # neighbours are tx<N> (log file names)
+    role: neighbour             # requester | neighbour
+    mac: "00:21:6A:B2:6E:FA"    # six hex bytes, unique in the team
+    clock_offset_s: -0.0004     # host clock − simulation clock, s
+    trajectory: {start_m: [-3.73, -1.49, 0.35]}  # static antenna position [x, y, z], m
 
 sensors:                        # pose sensors of the requester, written as the dataset's three CSVs
   mocap:                        # rx_trajectory_<run>_.csv: t, 0, x, y, z (world frame, ground truth)
-    enabled: true
+    enabled: true               # write this sensor's CSV
     rate_hz: 44.0               # samples per second
     period_jitter_ratio: 0.05   # each interval is period·(1 ± U(ratio)), 0..0.5
     noise_std_m: 0.0003         # white position noise in m
@@ -87,23 +87,23 @@ sensors:                        # pose sensors of the requester, written as the 
     antenna_offset_m: [0.0, 0.0, 0.0]  # antenna − sensor in m (dataset.json antenna_position_offset)
     start_delay_s: 0.0          # s after simulation start of the first sample
   t265:                         # t265_rx_trajectory_<run>_.csv (15 columns; own frame, axes = world's)
-    rate_hz: 100.0
-    noise_std_m: 0.001
-    drift_std_m_per_sqrt_m: 0.005
-    yaw_drift_std_deg_per_sqrt_m: 0.5
-    scale_error_ratio: 0.0
-    antenna_offset_m: [0.0, 0.0, 0.06]
+    rate_hz: 100.0              # samples per second
+    noise_std_m: 0.001          # white position noise, m
+    drift_std_m_per_sqrt_m: 0.005  # random-walk position error, m per √m travelled
+    yaw_drift_std_deg_per_sqrt_m: 0.5  # random-walk heading error, deg per √m travelled
+    scale_error_ratio: 0.0      # reported displacement = (1 + ratio)·true
+    antenna_offset_m: [0.0, 0.0, 0.06]  # antenna − sensor, m
     frame_origin_m: [0.0, 0.0, 0.0]    # where this frame puts the start pose, m
   odom:                         # odom_rx_trajectory_<run>_.csv (15 columns, z = 0; wheel odometry)
-    rate_hz: 13.0
-    noise_std_m: 0.0005
-    drift_std_m_per_sqrt_m: 0.01
-    yaw_drift_std_deg_per_sqrt_m: 1.0
-    scale_error_ratio: 0.02
-    antenna_offset_m: [-0.15, -0.07, 0.06]
-    frame_origin_m: [-0.9, -6.6, 0.0]
+    rate_hz: 13.0               # samples per second
+    noise_std_m: 0.0005         # white position noise, m
+    drift_std_m_per_sqrt_m: 0.01  # random-walk position error, m per √m travelled
+    yaw_drift_std_deg_per_sqrt_m: 1.0  # random-walk heading error, deg per √m travelled
+    scale_error_ratio: 0.02     # reported displacement = (1 + ratio)·true
+    antenna_offset_m: [-0.15, -0.07, 0.06]  # antenna − sensor, m
+    frame_origin_m: [-0.9, -6.6, 0.0]  # where this frame puts the start pose, m
 
-output:
+output:                         # where the run goes in the dataset layout
   set: LOS_Set_Sim              # Dataset/2D-Displacement_raw_data/<set>/ ("NLOS" in the name marks NLOS)
   location: sim_default_L1      # .../<set>/<location>/
   run: ""                       # run stamp YYYY-MM-DD_HHMMSS; "" = from start_epoch_s (UTC)

@@ -3,6 +3,8 @@
 #include <catch2/catch.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <regex>
 #include <set>
 
 #include "sim_support.hpp"
@@ -83,4 +85,20 @@ TEST_CASE("the NLOS scenario's walls block the direct paths of tx2 and tx3 only"
     blocked += crossings;
   }
   CHECK(blocked == 2);
+}
+
+TEST_CASE("every key of the shipped scenarios carries a comment") {
+  for (const char* name : {"default", "nlos_office", "drone_3d"}) {
+    std::ifstream in(kSource + "/config/scenarios/" + name + ".yaml");
+    REQUIRE(in);
+    std::string line;
+    int lineno = 0;
+    const std::regex key(R"(^\s*(- )?[a-z_0-9]+:)");
+    while (std::getline(in, line)) {
+      ++lineno;
+      if (!std::regex_search(line, key)) continue;
+      INFO(name << ".yaml:" << lineno << ": " << line);
+      CHECK(line.find('#') != std::string::npos);
+    }
+  }
 }
