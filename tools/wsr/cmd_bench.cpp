@@ -296,7 +296,7 @@ void RunBench(const BenchArgs& args) {
         }
         line["argmax_phi_deg"] = top.azimuth_deg;
         line["argmax_theta_deg"] = top.polar_deg;
-        line["rss_mb"] = PeakRssMb();
+        line["rss_mb"] = 0.0;  // set last: the peak includes the incremental run
         line["isa"] = isa_name;
         line["cpu_median_ms"] = Median(cpu_times);
         line["cpu_p10_ms"] = P10(cpu_times);
@@ -318,6 +318,7 @@ void RunBench(const BenchArgs& args) {
           line["incremental_p10_ms"] = P10(inc);
           if (!args.no_baseline) line["incremental_max_abs_diff_rel"] = inc_diff;
         }
+        line["rss_mb"] = PeakRssMb();
         std::printf("%s\n", line.dump().c_str());
         std::fflush(stdout);
         last_profile = std::move(fast);
