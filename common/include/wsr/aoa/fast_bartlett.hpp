@@ -9,8 +9,8 @@
 //  * phases in turns (range reduction is one rounding), a vectorized range-limited sin/cos with
 //    float-rounding accuracy, and threads over polar rows.
 // The kernel is chosen at run time: AVX-512F, AVX2+FMA or portable (SSE2/NEON); the environment
-// variable WSR_AOA_ISA=portable|avx2|avx512 forces one (for tests and CI). Memory is
-// O(grid + packets·channels).
+// variable WSR_AOA_ISA=portable|avx2|avx512 forces one (for tests and CI; a kernel this CPU cannot
+// run is ignored). Memory is O(grid + packets·channels). docs/performance.md has the figures.
 
 #include <complex>
 #include <memory>
@@ -27,10 +27,11 @@ namespace wsr {
 void FinishProfile(AoaProfile& profile, bool normalize_max);
 
 // True when the fast engine computes this request to float accuracy (largest absolute difference
-// of the normalized profile ≲ 1e-5): a non-empty grid, one value per packet in every channel, finite
-// inputs, and an aperture of at most kFastMaxApertureTurns wavelengths·2 (|x|+|y|+|z| about the
-// aperture centre, in turns of the two-way phase; 256 turns ≈ 6.9 m at 5.54 GHz).
-inline constexpr double kFastMaxApertureTurns = 256.0;
+// of the normalized profile ≲ 1e-5 of its maximum): a grid the direct sum can express, one value
+// per packet in every channel, finite inputs, and phases of at most kFastMaxApertureTurns turns
+// (κ/2π·(|x|+|y|+|z|) about the aperture centre; 128 turns ≈ 3.5 m at 5.54 GHz). Measured
+// on random apertures: 6e-7 for a 0.6 m box, 2e-6 for 2 m, 1e-5 for 4 m (past the limit).
+inline constexpr double kFastMaxApertureTurns = 128.0;
 bool FastEngineSupports(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
