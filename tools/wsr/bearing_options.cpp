@@ -30,9 +30,9 @@ double GetNumber(const YAML::Node& node, const std::string& path, const std::str
 }
 
 int GetInt(const YAML::Node& node, const std::string& path, const std::string& key, int lo, int hi) {
-  const double v = GetNumber(node, path, key, lo, hi);
+  const double v = GetNumber(node, path, key, -1e300, 1e300);
   if (v != std::floor(v)) Fail(path, key, "must be an integer");
-  return static_cast<int>(v);
+  return static_cast<int>(GetNumber(node, path, key, lo, hi));
 }
 
 std::string GetString(const YAML::Node& node, const std::string& path, const std::string& key) {

@@ -127,6 +127,7 @@ int RunAoa(const AoaArgs& a) {
     s.detail = est.detail;
     s.packets_forward = ap.packets_forward;
     s.packets_reverse = ap.packets_reverse;
+    s.packets_paired = ap.pairs;
     s.packets_used = ap.packets_used;
     const auto pos = positions.find(name);
     if (pos != positions.end()) {

@@ -28,6 +28,7 @@ nlohmann::json SampleToJson(const dataset::Sample& s) {
                       {"top_peaks", peaks},
                       {"packets_forward", s.packets_forward},
                       {"packets_reverse", s.packets_reverse},
+                      {"packets_paired", s.packets_paired},
                       {"packets_used", s.packets_used},
                       {"compute_ms", s.compute_ms}};
   if (s.status == BearingStatus::kOk) {

@@ -111,6 +111,7 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
     s.detail = est.detail;
     s.packets_forward = aperture.packets_forward;
     s.packets_reverse = aperture.packets_reverse;
+    s.packets_paired = aperture.pairs;
     s.packets_used = aperture.packets_used;
     if (est.status == BearingStatus::kOk) {
       s.estimated_azimuth_deg = est.azimuth_deg;

@@ -35,7 +35,7 @@ struct Sample {
   bool rejected = true;
   int peaks_above_threshold = 0;
   std::vector<ProfilePeak> top_peaks;
-  std::size_t packets_forward = 0, packets_reverse = 0, packets_used = 0;
+  std::size_t packets_forward = 0, packets_reverse = 0, packets_paired = 0, packets_used = 0;
   double compute_ms = 0.0;
   Eigen::Vector3d neighbour_position_m{0, 0, 0};
   Eigen::Vector3d rx_start_position_m{0, 0, 0};       // mocap, start of motion

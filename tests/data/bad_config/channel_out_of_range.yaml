@@ -1,0 +1,2 @@
+bearing:
+  channel: 0

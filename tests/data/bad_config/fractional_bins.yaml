@@ -1,0 +1,2 @@
+bearing:
+  azimuth_bins: 3.5

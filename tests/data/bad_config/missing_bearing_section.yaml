@@ -1,0 +1,2 @@
+offline:
+  channel: 108

@@ -1,0 +1,2 @@
+bearing:
+  min_packets: many

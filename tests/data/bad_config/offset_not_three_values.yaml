@@ -1,0 +1,2 @@
+bearing:
+  antenna_offset_m: [0, 1]

@@ -1,0 +1,3 @@
+bearing:
+  peaks:
+    min_relative_magnitude: 1.5

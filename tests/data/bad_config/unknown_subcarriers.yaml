@@ -1,0 +1,2 @@
+bearing:
+  subcarriers: half
