@@ -147,6 +147,11 @@ RunResult RunTeam(const RunOptions& o) {
     r.summary[robot.name] = nlohmann::json::parse(in);
     r.dat_bytes[robot.name] = ReadAll(r.dir + "/csi_" + robot.name + ".dat");
     r.dat[robot.name] = wsr::ParseDat(r.dat_bytes[robot.name].data(), r.dat_bytes[robot.name].size());
+    const auto& air = r.summary[robot.name]["air"];
+    std::printf("  robot %s: %zu records, %llu frames received, %llu dropped by a full socket buffer\n",
+                robot.name.c_str(), r.dat[robot.name].records.size(),
+                static_cast<unsigned long long>(air["frames_delivered"].get<uint64_t>()),
+                static_cast<unsigned long long>(air.value("socket_drops", uint64_t{0})));
   }
   return r;
 }

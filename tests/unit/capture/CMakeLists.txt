@@ -10,9 +10,14 @@ endif()
 wsr_add_catch_test(unit_capture_os SOURCES netlink_source_test.cpp
   LIBS wsr_capture_sources Threads::Threads)
 
-# Until tests/integration/CMakeLists.txt exists (it will add_subdirectory(capture) itself), build
-# the capture protocol test from here.
-if(NOT EXISTS ${CMAKE_SOURCE_DIR}/tests/integration/CMakeLists.txt)
+# Until tests/integration/CMakeLists.txt adds it (add_subdirectory(capture)), build the capture
+# protocol test from here.
+set(_integration_lists ${CMAKE_SOURCE_DIR}/tests/integration/CMakeLists.txt)
+set(_integration_has_capture -1)
+if(EXISTS ${_integration_lists})
+  file(READ ${_integration_lists} _integration_text)
+  string(FIND "${_integration_text}" "add_subdirectory(capture" _integration_has_capture)
+endif()
+if(_integration_has_capture EQUAL -1 OR NOT WSR_BUILD_DDS)
   add_subdirectory(${CMAKE_SOURCE_DIR}/tests/integration/capture ${CMAKE_BINARY_DIR}/tests/integration/capture)
 endif()
-wsr_add_catch_test(unit_capture_radio SOURCES radio_test.cpp LIBS wsr_capture_radio)

@@ -12,6 +12,7 @@ SchedulerConfig RequesterRunner::Checked(SchedulerConfig config, uint32_t own_ac
   if (!rep.ok()) {
     std::string msg = "requester: neighbour table refused:";
     for (const auto& e : rep.errors) msg += "\n  " + e;
+    for (const auto& w : rep.warnings) msg += "\n  (warning) " + w;
     throw CaptureSetupError(msg);
   }
   return config;

@@ -48,8 +48,14 @@ UdpLoopbackRadio::UdpLoopbackRadio(LoopbackAirConfig config, std::unique_ptr<Air
   if (config_.self >= config_.robots.size()) throw CaptureSetupError("loopback air: self index out of range");
   fd_ = ::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC | SOCK_NONBLOCK, 0);
   if (fd_ < 0) throw CaptureSetupError(std::string("loopback air: socket: ") + std::strerror(errno));
-  int size = 4 << 20;
-  ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof(size));
+  // A process descheduled for 100 ms on a loaded machine must not lose the air: ask for 8 MiB
+  // (SO_RCVBUFFORCE passes rmem_max when permitted), and count what the kernel still drops.
+  int size = 8 << 20;
+  if (::setsockopt(fd_, SOL_SOCKET, SO_RCVBUFFORCE, &size, sizeof(size)) != 0) {
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &size, sizeof(size));
+  }
+  int one = 1;
+  ::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof(one));
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -107,9 +113,27 @@ bool UdpLoopbackRadio::Inject(const std::vector<uint8_t>& frame_with_fcs) {
 
 void UdpLoopbackRadio::DrainSocket(int64_t now_ns) {
   uint8_t buf[4096];
+  alignas(cmsghdr) uint8_t control[CMSG_SPACE(sizeof(uint32_t))];
   for (;;) {
-    const ssize_t n = ::recv(fd_, buf, sizeof(buf), 0);
+    iovec iov{buf, sizeof(buf)};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    const ssize_t n = ::recvmsg(fd_, &msg, 0);
     if (n < 0) return;  // EAGAIN (or an error: nothing more to read now)
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
+        uint32_t dropped = 0;  // cumulative drops of this socket
+        std::memcpy(&dropped, CMSG_DATA(c), sizeof(dropped));
+        if (dropped > socket_drops_) {
+          source_stats_.overruns += dropped - socket_drops_;
+          air_.socket_drops += dropped - socket_drops_;
+          socket_drops_ = dropped;
+        }
+      }
+    }
     ++air_.datagrams_received;
     uint16_t sender = 0;
     int64_t air_ns = 0;

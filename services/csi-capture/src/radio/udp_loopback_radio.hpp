@@ -57,6 +57,7 @@ struct LoopbackAirStats {
   uint64_t foreign_sent = 0;
   uint64_t csi_emitted = 0;
   uint64_t fcs_bad = 0;
+  uint64_t socket_drops = 0;         // datagrams the kernel dropped: our receive buffer was full
 };
 
 class UdpLoopbackRadio : public CsiSource, public FrameSink {
@@ -112,6 +113,7 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   uint16_t bfee_count_ = 0;
   int64_t next_foreign_ns_ = 0;
   uint64_t foreign_count_ = 0;
+  uint32_t socket_drops_ = 0;
   LoopbackAirStats air_;
   SourceStats source_stats_;
 };
