@@ -1,6 +1,8 @@
 // The live interface: Step(t) in any slicing yields exactly the offline run, never ahead of t.
 #include <catch2/catch.hpp>
 
+#include <memory>
+
 #include "sim_support.hpp"
 
 using namespace wsr;
@@ -55,4 +57,25 @@ TEST_CASE("host clocks: the requester's records and poses share its clock; neigh
     CHECK(team.SimTimeOfRequesterHostS(p.sample.t_s) == Approx(p.sim_time_s).margin(1e-9));
   }
   CHECK(team.HostTimeS(1, 1.0) - team.HostTimeS(0, 1.0) == Approx(-38.4 + 50e-6).margin(1e-9));
+}
+
+TEST_CASE("a team moved mid-run continues exactly where it was") {
+  sim::Scenario s = sim::DefaultScenario();
+  s.duration_s = 2.5;
+  const auto offline = simtest::RunScenario(s);
+  auto first = std::make_unique<sim::SimulatedTeam>(s);
+  sim::StepOutput a = first->Step(1.7);
+  sim::SimulatedTeam moved = std::move(*first);
+  first.reset();  // the moved-from object's storage is gone: nothing may point into it
+  sim::StepOutput b = moved.RunToEnd();
+  a.records.insert(a.records.end(), b.records.begin(), b.records.end());
+  a.poses.insert(a.poses.end(), b.poses.begin(), b.poses.end());
+  REQUIRE(a.records.size() == offline.out.records.size());
+  for (std::size_t i = 0; i < a.records.size(); ++i) {
+    REQUIRE(EncodeDatRecord(a.records[i].record) == EncodeDatRecord(offline.out.records[i].record));
+  }
+  REQUIRE(a.poses.size() == offline.out.poses.size());
+  for (std::size_t i = 0; i < a.poses.size(); ++i) {
+    CHECK(a.poses[i].sample.position_m == offline.out.poses[i].sample.position_m);
+  }
 }

@@ -55,11 +55,20 @@ SimulatedTeam::SimulatedTeam(const Scenario& scenario)
   const PoseSensor kinds[3] = {PoseSensor::kMocap, PoseSensor::kT265, PoseSensor::kOdom};
   for (int i = 0; i < 3; ++i) {
     if (!specs[i]->enabled) continue;
-    SensorState s{kinds[i], specs[i], Rng(scenario_.seed, 10 + static_cast<uint64_t>(i))};
+    SensorState s{kinds[i], Rng(scenario_.seed, 10 + static_cast<uint64_t>(i))};
     s.next_t_s = specs[i]->start_delay_s;
     sensors_.push_back(s);
   }
   next_request_t_s_ = std::max(0.0, packet_rng_.Uniform(-1.0, 1.0) * scenario_.radio.request_jitter_ms * 1e-3);
+}
+
+const PoseSensorSpec& SimulatedTeam::SpecOf(PoseSensor kind) const {
+  switch (kind) {
+    case PoseSensor::kMocap: return scenario_.sensors.mocap;
+    case PoseSensor::kT265: return scenario_.sensors.t265;
+    case PoseSensor::kOdom: return scenario_.sensors.odom;
+  }
+  return scenario_.sensors.mocap;
 }
 
 double SimulatedTeam::HostTimeS(std::size_t robot, double sim_t_s) const {
@@ -149,7 +158,7 @@ void SimulatedTeam::GenerateRequest(std::vector<LoggedRecord>* out) {
 }
 
 void SimulatedTeam::SamplePose(SensorState* s, double t_s, std::vector<PoseOutput>* out) {
-  const PoseSensorSpec& spec = *s->spec;
+  const PoseSensorSpec& spec = SpecOf(s->kind);
   const MotionState truth = paths_[requester_].At(t_s);
   const double psi0 = paths_[requester_].At(0.0).heading_rad;
   const double frame_yaw = 0.0;  // sensor frames share the world's axes (documented)
@@ -203,8 +212,8 @@ StepOutput SimulatedTeam::Step(double t_s) {
   for (SensorState& s : sensors_) {
     while (s.next_t_s <= until) {
       SamplePose(&s, s.next_t_s, &out.poses);
-      const double period = 1.0 / s.spec->rate_hz;
-      s.next_t_s += period * (1.0 + s.rng.Uniform(-1.0, 1.0) * s.spec->period_jitter_ratio);
+      const PoseSensorSpec& spec = SpecOf(s.kind);
+      s.next_t_s += (1.0 / spec.rate_hz) * (1.0 + s.rng.Uniform(-1.0, 1.0) * spec.period_jitter_ratio);
     }
   }
   std::stable_sort(out.poses.begin(), out.poses.end(),

@@ -90,7 +90,6 @@ class SimulatedTeam {
  private:
   struct SensorState {
     PoseSensor kind;
-    const PoseSensorSpec* spec = nullptr;
     Rng rng;
     double next_t_s = 0.0;
     bool started = false;
@@ -104,6 +103,8 @@ class SimulatedTeam {
   LoggedRecord MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s,
                           double t_rx_s, double phase_rad, uint32_t id);
   void SamplePose(SensorState* s, double t_s, std::vector<PoseOutput>* out);
+  // By kind, not by pointer, so that a moved or copied team stays valid.
+  const PoseSensorSpec& SpecOf(PoseSensor kind) const;
 
   Scenario scenario_;
   ChannelModel channel_;
