@@ -7,7 +7,8 @@ bearing:
   # planar-free-scale (ground robots: 3D steering over a polar window, which absorbs odometry
   # scale error), planar (exact planar steering), spatial (3D motion: full sphere, elevation).
   method: planar-free-scale
-  # centre (one interpolated value per packet) or all (30 subcarriers, delay slope removed, summed).
+  # all (30 subcarriers, each packet's delay slope removed, profiles summed), centre (one
+  # interpolated value per packet) or all-raw (30 raw subcarrier products at their true frequencies).
   subcarriers: all
   # Profile grid: azimuth bins over 360° (half-open from −180°) and polar bins over 0..180°.
   azimuth_bins: 360

@@ -190,3 +190,56 @@ TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular
     }
   }
 }
+
+TEST_CASE("Stock-format logs without ids pair by timestamp, all three subcarrier modes work") {
+  // The same plane wave as above, as stock records on synchronized clocks (300 µs apart).
+  const double az_true_deg = -120.0;
+  const Eigen::Vector3d u(std::cos(wsr::DegToRad(az_true_deg)), std::sin(wsr::DegToRad(az_true_deg)), 0);
+  std::vector<wsr::PoseSample> traj;
+  for (int i = 0; i <= 400; ++i) {
+    wsr::PoseSample p;
+    p.t_s = 100.0 + i * 0.02;
+    const double a = wsr::kPi * std::clamp((i * 0.02 - 0.5) / 7.0, 0.0, 1.0);
+    p.position_m = Eigen::Vector3d(0.3 * std::cos(a) - 0.3, 0.3 * std::sin(a), 0);
+    traj.push_back(p);
+  }
+  std::vector<wsr::CsiRecord> forward, reverse;
+  for (int n = 0; n < 300; ++n) {
+    const double t = 100.6 + n * 0.0225;
+    std::size_t hint = 0;
+    const Eigen::Vector3d pos = *wsr::InterpolatePosition(traj, t, &hint) - traj.front().position_m;
+    wsr::CsiRecord f, r;
+    f.format = r.format = wsr::RecordFormat::kStock;
+    f.nrx = r.nrx = 1;
+    f.ntx = r.ntx = 1;
+    f.iq.resize(60);
+    r.iq.resize(60);
+    const double psi = 0.7 * n;  // per-packet oscillator phase, opposite in the two directions
+    for (int s = 0; s < 30; ++s) {
+      const double k = wsr::TwoWayWavenumberRadPerM(wsr::ChannelCentreHz(108) + wsr::SubcarrierOffsetHz(s));
+      // Each direction carries half the two-way phase: F·R = e^{+jκ d·û}.
+      const auto fv = 60.0 * std::polar(1.0, 0.5 * k * pos.dot(u) + psi);
+      const auto rv = 60.0 * std::polar(1.0, 0.5 * k * pos.dot(u) - psi);
+      f.iq[2 * s] = static_cast<int8_t>(std::lround(fv.real()));
+      f.iq[2 * s + 1] = static_cast<int8_t>(std::lround(fv.imag()));
+      r.iq[2 * s] = static_cast<int8_t>(std::lround(rv.real()));
+      r.iq[2 * s + 1] = static_cast<int8_t>(std::lround(rv.imag()));
+    }
+    const double tr = t - 0.0003;
+    f.host_time_sec = static_cast<uint32_t>(t);
+    f.host_time_usec = static_cast<uint32_t>(std::lround((t - std::floor(t)) * 1e6));
+    r.host_time_sec = static_cast<uint32_t>(tr);
+    r.host_time_usec = static_cast<uint32_t>(std::lround((tr - std::floor(tr)) * 1e6));
+    forward.push_back(f);
+    reverse.push_back(r);
+  }
+  for (auto mode : {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved, wsr::SubcarrierMode::kAllTrueFrequency}) {
+    wsr::BearingConfig config;
+    config.subcarriers = mode;
+    const auto aperture = wsr::BuildLinkAperture(forward, reverse, traj, config);
+    REQUIRE(aperture.status == wsr::BearingStatus::kOk);
+    CHECK(aperture.pairs == 300);
+    const auto est = wsr::EstimateBearing(aperture, config);
+    CHECK(std::abs(wsr::WrapDeg180(est.azimuth_deg - az_true_deg)) <= 1.0);
+  }
+}

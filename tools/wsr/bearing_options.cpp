@@ -53,7 +53,8 @@ SteeringMethod ParseMethod(const std::string& s, const std::string& where) {
 SubcarrierMode ParseSubcarriers(const std::string& s, const std::string& where) {
   if (s == "centre" || s == "center") return SubcarrierMode::kCentre;
   if (s == "all") return SubcarrierMode::kAllSlopeRemoved;
-  throw InputError(where + ": unknown subcarrier mode '" + s + "' (centre, all)");
+  if (s == "all-raw") return SubcarrierMode::kAllTrueFrequency;
+  throw InputError(where + ": unknown subcarrier mode '" + s + "' (centre, all, all-raw)");
 }
 
 void ApplyYaml(const std::string& path, OfflineConfig& cfg) {
@@ -147,8 +148,9 @@ void AddBearingFlags(CLI::App* cmd, BearingFlags& f) {
       ->check(CLI::IsMember({"2d", "3d"}));
   cmd->add_option("--method", f.method, "steering for 2d: planar-free-scale (default) or planar")
       ->check(CLI::IsMember({"planar-free-scale", "planar", "spatial"}));
-  cmd->add_option("--subcarriers", f.subcarriers, "centre (one value per packet, default) or all (30, delay slope removed)")
-      ->check(CLI::IsMember({"centre", "center", "all"}));
+  cmd->add_option("--subcarriers", f.subcarriers,
+                  "all (30, delay slope removed; default), centre (one value per packet), all-raw (30 at their true frequencies)")
+      ->check(CLI::IsMember({"centre", "center", "all", "all-raw"}));
   cmd->add_option("--config", f.config_path, "YAML with a 'bearing' section (see config/offline.yaml)");
   cmd->add_option("--threshold", f.threshold, "profile-variance rejection threshold τ (default 0.9)");
   cmd->add_option("--channel", f.channel, "5 GHz channel number (default: from the data, else 108)");

@@ -408,8 +408,20 @@ std::vector<std::string> AvailableFastIsas() {
 
 std::string ActiveFastIsa() { return AutoKernels()->name; }
 
+// WSR_AOA_ISA=direct turns the fast engine off: ComputeProfile then uses the direct sum everywhere
+// (to compare results, or as an operational escape hatch).
+namespace {
+bool FastEngineDisabled() {
+  static const bool disabled = [] {
+    const char* env = std::getenv("WSR_AOA_ISA");
+    return env != nullptr && std::string(env) == "direct";
+  }();
+  return disabled;
+}
+}  // namespace
+
 bool FastEngineSupports(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options) {
-  if (!GridUsable(grid, options)) return false;
+  if (FastEngineDisabled() || !GridUsable(grid, options)) return false;
   const std::size_t n = data.displacement_m.size();
   if (n > (1u << 28)) return false;
   double max_kappa = 0.0;

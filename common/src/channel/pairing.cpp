@@ -180,10 +180,26 @@ PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward,
   return result;
 }
 
+namespace {
+
+// Reported chain that carries physical antenna 'antenna' (permutation applied when valid).
+int ChainOf(const CsiRecord& r, int antenna) {
+  if (r.nrx > 1 && r.PermutationValid()) {
+    const auto perm = r.Permutation();
+    for (int c = 0; c < r.nrx; ++c) {
+      if (perm[c] - 1 == antenna) return c;
+    }
+  }
+  return std::min<int>(antenna, r.nrx - 1);
+}
+
+}  // namespace
+
 std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse,
                                                     int antenna) {
   std::array<std::complex<double>, 30> p{};
-  for (int s = 0; s < 30; ++s) p[s] = forward.AtAntenna(s, antenna, 0) * reverse.AtAntenna(s, antenna, 0);
+  const int cf = ChainOf(forward, antenna), cr = ChainOf(reverse, antenna);
+  for (int s = 0; s < 30; ++s) p[s] = forward.Raw(s, cf, 0) * reverse.Raw(s, cr, 0);
   return p;
 }
 

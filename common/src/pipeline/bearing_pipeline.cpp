@@ -60,12 +60,17 @@ LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std:
     out.detail = "no CSI from the moving robot in the neighbour's log";
     return out;
   }
-  const PairingResult pairing = PairByPacketId(forward, reverse);
+  // Stock-format records carry no packet id: fall back to timestamps (needs synchronized clocks).
+  auto has_ids = [](const std::vector<CsiRecord>& v) {
+    return std::any_of(v.begin(), v.end(), [](const CsiRecord& r) { return r.format == RecordFormat::kWsr; });
+  };
+  const bool by_id = has_ids(forward) && has_ids(reverse);
+  const PairingResult pairing = by_id ? PairByPacketId(forward, reverse) : PairByTimestamp(forward, reverse);
   if (pairing.pairs.empty()) {
     out.pairing = pairing.stats;
     out.status = BearingStatus::kNoPairs;
     out.detail = std::to_string(forward.size()) + " forward and " + std::to_string(reverse.size()) +
-                 " reverse records share no packet id";
+                 (by_id ? " reverse records share no packet id" : " reverse stock records pair by no timestamp");
     return out;
   }
   std::vector<PairedPacket> packets;
@@ -150,10 +155,17 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
   }
 
   const double fc = ChannelCentreHz(config.channel);
-  const bool all_subcarriers = !config.compat && config.subcarriers == SubcarrierMode::kAllSlopeRemoved;
+  const SubcarrierMode mode = config.compat ? SubcarrierMode::kCentre : config.subcarriers;
+  const bool all_subcarriers = mode != SubcarrierMode::kCentre;
   out.data.channels.assign(all_subcarriers ? 30 : 1, SubcarrierChannel{});
   const double kappa = TwoWayWavenumberRadPerM(config.compat ? fc + kCompatFrequencyShiftHz : fc);
-  for (SubcarrierChannel& c : out.data.channels) c.wavenumber_rad_per_m = kappa;
+  for (int s = 0; s < static_cast<int>(out.data.channels.size()); ++s) {
+    // After the slope is removed every subcarrier carries the carrier phase; raw products keep their own.
+    out.data.channels[s].wavenumber_rad_per_m =
+        mode == SubcarrierMode::kAllTrueFrequency ? TwoWayWavenumberRadPerM(fc + SubcarrierOffsetHz(s)) : kappa;
+    out.data.channels[s].values.reserve(selected.size());
+  }
+  out.data.displacement_m.reserve(selected.size());
   std::size_t hint = 0;
   for (std::size_t idx : selected) {
     const PairedPacket& p = packets[idx];
@@ -161,9 +173,11 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
     if (!pos) continue;  // cannot happen inside the window; kept defensive
     out.data.displacement_m.push_back(*pos - out.start_position_m);
     out.packet_times_s.push_back(p.t_s);
-    if (all_subcarriers) {
+    if (mode == SubcarrierMode::kAllSlopeRemoved) {
       const auto flat = RemoveDelaySlope(p.product);
       for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(flat[s]);
+    } else if (mode == SubcarrierMode::kAllTrueFrequency) {
+      for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(p.product[s]);
     } else {
       out.data.channels[0].values.push_back(
           CentreValue(p.product, config.compat ? CentreValueRule::kCompat : CentreValueRule::kFix));

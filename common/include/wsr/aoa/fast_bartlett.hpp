@@ -10,7 +10,8 @@
 //    float-rounding accuracy, and threads over polar rows.
 // The kernel is chosen at run time: AVX-512F, AVX2+FMA or portable (SSE2/NEON); the environment
 // variable WSR_AOA_ISA=portable|avx2|avx512 forces one (for tests and CI; a kernel this CPU cannot
-// run is ignored). Memory is O(grid + packets·channels). docs/performance.md has the figures.
+// run is ignored; WSR_AOA_ISA=direct makes FastEngineSupports false, so that ComputeProfile uses
+// the direct sum). Memory is O(grid + packets·channels). docs/performance.md has the figures.
 
 #include <complex>
 #include <memory>

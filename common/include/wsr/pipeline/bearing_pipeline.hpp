@@ -29,8 +29,9 @@ enum class SteeringMethod {
 const char* ToString(SteeringMethod m);
 
 enum class SubcarrierMode {
-  kCentre,       // one interpolated centre value per packet
+  kCentre,           // one interpolated centre value per packet
   kAllSlopeRemoved,  // 30 subcarriers with the per-packet delay slope removed, profiles summed
+  kAllTrueFrequency, // 30 raw subcarrier products, each steered at its true frequency, summed
 };
 
 struct BearingConfig {
@@ -61,7 +62,7 @@ enum class BearingStatus {
   kOk,
   kNoForwardPackets,   // no record from the neighbour in my log
   kNoReversePackets,   // no record from me in the neighbour's log
-  kNoPairs,            // records on both sides but no common packet id
+  kNoPairs,            // records on both sides but no common packet id (or timestamp, for stock logs)
   kTooFewPackets,      // pairs, but fewer than min_packets inside the motion window
   kNoMotion,           // the trajectory never leaves its start position
   kTrajectoryGap,      // the trajectory does not cover the packets' time span
@@ -82,8 +83,9 @@ struct LinkAperture {
   PairingStats pairing;
 };
 
-// Pairs forward/reverse (records already filtered to this link), selects the pairs inside the
-// trajectory's motion window, interpolates displacement and forms channel values.
+// Pairs forward/reverse (records already filtered to this link) by packet id — or by timestamp when
+// either side is a stock-format log without ids (synchronized clocks assumed) — selects the pairs
+// inside the trajectory's motion window, interpolates displacement and forms channel values.
 LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward,
                                const std::vector<CsiRecord>& reverse,
                                const std::vector<PoseSample>& trajectory,
