@@ -14,5 +14,5 @@ apt-get install -y -qq --no-install-recommends \
   libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2 libcli11-dev nlohmann-json3-dev \
   libsystemd-dev libpng-dev \
   cyclonedds-dev cyclonedds-tools \
-  iproute2 python3 >/dev/null
+  iproute2 python3 systemd docker-compose >/dev/null
 echo "install-deps: done"
