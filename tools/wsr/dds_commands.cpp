@@ -399,6 +399,11 @@ struct DemoArgs {
   double timeout_s = 120.0;
   bool json = false;
   bool keep = false;
+  // Fault injection (tests and demonstrations): SIGKILL the first moving robot's aoa-engine this long
+  // after the replay started and start a new one; SIGKILL one robot's csi-capture for good.
+  double restart_engine_after_s = -1.0;
+  std::string stop_csi_robot;
+  double stop_csi_after_s = 1.0;
 };
 
 struct DemoRobot {
@@ -569,7 +574,7 @@ void RunDemo(DemoArgs a) {
         << "\n    rate_hz: 2\n";
     }
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
-    o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n";
+    o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";
     o << "localizer:\n  neighbour_positions: config\n";
     return path;
   };
@@ -653,8 +658,38 @@ void RunDemo(DemoArgs a) {
     std::map<std::string, wsr::msg::Localization> located;
     std::optional<Clock::time_point> all_answered;
     const auto replay_start = Clock::now();
+    bool engine_restarted = false, csi_stopped = false;
+    auto kill_child = [&](const std::string& name) {
+      for (auto& c : children) {
+        if (c.name == name && c.pid > 0) {
+          ::kill(c.pid, SIGKILL);
+          int st = 0;
+          ::waitpid(c.pid, &st, 0);
+          c.pid = -1;
+          c.exit_code = 0;  // killed on purpose
+          return true;
+        }
+      }
+      return false;
+    };
     while (Seconds(Clock::now() - replay_start) < std::min(timeout_s, a.timeout_s) + 5.0) {
       notifier.Wait(std::chrono::milliseconds(50));
+      const double t_replay = Seconds(Clock::now() - replay_start);
+      if (a.restart_engine_after_s >= 0 && !engine_restarted && t_replay >= a.restart_engine_after_s) {
+        engine_restarted = true;
+        const DemoRobot& r = team.front();
+        if (kill_child(r.name + "/aoa-engine")) {
+          say("fault: killed " + r.name + "/aoa-engine at " + std::to_string(t_replay) + " s; restarting it");
+          std::this_thread::sleep_for(std::chrono::milliseconds(300));
+          launch(r, "aoa-engine", a.work_dir + "/" + r.name + ".yaml");
+        }
+      }
+      if (!a.stop_csi_robot.empty() && !csi_stopped && t_replay >= a.stop_csi_after_s) {
+        csi_stopped = true;
+        if (kill_child(a.stop_csi_robot + "/csi-capture")) {
+          say("fault: killed " + a.stop_csi_robot + "/csi-capture at " + std::to_string(t_replay) + " s");
+        }
+      }
       statuses->queue().TakeAll();
       for (auto& [b, rx_ns] : bearings->queue().TakeAll()) {
         if (b.requester() != Requester() || !request_robot.count(b.request_id())) continue;
@@ -667,8 +702,11 @@ void RunDemo(DemoArgs a) {
       }
       const bool done = std::all_of(answers.begin(), answers.end(), [](const auto& kv) { return kv.second.has_value(); });
       if (done && !all_answered) all_answered = Clock::now();
-      // Give the localizer a moment after the last bearing.
-      if (all_answered && (Seconds(Clock::now() - *all_answered) > 1.5 || located.count("rx"))) break;
+      // The localizer solves after each accepted bearing: wait for the one that used all of them.
+      int accepted = 0;
+      for (const auto& [k, v] : answers) accepted += v && v->first.status() == 0 && v->first.accepted();
+      const bool located_all = located.count("rx") && located["rx"].ok() && located["rx"].rays_used() >= accepted;
+      if (all_answered && (Seconds(Clock::now() - *all_answered) > 2.0 || located_all)) break;
     }
 
     // Results.
@@ -819,6 +857,10 @@ void RegisterDdsCommands(CLI::App& app) {
     cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
     cmd->add_flag("--keep", args->keep, "Keep the work directory");
     cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
+    cmd->add_option("--fault-restart-engine-after", args->restart_engine_after_s,
+                    "Fault injection: kill and restart the moving robot's aoa-engine after S s of replay");
+    cmd->add_option("--fault-stop-csi", args->stop_csi_robot, "Fault injection: kill this robot's csi-capture");
+    cmd->add_option("--fault-stop-csi-after", args->stop_csi_after_s, "... after S s of replay (default 1)");
     AddDdsFlags(cmd, args->dds);
     cmd->callback([args] { RunDemo(*args); });
   }

@@ -70,9 +70,8 @@ int CsiCaptureApp::Run() {
       auto message = source_->Next(std::chrono::milliseconds(50));
       if (message) Publish(std::move(*message));
       if (source_->AtEnd()) {
-        // FINISHED is announced after the frames are acknowledged, so that a reader that sees it has
-        // (normally) received every frame and can trust the 'published' count.
-        writer_->WaitForAcks(std::chrono::milliseconds(500));
+        // FINISHED carries the 'published' count: a reader closes its window once it has that many
+        // frames, so no acknowledgement round trip is needed here (it would add a heartbeat period).
         finished = true;
         context_.logger->info("source finished: {} frames published, {} dropped, {} non-CSI",
                               status_->counters().published.load(), status_->counters().dropped.load(), non_csi_);

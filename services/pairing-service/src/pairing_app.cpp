@@ -30,11 +30,6 @@ void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::Cs
   auto& counters = status_->counters();
   ++counters.received;
   const bool own = stream_robot == context_.robot.name;
-  if (own) {
-    assembler_.CountOwnMessage();
-  } else {
-    assembler_.CountNeighbourMessage(stream_robot);
-  }
   if (frame.robot() != stream_robot) {
     ++counters.rejected;
     if (logged_drops_++ < 20) {
@@ -50,9 +45,13 @@ void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::Cs
     }
     return;
   }
+  // Only frames that csi-capture could have published count towards its end-of-stream total, so that
+  // a burst of garbage from another writer cannot close a window early.
   if (own) {
+    assembler_.CountOwnMessage();
     assembler_.AddOwnFrame(*decoded.record, rx_ns);
   } else {
+    assembler_.CountNeighbourMessage(stream_robot);
     assembler_.AddNeighbourFrame(stream_robot, *decoded.record, rx_ns);
   }
 }
@@ -64,7 +63,6 @@ void PairingApp::Drain() {
   }
   for (auto& [msg, rx_ns] : poses_->queue().TakeAll()) {
     ++status_->counters().received;
-    assembler_.CountPoseMessage();
     std::string error;
     const auto pose = dds::FromPoseMsg(msg, &error);
     if (!pose) {
@@ -72,6 +70,7 @@ void PairingApp::Drain() {
       if (logged_drops_++ < 20) context_.logger->warn("malformed pose dropped: {}", error);
       continue;
     }
+    assembler_.CountPoseMessage();
     assembler_.AddPose(*pose, rx_ns);
   }
   for (auto& [s, rx_ns] : statuses_->queue().TakeAll()) {
@@ -96,8 +95,9 @@ int PairingApp::Run() {
       } else {
         ++status_->counters().errors;
       }
-      context_.logger->info("window {} {}->{}: {} forward, {} reverse, {} pairs{}{}", w.window_id, w.robot, w.neighbour,
-                            w.packets_forward, w.packets_reverse, w.packets.size(),
+      context_.logger->info("window {} {}->{}: {} forward, {} reverse, {} pairs, published {:.1f} ms after its last packet ({}){}{}",
+                            w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
+                            (dds::WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
                             w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
     }
     const AssemblerStats& st = assembler_.stats();

@@ -81,17 +81,24 @@ void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
   ++stats_.poses;
 }
 
-bool WindowAssembler::ShouldClose(int64_t now_ns) const {
+bool WindowAssembler::ShouldClose(int64_t now_ns) {
   if (own_frames_.empty() && poses_.empty()) return false;
   // A finite source announced its end and every frame it published has arrived.
   if (!ends_consumed_ && own_csi_end_.finished && pose_end_.finished && own_messages_ >= own_csi_end_.published &&
       pose_messages_ >= pose_end_.published) {
+    close_reason_ = "end of stream";
     return true;
   }
-  if (config_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= config_.settle_s) return true;
+  if (config_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= config_.settle_s) {
+    close_reason_ = "settled";
+    return true;
+  }
   if (config_.idle_close_s > 0.0) {
     const int64_t last = std::max(last_own_rx_ns_, last_pose_rx_ns_);
-    if (SecondsBetween(now_ns, last) >= config_.idle_close_s) return true;
+    if (SecondsBetween(now_ns, last) >= config_.idle_close_s) {
+      close_reason_ = "idle";
+      return true;
+    }
   }
   return false;
 }
@@ -120,24 +127,32 @@ void WindowAssembler::Close(int64_t now_ns) {
   closed_.push_back(std::move(w));
 }
 
-bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) const {
+bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) {
   const auto end = neighbour_end_.find(link.neighbour);
   const auto count = neighbour_messages_.find(link.neighbour);
   if (end != neighbour_end_.end() && end->second.finished &&
       (count == neighbour_messages_.end() ? 0 : count->second) >= end->second.published) {
+    close_reason_ = "neighbour finished";
     return true;
   }
   const auto rev = reverse_.find(link.neighbour);
   if (rev != reverse_.end()) {
     for (auto it = rev->second.rbegin(); it != rev->second.rend(); ++it) {
-      if (it->record.packet_id >= link.max_forward_id) return true;
+      if (it->record.packet_id >= link.max_forward_id) {
+        close_reason_ = "reverse caught up";
+        return true;
+      }
     }
   }
   const auto last = last_neighbour_rx_ns_.find(link.neighbour);
   if (last == last_neighbour_rx_ns_.end() || SecondsBetween(now_ns, last->second) >= config_.idle_close_s) {
     // Silent neighbour: waiting longer only helps if it is merely late.
-    if (SecondsBetween(now_ns, closed_ns) >= std::min(config_.reverse_wait_s, config_.idle_close_s)) return true;
+    if (SecondsBetween(now_ns, closed_ns) >= std::min(config_.reverse_wait_s, config_.idle_close_s)) {
+      close_reason_ = "neighbour silent";
+      return true;
+    }
   }
+  close_reason_ = "reverse wait expired";
   return SecondsBetween(now_ns, closed_ns) >= config_.reverse_wait_s;
 }
 

@@ -52,7 +52,7 @@ class WindowAssembler {
  public:
   WindowAssembler(PairingConfig config, service::RobotConfig robot);
 
-  // Every frame received on a stream counts towards that stream's end-of-stream total, valid or not.
+  // Valid frames/poses received per stream, compared with the source's end-of-stream total.
   void CountOwnMessage() { ++own_messages_; }
   void CountNeighbourMessage(const std::string& neighbour) { ++neighbour_messages_[neighbour]; }
   void CountPoseMessage() { ++pose_messages_; }
@@ -69,6 +69,8 @@ class WindowAssembler {
 
   const AssemblerStats& stats() const { return stats_; }
   bool window_open() const { return !own_frames_.empty() || !poses_.empty(); }
+  // Why the last window closed, and which rule released each link (for the log).
+  const std::string& last_close_reason() const { return close_reason_; }
 
  private:
   struct Timed {
@@ -88,9 +90,9 @@ class WindowAssembler {
     std::vector<ClosedLink> links;
   };
 
-  bool ShouldClose(int64_t now_ns) const;
+  bool ShouldClose(int64_t now_ns);
   void Close(int64_t now_ns);
-  bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) const;
+  bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
   dds::LinkWindowData Build(const ClosedWindow& window, const ClosedLink& link, int64_t now_ns);
 
   PairingConfig config_;
@@ -113,6 +115,7 @@ class WindowAssembler {
   std::deque<ClosedWindow> closed_;
   uint32_t next_window_id_ = 1;
   AssemblerStats stats_;
+  std::string close_reason_;
 };
 
 }  // namespace wsr::pairing

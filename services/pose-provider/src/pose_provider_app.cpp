@@ -114,7 +114,6 @@ void PoseProviderApp::RunTrajectory() {
     Heartbeat(dds::ServiceState::kRunning, detail);
   }
   if (stop_) return;
-  writer_->WaitForAcks(std::chrono::milliseconds(500));
   context_.logger->info("trajectory finished: {} poses published", status_->counters().published.load());
   status_->PublishNow(dds::ServiceState::kFinished, detail);
   while (!stop_) {

@@ -1,0 +1,21 @@
+# Integration tests: real service processes and real Fast DDS participants over loopback only
+# (built-in loopback participant or deploy/dds/loopback.xml), each test on its own domain (pid % 100 + 1).
+wsr_add_catch_test(dds_integration_test
+  SOURCES dds_integration_test.cpp
+  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json)
+# The tests run `wsr demo` and the services from this build tree.
+add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
+
+find_package(CycloneDDS 0.10 QUIET)
+if(CycloneDDS_FOUND)
+  # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten
+  # from ours at build time (idl/cyclone_rewrite.cmake).
+  idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)
+  add_dependencies(wsr_cyclone_types wsr_cyclone_idl)
+  wsr_add_catch_test(cyclone_interop_test
+    SOURCES cyclone_interop_test.cpp
+    LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
+  add_dependencies(cyclone_interop_test wsr-pose-provider)
+else()
+  message(STATUS "Cyclone DDS not found: the interop test is skipped (apt-get install cyclonedds-dev cyclonedds-tools)")
+endif()

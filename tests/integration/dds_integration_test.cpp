@@ -1,0 +1,249 @@
+// Integration tests over real processes and real Fast DDS participants on loopback only.
+// The offline reference is the core pipeline (wsr::dataset::EvaluateRun, what `wsr eval` runs) on the
+// same files: the DDS path must give the same numbers for the same samples.
+#include <signal.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+
+#include <catch2/catch.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <nlohmann/json.hpp>
+
+#include "test_data.hpp"
+#include "wsr/dataset/evaluation.hpp"
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace {
+
+using nlohmann::json;
+
+int TestDomain() { return static_cast<int>(::getpid() % 100) + 1; }
+
+std::string WsrBinary() { return std::string(WSR_BINARY_DIR) + "/tools/wsr/wsr"; }
+
+// Runs `wsr demo ... --json` and returns the JSON it ends with (stdout), or fails the test.
+json RunDemo(const std::string& extra, int* exit_code = nullptr) {
+  const std::string cmd = WsrBinary() + " demo --dataset '" + wsr::test::DatasetDir() + "' --speed 4 --json --domain " +
+                          std::to_string(TestDomain()) + " " + extra + " 2>/tmp/wsr-it-" + std::to_string(::getpid()) + ".log";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  const int rc = ::pclose(p);
+  if (exit_code) *exit_code = WEXITSTATUS(rc);
+  INFO("command: " << cmd << "\nstdout: " << out);
+  REQUIRE(!out.empty());
+  return json::parse(out);
+}
+
+// The offline results for the demo's run (the first run of the dataset) with the demo's settings:
+// T265 displacement, default BearingConfig, channel from the ground truth.
+std::map<std::string, wsr::dataset::Sample> Offline() {
+  const std::string root = wsr::test::DatasetDir();
+  const auto runs = wsr::dataset::FindRuns(root);
+  wsr::dataset::EvalOptions options;
+  options.displacement = wsr::TrajectoryFormat::kT265;
+  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);
+  std::map<std::string, wsr::dataset::Sample> out;
+  for (const auto& s : result.samples) out[s.neighbour] = s;
+  return out;
+}
+
+const json* Find(const json& demo, const std::string& neighbour) {
+  for (const auto& b : demo["bearings"]) {
+    if (b["neighbour"] == neighbour) return &b;
+  }
+  return nullptr;
+}
+
+void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s) {
+  INFO("neighbour " << s.neighbour << ": " << b.dump());
+  REQUIRE(b["status"] == "OK");
+  REQUIRE(s.status == wsr::BearingStatus::kOk);
+  // Same samples → same numbers: the grid cell is identical, the variance equal to rounding.
+  CHECK(std::abs(b["azimuth_deg"].get<double>() - s.estimated_azimuth_deg) < 1e-9);
+  CHECK(std::abs(b["profile_variance"].get<double>() - s.profile_variance) < 1e-9);
+  CHECK(b["packets_used"].get<std::size_t>() == s.packets_used);
+  CHECK(b["accepted"].get<bool>() == !s.rejected);
+  CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - s.groundtruth_azimuth_deg) < 1e-9);
+}
+
+}  // namespace
+
+TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localization") {
+  wsr::test::RequireDataset();
+  int rc = 0;
+  const json demo = RunDemo("", &rc);
+  const auto offline = Offline();
+  REQUIRE(demo["bearings"].size() == offline.size());
+  for (const auto& [name, s] : offline) {
+    const json* b = Find(demo, name);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s);
+  }
+  REQUIRE(demo["localizations"].size() == 1);
+  const json& loc = demo["localizations"][0];
+  INFO(loc.dump());
+  CHECK(loc["ok"].get<bool>());
+  // The offline localization of the same rays (wsr eval's); the services must find the same point.
+  const auto runs = wsr::dataset::FindRuns(wsr::test::DatasetDir());
+  wsr::dataset::EvalOptions options;
+  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::DatasetDir()), options);
+  REQUIRE(result.localization.ok);
+  CHECK(std::abs(loc["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-6);
+  CHECK(std::abs(loc["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-6);
+  CHECK(rc == 0);
+}
+
+TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request") {
+  wsr::test::RequireDataset();
+  // Killed 1 s into the ~4.6 s replay: the request was sent before, the window closes after.
+  const json demo = RunDemo("--fault-restart-engine-after 1.0");
+  const auto offline = Offline();
+  for (const auto& [name, s] : offline) {
+    const json* b = Find(demo, name);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s);
+  }
+}
+
+TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the others are unaffected") {
+  wsr::test::RequireDataset();
+  int rc = 0;
+  const json demo = RunDemo("--fault-stop-csi tx3 --fault-stop-csi-after 0.5", &rc);
+  const auto offline = Offline();
+  const json* stopped = Find(demo, "tx3");
+  REQUIRE(stopped != nullptr);
+  INFO(stopped->dump());
+  CHECK((*stopped)["status"] == "NEIGHBOUR_STREAM_STOPPED");
+  CHECK((*stopped)["status_message"].get<std::string>().find("tx3") != std::string::npos);
+  CHECK_FALSE((*stopped)["accepted"].get<bool>());
+  for (const std::string n : {"tx2", "tx4"}) {
+    const json* b = Find(demo, n);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, offline.at(n));
+  }
+}
+
+TEST_CASE("A burst of malformed messages is counted and dropped while the team keeps working") {
+  wsr::test::RequireDataset();
+  const int domain = TestDomain();
+  // The demo runs in the background; this process injects garbage on the same domain meanwhile.
+  const std::string out_path = "/tmp/wsr-it-burst-" + std::to_string(::getpid()) + ".json";
+  const std::string cmd = WsrBinary() + " demo --dataset '" + wsr::test::DatasetDir() +
+                          "' --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>/dev/null";
+  std::thread demo([&] { REQUIRE(std::system(cmd.c_str()) == 0); });
+
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "wsr/test/burst";
+  wsr::dds::Participant participant(o);
+  wsr::dds::Notifier notifier;
+  auto status = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+      wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 100000, &notifier);
+  auto csi = participant.CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(wsr::dds::CsiTopic("rx"),
+                                                                                     wsr::dds::TopicKind::kCsi);
+  auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  // Wait for rx's pairing-service and aoa-engine (their readers match our writers).
+  REQUIRE(csi->WaitForReaders(1, std::chrono::seconds(30)));
+  REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
+  constexpr int kBadFrames = 200;
+  constexpr int kBadRequests = 50;
+  for (int i = 0; i < kBadFrames; ++i) {
+    wsr::msg::CsiFrame f;
+    f.robot("rx");
+    f.frame_seq(static_cast<uint32_t>(i));
+    f.packet_id(static_cast<uint32_t>(i));
+    f.payload(std::vector<uint8_t>(static_cast<std::size_t>(7 + i % 50), static_cast<uint8_t>(i)));  // no valid record
+    csi->Write(f);
+  }
+  for (int i = 0; i < kBadRequests; ++i) {
+    wsr::msg::BearingRequest r;
+    r.header().stamp(wsr::dds::WallClockNow());
+    r.request_id(static_cast<uint32_t>(1000 + i));
+    r.requester("burst");
+    r.robot("rx");
+    r.mode(static_cast<uint8_t>(7 + i % 100));  // no such mode
+    r.timeout_s(1.0);
+    requests->Write(r);
+  }
+  // The heartbeats must show the drops (each service publishes counters once per second).
+  uint64_t pairing_dropped = 0, engine_dropped = 0;
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20) &&
+         (pairing_dropped < kBadFrames || engine_dropped < kBadRequests)) {
+    notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [s, rx] : status->queue().TakeAll()) {
+      (void)rx;
+      if (s.robot() == "rx" && s.service() == "pairing-service") pairing_dropped = std::max(pairing_dropped, s.dropped());
+      if (s.robot() == "rx" && s.service() == "aoa-engine") engine_dropped = std::max(engine_dropped, s.dropped());
+    }
+  }
+  demo.join();
+  CHECK(pairing_dropped == kBadFrames);
+  CHECK(engine_dropped == kBadRequests);
+  // And the team still produced the offline bearings.
+  std::ifstream in(out_path);
+  const json result = json::parse(in);
+  const auto offline = Offline();
+  for (const auto& [name, s] : offline) {
+    const json* b = Find(result, name);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s);
+  }
+  std::remove(out_path.c_str());
+}
+
+TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samples field for field") {
+  for (const std::string name : {"loopback.xml", "robot.xml"}) {
+    const std::string path = std::string(WSR_SOURCE_DIR) + "/deploy/dds/" + name;
+    INFO(path);
+    REQUIRE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(path) ==
+            eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    eprosima::fastdds::dds::DomainParticipantQos qos;
+    REQUIRE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->get_participant_qos_from_profile(
+                "wsr_participant", qos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+    CHECK_FALSE(qos.transport().use_builtin_transports);
+    CHECK_FALSE(qos.transport().user_transports.empty());
+  }
+  // Two participants from loopback.xml exchange a Bearing; every field survives.
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = TestDomain();
+  o.profiles_file = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+  wsr::dds::Participant a(o), b(o);
+  wsr::dds::Notifier notifier;
+  auto reader = b.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
+                                                                              wsr::dds::TopicKind::kBearing, 10, &notifier);
+  auto writer = a.CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
+                                                                              wsr::dds::TopicKind::kBearing);
+  REQUIRE(writer->WaitForReaders(1, std::chrono::seconds(10)));
+  wsr::msg::Bearing sent;
+  sent.request_id(42);
+  sent.robot("rx");
+  sent.neighbour("tx2");
+  sent.azimuth_deg(-57.25);
+  sent.profile_variance(0.614);
+  sent.accepted(true);
+  wsr::msg::BearingPeak peak;
+  peak.azimuth_deg(-57.25);
+  peak.magnitude(1.0);
+  sent.top_peaks().push_back(peak);
+  REQUIRE(writer->Write(sent));
+  std::optional<wsr::msg::Bearing> got;
+  for (int i = 0; i < 100 && !got; ++i) {
+    notifier.Wait(std::chrono::milliseconds(50));
+    for (auto& [m, rx] : reader->queue().TakeAll()) got = m;
+  }
+  REQUIRE(got);
+  CHECK(*got == sent);
+}
