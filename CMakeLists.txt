@@ -37,6 +37,7 @@ if(WSR_BUILD_DDS)
 endif()
 add_subdirectory(tools)
 add_subdirectory(bench)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/CMakeLists.txt) add_subdirectory(deploy) endif()
 
 if(WSR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

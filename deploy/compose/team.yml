@@ -1,0 +1,136 @@
+# wsr compose team: four robots (rx moving, tx2..tx4 static), one container per robot-service,
+# replaying the default simulator scenario (or a dataset mounted at /team/sim), DDS over UDP only.
+#   docker compose -f deploy/compose/team.yml up --build          # multicast discovery
+#   WSR_DISCOVERY=discovery-server COMPOSE_PROFILES=discovery-server \
+#     docker compose -f deploy/compose/team.yml up --build        # Fast DDS Discovery Server
+# The `bearings` container prints rx's bearing to every neighbour, then the localization.
+# Validated without an engine by `docker-compose -f deploy/compose/team.yml config -q` (tests/system).
+
+x-wsr-image: &wsr-image
+  image: wsr:latest
+  build:
+    context: ../..
+    dockerfile: deploy/compose/Dockerfile
+
+x-wsr-env: &wsr-env
+  WSR_DDS_DOMAIN: "${WSR_DDS_DOMAIN:-0}"
+  # multicast (simple discovery) | discovery-server (every participant a client of `discovery`)
+  WSR_DDS_PROFILES_FILE: "/dds/${WSR_DISCOVERY:-multicast}.xml"
+  WSR_LOG_LEVEL: "${WSR_LOG_LEVEL:-info}"
+
+x-wsr-service: &wsr-service
+  <<: *wsr-image
+  environment: *wsr-env
+  init: true                 # signals reach the service; SIGTERM stops it within 1 s
+  stop_grace_period: 5s
+  user: "65534:65534"        # nobody: the services need no privilege to replay
+  networks: [wsr]
+  volumes:
+    - team:/team:ro
+    - ./dds:/dds:ro
+  depends_on:
+    setup:
+      condition: service_completed_successfully
+
+services:
+  # One-shot: simulate the scenario (unless a dataset is mounted) and write the robots' configs.
+  setup:
+    <<: *wsr-image
+    command: ["/templates/make-team.sh"]
+    environment:
+      WSR_START_LEAD_S: "${WSR_START_LEAD_S:-20}"
+      WSR_SCENARIO: /scenario/${WSR_SCENARIO_FILE:-default.yaml}
+    volumes:
+      - team:/team
+      - ./team:/templates:ro
+      - ./make-team.sh:/templates/make-team.sh:ro
+      - ${WSR_SCENARIO_DIR:-../../config/scenarios}:/scenario:ro
+    networks: [wsr]
+
+  # Fast DDS Discovery Server (server id 0, port 11811), only with COMPOSE_PROFILES=discovery-server.
+  discovery:
+    <<: *wsr-image
+    profiles: [discovery-server]
+    command: ["fast-discovery-server", "-i", "0", "-l", "172.28.0.2", "-p", "11811"]
+    init: true
+    networks:
+      wsr:
+        ipv4_address: 172.28.0.2
+  # ---- robot rx ----
+  rx-pairing-service:
+    <<: *wsr-service
+    command: ["wsr-pairing-service", "--config", "/team/rx.yaml"]
+  rx-aoa-engine:
+    <<: *wsr-service
+    command: ["wsr-aoa-engine", "--config", "/team/rx.yaml"]
+  rx-localizer:
+    <<: *wsr-service
+    command: ["wsr-localizer", "--config", "/team/rx.yaml"]
+  rx-csi-capture:
+    <<: *wsr-service
+    command: ["wsr-csi-capture", "--config", "/team/rx.yaml"]
+  rx-pose-provider:
+    <<: *wsr-service
+    command: ["wsr-pose-provider", "--config", "/team/rx.yaml"]
+  # ---- robot tx2 ----
+  tx2-pairing-service:
+    <<: *wsr-service
+    command: ["wsr-pairing-service", "--config", "/team/tx2.yaml"]
+  tx2-aoa-engine:
+    <<: *wsr-service
+    command: ["wsr-aoa-engine", "--config", "/team/tx2.yaml"]
+  tx2-localizer:
+    <<: *wsr-service
+    command: ["wsr-localizer", "--config", "/team/tx2.yaml"]
+  tx2-csi-capture:
+    <<: *wsr-service
+    command: ["wsr-csi-capture", "--config", "/team/tx2.yaml"]
+  tx2-pose-provider:
+    <<: *wsr-service
+    command: ["wsr-pose-provider", "--config", "/team/tx2.yaml"]
+  # ---- robot tx3 ----
+  tx3-pairing-service:
+    <<: *wsr-service
+    command: ["wsr-pairing-service", "--config", "/team/tx3.yaml"]
+  tx3-aoa-engine:
+    <<: *wsr-service
+    command: ["wsr-aoa-engine", "--config", "/team/tx3.yaml"]
+  tx3-localizer:
+    <<: *wsr-service
+    command: ["wsr-localizer", "--config", "/team/tx3.yaml"]
+  tx3-csi-capture:
+    <<: *wsr-service
+    command: ["wsr-csi-capture", "--config", "/team/tx3.yaml"]
+  tx3-pose-provider:
+    <<: *wsr-service
+    command: ["wsr-pose-provider", "--config", "/team/tx3.yaml"]
+  # ---- robot tx4 ----
+  tx4-pairing-service:
+    <<: *wsr-service
+    command: ["wsr-pairing-service", "--config", "/team/tx4.yaml"]
+  tx4-aoa-engine:
+    <<: *wsr-service
+    command: ["wsr-aoa-engine", "--config", "/team/tx4.yaml"]
+  tx4-localizer:
+    <<: *wsr-service
+    command: ["wsr-localizer", "--config", "/team/tx4.yaml"]
+  tx4-csi-capture:
+    <<: *wsr-service
+    command: ["wsr-csi-capture", "--config", "/team/tx4.yaml"]
+  tx4-pose-provider:
+    <<: *wsr-service
+    command: ["wsr-pose-provider", "--config", "/team/tx4.yaml"]
+  # Asks rx for its bearing to every neighbour (next motion window) and prints the answers.
+  bearings:
+    <<: *wsr-service
+    command: ["sh", "-c", "wsr request --robot rx --mode next --timeout 120 && wsr echo rt/wsr/localization --count 1 --timeout 30"]
+    restart: "no"
+
+networks:
+  wsr:
+    ipam:
+      config:
+        - subnet: 172.28.0.0/24
+
+volumes:
+  team:

@@ -1,0 +1,69 @@
+#!/usr/bin/env bash
+# Every systemd unit of deploy/systemd passes `systemd-analyze verify` against the binaries that
+# `cmake --install` put in a temporary prefix, with no warning at all (verify exits 0 on many
+# mistakes, e.g. a bad Type=, and only prints them), and carries the deployment contract:
+# Type=notify + WatchdogSec, Restart=on-failure, the EnvironmentFile, User=wsr, hardening, and
+# capabilities only for csi-capture.
+# Usage: verify_units.sh BUILD_DIR CONFIGURED_BINDIR        (exit 77 = skipped)
+set -uo pipefail
+build=$1
+configured_bindir=$2
+if ! command -v systemd-analyze >/dev/null; then
+  echo "SKIP: systemd-analyze is not installed (apt-get install systemd)"; exit 77
+fi
+tmp=$(mktemp -d /tmp/wsr-units-XXXXXX)
+trap 'rm -rf "$tmp"' EXIT
+if ! cmake --install "$build" --prefix "$tmp/prefix" >"$tmp/install.log" 2>&1; then
+  echo "FAIL: cmake --install into a temporary prefix failed:"; tail -n 20 "$tmp/install.log"; exit 1
+fi
+units_dir="$tmp/prefix/lib/systemd/system"
+failures=0
+bad() { echo "FAIL: $*"; failures=$((failures + 1)); }
+services="csi-capture pose-provider pairing-service aoa-engine localizer"
+for s in $services; do [ -f "$units_dir/wsr-$s.service" ] || bad "wsr-$s.service not installed in lib/systemd/system"; done
+[ -f "$units_dir/wsr.target" ] || bad "wsr.target not installed"
+[ -f "$tmp/prefix/lib/sysusers.d/wsr.conf" ] || bad "lib/sysusers.d/wsr.conf (the wsr user) not installed"
+[ -f "$tmp/prefix/share/wsr/dds/robot.xml" ] || bad "share/wsr/dds/robot.xml not installed"
+[ "$failures" -eq 0 ] || exit 1
+
+# Point ExecStart at the temporary prefix (the units carry the configured install paths).
+mkdir -p "$tmp/units"
+for f in "$units_dir"/wsr*; do sed "s|$configured_bindir/|$tmp/prefix/bin/|g" "$f" > "$tmp/units/$(basename "$f")"; done
+cd "$tmp/units"
+for u in wsr-*.service wsr.target; do
+  out=$(systemd-analyze verify "$u" 2>&1); rc=$?
+  if [ $rc -ne 0 ] || [ -n "$out" ]; then bad "systemd-analyze verify $u: rc $rc: $out"; else echo "verify $u: rc 0, no messages"; fi
+done
+
+# The check itself must be able to fail: a broken copy is reported.
+sed 's/^Type=notify/Type=notifyy/' wsr-aoa-engine.service > broken.service
+out=$(systemd-analyze verify broken.service 2>&1)
+[ -n "$out" ] || bad "systemd-analyze verify said nothing about Type=notifyy: the check is blind"
+rm -f broken.service
+sed "s|$tmp/prefix/bin/wsr-aoa-engine|$tmp/prefix/bin/wsr-missing|" wsr-aoa-engine.service > missing.service
+systemd-analyze verify missing.service >/dev/null 2>&1 && bad "verify accepted a missing ExecStart binary"
+rm -f missing.service
+
+# The contract, unit by unit.
+need() { grep -qx -- "$2" "$1" || bad "$1 lacks '$2'"; }
+for s in $services; do
+  u=wsr-$s.service
+  for line in Type=notify WatchdogSec=10s Restart=on-failure User=wsr Group=wsr StateDirectory=wsr LogsDirectory=wsr \
+      ProtectSystem=strict PrivateTmp=yes NoNewPrivileges=yes PartOf=wsr.target WantedBy=wsr.target; do
+    need "$u" "$line"
+  done
+  grep -q '^EnvironmentFile=/.*/wsr/robot.env$' "$u" || bad "$u has no EnvironmentFile=.../wsr/robot.env"
+  grep -q "^ExecStart=$tmp/prefix/bin/wsr-$s " "$u" || bad "$u does not start the installed wsr-$s"
+  if [ "$s" = csi-capture ]; then
+    need "$u" "AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW"
+    need "$u" "CapabilityBoundingSet=CAP_NET_ADMIN CAP_NET_RAW"
+  else
+    need "$u" "AmbientCapabilities="
+    need "$u" "CapabilityBoundingSet="
+  fi
+  grep -c '^AmbientCapabilities=\|^CapabilityBoundingSet=' "$u" | grep -qx 2 || bad "$u sets capabilities more than once"
+  score=$(systemd-analyze security --offline=yes "$u" 2>/dev/null | sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\).*/\1/p')
+  echo "security $u: exposure $score (systemd-analyze security --offline; 0 = locked down, 10 = unprotected)"
+done
+for s in $services; do grep -q "wsr-$s.service" wsr.target || bad "wsr.target does not want wsr-$s.service"; done
+[ "$failures" -eq 0 ] && echo "PASS: 6 units verified" || exit 1
