@@ -77,7 +77,7 @@ pairing_service:
 aoa_engine:
   channel: 108                      # 5 GHz channel (5.54 GHz): the steering frequency
   method: planar_free_scale         # planar_free_scale | planar | spatial (drones)
-  subcarriers: centre               # centre | all_slope_removed
+  subcarriers: all_slope_removed    # centre | all_slope_removed | all_true_frequency (core default: all_slope_removed)
   compat: false                     # reproduce the published toolbox's quirks
   grid:
     n_azimuth_cells: 360            # azimuth bins over [-180, 180)

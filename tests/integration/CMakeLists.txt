@@ -19,3 +19,8 @@ if(CycloneDDS_FOUND)
 else()
   message(STATUS "Cyclone DDS not found: the interop test is skipped (apt-get install cyclonedds-dev cyclonedds-tools)")
 endif()
+
+# The capture protocol tests (another part of the project).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capture/CMakeLists.txt)
+  add_subdirectory(capture)
+endif()

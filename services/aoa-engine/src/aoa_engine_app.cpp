@@ -15,12 +15,21 @@ AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& s) {
   BearingConfig& b = c.bearing;
   b.compat = s.Bool("compat", b.compat);
   b.channel = s.Int("channel", b.channel, 1, 196);
-  const std::string method = s.Enum("method", {"planar_free_scale", "planar", "spatial"}, "planar_free_scale");
+  // Defaults are the core's (BearingConfig{}), i.e. what `wsr aoa` / `wsr eval` use.
+  const char* method_default = b.method == SteeringMethod::kPlanar ? "planar"
+                               : b.method == SteeringMethod::kSpatial ? "spatial"
+                                                                      : "planar_free_scale";
+  const std::string method = s.Enum("method", {"planar_free_scale", "planar", "spatial"}, method_default);
   b.method = method == "planar" ? SteeringMethod::kPlanar
              : method == "spatial" ? SteeringMethod::kSpatial
                                    : SteeringMethod::kPlanarFreeScale;
-  const std::string sub = s.Enum("subcarriers", {"centre", "all_slope_removed"}, "centre");
-  b.subcarriers = sub == "centre" ? SubcarrierMode::kCentre : SubcarrierMode::kAllSlopeRemoved;
+  const char* sub_default = b.subcarriers == SubcarrierMode::kCentre ? "centre"
+                            : b.subcarriers == SubcarrierMode::kAllTrueFrequency ? "all_true_frequency"
+                                                                                 : "all_slope_removed";
+  const std::string sub = s.Enum("subcarriers", {"centre", "all_slope_removed", "all_true_frequency"}, sub_default);
+  b.subcarriers = sub == "centre" ? SubcarrierMode::kCentre
+                  : sub == "all_true_frequency" ? SubcarrierMode::kAllTrueFrequency
+                                                : SubcarrierMode::kAllSlopeRemoved;
   if (const auto g = s.OptionalChild("grid")) {
     b.grid = FullSphereGrid(g->Int("n_azimuth_cells", 360, 8, 7200), g->Int("n_polar_cells", 180, 1, 3600));
   }
