@@ -36,14 +36,13 @@ services:
   # One-shot: simulate the scenario (unless a dataset is mounted) and write the robots' configs.
   setup:
     <<: *wsr-image
-    command: ["/templates/make-team.sh"]
+    command: ["sh", "/usr/share/wsr/compose/make-team.sh"]   # deploy/compose/make-team.sh, installed
     environment:
       WSR_START_LEAD_S: "${WSR_START_LEAD_S:-20}"
       WSR_SCENARIO: /scenario/${WSR_SCENARIO_FILE:-default.yaml}
     volumes:
       - team:/team
       - ./team:/templates:ro
-      - ./make-team.sh:/templates/make-team.sh:ro
       - ${WSR_SCENARIO_DIR:-../../config/scenarios}:/scenario:ro
     networks: [wsr]
 
