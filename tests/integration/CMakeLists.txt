@@ -8,6 +8,8 @@ add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-
 
 find_package(CycloneDDS 0.10 QUIET)
 if(CycloneDDS_FOUND)
+  # idlc generates C; the project is CXX-only otherwise.
+  enable_language(C)
   # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten
   # from ours at build time (idl/cyclone_rewrite.cmake).
   idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)

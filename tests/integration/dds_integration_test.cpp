@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -140,7 +141,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   // The demo runs in the background; this process injects garbage on the same domain meanwhile.
   const std::string out_path = "/tmp/wsr-it-burst-" + std::to_string(::getpid()) + ".json";
   const std::string cmd = WsrBinary() + " demo --dataset '" + wsr::test::DatasetDir() +
-                          "' --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>/dev/null";
+                          "' --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
   std::thread demo([&] { REQUIRE(std::system(cmd.c_str()) == 0); });
 
   wsr::dds::ParticipantOptions o;
@@ -154,8 +155,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
                                                                                      wsr::dds::TopicKind::kCsi);
   auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
-  // Wait for rx's pairing-service and aoa-engine (their readers match our writers).
-  REQUIRE(csi->WaitForReaders(1, std::chrono::seconds(30)));
+  // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
+  REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
   REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
   constexpr int kBadFrames = 200;
   constexpr int kBadRequests = 50;
@@ -179,19 +180,31 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   }
   // The heartbeats must show the drops (each service publishes counters once per second).
   uint64_t pairing_dropped = 0, engine_dropped = 0;
+  std::map<std::string, uint64_t> neighbour_pairing_dropped;
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20) &&
-         (pairing_dropped < kBadFrames || engine_dropped < kBadRequests)) {
+         (pairing_dropped < kBadFrames || engine_dropped < kBadRequests || neighbour_pairing_dropped.size() < 3 ||
+          std::any_of(neighbour_pairing_dropped.begin(), neighbour_pairing_dropped.end(),
+                      [&](const auto& kv) { return kv.second < kBadFrames; }))) {
     notifier.Wait(std::chrono::milliseconds(100));
     for (auto& [s, rx] : status->queue().TakeAll()) {
       (void)rx;
       if (s.robot() == "rx" && s.service() == "pairing-service") pairing_dropped = std::max(pairing_dropped, s.dropped());
       if (s.robot() == "rx" && s.service() == "aoa-engine") engine_dropped = std::max(engine_dropped, s.dropped());
+      if (s.robot() != "rx" && s.service() == "pairing-service") {
+        neighbour_pairing_dropped[s.robot()] = std::max(neighbour_pairing_dropped[s.robot()], s.dropped());
+      }
     }
   }
   demo.join();
   CHECK(pairing_dropped == kBadFrames);
   CHECK(engine_dropped == kBadRequests);
+  // rx's neighbours read rx's CSI as reverse frames: they dropped the same burst.
+  CHECK(neighbour_pairing_dropped.size() == 3);
+  for (const auto& [robot, dropped] : neighbour_pairing_dropped) {
+    INFO(robot);
+    CHECK(dropped == kBadFrames);
+  }
   // And the team still produced the offline bearings.
   std::ifstream in(out_path);
   const json result = json::parse(in);
@@ -202,6 +215,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     RequireEqualToOffline(*b, s);
   }
   std::remove(out_path.c_str());
+  std::remove((out_path + ".log").c_str());
 }
 
 TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samples field for field") {
