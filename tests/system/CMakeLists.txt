@@ -5,24 +5,24 @@ find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(WSR_SERVICES csi-capture pose-provider pairing-service aoa-engine localizer)
 
 # Units verified against a `cmake --install` of this build into a temporary prefix (needs the whole build).
-add_test(NAME "system: systemd units verify" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh
+add_test(NAME system_units_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh
          ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_FULL_BINDIR})
 
 foreach(svc ${WSR_SERVICES})
-  add_test(NAME "system: sd_notify ready/watchdog/stopping ${svc}"
+  add_test(NAME system_sd_notify_${svc}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/sd_notify_test.py $<TARGET_FILE:wsr-${svc}>
                    ${CMAKE_SOURCE_DIR}/config/robots/rx.yaml)
 endforeach()
 
-add_test(NAME "system: compose config" COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh ${CMAKE_SOURCE_DIR})
-add_test(NAME "system: Dockerfile steps are CI's" COMMAND Python3::Interpreter
+add_test(NAME system_compose_config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh ${CMAKE_SOURCE_DIR})
+add_test(NAME system_dockerfile_steps COMMAND Python3::Interpreter
          ${CMAKE_CURRENT_SOURCE_DIR}/dockerfile_steps_test.py ${CMAKE_SOURCE_DIR})
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns_team_test.py)
-  add_test(NAME "system: netns team (multicast, discovery server, link cut)"
+  add_test(NAME system_netns_team
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/netns_team_test.py
                    --wsr $<TARGET_FILE:wsr> --services-dir ${CMAKE_BINARY_DIR}/services --source-dir ${CMAKE_SOURCE_DIR})
-  set_tests_properties("system: netns team (multicast, discovery server, link cut)" PROPERTIES RUN_SERIAL TRUE)
+  set_tests_properties(system_netns_team PROPERTIES RUN_SERIAL TRUE)
 endif()
 
 get_property(system_tests DIRECTORY PROPERTY TESTS)
