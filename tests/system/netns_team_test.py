@@ -266,6 +266,20 @@ def main():
               ", ".join(f"rx->{n} {b['azimuth_deg']:.1f} deg ({b['packets_used']} pkts)" for n, b in sorted(reference.items())),
               flush=True)
 
+        # The compose team's config templates are what `wsr demo` writes for this run (same keys and
+        # numbers), up to the paths, the start instant, the domain and the comment.
+        def normalize(text, sim_root):
+            text = text.replace(sim_root, "/team/sim")
+            text = re.sub(r"start_at_unix_ms: \S+", "start_at_unix_ms: @START_MS@", text)
+            text = re.sub(r"^dds:\n  domain_id: \d+\n", "", text, flags=re.M)
+            return [l for l in text.splitlines() if not l.startswith("#")]
+        for r in ROBOTS:
+            tmpl = os.path.join(args.source_dir, "deploy/compose/team", r + ".yaml.in")
+            got = normalize(open(os.path.join(base_dir, r + "-replay.yaml")).read(), os.path.join(base_dir, "sim"))
+            if normalize(open(tmpl).read(), "/team/sim") != got:
+                failures.append(f"{tmpl} is out of date: regenerate it from `wsr demo --keep` ({base_dir}/{r}-replay.yaml)")
+        print("compose team templates: equal to the reference run's configs" if not failures else failures[-1], flush=True)
+
         h.build_network()
         mc_profile = os.path.join(args.source_dir, "deploy/compose/dds/multicast.xml")
         ds_profile = os.path.join(workdir, "discovery-server.xml")
