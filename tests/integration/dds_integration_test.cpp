@@ -2,6 +2,7 @@
 // The offline reference is the core pipeline (wsr::dataset::EvaluateRun, what `wsr eval` runs) on the
 // same files: the DDS path must give the same numbers for the same samples.
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -260,4 +261,54 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   }
   REQUIRE(got);
   CHECK(*got == sent);
+}
+
+TEST_CASE("Every service starts from the shipped robot configs and stops within 1 s of SIGTERM") {
+  wsr::test::RequireDataset();  // the shipped configs replay the dev run
+  for (const std::string robot : {"rx", "tx2"}) {
+    const std::string config = std::string(WSR_SOURCE_DIR) + "/config/robots/" + robot + ".yaml";
+    for (const std::string svc : {"csi-capture", "pose-provider", "pairing-service", "aoa-engine", "localizer"}) {
+      INFO(robot << " " << svc);
+      const std::string bin = std::string(WSR_BINARY_DIR) + "/services/" + svc + "/wsr-" + svc;
+      const pid_t pid = ::fork();
+      if (pid == 0) {
+        const std::string log = "/tmp/wsr-it-svc-" + std::to_string(::getpid()) + ".log";
+        std::freopen(log.c_str(), "w", stderr);
+        ::execl(bin.c_str(), bin.c_str(), "--config", config.c_str(), "--domain", std::to_string(TestDomain()).c_str(),
+                static_cast<char*>(nullptr));
+        std::_Exit(127);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+      int status = 0;
+      REQUIRE(::waitpid(pid, &status, WNOHANG) == 0);  // still running: the config loaded
+      const auto t0 = std::chrono::steady_clock::now();
+      ::kill(pid, SIGTERM);
+      ::waitpid(pid, &status, 0);
+      const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      CHECK(WIFEXITED(status));
+      CHECK(WEXITSTATUS(status) == 0);
+      CHECK(stop_s < 1.0);
+      std::remove(("/tmp/wsr-it-svc-" + std::to_string(pid) + ".log").c_str());
+    }
+  }
+}
+
+TEST_CASE("A config error names the file and the key and exits with 2") {
+  const std::string path = "/tmp/wsr-it-bad-" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream o(path);
+    o << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\npairing_service:\n  idle_close_s: -3\n";
+  }
+  const std::string bin = std::string(WSR_BINARY_DIR) + "/services/pairing-service/wsr-pairing-service";
+  const std::string cmd = bin + " --config " + path + " --domain " + std::to_string(TestDomain()) + " 2>&1";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[1024];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  const int rc = ::pclose(p);
+  INFO(out);
+  CHECK(WEXITSTATUS(rc) == 2);
+  CHECK(out.find(path) != std::string::npos);
+  CHECK(out.find("pairing_service.idle_close_s") != std::string::npos);
+  std::remove(path.c_str());
 }
