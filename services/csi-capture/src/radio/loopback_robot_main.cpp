@@ -253,6 +253,16 @@ int main(int argc, char** argv) {
         if (g_stop) break;
       }
     }
+    // End of the run (not a signal): handle what is still queued on the air, so that a process that
+    // fell behind on a loaded machine still logs every frame sent to it (at most 3 s, until 50 ms quiet).
+    if (!g_stop) {
+      const int64_t cap = Now(CLOCK_MONOTONIC) + 3'000'000'000;
+      while (!g_stop && Now(CLOCK_MONOTONIC) < cap) {
+        auto m = radio.NextUntil(std::min(cap, Now(CLOCK_MONOTONIC) + 50'000'000));
+        if (!m) break;
+        handle(*m);
+      }
+    }
     logger.Close();
 
     nlohmann::json s;
@@ -270,7 +280,7 @@ int main(int argc, char** argv) {
                 {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
                 {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
                 {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
-                {"socket_drops", a.socket_drops}};
+                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures}};
     const auto& p = pairer.stats();
     s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
                    {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};

@@ -100,8 +100,17 @@ void UdpLoopbackRadio::SendToAll(const std::vector<uint8_t>& frame, int64_t air_
     to.sin_family = AF_INET;
     to.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
     to.sin_port = htons(config_.robots[i].port);
-    // A full receiver queue is loss on the air, as on a real channel.
-    ::sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to));
+    // A send buffer that is momentarily full (EAGAIN on this non-blocking socket) is retried for up
+    // to 5 ms: the loopback air should only lose what the configuration asks for. Counted if still lost.
+    for (int attempt = 0;; ++attempt) {
+      if (::sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to)) >= 0) break;
+      if ((errno != EAGAIN && errno != EWOULDBLOCK && errno != ENOBUFS) || attempt >= 5) {
+        ++air_.send_failures;
+        break;
+      }
+      pollfd pfd{fd_, POLLOUT, 0};
+      ::poll(&pfd, 1, 1);
+    }
   }
   ++air_.frames_sent;
 }

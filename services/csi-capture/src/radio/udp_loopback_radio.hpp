@@ -58,6 +58,7 @@ struct LoopbackAirStats {
   uint64_t csi_emitted = 0;
   uint64_t fcs_bad = 0;
   uint64_t socket_drops = 0;         // datagrams the kernel dropped: our receive buffer was full
+  uint64_t send_failures = 0;        // datagrams this process could not hand to the kernel
 };
 
 class UdpLoopbackRadio : public CsiSource, public FrameSink {
