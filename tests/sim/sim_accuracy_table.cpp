@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -41,14 +42,15 @@ sim::Scenario Load(const std::string& name) {
   return sim::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
 }
 
+// 'mode' empty = the pipeline's default (BearingConfig{}.subcarriers).
 Stats Evaluate(sim::Scenario s, int seeds, sim::PoseSensor sensor, bool spatial,
-               SubcarrierMode mode = SubcarrierMode::kCentre) {
+               std::optional<SubcarrierMode> mode = std::nullopt) {
   Stats st;
   for (int seed = 1; seed <= seeds; ++seed) {
     s.seed = static_cast<uint64_t>(seed) * 7919u;
     const auto run = simtest::RunScenario(s);
     BearingConfig cfg = simtest::ConfigFor(s, spatial);
-    cfg.subcarriers = mode;
+    if (mode) cfg.subcarriers = *mode;
     const auto links = simtest::EvaluateRun(s, run, sensor, cfg);
     for (std::size_t k = 0; k < links.size(); ++k) {
       const auto& l = links[k];
@@ -109,7 +111,11 @@ void Row(const std::string& label, const Stats& st, bool with_polar, bool spatia
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 10;
-  std::printf("Seeds per row: %d (3 links each). Displacement from motion capture unless stated.\n\n", seeds);
+  std::printf("Seeds per row: %d (3 links each). Displacement from motion capture unless stated. Default BearingConfig\n"
+              "(subcarrier mode %d = SubcarrierMode::%s) unless stated.\n\n", seeds,
+              static_cast<int>(BearingConfig{}.subcarriers),
+              BearingConfig{}.subcarriers == SubcarrierMode::kCentre ? "kCentre"
+              : BearingConfig{}.subcarriers == SubcarrierMode::kAllSlopeRemoved ? "kAllSlopeRemoved" : "other");
 
   std::printf("### Scenarios\n\n");
   Header("scenario", true);
@@ -144,19 +150,19 @@ int main(int argc, char** argv) {
 
   std::printf("\n### Noise (LOS default, SNR per record)\n\n");
   Header("SNR (dB)", false);
-  for (double snr : {40.0, 20.0, 10.0, 5.0, 0.0, -1.0, -2.0, -3.0, -4.0, -5.0, -10.0}) {
+  for (double snr : {40.0, 20.0, 10.0, 0.0, -5.0, -8.0, -10.0, -12.0, -15.0}) {
     sim::Scenario s = Load("default");
     s.radio.snr_db = snr;
     Row(std::to_string(static_cast<int>(snr)), Evaluate(s, seeds, sim::PoseSensor::kMocap, false), false);
   }
 
-  std::printf("\n### Noise with all 30 subcarriers (SubcarrierMode::kAllSlopeRemoved)\n\n");
+  std::printf("\n### Noise with one interpolated centre value per packet (SubcarrierMode::kCentre, the reference's rule)\n\n");
   Header("SNR (dB)", false);
-  for (double snr : {20.0, 0.0, -2.0, -5.0, -10.0, -15.0}) {
+  for (double snr : {20.0, 0.0, -1.0, -2.0, -5.0, -10.0}) {
     sim::Scenario s = Load("default");
     s.radio.snr_db = snr;
     Row(std::to_string(static_cast<int>(snr)),
-        Evaluate(s, seeds, sim::PoseSensor::kMocap, false, SubcarrierMode::kAllSlopeRemoved), false);
+        Evaluate(s, seeds, sim::PoseSensor::kMocap, false, SubcarrierMode::kCentre), false);
   }
 
   std::printf("\n### Frame loss (LOS default, 20 dB)\n\n");
