@@ -14,6 +14,11 @@ if(CycloneDDS_FOUND)
   # from ours at build time (idl/cyclone_rewrite.cmake).
   idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)
   add_dependencies(wsr_cyclone_types wsr_cyclone_idl)
+  # idlc_generate's own target depends on the rewritten IDL, a file generated in idl/: order it after
+  # the target that writes it (a file dependency alone does not cross directories; a fresh build failed).
+  if(TARGET wsr_cyclone_types_generate)
+    add_dependencies(wsr_cyclone_types_generate wsr_cyclone_idl)
+  endif()
   wsr_add_catch_test(cyclone_interop_test
     SOURCES cyclone_interop_test.cpp
     LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)

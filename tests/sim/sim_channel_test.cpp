@@ -25,7 +25,7 @@ double WrapRad(double x) { return std::remainder(x, 2.0 * kPi); }
 
 }  // namespace
 
-TEST_CASE("forward x reverse phase is exp(-j 4 pi f d / c) of the geometry; the per-packet phase cancels") {
+TEST_CASE("forward x reverse phase is exp(-j 4 pi f d / c) of the geometry, the per-packet phase cancels") {
   sim::Scenario s = FreeSpaceTeam();
   s.radio.phase_slope_std_ns = 0.0;  // the slope is tested with the centre value below
   sim::SimulatedTeam team(s);
@@ -143,7 +143,7 @@ TEST_CASE("image sources: first-order path lengths match mirrored sources and un
   }
 }
 
-TEST_CASE("walls attenuate exactly the paths that cross them; the channel is reciprocal") {
+TEST_CASE("walls attenuate exactly the paths that cross them, the channel is reciprocal") {
   sim::RoomSpec room;
   room.enabled = false;
   const Eigen::Vector3d a(0, 0, 1), b(4, 0, 1);

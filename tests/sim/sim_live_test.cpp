@@ -43,7 +43,7 @@ TEST_CASE("Step() in small slices reproduces the offline run record for record")
   }
 }
 
-TEST_CASE("host clocks: the requester's records and poses share its clock; neighbours are offset") {
+TEST_CASE("host clocks: the requester's records and poses share its clock, neighbours are offset") {
   sim::Scenario s = sim::DefaultScenario();
   s.duration_s = 1.0;
   s.robots[1].clock_drift_ppm = 50.0;
