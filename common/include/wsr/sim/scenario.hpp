@@ -1,6 +1,6 @@
 #pragma once
 // The typed description of a simulated team: robots and their motion, the room and walls, the radio
-// and the sensors. Built by the YAML loader (wsr/sim/scenario_loader.hpp) or directly in code; the
+// and the sensors. Built by the YAML loader (tools/scenario: wsr/sim/scenario_loader.hpp) or directly in code; the
 // simulator itself never parses text. Units are in the member names.
 
 #include <optional>
