@@ -123,12 +123,6 @@ int RunAoa(const AoaArgs& a) {
     const LinkAperture ap = BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, rx_mac), poses, config);
     const BearingEstimate est = EstimateBearing(ap, config);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    s.status = est.status;
-    s.detail = est.detail;
-    s.packets_forward = ap.packets_forward;
-    s.packets_reverse = ap.packets_reverse;
-    s.packets_paired = ap.pairs;
-    s.packets_used = ap.packets_used;
     const auto pos = positions.find(name);
     if (pos != positions.end()) {
       s.neighbour_position_m = pos->second;
@@ -136,13 +130,8 @@ int RunAoa(const AoaArgs& a) {
       s.groundtruth_azimuth_deg = tb.azimuth_deg;
       s.groundtruth_polar_deg = tb.polar_deg;
     }
+    dataset::RecordEstimate(ap, est, /*keep_profile=*/false, s);
     if (est.status == BearingStatus::kOk) {
-      s.estimated_azimuth_deg = est.azimuth_deg;
-      s.estimated_elevation_deg = est.elevation_deg();
-      s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
-      s.profile_variance = est.profile_variance;
-      s.rejected = est.rejected;
-      s.top_peaks = est.top_peaks;
       if (!a.profile_out.empty()) {
         std::ofstream out(a.profile_out + "/" + name + "_profile.json");
         out << ProfileToJson(est.profile).dump() << "\n";

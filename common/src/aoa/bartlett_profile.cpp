@@ -9,15 +9,6 @@
 namespace wsr {
 namespace {
 
-AngleGrid OutputGrid(const AngleGrid& grid, ProfileDimension dimension) {
-  if (dimension == ProfileDimension::kSpatial) return grid;
-  AngleGrid planar = grid;
-  planar.n_polar = 1;
-  planar.polar_min_deg = 90.0;
-  planar.polar_max_deg = 90.0;
-  return planar;
-}
-
 // Combines per-channel profiles and normalizes; shared by every engine.
 void Accumulate(std::vector<double>& total, const std::vector<double>& one, ChannelCombine combine,
                 bool first) {
@@ -32,6 +23,15 @@ void Accumulate(std::vector<double>& total, const std::vector<double>& one, Chan
 
 }  // namespace
 
+AngleGrid ProfileGrid(const AngleGrid& grid, ProfileDimension dimension) {
+  if (dimension == ProfileDimension::kSpatial) return grid;
+  AngleGrid planar = grid;
+  planar.n_polar = 1;
+  planar.polar_min_deg = 90.0;
+  planar.polar_max_deg = 90.0;
+  return planar;
+}
+
 void FinishProfile(AoaProfile& profile, bool normalize_max) {
   profile.raw_max = profile.values.empty()
                         ? 0.0
@@ -45,7 +45,7 @@ void FinishProfile(AoaProfile& profile, bool normalize_max) {
 AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
                                 const ProfileOptions& options) {
   AoaProfile profile;
-  profile.grid = OutputGrid(grid, options.dimension);
+  profile.grid = ProfileGrid(grid, options.dimension);
   const int n_az = profile.grid.n_azimuth;
   const int n_pol = profile.grid.n_polar;
   const std::size_t n_packets = data.displacement_m.size();

@@ -98,15 +98,6 @@ const KernelTable* ResolveKernels(const std::string& isa) {
 // ---------------------------------------------------------------------------------------------
 // The plan: which cells share trigonometry.
 
-AngleGrid OutputGrid(const AngleGrid& grid, ProfileDimension dimension) {
-  if (dimension == ProfileDimension::kSpatial) return grid;
-  AngleGrid planar = grid;
-  planar.n_polar = 1;
-  planar.polar_min_deg = 90.0;
-  planar.polar_max_deg = 90.0;
-  return planar;
-}
-
 int PadCount(std::size_t n) { return static_cast<int>((n + kPacketPad - 1) / kPacketPad * kPacketPad); }
 
 struct PolarRow {
@@ -146,7 +137,7 @@ int FindPartner(int i, int n, double first_deg, double step_deg, double target_d
 Plan BuildPlan(const AngleGrid& input_grid, const ProfileOptions& options) {
   Plan plan;
   plan.planar = options.dimension == ProfileDimension::kPlanar;
-  plan.grid = OutputGrid(input_grid, options.dimension);
+  plan.grid = ProfileGrid(input_grid, options.dimension);
   plan.z_sign = options.z_sign;
   const AngleGrid& g = plan.grid;
 

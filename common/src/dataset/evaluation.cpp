@@ -11,6 +11,24 @@
 
 namespace wsr::dataset {
 
+void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bool keep_profile, Sample& s) {
+  s.status = est.status;
+  s.detail = est.detail;
+  s.packets_forward = aperture.packets_forward;
+  s.packets_reverse = aperture.packets_reverse;
+  s.packets_paired = aperture.pairs;
+  s.packets_used = aperture.packets_used;
+  if (est.status != BearingStatus::kOk) return;
+  s.estimated_azimuth_deg = est.azimuth_deg;
+  s.estimated_elevation_deg = est.elevation_deg();
+  s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
+  s.profile_variance = est.profile_variance;
+  s.rejected = est.rejected;
+  s.top_peaks = est.top_peaks;
+  s.peaks_above_threshold = est.peaks_above_threshold;
+  if (keep_profile) s.profile = est.profile;
+}
+
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options) {
   RunResult result;
   result.files = run;
@@ -107,22 +125,8 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
         BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(tx_logs[n].records, rx_mac), poses, bearing);
     const BearingEstimate est = EstimateBearing(aperture, bearing);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin).count();
-    s.status = est.status;
-    s.detail = est.detail;
-    s.packets_forward = aperture.packets_forward;
-    s.packets_reverse = aperture.packets_reverse;
-    s.packets_paired = aperture.pairs;
-    s.packets_used = aperture.packets_used;
-    if (est.status == BearingStatus::kOk) {
-      s.estimated_azimuth_deg = est.azimuth_deg;
-      s.estimated_elevation_deg = est.elevation_deg();
-      s.azimuth_error_deg = WrapDeg180(truth.azimuth_deg - est.azimuth_deg);
-      s.profile_variance = est.profile_variance;
-      s.rejected = est.rejected;
-      s.top_peaks = est.top_peaks;
-      s.peaks_above_threshold = est.peaks_above_threshold;
-      if (options.keep_profiles) s.profile = est.profile;
-    } else {
+    RecordEstimate(aperture, est, options.keep_profiles, s);
+    if (est.status != BearingStatus::kOk) {
       result.problems.push_back(nf.name + ": " + ToString(est.status) + ": " + est.detail);
     }
     result.samples.push_back(std::move(s));

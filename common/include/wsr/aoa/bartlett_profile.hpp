@@ -55,6 +55,9 @@ struct AoaProfile {
   double At(int i, int k) const { return values[static_cast<std::size_t>(k) * grid.n_azimuth + i]; }
 };
 
+// The grid of the profile computed over 'grid': itself in 3D, its single horizon row (θ = 90°) in 2D.
+AngleGrid ProfileGrid(const AngleGrid& grid, ProfileDimension dimension);
+
 // Straightforward double-precision direct sum over cells × packets (memory O(grid + packets)).
 // This is the reference implementation that the fast engine is checked against.
 AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,

@@ -61,6 +61,10 @@ struct RunResult {
   std::vector<std::string> problems;  // per-neighbour problems, already reflected in sample status
 };
 
+// Copies an aperture's packet counts and an estimate's results into 's'; the error uses the
+// ground truth already in 's'. 'keep_profile' also stores the profile.
+void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bool keep_profile, Sample& s);
+
 // Evaluates one run. Throws InputError (naming the file) when the run cannot be evaluated at all:
 // unreadable rx log, missing trajectory or ground truth.
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options);
