@@ -1,6 +1,7 @@
 # Capture: pure logic (common/src/capture) and the OS adaptors (services/csi-capture/src/{sources,radio}).
 wsr_add_catch_test(unit_capture
   SOURCES connector_test.cpp mpdu_test.cpp scheduler_test.cpp stock_pairing_test.cpp dat_logger_test.cpp
+          channel_token_test.cpp
   LIBS wsr_capture nlohmann_json::nlohmann_json)
 
 # The OS adaptors live with the service; add them here when the service tree has not (yet).
