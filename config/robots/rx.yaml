@@ -44,9 +44,15 @@ csi_capture:
     group: 26                       # connector group, CN_NETLINK_USERS + 0xf of the driver's kernel
     receive_buffer_bytes: 4194304   # socket receive buffer
     only_csi: false                 # drop non-0xBB messages (0xC1 is needed in stock mode)
+  simulated:                        # only for source: simulated (the simulator live, no radio)
+    scenario_file: ../scenarios/default.yaml  # relative to this file
+    robot: rx                       # scenario robot whose log this process delivers (default: robot.name)
+    speed_factor: 1.0               # simulated s per wall-clock s (0 = as fast as possible)
+    start_at_unix_ms: 0             # wall-clock instant of simulation time 0, ms since 1970 (0 = now);
+                                    # give every process of the team the same value
 
 pose_provider:
-  source: trajectory_file           # trajectory_file | odometry_topic | static
+  source: trajectory_file           # trajectory_file | odometry_topic | static | simulated
   frame_id: world                   # header.frame_id of the published poses
   antenna_offset_m: [0.0, 0.0, 0.06]  # antenna position in the pose source's body frame (T265: 6 cm up)
   wait_for_readers: 1               # own pairing-service
@@ -60,6 +66,14 @@ pose_provider:
     start_at_unix_ms: 0
   odometry_topic:                   # only for source: odometry_topic
     topic: rt/rx/odom               # DDS name of a nav_msgs/Odometry topic (ROS /rx/odom)
+  simulated:                        # only for source: simulated (same scenario and start as csi_capture's)
+    scenario_file: ../scenarios/default.yaml
+    robot: rx                       # default: robot.name
+    sensor: t265                    # the requester's pose sensor to publish: mocap | t265 | odom
+                                    # (antenna_offset_m absent: the scenario's offset for that sensor)
+    truth_rate_hz: 5.0              # robots without pose sensors publish their true position this often
+    speed_factor: 1.0
+    start_at_unix_ms: 0
   static:                           # only for source: static
     position_m: [0.0, 0.0, 0.0]
     rate_hz: 5.0

@@ -1,16 +1,16 @@
-# wsr-csi-capture. Sources behind wsr::capture::CsiSource: the .dat replay (here) and, when present,
-# the OS sources in src/sources/ (netlink; built by their own CMakeLists.txt as wsr_capture_sources,
-# or compiled here from the known files).
-set(csi_sources src/main.cpp src/csi_capture_app.cpp src/dat_replay_source.cpp src/source_factory.cpp)
-wsr_add_service(csi-capture wsr-csi-capture SOURCES ${csi_sources} LIBS wsr_csi)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/sources/CMakeLists.txt)
+# wsr-csi-capture. Sources behind wsr::capture::CsiSource: the .dat replay and the simulator (here),
+# the OS sources in src/sources/ (netlink: wsr_capture_sources) and the radio side in src/radio/
+# (requester, responder, mon0 injection, loopback air: wsr_capture_radio), which the service drives
+# from radio_session.cpp. tests/{unit,integration}/capture add the same two directories only when the
+# service tree has not (one definition of each target, whatever configures first).
+set(csi_sources src/main.cpp src/csi_capture_app.cpp src/dat_replay_source.cpp src/source_factory.cpp
+                src/simulated_source.cpp src/radio_config.cpp src/radio_session.cpp)
+wsr_add_service(csi-capture wsr-csi-capture SOURCES ${csi_sources} LIBS wsr_csi wsr_sim wsr_sim_scenario)
+if(NOT TARGET wsr_capture_sources)
   add_subdirectory(src/sources)
 endif()
-if(TARGET wsr_capture_sources)
-  target_link_libraries(wsr-csi-capture PRIVATE wsr_capture_sources)
-  target_compile_definitions(wsr-csi-capture PRIVATE WSR_HAVE_NETLINK_SOURCE=1)
-elseif(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/sources/netlink_connector_source.cpp AND TARGET wsr_capture)
-  target_sources(wsr-csi-capture PRIVATE src/sources/netlink_connector_source.cpp src/sources/capabilities.cpp)
-  target_link_libraries(wsr-csi-capture PRIVATE wsr_capture)
-  target_compile_definitions(wsr-csi-capture PRIVATE WSR_HAVE_NETLINK_SOURCE=1)
+if(NOT TARGET wsr_capture_radio)
+  add_subdirectory(src/radio)
 endif()
+target_link_libraries(wsr-csi-capture PRIVATE wsr_capture_radio wsr_capture_sources nlohmann_json::nlohmann_json)
+target_compile_definitions(wsr-csi-capture PRIVATE WSR_HAVE_NETLINK_SOURCE=1)

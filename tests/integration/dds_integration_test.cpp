@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
@@ -67,13 +68,16 @@ const json* Find(const json& demo, const std::string& neighbour) {
   return nullptr;
 }
 
-void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s) {
+// 'variance_tolerance': 1e-9 for a replay of the same files; a live simulator publishes poses at full
+// precision while the files hold them rounded to the trajectory CSV's digits, which moves the
+// variance in the 7th digit (and leaves the grid cell of the maximum unchanged).
+void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s, double variance_tolerance = 1e-9) {
   INFO("neighbour " << s.neighbour << ": " << b.dump());
   REQUIRE(b["status"] == "OK");
   REQUIRE(s.status == wsr::BearingStatus::kOk);
   // Same samples → same numbers: the grid cell is identical, the variance equal to rounding.
   CHECK(std::abs(b["azimuth_deg"].get<double>() - s.estimated_azimuth_deg) < 1e-9);
-  CHECK(std::abs(b["profile_variance"].get<double>() - s.profile_variance) < 1e-9);
+  CHECK(std::abs(b["profile_variance"].get<double>() - s.profile_variance) < variance_tolerance);
   CHECK(b["packets_used"].get<std::size_t>() == s.packets_used);
   CHECK(b["accepted"].get<bool>() == !s.rejected);
   CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - s.groundtruth_azimuth_deg) < 1e-9);
@@ -104,6 +108,50 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   CHECK(std::abs(loc["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-6);
   CHECK(std::abs(loc["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-6);
   CHECK(rc == 0);
+}
+
+TEST_CASE("The default simulated team runs live through the five services and equals the offline run") {
+  // No data needed: `wsr demo` without --dataset steps config/scenarios/default.yaml live in every
+  // csi-capture and pose-provider (source: simulated) and also writes the run's files. The offline
+  // pipeline on those files is the reference: same scenario and seed, so same samples, same numbers.
+  const std::string work = "/tmp/wsr-it-live-" + std::to_string(::getpid());
+  const std::string cmd = WsrBinary() + " demo --speed 4 --json --keep --work-dir " + work + " --domain " +
+                          std::to_string(TestDomain()) + " 2>" + work + ".log";
+  FILE* p = ::popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  char buf[4096];
+  while (std::fgets(buf, sizeof(buf), p)) out += buf;
+  const int rc = WEXITSTATUS(::pclose(p));
+  INFO("command: " << cmd << "\nstdout: " << out);
+  REQUIRE(rc == 0);
+  const json demo = json::parse(out);
+  std::ifstream cfg(work + "/rx.yaml");
+  std::string config((std::istreambuf_iterator<char>(cfg)), std::istreambuf_iterator<char>());
+  CHECK(config.find("source: simulated") != std::string::npos);  // live, not a replay of the files
+
+  const auto runs = wsr::dataset::FindRuns(work + "/sim");
+  REQUIRE(runs.size() == 1);
+  wsr::dataset::EvalOptions options;
+  options.displacement = wsr::TrajectoryFormat::kT265;
+  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(work + "/sim"), options);
+  REQUIRE(result.samples.size() == 3);
+  REQUIRE(demo["bearings"].size() == 3);
+  for (const auto& s : result.samples) {
+    const json* b = Find(demo, s.neighbour);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s, 1e-5);
+    // The physics: LOS at 3.6-4 m, 20 dB. Against the start pose the error is dominated by the
+    // near-field offset of a 1 m aperture (docs/simulation.md section 6: 4.2-4.6 deg mean), so 8 deg
+    // bounds it with margin while catching a wrong sign, axis or neighbour.
+    CHECK(std::abs((*b)["error_deg"].get<double>()) < 8.0);
+  }
+  REQUIRE(demo["localizations"].size() == 1);
+  CHECK(demo["localizations"][0]["ok"].get<bool>());
+  REQUIRE(result.localization.ok);
+  CHECK(std::abs(demo["localizations"][0]["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-4);
+  CHECK(std::abs(demo["localizations"][0]["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-4);
+  std::filesystem::remove_all(work);
 }
 
 TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request") {

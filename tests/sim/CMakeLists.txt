@@ -26,3 +26,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim_explore_tmp.cpp)
   add_executable(sim_explore_tmp sim_explore_tmp.cpp)
   target_link_libraries(sim_explore_tmp PRIVATE ${WSR_SIM_LIBS} wsr_sim_scenario wsr_test_support)
 endif()
+# csi-capture's simulated source (compiled from the service's sources: it has no library of its own).
+if(TARGET wsr_capture AND EXISTS ${CMAKE_SOURCE_DIR}/services/csi-capture/src/simulated_source.cpp)
+  wsr_add_catch_test(sim_live_source SOURCES sim_live_source_test.cpp
+                     ${CMAKE_SOURCE_DIR}/services/csi-capture/src/simulated_source.cpp LIBS ${WSR_SIM_LIBS} wsr_capture)
+  target_include_directories(sim_live_source PRIVATE ${CMAKE_SOURCE_DIR}/services/csi-capture/src)
+endif()

@@ -31,6 +31,7 @@
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
+#include "wsr/sim/scenario_loader.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::cli {
@@ -399,6 +400,9 @@ struct DemoArgs {
   double timeout_s = 120.0;
   bool json = false;
   bool keep = false;
+  // Without --dataset: the services run the simulator live (source: simulated); with this flag they
+  // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
+  bool replay_simulated = false;
   // Fault injection (tests and demonstrations): SIGKILL the first moving robot's aoa-engine this long
   // after the replay started and start a new one; SIGKILL one robot's csi-capture for good.
   double restart_engine_after_s = -1.0;
@@ -467,7 +471,11 @@ void RunDemo(DemoArgs a) {
   const int domain = a.dds.domain_id >= 0 ? a.dds.domain_id : static_cast<int>(::getpid() % 100) + 1;
   a.dds.domain_id = domain;
 
-  // The dataset: given, or simulated from the scenario.
+  // The dataset: given, or simulated from the scenario. A simulated team also runs live: its
+  // csi-capture and pose-provider step the same scenario, and the files written here give the
+  // ground truth (and equal what the live sources publish).
+  bool live_sim = false;
+  std::string sim_requester;
   if (a.dataset.empty()) {
     if (a.scenario.empty()) a.scenario = FindScenarioDefault();
     if (a.scenario.empty()) Die("no --dataset given and config/scenarios/default.yaml not found (use --scenario FILE)", 2);
@@ -480,6 +488,13 @@ void RunDemo(DemoArgs a) {
     int status = 0;
     ::waitpid(pid, &status, 0);
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) Die("wsr simulate failed (see " + a.work_dir + "/simulate.log)");
+    live_sim = !a.replay_simulated;
+    if (live_sim) {
+      char resolved[4096];
+      if (::realpath(a.scenario.c_str(), resolved)) a.scenario = resolved;
+      const sim::Scenario scenario = sim::LoadScenarioFile(a.scenario);
+      sim_requester = scenario.robots.at(scenario.RequesterIndex()).name;
+    }
   }
   std::vector<dataset::RunFiles> runs = dataset::FindRuns(a.dataset);
   const dataset::RunFiles* run = &runs.front();
@@ -545,7 +560,7 @@ void RunDemo(DemoArgs a) {
 
   say("run " + run->location + "/" + run->run + ": " + std::to_string(team.size()) + " robots, " +
       std::to_string(team.size() * 5) + " service processes, DDS domain " + std::to_string(domain) +
-      ", replay speed x" + std::to_string(a.speed) + ", work dir " + a.work_dir);
+      (live_sim ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) + ", work dir " + a.work_dir);
 
   auto write_config = [&](const DemoRobot& r, bool replay_phase, int64_t start_ms) {
     const std::string path = a.work_dir + "/" + r.name + (replay_phase ? "-replay" : "") + ".yaml";
@@ -560,6 +575,16 @@ void RunDemo(DemoArgs a) {
     }
     o << "dds:\n  domain_id: " << domain << "\n";
     if (!a.dds.profiles_file.empty()) o << "  profiles_file: " << Quote(a.dds.profiles_file) << "\n";
+    if (live_sim) {
+      const std::string sim_name = r.moving ? sim_requester : r.name;
+      o << "csi_capture:\n  source: simulated\n  wait_for_readers: " << team.size()
+        << "\n  wait_for_readers_timeout_s: 10\n  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: "
+        << sim_name << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms << "\n";
+      o << "pose_provider:\n  wait_for_readers: 1\n  source: simulated\n";
+      if (r.moving) o << "  antenna_offset_m: " << Vec(offset) << "\n";
+      o << "  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: " << sim_name << "\n    sensor: "
+        << ToString(*disp) << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms << "\n";
+    } else {
     const double ref = r.moving ? rx_ref : r.csi_first_s - lead_s;
     o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: " << team.size()
       << "\n  wait_for_readers_timeout_s: 10\n  dat_replay:\n    file: " << Quote(r.csi_path) << "\n    speed_factor: " << a.speed
@@ -572,6 +597,7 @@ void RunDemo(DemoArgs a) {
     } else {
       o << "  source: static\n  static:\n    position_m: " << Vec(r.position_m.value_or(Eigen::Vector3d::Zero()))
         << "\n    rate_hz: 2\n";
+    }
     }
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
     o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";
@@ -653,7 +679,7 @@ void RunDemo(DemoArgs a) {
       const std::string cfg = write_config(r, true, start_ms);
       for (const char* svc : {"csi-capture", "pose-provider"}) launch(r, svc, cfg);
     }
-    say("replaying (" + std::to_string(duration_s / std::max(a.speed, 0.01)) + " s)...");
+    say(std::string(live_sim ? "simulating live (" : "replaying (") + std::to_string(duration_s / std::max(a.speed, 0.01)) + " s)...");
 
     std::map<std::string, wsr::msg::Localization> located;
     std::optional<Clock::time_point> all_answered;
@@ -846,7 +872,7 @@ void RegisterDdsCommands(CLI::App& app) {
   }
   {
     auto args = std::make_shared<DemoArgs>();
-    auto* cmd = app.add_subcommand("demo", "Run a whole team on this machine and replay one recorded run");
+    auto* cmd = app.add_subcommand("demo", "Run a whole team on this machine: the simulator live (default) or a recorded run");
     cmd->add_option("--dataset", args->dataset, "Dataset root (default: simulate config/scenarios/default.yaml)");
     cmd->add_option("--run", args->run, "Run stamp or location directory (default: the first run)");
     cmd->add_option("--scenario", args->scenario, "Simulator scenario when no --dataset is given");
@@ -857,6 +883,8 @@ void RegisterDdsCommands(CLI::App& app) {
     cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
     cmd->add_flag("--keep", args->keep, "Keep the work directory");
     cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
+    cmd->add_flag("--replay-simulated", args->replay_simulated,
+                  "Without --dataset: replay the simulated run's files instead of running the simulator live");
     cmd->add_option("--fault-restart-engine-after", args->restart_engine_after_s,
                     "Fault injection: kill and restart the moving robot's aoa-engine after S s of replay");
     cmd->add_option("--fault-stop-csi", args->stop_csi_robot, "Fault injection: kill this robot's csi-capture");

@@ -1,6 +1,10 @@
 #include "source_factory.hpp"
 
 #include "dat_replay_source.hpp"
+#include "radio/air_channel_factory.hpp"
+#include "radio_config.hpp"
+#include "simulated_source.hpp"
+#include "wsr/sim/scenario_loader.hpp"
 #ifdef WSR_HAVE_NETLINK_SOURCE
 #include "sources/netlink_connector_source.hpp"
 #endif
@@ -26,6 +30,24 @@ std::unique_ptr<CsiSource> MakeReplay(const service::ConfigNode& section) {
   return std::make_unique<DatReplaySource>(c);
 }
 
+std::unique_ptr<CsiSource> MakeSimulated(const service::ConfigNode& section, const service::RobotConfig& robot) {
+  const service::ConfigNode s = section.Child("simulated");
+  const std::string scenario_path = s.Path("scenario_file");
+  SimulatedSourceConfig c;
+  c.robot = s.String("robot", robot.name);
+  c.speed_factor = s.Double("speed_factor", 1.0, 0.0, 1000.0);
+  c.start_at_unix_ms = static_cast<int64_t>(s.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  return std::make_unique<SimulatedCsiSource>(sim::LoadScenarioFile(scenario_path), c);
+}
+
+// The loopback air: this process's radio (a CsiSource and the FrameSink of its requests/replies).
+std::unique_ptr<CsiSource> MakeLoopback(const service::ConfigNode& section, const service::RobotConfig& robot) {
+  LoopbackSettings l = LoadLoopbackSettings(section, robot);
+  l.air.stock_kernel = section.Enum("kernel", {"wsr", "stock"}, "wsr") == "stock";
+  l.air.kernel_responder = true;
+  return MakeLoopbackRadio(l.air, l.channel_model, l.room);
+}
+
 #ifdef WSR_HAVE_NETLINK_SOURCE
 std::unique_ptr<CsiSource> MakeNetlink(const service::ConfigNode& section) {
   NetlinkSourceConfig c;
@@ -40,12 +62,20 @@ std::unique_ptr<CsiSource> MakeNetlink(const service::ConfigNode& section) {
 
 }  // namespace
 
-std::unique_ptr<CsiSource> MakeCsiSource(const service::ConfigNode& section, const service::RobotConfig&,
+std::unique_ptr<CsiSource> MakeCsiSource(const service::ConfigNode& section, const service::RobotConfig& robot,
                                          dds::SourceKind* kind) {
   const std::string source = section.Enum("source", KnownSourceKinds(), "dat_replay");
   if (source == "dat_replay") {
     *kind = dds::SourceKind::kDatReplay;
     return MakeReplay(section);
+  }
+  if (source == "simulated") {
+    *kind = dds::SourceKind::kSimulated;
+    return MakeSimulated(section, robot);
+  }
+  if (source == "loopback_radio") {
+    *kind = dds::SourceKind::kLoopbackRadio;
+    return MakeLoopback(section, robot);
   }
   if (source == "netlink") {
 #ifdef WSR_HAVE_NETLINK_SOURCE
@@ -54,7 +84,7 @@ std::unique_ptr<CsiSource> MakeCsiSource(const service::ConfigNode& section, con
 #endif
   }
   section.Fail("source", "source kind '" + source +
-                             "' is not available in this build yet (built in: dat_replay"
+                             "' is not available in this build yet (built in: dat_replay, simulated, loopback_radio"
 #ifdef WSR_HAVE_NETLINK_SOURCE
                              ", netlink"
 #endif

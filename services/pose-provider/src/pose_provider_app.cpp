@@ -5,14 +5,16 @@
 
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
+#include "wsr/sim/scenario_loader.hpp"
 
 namespace wsr::pose {
 
 PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
   PoseProviderConfig c;
-  const std::string source = s.Enum("source", {"trajectory_file", "odometry_topic", "static"}, "trajectory_file");
+  const std::string source = s.Enum("source", {"trajectory_file", "odometry_topic", "static", "simulated"}, "trajectory_file");
   c.frame_id = s.String("frame_id", "world");
   c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
+  c.antenna_offset_given = s.Has("antenna_offset_m");
   c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
   c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
   c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
@@ -31,6 +33,16 @@ PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
     if (c.odometry_topic.rfind("rt/", 0) != 0) {
       s.Fail("odometry_topic.topic", "'" + c.odometry_topic + "' must be a DDS topic name (ROS /x/odom is rt/x/odom)");
     }
+  } else if (source == "simulated") {
+    c.source = PoseSourceKind::kSimulated;
+    const service::ConfigNode t = s.Child("simulated");
+    c.scenario_path = t.Path("scenario_file");
+    c.sim_robot = t.String("robot", "");
+    const std::string sensor = t.Enum("sensor", {"mocap", "t265", "odom"}, "t265");
+    c.sim_sensor = sensor == "mocap" ? sim::PoseSensor::kMocap : sensor == "odom" ? sim::PoseSensor::kOdom : sim::PoseSensor::kT265;
+    c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
+    c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+    c.sim_truth_rate_hz = t.Double("truth_rate_hz", 5.0, 0.1, 1000.0);
   } else {
     c.source = PoseSourceKind::kStatic;
     const service::ConfigNode t = s.Child("static");
@@ -47,6 +59,22 @@ PoseProviderApp::PoseProviderApp(const service::ServiceContext& context) : conte
                                      config_.antenna_offset_m);
     if (trajectory_.empty()) throw std::runtime_error(config_.trajectory_path + ": no poses");
     if (config_.reference_time_s <= 0.0) config_.reference_time_s = trajectory_.front().t_s;
+  }
+  if (config_.source == PoseSourceKind::kSimulated) {
+    team_.emplace(sim::LoadScenarioFile(config_.scenario_path));
+    if (config_.sim_robot.empty()) config_.sim_robot = context.robot.name;
+    bool found = false;
+    for (const auto& r : team_->scenario().robots) found = found || r.name == config_.sim_robot;
+    if (!found) {
+      throw service::ConfigError(context.root.file() + ": pose_provider.simulated.robot: scenario " +
+                                 config_.scenario_path + " has no robot '" + config_.sim_robot + "'");
+    }
+    if (!config_.antenna_offset_given) {
+      const auto& sensors = team_->scenario().sensors;
+      config_.antenna_offset_m = config_.sim_sensor == sim::PoseSensor::kMocap ? sensors.mocap.antenna_offset_m
+                                 : config_.sim_sensor == sim::PoseSensor::kOdom ? sensors.odom.antenna_offset_m
+                                                                                 : sensors.t265.antenna_offset_m;
+    }
   }
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
@@ -87,6 +115,7 @@ int PoseProviderApp::Run() {
     case PoseSourceKind::kTrajectoryFile: RunTrajectory(); break;
     case PoseSourceKind::kOdometryTopic: RunOdometry(); break;
     case PoseSourceKind::kStatic: RunStatic(); break;
+    case PoseSourceKind::kSimulated: RunSimulated(); break;
   }
   status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
   return 0;
@@ -160,6 +189,68 @@ void PoseProviderApp::RunStatic() {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
     Heartbeat(dds::ServiceState::kRunning, "static position");
+  }
+}
+
+}  // namespace wsr::pose
+
+namespace wsr::pose {
+
+// Steps the scenario against the wall clock. The requester publishes its chosen sensor's samples as
+// that sensor logs them (its noise, drift and clock); other robots publish their true position on
+// their own host clock at truth_rate_hz, as a localization system of their own would.
+void PoseProviderApp::RunSimulated() {
+  using Clock = std::chrono::system_clock;
+  sim::SimulatedTeam& team = *team_;
+  std::size_t self = 0;
+  for (std::size_t i = 0; i < team.scenario().robots.size(); ++i) {
+    if (team.scenario().robots[i].name == config_.sim_robot) self = i;
+  }
+  const bool requester = self == team.requester();
+  const auto start = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                                                  : Clock::now();
+  const std::string detail = "simulated " + team.scenario().name + " as " + config_.sim_robot +
+                             (requester ? std::string(" (") + sim::ToString(config_.sim_sensor) + ")" : " (truth)");
+  const double truth_period_s = 1.0 / config_.sim_truth_rate_hz;
+  double next_truth_s = 0.0;
+  std::optional<PoseSample> first;
+  while (!stop_ && !team.Done()) {
+    const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
+    if (elapsed_s < 0.0 && config_.speed_factor > 0.0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50, static_cast<int>(-elapsed_s * 1000) + 1)));
+      Heartbeat(dds::ServiceState::kStarting, detail);
+      continue;
+    }
+    const double sim_now_s = config_.speed_factor > 0.0 ? std::min(team.EndTimeS(), elapsed_s * config_.speed_factor)
+                                                        : team.EndTimeS();
+    // Small steps, so that flat-out runs interleave with heartbeats and stop requests.
+    const sim::StepOutput out = team.Step(std::min(sim_now_s, team.now_s() + 0.05));
+    if (requester) {
+      for (const sim::PoseOutput& p : out.poses) {
+        if (p.sensor != config_.sim_sensor) continue;
+        ++status_->counters().received;
+        if (!first) first = p.sample;
+        Publish(ApplyAntennaOffset({*first, p.sample}, config_.antenna_offset_m).back());
+      }
+    } else {
+      while (next_truth_s <= team.now_s()) {
+        PoseSample p;
+        p.t_s = team.HostTimeS(self, next_truth_s);
+        p.position_m = team.TrueState(self, next_truth_s).position_m;
+        ++status_->counters().received;
+        Publish(p);
+        next_truth_s += truth_period_s;
+      }
+    }
+    if (team.now_s() >= sim_now_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    Heartbeat(dds::ServiceState::kRunning, detail);
+  }
+  if (stop_) return;
+  context_.logger->info("simulation finished: {} poses published", status_->counters().published.load());
+  status_->PublishNow(dds::ServiceState::kFinished, detail);
+  while (!stop_) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    Heartbeat(dds::ServiceState::kFinished, detail);
   }
 }
 

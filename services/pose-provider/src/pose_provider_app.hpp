@@ -1,7 +1,8 @@
 #pragma once
 // pose-provider: publishes this robot's antenna pose (geometry_msgs/PoseStamped on rt/wsr/<robot>/pose)
-// from a trajectory file at recorded pace, from a nav_msgs/Odometry-shaped DDS topic, or a static
-// position. The antenna offset is applied here (wsr::ApplyAntennaOffset), so consumers get antenna
+// from a trajectory file at recorded pace, from a nav_msgs/Odometry-shaped DDS topic, a static
+// position, or the simulator live (the same team csi-capture's simulated source runs, so poses and CSI
+// agree). The antenna offset is applied here (wsr::ApplyAntennaOffset), so consumers get antenna
 // positions.
 
 #include <atomic>
@@ -13,11 +14,12 @@
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/service/service_main.hpp"
+#include "wsr/sim/simulated_team.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::pose {
 
-enum class PoseSourceKind { kTrajectoryFile, kOdometryTopic, kStatic };
+enum class PoseSourceKind { kTrajectoryFile, kOdometryTopic, kStatic, kSimulated };
 
 struct PoseProviderConfig {
   PoseSourceKind source = PoseSourceKind::kTrajectoryFile;
@@ -34,6 +36,12 @@ struct PoseProviderConfig {
   // static
   Eigen::Vector3d static_position_m{0, 0, 0};
   double static_rate_hz = 5.0;
+  // simulated (speed_factor and start_at_unix_ms as above)
+  std::string scenario_path;
+  std::string sim_robot;                        // scenario robot name; "" = robot.name
+  sim::PoseSensor sim_sensor = sim::PoseSensor::kT265;
+  bool antenna_offset_given = false;            // else the scenario's offset for that sensor
+  double sim_truth_rate_hz = 5.0;               // robots without pose sensors: true position at this rate
   // common
   int wait_for_readers = 0;
   double wait_for_readers_timeout_s = 10.0;
@@ -54,12 +62,14 @@ class PoseProviderApp : public service::ServiceApp {
   void RunTrajectory();
   void RunOdometry();
   void RunStatic();
+  void RunSimulated();
   void Heartbeat(dds::ServiceState state, const std::string& detail);
   bool Publish(const PoseSample& pose);
 
   service::ServiceContext context_;
   PoseProviderConfig config_;
   std::vector<PoseSample> trajectory_;
+  std::optional<sim::SimulatedTeam> team_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
