@@ -26,6 +26,7 @@ Choice ChoiceFor(TopicKind kind) {
     case TopicKind::kLocalization: return {true, true, 8, false};
     case TopicKind::kPoseEstimate: return {true, true, 8, false};
     case TopicKind::kStatus: return {true, true, 4, false};
+    case TopicKind::kRequesterToken: return {true, true, 4, false};
   }
   return {true, false, 10, false};
 }
@@ -59,6 +60,7 @@ const char* ProfileName(TopicKind kind) {
     case TopicKind::kLocalization: return "wsr.localization";
     case TopicKind::kPoseEstimate: return "wsr.pose_estimate";
     case TopicKind::kStatus: return "wsr.status";
+    case TopicKind::kRequesterToken: return "wsr.requester_token";
   }
   return "wsr.unknown";
 }

@@ -1,10 +1,56 @@
 #include "csi_capture_app.hpp"
 
+#include <linux/capability.h>
+
+#include <cstdio>
+#include <fstream>
+#include <thread>
+
+#include "radio/mon0_injector.hpp"
+#include "radio/udp_loopback_radio.hpp"
 #include "source_factory.hpp"
+#include "sources/capabilities.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::capture {
+namespace {
+
+wsr::msg::RequesterToken ToTokenMsg(const TokenMessage& m) {
+  wsr::msg::RequesterToken out;
+  out.header().stamp(dds::TimeFromNs(RealtimeNowNs()));
+  out.header().frame_id(m.sender);
+  out.channel(static_cast<uint16_t>(m.channel));
+  out.sender(m.sender);
+  out.sender_wants(m.sender_wants);
+  out.seq(m.seq);
+  out.holder(m.holder);
+  out.origin(static_cast<uint8_t>(m.origin));
+  out.lease_remaining_us(static_cast<uint32_t>(std::min<int64_t>(m.lease_remaining_ns / 1000, UINT32_MAX)));
+  return out;
+}
+
+// False (and 'error' set) for a sample no requester could have sent.
+bool FromTokenMsg(const wsr::msg::RequesterToken& in, TokenMessage* m, std::string* error) {
+  if (in.sender().empty()) {
+    *error = "sender is empty";
+    return false;
+  }
+  if (in.origin() > static_cast<uint8_t>(TokenOrigin::kHandover)) {
+    *error = "origin " + std::to_string(in.origin()) + " is not 0, 1 or 2";
+    return false;
+  }
+  m->channel = in.channel();
+  m->sender = in.sender();
+  m->sender_wants = in.sender_wants();
+  m->seq = in.seq();
+  m->holder = in.holder();
+  m->origin = static_cast<TokenOrigin>(in.origin());
+  m->lease_remaining_ns = static_cast<int64_t>(in.lease_remaining_us()) * 1000;
+  return true;
+}
+
+}  // namespace
 
 CsiCaptureConfig LoadCsiCaptureConfig(const service::ConfigNode& s) {
   CsiCaptureConfig c;
@@ -24,6 +70,79 @@ CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context) : context_(
   writer_ = participant_->CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
   context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
+  SetupRadio(section);
+}
+
+void CsiCaptureApp::SetupRadio(const service::ConfigNode& section) {
+  loopback_ = dynamic_cast<UdpLoopbackRadio*>(source_.get());
+  netlink_ = dynamic_cast<NetlinkConnectorSource*>(source_.get());
+  if (!loopback_ && !netlink_) return;
+  radio_settings_ = LoadRadioSettings(section, context_.robot, loopback_ ? &loopback_->config() : nullptr);
+  if (netlink_ && !radio_settings_.Active()) return;  // plain netlink capture: the kernel does the rest
+  if (netlink_ && radio_settings_.stock_kernel && section.OptionalChild("netlink") &&
+      section.Child("netlink").Bool("only_csi", false)) {
+    section.Child("netlink").Fail("only_csi", "must be false with kernel: stock (0xC1 frames give MAC and id)");
+  }
+  FrameSink* sink = loopback_;
+  if (netlink_ && (radio_settings_.requester.enabled || radio_settings_.responder.enabled)) {
+    RequireEffectiveCapabilities({CAP_NET_RAW}, "to inject on " + radio_settings_.mon0_interface);
+    injector_ = std::make_unique<Mon0PacketSocketInjector>(radio_settings_.mon0_interface);
+    sink = injector_.get();
+  }
+  int64_t first_slot = MonotonicNowNs() + static_cast<int64_t>(radio_settings_.requester.start_delay_s * 1e9);
+  if (loopback_) {
+    // Every process of the loopback air shares t0 (CLOCK_REALTIME); the slot plan starts from it.
+    first_slot = MonotonicNowNs() + (loopback_->config().t0_realtime_ns - RealtimeNowNs()) +
+                 static_cast<int64_t>(radio_settings_.requester.start_delay_s * 1e9);
+  }
+  NetlinkConnectorSource* nl = netlink_;
+  UdpLoopbackRadio* lb = loopback_;
+  RadioSession::NextFn next = [lb, nl](int64_t deadline) {
+    return lb ? lb->NextUntil(deadline) : nl->NextUntil(deadline);
+  };
+  CsiSource* src = source_.get();
+  radio_ = std::make_unique<RadioSession>(radio_settings_, next, [src] { return src->stats().overruns; }, sink,
+                                          first_slot, context_.logger);
+  if (radio_settings_.requester.enabled && radio_settings_.requester.token) {
+    token_.emplace(radio_settings_.requester.token_config, MonotonicNowNs());
+    token_writer_ = participant_->CreateWriter<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
+        dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken);
+    token_reader_ = participant_->CreateReader<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
+        dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken, 1024, nullptr);
+    radio_->SetTransmitAllowed(false);
+    context_.logger->info("requester token on {} (channel {}): lease {} ms, turn {} s", dds::kRequesterTokenTopic,
+                          radio_settings_.channel, radio_settings_.requester.token_config.lease_ns / 1'000'000,
+                          1e-9 * static_cast<double>(radio_settings_.requester.token_config.turn_ns));
+  }
+  context_.logger->info("radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
+                        radio_settings_.stock_kernel ? "stock" : "wsr", radio_settings_.own_ack_len,
+                        radio_settings_.requester.enabled ? "on" : "off",
+                        radio_settings_.responder.enabled ? "on" : "off",
+                        radio_settings_.logger.enabled ? radio_settings_.logger.directory + "/" + radio_settings_.logger.prefix
+                                                       : std::string("off"));
+}
+
+void CsiCaptureApp::WriteToken(const TokenMessage& m) {
+  if (token_writer_->Write(ToTokenMsg(m))) ++token_published_;
+  else ++token_write_errors_;
+}
+
+void CsiCaptureApp::PumpToken(int64_t now) {
+  for (auto& [msg, received_ns] : token_reader_->queue().TakeAll()) {
+    (void)received_ns;
+    TokenMessage m;
+    std::string error;
+    if (!FromTokenMsg(msg, &m, &error)) {
+      if (token_dropped_++ < 20) context_.logger->warn("dropped requester token sample: {}", error);
+      continue;
+    }
+    token_->OnMessage(m, MonotonicNowNs());
+  }
+  token_->SetWants(radio_->RequesterActive(now));
+  const auto out = token_->Poll(now);
+  // Stop transmitting before a handover leaves: the new holder starts when it reads it.
+  radio_->SetTransmitAllowed(token_->MayTransmit(now));
+  if (out) WriteToken(*out);
 }
 
 void CsiCaptureApp::Publish(ConnectorMessage&& message) {
@@ -50,6 +169,95 @@ void CsiCaptureApp::Publish(ConnectorMessage&& message) {
 
 int CsiCaptureApp::Run() {
   const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
+  return radio_ ? RunRadio(period) : RunPlain(period);
+}
+
+int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
+  status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
+  if (config_.wait_for_readers > 0) {
+    const bool ok = writer_->WaitForReaders(
+        config_.wait_for_readers, std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
+        [&] {
+          status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
+          context_.notifier->Tick();
+          return !stop_.load();
+        });
+    if (stop_) return 0;
+    context_.logger->info("{} of {} readers matched{}", writer_->MatchedReaders(), config_.wait_for_readers,
+                          ok ? "" : " (timeout: starting anyway)");
+  }
+  context_.notifier->Ready(source_->Describe());
+  const auto publish = [&](const ConnectorMessage& m) { Publish(ConnectorMessage(m)); };
+  // With a token the loop must notice a handover within a couple of ms; else the slots pace it.
+  const int64_t max_wait_ns = token_ ? 1'000'000 : 20'000'000;
+  while (!stop_) {
+    const int64_t now = MonotonicNowNs();
+    if (token_) PumpToken(now);
+    radio_->RunRequests();
+    radio_->Receive(radio_->NextSlotNs(now + max_wait_ns), publish, stop_);
+    const SourceStats st = source_->stats();
+    status_->SetCounter("source_messages", st.messages);
+    status_->SetCounter("source_overruns", st.overruns);
+    status_->SetCounter("source_invalid", st.invalid);
+    status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
+    status_->SetCounter("records_logged", radio_->records_logged());
+    if (const auto* r = radio_->requester()) status_->SetCounter("requests_sent", r->scheduler().sent());
+    if (const auto* p = radio_->responder()) status_->SetCounter("replies_sent", p->replies());
+    if (token_) status_->SetCounter("token_holding", token_->state() == ChannelTokenArbiter::State::kHolding ? 1 : 0);
+    status_->Tick(dds::ServiceState::kRunning, source_->Describe(), period);
+    context_.notifier->Tick();
+  }
+  if (token_) {
+    // Hand the channel to a waiting requester now rather than after a lease.
+    radio_->SetTransmitAllowed(false);
+    if (const auto m = token_->Release(MonotonicNowNs())) WriteToken(*m);
+    token_writer_->WaitForAcks(std::chrono::milliseconds(200));
+  }
+  radio_->Close();
+  WriteSummary(true);
+  context_.logger->info("radio stopped: {} records logged, {} frames published", radio_->records_logged(),
+                        status_->counters().published.load());
+  status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
+  return 0;
+}
+
+void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
+  if (radio_settings_.summary_file.empty()) return;
+  nlohmann::json s = radio_->Summary();
+  s["name"] = context_.robot.name;
+  s["mac"] = FormatMac(context_.robot.mac);
+  s["stopped_by_signal"] = stopped_by_signal;
+  s["published"] = status_->counters().published.load();
+  s["dropped"] = status_->counters().dropped.load();
+  s["source"] = source_->Describe();
+  if (loopback_) {
+    const auto& a = loopback_->air_stats();
+    s["air"] = {{"frames_sent", a.frames_sent}, {"datagrams_received", a.datagrams_received},
+                {"bad_datagrams", a.bad_datagrams}, {"frames_lost", a.frames_lost},
+                {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
+                {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
+                {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
+                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures}};
+  }
+  if (token_) {
+    const auto& t = token_->stats();
+    s["token"] = {{"state", ToString(token_->state())}, {"seq", token_->seq()}, {"holder", token_->holder()},
+                  {"claims", t.claims}, {"claims_lost", t.claims_lost}, {"acquired_by_claim", t.acquired_by_claim},
+                  {"acquired_by_handover", t.acquired_by_handover}, {"handovers_sent", t.handovers_sent},
+                  {"releases", t.releases}, {"lost", t.lost}, {"lease_lapses", t.lease_lapses},
+                  {"expiries_seen", t.expiries_seen}, {"messages_in", t.messages_in},
+                  {"messages_ignored", t.messages_ignored}, {"published", token_published_},
+                  {"write_errors", token_write_errors_}, {"dropped", token_dropped_}};
+  }
+  const std::string tmp = radio_settings_.summary_file + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << s.dump(2) << "\n";
+  }
+  std::rename(tmp.c_str(), radio_settings_.summary_file.c_str());
+}
+
+int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
   status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
   if (config_.wait_for_readers > 0) {
     const bool ok = writer_->WaitForReaders(

@@ -1,12 +1,21 @@
 #pragma once
 // csi-capture: takes connector messages from the configured CsiSource and publishes every 0xBB record as
 // a CsiFrame on rt/wsr/<robot>/csi. Other codes are counted and not published; malformed records are
-// logged, counted and dropped.
+// logged, counted and dropped. With the radio configured (source loopback_radio, or netlink with a
+// requester/responder/logger section) the loop also runs the round-robin requester every slot, the
+// user-space responder (stock kernel), the .dat logger, and the requester token on
+// rt/wsr/requester_token (docs/capture.md).
 
 #include <atomic>
 #include <chrono>
 #include <memory>
+#include <optional>
 
+#include "radio/frame_sink.hpp"
+#include "radio_config.hpp"
+#include "radio_session.hpp"
+#include "sources/netlink_connector_source.hpp"
+#include "wsr/capture/channel_token.hpp"
 #include "wsr/capture/csi_source.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
@@ -30,6 +39,12 @@ class CsiCaptureApp : public service::ServiceApp {
 
  private:
   void Publish(ConnectorMessage&& message);
+  int RunPlain(std::chrono::milliseconds period);
+  int RunRadio(std::chrono::milliseconds period);
+  void SetupRadio(const service::ConfigNode& section);
+  void PumpToken(int64_t now_ns);
+  void WriteToken(const TokenMessage& m);
+  void WriteSummary(bool stopped_by_signal) const;
 
   service::ServiceContext context_;
   CsiCaptureConfig config_;
@@ -39,6 +54,18 @@ class CsiCaptureApp : public service::ServiceApp {
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
   std::unique_ptr<dds::Writer<wsr::msg::CsiFrame>> writer_;
+  // Radio side (null when not configured). loopback_ / netlink_ alias source_.
+  RadioSettings radio_settings_;
+  UdpLoopbackRadio* loopback_ = nullptr;
+  NetlinkConnectorSource* netlink_ = nullptr;
+  std::unique_ptr<FrameSink> injector_;
+  std::unique_ptr<RadioSession> radio_;
+  std::optional<ChannelTokenArbiter> token_;
+  std::unique_ptr<dds::Writer<wsr::msg::RequesterToken>> token_writer_;
+  std::unique_ptr<dds::Reader<wsr::msg::RequesterToken>> token_reader_;
+  uint64_t token_published_ = 0;
+  uint64_t token_write_errors_ = 0;
+  uint64_t token_dropped_ = 0;
   std::atomic<bool> stop_{false};
   uint32_t frame_seq_ = 0;
   uint64_t non_csi_ = 0;

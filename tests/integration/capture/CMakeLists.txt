@@ -14,3 +14,19 @@ if(_capture_have_pipeline)
   target_compile_definitions(integration_capture_protocol PRIVATE WSR_HAVE_PIPELINE=1)
 endif()
 add_dependencies(integration_capture_protocol wsr-radio-node)
+
+# The same protocol through the real service: wsr-csi-capture processes started from the shipped
+# config/robots/loopback-*.yaml, CSI checked over DDS as well.
+if(TARGET wsr-csi-capture)
+  set(_capture_service_libs wsr_dds wsr_capture_radio wsr_channel yaml-cpp nlohmann_json::nlohmann_json)
+  if(_capture_have_pipeline)
+    list(APPEND _capture_service_libs wsr_pipeline)
+  endif()
+  wsr_add_catch_test(integration_capture_service SOURCES service_protocol_test.cpp LIBS ${_capture_service_libs})
+  target_compile_definitions(integration_capture_service PRIVATE
+    WSR_CSI_CAPTURE="$<TARGET_FILE:wsr-csi-capture>")
+  if(_capture_have_pipeline)
+    target_compile_definitions(integration_capture_service PRIVATE WSR_HAVE_PIPELINE=1)
+  endif()
+  add_dependencies(integration_capture_service wsr-csi-capture)
+endif()

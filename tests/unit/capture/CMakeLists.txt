@@ -10,6 +10,8 @@ if(NOT TARGET wsr_capture_radio)
 endif()
 wsr_add_catch_test(unit_capture_os SOURCES netlink_source_test.cpp
   LIBS wsr_capture_sources Threads::Threads)
+# The radio adaptors: packet-id state file, responder runner, two loopback radios in one process.
+wsr_add_catch_test(unit_capture_radio SOURCES radio_test.cpp LIBS wsr_capture_radio)
 
 # Until tests/integration/CMakeLists.txt adds it (add_subdirectory(capture)), build the capture
 # protocol test from here.

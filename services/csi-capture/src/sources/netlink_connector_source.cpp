@@ -150,7 +150,10 @@ bool NetlinkConnectorSource::Drain() {
 }
 
 std::optional<ConnectorMessage> NetlinkConnectorSource::Next(std::chrono::milliseconds timeout) {
-  const int64_t deadline = NowNs(CLOCK_MONOTONIC) + static_cast<int64_t>(timeout.count()) * 1'000'000;
+  return NextUntil(NowNs(CLOCK_MONOTONIC) + static_cast<int64_t>(timeout.count()) * 1'000'000);
+}
+
+std::optional<ConnectorMessage> NetlinkConnectorSource::NextUntil(int64_t deadline) {
   for (;;) {
     if (!pending_.empty()) {
       ConnectorMessage m = std::move(pending_.front());
@@ -162,7 +165,9 @@ std::optional<ConnectorMessage> NetlinkConnectorSource::Next(std::chrono::millis
     const int64_t left_ns = deadline - NowNs(CLOCK_MONOTONIC);
     if (left_ns <= 0) return std::nullopt;
     pollfd pfd{fd_, POLLIN, 0};
-    const int r = ::poll(&pfd, 1, static_cast<int>((left_ns + 999'999) / 1'000'000));
+    // ppoll: a requester's slot deadline is sub-millisecond.
+    const timespec wait{static_cast<time_t>(left_ns / 1'000'000'000), static_cast<long>(left_ns % 1'000'000'000)};
+    const int r = ::ppoll(&pfd, 1, &wait, nullptr);
     if (r < 0 && errno != EINTR) {
       Problem(std::string("poll: ") + std::strerror(errno));
       return std::nullopt;

@@ -42,6 +42,8 @@ class NetlinkConnectorSource : public CsiSource {
   NetlinkConnectorSource& operator=(const NetlinkConnectorSource&) = delete;
 
   std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
+  // Like Next, with a CLOCK_MONOTONIC deadline in ns (the requester's sub-millisecond slots).
+  std::optional<ConnectorMessage> NextUntil(int64_t deadline_monotonic_ns);
   bool AtEnd() const override { return false; }
   SourceStats stats() const override { return stats_; }
   std::string Describe() const override;

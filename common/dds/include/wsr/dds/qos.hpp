@@ -21,6 +21,7 @@ enum class TopicKind {
   kLocalization,    // latest result matters
   kPoseEstimate,    // latest result matters (ROS PoseWithCovarianceStamped)
   kStatus,          // heartbeats
+  kRequesterToken,  // csi-capture channel token: late joiners must learn the holder
 };
 const char* ProfileName(TopicKind kind);  // "wsr.csi", ...
 

@@ -12,6 +12,7 @@ inline constexpr const char* kBearingTopic = "rt/wsr/bearing";
 inline constexpr const char* kAoaProfileTopic = "rt/wsr/aoa_profile";
 inline constexpr const char* kLocalizationTopic = "rt/wsr/localization";
 inline constexpr const char* kStatusTopic = "rt/wsr/status";
+inline constexpr const char* kRequesterTokenTopic = "rt/wsr/requester_token";  // csi-capture requesters
 
 inline std::string CsiTopic(const std::string& robot) { return "rt/wsr/" + robot + "/csi"; }
 inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose"; }

@@ -1,0 +1,210 @@
+#include "radio_session.hpp"
+
+#include <pthread.h>
+#include <sched.h>
+#include <time.h>
+
+#include <cerrno>
+#include <climits>
+#include <cstring>
+#include <filesystem>
+#include <linux/capability.h>
+
+#include "sources/capabilities.hpp"
+#include "wsr/capture/mpdu.hpp"
+
+namespace wsr::capture {
+
+int64_t MonotonicNowNs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+int64_t RealtimeNowNs() {
+  timespec ts{};
+  ::clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+std::string TryRealtimePriority(int priority) {
+  if (priority <= 0) return "";
+  sched_param p{};
+  p.sched_priority = priority;
+  const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p);
+  if (rc == 0) return "";
+  const auto caps = CheckEffectiveCapabilities({CAP_SYS_NICE}, "to run the responder SCHED_FIFO");
+  std::string why = rc == EPERM ? (caps.ok() ? std::string("refused (RLIMIT_RTPRIO or a cgroup without real-time budget)")
+                                             : "CAP_SYS_NICE is missing")
+                                : std::strerror(rc);
+  return "responder.sched_fifo_priority " + std::to_string(priority) + ": SCHED_FIFO " + why +
+         "; running at normal priority, so the user-space reply latency is not bounded (grant CAP_SYS_NICE, "
+         "e.g. AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE in the unit)";
+}
+
+RadioSession::RadioSession(RadioSettings settings, NextFn next, std::function<uint64_t()> overruns, FrameSink* sink,
+                           int64_t first_slot_ns, std::shared_ptr<spdlog::logger> log)
+    : settings_(std::move(settings)),
+      next_(std::move(next)),
+      overruns_(std::move(overruns)),
+      sink_(sink),
+      log_(std::move(log)),
+      first_slot_ns_(first_slot_ns) {
+  stop_ns_ = settings_.requester.stop_after_s > 0
+                 ? first_slot_ns + static_cast<int64_t>(settings_.requester.stop_after_s * 1e9)
+                 : INT64_MAX;
+  // Directories of the state file and logs are created on first use (a fresh robot or test dir).
+  std::error_code ec;
+  if (settings_.requester.enabled) {
+    std::filesystem::create_directories(std::filesystem::path(settings_.requester.id_state_file).parent_path(), ec);
+  }
+  if (settings_.logger.enabled) std::filesystem::create_directories(settings_.logger.directory, ec);
+  if (settings_.requester.enabled) {
+    // A requester sharing the channel starts its own id range: ids must differ across requesters
+    // too, because a responder's replies to both carry the same MAC in each requester's log.
+    PacketIdStateFile ids(settings_.requester.id_state_file);
+    if (ids.Load() < settings_.requester.first_packet_id) ids.Store(settings_.requester.first_packet_id);
+    requester_.emplace(settings_.requester.scheduler, settings_.own_ack_len,
+                       PacketIdStateFile(settings_.requester.id_state_file), sink_, first_slot_ns);
+    for (const auto& w : requester_->warnings()) log_->warn("requester: {}", w);
+    log_->info("requester: {} neighbours, slot {} us, {} per visit, ids from {} ({}), token {}",
+               settings_.requester.scheduler.neighbours.size(), settings_.requester.scheduler.slot_period_ns / 1000,
+               settings_.requester.scheduler.requests_per_visit, requester_->scheduler().next_id(),
+               settings_.requester.id_state_file, settings_.requester.token ? "on" : "off");
+  }
+  if (settings_.responder.enabled) {
+    responder_.emplace(settings_.responder.rule, sink_);
+    const std::string warning = TryRealtimePriority(settings_.responder.sched_fifo_priority);
+    if (!warning.empty()) log_->warn("{}", warning);
+    else if (settings_.responder.sched_fifo_priority > 0)
+      log_->info("responder: SCHED_FIFO priority {}", settings_.responder.sched_fifo_priority);
+  }
+  if (settings_.logger.enabled) {
+    logger_ = std::make_unique<RotatingDatLogger>(settings_.logger.directory, settings_.logger.prefix,
+                                                  settings_.logger.rotation, settings_.logger.sidecar);
+  }
+}
+
+RadioSession::~RadioSession() { Close(); }
+
+void RadioSession::SetTransmitAllowed(bool allowed) {
+  allowed_ = allowed;
+  if (requester_) requester_->SetEnabled(allowed_);
+}
+
+bool RadioSession::RequesterActive(int64_t now_ns) const {
+  return requester_ && now_ns < stop_ns_ && !requester_->scheduler().exhausted();
+}
+
+void RadioSession::RunRequests() {
+  if (!requester_) return;
+  const int64_t now = MonotonicNowNs();
+  if (!RequesterActive(now)) {
+    requester_->SetEnabled(false);
+    return;
+  }
+  requester_->SetEnabled(allowed_);
+  while (auto sent = requester_->Tick(MonotonicNowNs(), RealtimeNowNs())) {
+    ++sent_per_neighbour_[sent->neighbour];
+    if (!logger_) continue;
+    SidecarEntry e;
+    e.event = "request_sent";
+    e.monotonic_ns = sent->monotonic_ns;
+    e.realtime_ns = sent->realtime_ns;
+    e.neighbour = sent->neighbour;
+    e.mac = sent->mac;
+    e.packet_id = sent->packet_id;
+    e.frame_length = sent->length;
+    logger_->WriteEvent(e);
+  }
+}
+
+int64_t RadioSession::NextSlotNs(int64_t fallback) const {
+  if (!requester_ || !allowed_ || !RequesterActive(MonotonicNowNs())) return fallback;
+  return std::min(fallback, requester_->next_slot_ns());
+}
+
+void RadioSession::Receive(int64_t deadline_ns, const CsiFn& on_csi, const std::atomic<bool>& stop) {
+  while (auto m = next_(deadline_ns)) {
+    Handle(*m, on_csi);
+    if (stop.load(std::memory_order_relaxed)) break;
+  }
+}
+
+void RadioSession::Handle(const ConnectorMessage& m, const CsiFn& on_csi) {
+  if (m.code == kCodeRxMpdu && responder_) {
+    double latency = 0;
+    if (responder_->OnFrame(m.body, m.host_monotonic_ns, &latency) && logger_) {
+      SidecarEntry e;
+      e.event = "reply_sent";
+      e.monotonic_ns = MonotonicNowNs();
+      e.realtime_ns = RealtimeNowNs();
+      e.latency_us = latency;
+      if (auto v = ParseMpdu(m.body.data(), m.body.size())) e.packet_id = v->packet_id;
+      logger_->WriteEvent(e);
+      ++replies_logged_;
+    }
+  }
+  if (m.code == kCodeRxMpdu && logger_ && settings_.logger.log_all_codes) {
+    logger_->Write(m.code, m.body, m.host_monotonic_ns, m.host_realtime_ns);
+  }
+  if (m.code == kCodeCsi) {
+    uint16_t bfee = 0;
+    if (ReadBfeeCount(m.body, &bfee)) gaps_.Observe(bfee);
+  }
+  // WSR records pass through (repeats dropped); stock records get MAC/id from the preceding 0xC1.
+  auto out = pairer_.Feed(m);
+  if (!out) return;
+  if (logger_) {
+    SidecarEntry side;
+    if (const auto& f = pairer_.last_frame()) {
+      side.role = ClassifyFrame(*f, settings_.own_ack_len, settings_.requester.enabled);
+      side.frame_length = static_cast<uint32_t>(f->length);
+      side.mac = f->addr3;
+      side.packet_id = f->packet_id;
+    }
+    side.overruns = overruns_ ? overruns_() : 0;
+    side.bfee_gaps = gaps_.gaps();
+    logger_->Write(kCodeCsi, out->body, out->host_monotonic_ns, out->host_realtime_ns, &side);
+  }
+  ++logged_;
+  on_csi(*out);
+}
+
+void RadioSession::Close() {
+  if (logger_) logger_->Close();
+}
+
+namespace {
+nlohmann::json LatencyJson(const LatencyStats& l) {
+  return {{"count", l.count()}, {"mean_us", l.mean_us()}, {"p50_us", l.Quantile(0.5)},
+          {"p99_us", l.Quantile(0.99)}, {"max_us", l.max_us()}};
+}
+}  // namespace
+
+nlohmann::json RadioSession::Summary() const {
+  nlohmann::json s;
+  s["kernel"] = settings_.stock_kernel ? "stock" : "wsr";
+  s["records_logged"] = logged_;
+  s["files"] = logger_ ? logger_->files() : std::vector<std::string>{};
+  const auto& p = pairer_.stats();
+  s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
+                 {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};
+  s["bfee_gaps"] = gaps_.gaps();
+  if (requester_) {
+    const RoundRobinScheduler& sch = requester_->scheduler();
+    s["requests"] = {{"sent", sch.sent()}, {"first_id", requester_->first_id()}, {"last_id", requester_->last_id()},
+                     {"skipped_slots", sch.skipped_slots()}, {"per_neighbour", sent_per_neighbour_},
+                     {"reserved_until", sch.reserved_until()}, {"inject_failures", requester_->inject_failures()}};
+  }
+  if (responder_) {
+    s["responder"] = {{"replies", responder_->replies()}, {"inject_failures", responder_->inject_failures()},
+                      {"latency", LatencyJson(responder_->latency())},
+                      {"rejected_wrong_length", responder_->rejected(ResponderVerdict::kWrongLength)},
+                      {"rejected_not_magic", responder_->rejected(ResponderVerdict::kNotMagic)},
+                      {"rejected_bad_fcs", responder_->rejected(ResponderVerdict::kBadFcs)}};
+  }
+  return s;
+}
+
+}  // namespace wsr::capture

@@ -1,0 +1,497 @@
+// Protocol tests through the real service: four wsr-csi-capture processes (source loopback_radio),
+// each started from the shipped config/robots/loopback-{a,b,c,d}.yaml with only the run-specific
+// keys changed (t0, ports, DDS domain, output paths), on a test-unique DDS domain with the
+// loopback-only profile deploy/dds/loopback.xml. The test itself subscribes to every robot's
+// rt/wsr/<robot>/csi and checks:
+//  * ids: strictly increasing per requester (its sidecar), no id on two links, the responders'
+//    logs hold only ids that were sent;
+//  * pairing: every neighbour's forward (requester's log, neighbour's MAC) and reverse (neighbour's
+//    log, requester's MAC) records pair by id for >= 95 % of the requests sent (0 % loss configured);
+//  * byte-exact logs: every .dat is exactly the concatenation of its records re-framed, and the
+//    record bodies are, in order, exactly the payloads the service published over DDS;
+//  * bearings from the logs match the geometry of the plane-wave channel (the neighbours'
+//    directions from the requester's start);
+//  * with two requesters: the token keeps their request intervals apart, hands over, and a
+//    requester killed while holding loses the channel after its lease.
+
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+#include <map>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
+
+#include "wsr/channel/pairing.hpp"
+#include "wsr/core/angles.hpp"
+#include "wsr/csi/dat_io.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/topics.hpp"
+#include "wsr_idl/wsr_interfacesPubSubTypes.h"
+#ifdef WSR_HAVE_PIPELINE
+#include "wsr/pipeline/bearing_pipeline.hpp"
+#endif
+#include "radio/air_channel.hpp"
+
+namespace {
+
+using json = nlohmann::json;
+
+const std::vector<std::string> kNames = {"A", "B", "C", "D"};
+constexpr uint32_t kSecondRange = 1'000'000'000;  // the second requester's first id
+
+int64_t RealNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::vector<uint8_t> ReadAll(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
+}
+
+std::string Lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// Domain and ports unique to this process (ctest runs tests in parallel; other tests use pid % 100 + 1).
+int Domain() { return static_cast<int>((::getpid() * 7) % 97) + 3; }
+int BasePort() { return 30000 + static_cast<int>((::getpid() * 53) % 20000) / 8 * 8; }
+
+struct Team {
+  std::string dir;
+  int64_t t0_ns = 0;
+  std::map<std::string, YAML::Node> config;  // as written
+  std::map<std::string, pid_t> pid;
+};
+
+// Takes the shipped configs and changes only what must be unique to this run.
+Team WriteConfigs(const std::string& tag, double lead_s, const std::function<void(Team&)>& edit) {
+  Team t;
+  t.dir = std::string(WSR_BINARY_DIR) + "/test-output/capture-service-" + tag + "-" + std::to_string(::getpid());
+  std::system(("rm -rf '" + t.dir + "' && mkdir -p '" + t.dir + "'").c_str());
+  t.t0_ns = RealNowNs() + static_cast<int64_t>(lead_s * 1e9);
+  const int port = BasePort();
+  for (const std::string& n : kNames) {
+    YAML::Node c = YAML::LoadFile(std::string(WSR_SOURCE_DIR) + "/config/robots/loopback-" + Lower(n) + ".yaml");
+    c["dds"]["domain_id"] = Domain();
+    c["dds"]["profiles_file"] = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+    YAML::Node cc = c["csi_capture"];
+    cc["wait_for_readers"] = 1;  // this test's reader: nothing published before it matched is lost
+    cc["summary_file"] = t.dir + "/summary_" + n + ".json";
+    cc["loopback_radio"]["t0_unix_ms"] = static_cast<double>(t.t0_ns / 1'000'000);
+    YAML::Node robots = cc["loopback_radio"]["robots"];
+    for (std::size_t i = 0; i < robots.size(); ++i) robots[i]["port"] = port + static_cast<int>(i);
+    cc["logger"]["directory"] = t.dir;
+    if (cc["requester"]) cc["requester"]["packet_id_state_file"] = t.dir + "/packet_id_" + n + ".state";
+    t.config[n] = c;
+  }
+  if (edit) edit(t);
+  for (const std::string& n : kNames) {
+    std::ofstream(t.dir + "/" + n + ".yaml") << t.config[n] << "\n";
+  }
+  return t;
+}
+
+pid_t Spawn(const std::string& config, const std::string& log) {
+  std::fflush(stdout);  // else the child's freopen writes this process's buffered output again
+  std::fflush(stderr);
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    std::freopen(log.c_str(), "a", stdout);
+    ::execl(WSR_CSI_CAPTURE, WSR_CSI_CAPTURE, "--config", config.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+// The test's own DDS participant: one reader per robot's CSI topic.
+struct CsiTap {
+  wsr::dds::Participant participant;
+  std::map<std::string, std::unique_ptr<wsr::dds::Reader<wsr::msg::CsiFrame>>> readers;
+  std::map<std::string, std::vector<wsr::msg::CsiFrame>> frames;
+  static wsr::dds::ParticipantOptions Options() {
+    wsr::dds::ParticipantOptions o;
+    o.domain_id = Domain();
+    o.name = "capture-service-test";
+    o.profiles_file = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+    return o;
+  }
+  CsiTap() : participant(Options()) {
+    for (const std::string& n : kNames) {
+      readers[n] = participant.CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+          wsr::dds::CsiTopic(n), wsr::dds::TopicKind::kCsi, 1 << 20, nullptr);
+    }
+  }
+  void Drain() {
+    for (auto& [n, r] : readers) {
+      for (auto& [f, t] : r->queue().TakeAll()) frames[n].push_back(std::move(f));
+    }
+  }
+};
+
+struct Result {
+  std::string dir;
+  int64_t t0_ns = 0;
+  std::map<std::string, json> summary;
+  std::map<std::string, std::vector<uint8_t>> dat_bytes;
+  std::map<std::string, wsr::DatReadResult> dat;
+  std::map<std::string, std::vector<wsr::msg::CsiFrame>> frames;
+  std::map<std::string, YAML::Node> config;
+};
+
+void Load(Result& r, const Team& t, const std::set<std::string>& killed = {}) {
+  r.dir = t.dir;
+  r.t0_ns = t.t0_ns;
+  r.config = t.config;
+  for (const std::string& n : kNames) {
+    if (!killed.count(n)) {
+      std::ifstream in(t.dir + "/summary_" + n + ".json");
+      REQUIRE(in);
+      r.summary[n] = json::parse(in);
+    }
+    r.dat_bytes[n] = ReadAll(t.dir + "/csi_" + n + ".dat");
+    r.dat[n] = wsr::ParseDat(r.dat_bytes[n].data(), r.dat_bytes[n].size());
+  }
+}
+
+// Runs the team until t0 + run_s, then SIGTERM; 'during' may act meanwhile (returns robots it killed).
+Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team&)>& during = {}) {
+  CsiTap tap;
+  for (const std::string& n : kNames) t.pid[n] = Spawn(t.dir + "/" + n + ".yaml", t.dir + "/log_" + n + ".txt");
+  std::set<std::string> killed;
+  if (during) killed = during(t);
+  while (RealNowNs() < t.t0_ns + static_cast<int64_t>(run_s * 1e9)) {
+    tap.Drain();
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  for (const std::string& n : kNames) {
+    if (!killed.count(n)) ::kill(t.pid[n], SIGTERM);
+  }
+  for (const std::string& n : kNames) {
+    int status = 0;
+    ::waitpid(t.pid[n], &status, 0);
+    INFO("robot " << n << " log: " << t.dir << "/log_" << n << ".txt");
+    if (killed.count(n)) {
+      CHECK(WIFSIGNALED(status));
+    } else {
+      REQUIRE(WIFEXITED(status));
+      REQUIRE(WEXITSTATUS(status) == 0);
+    }
+  }
+  // Frames still in flight when the services stopped.
+  for (int i = 0; i < 10; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    tap.Drain();
+  }
+  Result r;
+  Load(r, t, killed);
+  r.frames = tap.frames;
+  return r;
+}
+
+wsr::MacAddress Mac(const Result& r, const std::string& name) {
+  return *wsr::ParseMac(r.config.at(name)["robot"]["mac"].as<std::string>());
+}
+
+struct Sent {
+  uint32_t id;
+  std::string neighbour;
+  int64_t realtime_ns;
+};
+
+std::vector<Sent> SentRequests(const std::string& dir, const std::string& requester) {
+  std::vector<Sent> out;
+  std::ifstream in(dir + "/csi_" + requester + ".jsonl");
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto j = json::parse(line, nullptr, false);
+    if (j.is_discarded()) continue;  // a killed process may leave a torn last line
+    if (j.value("event", "") != "request_sent") continue;
+    out.push_back({j["id"].get<uint32_t>(), j["neighbour"].get<std::string>(), j["real_ns"].get<int64_t>()});
+  }
+  return out;
+}
+
+// The .dat bodies, exactly as framed on disk: [BE16 L][code][body].
+std::vector<std::vector<uint8_t>> RawBodies(const std::vector<uint8_t>& bytes) {
+  std::vector<std::vector<uint8_t>> out;
+  std::size_t i = 0;
+  while (i + 3 <= bytes.size()) {
+    const std::size_t len = (static_cast<std::size_t>(bytes[i]) << 8) | bytes[i + 1];
+    if (len < 1 || i + 2 + len > bytes.size()) break;
+    if (bytes[i + 2] == 0xBB) out.emplace_back(bytes.begin() + static_cast<long>(i + 3), bytes.begin() + static_cast<long>(i + 2 + len));
+    i += 2 + len;
+  }
+  return out;
+}
+
+void CheckByteExact(const Result& r, const std::string& n, bool check_dds) {
+  INFO("log of " << n);
+  const auto& bytes = r.dat_bytes.at(n);
+  const auto& parsed = r.dat.at(n);
+  CHECK(parsed.issues.empty());  // one write per record: no torn tail after SIGTERM or SIGKILL
+  std::vector<uint8_t> again;
+  for (const auto& rec : parsed.records) {
+    const auto framed = wsr::EncodeDatRecord(rec);
+    again.insert(again.end(), framed.begin(), framed.end());
+  }
+  CHECK(again == bytes);
+  if (r.summary.count(n)) CHECK(parsed.records.size() == r.summary.at(n)["records_logged"].get<std::size_t>());
+  if (!check_dds) return;
+  // What the service published is what it logged, record for record.
+  const auto bodies = RawBodies(bytes);
+  const auto& frames = r.frames.at(n);
+  CHECK(frames.size() == bodies.size());
+  std::size_t mismatches = 0;
+  for (std::size_t i = 0; i < std::min(frames.size(), bodies.size()); ++i) {
+    if (frames[i].payload() != bodies[i] || frames[i].frame_seq() != i) ++mismatches;
+  }
+  CHECK(mismatches == 0);
+  std::printf("  %s: %zu records logged, %zu frames received over DDS, %zu differ\n", n.c_str(), bodies.size(),
+              frames.size(), mismatches);
+}
+
+void CheckIds(const Result& r, const std::string& req, const std::vector<Sent>& sent,
+              const std::vector<std::string>& neighbours) {
+  std::map<uint32_t, std::string> to;
+  uint32_t last = 0;
+  for (const Sent& s : sent) {
+    CHECK(s.id > last);  // strictly increasing: never reused
+    last = s.id;
+    to[s.id] = s.neighbour;
+  }
+  for (const std::string& n : neighbours) {
+    for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
+      const auto it = to.find(rec.packet_id);
+      REQUIRE(it != to.end());
+      CHECK(it->second == n);  // a forward record carries an id sent to that neighbour only
+    }
+    for (const auto& rec : wsr::FilterByMac(r.dat.at(n).records, Mac(r, req))) CHECK(to.count(rec.packet_id) == 1);
+  }
+}
+
+// With two requesters a responder's replies to both land in each requester's log under the same MAC:
+// 'ids' (when given) keeps the forward records of this requester's own id range.
+double PairRate(const Result& r, const std::string& req, const std::string& n, std::size_t sent,
+                std::pair<uint32_t, uint32_t> ids = {0, UINT32_MAX}) {
+  std::vector<wsr::CsiRecord> forward;
+  for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
+    if (rec.packet_id >= ids.first && rec.packet_id <= ids.second) forward.push_back(rec);
+  }
+  const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, req));
+  const auto p = wsr::PairByPacketId(forward, reverse);
+  const double rate = sent ? static_cast<double>(p.pairs.size()) / static_cast<double>(sent) : 0.0;
+  std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n", req.c_str(),
+              n.c_str(), sent, forward.size(), reverse.size(), p.pairs.size(), 100.0 * rate);
+  return rate;
+}
+
+Eigen::Vector3d Start(const Result& r, const std::string& n) {
+  for (const auto& robot : r.config.at("A")["csi_capture"]["loopback_radio"]["robots"]) {
+    if (robot["name"].as<std::string>() == n) {
+      const auto v = robot["start_m"];
+      return {v[0].as<double>(), v[1].as<double>(), v[2].as<double>()};
+    }
+  }
+  FAIL("no robot " << n);
+  return {};
+}
+
+#ifdef WSR_HAVE_PIPELINE
+void CheckBearings(const Result& r, double tolerance_deg) {
+  // The requester's antenna path as configured, on its host clock (the records' tv_sec/tv_usec).
+  const YAML::Node a = r.config.at("A")["csi_capture"]["loopback_radio"]["robots"][0];
+  REQUIRE(a["name"].as<std::string>() == "A");
+  wsr::capture::RobotMotion motion;
+  motion.start_m = Start(r, "A");
+  motion.heading_deg = a["heading_deg"].as<double>(0.0);
+  motion.wait_s = a["wait_s"].as<double>();
+  motion.radius_m = a["radius_m"].as<double>();
+  motion.sweep_deg = a["sweep_deg"].as<double>();
+  motion.speed_mps = a["speed_mps"].as<double>();
+  std::vector<wsr::PoseSample> trajectory;
+  for (double t = 0.0; t <= 15.0; t += 0.01) {
+    wsr::PoseSample p;
+    p.t_s = 1e-9 * static_cast<double>(r.t0_ns) + t;
+    p.position_m = motion.PositionAt(t);
+    trajectory.push_back(p);
+  }
+  wsr::BearingConfig cfg;
+  cfg.max_packets = 800;
+  for (const char* n : {"B", "C", "D"}) {
+    const auto forward = wsr::FilterByMac(r.dat.at("A").records, Mac(r, n));
+    const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, "A"));
+    const auto aperture = wsr::BuildLinkAperture(forward, reverse, trajectory, cfg);
+    INFO("link A-" << n << ": " << wsr::ToString(aperture.status) << " " << aperture.detail);
+    REQUIRE(aperture.status == wsr::BearingStatus::kOk);
+    const auto est = wsr::EstimateBearing(aperture, cfg);
+    // Ground truth: the plane wave's direction, from A's start to the neighbour's position.
+    const auto truth = wsr::BearingBetween(Start(r, "A"), Start(r, n));
+    const double err = std::abs(wsr::WrapDeg180(est.azimuth_deg - truth.azimuth_deg));
+    std::printf("  bearing A->%s: estimated %.2f deg, true %.2f deg, |error| %.2f deg (%zu packets)\n", n,
+                est.azimuth_deg, truth.azimuth_deg, err, aperture.packets_used);
+    CHECK(err < tolerance_deg);
+  }
+}
+#endif
+
+}  // namespace
+
+TEST_CASE("csi-capture service: 4 robots on the loopback radio, 10 s, no loss") {
+  const double lead_s = 2.5, requesting_s = 9.0;
+  Team team = WriteConfigs("four", lead_s, [&](Team& t) {
+    // Requests for 9 s from t0 + 0.3 s; the last 0.7 s only collect late replies.
+    t.config["A"]["csi_capture"]["requester"]["stop_after_s"] = requesting_s;
+  });
+  const Result r = Run(team, 10.0);
+  const auto sent = SentRequests(r.dir, "A");
+  std::printf("service, WSR kernel: %zu requests (ids %u..%u), %llu slots skipped\n", sent.size(),
+              sent.empty() ? 0u : sent.front().id, sent.empty() ? 0u : sent.back().id,
+              static_cast<unsigned long long>(r.summary.at("A")["requests"]["skipped_slots"].get<uint64_t>()));
+  REQUIRE(sent.size() > 5000);  // 9 s at 1 kHz, less what a loaded machine skips
+  CHECK(sent.front().id == 2);
+  CHECK(r.summary.at("A")["token"]["acquired_by_claim"].get<int>() == 1);  // alone on the channel
+  CheckIds(r, "A", sent, {"B", "C", "D"});
+  for (const std::string& n : kNames) CheckByteExact(r, n, true);
+  const auto& per = r.summary.at("A")["requests"]["per_neighbour"];
+  for (const char* n : {"B", "C", "D"}) {
+    INFO("link A-" << n);
+    CHECK(PairRate(r, "A", n, per[n].get<std::size_t>()) >= 0.95);
+  }
+#ifdef WSR_HAVE_PIPELINE
+  CheckBearings(r, 3.0);
+#endif
+}
+
+TEST_CASE("csi-capture service: two requesters share the channel through the token") {
+  const double lead_s = 2.5;
+  const double slot_s = 1e-3;
+  Team team = WriteConfigs("token", lead_s, [&](Team& t) {
+    // D becomes a second requester (same requester section as A's, its own id state and a disjoint
+    // id range); both visit the pure responders B and C; turns of 1 s.
+    YAML::Node req = YAML::Clone(t.config["A"]["csi_capture"]["requester"]);
+    req["packet_id_state_file"] = t.dir + "/packet_id_D.state";
+    req["first_packet_id"] = kSecondRange;
+    t.config["D"]["csi_capture"]["requester"] = req;
+    for (const char* n : {"A", "D"}) {
+      YAML::Node q = t.config[n]["csi_capture"]["requester"];
+      q["token"]["turn_s"] = 1.0;
+      YAML::Node list;
+      for (const char* nb : {"B", "C"}) {
+        YAML::Node e;
+        e["name"] = nb;
+        list.push_back(e);
+      }
+      q["neighbours"] = list;
+    }
+  });
+  int64_t kill_ns = 0;
+  const Result r = Run(team, 9.0, [&](Team& t) {
+    // From t0 + 5 s, kill A (SIGKILL: no release) the moment its sidecar shows it transmitting.
+    std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(t.t0_ns)) +
+                                  std::chrono::seconds(5));
+    const int64_t give_up = RealNowNs() + 3'000'000'000;
+    while (RealNowNs() < give_up) {
+      const auto sent = SentRequests(t.dir, "A");
+      if (!sent.empty() && RealNowNs() - sent.back().realtime_ns < 5'000'000) {
+        ::kill(t.pid["A"], SIGKILL);
+        kill_ns = RealNowNs();
+        return std::set<std::string>{"A"};
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return std::set<std::string>{};
+  });
+  REQUIRE(kill_ns > 0);  // A was seen transmitting and killed
+  const auto a = SentRequests(r.dir, "A");
+  const auto d = SentRequests(r.dir, "D");
+  REQUIRE(a.size() > 500);
+  REQUIRE(d.size() > 500);
+  // Each requester's ids only grow, and the two ranges never meet (no id on two requesters).
+  for (const auto* list : {&a, &d}) {
+    for (std::size_t i = 1; i < list->size(); ++i) CHECK((*list)[i].id > (*list)[i - 1].id);
+  }
+  CHECK(a.front().id == 2);
+  CHECK(d.front().id == kSecondRange);
+  CHECK(a.back().id < d.front().id);
+  for (const std::string& n : kNames) CheckByteExact(r, n, n != "A");  // A's DDS stream ended with a kill
+
+  // Merge both requesters' requests in time; a request occupies [t, t + slot) (request, turnaround
+  // and reply take ~0.3 ms). Consecutive requests of different requesters must be a slot apart.
+  std::vector<std::pair<int64_t, char>> all;
+  for (const Sent& s : a) all.emplace_back(s.realtime_ns, 'A');
+  for (const Sent& s : d) all.emplace_back(s.realtime_ns, 'D');
+  std::sort(all.begin(), all.end());
+  std::size_t switches = 0, overlaps = 0;
+  std::vector<double> handover_ms;
+  for (std::size_t i = 1; i < all.size(); ++i) {
+    if (all[i].second == all[i - 1].second) continue;
+    ++switches;
+    const double gap_ms = 1e-6 * static_cast<double>(all[i].first - all[i - 1].first);
+    if (gap_ms < slot_s * 1e3) ++overlaps;
+    if (all[i - 1].first < a.back().realtime_ns) handover_ms.push_back(gap_ms);  // not the kill's gap
+  }
+  std::sort(handover_ms.begin(), handover_ms.end());
+  std::printf("two requesters: A %zu requests, D %zu, %zu switches, %zu overlapping; handover gap min %.2f ms, "
+              "median %.2f ms, max %.2f ms\n", a.size(), d.size(), switches, overlaps,
+              handover_ms.empty() ? 0.0 : handover_ms.front(),
+              handover_ms.empty() ? 0.0 : handover_ms[handover_ms.size() / 2],
+              handover_ms.empty() ? 0.0 : handover_ms.back());
+  CHECK(overlaps == 0);
+  // ~5 s of 1 s turns before the kill: at least 3 handovers, and not many more (no ping-pong).
+  CHECK(handover_ms.size() >= 3);
+  CHECK(handover_ms.size() <= 7);
+  for (double g : handover_ms) CHECK(g < 100.0);  // DDS round trip + 2 ms guard + loop period
+  const auto& dt = r.summary.at("D")["token"];
+  CHECK(dt["acquired_by_handover"].get<int>() >= 2);
+  CHECK(dt["handovers_sent"].get<int>() >= 1);
+
+  // After the kill: D waits for A's lease (500 ms from A's last heartbeat, sent <= 50 ms before its
+  // last request) and its 150 ms claim, then transmits again.
+  const int64_t a_last = a.back().realtime_ns;
+  int64_t d_next = 0;
+  for (const Sent& s : d) {
+    if (s.realtime_ns > a_last) {
+      d_next = s.realtime_ns;
+      break;
+    }
+  }
+  REQUIRE(d_next > 0);
+  const double takeover_s = 1e-9 * static_cast<double>(d_next - a_last);
+  std::printf("  A killed while holding; D transmits %.3f s after A's last request (lease 0.5 s + claim 0.15 s)\n",
+              takeover_s);
+  CHECK(takeover_s >= 0.55);
+  CHECK(takeover_s < 1.5);
+  CHECK(dt["expiries_seen"].get<int>() >= 1);
+  CHECK(dt["acquired_by_claim"].get<int>() >= 1);
+  // Every request of each requester inside its turns was answered (0 % loss): pairing >= 95 %.
+  std::map<std::string, std::size_t> to;
+  for (const Sent& s : d) ++to[s.neighbour];
+  for (const char* n : {"B", "C"}) {
+    INFO("link D-" << n);
+    CHECK(PairRate(r, "D", n, to[n], {d.front().id, d.back().id}) >= 0.95);
+  }
+  // A was killed: its requests up to the kill still pair (both logs survive a SIGKILL).
+  to.clear();
+  for (const Sent& s : a) ++to[s.neighbour];
+  for (const char* n : {"B", "C"}) {
+    INFO("link A-" << n);
+    CHECK(PairRate(r, "A", n, to[n], {a.front().id, a.back().id}) >= 0.95);
+  }
+}
