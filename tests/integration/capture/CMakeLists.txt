@@ -14,6 +14,10 @@ if(_capture_have_pipeline)
   target_compile_definitions(integration_capture_protocol PRIVATE WSR_HAVE_PIPELINE=1)
 endif()
 add_dependencies(integration_capture_protocol wsr-radio-node)
+# Sanitizer builds start processes several times slower: the tests give them more time before t0.
+if(WSR_SANITIZE)
+  target_compile_definitions(integration_capture_protocol PRIVATE WSR_SLOW_BUILD=1)
+endif()
 
 # The same protocol through the real service: wsr-csi-capture processes started from the shipped
 # config/robots/loopback-*.yaml, CSI checked over DDS as well.
@@ -29,4 +33,7 @@ if(TARGET wsr-csi-capture)
     target_compile_definitions(integration_capture_service PRIVATE WSR_HAVE_PIPELINE=1)
   endif()
   add_dependencies(integration_capture_service wsr-csi-capture)
+  if(WSR_SANITIZE)
+    target_compile_definitions(integration_capture_service PRIVATE WSR_SLOW_BUILD=1)
+  endif()
 endif()

@@ -114,7 +114,14 @@ RunResult RunTeam(const RunOptions& o) {
   RunResult r;
   r.dir = MakeDir(o.tag);
   const int port = BasePort();
-  r.t0_ns = RealNowNs() + 400'000'000;  // every process is up and bound before t0
+  // Every process must be up and bound before t0 + the requester's start delay: a request sent to a
+  // port nobody has bound yet is dropped by the kernel without any counter (that was the ~1 % "loss"
+  // of the stock run in the sanitizer build, whose processes start several times slower).
+#ifdef WSR_SLOW_BUILD
+  r.t0_ns = RealNowNs() + 3'000'000'000;
+#else
+  r.t0_ns = RealNowNs() + 400'000'000;
+#endif
   std::vector<pid_t> pids;
   for (const Robot& robot : kTeam) {
     const bool requester = robot.name == "A";

@@ -174,6 +174,15 @@ void Load(Result& r, const Team& t, const std::set<std::string>& killed = {}) {
 Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team&)>& during = {}) {
   CsiTap tap;
   for (const std::string& n : kNames) t.pid[n] = Spawn(t.dir + "/" + n + ".yaml", t.dir + "/log_" + n + ".txt");
+  // Each service binds its air port before it creates its CSI writer: once all four writers matched,
+  // every robot can hear the first request (a datagram to an unbound port vanishes uncounted).
+  for (const std::string& n : kNames) {
+    while (tap.readers[n]->MatchedWriters() < 1 && RealNowNs() < t.t0_ns) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    INFO("robot " << n << " was not up before t0; raise the lead time (log: " << t.dir << "/log_" << n << ".txt)");
+    REQUIRE(tap.readers[n]->MatchedWriters() >= 1);
+  }
   std::set<std::string> killed;
   if (during) killed = during(t);
   while (RealNowNs() < t.t0_ns + static_cast<int64_t>(run_s * 1e9)) {
@@ -353,8 +362,14 @@ void CheckBearings(const Result& r, double tolerance_deg) {
 
 }  // namespace
 
+#ifdef WSR_SLOW_BUILD
+constexpr double kLeadS = 6.0;  // sanitizer builds start processes several times slower
+#else
+constexpr double kLeadS = 2.5;
+#endif
+
 TEST_CASE("csi-capture service: 4 robots on the loopback radio, 10 s, no loss") {
-  const double lead_s = 2.5, requesting_s = 9.0;
+  const double lead_s = kLeadS, requesting_s = 9.0;
   Team team = WriteConfigs("four", lead_s, [&](Team& t) {
     // Requests for 9 s from t0 + 0.3 s; the last 0.7 s only collect late replies.
     t.config["A"]["csi_capture"]["requester"]["stop_after_s"] = requesting_s;
@@ -380,7 +395,7 @@ TEST_CASE("csi-capture service: 4 robots on the loopback radio, 10 s, no loss") 
 }
 
 TEST_CASE("csi-capture service: two requesters share the channel through the token") {
-  const double lead_s = 2.5;
+  const double lead_s = kLeadS;
   const double slot_s = 1e-3;
   Team team = WriteConfigs("token", lead_s, [&](Team& t) {
     // D becomes a second requester (same requester section as A's, its own id state and a disjoint
@@ -493,5 +508,71 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
   for (const char* n : {"B", "C"}) {
     INFO("link A-" << n);
     CHECK(PairRate(r, "A", n, to[n], {a.front().id, a.back().id}) >= 0.95);
+  }
+}
+
+TEST_CASE("csi-capture service: stock kernel, user-space responders, 0xC1 pairing") {
+  Team team = WriteConfigs("stock", kLeadS, [&](Team& t) {
+    for (const std::string& n : kNames) t.config[n]["csi_capture"]["kernel"] = "stock";
+    for (const char* n : {"B", "C", "D"}) t.config[n]["csi_capture"]["responder"]["enabled"] = true;
+    t.config["A"]["csi_capture"]["requester"]["stop_after_s"] = 4.5;
+  });
+  const Result r = Run(team, 5.5);
+  const auto sent = SentRequests(r.dir, "A");
+  REQUIRE(sent.size() > 2500);
+  CheckIds(r, "A", sent, {"B", "C", "D"});
+  for (const std::string& n : kNames) CheckByteExact(r, n, true);
+  // The stock 0xBB records were extended with MAC and id from their 0xC1: WSR records on disk.
+  for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::RecordFormat::kWsr);
+  const auto& per = r.summary.at("A")["requests"]["per_neighbour"];
+  for (const char* n : {"B", "C", "D"}) {
+    INFO("link A-" << n);
+    CHECK(PairRate(r, "A", n, per[n].get<std::size_t>()) >= 0.95);
+    const auto& resp = r.summary.at(n)["responder"];
+    std::printf("  user-space responder %s: %llu replies, latency mean %.1f us, p50 %.0f us, p99 %.0f us, max %.0f us\n",
+                n, static_cast<unsigned long long>(resp["replies"].get<uint64_t>()), resp["latency"]["mean_us"].get<double>(),
+                resp["latency"]["p50_us"].get<double>(), resp["latency"]["p99_us"].get<double>(),
+                resp["latency"]["max_us"].get<double>());
+    // Every request addressed to it was answered exactly once (0 % loss on the air).
+    CHECK(resp["replies"].get<uint64_t>() == per[n].get<uint64_t>());
+  }
+}
+
+TEST_CASE("csi-capture service: radio config errors name the file and the key, exit code 2") {
+  struct Bad {
+    const char* robot;
+    std::function<void(YAML::Node&)> edit;
+    const char* expect;
+  };
+  const std::vector<Bad> cases = {
+      {"B", [](YAML::Node& c) { c["csi_capture"]["ack_len"] = 58; }, "csi_capture.ack_len: 58 must be odd"},
+      {"B", [](YAML::Node& c) { c["csi_capture"]["responder"]["enabled"] = true; }, "csi_capture.responder.enabled"},
+      {"A", [](YAML::Node& c) { c["csi_capture"]["requester"]["token"]["heartbeat_ms"] = 400; },
+       "heartbeat_ms must be at most a third of token.lease_ms"},
+      {"A", [](YAML::Node& c) { c["csi_capture"]["requester"]["slot_period_us"] = 50; },
+       "csi_capture.requester.slot_period_us"},
+      {"C", [](YAML::Node& c) { c["robot"]["name"] = "E"; }, "csi_capture.loopback_radio.robots: this robot ('E')"},
+      {"C", [](YAML::Node& c) { c["csi_capture"]["loopback_radio"]["channel_model"] = "ray"; },
+       "csi_capture.loopback_radio.channel_model: 'ray' is not one of: plane, sim"},
+      {"A", [](YAML::Node& c) { c["csi_capture"]["requester"]["neighbours"][0]["name"] = "Z"; },
+       "'Z' is not on the loopback air"},
+  };
+  Team team = WriteConfigs("bad", 0.0, {});
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    YAML::Node c = YAML::Clone(team.config[cases[i].robot]);
+    cases[i].edit(c);
+    const std::string path = team.dir + "/bad" + std::to_string(i) + ".yaml";
+    std::ofstream(path) << c << "\n";
+    const std::string log = team.dir + "/bad" + std::to_string(i) + ".txt";
+    const pid_t pid = Spawn(path, log);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const auto text = ReadAll(log);
+    const std::string out(text.begin(), text.end());
+    INFO("case " << i << ": " << out);
+    REQUIRE(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 2);
+    CHECK(out.find(path) != std::string::npos);
+    CHECK(out.find(cases[i].expect) != std::string::npos);
   }
 }
