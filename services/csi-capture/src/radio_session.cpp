@@ -34,10 +34,10 @@ std::string TryRealtimePriority(int priority) {
   const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p);
   if (rc == 0) return "";
   const auto caps = CheckEffectiveCapabilities({CAP_SYS_NICE}, "to run the responder SCHED_FIFO");
-  std::string why = rc == EPERM ? (caps.ok() ? std::string("refused (RLIMIT_RTPRIO or a cgroup without real-time budget)")
+  std::string why = rc == EPERM ? (caps.ok() ? std::string("RLIMIT_RTPRIO or a cgroup without real-time budget")
                                              : "CAP_SYS_NICE is missing")
                                 : std::strerror(rc);
-  return "responder.sched_fifo_priority " + std::to_string(priority) + ": SCHED_FIFO " + why +
+  return "responder.sched_fifo_priority " + std::to_string(priority) + ": SCHED_FIFO refused (" + why + ")" +
          "; running at normal priority, so the user-space reply latency is not bounded (grant CAP_SYS_NICE, "
          "e.g. AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE in the unit)";
 }

@@ -16,6 +16,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <linux/capability.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -45,6 +46,7 @@
 #include "wsr/pipeline/bearing_pipeline.hpp"
 #endif
 #include "radio/air_channel.hpp"
+#include "sources/capabilities.hpp"
 
 namespace {
 
@@ -574,5 +576,62 @@ TEST_CASE("csi-capture service: radio config errors name the file and the key, e
     CHECK(WEXITSTATUS(status) == 2);
     CHECK(out.find(path) != std::string::npos);
     CHECK(out.find(cases[i].expect) != std::string::npos);
+  }
+}
+
+TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP_SYS_NICE without it") {
+  Team team = WriteConfigs("fifo", 0.0, [&](Team& t) {
+    YAML::Node c = t.config["B"]["csi_capture"];
+    c["kernel"] = "stock";
+    c["responder"]["enabled"] = true;
+    c["responder"]["sched_fifo_priority"] = 10;
+  });
+  const std::string config = team.dir + "/B.yaml";
+  // Starts B alone, waits for its start-up line about the responder, stops it; returns its log.
+  const auto run = [&](const std::vector<std::string>& prefix, const std::string& tag) {
+    const std::string log = team.dir + "/fifo_" + tag + ".txt";
+    std::fflush(stdout);
+    const pid_t pid = ::fork();
+    if (pid == 0) {
+      std::freopen(log.c_str(), "w", stderr);
+      std::freopen(log.c_str(), "a", stdout);
+      std::vector<std::string> args = prefix;
+      args.insert(args.end(), {WSR_CSI_CAPTURE, "--config", config});
+      std::vector<char*> argv;
+      for (auto& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      ::execvp(argv[0], argv.data());
+      ::_exit(127);
+    }
+    std::string text;
+    for (int i = 0; i < 300 && text.find("radio: kernel") == std::string::npos; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      const auto b = ReadAll(log);
+      text.assign(b.begin(), b.end());
+    }
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const auto b = ReadAll(log);
+    text.assign(b.begin(), b.end());
+    INFO(text);
+    CHECK(WIFEXITED(status));
+    CHECK(WEXITSTATUS(status) == 0);  // refused priority: a warning, the service runs on
+    return text;
+  };
+  const bool have_nice = wsr::capture::CheckEffectiveCapabilities({CAP_SYS_NICE}, "").ok();
+  const std::string plain = run({}, "plain");
+  if (have_nice) {
+    CHECK(plain.find("responder: SCHED_FIFO priority 10") != std::string::npos);
+  } else {
+    CHECK(plain.find("CAP_SYS_NICE") != std::string::npos);
+  }
+  // Without CAP_SYS_NICE in the bounding set (setpriv needs CAP_SETPCAP to drop it).
+  if (wsr::capture::CheckEffectiveCapabilities({CAP_SETPCAP}, "").ok() && ::access("/usr/bin/setpriv", X_OK) == 0) {
+    const std::string dropped = run({"/usr/bin/setpriv", "--bounding-set=-sys_nice", "--inh-caps=-sys_nice"}, "dropped");
+    CHECK(dropped.find("SCHED_FIFO refused (CAP_SYS_NICE is missing)") != std::string::npos);
+    CHECK(dropped.find("AmbientCapabilities") != std::string::npos);
+  } else {
+    WARN("cannot drop CAP_SYS_NICE here (no CAP_SETPCAP or no setpriv): only the plain run was checked");
   }
 }
