@@ -17,7 +17,14 @@
 #include <catch2/catch.hpp>
 
 #include <linux/capability.h>
+#include <arpa/inet.h>
+#include <linux/if_packet.h>
+#include <net/ethernet.h>
+#include <net/if.h>
+#include <poll.h>
+#include <sched.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -25,6 +32,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -47,6 +55,7 @@
 #endif
 #include "radio/air_channel.hpp"
 #include "sources/capabilities.hpp"
+#include "wsr/capture/mpdu.hpp"
 
 namespace {
 
@@ -634,4 +643,130 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
   } else {
     WARN("cannot drop CAP_SYS_NICE here (no CAP_SETPCAP or no setpriv): only the plain run was checked");
   }
+}
+
+// The robot path without a card, in a network namespace this test creates: source netlink (the
+// connector group is joined; nothing arrives), the requester injecting through
+// Mon0PacketSocketInjector on "mon0" — here one end of a veth pair whose other end this test reads
+// with an AF_PACKET socket. Every frame on the wire must be the radiotap header + the request MPDU
+// without FCS (driver notes §3.9), in the order and with the ids the sidecar says were sent.
+TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)") {
+  const std::string dir = std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());
+  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  YAML::Node c;
+  c["robot"]["name"] = "A";
+  c["robot"]["mac"] = "00:16:ea:00:00:0a";
+  c["dds"]["domain_id"] = Domain();
+  YAML::Node cc = c["csi_capture"];
+  cc["source"] = "netlink";
+  cc["kernel"] = "wsr";
+  cc["ack_len"] = 59;
+  cc["summary_file"] = dir + "/summary_A.json";
+  cc["netlink"]["group"] = 26;
+  YAML::Node q = cc["requester"];
+  q["slot_period_us"] = 1000;
+  q["start_delay_s"] = 0.2;
+  q["packet_id_state_file"] = dir + "/ids.state";
+  YAML::Node b, cn;
+  b["name"] = "B";
+  b["mac"] = "00:16:ea:00:00:0b";
+  b["request_length"] = 57;
+  cn["name"] = "C";
+  cn["mac"] = "00:16:ea:00:00:0c";
+  cn["request_length"] = 61;
+  q["neighbours"].push_back(b);
+  q["neighbours"].push_back(cn);
+  cc["logger"]["directory"] = dir;
+  cc["mon0"]["interface"] = "mon0";
+  std::ofstream(dir + "/A.yaml") << c << "\n";
+
+  std::fflush(stdout);
+  std::fflush(stderr);
+  const pid_t child = ::fork();
+  if (child == 0) {
+    // Private network namespace: lo + a veth pair mon0 <-> mon0peer, all gone when we exit.
+    if (::unshare(CLONE_NEWNET) != 0) ::_exit(77);
+    if (std::system("ip link set lo up && ip link add mon0 type veth peer name mon0peer && "
+                    "ip link set mon0 up && ip link set mon0peer up") != 0) {
+      ::_exit(78);
+    }
+    const int fd = ::socket(AF_PACKET, SOCK_RAW, htons(ETH_P_ALL));
+    sockaddr_ll addr{};
+    addr.sll_family = AF_PACKET;
+    addr.sll_protocol = htons(ETH_P_ALL);
+    addr.sll_ifindex = static_cast<int>(::if_nametoindex("mon0peer"));
+    if (fd < 0 || ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) ::_exit(79);
+    const std::string log = dir + "/log_A.txt";
+    const pid_t svc = ::fork();
+    if (svc == 0) {
+      std::freopen(log.c_str(), "w", stderr);
+      std::freopen(log.c_str(), "a", stdout);
+      ::execl(WSR_CSI_CAPTURE, WSR_CSI_CAPTURE, "--config", (dir + "/A.yaml").c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    std::ofstream cap(dir + "/mon0peer.cap", std::ios::binary);
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(2500);
+    uint8_t buf[4096];
+    while (std::chrono::steady_clock::now() < end) {
+      pollfd p{fd, POLLIN, 0};
+      if (::poll(&p, 1, 20) <= 0) continue;
+      const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
+      if (n <= 0) continue;
+      const uint16_t len = static_cast<uint16_t>(n);
+      cap.write(reinterpret_cast<const char*>(&len), 2);
+      cap.write(reinterpret_cast<const char*>(buf), n);
+    }
+    cap.close();
+    ::kill(svc, SIGTERM);
+    int status = 0;
+    ::waitpid(svc, &status, 0);
+    ::_exit(WIFEXITED(status) ? WEXITSTATUS(status) : 100);
+  }
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  REQUIRE(WIFEXITED(status));
+  if (WEXITSTATUS(status) == 77 || WEXITSTATUS(status) == 78) {
+    WARN("no private network namespace / veth here (needs CAP_SYS_ADMIN): robot-path test not run");
+    return;
+  }
+  const auto logb = ReadAll(dir + "/log_A.txt");
+  INFO(std::string(logb.begin(), logb.end()));
+  REQUIRE(WEXITSTATUS(status) == 0);
+
+  // The frames on the wire.
+  const auto capb = ReadAll(dir + "/mon0peer.cap");
+  std::vector<std::vector<uint8_t>> frames;
+  for (std::size_t i = 0; i + 2 <= capb.size();) {
+    uint16_t len = 0;
+    std::memcpy(&len, capb.data() + i, 2);
+    frames.emplace_back(capb.begin() + static_cast<long>(i + 2), capb.begin() + static_cast<long>(i + 2 + len));
+    i += 2 + len;
+  }
+  const auto sent = SentRequests(dir, "A");
+  std::printf("mon0 (veth): %zu frames captured, %zu requests in the sidecar\n", frames.size(), sent.size());
+  REQUIRE(sent.size() > 500);
+  // Others may send on a fresh veth (IPv6 router solicitations ...): keep the frames with our radiotap.
+  const auto radiotap = wsr::capture::BuildInjectionRadiotap();
+  std::vector<std::vector<uint8_t>> ours;
+  for (const auto& f : frames) {
+    if (f.size() > radiotap.size() && std::equal(radiotap.begin(), radiotap.end(), f.begin())) ours.push_back(f);
+  }
+  REQUIRE(ours.size() == sent.size());  // every request injected, nothing else with our header
+  const auto own = *wsr::ParseMac("00:16:ea:00:00:0a");
+  std::size_t bad = 0;
+  for (std::size_t i = 0; i < ours.size(); ++i) {
+    const std::vector<uint8_t> mpdu(ours[i].begin() + static_cast<long>(radiotap.size()), ours[i].end());
+    const uint32_t length = sent[i].neighbour == "B" ? 57 : 61;
+    // The request as the receiver would see it, minus the FCS its NIC appends.
+    auto expect = wsr::capture::BuildRequestMpdu(own, sent[i].id, length);
+    expect.resize(expect.size() - wsr::capture::kFcsBytes);
+    if (mpdu != expect) ++bad;
+  }
+  CHECK(bad == 0);
+  CHECK(sent.front().id == 2);
+  for (std::size_t i = 1; i < sent.size(); ++i) CHECK(sent[i].id == sent[i - 1].id + 1);
+  std::ifstream in(dir + "/summary_A.json");
+  const json s = json::parse(in);
+  CHECK(s["requests"]["inject_failures"].get<uint64_t>() == 0);
+  CHECK(s["source"].get<std::string>().find("netlink connector group 26") != std::string::npos);
 }
