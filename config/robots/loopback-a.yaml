@@ -1,9 +1,13 @@
 # Loopback-radio team, robot A: the requester (the moving "SAR" robot) of four csi-capture processes
 # on one machine. The "air" is UDP on 127.0.0.1 (csi_capture.loopback_radio); each neighbour's kernel
 # responder is emulated, so the whole round-robin exchange runs without a radio. Start all four with
-# the same t0 (csi_capture.loopback_radio.t0_unix_ms: a wall-clock instant a second or two ahead, the
-# same in all four files; the protocol test in tests/integration/capture writes it), then
-#   for r in a b c d; do wsr-csi-capture --config config/robots/loopback-$r.yaml & done
+# the same t0 (csi_capture.loopback_radio.t0_unix_ms: a wall-clock instant a few seconds ahead, the same
+# in all four; tests/integration/capture/service_protocol_test.cpp writes it), e.g.
+#   t0=$(( $(date +%s%3N) + 3000 ))
+#   for r in a b c d; do
+#     sed "s/t0_unix_ms: 0 /t0_unix_ms: $t0 /" config/robots/loopback-$r.yaml > /tmp/loopback-$r.yaml
+#     build/services/csi-capture/wsr-csi-capture --config /tmp/loopback-$r.yaml &
+#   done   # logs in /tmp/wsr-loopback; stop with kill -TERM (summary_file and a clean .dat end)
 # Keys carry their units; relative paths are resolved against this file's directory.
 # docs/capture.md "Configuration" lists every key.
 
