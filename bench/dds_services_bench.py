@@ -1,17 +1,28 @@
 #!/usr/bin/env python3
 """Benchmark of the DDS services (prints figures, never fails on timing).
 
-Runs `wsr demo --json` on a dataset run several times (loopback only, a fresh domain each time) and
-reports:
-  * last-packet -> bearing latency on the requester's side (the demo's latency_ms: wall clock at the
-    requester minus the wall clock at which the pairing-service received the window's last packet),
-    at the aoa-engine's 360x180 grid;
-  * CPU time and peak RSS per service process during the replay, sampled from /proc/<pid>/ of the
-    demo's own children.
+Runs `wsr demo --json` several times (a whole team of service processes on loopback, a fresh DDS
+domain each time) on the simulator's default scenario or a dataset run, and reports:
 
-usage: bench/dds_services_bench.py --wsr BUILD/tools/wsr/wsr --dataset ROOT [--runs 5] [--speed 1]
+  * last packet -> bearing on the requester's side: the demo's latency_ms, i.e. the requester's wall
+    clock when the Bearing sample arrived minus the wall clock at which the pairing-service received
+    the last packet used in the window (Bearing.last_packet_received), at the aoa-engine's grid
+    (360x180 by default). Median / min / max over all bearings, and per answer rank within a run (the
+    engine answers its links one after another, so the k-th bearing waits for k - 1 profiles);
+  * where that time goes, from the services' logs: the pairing-service's "published X ms after its
+    last packet" (window close + pairing + DDS write) and the aoa-engine's profile time per link; the
+    rest is transfer to the engine, waiting behind the other links, and the bearing's delivery;
+  * CPU seconds (user + system) and memory (RSS at the end, peak RSS = VmHWM) of every service process,
+    sampled from /proc/<pid>/ of the demo's children every --sample-s seconds.
+
+usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT] [--runs 5] [--speed 2]
+                                   [--services-dir DIR] [--json OUT.json] [--keep-logs]
+A CMake target runs it on the build tree: `cmake --build BUILD --target dds_services_bench`.
 """
-import argparse, json, os, statistics, subprocess, sys, time
+import argparse, json, os, re, shutil, statistics, subprocess, sys, tempfile, time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
 
 def children(pid):
     try:
@@ -20,64 +31,165 @@ def children(pid):
     except OSError:
         return []
 
+
 def sample(pid):
-    """(name, cpu_s, rss_kb) of a process, or None when it is gone."""
+    """(name, cpu_s, rss_kb, hwm_kb) of a service process, or None when it is gone / not a service."""
     try:
         with open(f"/proc/{pid}/stat") as f:
             fields = f.read().rsplit(")", 1)[1].split()
         cpu = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
         with open(f"/proc/{pid}/cmdline") as f:
             argv = f.read().split("\0")
-        rss = 0
+        rss = hwm = 0
         with open(f"/proc/{pid}/status") as f:
             for line in f:
                 if line.startswith("VmRSS:"):
                     rss = int(line.split()[1])
-        name = os.path.basename(argv[0])
-        if "--config" in argv:
-            robot = os.path.basename(argv[argv.index("--config") + 1]).split(".")[0].replace("-replay", "")
-            name = f"{robot}/{name.replace('wsr-', '')}"
-        return name, cpu, rss
+                elif line.startswith("VmHWM:"):
+                    hwm = int(line.split()[1])
+        exe = os.path.basename(argv[0])
+        if "--config" not in argv or not exe.startswith("wsr-"):
+            return None  # e.g. the demo's `wsr simulate` child
+        robot = os.path.basename(argv[argv.index("--config") + 1]).split(".")[0].replace("-replay", "")
+        return f"{robot}/{exe[4:]}", cpu, rss, hwm
     except (OSError, IndexError, ValueError):
         return None
 
+
+PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .* published ([0-9.]+) ms after its last packet")
+COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms\)")
+
+
+def parse_logs(work_dir):
+    """{(robot, neighbour): {"pairing_ms": x, "compute_ms": y}} from the kept service logs."""
+    out = {}
+    for name in os.listdir(work_dir):
+        path = os.path.join(work_dir, name)
+        if not name.endswith(".log"):
+            continue
+        with open(path, errors="replace") as f:
+            for line in f:
+                m = PUBLISHED.search(line)
+                if m:
+                    out.setdefault((m.group(2), m.group(3)), {}).setdefault("pairing_ms", float(m.group(4)))
+                m = COMPUTED.search(line)
+                if m:
+                    out.setdefault((m.group(1), m.group(2)), {}).setdefault("compute_ms", float(m.group(5)))
+    return out
+
+
+def fmt(v, spec=".1f"):
+    return "-" if v is None else format(v, spec)
+
+
+def med(v):
+    return statistics.median(v) if v else None
+
+
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("--wsr", required=True)
-    ap.add_argument("--dataset", required=True)
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--wsr", default=os.path.join(HERE, "..", "build", "tools", "wsr", "wsr"))
+    ap.add_argument("--dataset", help="dataset root (default: the demo simulates config/scenarios/default.yaml)")
+    ap.add_argument("--run", help="run stamp or location directory (with --dataset)")
     ap.add_argument("--runs", type=int, default=5)
-    ap.add_argument("--speed", type=float, default=1.0)
+    ap.add_argument("--speed", type=float, default=2.0, help="replay speed factor (the demo's default: 2)")
+    ap.add_argument("--services-dir", help="WSR_SERVICES_DIR for the demo (e.g. to compare two builds)")
+    ap.add_argument("--sample-s", type=float, default=0.1)
+    ap.add_argument("--json", help="also write all figures to this JSON file")
+    ap.add_argument("--keep-logs", action="store_true", help="keep each run's work directory")
     a = ap.parse_args()
-    latencies, stats = [], {}
+    if not os.access(a.wsr, os.X_OK):
+        sys.exit(f"no wsr binary at {a.wsr} (use --wsr BUILD/tools/wsr/wsr)")
+    env = dict(os.environ)
+    if a.services_dir:
+        env["WSR_SERVICES_DIR"] = os.path.abspath(a.services_dir)
+
+    base = tempfile.mkdtemp(prefix="wsr-dds-bench-")
+    bearings, stats, runs = [], {}, []
     for i in range(a.runs):
         domain = (os.getpid() + i) % 100 + 1
-        p = subprocess.Popen([a.wsr, "demo", "--dataset", a.dataset, "--speed", str(a.speed), "--json",
-                              "--domain", str(domain)], stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True)
+        work = os.path.join(base, f"run{i + 1}")
+        cmd = [a.wsr, "demo", "--speed", str(a.speed), "--json", "--domain", str(domain), "--work-dir", work, "--keep"]
+        if a.dataset:
+            cmd += ["--dataset", a.dataset]
+        if a.run:
+            cmd += ["--run", a.run]
+        t0 = time.time()
+        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env)
         seen = {}
         while p.poll() is None:
             for c in children(p.pid):
                 s = sample(c)
                 if s:
-                    name, cpu, rss = s
-                    prev = seen.get(c, (name, 0.0, 0))
-                    seen[c] = (name, max(prev[1], cpu), max(prev[2], rss))
-            time.sleep(0.2)
-        out = json.loads(p.stdout.read())
-        for b in out["bearings"]:
-            if b.get("status") == "OK":
-                latencies.append(b["latency_ms"])
-        for name, cpu, rss in seen.values():
-            stats.setdefault(name, []).append((cpu, rss))
-        print(f"run {i + 1}: " + ", ".join(f"{b['neighbour']} {b.get('latency_ms', float('nan')):.1f} ms"
-                                          for b in out["bearings"]), flush=True)
-    if latencies:
-        latencies.sort()
-        print(f"\nlast packet -> bearing at the requester (360x180, {len(latencies)} bearings): "
-              f"median {statistics.median(latencies):.1f} ms, min {latencies[0]:.1f} ms, max {latencies[-1]:.1f} ms")
-    print(f"\nper service (mean over {a.runs} replays at speed x{a.speed}): CPU seconds, peak RSS MB")
+                    name, cpu, rss, hwm = s
+                    prev = seen.get(c, (name, 0.0, 0, 0))
+                    seen[c] = (name, max(prev[1], cpu), rss, max(prev[3], hwm))
+            time.sleep(a.sample_s)
+        wall = time.time() - t0
+        try:
+            out = json.loads(p.stdout.read())
+        except json.JSONDecodeError:
+            print(f"run {i + 1}: wsr demo exited {p.returncode} without JSON (logs in {work})", flush=True)
+            runs.append({"run": i + 1, "exit": p.returncode, "work_dir": work})
+            continue
+        logs = parse_logs(work) if os.path.isdir(work) else {}
+        ok = sorted((b for b in out["bearings"] if b.get("status") == "OK"), key=lambda b: b["latency_ms"])
+        for rank, b in enumerate(ok, 1):
+            extra = logs.get((b["robot"], b["neighbour"]), {})
+            bearings.append({"run": i + 1, "rank": rank, "robot": b["robot"], "neighbour": b["neighbour"],
+                             "latency_ms": b["latency_ms"], "pairing_ms": extra.get("pairing_ms"),
+                             "compute_ms": extra.get("compute_ms"), "error_deg": b.get("error_deg")})
+        for name, cpu, rss, hwm in seen.values():
+            stats.setdefault(name, []).append((cpu, rss, hwm))
+        runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work})
+        print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s): " +
+              ", ".join(f"{b['robot']}->{b['neighbour']} {b.get('latency_ms', float('nan')):.1f} ms"
+                        f" [{b.get('status')}]" for b in out["bearings"]), flush=True)
+        if not a.keep_logs and p.returncode == 0:
+            shutil.rmtree(work, ignore_errors=True)
+
+    grid = "360x180"
+    print(f"\nlast packet -> bearing at the requester ({grid}, {len(bearings)} bearings, {a.runs} runs, speed x{a.speed})")
+    print(f"  {'bearings':14s} {'n':>3s} {'median':>8s} {'min':>8s} {'max':>8s}   {'pairing':>8s} {'compute':>8s} {'rest':>8s}  (medians, ms)")
+    groups = [("all", bearings)] + [(f"rank {r}", [b for b in bearings if b["rank"] == r])
+                                    for r in sorted({b["rank"] for b in bearings})]
+    summary = {}
+    for label, g in groups:
+        if not g:
+            continue
+        lat = sorted(b["latency_ms"] for b in g)
+        pairing = [b["pairing_ms"] for b in g if b["pairing_ms"] is not None]
+        compute = [b["compute_ms"] for b in g if b["compute_ms"] is not None]
+        rest = [b["latency_ms"] - b["pairing_ms"] - b["compute_ms"] for b in g
+                if b["pairing_ms"] is not None and b["compute_ms"] is not None]
+        summary[label] = {"n": len(g), "median_ms": med(lat), "min_ms": lat[0], "max_ms": lat[-1],
+                          "pairing_median_ms": med(pairing), "compute_median_ms": med(compute),
+                          "rest_median_ms": med(rest)}
+        print(f"  {label:14s} {len(g):3d} {fmt(med(lat)):>8s} {fmt(lat[0]):>8s} {fmt(lat[-1]):>8s}   "
+              f"{fmt(med(pairing)):>8s} {fmt(med(compute)):>8s} {fmt(med(rest)):>8s}")
+    print("  pairing = last packet -> link window written (close + pair + DDS write); compute = profile,\n"
+          "  peaks, variance in the aoa-engine; rest = transfer, waiting behind earlier links, delivery.")
+
+    print(f"\nper service process (sampled every {a.sample_s} s; CPU = user + system seconds over the whole replay)")
+    print(f"  {'service':26s} {'CPU s (mean)':>12s} {'RSS MB (end)':>13s} {'peak RSS MB':>12s}")
+    services = {}
     for name in sorted(stats):
         v = stats[name]
-        print(f"  {name:24s} cpu {statistics.mean(c for c, _ in v):6.2f} s   rss {max(r for _, r in v) / 1024:6.1f} MB")
+        cpu = statistics.mean(c for c, _, _ in v)
+        rss = statistics.mean(r for _, r, _ in v) / 1024
+        hwm = max(h for _, _, h in v) / 1024
+        services[name] = {"cpu_s": cpu, "rss_mb": rss, "peak_rss_mb": hwm, "runs": len(v)}
+        print(f"  {name:26s} {cpu:12.2f} {rss:13.1f} {hwm:12.1f}")
+    if a.json:
+        with open(a.json, "w") as f:
+            json.dump({"speed": a.speed, "dataset": a.dataset, "runs": runs, "bearings": bearings,
+                       "latency": summary, "services": services}, f, indent=1)
+    if not a.keep_logs:
+        shutil.rmtree(base, ignore_errors=True)
+    else:
+        print(f"\nlogs kept in {base}")
+    return 0
+
 
 if __name__ == "__main__":
     sys.exit(main())

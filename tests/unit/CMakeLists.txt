@@ -13,3 +13,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capture/CMakeLists.txt)
   add_subdirectory(capture)
 endif()
+# pairing-service's WindowAssembler (owned with services/pairing-service):
+if(TARGET wsr_pairing_assembler AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/pairing/CMakeLists.txt)
+  add_subdirectory(pairing)
+endif()

@@ -130,7 +130,9 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   c.aperture.packets_reverse = w.data.packets_reverse;
   c.estimate = EstimateBearing(c.aperture, config_.bearing);
   c.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
-  c.aperture.data = ApertureData();  // keep the counts, not the samples
+  // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
+  // the channel samples (30 subcarriers per packet).
+  c.aperture.data.channels = {};
   last_compute_ms_ = c.compute_ms;
   ++computed_;
   context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms)",

@@ -46,7 +46,7 @@ class AoaEngineApp : public service::ServiceApp {
  private:
   struct Computed {
     BearingEstimate estimate;
-    LinkAperture aperture;  // counts and start position (aperture data released after use)
+    LinkAperture aperture;  // counts, start position, displacements (channel samples released after use)
     double compute_ms = 0.0;
   };
   struct Window {

@@ -1,5 +1,7 @@
 #include "pairing_app.hpp"
 
+#include <algorithm>
+
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
 
@@ -87,18 +89,36 @@ int PairingApp::Run() {
   status_->PublishNow(dds::ServiceState::kRunning, "pairing");
   context_.notifier->Ready("pairing " + std::to_string(context_.robot.neighbours.size()) + " links");
   while (!stop_) {
-    notifier_.Wait(std::chrono::milliseconds(20));
+    // Every received sample wakes the loop (the readers notify), so a window closes and a link is
+    // released on the message that completes it; the timeout only serves the time-based rules (idle,
+    // settle, reverse waits), the heartbeat and the watchdog.
+    auto timeout = std::chrono::milliseconds(100);
+    if (const auto deadline = assembler_.NextDeadlineNs()) {
+      const int64_t until_ms = (*deadline - dds::WallClockNs()) / 1000000 + 1;
+      timeout = std::chrono::milliseconds(std::clamp<int64_t>(until_ms, 1, timeout.count()));
+    }
+    notifier_.Wait(timeout);
     Drain();
-    for (const dds::LinkWindowData& w : assembler_.Poll(dds::WallClockNs())) {
+    // One link at a time: each is published as soon as it is built, so the aoa-engine starts on the
+    // first while the next is paired.
+    for (;;) {
+      const int64_t poll_ns = dds::WallClockNs();
+      const std::vector<dds::LinkWindowData> ready = assembler_.Poll(poll_ns, 1);
+      if (ready.empty()) break;
+      const dds::LinkWindowData& w = ready.front();
+      const double built_ms = (dds::WallClockNs() - poll_ns) * 1e-6;
       if (writer_->Write(dds::ToLinkWindowMsg(w))) {
         ++status_->counters().published;
       } else {
         ++status_->counters().errors;
       }
-      context_.logger->info("window {} {}->{}: {} forward, {} reverse, {} pairs, published {:.1f} ms after its last packet ({}){}{}",
-                            w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
-                            (dds::WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
-                            w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
+      context_.logger->info(
+          "window {} {}->{}: {} forward, {} reverse, {} pairs, published {:.1f} ms after its last packet "
+          "(closed: {}; released: {}; built in {:.1f} ms){}{}",
+          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
+          (dds::WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
+          assembler_.last_release_reason(), built_ms, w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
+      Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
     }
     const AssemblerStats& st = assembler_.stats();
     status_->SetCounter("own_frames", st.own_frames);
@@ -106,7 +126,10 @@ int PairingApp::Run() {
     status_->SetCounter("foreign_frames", st.foreign_frames);
     status_->SetCounter("poses", st.poses);
     status_->SetCounter("buffer_overflow", st.overflow);
+    status_->SetCounter("stale_reverse_frames", st.stale_reverse);
+    status_->SetCounter("pre_motion_trimmed", st.pre_motion_trimmed);
     status_->SetCounter("windows", st.windows);
+    status_->SetCounter("pending_links", assembler_.pending_links());
     status_->SetCounter("queue_overflow", own_csi_->queue().overflow() + poses_->queue().overflow());
     status_->Tick(dds::ServiceState::kRunning, assembler_.window_open() ? "window open" : "idle", period);
     context_.notifier->Tick();

@@ -10,6 +10,10 @@ namespace wsr::pairing {
 
 namespace {
 constexpr double kNsPerS = 1e9;
+// A reverse id this far below the last released one is a restarted counter (as wsr::PairByPacketId's
+// epochs), not a late frame.
+constexpr uint32_t kRestartDrop = 1000;
+int64_t Ns(double s) { return static_cast<int64_t>(s * kNsPerS); }
 double SecondsBetween(int64_t later_ns, int64_t earlier_ns) { return (later_ns - earlier_ns) / kNsPerS; }
 bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshold_m) {
   return ((a - b).cwiseAbs().array() > threshold_m).any();
@@ -21,6 +25,7 @@ PairingConfig LoadPairingConfig(const service::ConfigNode& s) {
   c.idle_close_s = s.Double("idle_close_s", c.idle_close_s, 0.0, 3600.0);
   c.settle_s = s.Double("settle_s", c.settle_s, 0.0, 3600.0);
   c.motion_threshold_m = s.Double("motion_threshold_m", c.motion_threshold_m, 1e-6, 10.0);
+  c.pre_motion_keep_s = s.Double("pre_motion_keep_s", c.pre_motion_keep_s, 0.0, 3600.0);
   c.reverse_wait_s = s.Double("reverse_wait_s", c.reverse_wait_s, 0.0, 3600.0);
   c.stale_neighbour_s = s.Double("stale_neighbour_s", c.stale_neighbour_s, 0.0, 3600.0);
   c.max_frames_per_stream = s.Int("max_frames_per_stream", c.max_frames_per_stream, 100, 10000000);
@@ -52,6 +57,12 @@ void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const CsiR
     ++stats_.foreign_frames;
     return;
   }
+  const auto through = released_through_id_.find(neighbour);
+  if (through != released_through_id_.end() && record.packet_id <= through->second &&
+      through->second - record.packet_id <= kRestartDrop) {
+    ++stats_.stale_reverse;  // late for a window that was already released: never reused
+    return;
+  }
   auto& buffer = reverse_[neighbour];
   buffer.push_back({record, now_ns});
   if (buffer.size() > static_cast<std::size_t>(config_.max_frames_per_stream)) {
@@ -66,19 +77,49 @@ void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
     ++stats_.overflow;  // out of order: the trajectory must stay sorted (counted with the drops)
     return;
   }
-  if (poses_.empty()) {
+  // Still = within the threshold of one anchor position. Comparing consecutive poses instead would
+  // call a slow robot with a fast pose source (0.1 m/s at 200 Hz: 0.5 mm per pose) still while moving.
+  if (poses_.empty() || Departs(pose.position_m, still_anchor_m_, config_.motion_threshold_m)) {
+    still_anchor_m_ = pose.position_m;
     still_since_ns_ = now_ns;
-  } else {
-    if (Departs(pose.position_m, poses_.front().position_m, config_.motion_threshold_m)) moved_ = true;
-    if (Departs(pose.position_m, poses_.back().position_m, config_.motion_threshold_m)) still_since_ns_ = now_ns;
   }
+  if (!poses_.empty() && Departs(pose.position_m, poses_.front().position_m, config_.motion_threshold_m)) moved_ = true;
   poses_.push_back(pose);
+  pose_rx_ns_.push_back(now_ns);
   if (poses_.size() > static_cast<std::size_t>(config_.max_poses)) {
     poses_.pop_front();
+    pose_rx_ns_.pop_front();
     ++stats_.overflow;
   }
   last_pose_rx_ns_ = now_ns;
   ++stats_.poses;
+}
+
+void WindowAssembler::TrimPreMotion(int64_t now_ns) {
+  // Live robots only (settle mode): before any motion the buffers hold nothing but a still robot's
+  // data; keep its last pre_motion_keep_s so that memory stays flat while it stands still.
+  if (config_.settle_s <= 0.0 || moved_) return;
+  const int64_t keep_from = now_ns - Ns(config_.pre_motion_keep_s);
+  while (!own_frames_.empty() && own_frames_.front().rx_ns < keep_from) {
+    own_frames_.pop_front();
+    ++stats_.pre_motion_trimmed;
+  }
+  // Keep at least the newest pose: it is the still reference of the coming window.
+  while (poses_.size() > 1 && pose_rx_ns_.front() < keep_from) {
+    poses_.pop_front();
+    pose_rx_ns_.pop_front();
+    ++stats_.pre_motion_trimmed;
+  }
+  if (closed_.empty()) {
+    // Reverse frames lag the forward ones by up to reverse_wait_s.
+    const int64_t reverse_from = keep_from - Ns(config_.reverse_wait_s);
+    for (auto& [name, buffer] : reverse_) {
+      while (!buffer.empty() && buffer.front().rx_ns < reverse_from) {
+        buffer.pop_front();
+        ++stats_.pre_motion_trimmed;
+      }
+    }
+  }
 }
 
 bool WindowAssembler::ShouldClose(int64_t now_ns) {
@@ -111,52 +152,61 @@ void WindowAssembler::Close(int64_t now_ns) {
   for (const auto& nb : robot_.neighbours) {
     ClosedLink link;
     link.neighbour = nb.name;
-    for (const Timed& f : own_frames_) {
-      if (f.record.format != RecordFormat::kWsr || f.record.mac != nb.mac) continue;
-      link.forward.push_back(f.record);
+    w.links.push_back(std::move(link));
+  }
+  // One pass over the window's own frames, moved (not copied) into their link (copied as well into
+  // any further neighbour configured with the same MAC).
+  for (Timed& f : own_frames_) {
+    if (f.record.format != RecordFormat::kWsr) continue;
+    ClosedLink* target = nullptr;
+    for (std::size_t i = 0; i < robot_.neighbours.size(); ++i) {
+      if (f.record.mac != robot_.neighbours[i].mac) continue;
+      ClosedLink& link = w.links[i];
       link.last_forward_rx_ns = std::max(link.last_forward_rx_ns, f.rx_ns);
       link.max_forward_id = std::max(link.max_forward_id, f.record.packet_id);
+      if (target) target->forward.push_back(f.record);
+      target = &link;
     }
-    w.links.push_back(std::move(link));
+    if (target) target->forward.push_back(std::move(f.record));
   }
   if (own_csi_end_.finished && pose_end_.finished) ends_consumed_ = true;
   own_frames_.clear();
   poses_.clear();
+  pose_rx_ns_.clear();
   moved_ = false;
   ++stats_.windows;
   closed_.push_back(std::move(w));
 }
 
 bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns) {
+  const auto release = [&](const char* reason) {
+    release_reason_ = reason;
+    return true;
+  };
   const auto end = neighbour_end_.find(link.neighbour);
   const auto count = neighbour_messages_.find(link.neighbour);
   if (end != neighbour_end_.end() && end->second.finished &&
       (count == neighbour_messages_.end() ? 0 : count->second) >= end->second.published) {
-    close_reason_ = "neighbour finished";
-    return true;
+    return release("neighbour finished");
   }
   const auto rev = reverse_.find(link.neighbour);
   if (rev != reverse_.end()) {
     for (auto it = rev->second.rbegin(); it != rev->second.rend(); ++it) {
-      if (it->record.packet_id >= link.max_forward_id) {
-        close_reason_ = "reverse caught up";
-        return true;
-      }
+      if (it->record.packet_id >= link.max_forward_id) return release("reverse caught up");
     }
   }
   const auto last = last_neighbour_rx_ns_.find(link.neighbour);
   if (last == last_neighbour_rx_ns_.end() || SecondsBetween(now_ns, last->second) >= config_.idle_close_s) {
     // Silent neighbour: waiting longer only helps if it is merely late.
     if (SecondsBetween(now_ns, closed_ns) >= std::min(config_.reverse_wait_s, config_.idle_close_s)) {
-      close_reason_ = "neighbour silent";
-      return true;
+      return release("neighbour silent");
     }
   }
-  close_reason_ = "reverse wait expired";
-  return SecondsBetween(now_ns, closed_ns) >= config_.reverse_wait_s;
+  if (SecondsBetween(now_ns, closed_ns) >= config_.reverse_wait_s) return release("reverse wait expired");
+  return false;
 }
 
-dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, const ClosedLink& link, int64_t now_ns) {
+dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64_t now_ns) {
   dds::LinkWindowData d;
   d.robot = robot_.name;
   d.neighbour = link.neighbour;
@@ -166,14 +216,22 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, const ClosedLi
     d.window_start_s = w.poses.front().t_s;
     d.window_end_s = w.poses.back().t_s;
   }
+  // Every buffered reverse frame takes part in the pairing (as the offline pipeline pairs whole logs);
+  // those up to this window's last forward id are used up, so they are moved, the rest copied.
   std::vector<CsiRecord> reverse;
   std::vector<int64_t> reverse_rx;
   uint32_t max_reverse_id = 0;
   auto& buffer = reverse_[link.neighbour];
-  for (const Timed& t : buffer) {
-    reverse.push_back(t.record);
-    reverse_rx.push_back(t.rx_ns);
+  reverse.reserve(buffer.size());
+  reverse_rx.reserve(buffer.size());
+  for (Timed& t : buffer) {
     max_reverse_id = std::max(max_reverse_id, t.record.packet_id);
+    reverse_rx.push_back(t.rx_ns);
+    if (t.record.packet_id <= link.max_forward_id) {
+      reverse.push_back(std::move(t.record));
+    } else {
+      reverse.push_back(t.record);
+    }
   }
   d.packets_forward = static_cast<uint32_t>(link.forward.size());
   d.packets_reverse = static_cast<uint32_t>(reverse.size());
@@ -184,6 +242,7 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, const ClosedLi
   d.duplicate_reverse = static_cast<uint32_t>(pr.stats.duplicate_reverse);
   d.restarts = static_cast<uint32_t>(pr.stats.restarts);
   d.packets.reserve(pr.pairs.size());
+  d.packet_positions_m.reserve(pr.pairs.size());
   std::size_t hint = 0;
   for (const PacketPair& p : pr.pairs) {
     PairedPacket packet;
@@ -219,17 +278,25 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, const ClosedLi
                        std::to_string(max_reverse_id) + ") for forward ids up to " +
                        std::to_string(link.max_forward_id);
   }
-  // Reverse frames up to this window's last id are used up.
-  while (!buffer.empty() && buffer.front().record.packet_id <= link.max_forward_id) buffer.pop_front();
+  // Reverse frames up to this window's last id are used up (wherever they are in the buffer: a
+  // reordered frame must not survive into the next window), and so is any that arrives later.
+  buffer.erase(std::remove_if(buffer.begin(), buffer.end(),
+                              [&](const Timed& t) { return t.record.packet_id <= link.max_forward_id; }),
+               buffer.end());
+  if (!link.forward.empty()) released_through_id_[link.neighbour] = link.max_forward_id;
   ++stats_.links_published;
   return d;
 }
 
-std::vector<dds::LinkWindowData> WindowAssembler::Poll(int64_t now_ns) {
-  if (ShouldClose(now_ns)) Close(now_ns);
+std::vector<dds::LinkWindowData> WindowAssembler::Poll(int64_t now_ns, std::size_t max_links) {
+  if (ShouldClose(now_ns)) {
+    Close(now_ns);
+  } else {
+    TrimPreMotion(now_ns);
+  }
   std::vector<dds::LinkWindowData> out;
   for (auto& w : closed_) {
-    for (auto it = w.links.begin(); it != w.links.end();) {
+    for (auto it = w.links.begin(); it != w.links.end() && out.size() < max_links;) {
       if (ReverseComplete(*it, now_ns, w.closed_ns)) {
         out.push_back(Build(w, *it, now_ns));
         it = w.links.erase(it);
@@ -240,6 +307,33 @@ std::vector<dds::LinkWindowData> WindowAssembler::Poll(int64_t now_ns) {
   }
   while (!closed_.empty() && closed_.front().links.empty()) closed_.pop_front();
   return out;
+}
+
+std::size_t WindowAssembler::pending_links() const {
+  std::size_t n = 0;
+  for (const auto& w : closed_) n += w.links.size();
+  return n;
+}
+
+std::optional<int64_t> WindowAssembler::NextDeadlineNs() const {
+  std::optional<int64_t> next;
+  auto consider = [&](int64_t t) {
+    if (!next || t < *next) next = t;
+  };
+  if (window_open()) {
+    if (config_.idle_close_s > 0.0) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(config_.idle_close_s));
+    if (config_.settle_s > 0.0 && moved_) consider(still_since_ns_ + Ns(config_.settle_s));
+  }
+  for (const auto& w : closed_) {
+    for (const auto& link : w.links) {
+      consider(w.closed_ns + Ns(config_.reverse_wait_s));
+      // The "neighbour silent" rule needs both its silence and the shorter wait since the close.
+      const auto last = last_neighbour_rx_ns_.find(link.neighbour);
+      const int64_t silent_at = last == last_neighbour_rx_ns_.end() ? 0 : last->second + Ns(config_.idle_close_s);
+      consider(std::max(silent_at, w.closed_ns + Ns(std::min(config_.reverse_wait_s, config_.idle_close_s))));
+    }
+  }
+  return next;
 }
 
 }  // namespace wsr::pairing

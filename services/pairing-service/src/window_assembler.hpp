@@ -5,6 +5,27 @@
 // (wsr::ChannelProduct), attaches interpolated positions and hands one LinkWindowData per neighbour.
 // Memory is bounded: every buffer has a cap and drops its oldest entries (counted).
 // Time is passed in (wall-clock ns); nothing here reads a clock.
+//
+// When a window closes (first rule that holds, checked on every Poll):
+//   1. end of stream: this robot's csi-capture and pose-provider both announced FINISHED with their
+//      published counts and that many messages have arrived (finite replays; no waiting at all);
+//   2. settled (settle_s > 0, live robots): the robot moved (a pose left the window's first position by
+//      more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
+//      position for settle_s;
+//   3. idle (idle_close_s > 0): own CSI and poses both silent for idle_close_s.
+// A robot that never moves closes no window under rules 2 and 3 while its pose source keeps publishing;
+// with settle_s > 0 its buffers then keep only the last pre_motion_keep_s of still data. Requests to it
+// are answered NO_WINDOW by the aoa-engine at their deadline (a finite replay without motion closes by
+// rule 1 and the engine answers NO_MOTION).
+//
+// When a closed window's link is released (checked per link, on every Poll):
+//   a. the neighbour's csi-capture announced FINISHED and all its published frames arrived;
+//   b. a reverse frame with an id ≥ the window's last forward id arrived (the neighbour caught up);
+//   c. the neighbour has been silent for idle_close_s and min(reverse_wait_s, idle_close_s) passed since
+//      the close (a stopped stream: NEIGHBOUR_STREAM_STOPPED when it also covers too little);
+//   d. reverse_wait_s passed since the close.
+// Reverse frames up to a released window's last forward id are used up and dropped; later frames (and
+// any that arrive late for an already released window) never enter another window's pairs.
 
 #include <cstdint>
 #include <deque>
@@ -24,6 +45,7 @@ struct PairingConfig {
   double idle_close_s = 0.5;       // close when own CSI and poses have both been silent this long
   double settle_s = 0.0;           // close after moving, once still for this long (0 = off: replays)
   double motion_threshold_m = 0.006;
+  double pre_motion_keep_s = 1.0;  // settle mode: still data kept before the motion starts
   double reverse_wait_s = 2.0;     // after closing, wait at most this long for neighbours' frames
   double stale_neighbour_s = 1.0;  // a neighbour silent this long at close "stopped"
   int max_frames_per_stream = 50000;
@@ -43,7 +65,9 @@ struct AssemblerStats {
   uint64_t neighbour_frames = 0;
   uint64_t foreign_frames = 0;   // a neighbour's frames from someone else (not reverse for me)
   uint64_t poses = 0;
-  uint64_t overflow = 0;         // dropped by a buffer cap
+  uint64_t overflow = 0;         // dropped by a buffer cap (or out-of-order poses)
+  uint64_t stale_reverse = 0;    // reverse frames for an already released window (dropped)
+  uint64_t pre_motion_trimmed = 0;  // settle mode: still frames/poses before any motion, dropped
   uint64_t windows = 0;
   uint64_t links_published = 0;
 };
@@ -64,13 +88,23 @@ class WindowAssembler {
   void SetPoseEnd(StreamEnd end) { pose_end_ = end; }
   void SetNeighbourEnd(const std::string& neighbour, StreamEnd end) { neighbour_end_[neighbour] = end; }
 
-  // Closes the open window when complete and returns every link window that is ready.
-  std::vector<dds::LinkWindowData> Poll(int64_t now_ns);
+  // Closes the open window when complete and returns the link windows that are ready, at most
+  // 'max_links' of them (the rest stay ready for the next call: a caller can publish each link as soon
+  // as it is built instead of after all of them).
+  std::vector<dds::LinkWindowData> Poll(int64_t now_ns, std::size_t max_links = SIZE_MAX);
+
+  // The earliest wall-clock time at which a time-based rule (idle, settle, reverse waits) could fire;
+  // nullopt when only a new message can change anything. Count-based rules fire on the Poll that
+  // follows the message, so a caller waits for messages until this time, not on a fixed tick.
+  std::optional<int64_t> NextDeadlineNs() const;
 
   const AssemblerStats& stats() const { return stats_; }
   bool window_open() const { return !own_frames_.empty() || !poses_.empty(); }
-  // Why the last window closed, and which rule released each link (for the log).
+  // Closed windows whose links are not all released yet.
+  std::size_t pending_links() const;
+  // Why the last window closed, and which rule released the last link (for the log).
   const std::string& last_close_reason() const { return close_reason_; }
+  const std::string& last_release_reason() const { return release_reason_; }
 
  private:
   struct Timed {
@@ -93,17 +127,22 @@ class WindowAssembler {
   bool ShouldClose(int64_t now_ns);
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
-  dds::LinkWindowData Build(const ClosedWindow& window, const ClosedLink& link, int64_t now_ns);
+  dds::LinkWindowData Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
+  void TrimPreMotion(int64_t now_ns);
 
   PairingConfig config_;
   service::RobotConfig robot_;
   std::deque<Timed> own_frames_;
   std::deque<PoseSample> poses_;
+  std::deque<int64_t> pose_rx_ns_;  // parallel to poses_
   int64_t last_own_rx_ns_ = 0;
   int64_t last_pose_rx_ns_ = 0;
-  int64_t still_since_ns_ = 0;  // settle detection
+  // Settle detection: the robot is "still" while it stays within the threshold of still_anchor_m_.
+  Eigen::Vector3d still_anchor_m_{0, 0, 0};
+  int64_t still_since_ns_ = 0;
   bool moved_ = false;
   std::map<std::string, std::deque<Timed>> reverse_;  // per neighbour: its frames of me
+  std::map<std::string, uint32_t> released_through_id_;  // per neighbour: last forward id of a released window
   std::map<std::string, int64_t> last_neighbour_rx_ns_;
   std::map<std::string, StreamEnd> neighbour_end_;
   std::map<std::string, uint64_t> neighbour_messages_;
@@ -116,6 +155,7 @@ class WindowAssembler {
   uint32_t next_window_id_ = 1;
   AssemblerStats stats_;
   std::string close_reason_;
+  std::string release_reason_;
 };
 
 }  // namespace wsr::pairing

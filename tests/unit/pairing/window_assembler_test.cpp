@@ -1,0 +1,456 @@
+// WindowAssembler (services/pairing-service): when a motion window closes, when each link is released,
+// what a link window holds, and the bounds on memory. Time is passed in, so every expectation below
+// follows from the frames, poses and clock values the test constructs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <set>
+
+#include "window_assembler.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+namespace {
+
+using wsr::pairing::PairingConfig;
+using wsr::pairing::StreamEnd;
+using wsr::pairing::WindowAssembler;
+
+constexpr int64_t kNsPerS = 1000000000;
+constexpr int64_t kWall0 = 1700000000LL * kNsPerS;  // wall clock at the start of each scenario
+constexpr double kRobot0 = 100.0;                   // the robot's host clock at id 0
+constexpr double kPacketPeriodS = 0.01;             // one packet per link every 10 ms
+
+const wsr::MacAddress kRxMac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x01};
+const wsr::MacAddress kTx2Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x02};
+const wsr::MacAddress kTx3Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x03};
+
+int64_t WallNs(double s) { return kWall0 + static_cast<int64_t>(std::llround(s * kNsPerS)); }
+double RobotTime(uint32_t id) { return kRobot0 + id * kPacketPeriodS; }
+uint32_t IdOf(double t_s) { return static_cast<uint32_t>(std::lround((t_s - kRobot0) / kPacketPeriodS)); }
+
+wsr::service::RobotConfig Robot() {
+  wsr::service::RobotConfig r;
+  r.name = "rx";
+  r.mac = kRxMac;
+  r.neighbours.push_back({"tx2", kTx2Mac, std::nullopt});
+  r.neighbours.push_back({"tx3", kTx3Mac, std::nullopt});
+  return r;
+}
+
+// A one-chain WSR record: transmitter 'mac', packet 'id', host time RobotTime(id), non-zero I/Q.
+wsr::CsiRecord Frame(const wsr::MacAddress& mac, uint32_t id) {
+  wsr::CsiRecord r;
+  r.format = wsr::RecordFormat::kWsr;
+  r.nrx = 1;
+  r.ntx = 1;
+  r.mac = mac;
+  r.packet_id = id;
+  const double t = RobotTime(id);
+  r.host_time_sec = static_cast<uint32_t>(std::floor(t));
+  r.host_time_usec = static_cast<uint32_t>(std::lround((t - std::floor(t)) * 1e6));
+  r.iq.assign(60, static_cast<int8_t>(1 + id % 7));
+  return r;
+}
+
+wsr::PoseSample Pose(double t_s, double x_m) {
+  wsr::PoseSample p;
+  p.t_s = t_s;
+  p.position_m = Eigen::Vector3d(x_m, 0.0, 0.0);
+  return p;
+}
+
+// Feeds one link's forward frame (my log) and, optionally, the neighbour's reverse frame of the same id.
+struct Feeder {
+  WindowAssembler* a;
+  void Own(const wsr::MacAddress& from, uint32_t id, int64_t now_ns) {
+    a->CountOwnMessage();
+    a->AddOwnFrame(Frame(from, id), now_ns);
+  }
+  void Reverse(const std::string& neighbour, uint32_t id, int64_t now_ns) {
+    a->CountNeighbourMessage(neighbour);
+    a->AddNeighbourFrame(neighbour, Frame(kRxMac, id), now_ns);
+  }
+  void PoseAt(double t_s, double x_m, int64_t now_ns) {
+    a->CountPoseMessage();
+    a->AddPose(Pose(t_s, x_m), now_ns);
+  }
+};
+
+const wsr::dds::LinkWindowData* Find(const std::vector<wsr::dds::LinkWindowData>& v, const std::string& nb) {
+  for (const auto& w : v) {
+    if (w.neighbour == nb) return &w;
+  }
+  return nullptr;
+}
+
+PairingConfig ReplayConfig() {
+  PairingConfig c;
+  c.idle_close_s = 0.5;
+  c.settle_s = 0.0;
+  c.reverse_wait_s = 2.0;
+  c.stale_neighbour_s = 1.0;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("A finite replay's window closes the moment every announced frame and pose has arrived") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  const uint32_t n = 200;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Own(kTx3Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.Reverse("tx3", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);  // 1 mm per packet: moving
+  }
+  const int64_t last = WallNs(n * kPacketPeriodS);
+  // One own frame is still in flight: csi-capture announced 2n + 1, 2n arrived.
+  a.SetOwnCsiEnd({true, 2 * n + 1});
+  a.SetPoseEnd({true, n});
+  CHECK(a.Poll(last).empty());
+  CHECK(a.window_open());
+  f.Own(kTx2Mac, n + 1, last);  // the last frame (its reverse frame never comes)
+  a.SetNeighbourEnd("tx2", {true, n});
+  a.SetNeighbourEnd("tx3", {true, n});
+  // Same instant: no idle time has passed, so only the counts can have closed the window.
+  const auto out = a.Poll(last);
+  REQUIRE(out.size() == 2);
+  CHECK(a.last_close_reason() == "end of stream");
+  CHECK_FALSE(a.window_open());
+  const auto* tx2 = Find(out, "tx2");
+  const auto* tx3 = Find(out, "tx3");
+  REQUIRE(tx2);
+  REQUIRE(tx3);
+  CHECK(tx2->status == wsr::dds::BearingCode::kOk);
+  CHECK(tx3->status == wsr::dds::BearingCode::kOk);
+  CHECK(tx2->packets_forward == n + 1);
+  CHECK(tx2->packets_reverse == n);
+  CHECK(tx2->packets.size() == n);  // id n + 1 has no reverse frame
+  CHECK(tx3->packets_forward == n);
+  CHECK(tx3->packets.size() == n);
+  CHECK(tx2->trajectory.size() == n);
+  CHECK(tx2->window_id == 1);
+  CHECK(tx2->last_packet_received_ns == last);
+  // Every pair is F·R of the same id: both frames carry 1 + id % 7 on I and Q, so the product of
+  // (v + jv)(v + jv) is 2jv² on every subcarrier, and its position is the pose of that id.
+  for (std::size_t i = 0; i < tx3->packets.size(); ++i) {
+    const uint32_t id = IdOf(tx3->packets[i].t_s);
+    const double v = 1 + id % 7;
+    CHECK(tx3->packets[i].product[0].real() == Approx(0.0).margin(1e-12));
+    CHECK(tx3->packets[i].product[29].imag() == Approx(2 * v * v));
+    CHECK(tx3->packet_positions_m[i].x() == Approx(0.001 * id));
+  }
+  CHECK(a.stats().windows == 1);
+  CHECK(a.stats().links_published == 2);
+}
+
+TEST_CASE("A link is released as soon as its reverse stream covers the window, without any wait") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  const uint32_t n = 100;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Own(kTx3Mac, id, now);
+    f.Reverse("tx2", id, now);
+    if (id <= n / 2) f.Reverse("tx3", id, now);  // tx3's reverse stream lags by half the window
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  const int64_t last = WallNs(n * kPacketPeriodS);
+  a.SetOwnCsiEnd({true, 2 * n});
+  a.SetPoseEnd({true, n});
+  // Neither neighbour announced an end: tx2 is released by its reverse id reaching the forward one.
+  auto out = a.Poll(last);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].neighbour == "tx2");
+  CHECK(a.last_release_reason() == "reverse caught up");
+  CHECK(a.pending_links() == 1);
+  CHECK(a.Poll(last + kNsPerS / 10).empty());  // 0.1 s later tx3 still lags: not released yet
+  for (uint32_t id = n / 2 + 1; id <= n; ++id) f.Reverse("tx3", id, last + kNsPerS / 10);
+  out = a.Poll(last + kNsPerS / 10);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].neighbour == "tx3");
+  CHECK(out[0].packets.size() == n);
+  CHECK(out[0].status == wsr::dds::BearingCode::kOk);
+  CHECK(a.pending_links() == 0);
+}
+
+TEST_CASE("Poll with max_links hands over one link per call") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 60; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Own(kTx3Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.Reverse("tx3", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  a.SetOwnCsiEnd({true, 120});
+  a.SetPoseEnd({true, 60});
+  const int64_t now = WallNs(0.6);
+  std::set<std::string> seen;
+  for (int call = 0; call < 2; ++call) {
+    const auto out = a.Poll(now, 1);
+    REQUIRE(out.size() == 1);
+    seen.insert(out[0].neighbour);
+  }
+  CHECK(seen == std::set<std::string>{"tx2", "tx3"});
+  CHECK(a.Poll(now, 1).empty());
+}
+
+TEST_CASE("Without end-of-stream marks the window closes after idle_close_s of silence") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 50; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Own(kTx3Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.Reverse("tx3", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  const int64_t last = WallNs(0.5);
+  REQUIRE(a.NextDeadlineNs().has_value());
+  CHECK(*a.NextDeadlineNs() == last + kNsPerS / 2);  // idle_close_s = 0.5 after the last message
+  CHECK(a.Poll(last + kNsPerS * 4 / 10).empty());
+  const auto out = a.Poll(last + kNsPerS / 2);
+  CHECK(out.size() == 2);
+  CHECK(a.last_close_reason() == "idle");
+  CHECK_FALSE(a.NextDeadlineNs().has_value());  // nothing open, nothing pending: wait for messages
+}
+
+TEST_CASE("A live robot's window closes settle_s after it stops, not while it moves slowly") {
+  PairingConfig c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 10.0;
+  c.motion_threshold_m = 0.006;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // Poses at 100 Hz (one per packet id). 1 mm per pose for 1 s: every step is below the 6 mm
+  // threshold, the motion as a whole is 0.1 m. Then the robot stands still at x = 0.1 m.
+  const uint32_t moving = 100, total = 200;
+  std::optional<double> closed_at_s;
+  std::vector<wsr::dds::LinkWindowData> out;
+  for (uint32_t id = 1; id <= total && !closed_at_s; ++id) {
+    const double t = id * kPacketPeriodS;
+    const int64_t now = WallNs(t);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * std::min(id, moving), now);
+    out = a.Poll(now);
+    if (a.stats().windows > 0) closed_at_s = t;
+  }
+  REQUIRE(closed_at_s.has_value());
+  CHECK(a.last_close_reason() == "settled");
+  // The still anchor moves on the last pose more than 6 mm from the previous anchor; at 1 mm per pose
+  // that is within 7 poses (70 ms) of the stop at t = 1.0 s. The window closes on the first Poll at
+  // least settle_s after that: t ∈ [1.0 − 0.07 + 0.3, 1.0 + 0.3 + one pose period].
+  CHECK(*closed_at_s >= 1.0 - 0.07 + 0.3 - 1e-9);
+  CHECK(*closed_at_s <= 1.0 + 0.3 + kPacketPeriodS + 1e-9);
+  const auto* tx2 = Find(out, "tx2");
+  REQUIRE(tx2);
+  const uint32_t last_id = static_cast<uint32_t>(std::lround(*closed_at_s / kPacketPeriodS));
+  CHECK(tx2->packets.size() == last_id);
+  CHECK(tx2->trajectory.size() == last_id);
+}
+
+TEST_CASE("A neighbour that sends nothing is reported as stopped and the other link is unaffected") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  const uint32_t n = 100;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Own(kTx3Mac, id, now);   // tx3's frames reach me ...
+    f.Reverse("tx2", id, now);  // ... but its own CSI stream (my frames in its log) never arrives
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  const int64_t last = WallNs(n * kPacketPeriodS);
+  a.SetOwnCsiEnd({true, 2 * n});
+  a.SetPoseEnd({true, n});
+  a.SetNeighbourEnd("tx2", {true, n});
+  auto out = a.Poll(last);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].neighbour == "tx2");
+  CHECK(out[0].status == wsr::dds::BearingCode::kOk);
+  CHECK(out[0].packets.size() == n);
+  // tx3 is released min(reverse_wait_s, idle_close_s) = 0.5 s after the close, not before.
+  REQUIRE(a.NextDeadlineNs().has_value());
+  CHECK(*a.NextDeadlineNs() == last + kNsPerS / 2);
+  CHECK(a.Poll(last + kNsPerS * 4 / 10).empty());
+  out = a.Poll(last + kNsPerS / 2);
+  REQUIRE(out.size() == 1);
+  CHECK(out[0].neighbour == "tx3");
+  CHECK(a.last_release_reason() == "neighbour silent");
+  CHECK(out[0].status == wsr::dds::BearingCode::kNeighbourStreamStopped);
+  CHECK(out[0].status_message.find("never received") != std::string::npos);
+  CHECK(out[0].packets_forward == n);
+  CHECK(out[0].packets.empty());
+}
+
+TEST_CASE("A neighbour absent from my own CSI gets NO_FORWARD_PACKETS") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 80; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);  // nothing from tx3
+    f.Reverse("tx2", id, now);
+    f.Reverse("tx3", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  a.SetOwnCsiEnd({true, 80});
+  a.SetPoseEnd({true, 80});
+  const auto out = a.Poll(WallNs(0.8));
+  REQUIRE(out.size() == 2);
+  CHECK(Find(out, "tx2")->status == wsr::dds::BearingCode::kOk);
+  CHECK(Find(out, "tx3")->status == wsr::dds::BearingCode::kNoForwardPackets);
+  CHECK(Find(out, "tx3")->packets_forward == 0);
+}
+
+TEST_CASE("Buffer caps bound memory, keep the newest entries and count what they drop") {
+  PairingConfig c = ReplayConfig();
+  c.max_frames_per_stream = 100;
+  c.max_poses = 40;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  const uint32_t n = 150;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    if (id > n - 60) f.PoseAt(RobotTime(id), 0.001 * id, now);  // 60 poses for a cap of 40
+  }
+  // Dropped: 50 own frames, 50 reverse frames, 20 poses.
+  CHECK(a.stats().overflow == 50 + 50 + 20);
+  a.SetOwnCsiEnd({true, n});
+  a.SetPoseEnd({true, 60});
+  const auto out = a.Poll(WallNs(n * kPacketPeriodS));
+  const auto* tx2 = Find(out, "tx2");
+  REQUIRE(tx2);
+  CHECK(tx2->packets_forward == 100);
+  CHECK(tx2->packets_reverse == 100);
+  CHECK(tx2->trajectory.size() == 40);
+  CHECK(tx2->trajectory.front().t_s == Approx(RobotTime(n - 39)));
+  // The pairs are the newest 100 ids (51..150).
+  std::set<uint32_t> ids;
+  for (const auto& p : tx2->packets) ids.insert(IdOf(p.t_s));
+  CHECK(ids.size() == 100);
+  CHECK(*ids.begin() == 51);
+  CHECK(*ids.rbegin() == n);
+}
+
+TEST_CASE("Frames after a close go to the next window, used-up and late reverse frames are never reused") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  // Window 1: ids 1..50. Window 2: ids 51..100, one second later.
+  for (uint32_t id = 1; id <= 50; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  // tx2 runs ahead: its reverse frames of ids 51..55 arrive before window 1 closes.
+  for (uint32_t id = 51; id <= 55; ++id) f.Reverse("tx2", id, WallNs(0.5));
+  auto out = a.Poll(WallNs(0.5 + 0.5));  // idle close
+  REQUIRE(Find(out, "tx2"));
+  const auto w1 = *Find(out, "tx2");
+  CHECK(w1.window_id == 1);
+  CHECK(w1.packets.size() == 50);
+  for (const auto& p : w1.packets) CHECK(IdOf(p.t_s) <= 50);
+
+  const double t2 = 1.5;  // window 2 starts here on the wall clock
+  f.Reverse("tx2", 30, WallNs(t2));  // a late duplicate of a frame window 1 already used
+  for (uint32_t id = 51; id <= 100; ++id) {
+    const int64_t now = WallNs(t2 + (id - 50) * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    if (id > 55) f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+  }
+  out = a.Poll(WallNs(t2 + 0.5 + 0.5));
+  const auto* w2 = Find(out, "tx2");
+  REQUIRE(w2);
+  CHECK(w2->window_id == 2);
+  CHECK(w2->packets_forward == 50);
+  CHECK(w2->packets_reverse == 50);  // ids 51..100: the early five kept, the late id 30 dropped
+  CHECK(w2->packets.size() == 50);
+  for (const auto& p : w2->packets) {
+    CHECK(IdOf(p.t_s) >= 51);
+    CHECK(IdOf(p.t_s) <= 100);
+  }
+  CHECK(a.stats().stale_reverse == 1);
+  CHECK(w2->trajectory.size() == 50);  // window 1's poses are not carried over
+  CHECK(w2->trajectory.front().t_s == Approx(RobotTime(51)));
+}
+
+TEST_CASE("A robot that never moves closes no live window and its buffers stay bounded") {
+  PairingConfig c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 0.5;
+  c.pre_motion_keep_s = 1.0;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // 10 s at 100 Hz: CSI, reverse frames and a static pose source, all live (no end marks).
+  const uint32_t n = 1000;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.5, now);
+    CHECK(a.Poll(now).empty());
+  }
+  CHECK(a.stats().windows == 0);
+  CHECK(a.stats().overflow == 0);
+  // Without motion the aoa-engine has no window: a request is answered NO_WINDOW at its deadline.
+  // Memory: only the last pre_motion_keep_s (1 s = 100 frames and poses) of own data, and reverse
+  // frames of the last pre_motion_keep_s + reverse_wait_s (3 s = 300), are kept; the rest is trimmed.
+  // Own: 1000 − 100, poses: 1000 − 100, reverse: 1000 − 300, each ±2 for the boundary samples.
+  const double trimmed = static_cast<double>(a.stats().pre_motion_trimmed);
+  CHECK(trimmed >= (900 + 900 + 700) - 6);
+  CHECK(trimmed <= (900 + 900 + 700) + 6);
+
+  // Now it moves (1 mm per pose for 1 s) and stops: the window holds the kept still second plus the
+  // motion and the settle time, not the 10 s of standing still.
+  std::vector<wsr::dds::LinkWindowData> out;
+  uint32_t id = n;
+  while (a.stats().windows == 0 && id < n + 300) {
+    ++id;
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.5 + 0.001 * std::min<uint32_t>(id - n, 100), now);
+    out = a.Poll(now);
+  }
+  REQUIRE(a.stats().windows == 1);
+  const auto* tx2 = Find(out, "tx2");
+  REQUIRE(tx2);
+  CHECK(tx2->status == wsr::dds::BearingCode::kOk);
+  // Trimming stops with the first pose more than 6 mm from the still position (id n + 7, or n + 6 by
+  // rounding); the last trim kept the ids of the second before it (≥ n + 6 − 100). So the window's
+  // forward frames are ids n − 94 .. id (±1 for that rounding and the boundary sample).
+  CHECK(tx2->packets_forward >= (id - n) + 95 - 2);
+  CHECK(tx2->packets_forward <= (id - n) + 95 + 2);
+}
+
+TEST_CASE("A finite replay without motion closes at its end and the engine's aperture says NO_MOTION") {
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 100; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.5, now);
+  }
+  a.SetOwnCsiEnd({true, 100});
+  a.SetPoseEnd({true, 100});
+  const auto out = a.Poll(WallNs(1.0));
+  const auto* tx2 = Find(out, "tx2");
+  REQUIRE(tx2);
+  CHECK(tx2->packets.size() == 100);
+  // What the aoa-engine does with it (BuildApertureFromPairs, the same core call).
+  const wsr::LinkAperture ap = wsr::BuildApertureFromPairs(tx2->packets, tx2->trajectory, wsr::BearingConfig{});
+  CHECK(ap.status == wsr::BearingStatus::kNoMotion);
+}
