@@ -253,6 +253,10 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
       CHECK(c.start_position.x == fb->start_position().x());
       CHECK(c.start_position.y == fb->start_position().y());
       CHECK(c.start_position.z == fb->start_position().z());
+      CHECK(c.aperture_centroid.x == fb->aperture_centroid().x());
+      CHECK(c.aperture_centroid.y == fb->aperture_centroid().y());
+      CHECK(c.aperture_centroid.z == fb->aperture_centroid().z());
+      CHECK(fb->aperture_centroid().x() != 0.0);  // a moving robot's aperture is not at its start
     });
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }

@@ -158,7 +158,7 @@ int RunAoa(const AoaArgs& a) {
   if (kept.size() >= 2) {
     std::vector<const dataset::Sample*> ptrs;
     for (const auto& s : kept) ptrs.push_back(&s);
-    const dataset::RunLocalization loc = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{});
+    const dataset::RunLocalization loc = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOriginFor(config));
     nlohmann::json l = LocalizationToJson(loc);
     // Without an independent ground truth of the robot, rx_true is the trajectory's start pose.
     out["localizations"] = nlohmann::json::array({l});

@@ -113,7 +113,7 @@ int Run(const EvalArgs& args) {
     }
     locs.push_back(LocalizationToJson(r.localization));
   }
-  const auto protocol_locs = dataset::ProtocolLocalizations(done);
+  const auto protocol_locs = dataset::ProtocolLocalizations(done, 5, dataset::RayOriginFor(offline.bearing));
   for (const auto& l : protocol_locs) protocol.push_back(LocalizationToJson(l));
   const nlohmann::json results_json = {{"samples", samples},
                                        {"localizations", locs},

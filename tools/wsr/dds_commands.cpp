@@ -100,7 +100,8 @@ json BearingJson(const wsr::msg::Bearing& b) {
           {"packets_reverse", b.packets_reverse()},
           {"packets_used", b.packets_used()},
           {"compute_time_ms", b.compute_time_ms()},
-          {"start_position_m", {b.start_position().x(), b.start_position().y(), b.start_position().z()}}};
+          {"start_position_m", {b.start_position().x(), b.start_position().y(), b.start_position().z()}},
+          {"aperture_centroid_m", {b.aperture_centroid().x(), b.aperture_centroid().y(), b.aperture_centroid().z()}}};
 }
 
 // ---- wsr request --------------------------------------------------------------------------------

@@ -370,6 +370,10 @@ wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstim
   b.start_position().x(aperture.start_position_m.x());
   b.start_position().y(aperture.start_position_m.y());
   b.start_position().z(aperture.start_position_m.z());
+  const Eigen::Vector3d centroid_m = ApertureCentroidM(aperture);
+  b.aperture_centroid().x(centroid_m.x());
+  b.aperture_centroid().y(centroid_m.y());
+  b.aperture_centroid().z(centroid_m.z());
   return b;
 }
 

@@ -18,6 +18,7 @@ void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bo
   s.packets_reverse = aperture.packets_reverse;
   s.packets_paired = aperture.pairs;
   s.packets_used = aperture.packets_used;
+  s.aperture_centroid_m = ApertureCentroidM(aperture);
   if (est.status != BearingStatus::kOk) return;
   s.estimated_azimuth_deg = est.azimuth_deg;
   s.estimated_elevation_deg = est.elevation_deg();
@@ -133,7 +134,7 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   }
   std::vector<const Sample*> ptrs;
   for (const Sample& s : result.samples) ptrs.push_back(&s);
-  result.localization = LocalizeFromSamples(ptrs, LocalizationOptions{});
+  result.localization = LocalizeFromSamples(ptrs, LocalizationOptions{}, RayOriginFor(options.bearing));
   result.localization.set = run.set;
   result.localization.location = run.location;
   result.localization.run = run.run;
@@ -141,7 +142,8 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   return result;
 }
 
-RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options) {
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options,
+                                    RayOrigin origin) {
   RunLocalization loc;
   std::vector<BearingRay> rays;
   Eigen::Vector2d truth(0, 0);
@@ -154,7 +156,11 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, c
       ++n_truth;
     }
     if (s->status != BearingStatus::kOk || s->rejected) continue;
-    rays.push_back({s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
+    // A ray from the aperture centroid c = start + δ towards j is the ray from the start towards j − δ:
+    // shifting the neighbour keeps the solution at the start pose, which the truth refers to.
+    const Eigen::Vector2d shift = origin == RayOrigin::kApertureCentroid ? Eigen::Vector2d(s->aperture_centroid_m.head<2>())
+                                                                          : Eigen::Vector2d::Zero();
+    rays.push_back({s->neighbour_position_m.head<2>() - shift, DegToRad(s->estimated_azimuth_deg),
                     std::max(0.05, 1.0 - s->profile_variance)});
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;
@@ -169,7 +175,8 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, c
   return loc;
 }
 
-std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive) {
+std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive,
+                                                   RayOrigin origin) {
   // (nlos, rx_id) → set → runs of that location in time order.
   std::map<std::pair<bool, int>, std::map<std::string, std::vector<const RunResult*>>> groups;
   for (const RunResult& r : runs) {
@@ -197,7 +204,7 @@ std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>&
       for (const Sample* s : samples) kept += s->status == BearingStatus::kOk && !s->rejected;
       RunLocalization loc;
       if (kept > min_rays_exclusive) {
-        loc = LocalizeFromSamples(samples, LocalizationOptions{});
+        loc = LocalizeFromSamples(samples, LocalizationOptions{}, origin);
       } else {
         loc.status = "only " + std::to_string(kept) + " kept rays (the protocol needs more than " +
                      std::to_string(min_rays_exclusive) + ")";

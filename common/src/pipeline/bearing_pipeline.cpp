@@ -288,4 +288,10 @@ TrueBearing BearingBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& t
   return b;
 }
 
+Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture) {
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& d : aperture.data.displacement_m) sum += d;
+  return aperture.data.displacement_m.empty() ? sum : Eigen::Vector3d(sum / static_cast<double>(aperture.data.displacement_m.size()));
+}
+
 }  // namespace wsr

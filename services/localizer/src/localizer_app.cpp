@@ -69,7 +69,8 @@ void LocalizerApp::HandleBearing(const wsr::msg::Bearing& b) {
     return;
   }
   auto& window = windows_[b.window_id()];
-  window[b.neighbour()] = Ray{b.azimuth_deg() + config_.azimuth_offset_deg, b.profile_variance()};
+  window[b.neighbour()] = Ray{b.azimuth_deg() + config_.azimuth_offset_deg, b.profile_variance(),
+                              Eigen::Vector2d(b.aperture_centroid().x(), b.aperture_centroid().y())};
   while (windows_.size() > static_cast<std::size_t>(config_.windows_kept)) windows_.erase(windows_.begin());
   Solve(b.window_id());
 }
@@ -80,7 +81,9 @@ void LocalizerApp::Solve(uint32_t window_id) {
   for (const auto& [nb, ray] : windows_[window_id]) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
-    rays.push_back({pos->second.head<2>(), DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance)});
+    // The ray leaves the aperture centroid c = start + δ; casting it from j − δ instead keeps the
+    // solution at the window's start pose (as wsr eval's LocalizeFromSamples).
+    rays.push_back({pos->second.head<2>() - ray.centroid_m, DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance)});
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {

@@ -41,6 +41,7 @@ class LocalizerApp : public service::ServiceApp {
   struct Ray {
     double azimuth_deg = 0.0;
     double variance = 1.0;
+    Eigen::Vector2d centroid_m{0, 0};  // aperture centroid − start pose: where the bearing is measured from
   };
   void HandleBearing(const wsr::msg::Bearing& b);
   void Solve(uint32_t window_id);

@@ -40,6 +40,9 @@ struct Sample {
   Eigen::Vector3d neighbour_position_m{0, 0, 0};
   Eigen::Vector3d rx_start_position_m{0, 0, 0};       // mocap, start of motion
   Eigen::Vector3d estimated_start_position_m{0, 0, 0};  // in the displacement's own frame
+  // Mean antenna displacement over the packets used, from the start pose (displacement frame): the
+  // point a plane-wave fit measures the bearing from.
+  Eigen::Vector3d aperture_centroid_m{0, 0, 0};
   std::optional<AoaProfile> profile;
 };
 
@@ -69,12 +72,22 @@ void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bo
 // unreadable rx log, missing trajectory or ground truth.
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options);
 
-// Localization from a set of samples (rays from accepted, valid bearings).
-RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options);
+// Where a bearing's ray starts. The published toolbox casts it from the start pose; a plane-wave fit
+// measures from the aperture centroid (ApertureCentroidM), which is ours unless in compat mode.
+enum class RayOrigin { kStartPose, kApertureCentroid };
+inline RayOrigin RayOriginFor(const BearingConfig& bearing) {
+  return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kApertureCentroid;
+}
+
+// Localization from a set of samples (rays from accepted, valid bearings); the position estimated is
+// the start pose's either way.
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options,
+                                    RayOrigin origin);
 
 // The published protocol: the i-th run of each location (by rx_id), combined across the sets of the
 // same class (LOS A+B, NLOS A+B+C), rays kept when not rejected, a trial needing more than
 // 'min_rays_exclusive' kept rays.
-std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive = 5);
+std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>& runs, int min_rays_exclusive = 5,
+                                                   RayOrigin origin = RayOrigin::kApertureCentroid);
 
 }  // namespace wsr::dataset

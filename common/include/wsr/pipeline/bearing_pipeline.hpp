@@ -83,6 +83,12 @@ struct LinkAperture {
   PairingStats pairing;
 };
 
+// Mean antenna displacement over the packets used, from the start pose (trajectory frame). A
+// plane-wave fit over an aperture measures the bearing from this point (it linearises |q − p_t| about
+// it), not from the start pose: at 4 m a 1 m semicircle puts them 3–6° apart, so rays for
+// localization are cast from here (docs/accuracy.md).
+Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture);
+
 // Pairs forward/reverse (records already filtered to this link) by packet id — or by timestamp when
 // either side is a stock-format log without ids (synchronized clocks assumed) — selects the pairs
 // inside the trajectory's motion window, interpolates displacement and forms channel values.

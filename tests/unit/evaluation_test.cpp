@@ -1,0 +1,68 @@
+// Localization rays: a plane-wave fit measures each bearing from the aperture centroid; casting the
+// rays from there must give back the start pose, whatever the geometry.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "wsr/core/angles.hpp"
+#include "wsr/dataset/evaluation.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+using namespace wsr;
+
+namespace {
+
+// A sample whose bearing is exact as seen from start + centroid.
+dataset::Sample SampleFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& centroid, const Eigen::Vector3d& neighbour) {
+  dataset::Sample s;
+  s.set = "S";
+  s.run = "r";
+  s.status = BearingStatus::kOk;
+  s.rejected = false;
+  s.profile_variance = 0.2;
+  s.rx_start_position_m = start;
+  s.neighbour_position_m = neighbour;
+  s.aperture_centroid_m = centroid;
+  const Eigen::Vector3d d = neighbour - (start + centroid);
+  s.estimated_azimuth_deg = RadToDeg(std::atan2(d.y(), d.x()));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("Rays from the aperture centroid localize the start pose") {
+  const Eigen::Vector3d start(0.05, -0.48, 0.2);
+  const Eigen::Vector3d centroid(0.2, 0.25, 0.0);  // a 1 m semicircle's centroid is ~0.2 m across, 0.2 m ahead
+  std::vector<dataset::Sample> samples = {SampleFrom(start, centroid, {-2.42, 2.65, 0.72}),
+                                          SampleFrom(start, centroid, {2.53, -2.65, 0.85}),
+                                          SampleFrom(start, centroid, {-3.73, -1.49, 0.35})};
+  std::vector<const dataset::Sample*> ptrs;
+  for (const auto& s : samples) ptrs.push_back(&s);
+
+  const auto from_centroid = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kApertureCentroid);
+  REQUIRE(from_centroid.ok);
+  CHECK((from_centroid.rx_est_m - start.head<2>()).norm() < 1e-9);
+  CHECK(from_centroid.error_m < 1e-9);
+
+  // The published rule casts them from the start: the exact bearings then meet at the centroid.
+  const auto from_start = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kStartPose);
+  REQUIRE(from_start.ok);
+  CHECK((from_start.rx_est_m - (start + centroid).head<2>()).norm() < 1e-9);
+}
+
+TEST_CASE("The aperture centroid is the mean displacement of the packets used") {
+  LinkAperture a;
+  CHECK(ApertureCentroidM(a).norm() == 0.0);  // no packets: no offset, never NaN
+  // A semicircle of radius r starting at the origin heading +x, turning left: centroid (0, r) + the
+  // mean of (r sin t, −r cos t) over t ∈ [0, π] = (2r/π, 0) → (2r/π, r).
+  const double r = 0.32;
+  const int n = 20001;
+  for (int i = 0; i < n; ++i) {
+    const double t = M_PI * i / (n - 1);
+    a.data.displacement_m.emplace_back(r * std::sin(t), r - r * std::cos(t), 0.0);
+  }
+  const Eigen::Vector3d c = ApertureCentroidM(a);
+  CHECK(c.x() == Approx(2 * r / M_PI).epsilon(1e-4));
+  CHECK(c.y() == Approx(r).epsilon(1e-4));
+  CHECK(c.z() == 0.0);
+}
