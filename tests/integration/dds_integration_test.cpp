@@ -32,9 +32,32 @@ int TestDomain() { return static_cast<int>(::getpid() % 100) + 1; }
 
 std::string WsrBinary() { return std::string(WSR_BINARY_DIR) + "/tools/wsr/wsr"; }
 
+// The team a fault test runs: the dev run when the dataset is present; otherwise the default simulated
+// team live (its files, written by the demo into the work dir, are then the offline reference), so the
+// fault tests also run on a clone without the data.
+struct Team {
+  std::string demo_args;     // --dataset ... or --keep --work-dir ...
+  std::string dataset_root;  // what the offline reference evaluates
+  double variance_tolerance = 1e-9;
+  std::string work;          // the simulated team's work dir, removed by Cleanup() ("" for the dataset)
+  void Cleanup() const {
+    if (!work.empty()) std::filesystem::remove_all(work);
+  }
+};
+
+Team ChooseTeam(const std::string& tag) {
+  if (wsr::test::PathExists(wsr::test::DatasetDir())) {
+    return {"--dataset '" + wsr::test::DatasetDir() + "'", wsr::test::DatasetDir(), 1e-9};
+  }
+  const std::string work = "/tmp/wsr-it-" + tag + "-" + std::to_string(::getpid());
+  // Live poses are exact, the files round them to µm (see RequireEqualToOffline).
+  return {"--keep --work-dir " + work, work + "/sim", 1e-5, work};
+}
+
 // Runs `wsr demo ... --json` and returns the JSON it ends with (stdout), or fails the test.
-json RunDemo(const std::string& extra, int* exit_code = nullptr) {
-  const std::string cmd = WsrBinary() + " demo --dataset '" + wsr::test::DatasetDir() + "' --speed 4 --json --domain " +
+json RunDemo(const std::string& extra, int* exit_code = nullptr, const std::string& team_args = "") {
+  const std::string team = team_args.empty() ? "--dataset '" + wsr::test::DatasetDir() + "'" : team_args;
+  const std::string cmd = WsrBinary() + " demo " + team + " --speed 4 --json --domain " +
                           std::to_string(TestDomain()) + " " + extra + " 2>/tmp/wsr-it-" + std::to_string(::getpid()) + ".log";
   FILE* p = ::popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
@@ -50,8 +73,8 @@ json RunDemo(const std::string& extra, int* exit_code = nullptr) {
 
 // The offline results for the demo's run (the first run of the dataset) with the demo's settings:
 // T265 displacement, default BearingConfig, channel from the ground truth.
-std::map<std::string, wsr::dataset::Sample> Offline() {
-  const std::string root = wsr::test::DatasetDir();
+std::map<std::string, wsr::dataset::Sample> Offline(const std::string& dataset_root = "") {
+  const std::string root = dataset_root.empty() ? wsr::test::DatasetDir() : dataset_root;
   const auto runs = wsr::dataset::FindRuns(root);
   wsr::dataset::EvalOptions options;
   options.displacement = wsr::TrajectoryFormat::kT265;
@@ -155,22 +178,24 @@ TEST_CASE("The default simulated team runs live through the five services and eq
 }
 
 TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request") {
-  wsr::test::RequireDataset();
-  // Killed 1 s into the ~4.6 s replay: the request was sent before, the window closes after.
-  const json demo = RunDemo("--fault-restart-engine-after 1.0");
-  const auto offline = Offline();
+  const Team team = ChooseTeam("restart");
+  // Killed 1 s into the ~4.6 s run: the request was sent before, the window closes after.
+  const json demo = RunDemo("--fault-restart-engine-after 1.0", nullptr, team.demo_args);
+  const auto offline = Offline(team.dataset_root);
+  REQUIRE(offline.size() == 3);
   for (const auto& [name, s] : offline) {
     const json* b = Find(demo, name);
     REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, s);
+    RequireEqualToOffline(*b, s, team.variance_tolerance);
   }
+  team.Cleanup();
 }
 
 TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the others are unaffected") {
-  wsr::test::RequireDataset();
+  const Team team = ChooseTeam("stop");
   int rc = 0;
-  const json demo = RunDemo("--fault-stop-csi tx3 --fault-stop-csi-after 0.5", &rc);
-  const auto offline = Offline();
+  const json demo = RunDemo("--fault-stop-csi tx3 --fault-stop-csi-after 0.5", &rc, team.demo_args);
+  const auto offline = Offline(team.dataset_root);
   const json* stopped = Find(demo, "tx3");
   REQUIRE(stopped != nullptr);
   INFO(stopped->dump());
@@ -180,17 +205,18 @@ TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the o
   for (const std::string n : {"tx2", "tx4"}) {
     const json* b = Find(demo, n);
     REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, offline.at(n));
+    RequireEqualToOffline(*b, offline.at(n), team.variance_tolerance);
   }
+  team.Cleanup();
 }
 
 TEST_CASE("A burst of malformed messages is counted and dropped while the team keeps working") {
-  wsr::test::RequireDataset();
+  const Team team = ChooseTeam("burst");
   const int domain = TestDomain();
   // The demo runs in the background; this process injects garbage on the same domain meanwhile.
   const std::string out_path = "/tmp/wsr-it-burst-" + std::to_string(::getpid()) + ".json";
-  const std::string cmd = WsrBinary() + " demo --dataset '" + wsr::test::DatasetDir() +
-                          "' --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
+  const std::string cmd = WsrBinary() + " demo " + team.demo_args +
+                          " --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
   std::thread demo([&] { REQUIRE(std::system(cmd.c_str()) == 0); });
 
   wsr::dds::ParticipantOptions o;
@@ -257,14 +283,16 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   // And the team still produced the offline bearings.
   std::ifstream in(out_path);
   const json result = json::parse(in);
-  const auto offline = Offline();
+  const auto offline = Offline(team.dataset_root);
+  REQUIRE(offline.size() == 3);
   for (const auto& [name, s] : offline) {
     const json* b = Find(result, name);
     REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, s);
+    RequireEqualToOffline(*b, s, team.variance_tolerance);
   }
   std::remove(out_path.c_str());
   std::remove((out_path + ".log").c_str());
+  team.Cleanup();
 }
 
 TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samples field for field") {
