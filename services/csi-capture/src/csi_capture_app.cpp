@@ -237,7 +237,8 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
                 {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
                 {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
                 {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
-                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures}};
+                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures},
+                {"unreachable", a.unreachable}, {"send_errors_other", a.send_errors_other}};
   }
   if (token_) {
     const auto& t = token_->stats();

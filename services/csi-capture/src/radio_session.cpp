@@ -128,6 +128,8 @@ void RadioSession::Receive(int64_t deadline_ns, const CsiFn& on_csi, const std::
   while (auto m = next_(deadline_ns)) {
     Handle(*m, on_csi);
     if (stop.load(std::memory_order_relaxed)) break;
+    // A steady stream of frames must not make the requester miss its slot.
+    if (MonotonicNowNs() >= deadline_ns) break;
   }
 }
 

@@ -155,12 +155,23 @@ RunResult RunTeam(const RunOptions& o) {
     r.dat_bytes[robot.name] = ReadAll(r.dir + "/csi_" + robot.name + ".dat");
     r.dat[robot.name] = wsr::ParseDat(r.dat_bytes[robot.name].data(), r.dat_bytes[robot.name].size());
     const auto& air = r.summary[robot.name]["air"];
-    std::printf("  robot %s: %zu records, %llu frames received, %llu dropped by a full socket buffer\n",
+    std::printf("  robot %s: %zu records, %llu frames received, %llu dropped by a full socket buffer, "
+                "%llu sent to an unbound port\n",
                 robot.name.c_str(), r.dat[robot.name].records.size(),
                 static_cast<unsigned long long>(air["frames_delivered"].get<uint64_t>()),
-                static_cast<unsigned long long>(air.value("socket_drops", uint64_t{0})));
+                static_cast<unsigned long long>(air.value("socket_drops", uint64_t{0})),
+                static_cast<unsigned long long>(air.value("unreachable", uint64_t{0})));
   }
   return r;
+}
+
+// Nothing was sent to a robot whose process had not bound its port yet (or had exited): such
+// datagrams vanish without any other counter (the kernel answers ICMP port unreachable).
+void CheckAllUp(const RunResult& r) {
+  for (const Robot& robot : kTeam) {
+    INFO("robot " << robot.name << " sent to a port nobody had bound: a process was not up before t0");
+    CHECK(r.summary.at(robot.name)["air"]["unreachable"].get<uint64_t>() == 0);
+  }
 }
 
 wsr::MacAddress Mac(const std::string& name) {
@@ -304,6 +315,7 @@ TEST_CASE("protocol: 4 robots, WSR kernel, 10 s, no loss") {
               static_cast<unsigned long long>(r.summary.at("A")["requests"]["skipped_slots"].get<uint64_t>()));
   REQUIRE(sent.size() > 1000);
   CHECK(sent.begin()->first == 2);
+  CheckAllUp(r);
   CheckNoIdCollisions(r, sent);
   CheckByteExact(r);
   for (const auto& [name, f] : PairLinks(r)) {
@@ -323,6 +335,7 @@ TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
   const RunResult r = RunTeam(o);
   const auto sent = SentIds(r);
   REQUIRE(sent.size() > 500);
+  CheckAllUp(r);
   CheckNoIdCollisions(r, sent);
   CheckByteExact(r);
   for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::RecordFormat::kWsr);
@@ -361,6 +374,8 @@ TEST_CASE("protocol: loss, duplication, jitter, foreign frames, SIGTERM of a res
   CHECK(links.at("B").rate > 0.74);
   CHECK(links.at("C").rate > 0.74);
   CHECK(links.at("D").pairs > 100);  // up to the kill
+  // After the kill A's requests to D hit a closed port: counted, not silently lost.
+  CHECK(r.summary.at("A")["air"]["unreachable"].get<uint64_t>() > 0);
   for (const Robot& robot : kTeam) {
     const auto& air = r.summary.at(robot.name)["air"];
     CHECK(air["kernel_replies_to_foreign"].get<uint64_t>() == 0);  // the strict rule ignores them

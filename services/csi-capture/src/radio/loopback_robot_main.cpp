@@ -280,7 +280,8 @@ int main(int argc, char** argv) {
                 {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
                 {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
                 {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
-                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures}};
+                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures},
+                {"unreachable", a.unreachable}, {"send_errors_other", a.send_errors_other}};
     const auto& p = pairer.stats();
     s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
                    {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};

@@ -1,6 +1,7 @@
 #include "radio/udp_loopback_radio.hpp"
 
 #include <arpa/inet.h>
+#include <linux/errqueue.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -56,6 +57,9 @@ UdpLoopbackRadio::UdpLoopbackRadio(LoopbackAirConfig config, std::unique_ptr<Air
   }
   int one = 1;
   ::setsockopt(fd_, SOL_SOCKET, SO_RXQ_OVFL, &one, sizeof(one));
+  // ICMP errors of our own sends (port unreachable: a robot whose process has not bound its port
+  // yet, or has exited) are queued on the error queue instead of vanishing: counted as 'unreachable'.
+  ::setsockopt(fd_, IPPROTO_IP, IP_RECVERR, &one, sizeof(one));
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -104,6 +108,12 @@ void UdpLoopbackRadio::SendToAll(const std::vector<uint8_t>& frame, int64_t air_
     // to 5 ms: the loopback air should only lose what the configuration asks for. Counted if still lost.
     for (int attempt = 0;; ++attempt) {
       if (::sendto(fd_, d.data(), d.size(), 0, reinterpret_cast<sockaddr*>(&to), sizeof(to)) >= 0) break;
+      // An ICMP error of an earlier send (IP_RECVERR) is reported once, by this call: it says
+      // nothing about this datagram, which is sent again at once.
+      if ((errno == ECONNREFUSED || errno == EHOSTUNREACH) && attempt < 5) {
+        DrainErrors();
+        continue;
+      }
       if ((errno != EAGAIN && errno != EWOULDBLOCK && errno != ENOBUFS) || attempt >= 5) {
         ++air_.send_failures;
         break;
@@ -120,9 +130,31 @@ bool UdpLoopbackRadio::Inject(const std::vector<uint8_t>& frame_with_fcs) {
   return true;
 }
 
+void UdpLoopbackRadio::DrainErrors() {
+  uint8_t buf[256];
+  alignas(cmsghdr) uint8_t control[512];
+  for (;;) {
+    iovec iov{buf, sizeof(buf)};
+    msghdr msg{};
+    msg.msg_iov = &iov;
+    msg.msg_iovlen = 1;
+    msg.msg_control = control;
+    msg.msg_controllen = sizeof(control);
+    if (::recvmsg(fd_, &msg, MSG_ERRQUEUE | MSG_DONTWAIT) < 0) return;
+    for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
+      if (c->cmsg_level != IPPROTO_IP || c->cmsg_type != IP_RECVERR) continue;
+      sock_extended_err ee{};
+      std::memcpy(&ee, CMSG_DATA(c), sizeof(ee));
+      if (ee.ee_origin == SO_EE_ORIGIN_ICMP && ee.ee_type == 3 && ee.ee_code == 3) ++air_.unreachable;
+      else ++air_.send_errors_other;
+    }
+  }
+}
+
 void UdpLoopbackRadio::DrainSocket(int64_t now_ns) {
   uint8_t buf[4096];
   alignas(cmsghdr) uint8_t control[CMSG_SPACE(sizeof(uint32_t))];
+  DrainErrors();
   for (;;) {
     iovec iov{buf, sizeof(buf)};
     msghdr msg{};
@@ -131,7 +163,14 @@ void UdpLoopbackRadio::DrainSocket(int64_t now_ns) {
     msg.msg_control = control;
     msg.msg_controllen = sizeof(control);
     const ssize_t n = ::recvmsg(fd_, &msg, 0);
-    if (n < 0) return;  // EAGAIN (or an error: nothing more to read now)
+    if (n < 0) {
+      // A pending ICMP error is reported once by the next call: count it and read on.
+      if (errno == ECONNREFUSED || errno == EHOSTUNREACH) {
+        DrainErrors();
+        continue;
+      }
+      return;  // EAGAIN (or an error: nothing more to read now)
+    }
     for (cmsghdr* c = CMSG_FIRSTHDR(&msg); c; c = CMSG_NXTHDR(&msg, c)) {
       if (c->cmsg_level == SOL_SOCKET && c->cmsg_type == SO_RXQ_OVFL) {
         uint32_t dropped = 0;  // cumulative drops of this socket

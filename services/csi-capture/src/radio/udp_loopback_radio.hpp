@@ -59,6 +59,9 @@ struct LoopbackAirStats {
   uint64_t fcs_bad = 0;
   uint64_t socket_drops = 0;         // datagrams the kernel dropped: our receive buffer was full
   uint64_t send_failures = 0;        // datagrams this process could not hand to the kernel
+  uint64_t unreachable = 0;          // sent to a port nobody had bound (ICMP port unreachable): that
+                                     // robot's process was not up yet, or had exited
+  uint64_t send_errors_other = 0;    // other ICMP/local errors reported for our sends
 };
 
 class UdpLoopbackRadio : public CsiSource, public FrameSink {
@@ -98,6 +101,7 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   };
   void SendToAll(const std::vector<uint8_t>& frame, int64_t air_ns);
   void DrainSocket(int64_t now_ns);
+  void DrainErrors();
   void Receive(const Event& e, int64_t now_ns);
   void SendForeign();
   double Draw(double mean, double half_width);
