@@ -208,3 +208,33 @@ TEST_CASE("requester runner: guardrails, ids persisted before use, slot token") 
   CHECK(s->packet_id > sink.ids[sink.ids.size() - 2]);
   CHECK(s->packet_id == 32);  // 26 ids used of the blocks [2,12) [12,22) [22,32): resume at 32
 }
+
+TEST_CASE("loopback radio: frames sent to a robot whose port nobody has bound are counted, and sending goes on") {
+  // Port + 1 is never bound (B's process "not up yet"): the kernel answers ICMP port unreachable,
+  // which IP_RECVERR turns into a counter instead of a silent loss. Then B comes up: delivered.
+  const int port = 30000 + static_cast<int>((::getpid() * 3) % 20000) / 4 * 4 + 2;
+  LoopbackAirConfig cfg;
+  cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
+                {"B", kB, 57, static_cast<uint16_t>(port + 1), {}, 0}};
+  cfg.t0_realtime_ns = 0;
+  UdpLoopbackRadio a(cfg, std::make_unique<PlaneWaveLosChannel>(cfg.channel));
+  for (uint32_t id = 10; id < 15; ++id) {
+    REQUIRE(a.Inject(BuildRequestMpdu(kA, id, 57)));
+    a.NextUntil(MonoNs() + 5'000'000);  // reads the error queue
+  }
+  CHECK(a.air_stats().unreachable == 5);
+  CHECK(a.air_stats().send_failures == 0);
+  LoopbackAirConfig cb = cfg;
+  cb.self = 1;
+  UdpLoopbackRadio b(cb, std::make_unique<PlaneWaveLosChannel>(cb.channel));
+  REQUIRE(a.Inject(BuildRequestMpdu(kA, 20, 57)));
+  int csi = 0;
+  for (int i = 0; i < 20 && csi == 0; ++i) {
+    while (auto m = b.NextUntil(MonoNs() + 5'000'000)) {
+      if (m->code == kCodeCsi) ++csi;
+    }
+  }
+  CHECK(csi == 1);
+  CHECK(a.air_stats().unreachable == 5);
+  CHECK(a.air_stats().frames_sent == 6);
+}
