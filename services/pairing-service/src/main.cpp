@@ -11,7 +11,7 @@ namespace {
 // serialization, the aperture). Fresh pages cost a page fault on first touch — measured ~9 us per 4 KB
 // page on the 2-vCPU VM, i.e. ~2 ms per buffer and window, more than the pairing itself. So every
 // thread allocates from one heap that is never trimmed or unmapped, pre-faulted once at start.
-constexpr std::size_t kPrefaultBytes = 16u << 20;
+constexpr std::size_t kPrefaultBytes = 12u << 20;  // the largest dynamic footprint measured: 9 MB
 void KeepHeapWarm() {
   mallopt(M_ARENA_MAX, 1);
   mallopt(M_MMAP_THRESHOLD, 32 << 20);

@@ -91,8 +91,9 @@ int PairingApp::Run() {
   while (!stop_) {
     // Every received sample wakes the loop (the readers notify), so a window closes and a link is
     // released on the message that completes it; the timeout only serves the time-based rules (idle,
-    // settle, reverse waits), the heartbeat and the watchdog.
-    auto timeout = std::chrono::milliseconds(100);
+    // settle, reverse waits), the heartbeat and the watchdog (50 ms at most: a WatchdogSec of 0.3 s
+    // pings every 0.15 s, and a loaded machine adds its own delay).
+    auto timeout = std::chrono::milliseconds(50);
     if (const auto deadline = assembler_.NextDeadlineNs()) {
       const int64_t until_ms = (*deadline - dds::WallClockNs()) / 1000000 + 1;
       timeout = std::chrono::milliseconds(std::clamp<int64_t>(until_ms, 1, timeout.count()));
