@@ -217,7 +217,17 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   const std::string out_path = "/tmp/wsr-it-burst-" + std::to_string(::getpid()) + ".json";
   const std::string cmd = WsrBinary() + " demo " + team.demo_args +
                           " --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
-  std::thread demo([&] { REQUIRE(std::system(cmd.c_str()) == 0); });
+  // Catch2 assertions are not thread-safe, and a failed REQUIRE below must not destroy a joinable
+  // thread (std::terminate, a SIGABRT that hides the message): the thread only stores the exit code,
+  // and the guard joins it on every way out of this scope.
+  int demo_rc = -1;
+  std::thread demo([&] { demo_rc = std::system(cmd.c_str()); });
+  struct Joiner {
+    std::thread& t;
+    ~Joiner() {
+      if (t.joinable()) t.join();
+    }
+  } joiner{demo};
 
   wsr::dds::ParticipantOptions o;
   o.domain_id = domain;
@@ -272,6 +282,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     }
   }
   demo.join();
+  REQUIRE(demo_rc == 0);
   CHECK(pairing_dropped == kBadFrames);
   CHECK(engine_dropped == kBadRequests);
   // rx's neighbours read rx's CSI as reverse frames: they dropped the same burst.

@@ -549,6 +549,14 @@ void RunDemo(DemoArgs a) {
   // Ground truth: the moving robot's mocap position at the start of its motion (as `wsr eval`).
   const auto mocap = ReadTrajectoryFile(run->trajectories.at(TrajectoryFormat::kMocap), TrajectoryFormat::kMocap);
   const MotionSegment seg = DetectMotionSegment(mocap);
+  // A ground robot's aperture is planar; a drone's is not and needs spatial steering (azimuth and
+  // elevation). 10 cm of height change over the motion tells them apart.
+  double z_min = 1e9, z_max = -1e9;
+  for (std::size_t i = seg.empty() ? 0 : seg.begin; i < (seg.empty() ? mocap.size() : seg.end); ++i) {
+    z_min = std::min(z_min, mocap[i].position_m.z());
+    z_max = std::max(z_max, mocap[i].position_m.z());
+  }
+  const bool spatial = z_max - z_min > 0.10;
   const Eigen::Vector3d rx_start = mocap[seg.empty() ? 0 : seg.begin].position_m;
   const Eigen::Vector3d offset =
       dcfg.antenna_offset_m.count(*disp) ? dcfg.antenna_offset_m.at(*disp) : dataset::DefaultAntennaOffset(*disp);
@@ -561,7 +569,7 @@ void RunDemo(DemoArgs a) {
 
   say("run " + run->location + "/" + run->run + ": " + std::to_string(team.size()) + " robots, " +
       std::to_string(team.size() * 5) + " service processes, DDS domain " + std::to_string(domain) +
-      (live_sim ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) + ", work dir " + a.work_dir);
+      (live_sim ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) + (spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
 
   auto write_config = [&](const DemoRobot& r, bool replay_phase, int64_t start_ms) {
     const std::string path = a.work_dir + "/" + r.name + (replay_phase ? "-replay" : "") + ".yaml";
@@ -602,6 +610,7 @@ void RunDemo(DemoArgs a) {
     }
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
     o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";
+    if (spatial) o << "  method: spatial\n";
     o << "localizer:\n  neighbour_positions: config\n";
     return path;
   };
@@ -747,7 +756,12 @@ void RunDemo(DemoArgs a) {
       for (const auto& t : team) if (t.name == nb) nbr = &t;
       json j = {{"robot", robot}, {"neighbour", nb}, {"run", run->run}};
       std::optional<double> truth;
-      if (nbr && nbr->position_m) truth = BearingBetween(rx_start, *nbr->position_m).azimuth_deg;
+      std::optional<double> truth_elevation;
+      if (nbr && nbr->position_m) {
+        const TrueBearing tb = BearingBetween(rx_start, *nbr->position_m);
+        truth = tb.azimuth_deg;
+        truth_elevation = 90.0 - tb.polar_deg;
+      }
       if (!ans) {
         j["status"] = "NO_ANSWER";
         exit_code = 1;
@@ -760,10 +774,15 @@ void RunDemo(DemoArgs a) {
         j["packets_used"] = b.packets_used();
         if (b.status() == 0) {
           j["azimuth_deg"] = b.azimuth_deg();
+          j["elevation_deg"] = b.elevation_deg();
           j["profile_variance"] = b.profile_variance();
           j["accepted"] = b.accepted();
           if (truth) {
             j["groundtruth_azimuth_deg"] = *truth;
+            if (spatial) {
+              j["groundtruth_elevation_deg"] = *truth_elevation;
+              j["elevation_error_deg"] = *truth_elevation - b.elevation_deg();
+            }
             j["error_deg"] = WrapDeg180(*truth - b.azimuth_deg());
           }
         } else {
