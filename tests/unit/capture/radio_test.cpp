@@ -238,3 +238,32 @@ TEST_CASE("loopback radio: frames sent to a robot whose port nobody has bound ar
   CHECK(a.air_stats().unreachable == 5);
   CHECK(a.air_stats().frames_sent == 6);
 }
+
+TEST_CASE("loopback radio: a backlog drained at once is delivered in arrival order") {
+  // A receiver that was descheduled finds hundreds of frames in its socket and gives them all the
+  // same reception instant; without jitter they must still come out in the order they were sent
+  // (the heap of pending deliveries alone would scramble them, and pairing by id with them).
+  const int port = 30000 + static_cast<int>((::getpid() * 5) % 20000) / 4 * 4 + 1;
+  LoopbackAirConfig cfg;
+  cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
+                {"B", kB, 0, static_cast<uint16_t>(port + 1), {}, 0}};  // B never replies
+  cfg.t0_realtime_ns = 0;
+  LoopbackAirConfig cb = cfg;
+  cb.self = 1;
+  UdpLoopbackRadio a(cfg, std::make_unique<PlaneWaveLosChannel>(cfg.channel));
+  UdpLoopbackRadio b(cb, std::make_unique<PlaneWaveLosChannel>(cb.channel));
+  for (uint32_t id = 100; id < 400; ++id) REQUIRE(a.Inject(BuildRequestMpdu(kA, id, 57)));
+  std::vector<uint32_t> ids;
+  const int64_t end = MonoNs() + 500'000'000;
+  while (ids.size() < 300 && MonoNs() < end) {
+    if (auto m = b.NextUntil(MonoNs() + 10'000'000)) {
+      if (m->code == kCodeRxMpdu) {
+        const auto v = ParseMpdu(m->body.data(), m->body.size());
+        REQUIRE(v);
+        ids.push_back(v->packet_id);
+      }
+    }
+  }
+  REQUIRE(ids.size() == 300);
+  for (std::size_t i = 0; i < ids.size(); ++i) CHECK(ids[i] == 100 + i);
+}

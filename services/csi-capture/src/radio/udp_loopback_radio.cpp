@@ -208,6 +208,7 @@ void UdpLoopbackRadio::DrainSocket(int64_t now_ns) {
       const double delay_us = std::max(0.0, Draw(config_.latency_us, config_.jitter_us)) + 30.0 * c;
       e.due_ns = now_ns + static_cast<int64_t>(delay_us * 1000.0);
       e.air_ns = air_ns + static_cast<int64_t>(delay_us * 1000.0);
+      e.order = event_order_++;
       events_.push(e);
     }
   }
@@ -244,6 +245,7 @@ void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
             std::max(10.0, Draw(config_.turnaround_us, config_.turnaround_jitter_us)) * 1000.0);
         tx.due_ns = now_ns + turnaround_ns;
         tx.air_ns = e.air_ns + turnaround_ns;
+        tx.order = event_order_++;
         events_.push(std::move(tx));
         ++air_.kernel_replies;
         if (view->addr1 != kMagicMac) ++air_.kernel_replies_to_foreign;

@@ -97,7 +97,10 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
     // CSI, record stamps and positions use it, so that a process starved of CPU stays consistent.
     int64_t air_ns = 0;
     std::vector<uint8_t> frame;
-    bool operator>(const Event& o) const { return due_ns > o.due_ns; }
+    // Arrival order among equal due times: a backlog drained in one go gets one 'now', and a heap
+    // alone would hand those frames out in arbitrary order (ids scrambled in the logs).
+    uint64_t order = 0;
+    bool operator>(const Event& o) const { return due_ns != o.due_ns ? due_ns > o.due_ns : order > o.order; }
   };
   void SendToAll(const std::vector<uint8_t>& frame, int64_t air_ns);
   void DrainSocket(int64_t now_ns);
@@ -111,6 +114,7 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   int fd_ = -1;
   std::mt19937_64 rng_;
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> events_;
+  uint64_t event_order_ = 0;
   std::deque<ConnectorMessage> ready_;
   // Emulated WSR kernel state: addr3 and id of the last good MPDU.
   MacAddress last_mac_{};
