@@ -257,7 +257,9 @@ def main():
         # (0) Reference: the single-machine replay on loopback.
         base_dir = os.path.join(workdir, "reference")
         t0 = time.time()
-        ref = subprocess.run([args.wsr, "demo", "--keep", "--work-dir", base_dir, "--json"], env=env,
+        # --replay-simulated: the compose team replays the simulated run's files (so that a mounted
+        # dataset can take their place), and so does this reference.
+        ref = subprocess.run([args.wsr, "demo", "--replay-simulated", "--keep", "--work-dir", base_dir, "--json"], env=env,
                              capture_output=True, text=True, timeout=300)
         if ref.returncode != 0:
             raise AssertionError(f"the reference `wsr demo` failed (rc {ref.returncode}): {ref.stderr[-2000:]}")
@@ -277,7 +279,7 @@ def main():
             tmpl = os.path.join(args.source_dir, "deploy/compose/team", r + ".yaml.in")
             got = normalize(open(os.path.join(base_dir, r + "-replay.yaml")).read(), os.path.join(base_dir, "sim"))
             if normalize(open(tmpl).read(), "/team/sim") != got:
-                failures.append(f"{tmpl} is out of date: regenerate it from `wsr demo --keep` ({base_dir}/{r}-replay.yaml)")
+                failures.append(f"{tmpl} is out of date: regenerate it from `wsr demo --replay-simulated --keep` ({base_dir}/{r}-replay.yaml)")
         print("compose team templates: equal to the reference run's configs" if not failures else failures[-1], flush=True)
 
         h.build_network()
