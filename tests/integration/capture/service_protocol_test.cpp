@@ -276,6 +276,30 @@ std::vector<Sent> SentRequests(const std::string& dir, const std::string& reques
   return out;
 }
 
+// Time of the requester's latest request_sent (0 = none yet), from the tail of its sidecar only:
+// parsing the whole file every few ms would be too slow to catch it transmitting.
+int64_t LastRequestNs(const std::string& dir, const std::string& requester) {
+  std::ifstream in(dir + "/csi_" + requester + ".jsonl", std::ios::binary | std::ios::ate);
+  if (!in) return 0;
+  const std::streamoff size = in.tellg();
+  const std::streamoff from = size > 8192 ? size - 8192 : 0;
+  in.seekg(from);
+  std::string tail(static_cast<std::size_t>(size - from), '\0');
+  in.read(&tail[0], static_cast<std::streamsize>(tail.size()));
+  for (std::size_t end = tail.size(); end > 0;) {
+    const std::size_t start = tail.rfind('\n', end - 1);
+    const std::string line = tail.substr(start == std::string::npos ? 0 : start + 1,
+                                         end - (start == std::string::npos ? 0 : start + 1));
+    if (line.find("\"request_sent\"") != std::string::npos) {
+      const auto j = json::parse(line, nullptr, false);
+      if (!j.is_discarded()) return j["real_ns"].get<int64_t>();
+    }
+    if (start == std::string::npos) break;
+    end = start;
+  }
+  return 0;
+}
+
 // The .dat bodies, exactly as framed on disk: [BE16 L][code][body].
 std::vector<std::vector<uint8_t>> RawBodies(const std::vector<uint8_t>& bytes) {
   std::vector<std::vector<uint8_t>> out;
@@ -473,8 +497,8 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
                                   std::chrono::seconds(5));
     const int64_t give_up = RealNowNs() + 3'000'000'000;
     while (RealNowNs() < give_up) {
-      const auto sent = SentRequests(t.dir, "A");
-      if (!sent.empty() && RealNowNs() - sent.back().realtime_ns < 5'000'000) {
+      const int64_t last = LastRequestNs(t.dir, "A");
+      if (last > 0 && RealNowNs() - last < 20'000'000) {  // A transmitted within the last 20 ms
         ::kill(t.pid["A"], SIGKILL);
         kill_ns = RealNowNs();
         return std::set<std::string>{"A"};
