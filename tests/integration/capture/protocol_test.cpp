@@ -138,7 +138,9 @@ RunResult RunTeam(const RunOptions& o) {
     pids.push_back(Spawn(args, r.dir + "/stderr_" + robot.name + ".txt"));
   }
   if (o.sigterm_responder_at_s > 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(400 + static_cast<int>(o.sigterm_responder_at_s * 1000)));
+    // Relative to t0 (the lead before t0 depends on the build).
+    std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(r.t0_ns)) +
+                                  std::chrono::milliseconds(static_cast<int>(o.sigterm_responder_at_s * 1000)));
     ::kill(pids[3], SIGTERM);
   }
   for (std::size_t i = 0; i < pids.size(); ++i) {
