@@ -82,6 +82,7 @@ pairing_service:
   idle_close_s: 1.0                 # close the motion window when own CSI and poses were silent this long
   settle_s: 0.0                     # live robots: close once still for this long after moving (0 = off)
   motion_threshold_m: 0.006         # moved / still: per-axis displacement threshold
+  pre_motion_keep_s: 1.0            # live (settle) mode: still data kept before the motion starts
   reverse_wait_s: 3.0               # after closing, wait at most this long for neighbours' frames
   stale_neighbour_s: 2.0            # a neighbour silent this long at close is reported as stopped
   max_frames_per_stream: 50000      # bounded memory: frames kept per CSI stream (oldest dropped)
