@@ -93,6 +93,7 @@ def main():
     ap.add_argument("--run", help="run stamp or location directory (with --dataset)")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--speed", type=float, default=2.0, help="replay speed factor (the demo's default: 2)")
+    ap.add_argument("--subcarriers", help="the demo's --subcarriers (aoa-engine mode), e.g. centre")
     ap.add_argument("--services-dir", help="WSR_SERVICES_DIR for the demo (e.g. to compare two builds)")
     ap.add_argument("--sample-s", type=float, default=0.1)
     ap.add_argument("--json", help="also write all figures to this JSON file")
@@ -110,6 +111,8 @@ def main():
         domain = (os.getpid() + i) % 100 + 1
         work = os.path.join(base, f"run{i + 1}")
         cmd = [a.wsr, "demo", "--speed", str(a.speed), "--json", "--domain", str(domain), "--work-dir", work, "--keep"]
+        if a.subcarriers:
+            cmd += ["--subcarriers", a.subcarriers]
         if a.dataset:
             cmd += ["--dataset", a.dataset]
         if a.run:

@@ -404,6 +404,7 @@ struct DemoArgs {
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
+  std::string subcarriers;  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
   // Fault injection (tests and demonstrations): SIGKILL the first moving robot's aoa-engine this long
   // after the replay started and start a new one; SIGKILL one robot's csi-capture for good.
   double restart_engine_after_s = -1.0;
@@ -611,6 +612,7 @@ void RunDemo(DemoArgs a) {
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
     o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";
     if (spatial) o << "  method: spatial\n";
+    if (!a.subcarriers.empty()) o << "  subcarriers: " << a.subcarriers << "\n";
     o << "localizer:\n  neighbour_positions: config\n";
     return path;
   };
@@ -903,6 +905,10 @@ void RegisterDdsCommands(CLI::App& app) {
     cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
     cmd->add_flag("--keep", args->keep, "Keep the work directory");
     cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
+    cmd->add_option("--subcarriers", args->subcarriers,
+                    "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
+                    "centre (one profile per link, ~1/30 of the compute)")
+        ->check(CLI::IsMember({"all_slope_removed", "centre", "all_true_frequency"}));
     cmd->add_flag("--replay-simulated", args->replay_simulated,
                   "Without --dataset: replay the simulated run's files instead of running the simulator live");
     cmd->add_option("--fault-restart-engine-after", args->restart_engine_after_s,
