@@ -47,7 +47,7 @@ struct Team {
 
 Team ChooseTeam(const std::string& tag) {
   if (wsr::test::PathExists(wsr::test::DatasetDir())) {
-    return {"--dataset '" + wsr::test::DatasetDir() + "'", wsr::test::DatasetDir(), 1e-9};
+    return {"--dataset '" + wsr::test::DatasetDir() + "'", wsr::test::DatasetDir(), 1e-9, ""};
   }
   const std::string work = "/tmp/wsr-it-" + tag + "-" + std::to_string(::getpid());
   // Live poses are exact, the files round them to µm (see RequireEqualToOffline).

@@ -570,7 +570,8 @@ void RunDemo(DemoArgs a) {
 
   say("run " + run->location + "/" + run->run + ": " + std::to_string(team.size()) + " robots, " +
       std::to_string(team.size() * 5) + " service processes, DDS domain " + std::to_string(domain) +
-      (live_sim ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) + (spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
+      (live_sim ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) +
+      (spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
 
   auto write_config = [&](const DemoRobot& r, bool replay_phase, int64_t start_ms) {
     const std::string path = a.work_dir + "/" + r.name + (replay_phase ? "-replay" : "") + ".yaml";
@@ -595,19 +596,19 @@ void RunDemo(DemoArgs a) {
       o << "  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: " << sim_name << "\n    sensor: "
         << ToString(*disp) << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms << "\n";
     } else {
-    const double ref = r.moving ? rx_ref : r.csi_first_s - lead_s;
-    o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: " << team.size()
-      << "\n  wait_for_readers_timeout_s: 10\n  dat_replay:\n    file: " << Quote(r.csi_path) << "\n    speed_factor: " << a.speed
-      << "\n    reference_time_s: " << (ref > 0 ? ref : 0.0) << "\n    start_at_unix_ms: " << start_ms << "\n";
-    o << "pose_provider:\n  wait_for_readers: 1\n";
-    if (r.moving) {
-      o << "  source: trajectory_file\n  antenna_offset_m: " << Vec(offset) << "\n  trajectory_file:\n    file: "
-        << Quote(run->trajectories.at(*disp)) << "\n    format: " << ToString(*disp) << "\n    speed_factor: " << a.speed
-        << "\n    reference_time_s: " << rx_ref << "\n    start_at_unix_ms: " << start_ms << "\n";
-    } else {
-      o << "  source: static\n  static:\n    position_m: " << Vec(r.position_m.value_or(Eigen::Vector3d::Zero()))
-        << "\n    rate_hz: 2\n";
-    }
+      const double ref = r.moving ? rx_ref : r.csi_first_s - lead_s;
+      o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: " << team.size()
+        << "\n  wait_for_readers_timeout_s: 10\n  dat_replay:\n    file: " << Quote(r.csi_path) << "\n    speed_factor: " << a.speed
+        << "\n    reference_time_s: " << (ref > 0 ? ref : 0.0) << "\n    start_at_unix_ms: " << start_ms << "\n";
+      o << "pose_provider:\n  wait_for_readers: 1\n";
+      if (r.moving) {
+        o << "  source: trajectory_file\n  antenna_offset_m: " << Vec(offset) << "\n  trajectory_file:\n    file: "
+          << Quote(run->trajectories.at(*disp)) << "\n    format: " << ToString(*disp) << "\n    speed_factor: " << a.speed
+          << "\n    reference_time_s: " << rx_ref << "\n    start_at_unix_ms: " << start_ms << "\n";
+      } else {
+        o << "  source: static\n  static:\n    position_m: " << Vec(r.position_m.value_or(Eigen::Vector3d::Zero()))
+          << "\n    rate_hz: 2\n";
+      }
     }
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
     o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";

@@ -156,12 +156,11 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, c
       ++n_truth;
     }
     if (s->status != BearingStatus::kOk || s->rejected) continue;
-    // A ray from the aperture centroid c = start + δ towards j is the ray from the start towards j − δ:
-    // shifting the neighbour keeps the solution at the start pose, which the truth refers to.
-    const Eigen::Vector2d shift = origin == RayOrigin::kApertureCentroid ? Eigen::Vector2d(s->aperture_centroid_m.head<2>())
-                                                                          : Eigen::Vector2d::Zero();
-    rays.push_back({s->neighbour_position_m.head<2>() - shift, DegToRad(s->estimated_azimuth_deg),
-                    std::max(0.05, 1.0 - s->profile_variance)});
+    BearingRay ray{s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
+                   std::max(0.05, 1.0 - s->profile_variance)};
+    // The truth refers to the start pose; the bearing was measured from the aperture centroid.
+    if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
+    rays.push_back(ray);
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;
   const LocalizationResult r = IntersectRays(rays, options);

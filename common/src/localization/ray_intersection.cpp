@@ -26,7 +26,7 @@ Solve SolveRays(const std::vector<BearingRay>& rays, const std::vector<bool>& us
     const Eigen::Vector2d b(std::cos(rays[j].azimuth_rad), std::sin(rays[j].azimuth_rad));
     const Eigen::Matrix2d p = Eigen::Matrix2d::Identity() - b * b.transpose();
     a += rays[j].weight * p;
-    rhs += rays[j].weight * p * rays[j].neighbour_position_m;
+    rhs += rays[j].weight * p * rays[j].AnchorM();
   }
   Solve s;
   s.normal = a;
@@ -40,7 +40,7 @@ Solve SolveRays(const std::vector<BearingRay>& rays, const std::vector<bool>& us
 // Signed distance of 'x' along the reversed bearing from neighbour j (positive = in front).
 double AlongRay(const BearingRay& r, const Eigen::Vector2d& x) {
   const Eigen::Vector2d b(std::cos(r.azimuth_rad), std::sin(r.azimuth_rad));
-  return (r.neighbour_position_m - x).dot(b);
+  return (r.AnchorM() - x).dot(b);
 }
 
 double MaxAngleSpreadDeg(const std::vector<BearingRay>& rays, const std::vector<bool>& use) {
@@ -65,7 +65,7 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
   int usable = 0;
   for (std::size_t j = 0; j < rays.size(); ++j) {
     const BearingRay& r = rays[j];
-    use[j] = std::isfinite(r.azimuth_rad) && r.neighbour_position_m.allFinite() && std::isfinite(r.weight) &&
+    use[j] = std::isfinite(r.azimuth_rad) && r.AnchorM().allFinite() && std::isfinite(r.weight) &&
              r.weight > 0.0;
     usable += use[j];
   }
@@ -107,7 +107,7 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
     for (std::size_t j = 0; j < rays.size(); ++j) {
       if (!use[j]) continue;
       const Eigen::Vector2d b(std::cos(rays[j].azimuth_rad), std::sin(rays[j].azimuth_rad));
-      const Eigen::Vector2d d = s.x - rays[j].neighbour_position_m;
+      const Eigen::Vector2d d = s.x - rays[j].AnchorM();
       const double perp = d.x() * b.y() - d.y() * b.x();
       sse += rays[j].weight * perp * perp;
       wsum += rays[j].weight;

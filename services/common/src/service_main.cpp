@@ -1,5 +1,6 @@
 #include "wsr/service/service_main.hpp"
 
+#include <malloc.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -159,6 +160,17 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   app.reset();  // DDS entities go before the logger
   logger->info("stopped (exit {})", rc);
   return rc;
+}
+
+void KeepHeapWarm(std::size_t prefault_bytes) {
+  mallopt(M_ARENA_MAX, 1);
+  mallopt(M_MMAP_THRESHOLD, 32 << 20);
+  mallopt(M_TRIM_THRESHOLD, 256 << 20);
+  if (void* p = std::malloc(prefault_bytes)) {
+    std::memset(p, 1, prefault_bytes);
+    asm volatile("" : : "r"(p) : "memory");  // the stores must happen
+    std::free(p);
+  }
 }
 
 }  // namespace wsr::service

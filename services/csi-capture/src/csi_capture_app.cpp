@@ -6,6 +6,7 @@
 #include <fstream>
 #include <thread>
 
+#include "radio/air_stats_json.hpp"
 #include "radio/mon0_injector.hpp"
 #include "radio/udp_loopback_radio.hpp"
 #include "source_factory.hpp"
@@ -167,12 +168,8 @@ void CsiCaptureApp::Publish(ConnectorMessage&& message) {
   }
 }
 
-int CsiCaptureApp::Run() {
-  const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
-  return radio_ ? RunRadio(period) : RunPlain(period);
-}
-
-int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
+// STARTING until the configured readers matched (or the timeout), then READY. False when stopped.
+bool CsiCaptureApp::Start(std::chrono::milliseconds period) {
   status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
   if (config_.wait_for_readers > 0) {
     const bool ok = writer_->WaitForReaders(
@@ -182,11 +179,21 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
           context_.notifier->Tick();
           return !stop_.load();
         });
-    if (stop_) return 0;
+    if (stop_) return false;
     context_.logger->info("{} of {} readers matched{}", writer_->MatchedReaders(), config_.wait_for_readers,
                           ok ? "" : " (timeout: starting anyway)");
   }
   context_.notifier->Ready(source_->Describe());
+  return true;
+}
+
+int CsiCaptureApp::Run() {
+  const auto period = std::chrono::milliseconds(static_cast<int>(config_.status_period_s * 1000));
+  return radio_ ? RunRadio(period) : RunPlain(period);
+}
+
+int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
+  if (!Start(period)) return 0;
   const auto publish = [&](const ConnectorMessage& m) { Publish(ConnectorMessage(m)); };
   // With a token the loop must notice a handover within a couple of ms; else the slots pace it.
   const int64_t max_wait_ns = token_ ? 1'000'000 : 20'000'000;
@@ -231,14 +238,7 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
   s["dropped"] = status_->counters().dropped.load();
   s["source"] = source_->Describe();
   if (loopback_) {
-    const auto& a = loopback_->air_stats();
-    s["air"] = {{"frames_sent", a.frames_sent}, {"datagrams_received", a.datagrams_received},
-                {"bad_datagrams", a.bad_datagrams}, {"frames_lost", a.frames_lost},
-                {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
-                {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
-                {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
-                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures},
-                {"unreachable", a.unreachable}, {"send_errors_other", a.send_errors_other}};
+    s["air"] = AirStatsJson(loopback_->air_stats());
   }
   if (token_) {
     const auto& t = token_->stats();
@@ -259,20 +259,7 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
 }
 
 int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
-  status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
-  if (config_.wait_for_readers > 0) {
-    const bool ok = writer_->WaitForReaders(
-        config_.wait_for_readers, std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
-        [&] {
-          status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
-          context_.notifier->Tick();
-          return !stop_.load();
-        });
-    if (stop_) return 0;
-    context_.logger->info("{} of {} readers matched{}", writer_->MatchedReaders(), config_.wait_for_readers,
-                          ok ? "" : " (timeout: starting anyway)");
-  }
-  context_.notifier->Ready(source_->Describe());
+  if (!Start(period)) return 0;
   bool finished = false;
   while (!stop_) {
     if (!finished) {

@@ -39,6 +39,7 @@ class CsiCaptureApp : public service::ServiceApp {
 
  private:
   void Publish(ConnectorMessage&& message);
+  bool Start(std::chrono::milliseconds period);
   int RunPlain(std::chrono::milliseconds period);
   int RunRadio(std::chrono::milliseconds period);
   void SetupRadio(const service::ConfigNode& section);

@@ -106,16 +106,7 @@ void RadioSession::RunRequests() {
   requester_->SetEnabled(allowed_);
   while (auto sent = requester_->Tick(MonotonicNowNs(), RealtimeNowNs())) {
     ++sent_per_neighbour_[sent->neighbour];
-    if (!logger_) continue;
-    SidecarEntry e;
-    e.event = "request_sent";
-    e.monotonic_ns = sent->monotonic_ns;
-    e.realtime_ns = sent->realtime_ns;
-    e.neighbour = sent->neighbour;
-    e.mac = sent->mac;
-    e.packet_id = sent->packet_id;
-    e.frame_length = sent->length;
-    logger_->WriteEvent(e);
+    if (logger_) logger_->WriteEvent(RequestSentEntry(*sent));
   }
 }
 

@@ -81,9 +81,8 @@ void LocalizerApp::Solve(uint32_t window_id) {
   for (const auto& [nb, ray] : windows_[window_id]) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
-    // The ray leaves the aperture centroid c = start + δ; casting it from j − δ instead keeps the
-    // solution at the window's start pose (as wsr eval's LocalizeFromSamples).
-    rays.push_back({pos->second.head<2>() - ray.centroid_m, DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance)});
+    // The bearing was measured from the aperture centroid; the solution is the window's start pose.
+    rays.push_back({pos->second.head<2>(), DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance), ray.centroid_m});
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {

@@ -214,7 +214,8 @@ void PoseProviderApp::RunSimulated() {
   const double truth_period_s = 1.0 / config_.sim_truth_rate_hz;
   double next_truth_s = 0.0;
   std::optional<PoseSample> first;
-  while (!stop_ && !team.Done()) {
+  double done_s = 0.0;  // simulation time published up to
+  while (!stop_ && done_s < team.EndTimeS()) {
     const double elapsed_s = std::chrono::duration<double>(Clock::now() - start).count();
     if (elapsed_s < 0.0 && config_.speed_factor > 0.0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(std::min(50, static_cast<int>(-elapsed_s * 1000) + 1)));
@@ -224,8 +225,10 @@ void PoseProviderApp::RunSimulated() {
     const double sim_now_s = config_.speed_factor > 0.0 ? std::min(team.EndTimeS(), elapsed_s * config_.speed_factor)
                                                         : team.EndTimeS();
     // Small steps, so that flat-out runs interleave with heartbeats and stop requests.
-    const sim::StepOutput out = team.Step(std::min(sim_now_s, team.now_s() + 0.05));
+    const double step_to_s = std::min(sim_now_s, done_s + 0.05);
     if (requester) {
+      // The pose sensors' noise and drift come from the team's random streams: step it.
+      const sim::StepOutput out = team.Step(step_to_s);
       for (const sim::PoseOutput& p : out.poses) {
         if (p.sensor != config_.sim_sensor) continue;
         ++status_->counters().received;
@@ -233,7 +236,8 @@ void PoseProviderApp::RunSimulated() {
         Publish(ApplyAntennaOffset({*first, p.sample}, config_.antenna_offset_m).back());
       }
     } else {
-      while (next_truth_s <= team.now_s()) {
+      // The truth is geometry alone: no need to step the team (and synthesize everyone's CSI).
+      while (next_truth_s <= step_to_s) {
         PoseSample p;
         p.t_s = team.HostTimeS(self, next_truth_s);
         p.position_m = team.TrueState(self, next_truth_s).position_m;
@@ -242,7 +246,8 @@ void PoseProviderApp::RunSimulated() {
         next_truth_s += truth_period_s;
       }
     }
-    if (team.now_s() >= sim_now_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    done_s = step_to_s;
+    if (done_s >= sim_now_s) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     Heartbeat(dds::ServiceState::kRunning, detail);
   }
   if (stop_) return;

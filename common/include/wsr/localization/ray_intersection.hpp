@@ -14,6 +14,11 @@ struct BearingRay {
   Eigen::Vector2d neighbour_position_m{0, 0};  // known position of neighbour j (world frame)
   double azimuth_rad = 0.0;  // bearing from the robot to j, CCW from +x (world frame)
   double weight = 1.0;       // quality weight (e.g. 1 − profile variance), > 0
+  // Where the bearing was measured from, relative to the position solved for: a synthetic aperture's
+  // bearing starts at its centroid, δ from the start pose. The ray from x + δ towards j is the ray
+  // from x towards j − δ, so the solution stays x.
+  Eigen::Vector2d origin_offset_m{0, 0};
+  Eigen::Vector2d AnchorM() const { return neighbour_position_m - origin_offset_m; }
 };
 
 struct LocalizationResult {

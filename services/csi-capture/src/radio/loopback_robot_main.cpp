@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "radio/air_channel_factory.hpp"
+#include "radio/air_stats_json.hpp"
 #include "radio/packet_id_state_file.hpp"
 #include "radio/requester_runner.hpp"
 #include "radio/responder_runner.hpp"
@@ -235,15 +236,7 @@ int main(int argc, char** argv) {
       if (requesting) {
         while (auto sent = requester_runner->Tick(Now(CLOCK_MONOTONIC), Now(CLOCK_REALTIME))) {
           ++sent_per_neighbour[sent->neighbour];
-          SidecarEntry e;
-          e.event = "request_sent";
-          e.monotonic_ns = sent->monotonic_ns;
-          e.realtime_ns = sent->realtime_ns;
-          e.neighbour = sent->neighbour;
-          e.mac = sent->mac;
-          e.packet_id = sent->packet_id;
-          e.frame_length = sent->length;
-          logger.WriteEvent(e);
+          logger.WriteEvent(RequestSentEntry(*sent));
         }
       }
       int64_t deadline = std::min(mono_end, now + 20'000'000);
@@ -274,14 +267,7 @@ int main(int argc, char** argv) {
     s["stopped_by_signal"] = g_stop.load();
     s["records_logged"] = logged;
     s["files"] = logger.files();
-    const auto& a = radio.air_stats();
-    s["air"] = {{"frames_sent", a.frames_sent}, {"datagrams_received", a.datagrams_received},
-                {"bad_datagrams", a.bad_datagrams}, {"frames_lost", a.frames_lost},
-                {"frames_duplicated", a.frames_duplicated}, {"frames_delivered", a.frames_delivered},
-                {"kernel_replies", a.kernel_replies}, {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
-                {"foreign_sent", a.foreign_sent}, {"csi_emitted", a.csi_emitted}, {"fcs_bad", a.fcs_bad},
-                {"socket_drops", a.socket_drops}, {"send_failures", a.send_failures},
-                {"unreachable", a.unreachable}, {"send_errors_other", a.send_errors_other}};
+    s["air"] = AirStatsJson(radio.air_stats());
     const auto& p = pairer.stats();
     s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
                    {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};

@@ -45,4 +45,16 @@ std::optional<SentRequest> RequesterRunner::Tick(int64_t now_monotonic_ns, int64
   return s;
 }
 
+SidecarEntry RequestSentEntry(const SentRequest& sent) {
+  SidecarEntry e;
+  e.event = "request_sent";
+  e.monotonic_ns = sent.monotonic_ns;
+  e.realtime_ns = sent.realtime_ns;
+  e.neighbour = sent.neighbour;
+  e.mac = sent.mac;
+  e.packet_id = sent.packet_id;
+  e.frame_length = sent.length;
+  return e;
+}
+
 }  // namespace wsr::capture

@@ -11,6 +11,7 @@
 
 #include "radio/frame_sink.hpp"
 #include "radio/packet_id_state_file.hpp"
+#include "wsr/capture/dat_logger.hpp"
 #include "wsr/capture/scheduler.hpp"
 
 namespace wsr::capture {
@@ -24,6 +25,9 @@ struct SentRequest {
   int64_t realtime_ns = 0;
   bool injected = true;  // false when the sink refused the frame (the id is used anyway)
 };
+
+// The sidecar's "request_sent" event for a request (what the .dat cannot hold about it).
+SidecarEntry RequestSentEntry(const SentRequest& sent);
 
 class RequesterRunner {
  public:

@@ -4,6 +4,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -59,6 +60,13 @@ using AppFactory = std::function<std::unique_ptr<ServiceApp>(const ServiceContex
 // Environment fallbacks (systemd EnvironmentFile): WSR_CONFIG, WSR_DDS_DOMAIN, WSR_DDS_PROFILES_FILE,
 // WSR_LOG_LEVEL. Exit codes: 0 clean stop, 1 runtime failure, 2 usage or config error.
 int RunService(int argc, char** argv, const std::string& service, const AppFactory& make_app);
+
+// For services that pass large buffers through many allocations (link windows of ~0.8 MB: pairs, the
+// DDS sample, its serialization, the aperture). A fresh page costs a fault on first touch — measured
+// ~9 us per 4 KB page on the 2-vCPU VM, ~2 ms per buffer and window, more than the pairing itself —
+// so every thread allocates from one heap that is never trimmed or unmapped, pre-faulted once here.
+// Call first thing in main(); 'prefault_bytes' is the service's largest measured dynamic footprint.
+void KeepHeapWarm(std::size_t prefault_bytes);
 
 // Sleep-free wait helper for loops: true when 'stop' was set.
 inline bool Stopped(const std::atomic<bool>& stop) { return stop.load(std::memory_order_relaxed); }
