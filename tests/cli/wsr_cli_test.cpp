@@ -42,9 +42,10 @@ TEST_CASE("wsr eval on the dev data: schema, every sample, and better than the p
   const auto res = ReadJson(out + "/results.json");
   REQUIRE(res["samples"].size() == 72);
   CHECK(res["localizations"].size() == 24);
-  for (const char* key : {"set", "location", "run", "neighbour", "mac", "rx_id", "groundtruth_azimuth_deg",
-                          "estimated_azimuth_deg", "estimated_elevation_deg", "azimuth_error_deg", "profile_variance",
-                          "rejected", "top_peaks", "packets_forward", "packets_reverse", "packets_used", "compute_ms"}) {
+  for (const char* key :
+       {"set", "location", "run", "neighbour", "mac", "rx_id", "groundtruth_azimuth_deg", "estimated_azimuth_deg",
+        "estimated_elevation_deg", "azimuth_error_deg", "profile_variance", "rejected", "top_peaks", "packets_forward",
+        "packets_reverse", "packets_used", "compute_ms"}) {
     CHECK(res["samples"][0].contains(key));
   }
   for (const char* key : {"set", "location", "run", "rx_true", "rx_est", "error_m", "rays_used"}) {
@@ -54,8 +55,8 @@ TEST_CASE("wsr eval on the dev data: schema, every sample, and better than the p
   const auto ref = ReadJson(root + "/reference_results_dev.json");
   std::map<std::string, double> published;
   for (const auto& s : ref) {
-    published[s["location_dir"].get<std::string>() + s["run_timestamp"].get<std::string>() + s["tx"].get<std::string>()] =
-        std::abs(s["ref_azimuth_error_t265"].get<double>());
+    published[s["location_dir"].get<std::string>() + s["run_timestamp"].get<std::string>() +
+              s["tx"].get<std::string>()] = std::abs(s["ref_azimuth_error_t265"].get<double>());
   }
   for (const bool nlos : {false, true}) {
     std::vector<double> ours, theirs;
@@ -75,7 +76,8 @@ TEST_CASE("wsr eval on the dev data: schema, every sample, and better than the p
     // Ground truth equals the published ground truth for the same sample.
     for (const auto& o : res["samples"]) {
       if (o["location"] == s["location_dir"] && o["run"] == s["run_timestamp"] && o["neighbour"] == s["tx"]) {
-        CHECK(o["groundtruth_azimuth_deg"].get<double>() == Approx(s["groundtruth_azimuth"].get<double>()).margin(1e-6));
+        CHECK(o["groundtruth_azimuth_deg"].get<double>() ==
+              Approx(s["groundtruth_azimuth"].get<double>()).margin(1e-6));
       }
     }
   }
@@ -98,9 +100,9 @@ TEST_CASE("wsr eval --compat reproduces the reference's AOA_max and packet count
   const auto res = ReadJson(out + "/results.json");
   // reference-algorithm.md §16: LOS 2021-06-27_202550 (unchanged by channel 108), NLOS tx3 −70.696 with 108.
   const std::map<std::string, std::pair<double, int>> anchors = {
-      {"2021-06-27_202550tx3", {-36.6016713, 874}}, {"2021-06-27_202550tx2", {132.8690808, 873}},
+      {"2021-06-27_202550tx3", {-36.6016713, 874}},  {"2021-06-27_202550tx2", {132.8690808, 873}},
       {"2021-06-27_202550tx4", {-167.9665738, 872}}, {"2021-06-28_193409tx3", {-70.696, -1}},
-      {"2021-06-28_193409tx2", {54.652, -1}}, {"2021-06-28_193409tx4", {32.591, -1}}};
+      {"2021-06-28_193409tx2", {54.652, -1}},        {"2021-06-28_193409tx4", {32.591, -1}}};
   int found = 0;
   for (const auto& s : res["samples"]) {
     const auto it = anchors.find(s["run"].get<std::string>() + s["neighbour"].get<std::string>());
@@ -138,8 +140,9 @@ TEST_CASE("wsr aoa: every neighbour of one run, profiles as JSON and PNG, and a 
   const std::string dir = root + kL1;
   const std::string out = wsr::test::MakeTempDir("wsr_aoa");
   const auto r = RunCommand(kWsr + " aoa --rx-csi " + dir + "csi_rx_2021-06-27_202550.dat --tx-csi tx2=" + dir +
-                            "csi_tx2_2021-06-27_202550.dat --tx-csi tx3=" + dir + "csi_tx3_2021-06-27_202550.dat --tx-csi tx4=" +
-                            dir + "csi_tx4_2021-06-27_202550.dat --trajectory mocap:" + dir +
+                            "csi_tx2_2021-06-27_202550.dat --tx-csi tx3=" + dir +
+                            "csi_tx3_2021-06-27_202550.dat --tx-csi tx4=" + dir +
+                            "csi_tx4_2021-06-27_202550.dat --trajectory mocap:" + dir +
                             "rx_trajectory_2021-06-27_202550_.csv --groundtruth " + dir + "groundtruth_positions.json" +
                             " --profile-out " + out + " --png " + out + " --json " + out + "/aoa.json");
   INFO(r.err);
@@ -187,8 +190,9 @@ TEST_CASE("wsr eval reports and skips a broken run and completes the rest") {
 }
 
 TEST_CASE("Bad arguments and missing files give one clear line and a non-zero exit") {
-  const auto missing = RunCommand(kWsr + " aoa --rx-csi /nonexistent/rx.dat --tx-csi tx2=/nonexistent/tx.dat"
-                                        " --trajectory mocap:/nonexistent/t.csv --json -");
+  const auto missing = RunCommand(kWsr +
+                                  " aoa --rx-csi /nonexistent/rx.dat --tx-csi tx2=/nonexistent/tx.dat"
+                                  " --trajectory mocap:/nonexistent/t.csv --json -");
   CHECK(missing.exit_code != 0);
   CHECK(missing.err.find("/nonexistent/") != std::string::npos);
   const auto fmt = RunCommand(kWsr + " aoa --rx-csi a --tx-csi tx2=b --trajectory vicon:c --json -");

@@ -16,8 +16,8 @@
 #include <thread>
 #include <vector>
 
-#include <catch2/catch.hpp>
 #include <dds/dds.h>
+#include <catch2/catch.hpp>
 
 #include "test_data.hpp"
 #include "wsr/core/constants.hpp"
@@ -100,15 +100,16 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
     std::ofstream t(traj_path);
     for (int i = 0; i < 40; ++i) {
       const double yaw = 0.01 * i;
-      t << 1624839923 + i / 20 << "," << (i % 20) * 50000000 + 123 << "," << 0.01 * i << "," << -0.02 * i << ","
-        << 0.2 << ",0,0," << std::sin(yaw / 2) << "," << std::cos(yaw / 2) << ",\n";
+      t << 1624839923 + i / 20 << "," << (i % 20) * 50000000 + 123 << "," << 0.01 * i << "," << -0.02 * i << "," << 0.2
+        << ",0,0," << std::sin(yaw / 2) << "," << std::cos(yaw / 2) << ",\n";
     }
   }
   const std::string config_path = dir + "/cyc.yaml";
   const int64_t start_ms = wsr::dds::WallClockNs() / 1000000 + 4000;
   {
     std::ofstream c(config_path);
-    c << "robot:\n  name: cyc\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n    - name: nb\n      mac: \"00:21:6A:3F:17:5A\"\n"
+    c << "robot:\n  name: cyc\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n    - name: nb\n      mac: "
+         "\"00:21:6A:3F:17:5A\"\n"
       << "dds:\n  domain_id: " << domain << "\n"
       << "pose_provider:\n  source: trajectory_file\n  wait_for_readers: 1\n  trajectory_file:\n    file: " << traj_path
       << "\n    format: generic\n    speed_factor: 0\n    start_at_unix_ms: " << start_ms << "\n"
@@ -124,15 +125,14 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
   const dds_entity_t cyclone = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   REQUIRE(cyclone > 0);
-  const CycloneReader poses = MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc,
-                                                wsr::dds::PoseTopic("cyc").c_str(), false);
-  const CycloneReader bearings =
-      MakeCycloneReader(cyclone, &wsr_msg_dds__Bearing__desc, wsr::dds::kBearingTopic, true);
+  const CycloneReader poses =
+      MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("cyc").c_str(), false);
+  const CycloneReader bearings = MakeCycloneReader(cyclone, &wsr_msg_dds__Bearing__desc, wsr::dds::kBearingTopic, true);
 
   const std::string bin = std::string(WSR_BINARY_DIR) + "/services/";
-  const pid_t provider = Spawn({bin + "pose-provider/wsr-pose-provider", "--config", config_path}, dir + "/pose-provider.log");
+  const pid_t provider =
+      Spawn({bin + "pose-provider/wsr-pose-provider", "--config", config_path}, dir + "/pose-provider.log");
   const pid_t engine = Spawn({bin + "aoa-engine/wsr-aoa-engine", "--config", config_path}, dir + "/aoa-engine.log");
-
 
   // 1. Poses: every row of the file, exactly (the stamps round-trip bit for bit).
   const auto expected = wsr::ReadTrajectoryFile(traj_path, wsr::TrajectoryFormat::kGeneric);

@@ -39,7 +39,7 @@ struct Team {
   std::string demo_args;     // --dataset ... or --keep --work-dir ...
   std::string dataset_root;  // what the offline reference evaluates
   double variance_tolerance = 1e-9;
-  std::string work;          // the simulated team's work dir, removed by Cleanup() ("" for the dataset)
+  std::string work;  // the simulated team's work dir, removed by Cleanup() ("" for the dataset)
   void Cleanup() const {
     if (!work.empty()) std::filesystem::remove_all(work);
   }
@@ -57,8 +57,8 @@ Team ChooseTeam(const std::string& tag) {
 // Runs `wsr demo ... --json` and returns the JSON it ends with (stdout), or fails the test.
 json RunDemo(const std::string& extra, int* exit_code = nullptr, const std::string& team_args = "") {
   const std::string team = team_args.empty() ? "--dataset '" + wsr::test::DatasetDir() + "'" : team_args;
-  const std::string cmd = WsrBinary() + " demo " + team + " --speed 4 --json --domain " +
-                          std::to_string(TestDomain()) + " " + extra + " 2>/tmp/wsr-it-" + std::to_string(::getpid()) + ".log";
+  const std::string cmd = WsrBinary() + " demo " + team + " --speed 4 --json --domain " + std::to_string(TestDomain()) +
+                          " " + extra + " 2>/tmp/wsr-it-" + std::to_string(::getpid()) + ".log";
   FILE* p = ::popen(cmd.c_str(), "r");
   REQUIRE(p != nullptr);
   std::string out;
@@ -126,7 +126,8 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   // The offline localization of the same rays (wsr eval's); the services must find the same point.
   const auto runs = wsr::dataset::FindRuns(wsr::test::DatasetDir());
   wsr::dataset::EvalOptions options;
-  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::DatasetDir()), options);
+  const auto result =
+      wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::DatasetDir()), options);
   REQUIRE(result.localization.ok);
   CHECK(std::abs(loc["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-6);
   CHECK(std::abs(loc["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-6);
@@ -215,8 +216,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   const int domain = TestDomain();
   // The demo runs in the background; this process injects garbage on the same domain meanwhile.
   const std::string out_path = "/tmp/wsr-it-burst-" + std::to_string(::getpid()) + ".json";
-  const std::string cmd = WsrBinary() + " demo " + team.demo_args +
-                          " --speed 2 --json --domain " + std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
+  const std::string cmd = WsrBinary() + " demo " + team.demo_args + " --speed 2 --json --domain " +
+                          std::to_string(domain) + " >" + out_path + " 2>" + out_path + ".log";
   // Catch2 assertions are not thread-safe, and a failed REQUIRE below must not destroy a joinable
   // thread (std::terminate, a SIGABRT that hides the message): the thread only stores the exit code,
   // and the guard joins it on every way out of this scope.
@@ -237,7 +238,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   auto status = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
       wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 100000, &notifier);
   auto csi = participant.CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(wsr::dds::CsiTopic("rx"),
-                                                                                     wsr::dds::TopicKind::kCsi);
+                                                                                        wsr::dds::TopicKind::kCsi);
   auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
@@ -274,7 +275,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     notifier.Wait(std::chrono::milliseconds(100));
     for (auto& [s, rx] : status->queue().TakeAll()) {
       (void)rx;
-      if (s.robot() == "rx" && s.service() == "pairing-service") pairing_dropped = std::max(pairing_dropped, s.dropped());
+      if (s.robot() == "rx" && s.service() == "pairing-service")
+        pairing_dropped = std::max(pairing_dropped, s.dropped());
       if (s.robot() == "rx" && s.service() == "aoa-engine") engine_dropped = std::max(engine_dropped, s.dropped());
       if (s.robot() != "rx" && s.service() == "pairing-service") {
         neighbour_pairing_dropped[s.robot()] = std::max(neighbour_pairing_dropped[s.robot()], s.dropped());
@@ -324,10 +326,10 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   o.profiles_file = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
   wsr::dds::Participant a(o), b(o);
   wsr::dds::Notifier notifier;
-  auto reader = b.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
-                                                                              wsr::dds::TopicKind::kBearing, 10, &notifier);
+  auto reader = b.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 10, &notifier);
   auto writer = a.CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
-                                                                              wsr::dds::TopicKind::kBearing);
+                                                                               wsr::dds::TopicKind::kBearing);
   REQUIRE(writer->WaitForReaders(1, std::chrono::seconds(10)));
   wsr::msg::Bearing sent;
   sent.request_id(42);

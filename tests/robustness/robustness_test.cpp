@@ -84,7 +84,8 @@ TEST_CASE("Random bytes never crash the .dat reader or the stream parser") {
     const auto r = wsr::ParseDat(bytes.data(), bytes.size());
     CHECK(r.records.size() <= bytes.size() / 93 + 1);
     wsr::DatStreamParser p;
-    for (std::size_t off = 0; off < bytes.size(); off += 97) p.Feed(bytes.data() + off, std::min<std::size_t>(97, bytes.size() - off));
+    for (std::size_t off = 0; off < bytes.size(); off += 97)
+      p.Feed(bytes.data() + off, std::min<std::size_t>(97, bytes.size() - off));
     p.Finish();
     CHECK(p.TakeRecords().size() == r.records.size());
   }

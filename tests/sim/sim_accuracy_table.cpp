@@ -90,18 +90,22 @@ double Spread(const Stats& st) {
 }
 
 void Header(const char* first, bool with_polar) {
-  std::printf("| %s | links | mean abs az err vs start (deg) | mean abs az err vs centroid (deg) | median / p90 vs centroid (deg) | seed-to-seed spread (deg) |%s failed | variance-rejected |\n",
-              first, with_polar ? " mean abs polar err vs centroid (deg) |" : "");
+  std::printf(
+      "| %s | links | mean abs az err vs start (deg) | mean abs az err vs centroid (deg) | median / p90 vs centroid "
+      "(deg) | seed-to-seed spread (deg) |%s failed | variance-rejected |\n",
+      first, with_polar ? " mean abs polar err vs centroid (deg) |" : "");
   std::printf("|---|---|---|---|---|---|%s---|---|\n", with_polar ? "---|" : "");
 }
 
 void Row(const std::string& label, const Stats& st, bool with_polar, bool spatial = false) {
   const std::size_t n = st.az_start.size() + st.failed;
-  std::printf("| %s | %zu | %.2f | %.2f | %.2f / %.2f | %.2f |", label.c_str(), n, Mean(st.az_start), Mean(st.az_centroid),
-              Percentile(st.az_centroid, 0.5), Percentile(st.az_centroid, 0.9), Spread(st));
+  std::printf("| %s | %zu | %.2f | %.2f | %.2f / %.2f | %.2f |", label.c_str(), n, Mean(st.az_start),
+              Mean(st.az_centroid), Percentile(st.az_centroid, 0.5), Percentile(st.az_centroid, 0.9), Spread(st));
   if (with_polar) {
-    if (spatial) std::printf(" %.2f |", Mean(st.polar));
-    else std::printf(" (2D) |");
+    if (spatial)
+      std::printf(" %.2f |", Mean(st.polar));
+    else
+      std::printf(" (2D) |");
   }
   std::printf(" %d | %d |\n", st.failed, st.rejected);
   std::fflush(stdout);
@@ -111,11 +115,13 @@ void Row(const std::string& label, const Stats& st, bool with_polar, bool spatia
 
 int main(int argc, char** argv) {
   const int seeds = argc > 1 ? std::atoi(argv[1]) : 10;
-  std::printf("Seeds per row: %d (3 links each). Displacement from motion capture unless stated. Default BearingConfig\n"
-              "(subcarrier mode %d = SubcarrierMode::%s) unless stated.\n\n", seeds,
-              static_cast<int>(BearingConfig{}.subcarriers),
-              BearingConfig{}.subcarriers == SubcarrierMode::kCentre ? "kCentre"
-              : BearingConfig{}.subcarriers == SubcarrierMode::kAllSlopeRemoved ? "kAllSlopeRemoved" : "other");
+  std::printf(
+      "Seeds per row: %d (3 links each). Displacement from motion capture unless stated. Default BearingConfig\n"
+      "(subcarrier mode %d = SubcarrierMode::%s) unless stated.\n\n",
+      seeds, static_cast<int>(BearingConfig{}.subcarriers),
+      BearingConfig{}.subcarriers == SubcarrierMode::kCentre            ? "kCentre"
+      : BearingConfig{}.subcarriers == SubcarrierMode::kAllSlopeRemoved ? "kAllSlopeRemoved"
+                                                                        : "other");
 
   std::printf("### Scenarios\n\n");
   Header("scenario", true);
@@ -126,12 +132,14 @@ int main(int argc, char** argv) {
     far.room.x_max_m = far.room.y_max_m = 25;
     const Eigen::Vector3d rx0 = far.robots[far.RequesterIndex()].trajectory.start_m;
     for (auto& r : far.robots) {
-      if (r.role == sim::Role::kNeighbour) r.trajectory.start_m.head<2>() = rx0.head<2>() + 5.0 * (r.trajectory.start_m - rx0).head<2>();
+      if (r.role == sim::Role::kNeighbour)
+        r.trajectory.start_m.head<2>() = rx0.head<2>() + 5.0 * (r.trajectory.start_m - rx0).head<2>();
     }
     Row("LOS default, links 5x farther (18-20 m)", Evaluate(far, seeds, sim::PoseSensor::kMocap, false), true);
   }
   Row("LOS default, t265 displacement", Evaluate(Load("default"), seeds, sim::PoseSensor::kT265, false), true);
-  Row("LOS default, wheel-odometry displacement", Evaluate(Load("default"), seeds, sim::PoseSensor::kOdom, false), true);
+  Row("LOS default, wheel-odometry displacement", Evaluate(Load("default"), seeds, sim::PoseSensor::kOdom, false),
+      true);
   {
     const Stats nlos = Evaluate(Load("nlos_office"), seeds, sim::PoseSensor::kMocap, false);
     Row("NLOS office (all links)", nlos, true);
@@ -145,7 +153,8 @@ int main(int argc, char** argv) {
       Row(names[k], one, true);
     }
   }
-  Row("3D drone, helix (spatial steering)", Evaluate(Load("drone_3d"), seeds, sim::PoseSensor::kMocap, true), true, true);
+  Row("3D drone, helix (spatial steering)", Evaluate(Load("drone_3d"), seeds, sim::PoseSensor::kMocap, true), true,
+      true);
   Row("3D drone, t265 displacement", Evaluate(Load("drone_3d"), seeds, sim::PoseSensor::kT265, true), true, true);
 
   std::printf("\n### Noise (LOS default, SNR per record)\n\n");
@@ -156,7 +165,8 @@ int main(int argc, char** argv) {
     Row(std::to_string(static_cast<int>(snr)), Evaluate(s, seeds, sim::PoseSensor::kMocap, false), false);
   }
 
-  std::printf("\n### Noise with one interpolated centre value per packet (SubcarrierMode::kCentre, the reference's rule)\n\n");
+  std::printf(
+      "\n### Noise with one interpolated centre value per packet (SubcarrierMode::kCentre, the reference's rule)\n\n");
   Header("SNR (dB)", false);
   for (double snr : {20.0, 0.0, -1.0, -2.0, -5.0, -10.0}) {
     sim::Scenario s = Load("default");
@@ -181,12 +191,13 @@ int main(int argc, char** argv) {
     const char* label;
     double pos, yaw, scale;
   };
-  for (const Drift& d : {Drift{"none", 0.0, 0.0, 0.0}, Drift{"0.005 m/sqrt(m), 0.5 deg/sqrt(m) (default)", 0.005, 0.5, 0.0},
-                         Drift{"0.02 m/sqrt(m)", 0.02, 0.0, 0.0}, Drift{"0.05 m/sqrt(m)", 0.05, 0.0, 0.0},
-                         Drift{"0.1 m/sqrt(m)", 0.1, 0.0, 0.0}, Drift{"yaw 2 deg/sqrt(m)", 0.0, 2.0, 0.0},
-                         Drift{"yaw 5 deg/sqrt(m)", 0.0, 5.0, 0.0}, Drift{"yaw 10 deg/sqrt(m)", 0.0, 10.0, 0.0},
-                         Drift{"scale +5 %", 0.0, 0.0, 0.05}, Drift{"scale +10 %", 0.0, 0.0, 0.10},
-                         Drift{"scale -10 %", 0.0, 0.0, -0.10}}) {
+  for (const Drift& d :
+       {Drift{"none", 0.0, 0.0, 0.0}, Drift{"0.005 m/sqrt(m), 0.5 deg/sqrt(m) (default)", 0.005, 0.5, 0.0},
+        Drift{"0.02 m/sqrt(m)", 0.02, 0.0, 0.0}, Drift{"0.05 m/sqrt(m)", 0.05, 0.0, 0.0},
+        Drift{"0.1 m/sqrt(m)", 0.1, 0.0, 0.0}, Drift{"yaw 2 deg/sqrt(m)", 0.0, 2.0, 0.0},
+        Drift{"yaw 5 deg/sqrt(m)", 0.0, 5.0, 0.0}, Drift{"yaw 10 deg/sqrt(m)", 0.0, 10.0, 0.0},
+        Drift{"scale +5 %", 0.0, 0.0, 0.05}, Drift{"scale +10 %", 0.0, 0.0, 0.10},
+        Drift{"scale -10 %", 0.0, 0.0, -0.10}}) {
     sim::Scenario s = Load("default");
     s.sensors.t265.noise_std_m = 0.001;
     s.sensors.t265.drift_std_m_per_sqrt_m = d.pos;

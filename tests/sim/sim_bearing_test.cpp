@@ -106,5 +106,6 @@ TEST_CASE("3D drone helix: azimuth and elevation of ground neighbours") {
       ++n;
     }
   }
-  std::printf("3D mean |azimuth error| %.2f deg, mean |polar error| %.2f deg (vs aperture centroid)\n", az / n, polar / n);
+  std::printf("3D mean |azimuth error| %.2f deg, mean |polar error| %.2f deg (vs aperture centroid)\n", az / n,
+              polar / n);
 }

@@ -14,10 +14,10 @@ namespace {
 sim::Scenario FreeSpaceTeam() {
   sim::Scenario s = sim::DefaultScenario();
   s.room.enabled = false;
-  s.radio.snr_db = 60.0;            // quantisation is then the only error
+  s.radio.snr_db = 60.0;  // quantisation is then the only error
   s.radio.loss_probability = 0.0;
   s.radio.torn_tail = false;
-  s.duration_s = 4.0;               // the first 1.5 s are stationary, then the arc
+  s.duration_s = 4.0;  // the first 1.5 s are stationary, then the arc
   return s;
 }
 
@@ -83,8 +83,8 @@ TEST_CASE("the detection-delay slope cancels at the band centre of the product")
     const double expected = -4.0 * kPi * ChannelCentreHz(s.radio.channel) * d / kSpeedOfLightMps;
     max_err = std::max(max_err, std::abs(WrapRad(std::arg(CentreValue(product, CentreValueRule::kFix)) - expected)));
     const double f0 = ChannelCentreHz(s.radio.channel) + SubcarrierOffsetHz(0);
-    max_raw_slope_err = std::max(max_raw_slope_err,
-                                 std::abs(WrapRad(std::arg(product[0]) + 4.0 * kPi * f0 * d / kSpeedOfLightMps)));
+    max_raw_slope_err =
+        std::max(max_raw_slope_err, std::abs(WrapRad(std::arg(product[0]) + 4.0 * kPi * f0 * d / kSpeedOfLightMps)));
   }
   CHECK(max_err < 0.1);
   CHECK(max_raw_slope_err > 0.5);  // the edge subcarrier does carry the slope: the test is not vacuous
@@ -107,13 +107,12 @@ TEST_CASE("image sources: first-order path lengths match mirrored sources and un
   CHECK(paths[0].reflections == 0);
   CHECK(paths[0].length_m == Approx((a - b).norm()));
   // Closed form: mirror a in each plane.
-  std::vector<double> expected = {
-      (Eigen::Vector3d(2 * room.x_max_m - a.x(), a.y(), a.z()) - b).norm(),
-      (Eigen::Vector3d(2 * room.x_min_m - a.x(), a.y(), a.z()) - b).norm(),
-      (Eigen::Vector3d(a.x(), 2 * room.y_max_m - a.y(), a.z()) - b).norm(),
-      (Eigen::Vector3d(a.x(), 2 * room.y_min_m - a.y(), a.z()) - b).norm(),
-      (Eigen::Vector3d(a.x(), a.y(), 2 * room.ceiling_z_m - a.z()) - b).norm(),
-      (Eigen::Vector3d(a.x(), a.y(), 2 * room.floor_z_m - a.z()) - b).norm()};
+  std::vector<double> expected = {(Eigen::Vector3d(2 * room.x_max_m - a.x(), a.y(), a.z()) - b).norm(),
+                                  (Eigen::Vector3d(2 * room.x_min_m - a.x(), a.y(), a.z()) - b).norm(),
+                                  (Eigen::Vector3d(a.x(), 2 * room.y_max_m - a.y(), a.z()) - b).norm(),
+                                  (Eigen::Vector3d(a.x(), 2 * room.y_min_m - a.y(), a.z()) - b).norm(),
+                                  (Eigen::Vector3d(a.x(), a.y(), 2 * room.ceiling_z_m - a.z()) - b).norm(),
+                                  (Eigen::Vector3d(a.x(), a.y(), 2 * room.floor_z_m - a.z()) - b).norm()};
   std::vector<double> first;
   for (const auto& p : paths) {
     if (p.reflections == 1) first.push_back(p.length_m);
@@ -174,8 +173,9 @@ TEST_CASE("rssi and agc encode the received power: TotalRssDbm = tx power + path
   const double lambda = kSpeedOfLightMps / ChannelCentreHz(s.radio.channel);
   int n = 0;
   for (const sim::LoggedRecord& r : out.records) {
-    const double d = (team.TrueState(r.robot, r.sim_time_s).position_m -
-                      team.TrueState(r.transmitter, r.sim_time_s).position_m).norm();
+    const double d =
+        (team.TrueState(r.robot, r.sim_time_s).position_m - team.TrueState(r.transmitter, r.sim_time_s).position_m)
+            .norm();
     // Free space, one path: |H|² = (λ/4πd)² on every subcarrier.
     const double expected_dbm = s.radio.tx_power_dbm + 20.0 * std::log10(lambda / (4.0 * kPi * d));
     CHECK(std::abs(TotalRssDbm(r.record) - expected_dbm) <= 0.5 + 1e-9);  // rssi is whole dB

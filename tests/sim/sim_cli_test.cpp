@@ -1,12 +1,12 @@
 // `wsr simulate` end to end through the real binary, and `wsr eval` reading its output unchanged.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include "wsr/dataset/dataset_layout.hpp"
 
@@ -44,7 +44,8 @@ std::string TempDir(const std::string& tag) {
 
 TEST_CASE("wsr simulate writes a dataset that wsr eval evaluates unchanged") {
   const std::string out = TempDir("ds");
-  const Result sim = Run(kWsr + " simulate --scenario " + kSource + "/config/scenarios/default.yaml --out " + out + " --seed 4");
+  const Result sim =
+      Run(kWsr + " simulate --scenario " + kSource + "/config/scenarios/default.yaml --out " + out + " --seed 4");
   INFO(sim.output);
   REQUIRE(sim.code == 0);
   CHECK(sim.output.find("tx2") != std::string::npos);
@@ -62,7 +63,8 @@ TEST_CASE("wsr simulate writes a dataset that wsr eval evaluates unchanged") {
 
 TEST_CASE("wsr simulate refuses a bad scenario with its error name and exit code 2") {
   const std::string out = TempDir("bad");
-  const Result r = Run(kWsr + " simulate --scenario " + kSource + "/tests/data/bad_scenarios/bad_mac.yaml --out " + out);
+  const Result r =
+      Run(kWsr + " simulate --scenario " + kSource + "/tests/data/bad_scenarios/bad_mac.yaml --out " + out);
   CHECK(r.code == 2);
   CHECK(r.output.find("bad_mac") != std::string::npos);
   CHECK(r.output.find("robots[1].mac") != std::string::npos);

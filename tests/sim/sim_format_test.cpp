@@ -2,12 +2,12 @@
 // round-robin protocol's ids/MACs/clocks, and the published dataset layout.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <set>
-#include <unistd.h>
 
 #include "sim_support.hpp"
 #include "wsr/csi/dat_io.hpp"
@@ -51,7 +51,8 @@ TEST_CASE("simulated .dat logs parse with the core reader and re-encode byte-exa
       for (std::size_t i = 0; i < logged.size(); ++i) {
         const std::vector<uint8_t> again = EncodeDatRecord(parsed.records[i]);
         REQUIRE(parsed.spans[i].size == again.size());
-        REQUIRE(std::equal(again.begin(), again.end(), bytes.begin() + static_cast<std::ptrdiff_t>(parsed.spans[i].offset)));
+        REQUIRE(std::equal(again.begin(), again.end(),
+                           bytes.begin() + static_cast<std::ptrdiff_t>(parsed.spans[i].offset)));
         CHECK(again.size() == 2 + 231);  // 3×1 WSR record: L = 231
         CHECK(parsed.records[i].packet_id == logged[i].packet_id);
         CHECK(parsed.records[i].mac == logged[i].mac);
@@ -179,8 +180,8 @@ TEST_CASE("WriteDataset writes the published layout that the dataset reader find
   const DatReadResult rx = ReadDatFile(r.rx_csi_path);
   CHECK(rx.stats.torn_tail == 1);
   CHECK(fs::file_size(r.rx_csi_path) % 4096 == 0);
-  CHECK(rx.records.size() + 20 >= truth.links[0].forward_records + truth.links[1].forward_records +
-                                     truth.links[2].forward_records);
+  CHECK(rx.records.size() + 20 >=
+        truth.links[0].forward_records + truth.links[1].forward_records + truth.links[2].forward_records);
 
   // A second scenario into the same root adds its set and keeps the MACs; a conflicting MAC is refused.
   sim::Scenario other = s;

@@ -36,12 +36,14 @@ std::vector<std::vector<uint8_t>> Drain(capture::SimulatedCsiSource& source) {
 TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it") {
   sim::Scenario s = sim::DefaultScenario();
   s.duration_s = 2.5;  // one second of motion is enough to exercise every link
-  const std::string dir = (std::filesystem::temp_directory_path() / ("wsr-sim-src-" + std::to_string(::getpid()))).string();
+  const std::string dir =
+      (std::filesystem::temp_directory_path() / ("wsr-sim-src-" + std::to_string(::getpid()))).string();
   const sim::RunTruth truth = sim::WriteDataset(s, dir);
   std::size_t compared = 0;
   for (const auto& robot : s.robots) {
     const bool requester = robot.role == sim::Role::kRequester;
-    const std::string dat = truth.location_dir + "/csi_" + (requester ? std::string("rx") : robot.name) + "_" + truth.run_name + ".dat";
+    const std::string dat =
+        truth.location_dir + "/csi_" + (requester ? std::string("rx") : robot.name) + "_" + truth.run_name + ".dat";
     const DatReadResult file = ReadDatFile(dat);
     REQUIRE(!file.records.empty());
 

@@ -7,11 +7,11 @@
 #include <string>
 #include <vector>
 
+#include "wsr/channel/pairing.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 #include "wsr/sim/dataset_writer.hpp"
 #include "wsr/sim/simulated_team.hpp"
-#include "wsr/channel/pairing.hpp"
 
 namespace wsr::simtest {
 
@@ -67,9 +67,9 @@ inline BearingConfig ConfigFor(const sim::Scenario& s, bool spatial) {
 }
 
 // Bearings of every link of a finished run, with displacement from 'sensor'.
-inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutput& run,
-                                           sim::PoseSensor sensor, const BearingConfig& config) {
-  const sim::PoseSensorSpec& spec = sensor == sim::PoseSensor::kMocap ? s.sensors.mocap
+inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutput& run, sim::PoseSensor sensor,
+                                           const BearingConfig& config) {
+  const sim::PoseSensorSpec& spec = sensor == sim::PoseSensor::kMocap  ? s.sensors.mocap
                                     : sensor == sim::PoseSensor::kT265 ? s.sensors.t265
                                                                        : s.sensors.odom;
   const std::vector<PoseSample> traj = ApplyAntennaOffset(PosesOf(run.out, sensor), spec.antenna_offset_m);

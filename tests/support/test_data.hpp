@@ -2,10 +2,10 @@
 // Locating the shared test data. Tests that need it call RequireDataset()/RequireCsitool(): when the
 // data is absent (a user's clone), the test case prints why and exits with 77 (ctest: skipped).
 
+#include <sys/stat.h>
 #include <cstdio>
 #include <cstdlib>
 #include <string>
-#include <sys/stat.h>
 
 namespace wsr::test {
 

@@ -94,6 +94,7 @@ TEST_CASE("ComputeProfile (the engine everyone uses) agrees with the direct sum"
   const auto used = wsr::ComputeProfile(data, grid, opt);
   REQUIRE(used.values.size() == direct.values.size());
   double max_diff = 0;
-  for (std::size_t c = 0; c < used.values.size(); ++c) max_diff = std::max(max_diff, std::abs(used.values[c] - direct.values[c]));
+  for (std::size_t c = 0; c < used.values.size(); ++c)
+    max_diff = std::max(max_diff, std::abs(used.values[c] - direct.values[c]));
   CHECK(max_diff < 1e-4);
 }

@@ -39,7 +39,7 @@ wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::Li
   const std::string dir = root + a.run;
   const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + a.stamp + ".dat");
   const auto tx = wsr::ReadDatFile(dir + "csi_tx" + std::to_string(a.tx) + "_" + a.stamp + ".dat");
-  const char* prefix = a.format == wsr::TrajectoryFormat::kMocap ? "rx_trajectory_"
+  const char* prefix = a.format == wsr::TrajectoryFormat::kMocap  ? "rx_trajectory_"
                        : a.format == wsr::TrajectoryFormat::kT265 ? "t265_rx_trajectory_"
                                                                   : "odom_rx_trajectory_";
   auto poses = wsr::ReadTrajectoryFile(dir + prefix + a.stamp + "_.csv", a.format);
@@ -127,8 +127,8 @@ TEST_CASE("A neighbour with no pairs is reported as such, never with another lin
   const std::string root = wsr::test::RequireDataset();
   const std::string dir = root + kLosRun;
   const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + std::string(kLosStamp) + ".dat");
-  const auto poses = wsr::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv",
-                                             wsr::TrajectoryFormat::kMocap);
+  const auto poses =
+      wsr::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv", wsr::TrajectoryFormat::kMocap);
   wsr::BearingConfig config;
   const wsr::MacAddress unknown{1, 2, 3, 4, 5, 6};
   const auto est = wsr::EstimateBearing(
@@ -233,7 +233,8 @@ TEST_CASE("Stock-format logs without ids pair by timestamp, all three subcarrier
     forward.push_back(f);
     reverse.push_back(r);
   }
-  for (auto mode : {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved, wsr::SubcarrierMode::kAllTrueFrequency}) {
+  for (auto mode :
+       {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved, wsr::SubcarrierMode::kAllTrueFrequency}) {
     wsr::BearingConfig config;
     config.subcarriers = mode;
     const auto aperture = wsr::BuildLinkAperture(forward, reverse, traj, config);

@@ -1,8 +1,8 @@
 // .dat framing: every kind of damage is reported with its offset and counted; reading goes on.
 #include <catch2/catch.hpp>
 
-#include <cstdio>
 #include <unistd.h>
+#include <cstdio>
 
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"

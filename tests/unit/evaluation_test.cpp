@@ -13,7 +13,8 @@ using namespace wsr;
 namespace {
 
 // A sample whose bearing is exact as seen from start + centroid.
-dataset::Sample SampleFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& centroid, const Eigen::Vector3d& neighbour) {
+dataset::Sample SampleFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& centroid,
+                           const Eigen::Vector3d& neighbour) {
   dataset::Sample s;
   s.set = "S";
   s.run = "r";
@@ -39,7 +40,8 @@ TEST_CASE("Rays from the aperture centroid localize the start pose") {
   std::vector<const dataset::Sample*> ptrs;
   for (const auto& s : samples) ptrs.push_back(&s);
 
-  const auto from_centroid = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kApertureCentroid);
+  const auto from_centroid =
+      dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kApertureCentroid);
   REQUIRE(from_centroid.ok);
   CHECK((from_centroid.rx_est_m - start.head<2>()).norm() < 1e-9);
   CHECK(from_centroid.error_m < 1e-9);

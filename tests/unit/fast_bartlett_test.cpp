@@ -53,8 +53,7 @@ SubcarrierChannel PlaneWave(const std::vector<Eigen::Vector3d>& d, double kappa,
   SubcarrierChannel ch;
   ch.wavenumber_rad_per_m = kappa;
   for (const Eigen::Vector3d& p : d) {
-    ch.values.push_back(std::polar(amplitude, kappa * p.dot(u)) +
-                        noise * std::complex<double>(n01(rng), n01(rng)));
+    ch.values.push_back(std::polar(amplitude, kappa * p.dot(u)) + noise * std::complex<double>(n01(rng), n01(rng)));
   }
   return ch;
 }
@@ -286,7 +285,8 @@ TEST_CASE("incremental: equals the direct sum on the packets so far, for any blo
         for (const SubcarrierChannel& c : channels) kappas.push_back(c.wavenumber_rad_per_m);
         IncrementalBartlett inc(grid, options, kappas, block, isa);
         ApertureData data;
-        for (const SubcarrierChannel& c : channels) data.channels.push_back(SubcarrierChannel{c.wavenumber_rad_per_m, {}});
+        for (const SubcarrierChannel& c : channels)
+          data.channels.push_back(SubcarrierChannel{c.wavenumber_rad_per_m, {}});
         for (int t = 0; t < 300; ++t) {
           std::vector<std::complex<double>> values;
           for (std::size_t c = 0; c < channels.size(); ++c) {

@@ -61,7 +61,8 @@ TEST_CASE("Noisy bearings: error scales with range times angle error and the cov
   // covariance (normal equations scaled by the residual variance) must match the empirical scatter
   // of the estimates to within a factor of two.
   const Eigen::Vector2d robot(0.2, 0.1);
-  const std::vector<Eigen::Vector2d> neighbours = {{-2.42, 2.65}, {2.53, -2.65}, {-3.73, -1.49}, {3.0, 2.0}, {0.5, 4.0}};
+  const std::vector<Eigen::Vector2d> neighbours = {
+      {-2.42, 2.65}, {2.53, -2.65}, {-3.73, -1.49}, {3.0, 2.0}, {0.5, 4.0}};
   std::mt19937 rng(11);
   std::normal_distribution<double> noise_deg(0.0, 2.0);
   Eigen::Matrix2d empirical = Eigen::Matrix2d::Zero();

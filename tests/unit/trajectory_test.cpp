@@ -11,9 +11,10 @@
 using wsr::TrajectoryFormat;
 
 TEST_CASE("The dataset's three CSV layouts parse, trailing commas included") {
-  const auto mocap = wsr::ParseTrajectoryCsv("1624839912.660650,0.000000,0.044950,-0.479776,0.197820,\n"
-                                             "1624839912.665066,0.000000,0.044944,-0.479783,0.197828,\n",
-                                             TrajectoryFormat::kMocap, "m.csv");
+  const auto mocap = wsr::ParseTrajectoryCsv(
+      "1624839912.660650,0.000000,0.044950,-0.479776,0.197820,\n"
+      "1624839912.665066,0.000000,0.044944,-0.479783,0.197828,\n",
+      TrajectoryFormat::kMocap, "m.csv");
   REQUIRE(mocap.size() == 2);
   CHECK(mocap[0].t_s == Approx(1624839912.660650).epsilon(1e-15));
   CHECK(mocap[1].position_m.z() == Approx(0.197828));
@@ -26,8 +27,8 @@ TEST_CASE("The dataset's three CSV layouts parse, trailing commas included") {
   CHECK(t265[0].t_s == Approx(1624839923.403224945).epsilon(1e-15));
   REQUIRE(t265[0].orientation.has_value());
   CHECK(t265[0].orientation->w() == Approx(0.999582).epsilon(1e-3));
-  const auto generic = wsr::ParseTrajectoryCsv("10,500000000,1,2,3,0,0,0.7071068,0.7071068\n",
-                                               TrajectoryFormat::kGeneric, "g.csv");
+  const auto generic =
+      wsr::ParseTrajectoryCsv("10,500000000,1,2,3,0,0,0.7071068,0.7071068\n", TrajectoryFormat::kGeneric, "g.csv");
   CHECK(generic[0].t_s == Approx(10.5));
   CHECK(wsr::HeadingRad(*generic[0].orientation) == Approx(wsr::kPi / 2).margin(1e-6));
 }
@@ -41,14 +42,15 @@ TEST_CASE("Malformed rows, NaN and zero quaternions are errors naming file, line
                     Catch::Contains("4 values, the mocap layout has 5"));
   CHECK_THROWS_WITH(wsr::ParseTrajectoryCsv("1,0,1,2,3,0,0,0,0\n", TrajectoryFormat::kGeneric, "g.csv"),
                     Catch::Contains("zero norm"));
-  CHECK_THROWS_WITH(wsr::ParseTrajectoryCsv("\n\n", TrajectoryFormat::kMocap, "e.csv"), Catch::Contains("no trajectory rows"));
+  CHECK_THROWS_WITH(wsr::ParseTrajectoryCsv("\n\n", TrajectoryFormat::kMocap, "e.csv"),
+                    Catch::Contains("no trajectory rows"));
   CHECK_THROWS_AS(wsr::ReadTrajectoryFile("/nonexistent/t.csv", TrajectoryFormat::kMocap), wsr::InputError);
 }
 
 TEST_CASE("Rows out of time order are counted and sorted, as real mocap logs need") {
   wsr::TrajectoryReport report;
-  const auto poses = wsr::ParseTrajectoryCsv("1,0,0,0,0,\n3,0,3,0,0,\n2,0,2,0,0,\n4,0,4,0,0,\n", TrajectoryFormat::kMocap,
-                                             "m.csv", &report);
+  const auto poses = wsr::ParseTrajectoryCsv("1,0,0,0,0,\n3,0,3,0,0,\n2,0,2,0,0,\n4,0,4,0,0,\n",
+                                             TrajectoryFormat::kMocap, "m.csv", &report);
   CHECK(report.rows_out_of_order == 1);
   CHECK(report.first_out_of_order_line == 3);
   REQUIRE(poses.size() == 4);
@@ -63,7 +65,8 @@ TEST_CASE("Format and parse round trip for every layout") {
     poses[i].position_m = Eigen::Vector3d(0.1 * i, -0.2 * i, 0.05);
     poses[i].orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.1 * i, Eigen::Vector3d::UnitZ()));
   }
-  for (auto f : {TrajectoryFormat::kMocap, TrajectoryFormat::kT265, TrajectoryFormat::kOdom, TrajectoryFormat::kGeneric}) {
+  for (auto f :
+       {TrajectoryFormat::kMocap, TrajectoryFormat::kT265, TrajectoryFormat::kOdom, TrajectoryFormat::kGeneric}) {
     const auto back = wsr::ParseTrajectoryCsv(wsr::FormatTrajectoryCsv(poses, f), f, "rt");
     REQUIRE(back.size() == 3);
     for (int i = 0; i < 3; ++i) {

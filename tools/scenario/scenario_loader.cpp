@@ -50,7 +50,8 @@ class Loader {
   template <typename T>
   void Require(const YAML::Node& map, const std::string& path, const char* key, T* out) const {
     const YAML::Node n = map[key];
-    if (!n.IsDefined() || n.IsNull()) Fail(ScenarioErrorCode::kMissingKey, map, Join(path, key), "required key is missing");
+    if (!n.IsDefined() || n.IsNull())
+      Fail(ScenarioErrorCode::kMissingKey, map, Join(path, key), "required key is missing");
     *out = As<T>(n, Join(path, key));
   }
 
@@ -60,22 +61,25 @@ class Loader {
     try {
       return n.as<T>();
     } catch (const YAML::Exception&) {
-      Fail(ScenarioErrorCode::kWrongType, n, path,
-           "'" + n.Scalar() + "' is not a " + TypeName<T>());
+      Fail(ScenarioErrorCode::kWrongType, n, path, "'" + n.Scalar() + "' is not a " + TypeName<T>());
     }
   }
 
   template <typename T>
   static const char* TypeName() {
-    if constexpr (std::is_same_v<T, bool>) return "boolean (true/false)";
-    else if constexpr (std::is_integral_v<T>) return "whole number";
-    else if constexpr (std::is_floating_point_v<T>) return "number";
-    else return "string";
+    if constexpr (std::is_same_v<T, bool>)
+      return "boolean (true/false)";
+    else if constexpr (std::is_integral_v<T>)
+      return "whole number";
+    else if constexpr (std::is_floating_point_v<T>)
+      return "number";
+    else
+      return "string";
   }
 
   template <int N>
-  void GetVector(const YAML::Node& map, const std::string& path, const char* key,
-                 Eigen::Matrix<double, N, 1>* out, bool required = false) const {
+  void GetVector(const YAML::Node& map, const std::string& path, const char* key, Eigen::Matrix<double, N, 1>* out,
+                 bool required = false) const {
     const YAML::Node n = map[key];
     if (!n.IsDefined() || n.IsNull()) {
       if (required) Fail(ScenarioErrorCode::kMissingKey, map, Join(path, key), "required key is missing");
@@ -89,10 +93,11 @@ class Loader {
 
   void LoadRadio(const YAML::Node& n, RadioSpec* r) const {
     const std::string p = "radio";
-    CheckKeys(n, p, {"channel", "tx_power_dbm", "snr_db", "request_period_ms", "request_jitter_ms", "airtime_us",
-                     "turnaround_us", "turnaround_jitter_us", "loss_probability", "phase_slope_std_ns",
-                     "receive_chains", "signal_chains", "iq_rms_target", "rssi_target_db", "noise_chain_rssi_db",
-                     "log_overheard", "torn_tail", "first_packet_id"});
+    CheckKeys(
+        n, p,
+        {"channel", "tx_power_dbm", "snr_db", "request_period_ms", "request_jitter_ms", "airtime_us", "turnaround_us",
+         "turnaround_jitter_us", "loss_probability", "phase_slope_std_ns", "receive_chains", "signal_chains",
+         "iq_rms_target", "rssi_target_db", "noise_chain_rssi_db", "log_overheard", "torn_tail", "first_packet_id"});
     Get(n, p, "channel", &r->channel);
     Get(n, p, "tx_power_dbm", &r->tx_power_dbm);
     Get(n, p, "snr_db", &r->snr_db);
@@ -115,9 +120,10 @@ class Loader {
 
   void LoadRoom(const YAML::Node& n, RoomSpec* r) const {
     const std::string p = "room";
-    CheckKeys(n, p, {"enabled", "x_min_m", "x_max_m", "y_min_m", "y_max_m", "floor_z_m", "ceiling_z_m",
-                     "floor_and_ceiling_reflect", "wall_reflection_coefficient", "floor_reflection_coefficient",
-                     "reflection_order"});
+    CheckKeys(
+        n, p,
+        {"enabled", "x_min_m", "x_max_m", "y_min_m", "y_max_m", "floor_z_m", "ceiling_z_m", "floor_and_ceiling_reflect",
+         "wall_reflection_coefficient", "floor_reflection_coefficient", "reflection_order"});
     Get(n, p, "enabled", &r->enabled);
     Get(n, p, "x_min_m", &r->x_min_m);
     Get(n, p, "x_max_m", &r->x_max_m);
@@ -182,13 +188,17 @@ class Loader {
     Require(n, p, "name", &r->name);
     std::string role;
     Require(n, p, "role", &role);
-    if (role == "requester") r->role = Role::kRequester;
-    else if (role == "neighbour" || role == "neighbor") r->role = Role::kNeighbour;
-    else Fail(ScenarioErrorCode::kUnknownRole, n["role"], p + ".role", "'" + role + "' is not 'requester' or 'neighbour'");
+    if (role == "requester")
+      r->role = Role::kRequester;
+    else if (role == "neighbour" || role == "neighbor")
+      r->role = Role::kNeighbour;
+    else
+      Fail(ScenarioErrorCode::kUnknownRole, n["role"], p + ".role", "'" + role + "' is not 'requester' or 'neighbour'");
     std::string mac;
     Require(n, p, "mac", &mac);
     const auto parsed = ParseMac(mac);
-    if (!parsed) Fail(ScenarioErrorCode::kBadMac, n["mac"], p + ".mac", "'" + mac + "' is not six hex bytes (00:21:6A:53:89:D2)");
+    if (!parsed)
+      Fail(ScenarioErrorCode::kBadMac, n["mac"], p + ".mac", "'" + mac + "' is not six hex bytes (00:21:6A:53:89:D2)");
     r->mac = *parsed;
     Get(n, p, "clock_offset_s", &r->clock_offset_s);
     Get(n, p, "clock_drift_ppm", &r->clock_drift_ppm);
@@ -211,9 +221,10 @@ class Loader {
   }
 
   void LoadSensor(const YAML::Node& n, const std::string& p, PoseSensorSpec* s) const {
-    CheckKeys(n, p, {"enabled", "rate_hz", "period_jitter_ratio", "noise_std_m", "drift_std_m_per_sqrt_m",
-                     "yaw_drift_std_deg_per_sqrt_m", "scale_error_ratio", "antenna_offset_m", "frame_origin_m",
-                     "start_delay_s"});
+    CheckKeys(
+        n, p,
+        {"enabled", "rate_hz", "period_jitter_ratio", "noise_std_m", "drift_std_m_per_sqrt_m",
+         "yaw_drift_std_deg_per_sqrt_m", "scale_error_ratio", "antenna_offset_m", "frame_origin_m", "start_delay_s"});
     Get(n, p, "enabled", &s->enabled);
     Get(n, p, "rate_hz", &s->rate_hz);
     Get(n, p, "period_jitter_ratio", &s->period_jitter_ratio);
@@ -232,8 +243,9 @@ class Loader {
     s.robots.clear();
     s.walls.clear();
     if (!root.IsMap()) Fail(ScenarioErrorCode::kWrongType, root, "(top level)", "expected a mapping");
-    CheckKeys(root, "", {"name", "seed", "start_epoch_s", "duration_s", "tail_s", "radio", "room", "walls",
-                         "robots", "sensors", "output"});
+    CheckKeys(root, "",
+              {"name", "seed", "start_epoch_s", "duration_s", "tail_s", "radio", "room", "walls", "robots", "sensors",
+               "output"});
     Get(root, "", "name", &s.name);
     Get(root, "", "seed", &s.seed);
     Get(root, "", "start_epoch_s", &s.start_epoch_s);

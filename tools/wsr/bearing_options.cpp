@@ -68,10 +68,21 @@ void ApplyYaml(const std::string& path, OfflineConfig& cfg) {
   }
   const YAML::Node node = root["bearing"];
   if (!node || !node.IsMap()) throw InputError(path + ": missing top-level section 'bearing'");
-  static const char* kKnown[] = {"channel", "method", "subcarriers", "azimuth_bins", "polar_bins",
-                                 "planar_polar_min_deg", "planar_polar_max_deg", "variance_threshold",
-                                 "min_packets", "max_packets", "motion_threshold_m", "peaks",
-                                 "antenna_offset_m", "threads", "variance_domain"};
+  static const char* kKnown[] = {"channel",
+                                 "method",
+                                 "subcarriers",
+                                 "azimuth_bins",
+                                 "polar_bins",
+                                 "planar_polar_min_deg",
+                                 "planar_polar_max_deg",
+                                 "variance_threshold",
+                                 "min_packets",
+                                 "max_packets",
+                                 "motion_threshold_m",
+                                 "peaks",
+                                 "antenna_offset_m",
+                                 "threads",
+                                 "variance_domain"};
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     if (std::find(std::begin(kKnown), std::end(kKnown), key) == std::end(kKnown)) {
@@ -80,9 +91,11 @@ void ApplyYaml(const std::string& path, OfflineConfig& cfg) {
   }
   BearingConfig& b = cfg.bearing;
   if (node["channel"]) b.channel = GetInt(node["channel"], path, "bearing.channel", 1, 196);
-  if (node["method"]) b.method = ParseMethod(GetString(node["method"], path, "bearing.method"), path + ": bearing.method");
+  if (node["method"])
+    b.method = ParseMethod(GetString(node["method"], path, "bearing.method"), path + ": bearing.method");
   if (node["subcarriers"]) {
-    b.subcarriers = ParseSubcarriers(GetString(node["subcarriers"], path, "bearing.subcarriers"), path + ": bearing.subcarriers");
+    b.subcarriers =
+        ParseSubcarriers(GetString(node["subcarriers"], path, "bearing.subcarriers"), path + ": bearing.subcarriers");
   }
   if (node["azimuth_bins"]) b.grid.n_azimuth = GetInt(node["azimuth_bins"], path, "bearing.azimuth_bins", 8, 7200);
   if (node["polar_bins"]) b.grid.n_polar = GetInt(node["polar_bins"], path, "bearing.polar_bins", 1, 3600);
@@ -102,10 +115,14 @@ void ApplyYaml(const std::string& path, OfflineConfig& cfg) {
   }
   if (node["variance_domain"]) {
     const std::string d = GetString(node["variance_domain"], path, "bearing.variance_domain");
-    if (d == "azimuth") b.variance_domain = VarianceDomain::kAzimuth;
-    else if (d == "full") b.variance_domain = VarianceDomain::kFull;
-    else if (d == "sphere") b.variance_domain = VarianceDomain::kSphere;
-    else Fail(path, "bearing.variance_domain", "must be azimuth, full or sphere, got '" + d + "'");
+    if (d == "azimuth")
+      b.variance_domain = VarianceDomain::kAzimuth;
+    else if (d == "full")
+      b.variance_domain = VarianceDomain::kFull;
+    else if (d == "sphere")
+      b.variance_domain = VarianceDomain::kSphere;
+    else
+      Fail(path, "bearing.variance_domain", "must be azimuth, full or sphere, got '" + d + "'");
   }
   if (node["threads"]) b.threads = GetInt(node["threads"], path, "bearing.threads", 1, 256);
   if (const YAML::Node p = node["peaks"]) {
@@ -149,7 +166,8 @@ void AddBearingFlags(CLI::App* cmd, BearingFlags& f) {
   cmd->add_option("--method", f.method, "steering for 2d: planar-free-scale (default) or planar")
       ->check(CLI::IsMember({"planar-free-scale", "planar", "spatial"}));
   cmd->add_option("--subcarriers", f.subcarriers,
-                  "all (30, delay slope removed; default), centre (one value per packet), all-raw (30 at their true frequencies)")
+                  "all (30, delay slope removed; default), centre (one value per packet), all-raw (30 at their true "
+                  "frequencies)")
       ->check(CLI::IsMember({"centre", "center", "all", "all-raw"}));
   cmd->add_option("--config", f.config_path, "YAML with a 'bearing' section (see config/offline.yaml)");
   cmd->add_option("--threshold", f.threshold, "profile-variance rejection threshold τ (default 0.9)");

@@ -13,13 +13,13 @@ namespace wsr::cli {
 
 struct BearingFlags {
   bool compat = false;
-  std::string mode;          // "", "2d", "3d"
-  std::string method;        // "", "planar-free-scale", "planar", "spatial"
-  std::string subcarriers;   // "", "centre", "all"
-  std::string config_path;   // YAML (config/offline.yaml layout)
+  std::string mode;         // "", "2d", "3d"
+  std::string method;       // "", "planar-free-scale", "planar", "spatial"
+  std::string subcarriers;  // "", "centre", "all"
+  std::string config_path;  // YAML (config/offline.yaml layout)
   std::optional<double> threshold;
   std::optional<int> channel;
-  std::string grid;          // "360x180"
+  std::string grid;  // "360x180"
   int threads = 1;
 };
 

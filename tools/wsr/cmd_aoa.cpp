@@ -8,9 +8,9 @@
 #include "commands.hpp"
 #include "png_writer.hpp"
 #include "results_json.hpp"
+#include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"
-#include "wsr/core/angles.hpp"
 
 namespace wsr::cli {
 namespace {
@@ -19,12 +19,12 @@ namespace fs = std::filesystem;
 
 struct AoaArgs {
   std::string rx_csi;
-  std::vector<std::string> tx_csi;      // NAME=FILE
-  std::string trajectory;               // FORMAT:FILE
+  std::vector<std::string> tx_csi;  // NAME=FILE
+  std::string trajectory;           // FORMAT:FILE
   std::string rx_mac;
-  std::vector<std::string> tx_mac;      // NAME=MAC
-  std::vector<std::string> positions;   // NAME=x,y,z
-  std::string groundtruth;              // groundtruth_positions.json
+  std::vector<std::string> tx_mac;     // NAME=MAC
+  std::vector<std::string> positions;  // NAME=x,y,z
+  std::string groundtruth;             // groundtruth_positions.json
   std::string profile_out;
   std::string png_dir;
   std::string json_out;
@@ -64,7 +64,8 @@ int RunAoa(const AoaArgs& a) {
 
   const DatReadResult rx = ReadDatFile(a.rx_csi);
   for (const DatIssue& issue : rx.issues) {
-    if (issue.kind != DatIssueKind::kTornTail) std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), issue.message.c_str());
+    if (issue.kind != DatIssueKind::kTornTail)
+      std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), issue.message.c_str());
   }
   const Eigen::Vector3d offset = offline.antenna_offset_m.value_or(dataset::DefaultAntennaOffset(*format));
   TrajectoryReport report;
@@ -120,7 +121,8 @@ int RunAoa(const AoaArgs& a) {
     }
     s.mac = FormatMac(*mac);
     const auto t0 = std::chrono::steady_clock::now();
-    const LinkAperture ap = BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, rx_mac), poses, config);
+    const LinkAperture ap =
+        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, rx_mac), poses, config);
     const BearingEstimate est = EstimateBearing(ap, config);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const auto pos = positions.find(name);
@@ -158,7 +160,8 @@ int RunAoa(const AoaArgs& a) {
   if (kept.size() >= 2) {
     std::vector<const dataset::Sample*> ptrs;
     for (const auto& s : kept) ptrs.push_back(&s);
-    const dataset::RunLocalization loc = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOriginFor(config));
+    const dataset::RunLocalization loc =
+        dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOriginFor(config));
     nlohmann::json l = LocalizationToJson(loc);
     // Without an independent ground truth of the robot, rx_true is the trajectory's start pose.
     out["localizations"] = nlohmann::json::array({l});
@@ -190,14 +193,16 @@ AoaProfile ProfileFromJson(const std::string& path) {
   AoaProfile p;
   const auto& az = j["azimuth_deg"];
   const auto& pol = j["polar_deg"];
-  if (az.size() < 2 || pol.empty() || j["values"].size() != pol.size()) throw InputError(path + ": inconsistent profile sizes");
+  if (az.size() < 2 || pol.empty() || j["values"].size() != pol.size())
+    throw InputError(path + ": inconsistent profile sizes");
   p.grid.n_azimuth = static_cast<int>(az.size());
   p.grid.n_polar = static_cast<int>(pol.size());
   p.grid.azimuth_min_deg = az[0].get<double>();
   p.grid.azimuth_max_deg = p.grid.azimuth_min_deg + (az[1].get<double>() - az[0].get<double>()) * az.size();
   p.grid.polar_min_deg = pol[0].get<double>();
-  p.grid.polar_max_deg = pol.size() > 1 ? p.grid.polar_min_deg + (pol[1].get<double>() - pol[0].get<double>()) * pol.size()
-                                        : p.grid.polar_min_deg;
+  p.grid.polar_max_deg = pol.size() > 1
+                             ? p.grid.polar_min_deg + (pol[1].get<double>() - pol[0].get<double>()) * pol.size()
+                             : p.grid.polar_min_deg;
   for (const auto& row : j["values"]) {
     if (row.size() != az.size()) throw InputError(path + ": a profile row has the wrong length");
     for (const auto& v : row) p.values.push_back(v.get<double>());
@@ -243,7 +248,8 @@ void RegisterProfilePngCommand(CLI::App& app) {
       const AoaProfile p = ProfileFromJson(a->profile);
       PeakOptions options;
       const auto peaks = FindTopPeaks(p, options);
-      DrawProfilePng(p, peaks, a->truth_deg ? &*a->truth_deg : nullptr, a->title.empty() ? "AOA PROFILE" : a->title, a->out);
+      DrawProfilePng(p, peaks, a->truth_deg ? &*a->truth_deg : nullptr, a->title.empty() ? "AOA PROFILE" : a->title,
+                     a->out);
     } catch (const InputError& e) {
       std::fprintf(stderr, "wsr profile-png: error: %s\n", e.what());
       throw CLI::RuntimeError(2);

@@ -108,12 +108,13 @@ ApertureData SyntheticAperture(int n, int subcarriers) {
   const double az = DegToRad(40.0), pol = DegToRad(70.0);
   const Eigen::Vector3d u(std::sin(pol) * std::cos(az), std::sin(pol) * std::sin(az), std::cos(pol));
   for (int c = 0; c < subcarriers; ++c) {
-    const int index = subcarriers > 1 ? static_cast<int>(std::lround(c * (kNumSubcarriers - 1.0) / (subcarriers - 1)))
-                                      : -1;
+    const int index =
+        subcarriers > 1 ? static_cast<int>(std::lround(c * (kNumSubcarriers - 1.0) / (subcarriers - 1))) : -1;
     const double f = ChannelCentreHz(108) + (index >= 0 ? SubcarrierOffsetHz(index) : 0.0);
     SubcarrierChannel ch;
     ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(f);
-    for (const Eigen::Vector3d& p : data.displacement_m) ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u)));
+    for (const Eigen::Vector3d& p : data.displacement_m)
+      ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u)));
     data.channels.push_back(std::move(ch));
   }
   return data;
@@ -154,8 +155,9 @@ ApertureData ReadInput(const std::string& path) {
       field = field < 6 ? field : 6;
     }
     if (!ok) {
-      const bool header = line_no == 1 && data.displacement_m.empty() &&
-                          std::any_of(line.begin(), line.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)); });
+      const bool header =
+          line_no == 1 && data.displacement_m.empty() &&
+          std::any_of(line.begin(), line.end(), [](char c) { return std::isalpha(static_cast<unsigned char>(c)); });
       if (header) continue;
       ++bad;
       std::fprintf(stderr, "wsr bench: %s:%d: %s; record skipped\n", path.c_str(), line_no,
@@ -221,7 +223,8 @@ void RunBench(const BenchArgs& args) {
   if (args.combine != "sum" && args.combine != "product") Fail("--combine must be sum or product");
   if (args.reps < 1 || args.baseline_reps < 1) Fail("--reps and --baseline-reps must be ≥ 1");
   if (args.subcarriers < 1 || args.subcarriers > kNumSubcarriers) Fail("--subcarriers must be in 1..30");
-  if (!args.input.empty() && args.subcarriers != 1) Fail("--input carries one channel value per packet: --subcarriers 1");
+  if (!args.input.empty() && args.subcarriers != 1)
+    Fail("--input carries one channel value per packet: --subcarriers 1");
   const std::vector<std::string> isas = AvailableFastIsas();
   if (args.isa != "auto" && std::find(isas.begin(), isas.end(), args.isa) == isas.end()) {
     Fail("--isa " + args.isa + " is not available on this CPU/build");
@@ -250,7 +253,8 @@ void RunBench(const BenchArgs& args) {
     const AngleGrid grid = ParseGrid(grid_text);
     for (const auto& [n_packets, data] : apertures) {
       if (!FastEngineSupports(data, grid, options)) {
-        std::fprintf(stderr, "wsr bench: note: this aperture is outside the fast engine's range; timing the direct sum\n");
+        std::fprintf(stderr,
+                     "wsr bench: note: this aperture is outside the fast engine's range; timing the direct sum\n");
       }
       // The baseline does not depend on the thread count: once per grid × aperture.
       AoaProfile baseline;
@@ -338,10 +342,10 @@ void RegisterBenchCommand(CLI::App& app) {
   cmd->add_option("--grid", args->grids, "azimuth x polar cells, e.g. 360x180 (comma-separated list allowed)")
       ->delimiter(',')
       ->capture_default_str();
-  CLI::Option* packets = cmd->add_option("--packets", args->packets,
-                                         "synthetic helix packets (comma-separated list allowed)")
-                             ->delimiter(',')
-                             ->capture_default_str();
+  CLI::Option* packets =
+      cmd->add_option("--packets", args->packets, "synthetic helix packets (comma-separated list allowed)")
+          ->delimiter(',')
+          ->capture_default_str();
   cmd->add_option("--input", args->input, "aperture file: lines t,x,y,z,re,im (displacement m, channel value)")
       ->excludes(packets);
   cmd->add_option("--threads", args->threads, "worker threads (comma-separated list allowed)")

@@ -99,7 +99,8 @@ int Run(const EvalArgs& args) {
     } else {
       std::fprintf(stderr, "wsr eval: run %s/%s skipped: %s\n", runs[i].location.c_str(), runs[i].run.c_str(),
                    errors[i].c_str());
-      skipped.push_back({{"set", runs[i].set}, {"location", runs[i].location}, {"run", runs[i].run}, {"error", errors[i]}});
+      skipped.push_back(
+          {{"set", runs[i].set}, {"location", runs[i].location}, {"run", runs[i].run}, {"error", errors[i]}});
     }
   }
   if (done.empty()) throw InputError(args.dataset + ": no run could be evaluated");
@@ -186,8 +187,9 @@ int Run(const EvalArgs& args) {
                 nlos ? "NLOS" : "LOS", le.size(), trials, ls.median, ls.mean);
   }
   if (proto_ok == 0) {
-    std::printf("  (the published protocol combines the i-th run of each location across sets A+B(+C) and needs more\n"
-                "   than 5 kept rays; a subset with one set per class has no such trials)\n");
+    std::printf(
+        "  (the published protocol combines the i-th run of each location across sets A+B(+C) and needs more\n"
+        "   than 5 kept rays; a subset with one set per class has no such trials)\n");
   }
 
   // The published toolbox's results for the same samples, when available.
@@ -237,8 +239,9 @@ int Run(const EvalArgs& args) {
     max_err = std::max(max_err, std::min(90.0, std::abs(s->azimuth_error_deg)));
   }
   max_err = std::ceil(max_err / 10) * 10;
-  series.erase(std::remove_if(series.begin(), series.end(), [](const CdfSeries& c) { return c.abs_errors_deg.empty(); }),
-               series.end());
+  series.erase(
+      std::remove_if(series.begin(), series.end(), [](const CdfSeries& c) { return c.abs_errors_deg.empty(); }),
+      series.end());
   DrawErrorCdfPng(series, max_err, args.out + "/error_cdf.png");
   std::printf("\nwrote %s/results.json and %s/error_cdf.png\n", args.out.c_str(), args.out.c_str());
   return 0;
@@ -255,7 +258,8 @@ void RegisterEvalCommand(CLI::App& app) {
   cmd->add_option("--out", args->out, "output directory (results.json, error_cdf.png)")->required();
   cmd->add_option("--format", args->format, "wsr (default) or wsr-json (also the published toolbox's schema)")
       ->check(CLI::IsMember({"wsr", "wsr-json"}));
-  cmd->add_option("--reference", args->reference, "published results to compare with (default: ROOT/reference_results_dev.json)");
+  cmd->add_option("--reference", args->reference,
+                  "published results to compare with (default: ROOT/reference_results_dev.json)");
   cmd->add_option("--jobs", args->jobs, "runs evaluated in parallel (default: all cores)")->check(CLI::Range(1, 256));
   AddBearingFlags(cmd, args->bearing);
   cmd->callback([args] {

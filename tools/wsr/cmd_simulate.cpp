@@ -51,9 +51,10 @@ void RunSimulate(const SimulateArgs& a) {
               static_cast<unsigned long long>(truth.stats.requests_lost),
               static_cast<unsigned long long>(truth.stats.replies_lost));
   for (const sim::LinkTruth& l : truth.links) {
-    std::printf("  %s %s: forward %zu, reverse %zu records; true azimuth %.2f deg, polar %.2f deg (from motion start)\n",
-                l.name.c_str(), FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records,
-                l.azimuth_from_start_deg, l.polar_from_start_deg);
+    std::printf(
+        "  %s %s: forward %zu, reverse %zu records; true azimuth %.2f deg, polar %.2f deg (from motion start)\n",
+        l.name.c_str(), FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records, l.azimuth_from_start_deg,
+        l.polar_from_start_deg);
   }
 }
 

@@ -12,7 +12,7 @@ void RegisterProfilePngCommand(CLI::App& app);  // wsr profile-png
 void RegisterBenchCommand(CLI::App& app);       // wsr bench
 void RegisterSimulateCommand(CLI::App& app);    // wsr simulate
 #ifdef WSR_WITH_DDS
-void RegisterDdsCommands(CLI::App& app);        // wsr request | echo | status | demo
+void RegisterDdsCommands(CLI::App& app);  // wsr request | echo | status | demo
 #endif
 
 }  // namespace wsr::cli

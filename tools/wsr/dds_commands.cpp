@@ -81,7 +81,8 @@ std::string Requester() { return "wsr-cli-" + std::to_string(::getpid()); }
 json BearingJson(const wsr::msg::Bearing& b) {
   json peaks = json::array();
   for (const auto& p : b.top_peaks()) {
-    peaks.push_back({{"azimuth_deg", p.azimuth_deg()}, {"elevation_deg", p.elevation_deg()}, {"magnitude", p.magnitude()}});
+    peaks.push_back(
+        {{"azimuth_deg", p.azimuth_deg()}, {"elevation_deg", p.elevation_deg()}, {"magnitude", p.magnitude()}});
   }
   return {{"request_id", b.request_id()},
           {"requester", b.requester()},
@@ -195,62 +196,93 @@ json TimeJson(const builtin_interfaces::msg::Time& t) { return dds::FromTimeMsg(
 
 void RunEcho(const EchoArgs& a) {
   const std::string& t = a.topic;
-  auto ends = [&](const std::string& s) { return t.size() >= s.size() && t.compare(t.size() - s.size(), s.size(), s) == 0; };
+  auto ends = [&](const std::string& s) {
+    return t.size() >= s.size() && t.compare(t.size() - s.size(), s.size(), s) == 0;
+  };
   if (t == dds::kBearingTopic) {
     Echo<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(a, dds::TopicKind::kBearing, BearingJson);
   } else if (t == dds::kBearingRequestTopic) {
-    Echo<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(a, dds::TopicKind::kBearingRequest, [](const auto& r) {
-      return json{{"request_id", r.request_id()}, {"requester", r.requester()}, {"robot", r.robot()},
-                  {"neighbour", r.neighbour()}, {"mode", r.mode()}, {"timeout_s", r.timeout_s()}};
-    });
+    Echo<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+        a, dds::TopicKind::kBearingRequest, [](const auto& r) {
+          return json{{"request_id", r.request_id()}, {"requester", r.requester()}, {"robot", r.robot()},
+                      {"neighbour", r.neighbour()},   {"mode", r.mode()},           {"timeout_s", r.timeout_s()}};
+        });
   } else if (t == dds::kStatusTopic) {
     Echo<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(a, dds::TopicKind::kStatus, [](const auto& s) {
       json c = json::object();
       for (const auto& k : s.counters()) c[k.name()] = k.value();
-      return json{{"robot", s.robot()}, {"service", s.service()}, {"pid", s.pid()},
-                  {"state", dds::ToString(static_cast<dds::ServiceState>(s.state()))}, {"detail", s.detail()},
-                  {"received", s.received()}, {"published", s.published()}, {"dropped", s.dropped()},
-                  {"rejected", s.rejected()}, {"errors", s.errors()}, {"counters", c}};
+      return json{{"robot", s.robot()},
+                  {"service", s.service()},
+                  {"pid", s.pid()},
+                  {"state", dds::ToString(static_cast<dds::ServiceState>(s.state()))},
+                  {"detail", s.detail()},
+                  {"received", s.received()},
+                  {"published", s.published()},
+                  {"dropped", s.dropped()},
+                  {"rejected", s.rejected()},
+                  {"errors", s.errors()},
+                  {"counters", c}};
     });
   } else if (t == dds::kLocalizationTopic) {
     Echo<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(a, dds::TopicKind::kLocalization, [](const auto& l) {
-      return json{{"robot", l.robot()}, {"window_id", l.window_id()}, {"ok", l.ok()}, {"status", l.status_message()},
-                  {"position_m", {l.x_m(), l.y_m()}}, {"rays_used", l.rays_used()}, {"neighbours", l.neighbours_used()}};
+      return json{{"robot", l.robot()},
+                  {"window_id", l.window_id()},
+                  {"ok", l.ok()},
+                  {"status", l.status_message()},
+                  {"position_m", {l.x_m(), l.y_m()}},
+                  {"rays_used", l.rays_used()},
+                  {"neighbours", l.neighbours_used()}};
     });
   } else if (t == dds::kAoaProfileTopic) {
     Echo<wsr::msg::AoaProfile, wsr::msg::AoaProfilePubSubType>(a, dds::TopicKind::kAoaProfile, [](const auto& p) {
-      return json{{"robot", p.robot()}, {"neighbour", p.neighbour()}, {"request_id", p.request_id()},
-                  {"n_azimuth", p.n_azimuth()}, {"n_polar", p.n_polar()}, {"values", p.values().size()}};
+      return json{{"robot", p.robot()},         {"neighbour", p.neighbour()}, {"request_id", p.request_id()},
+                  {"n_azimuth", p.n_azimuth()}, {"n_polar", p.n_polar()},     {"values", p.values().size()}};
     });
   } else if (ends("/csi")) {
     Echo<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(a, dds::TopicKind::kCsi, [](const auto& f) {
-      return json{{"robot", f.robot()}, {"frame_seq", f.frame_seq()}, {"peer_mac", f.peer_mac()},
-                  {"packet_id", f.packet_id()}, {"host_time", TimeJson(f.host_time())}, {"nrx", f.nrx()},
-                  {"ntx", f.ntx()}, {"rssi_db", {f.rssi_a_db(), f.rssi_b_db(), f.rssi_c_db()}},
+      return json{{"robot", f.robot()},
+                  {"frame_seq", f.frame_seq()},
+                  {"peer_mac", f.peer_mac()},
+                  {"packet_id", f.packet_id()},
+                  {"host_time", TimeJson(f.host_time())},
+                  {"nrx", f.nrx()},
+                  {"ntx", f.ntx()},
+                  {"rssi_db", {f.rssi_a_db(), f.rssi_b_db(), f.rssi_c_db()}},
                   {"payload_bytes", f.payload().size()}};
     });
   } else if (ends("/pose")) {
-    Echo<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(a, dds::TopicKind::kPose, [](const auto& p) {
-      const auto& q = p.pose().position();
-      return json{{"stamp", TimeJson(p.header().stamp())}, {"frame_id", p.header().frame_id()},
-                  {"position_m", {q.x(), q.y(), q.z()}}};
-    });
+    Echo<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+        a, dds::TopicKind::kPose, [](const auto& p) {
+          const auto& q = p.pose().position();
+          return json{{"stamp", TimeJson(p.header().stamp())},
+                      {"frame_id", p.header().frame_id()},
+                      {"position_m", {q.x(), q.y(), q.z()}}};
+        });
   } else if (ends("/pose_estimate")) {
     Echo<geometry_msgs::msg::PoseWithCovarianceStamped, geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>(
         a, dds::TopicKind::kPoseEstimate, [](const auto& p) {
           const auto& q = p.pose().pose().position();
-          return json{{"frame_id", p.header().frame_id()}, {"position_m", {q.x(), q.y()}},
-                      {"covariance_xx_xy_yy", {p.pose().covariance()[0], p.pose().covariance()[1], p.pose().covariance()[7]}}};
+          return json{
+              {"frame_id", p.header().frame_id()},
+              {"position_m", {q.x(), q.y()}},
+              {"covariance_xx_xy_yy", {p.pose().covariance()[0], p.pose().covariance()[1], p.pose().covariance()[7]}}};
         });
   } else if (ends("/link_window")) {
     Echo<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(a, dds::TopicKind::kLinkWindow, [](const auto& w) {
-      return json{{"robot", w.robot()}, {"neighbour", w.neighbour()}, {"window_id", w.window_id()},
-                  {"status", w.status()}, {"pairs", w.packet_time_s().size()}, {"poses", w.pose_time_s().size()},
-                  {"packets_forward", w.packets_forward()}, {"packets_reverse", w.packets_reverse()}};
+      return json{{"robot", w.robot()},
+                  {"neighbour", w.neighbour()},
+                  {"window_id", w.window_id()},
+                  {"status", w.status()},
+                  {"pairs", w.packet_time_s().size()},
+                  {"poses", w.pose_time_s().size()},
+                  {"packets_forward", w.packets_forward()},
+                  {"packets_reverse", w.packets_reverse()}};
     });
   } else {
-    Die("unknown topic '" + t + "' (rt/wsr/bearing, rt/wsr/bearing_request, rt/wsr/status, rt/wsr/localization, "
-        "rt/wsr/aoa_profile, rt/wsr/<robot>/{csi,pose,pose_estimate,link_window})", 2);
+    Die("unknown topic '" + t +
+            "' (rt/wsr/bearing, rt/wsr/bearing_request, rt/wsr/status, rt/wsr/localization, "
+            "rt/wsr/aoa_profile, rt/wsr/<robot>/{csi,pose,pose_estimate,link_window})",
+        2);
   }
 }
 
@@ -285,10 +317,18 @@ void RunStatus(const StatusArgs& a) {
     if (a.json) {
       json c = json::object();
       for (const auto& k : s.counters()) c[k.name()] = k.value();
-      out.push_back({{"robot", s.robot()}, {"service", s.service()}, {"pid", s.pid()},
-                     {"state", dds::ToString(static_cast<dds::ServiceState>(s.state()))}, {"uptime_s", s.uptime_s()},
-                     {"received", s.received()}, {"published", s.published()}, {"dropped", s.dropped()},
-                     {"rejected", s.rejected()}, {"errors", s.errors()}, {"detail", s.detail()}, {"counters", c}});
+      out.push_back({{"robot", s.robot()},
+                     {"service", s.service()},
+                     {"pid", s.pid()},
+                     {"state", dds::ToString(static_cast<dds::ServiceState>(s.state()))},
+                     {"uptime_s", s.uptime_s()},
+                     {"received", s.received()},
+                     {"published", s.published()},
+                     {"dropped", s.dropped()},
+                     {"rejected", s.rejected()},
+                     {"errors", s.errors()},
+                     {"detail", s.detail()},
+                     {"counters", c}});
     } else {
       std::printf("%-8s %-16s %7u %-9s %9llu %9llu %7llu %8llu %6llu  %s\n", s.robot().c_str(), s.service().c_str(),
                   s.pid(), dds::ToString(static_cast<dds::ServiceState>(s.state())),
@@ -298,8 +338,8 @@ void RunStatus(const StatusArgs& a) {
     }
   }
   if (a.json) std::printf("%s\n", out.dump(2).c_str());
-  if (latest.empty() && !a.json) std::printf("(no service heard on domain %d within %.1f s)\n",
-                                             Options(a.dds, "").domain_id, a.listen_s);
+  if (latest.empty() && !a.json)
+    std::printf("(no service heard on domain %d within %.1f s)\n", Options(a.dds, "").domain_id, a.listen_s);
 }
 
 // ---- wsr demo -----------------------------------------------------------------------------------
@@ -445,8 +485,9 @@ double FirstHostTime(const std::string& dat) {
 
 std::string FindScenarioDefault() {
   const std::string self = SelfDir();
-  for (const std::string& c : {self + "/../../../config/scenarios/default.yaml", self + "/../etc/wsr/scenarios/default.yaml",
-                               std::string("/etc/wsr/scenarios/default.yaml")}) {
+  for (const std::string& c :
+       {self + "/../../../config/scenarios/default.yaml", self + "/../etc/wsr/scenarios/default.yaml",
+        std::string("/etc/wsr/scenarios/default.yaml")}) {
     if (::access(c.c_str(), R_OK) == 0) return c;
   }
   return "";
@@ -480,16 +521,19 @@ void RunDemo(DemoArgs a) {
   std::string sim_requester;
   if (a.dataset.empty()) {
     if (a.scenario.empty()) a.scenario = FindScenarioDefault();
-    if (a.scenario.empty()) Die("no --dataset given and config/scenarios/default.yaml not found (use --scenario FILE)", 2);
+    if (a.scenario.empty())
+      Die("no --dataset given and config/scenarios/default.yaml not found (use --scenario FILE)", 2);
     a.dataset = a.work_dir + "/sim";
     say("simulating " + a.scenario + " into " + a.dataset);
     char self[4096];
     const ssize_t n = ::readlink("/proc/self/exe", self, sizeof(self) - 1);
     self[n > 0 ? n : 0] = '\0';
-    const pid_t pid = Spawn({self, "simulate", "--scenario", a.scenario, "--out", a.dataset, "--quiet"}, a.work_dir + "/simulate.log");
+    const pid_t pid = Spawn({self, "simulate", "--scenario", a.scenario, "--out", a.dataset, "--quiet"},
+                            a.work_dir + "/simulate.log");
     int status = 0;
     ::waitpid(pid, &status, 0);
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) Die("wsr simulate failed (see " + a.work_dir + "/simulate.log)");
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+      Die("wsr simulate failed (see " + a.work_dir + "/simulate.log)");
     live_sim = !a.replay_simulated;
     if (live_sim) {
       char resolved[4096];
@@ -511,8 +555,10 @@ void RunDemo(DemoArgs a) {
     if (!run) Die("no run '" + a.run + "' under " + a.dataset, 2);
   }
   const auto disp = ParseTrajectoryFormat(a.displacement);
-  if (!disp || !run->trajectories.count(*disp)) Die("run " + run->run + " has no '" + a.displacement + "' trajectory", 2);
-  if (!run->trajectories.count(TrajectoryFormat::kMocap)) Die("run " + run->run + " has no mocap trajectory (ground truth)", 2);
+  if (!disp || !run->trajectories.count(*disp))
+    Die("run " + run->run + " has no '" + a.displacement + "' trajectory", 2);
+  if (!run->trajectories.count(TrajectoryFormat::kMocap))
+    Die("run " + run->run + " has no mocap trajectory (ground truth)", 2);
   if (run->groundtruth_path.empty()) Die("run " + run->run + " has no groundtruth_positions.json", 2);
   const dataset::GroundTruth gt = dataset::ReadGroundTruth(run->groundtruth_path);
   const dataset::DatasetConfig dcfg = dataset::ReadDatasetConfig(a.dataset);
@@ -589,21 +635,25 @@ void RunDemo(DemoArgs a) {
     if (live_sim) {
       const std::string sim_name = r.moving ? sim_requester : r.name;
       o << "csi_capture:\n  source: simulated\n  wait_for_readers: " << team.size()
-        << "\n  wait_for_readers_timeout_s: 10\n  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: "
-        << sim_name << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms << "\n";
+        << "\n  wait_for_readers_timeout_s: 10\n  simulated:\n    scenario_file: " << Quote(a.scenario)
+        << "\n    robot: " << sim_name << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms
+        << "\n";
       o << "pose_provider:\n  wait_for_readers: 1\n  source: simulated\n";
       if (r.moving) o << "  antenna_offset_m: " << Vec(offset) << "\n";
-      o << "  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: " << sim_name << "\n    sensor: "
-        << ToString(*disp) << "\n    speed_factor: " << a.speed << "\n    start_at_unix_ms: " << start_ms << "\n";
+      o << "  simulated:\n    scenario_file: " << Quote(a.scenario) << "\n    robot: " << sim_name
+        << "\n    sensor: " << ToString(*disp) << "\n    speed_factor: " << a.speed
+        << "\n    start_at_unix_ms: " << start_ms << "\n";
     } else {
       const double ref = r.moving ? rx_ref : r.csi_first_s - lead_s;
       o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: " << team.size()
-        << "\n  wait_for_readers_timeout_s: 10\n  dat_replay:\n    file: " << Quote(r.csi_path) << "\n    speed_factor: " << a.speed
-        << "\n    reference_time_s: " << (ref > 0 ? ref : 0.0) << "\n    start_at_unix_ms: " << start_ms << "\n";
+        << "\n  wait_for_readers_timeout_s: 10\n  dat_replay:\n    file: " << Quote(r.csi_path)
+        << "\n    speed_factor: " << a.speed << "\n    reference_time_s: " << (ref > 0 ? ref : 0.0)
+        << "\n    start_at_unix_ms: " << start_ms << "\n";
       o << "pose_provider:\n  wait_for_readers: 1\n";
       if (r.moving) {
-        o << "  source: trajectory_file\n  antenna_offset_m: " << Vec(offset) << "\n  trajectory_file:\n    file: "
-          << Quote(run->trajectories.at(*disp)) << "\n    format: " << ToString(*disp) << "\n    speed_factor: " << a.speed
+        o << "  source: trajectory_file\n  antenna_offset_m: " << Vec(offset)
+          << "\n  trajectory_file:\n    file: " << Quote(run->trajectories.at(*disp))
+          << "\n    format: " << ToString(*disp) << "\n    speed_factor: " << a.speed
           << "\n    reference_time_s: " << rx_ref << "\n    start_at_unix_ms: " << start_ms << "\n";
       } else {
         o << "  source: static\n  static:\n    position_m: " << Vec(r.position_m.value_or(Eigen::Vector3d::Zero()))
@@ -661,7 +711,8 @@ void RunDemo(DemoArgs a) {
         }
       }
     }
-    if (up.size() < team.size() * 3) Die("only " + std::to_string(up.size()) + " of " + std::to_string(team.size() * 3) + " services came up");
+    if (up.size() < team.size() * 3)
+      Die("only " + std::to_string(up.size()) + " of " + std::to_string(team.size() * 3) + " services came up");
     say("consumers up after " + std::to_string(Seconds(Clock::now() - t_start)) + " s; requesting bearings");
 
     // Requests: every moving robot, every neighbour, the next motion window.
@@ -692,7 +743,8 @@ void RunDemo(DemoArgs a) {
       const std::string cfg = write_config(r, true, start_ms);
       for (const char* svc : {"csi-capture", "pose-provider"}) launch(r, svc, cfg);
     }
-    say(std::string(live_sim ? "simulating live (" : "replaying (") + std::to_string(duration_s / std::max(a.speed, 0.01)) + " s)...");
+    say(std::string(live_sim ? "simulating live (" : "replaying (") +
+        std::to_string(duration_s / std::max(a.speed, 0.01)) + " s)...");
 
     std::map<std::string, wsr::msg::Localization> located;
     std::optional<Clock::time_point> all_answered;
@@ -739,7 +791,8 @@ void RunDemo(DemoArgs a) {
         (void)rx_ns;
         located[l.robot()] = l;
       }
-      const bool done = std::all_of(answers.begin(), answers.end(), [](const auto& kv) { return kv.second.has_value(); });
+      const bool done =
+          std::all_of(answers.begin(), answers.end(), [](const auto& kv) { return kv.second.has_value(); });
       if (done && !all_answered) all_answered = Clock::now();
       // The localizer solves after each accepted bearing: wait for the one that used all of them.
       int accepted = 0;
@@ -756,7 +809,8 @@ void RunDemo(DemoArgs a) {
     for (const auto& [key, ans] : answers) {
       const auto& [robot, nb] = key;
       const DemoRobot* nbr = nullptr;
-      for (const auto& t : team) if (t.name == nb) nbr = &t;
+      for (const auto& t : team)
+        if (t.name == nb) nbr = &t;
       json j = {{"robot", robot}, {"neighbour", nb}, {"run", run->run}};
       std::optional<double> truth;
       std::optional<double> truth_elevation;
@@ -768,7 +822,9 @@ void RunDemo(DemoArgs a) {
       if (!ans) {
         j["status"] = "NO_ANSWER";
         exit_code = 1;
-        if (!a.json) std::printf("%-4s %-4s %10s %10s %9s %9s %-9s %6s %10s  no answer\n", robot.c_str(), nb.c_str(), "-", "-", "-", "-", "-", "-", "-");
+        if (!a.json)
+          std::printf("%-4s %-4s %10s %10s %9s %9s %-9s %6s %10s  no answer\n", robot.c_str(), nb.c_str(), "-", "-",
+                      "-", "-", "-", "-", "-");
       } else {
         const auto& [b, rx_ns] = *ans;
         const double latency_ms = (rx_ns - dds::TimeToNs(b.last_packet_received())) * 1e-6;
@@ -794,13 +850,14 @@ void RunDemo(DemoArgs a) {
         }
         if (!a.json) {
           if (b.status() == 0) {
-            std::printf("%-4s %-4s %10.2f %10s %9s %9.3f %-9s %6u %10.1f  OK\n", robot.c_str(), nb.c_str(), b.azimuth_deg(),
-                        truth ? std::to_string(*truth).substr(0, 7).c_str() : "-",
+            std::printf("%-4s %-4s %10.2f %10s %9s %9.3f %-9s %6u %10.1f  OK\n", robot.c_str(), nb.c_str(),
+                        b.azimuth_deg(), truth ? std::to_string(*truth).substr(0, 7).c_str() : "-",
                         truth ? std::to_string(WrapDeg180(*truth - b.azimuth_deg())).substr(0, 6).c_str() : "-",
                         b.profile_variance(), b.accepted() ? "yes" : "no", b.packets_used(), latency_ms);
           } else {
-            std::printf("%-4s %-4s %10s %10s %9s %9s %-9s %6u %10s  %s: %s\n", robot.c_str(), nb.c_str(), "-", "-", "-", "-",
-                        "no", b.packets_used(), "-", j["status"].get<std::string>().c_str(), b.status_message().c_str());
+            std::printf("%-4s %-4s %10s %10s %9s %9s %-9s %6u %10s  %s: %s\n", robot.c_str(), nb.c_str(), "-", "-", "-",
+                        "-", "no", b.packets_used(), "-", j["status"].get<std::string>().c_str(),
+                        b.status_message().c_str());
           }
         }
       }
@@ -825,9 +882,9 @@ void RunDemo(DemoArgs a) {
       }
       if (!a.json) {
         if (j["ok"].get<bool>()) {
-          std::printf("\nlocalization %s: (%.3f, %.3f) m from %d rays, truth (%.3f, %.3f) m, error %.3f m\n", r.name.c_str(),
-                      j["position"][0].get<double>(), j["position"][1].get<double>(), j["rays_used"].get<int>(),
-                      rx_start.x(), rx_start.y(), j["error_m"].get<double>());
+          std::printf("\nlocalization %s: (%.3f, %.3f) m from %d rays, truth (%.3f, %.3f) m, error %.3f m\n",
+                      r.name.c_str(), j["position"][0].get<double>(), j["position"][1].get<double>(),
+                      j["rays_used"].get<int>(), rx_start.x(), rx_start.y(), j["error_m"].get<double>());
         } else {
           std::printf("\nlocalization %s: failed: %s\n", r.name.c_str(), j["status"].get<std::string>().c_str());
         }
@@ -849,7 +906,8 @@ void RunDemo(DemoArgs a) {
     }
   }
   say("\n" + std::to_string(children.size()) + " services stopped in " + std::to_string(worst).substr(0, 5) + " s (" +
-      std::to_string(unclean) + " unclean); total " + std::to_string(Seconds(Clock::now() - t_start)).substr(0, 5) + " s");
+      std::to_string(unclean) + " unclean); total " + std::to_string(Seconds(Clock::now() - t_start)).substr(0, 5) +
+      " s");
   if (a.json) std::printf("%s\n", out.dump(2).c_str());
   if (!a.keep && exit_code == 0 && unclean == 0) {
     const std::string cmd = "rm -rf '" + a.work_dir + "'";
@@ -869,7 +927,8 @@ void RegisterDdsCommands(CLI::App& app) {
     auto* cmd = app.add_subcommand("request", "Ask a robot's aoa-engine for its bearing to a neighbour");
     cmd->add_option("--robot", args->robot, "The measuring (moving) robot")->required();
     cmd->add_option("--neighbour", args->neighbour, "Neighbour robot (default: all neighbours)");
-    cmd->add_option("--timeout", args->timeout_s, "Seconds to wait for the answer (default 10)")->check(CLI::Range(0.1, 3600.0));
+    cmd->add_option("--timeout", args->timeout_s, "Seconds to wait for the answer (default 10)")
+        ->check(CLI::Range(0.1, 3600.0));
     cmd->add_option("--mode", args->mode, "latest (complete window) or next (next motion window)")
         ->check(CLI::IsMember({"latest", "next"}));
     cmd->add_flag("--json", args->json, "One JSON object per answer");
@@ -895,13 +954,15 @@ void RegisterDdsCommands(CLI::App& app) {
   }
   {
     auto args = std::make_shared<DemoArgs>();
-    auto* cmd = app.add_subcommand("demo", "Run a whole team on this machine: the simulator live (default) or a recorded run");
+    auto* cmd =
+        app.add_subcommand("demo", "Run a whole team on this machine: the simulator live (default) or a recorded run");
     cmd->add_option("--dataset", args->dataset, "Dataset root (default: simulate config/scenarios/default.yaml)");
     cmd->add_option("--run", args->run, "Run stamp or location directory (default: the first run)");
     cmd->add_option("--scenario", args->scenario, "Simulator scenario when no --dataset is given");
     cmd->add_option("--displacement", args->displacement, "Pose source of the moving robot: t265, mocap or odom")
         ->check(CLI::IsMember({"t265", "mocap", "odom"}));
-    cmd->add_option("--speed", args->speed, "Replay speed factor (default 2; 1 = recorded pace)")->check(CLI::Range(0.1, 100.0));
+    cmd->add_option("--speed", args->speed, "Replay speed factor (default 2; 1 = recorded pace)")
+        ->check(CLI::Range(0.1, 100.0));
     cmd->add_option("--timeout", args->timeout_s, "Give up after S seconds (default 120)");
     cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
     cmd->add_flag("--keep", args->keep, "Keep the work directory");

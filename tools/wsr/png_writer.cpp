@@ -50,7 +50,8 @@ std::string Num(double v, int decimals = 0) {
 
 }  // namespace
 
-Canvas::Canvas(int width, int height, Rgb bg) : width_(width), height_(height), rgb_(static_cast<std::size_t>(width) * height * 3) {
+Canvas::Canvas(int width, int height, Rgb bg)
+    : width_(width), height_(height), rgb_(static_cast<std::size_t>(width) * height * 3) {
   for (std::size_t p = 0; p < rgb_.size(); p += 3) {
     rgb_[p] = bg.r;
     rgb_[p + 1] = bg.g;
@@ -114,7 +115,8 @@ void Canvas::Text(int x, int y, const std::string& text, Rgb c, int scale) {
     if (it != font.end()) {
       for (int row = 0; row < 7; ++row) {
         for (int col = 0; col < 5; ++col) {
-          if (it->second[row] & (0x10 >> col)) Rect(cx + col * scale, y + row * scale, cx + col * scale + scale - 1, y + row * scale + scale - 1, c, true);
+          if (it->second[row] & (0x10 >> col))
+            Rect(cx + col * scale, y + row * scale, cx + col * scale + scale - 1, y + row * scale + scale - 1, c, true);
         }
       }
     }
@@ -160,7 +162,8 @@ void DrawProfilePng(const AoaProfile& profile, const std::vector<ProfilePeak>& p
   const AngleGrid& g = profile.grid;
   const int left = 60, top = 40, plot_w = 720;
   const bool curve = g.n_polar == 1;
-  const int plot_h = curve ? 300 : std::max(180, static_cast<int>(std::lround(720.0 * g.n_polar * g.PolarStepDeg() / 360.0)));
+  const int plot_h =
+      curve ? 300 : std::max(180, static_cast<int>(std::lround(720.0 * g.n_polar * g.PolarStepDeg() / 360.0)));
   Canvas c(left + plot_w + 30, top + plot_h + 50);
   const Rgb black{0, 0, 0}, grey{200, 200, 200}, white{255, 255, 255}, red{220, 30, 30};
   c.Text(left, 12, title, black, 2);
@@ -176,7 +179,8 @@ void DrawProfilePng(const AoaProfile& profile, const std::vector<ProfilePeak>& p
       px = x;
       py = y;
     }
-    for (const ProfilePeak& p : peaks) c.Cross(x_of(p.azimuth_deg), top + plot_h - static_cast<int>(p.magnitude * plot_h), 5, red);
+    for (const ProfilePeak& p : peaks)
+      c.Cross(x_of(p.azimuth_deg), top + plot_h - static_cast<int>(p.magnitude * plot_h), 5, red);
   } else {
     for (int y = 0; y < plot_h; ++y) {
       const int k = std::min(g.n_polar - 1, y * g.n_polar / plot_h);

@@ -15,8 +15,8 @@ void ProgressBar::Advance(const std::string& item) {
   const double frac = total_ ? static_cast<double>(done_) / total_ : 1.0;
   if (tty_) {
     const int width = 30, fill = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu %-40.40s", label_.c_str(), fill, "==============================",
-                 width - fill, "", done_, total_, item.c_str());
+    std::fprintf(stderr, "\r%s [%.*s%*s] %zu/%zu %-40.40s", label_.c_str(), fill,
+                 "==============================", width - fill, "", done_, total_, item.c_str());
     std::fflush(stderr);
     return;
   }

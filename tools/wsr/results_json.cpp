@@ -9,7 +9,8 @@ namespace wsr::cli {
 nlohmann::json SampleToJson(const dataset::Sample& s) {
   nlohmann::json peaks = nlohmann::json::array();
   for (const ProfilePeak& p : s.top_peaks) {
-    peaks.push_back({{"azimuth_deg", p.azimuth_deg}, {"elevation_deg", 90.0 - p.polar_deg}, {"magnitude", p.magnitude}});
+    peaks.push_back(
+        {{"azimuth_deg", p.azimuth_deg}, {"elevation_deg", 90.0 - p.polar_deg}, {"magnitude", p.magnitude}});
   }
   nlohmann::json j = {{"set", s.set},
                       {"location", s.location},
@@ -58,7 +59,8 @@ nlohmann::json LocalizationToJson(const dataset::RunLocalization& l) {
   return j;
 }
 
-nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& config, const std::string& displacement) {
+nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& config,
+                            const std::string& displacement) {
   nlohmann::json out = nlohmann::json::object();
   int key = 1;
   for (const dataset::Sample& s : run.samples) {
@@ -75,7 +77,9 @@ nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& 
                                       {"Total_AOA_Error", std::sqrt(az_err * az_err + el_err * el_err)},
                                       {"magnitude", pk.magnitude}};
     }
-    auto pos = [](const Eigen::Vector3d& v) { return nlohmann::json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}, {"yaw", 0.0}}; };
+    auto pos = [](const Eigen::Vector3d& v) {
+      return nlohmann::json{{"x", v.x()}, {"y", v.y()}, {"z", v.z()}, {"yaw", 0.0}};
+    };
     out[std::to_string(key++)] = {
         {"a_INFO_Transmitting_robot",
          {{"Name", s.neighbour},

@@ -8,43 +8,68 @@ namespace wsr::dds {
 
 const char* ToString(BearingCode code) {
   switch (code) {
-    case BearingCode::kOk: return "OK";
-    case BearingCode::kNoForwardPackets: return "NO_FORWARD_PACKETS";
-    case BearingCode::kNoReversePackets: return "NO_REVERSE_PACKETS";
-    case BearingCode::kNoPairs: return "NO_PAIRS";
-    case BearingCode::kTooFewPackets: return "TOO_FEW_PACKETS";
-    case BearingCode::kNoMotion: return "NO_MOTION";
-    case BearingCode::kTrajectoryGap: return "TRAJECTORY_GAP";
-    case BearingCode::kNoWindow: return "NO_WINDOW";
-    case BearingCode::kUnknownNeighbour: return "UNKNOWN_NEIGHBOUR";
-    case BearingCode::kTimeout: return "TIMEOUT";
-    case BearingCode::kBadRequest: return "BAD_REQUEST";
-    case BearingCode::kNeighbourStreamStopped: return "NEIGHBOUR_STREAM_STOPPED";
-    case BearingCode::kInternalError: return "INTERNAL_ERROR";
+    case BearingCode::kOk:
+      return "OK";
+    case BearingCode::kNoForwardPackets:
+      return "NO_FORWARD_PACKETS";
+    case BearingCode::kNoReversePackets:
+      return "NO_REVERSE_PACKETS";
+    case BearingCode::kNoPairs:
+      return "NO_PAIRS";
+    case BearingCode::kTooFewPackets:
+      return "TOO_FEW_PACKETS";
+    case BearingCode::kNoMotion:
+      return "NO_MOTION";
+    case BearingCode::kTrajectoryGap:
+      return "TRAJECTORY_GAP";
+    case BearingCode::kNoWindow:
+      return "NO_WINDOW";
+    case BearingCode::kUnknownNeighbour:
+      return "UNKNOWN_NEIGHBOUR";
+    case BearingCode::kTimeout:
+      return "TIMEOUT";
+    case BearingCode::kBadRequest:
+      return "BAD_REQUEST";
+    case BearingCode::kNeighbourStreamStopped:
+      return "NEIGHBOUR_STREAM_STOPPED";
+    case BearingCode::kInternalError:
+      return "INTERNAL_ERROR";
   }
   return "UNKNOWN";
 }
 
 BearingCode FromCore(BearingStatus status) {
   switch (status) {
-    case BearingStatus::kOk: return BearingCode::kOk;
-    case BearingStatus::kNoForwardPackets: return BearingCode::kNoForwardPackets;
-    case BearingStatus::kNoReversePackets: return BearingCode::kNoReversePackets;
-    case BearingStatus::kNoPairs: return BearingCode::kNoPairs;
-    case BearingStatus::kTooFewPackets: return BearingCode::kTooFewPackets;
-    case BearingStatus::kNoMotion: return BearingCode::kNoMotion;
-    case BearingStatus::kTrajectoryGap: return BearingCode::kTrajectoryGap;
+    case BearingStatus::kOk:
+      return BearingCode::kOk;
+    case BearingStatus::kNoForwardPackets:
+      return BearingCode::kNoForwardPackets;
+    case BearingStatus::kNoReversePackets:
+      return BearingCode::kNoReversePackets;
+    case BearingStatus::kNoPairs:
+      return BearingCode::kNoPairs;
+    case BearingStatus::kTooFewPackets:
+      return BearingCode::kTooFewPackets;
+    case BearingStatus::kNoMotion:
+      return BearingCode::kNoMotion;
+    case BearingStatus::kTrajectoryGap:
+      return BearingCode::kTrajectoryGap;
   }
   return BearingCode::kInternalError;
 }
 
 const char* ToString(ServiceState state) {
   switch (state) {
-    case ServiceState::kStarting: return "STARTING";
-    case ServiceState::kRunning: return "RUNNING";
-    case ServiceState::kDegraded: return "DEGRADED";
-    case ServiceState::kFinished: return "FINISHED";
-    case ServiceState::kStopping: return "STOPPING";
+    case ServiceState::kStarting:
+      return "STARTING";
+    case ServiceState::kRunning:
+      return "RUNNING";
+    case ServiceState::kDegraded:
+      return "DEGRADED";
+    case ServiceState::kFinished:
+      return "FINISHED";
+    case ServiceState::kStopping:
+      return "STOPPING";
   }
   return "UNKNOWN";
 }

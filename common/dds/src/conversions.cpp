@@ -68,17 +68,16 @@ builtin_interfaces::msg::Time WallClockNow() { return TimeFromNs(WallClockNs());
 
 // ---- CSI ---------------------------------------------------------------------------------------
 
-std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message,
-                                                const std::string& robot, uint32_t frame_seq,
-                                                SourceKind source, std::string* error) {
+std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
+                                                uint32_t frame_seq, SourceKind source, std::string* error) {
   if (message.code != kBfeeCode) {
     if (error) *error = "connector code " + std::to_string(message.code) + " is not a CSI record (0xBB)";
     return std::nullopt;
   }
   const DecodeResult decoded = DecodeRecordBody(message.body.data(), message.body.size());
   if (!decoded.record) {
-    if (error) *error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") +
-                        " " + decoded.detail;
+    if (error)
+      *error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " + decoded.detail;
     return std::nullopt;
   }
   const CsiRecord& r = *decoded.record;
@@ -126,19 +125,17 @@ CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
   }
   const DecodeResult decoded = DecodeRecordBody(payload.data(), payload.size());
   if (!decoded.record) {
-    out.error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " +
-                decoded.detail;
+    out.error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " + decoded.detail;
     return out;
   }
   const CsiRecord& r = *decoded.record;
   if (r.packet_id != frame.packet_id()) {
-    out.error = "packet_id " + std::to_string(frame.packet_id()) + " != payload's " +
-                std::to_string(r.packet_id);
+    out.error = "packet_id " + std::to_string(frame.packet_id()) + " != payload's " + std::to_string(r.packet_id);
     return out;
   }
   if (r.nrx != frame.nrx() || r.ntx != frame.ntx()) {
-    out.error = "nrx/ntx " + std::to_string(frame.nrx()) + "/" + std::to_string(frame.ntx()) +
-                " != payload's " + std::to_string(r.nrx) + "/" + std::to_string(r.ntx);
+    out.error = "nrx/ntx " + std::to_string(frame.nrx()) + "/" + std::to_string(frame.ntx()) + " != payload's " +
+                std::to_string(r.nrx) + "/" + std::to_string(r.ntx);
     return out;
   }
   if (r.format == RecordFormat::kWsr && Upper(frame.peer_mac()) != FormatMac(r.mac)) {
@@ -167,8 +164,8 @@ geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::str
 }
 
 namespace {
-std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp,
-                                   const geometry_msgs::msg::Pose& pose, std::string* error) {
+std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp, const geometry_msgs::msg::Pose& pose,
+                                   std::string* error) {
   const auto& p = pose.position();
   const auto& o = pose.orientation();
   if (!Finite3(p.x(), p.y(), p.z())) {
@@ -260,17 +257,16 @@ std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, s
   };
   const std::size_t n = m.packet_time_s().size();
   if (m.product().size() != 60 * n) {
-    return fail("product has " + std::to_string(m.product().size()) + " values, expected 60 x " +
-                std::to_string(n));
+    return fail("product has " + std::to_string(m.product().size()) + " values, expected 60 x " + std::to_string(n));
   }
   if (!m.packet_position_m().empty() && m.packet_position_m().size() != 3 * n) {
-    return fail("packet_position_m has " + std::to_string(m.packet_position_m().size()) +
-                " values, expected 3 x " + std::to_string(n));
+    return fail("packet_position_m has " + std::to_string(m.packet_position_m().size()) + " values, expected 3 x " +
+                std::to_string(n));
   }
   const std::size_t np = m.pose_time_s().size();
   if (m.pose_position_m().size() != 3 * np) {
-    return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) +
-                " values, expected 3 x " + std::to_string(np));
+    return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) + " values, expected 3 x " +
+                std::to_string(np));
   }
   LinkWindowData d;
   d.robot = m.robot();
@@ -310,8 +306,8 @@ std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, s
   for (std::size_t i = 0; i < np; ++i) {
     PoseSample& s = d.trajectory[i];
     s.t_s = m.pose_time_s()[i];
-    s.position_m = Eigen::Vector3d(m.pose_position_m()[3 * i], m.pose_position_m()[3 * i + 1],
-                                   m.pose_position_m()[3 * i + 2]);
+    s.position_m =
+        Eigen::Vector3d(m.pose_position_m()[3 * i], m.pose_position_m()[3 * i + 1], m.pose_position_m()[3 * i + 2]);
     if (!std::isfinite(s.t_s) || !Finite3(s.position_m.x(), s.position_m.y(), s.position_m.z())) {
       return fail("pose " + std::to_string(i) + " is not finite");
     }
@@ -406,8 +402,7 @@ wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const AoaProfile& 
   return m;
 }
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
-                                         const LocalizationResult& r,
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id, const LocalizationResult& r,
                                          const std::vector<std::string>& neighbours_used) {
   wsr::msg::Localization m;
   m.header().stamp(WallClockNow());
@@ -450,7 +445,8 @@ std::string ValidateRequest(const wsr::msg::BearingRequest& r) {
   if (!r.neighbour().empty() && !IsValidRobotName(r.neighbour())) {
     return "neighbour '" + r.neighbour() + "' is not a valid robot name";
   }
-  if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow)) return "mode " + std::to_string(r.mode()) + " is unknown";
+  if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow))
+    return "mode " + std::to_string(r.mode()) + " is unknown";
   if (!std::isfinite(r.timeout_s()) || r.timeout_s() < 0.0 || r.timeout_s() > 3600.0) {
     return "timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]";
   }

@@ -2,9 +2,9 @@
 
 #include <chrono>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace wsr::dds {
 
@@ -12,8 +12,7 @@ namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
 int64_t WallClockNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::system_clock::now().time_since_epoch())
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
 }
 
@@ -51,10 +50,9 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     if (factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot load DDS profiles file '" + options.profiles_file + "'");
     }
-    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) !=
-        ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("DDS profiles file '" + options.profiles_file +
-                               "' has no participant profile '" + options.participant_profile + "'");
+    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("DDS profiles file '" + options.profiles_file + "' has no participant profile '" +
+                               options.participant_profile + "'");
     }
     qos.name(options.name);
     have_profiles_ = true;

@@ -16,17 +16,28 @@ struct Choice {
 // The per-topic table that docs/dds.md and deploy/dds/*.xml restate.
 Choice ChoiceFor(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kCsi: return {true, false, 4096, false};
-    case TopicKind::kPose: return {true, false, 256, false};
-    case TopicKind::kOdometry: return {false, false, 100, false};
-    case TopicKind::kLinkWindow: return {true, true, 16, true};
-    case TopicKind::kBearingRequest: return {true, true, 64, false};
-    case TopicKind::kBearing: return {true, true, 64, false};
-    case TopicKind::kAoaProfile: return {true, false, 4, true};
-    case TopicKind::kLocalization: return {true, true, 8, false};
-    case TopicKind::kPoseEstimate: return {true, true, 8, false};
-    case TopicKind::kStatus: return {true, true, 4, false};
-    case TopicKind::kRequesterToken: return {true, true, 4, false};
+    case TopicKind::kCsi:
+      return {true, false, 4096, false};
+    case TopicKind::kPose:
+      return {true, false, 256, false};
+    case TopicKind::kOdometry:
+      return {false, false, 100, false};
+    case TopicKind::kLinkWindow:
+      return {true, true, 16, true};
+    case TopicKind::kBearingRequest:
+      return {true, true, 64, false};
+    case TopicKind::kBearing:
+      return {true, true, 64, false};
+    case TopicKind::kAoaProfile:
+      return {true, false, 4, true};
+    case TopicKind::kLocalization:
+      return {true, true, 8, false};
+    case TopicKind::kPoseEstimate:
+      return {true, true, 8, false};
+    case TopicKind::kStatus:
+      return {true, true, 4, false};
+    case TopicKind::kRequesterToken:
+      return {true, true, 4, false};
   }
   return {true, false, 10, false};
 }
@@ -50,17 +61,28 @@ void ApplyCommon(Qos& qos, const Choice& c) {
 
 const char* ProfileName(TopicKind kind) {
   switch (kind) {
-    case TopicKind::kCsi: return "wsr.csi";
-    case TopicKind::kPose: return "wsr.pose";
-    case TopicKind::kOdometry: return "wsr.odometry";
-    case TopicKind::kLinkWindow: return "wsr.link_window";
-    case TopicKind::kBearingRequest: return "wsr.bearing_request";
-    case TopicKind::kBearing: return "wsr.bearing";
-    case TopicKind::kAoaProfile: return "wsr.aoa_profile";
-    case TopicKind::kLocalization: return "wsr.localization";
-    case TopicKind::kPoseEstimate: return "wsr.pose_estimate";
-    case TopicKind::kStatus: return "wsr.status";
-    case TopicKind::kRequesterToken: return "wsr.requester_token";
+    case TopicKind::kCsi:
+      return "wsr.csi";
+    case TopicKind::kPose:
+      return "wsr.pose";
+    case TopicKind::kOdometry:
+      return "wsr.odometry";
+    case TopicKind::kLinkWindow:
+      return "wsr.link_window";
+    case TopicKind::kBearingRequest:
+      return "wsr.bearing_request";
+    case TopicKind::kBearing:
+      return "wsr.bearing";
+    case TopicKind::kAoaProfile:
+      return "wsr.aoa_profile";
+    case TopicKind::kLocalization:
+      return "wsr.localization";
+    case TopicKind::kPoseEstimate:
+      return "wsr.pose_estimate";
+    case TopicKind::kStatus:
+      return "wsr.status";
+    case TopicKind::kRequesterToken:
+      return "wsr.requester_token";
   }
   return "wsr.unknown";
 }

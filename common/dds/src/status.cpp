@@ -8,8 +8,8 @@
 namespace wsr::dds {
 
 StatusReporter::StatusReporter(Participant& participant, std::string robot, std::string service)
-    : writer_(participant.CreateWriter<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
-          kStatusTopic, TopicKind::kStatus)),
+    : writer_(participant.CreateWriter<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(kStatusTopic,
+                                                                                                   TopicKind::kStatus)),
       robot_(std::move(robot)),
       service_(std::move(service)) {}
 

@@ -10,8 +10,7 @@ namespace wsr {
 namespace {
 
 // Combines per-channel profiles and normalizes; shared by every engine.
-void Accumulate(std::vector<double>& total, const std::vector<double>& one, ChannelCombine combine,
-                bool first) {
+void Accumulate(std::vector<double>& total, const std::vector<double>& one, ChannelCombine combine, bool first) {
   if (first) {
     total = one;
     return;
@@ -33,17 +32,14 @@ AngleGrid ProfileGrid(const AngleGrid& grid, ProfileDimension dimension) {
 }
 
 void FinishProfile(AoaProfile& profile, bool normalize_max) {
-  profile.raw_max = profile.values.empty()
-                        ? 0.0
-                        : *std::max_element(profile.values.begin(), profile.values.end());
+  profile.raw_max = profile.values.empty() ? 0.0 : *std::max_element(profile.values.begin(), profile.values.end());
   if (normalize_max && profile.raw_max > 0.0) {
     const double inv = 1.0 / profile.raw_max;
     for (double& v : profile.values) v *= inv;
   }
 }
 
-AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
-                                const ProfileOptions& options) {
+AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options) {
   AoaProfile profile;
   profile.grid = ProfileGrid(grid, options.dimension);
   const int n_az = profile.grid.n_azimuth;
@@ -79,8 +75,7 @@ AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
   return profile;
 }
 
-AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid,
-                          const ProfileOptions& options) {
+AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options) {
   if (FastEngineSupports(data, grid, options)) return ComputeProfileFast(data, grid, options);
   return ComputeProfileDirect(data, grid, options);
 }

@@ -29,9 +29,7 @@ struct AlignedAllocator {
   AlignedAllocator() = default;
   template <typename U>
   AlignedAllocator(const AlignedAllocator<U>&) {}
-  T* allocate(std::size_t n) {
-    return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64)));
-  }
+  T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(64))); }
   void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(64)); }
   bool operator==(const AlignedAllocator&) const { return true; }
   bool operator!=(const AlignedAllocator&) const { return false; }
@@ -121,8 +119,7 @@ struct Plan {
 
 // Index j ≠ i with angle(j) ≡ angle(i) + shift (mod 360), or −1.
 template <typename AngleFn>
-int FindPartner(int i, int n, double first_deg, double step_deg, double target_deg, AngleFn angle,
-                bool modulo_360) {
+int FindPartner(int i, int n, double first_deg, double step_deg, double target_deg, AngleFn angle, bool modulo_360) {
   if (!(step_deg > 0.0) || !std::isfinite(step_deg)) return -1;
   for (int wrap = -2; wrap <= 2; ++wrap) {
     if (!modulo_360 && wrap != 0) continue;
@@ -146,8 +143,7 @@ Plan BuildPlan(const AngleGrid& input_grid, const ProfileOptions& options) {
   for (int i = 0; i < g.n_azimuth; ++i) {
     if (taken[i]) continue;
     taken[i] = 1;
-    int partner = FindPartner(i, g.n_azimuth, g.AzimuthDeg(0), g.AzimuthStepDeg(), g.AzimuthDeg(i) + 180.0,
-                              az, true);
+    int partner = FindPartner(i, g.n_azimuth, g.AzimuthDeg(0), g.AzimuthStepDeg(), g.AzimuthDeg(i) + 180.0, az, true);
     if (partner >= 0 && taken[partner]) partner = -1;
     if (partner >= 0) taken[partner] = 1;
     const double phi = DegToRad(g.AzimuthDeg(i));
@@ -192,12 +188,10 @@ struct PackedPackets {
   const float* Ptr(const FloatBuffer& b, int c) const { return b.data() + static_cast<std::size_t>(c) * n_padded; }
 };
 
-
 // 'value(c, t)' is channel c's value of packet t.
 template <typename ValueFn>
 PackedPackets Pack(const std::vector<Eigen::Vector3d>& d, std::size_t begin, std::size_t end,
-                   const std::vector<double>& kappas, const Eigen::Vector3d& origin, bool normalize,
-                   ValueFn value) {
+                   const std::vector<double>& kappas, const Eigen::Vector3d& origin, bool normalize, ValueFn value) {
   PackedPackets p;
   p.n = static_cast<int>(end - begin);
   p.n_padded = PadCount(end - begin);
@@ -378,8 +372,8 @@ bool GridUsable(const AngleGrid& grid, const ProfileOptions& options) {
   if (options.dimension == ProfileDimension::kSpatial && (grid.n_polar < 1 || grid.n_polar > (1 << 20))) {
     return false;
   }
-  for (double v : {grid.azimuth_min_deg, grid.azimuth_max_deg, grid.polar_min_deg, grid.polar_max_deg,
-                   options.z_sign}) {
+  for (double v :
+       {grid.azimuth_min_deg, grid.azimuth_max_deg, grid.polar_min_deg, grid.polar_max_deg, options.z_sign}) {
     if (!std::isfinite(v)) return false;
   }
   return true;
@@ -506,12 +500,11 @@ struct IncrementalBartlett::State {
       if (max_abs > 0.0) value_scale[c] = max_abs;
     }
     // Every block in the units of value_scale, so that the float sums of all blocks add up.
-    const PackedPackets block =
-        Pack(packets.displacement_m, begin, end, kappas, packets.displacement_m.front(), false,
-             [this](int c, std::size_t t) {
-               const std::complex<double> h = packets.channels[c].values[t];
-               return value_scale[c] > 0.0 ? h / value_scale[c] : h;
-             });
+    const PackedPackets block = Pack(packets.displacement_m, begin, end, kappas, packets.displacement_m.front(), false,
+                                     [this](int c, std::size_t t) {
+                                       const std::complex<double> h = packets.channels[c].values[t];
+                                       return value_scale[c] > 0.0 ? h / value_scale[c] : h;
+                                     });
     const int workers = WorkerCount(options, plan, block.n);
     if (spaces.size() < static_cast<std::size_t>(workers)) spaces.resize(workers);
     for (Workspace& ws : spaces) ws.Reserve(block.n_padded, plan.n_phi_padded());

@@ -17,15 +17,15 @@ constexpr int kPacketPad = 16;
 // so that Σ g_t e^{−j2πa_t} = C − jS (cell φ_j) and Σ g_t e^{+j2πa_t} = C + jS (cell φ_j + 180°).
 struct RowArgs {
   int n_packets = 0;
-  const float* x_turns = nullptr;      // κ·x_t/2π
-  const float* y_turns = nullptr;      // κ·y_t/2π
-  const float* g_re = nullptr;         // h_t·e^{−j2π b_t}, b_t = κ·s_z·cosθ·z_t/2π
+  const float* x_turns = nullptr;  // κ·x_t/2π
+  const float* y_turns = nullptr;  // κ·y_t/2π
+  const float* g_re = nullptr;     // h_t·e^{−j2π b_t}, b_t = κ·s_z·cosθ·z_t/2π
   const float* g_im = nullptr;
   const float* g_mirror_re = nullptr;  // h_t·e^{+j2π b_t} (θ mirrored), or null
   const float* g_mirror_im = nullptr;
-  int n_phi_padded = 0;                // multiple of kPacketPad; padded jobs have A = B = 0
-  const float* coef_a = nullptr;       // A_j
-  const float* coef_b = nullptr;       // B_j
+  int n_phi_padded = 0;           // multiple of kPacketPad; padded jobs have A = B = 0
+  const float* coef_a = nullptr;  // A_j
+  const float* coef_b = nullptr;  // B_j
   // Accumulated (+=) planes of n_phi_padded floats: C.re, C.im, S.re, S.im, then the same for the
   // mirror row (8 planes with a mirror, 4 without).
   float* sums = nullptr;

@@ -13,7 +13,6 @@
 
 #include "fast_bartlett_kernel.hpp"
 
-
 namespace wsr::fast_aoa {
 namespace {
 
@@ -49,8 +48,13 @@ inline void SinCosHalfTurns(Vf h, Vf& sin_out, Vf& cos_out) {
   const Vf r = h - (shifted - kRoundMagic);
   const Vi sign = (Vi)shifted << 31;
   const Vf u = r * r;
-  const Vf s = r * (3.141592580045e+00f + u * (-5.167706878926e+00f + u * (2.550031377276e+00f + u * (-5.980451741010e-01f + u * 7.722012891564e-02f))));
-  const Vf c = 9.999999534666e-01f + u * (-4.934792858675e+00f + u * (4.058411914160e+00f + u * (-1.331880161207e+00f + u * 2.196967985200e-01f)));
+  const Vf s =
+      r *
+      (3.141592580045e+00f +
+       u * (-5.167706878926e+00f + u * (2.550031377276e+00f + u * (-5.980451741010e-01f + u * 7.722012891564e-02f))));
+  const Vf c =
+      9.999999534666e-01f +
+      u * (-4.934792858675e+00f + u * (4.058411914160e+00f + u * (-1.331880161207e+00f + u * 2.196967985200e-01f)));
   const Vi s_bits = (Vi)s ^ sign;
   const Vi c_bits = (Vi)c ^ sign;
   sin_out = (Vf)s_bits;

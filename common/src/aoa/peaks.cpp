@@ -12,8 +12,8 @@ ProfilePeak MakePeak(const AoaProfile& p, int i, int k) {
   peak.azimuth_index = i;
   peak.polar_index = k;
   peak.azimuth_deg = p.grid.AzimuthDeg(i);
-  peak.polar_deg = p.grid.n_polar == 1 && p.grid.polar_min_deg == p.grid.polar_max_deg ? p.grid.polar_min_deg
-                                                                                      : p.grid.PolarDeg(k);
+  peak.polar_deg =
+      p.grid.n_polar == 1 && p.grid.polar_min_deg == p.grid.polar_max_deg ? p.grid.polar_min_deg : p.grid.PolarDeg(k);
   peak.magnitude = p.At(i, k);
   return peak;
 }
@@ -47,9 +47,8 @@ ProfilePeak FindMaximum(const AoaProfile& profile) {
 std::vector<ProfilePeak> FindTopPeaks(const AoaProfile& profile, const PeakOptions& options) {
   const AngleGrid& g = profile.grid;
   const int n_az = g.n_azimuth, n_pol = g.n_polar;
-  const double max_value = profile.values.empty()
-                               ? 0.0
-                               : *std::max_element(profile.values.begin(), profile.values.end());
+  const double max_value =
+      profile.values.empty() ? 0.0 : *std::max_element(profile.values.begin(), profile.values.end());
   std::vector<ProfilePeak> candidates;
   if (max_value <= 0.0) return candidates;
   const bool wraps = g.AzimuthWraps();

@@ -7,19 +7,26 @@ namespace wsr::capture {
 
 const char* ToString(TokenOrigin origin) {
   switch (origin) {
-    case TokenOrigin::kFree: return "free";
-    case TokenOrigin::kClaim: return "claim";
-    case TokenOrigin::kHandover: return "handover";
+    case TokenOrigin::kFree:
+      return "free";
+    case TokenOrigin::kClaim:
+      return "claim";
+    case TokenOrigin::kHandover:
+      return "handover";
   }
   return "?";
 }
 
 const char* ToString(ChannelTokenArbiter::State state) {
   switch (state) {
-    case ChannelTokenArbiter::State::kListening: return "listening";
-    case ChannelTokenArbiter::State::kIdle: return "idle";
-    case ChannelTokenArbiter::State::kClaiming: return "claiming";
-    case ChannelTokenArbiter::State::kHolding: return "holding";
+    case ChannelTokenArbiter::State::kListening:
+      return "listening";
+    case ChannelTokenArbiter::State::kIdle:
+      return "idle";
+    case ChannelTokenArbiter::State::kClaiming:
+      return "claiming";
+    case ChannelTokenArbiter::State::kHolding:
+      return "holding";
   }
   return "?";
 }
@@ -196,8 +203,10 @@ std::optional<TokenMessage> ChannelTokenArbiter::Poll(int64_t now_ns) {
         view_.expiry_ns = next ? now_ns + config_.lease_ns : now_ns;
         state_ = State::kIdle;
         end_turn_ = false;
-        if (next) ++stats_.handovers_sent;
-        else ++stats_.releases;
+        if (next)
+          ++stats_.handovers_sent;
+        else
+          ++stats_.releases;
         next_heartbeat_ns_ = now_ns + config_.heartbeat_ns;
         return Make(now_ns);
       }
@@ -222,8 +231,10 @@ std::optional<TokenMessage> ChannelTokenArbiter::Release(int64_t now_ns) {
   view_.origin = next ? TokenOrigin::kHandover : TokenOrigin::kFree;
   view_.expiry_ns = next ? now_ns + config_.lease_ns : now_ns;
   state_ = State::kIdle;
-  if (next) ++stats_.handovers_sent;
-  else ++stats_.releases;
+  if (next)
+    ++stats_.handovers_sent;
+  else
+    ++stats_.releases;
   return Make(now_ns);
 }
 

@@ -31,36 +31,43 @@ constexpr std::size_t NlmsgAlign(std::size_t n) { return (n + 3) & ~static_cast<
 
 const char* ToString(DatagramError e) {
   switch (e) {
-    case DatagramError::kTruncatedHeader: return "truncated nlmsghdr";
-    case DatagramError::kBadNlmsgLen: return "bad nlmsg_len";
-    case DatagramError::kNetlinkError: return "NLMSG_ERROR";
-    case DatagramError::kUnexpectedType: return "unexpected nlmsg_type";
-    case DatagramError::kTruncatedCnMsg: return "truncated cn_msg";
-    case DatagramError::kWrongConnectorId: return "wrong connector id";
-    case DatagramError::kBadCnLen: return "bad cn_msg.len";
-    case DatagramError::kEmptyPayload: return "empty connector payload";
+    case DatagramError::kTruncatedHeader:
+      return "truncated nlmsghdr";
+    case DatagramError::kBadNlmsgLen:
+      return "bad nlmsg_len";
+    case DatagramError::kNetlinkError:
+      return "NLMSG_ERROR";
+    case DatagramError::kUnexpectedType:
+      return "unexpected nlmsg_type";
+    case DatagramError::kTruncatedCnMsg:
+      return "truncated cn_msg";
+    case DatagramError::kWrongConnectorId:
+      return "wrong connector id";
+    case DatagramError::kBadCnLen:
+      return "bad cn_msg.len";
+    case DatagramError::kEmptyPayload:
+      return "empty connector payload";
   }
   return "unknown";
 }
 
-DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size,
-                                           const ConnectorId& expected) {
+DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size, const ConnectorId& expected) {
   DatagramParseResult result;
   std::size_t offset = 0;
   while (offset < size) {
     const std::size_t left = size - offset;
     const uint8_t* h = data + offset;
     if (left < kNlMsgHdrBytes) {
-      result.problems.push_back({DatagramError::kTruncatedHeader, offset,
-                                 std::to_string(left) + " bytes left, nlmsghdr needs 16"});
+      result.problems.push_back(
+          {DatagramError::kTruncatedHeader, offset, std::to_string(left) + " bytes left, nlmsghdr needs 16"});
       break;
     }
     const uint32_t nl_len = HostU32(h);
     const uint16_t nl_type = HostU16(h + 4);
     if (nl_len < kNlMsgHdrBytes || nl_len > left) {
-      result.problems.push_back({DatagramError::kBadNlmsgLen, offset,
-                                 "nlmsg_len " + std::to_string(nl_len) + " with " +
-                                     std::to_string(left) + " bytes left"});
+      result.problems.push_back(
+          {DatagramError::kBadNlmsgLen, offset,
+           "nlmsg_len " + std::to_string(nl_len) + " with " + std::to_string(left) + " bytes left"});
       break;
     }
     const std::size_t next = offset + NlmsgAlign(nl_len);
@@ -82,8 +89,8 @@ DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size
       continue;
     }
     if (payload < kCnMsgBytes) {
-      result.problems.push_back({DatagramError::kTruncatedCnMsg, offset,
-                                 "payload " + std::to_string(payload) + " bytes, cn_msg needs 20"});
+      result.problems.push_back(
+          {DatagramError::kTruncatedCnMsg, offset, "payload " + std::to_string(payload) + " bytes, cn_msg needs 20"});
       offset = next;
       continue;
     }
@@ -92,9 +99,8 @@ DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size
     const uint16_t cn_len = HostU16(cn + 16);
     if (idx != expected.idx || val != expected.val) {
       result.problems.push_back({DatagramError::kWrongConnectorId, offset,
-                                 "cn_msg.id {" + std::to_string(idx) + "," + std::to_string(val) +
-                                     "}, expected {" + std::to_string(expected.idx) + "," +
-                                     std::to_string(expected.val) + "}"});
+                                 "cn_msg.id {" + std::to_string(idx) + "," + std::to_string(val) + "}, expected {" +
+                                     std::to_string(expected.idx) + "," + std::to_string(expected.val) + "}"});
       offset = next;
       continue;
     }
@@ -125,16 +131,16 @@ std::vector<uint8_t> BuildConnectorDatagram(uint8_t code, const uint8_t* body, s
   std::vector<uint8_t> out;
   out.reserve(kNlMsgHdrBytes + kCnMsgBytes + data_len);
   PutU32(&out, static_cast<uint32_t>(kNlMsgHdrBytes + kCnMsgBytes + data_len));  // nlmsg_len
-  PutU16(&out, kNlmsgDone);                                                    // nlmsg_type
-  PutU16(&out, 0);                                                             // nlmsg_flags
-  PutU32(&out, seq);                                                           // nlmsg_seq
-  PutU32(&out, 0);                                                             // nlmsg_pid
+  PutU16(&out, kNlmsgDone);                                                      // nlmsg_type
+  PutU16(&out, 0);                                                               // nlmsg_flags
+  PutU32(&out, seq);                                                             // nlmsg_seq
+  PutU32(&out, 0);                                                               // nlmsg_pid
   PutU32(&out, id.idx);
   PutU32(&out, id.val);
   PutU32(&out, seq);  // cn_msg.seq
   PutU32(&out, 0);    // cn_msg.ack
   PutU16(&out, static_cast<uint16_t>(data_len));
-  PutU16(&out, 0);    // flags
+  PutU16(&out, 0);  // flags
   out.push_back(code);
   out.insert(out.end(), body, body + body_size);
   return out;

@@ -59,8 +59,7 @@ std::string FormatSidecarLine(const SidecarEntry& e) {
   return j.dump();
 }
 
-RotatingDatLogger::RotatingDatLogger(std::string directory, std::string prefix, RotationPolicy policy,
-                                     bool sidecar)
+RotatingDatLogger::RotatingDatLogger(std::string directory, std::string prefix, RotationPolicy policy, bool sidecar)
     : directory_(std::move(directory)), prefix_(std::move(prefix)), policy_(policy) {
   if (sidecar) {
     const std::string path = directory_ + "/" + prefix_ + ".jsonl";
@@ -83,8 +82,8 @@ void RotatingDatLogger::Open(int64_t now_ns) {
   synced_ns_ = now_ns;
 }
 
-void RotatingDatLogger::Write(uint8_t code, const std::vector<uint8_t>& body, int64_t monotonic_ns,
-                              int64_t realtime_ns, SidecarEntry* side) {
+void RotatingDatLogger::Write(uint8_t code, const std::vector<uint8_t>& body, int64_t monotonic_ns, int64_t realtime_ns,
+                              SidecarEntry* side) {
   const std::vector<uint8_t> framed = FrameDatRecord(code, body);
   if (!writer_ || ShouldRotate(policy_, writer_->bytes_written(), opened_ns_, monotonic_ns, framed.size())) {
     Open(monotonic_ns);

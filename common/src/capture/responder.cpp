@@ -4,12 +4,18 @@ namespace wsr::capture {
 
 const char* ToString(ResponderVerdict v) {
   switch (v) {
-    case ResponderVerdict::kReply: return "reply";
-    case ResponderVerdict::kWrongLength: return "wrong length";
-    case ResponderVerdict::kTooShort: return "too short";
-    case ResponderVerdict::kBadFcs: return "bad FCS";
-    case ResponderVerdict::kNotMagic: return "addr not magic";
-    case ResponderVerdict::kWrongFrameControl: return "frame control not 08 00";
+    case ResponderVerdict::kReply:
+      return "reply";
+    case ResponderVerdict::kWrongLength:
+      return "wrong length";
+    case ResponderVerdict::kTooShort:
+      return "too short";
+    case ResponderVerdict::kBadFcs:
+      return "bad FCS";
+    case ResponderVerdict::kNotMagic:
+      return "addr not magic";
+    case ResponderVerdict::kWrongFrameControl:
+      return "frame control not 08 00";
   }
   return "unknown";
 }

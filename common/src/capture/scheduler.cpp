@@ -8,8 +8,7 @@
 
 namespace wsr::capture {
 
-RoundRobinScheduler::RoundRobinScheduler(SchedulerConfig config, uint32_t persisted_next_id,
-                                         int64_t start_ns)
+RoundRobinScheduler::RoundRobinScheduler(SchedulerConfig config, uint32_t persisted_next_id, int64_t start_ns)
     : config_(std::move(config)),
       next_id_(persisted_next_id),
       reserved_until_(persisted_next_id),
@@ -79,8 +78,8 @@ GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, ui
     check_length(who, n.request_length);
     auto [it, fresh] = by_length.emplace(n.request_length, n.name);
     if (!fresh) {
-      rep.errors.push_back(who + ": request length " + std::to_string(n.request_length) +
-                           " already used by '" + it->second + "'");
+      rep.errors.push_back(who + ": request length " + std::to_string(n.request_length) + " already used by '" +
+                           it->second + "'");
     }
     if (n.mac == kMagicMac) rep.errors.push_back(who + ": MAC is the CSI tool's magic MAC");
     if (n.mac == own_mac) rep.errors.push_back(who + ": MAC equals my own MAC " + FormatMac(own_mac));
@@ -104,8 +103,8 @@ GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, ui
     for (uint32_t extra : {1u, 5u}) {
       auto hit = all.find(len + extra);
       if (hit != all.end()) {
-        rep.warnings.push_back("length " + std::to_string(hit->first) + " ('" + hit->second + "') equals '" +
-                               name + "''s " + std::to_string(len) + " + " + std::to_string(extra) +
+        rep.warnings.push_back("length " + std::to_string(hit->first) + " ('" + hit->second + "') equals '" + name +
+                               "''s " + std::to_string(len) + " + " + std::to_string(extra) +
                                ": its replies would trigger '" + hit->second + "'");
       }
     }

@@ -24,8 +24,8 @@ std::size_t HeaderSize(const std::vector<uint8_t>& body) {
 
 }  // namespace
 
-std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns,
-                                     const MacAddress& mac, uint32_t packet_id) {
+std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns, const MacAddress& mac,
+                                     uint32_t packet_id) {
   std::vector<uint8_t> out(stock_body.begin(), stock_body.begin() + kStockHeaderBytes);
   const int64_t sec = realtime_ns / 1'000'000'000;
   const int64_t usec = (realtime_ns % 1'000'000'000) / 1000;

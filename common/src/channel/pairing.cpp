@@ -18,8 +18,7 @@ struct Epoch {
   std::vector<std::size_t> order;  // record indices sorted by id, duplicates removed
 };
 
-std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_t* duplicates,
-                               std::size_t* restarts) {
+std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_t* duplicates, std::size_t* restarts) {
   std::vector<Epoch> epochs;
   if (records.empty()) return epochs;
   epochs.emplace_back();
@@ -35,9 +34,8 @@ std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_
     epochs.back().order.push_back(i);
   }
   for (Epoch& e : epochs) {
-    std::stable_sort(e.order.begin(), e.order.end(), [&](std::size_t a, std::size_t b) {
-      return records[a].packet_id < records[b].packet_id;
-    });
+    std::stable_sort(e.order.begin(), e.order.end(),
+                     [&](std::size_t a, std::size_t b) { return records[a].packet_id < records[b].packet_id; });
     std::vector<std::size_t> unique;
     unique.reserve(e.order.size());
     for (std::size_t idx : e.order) {
@@ -53,8 +51,8 @@ std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_
 }
 
 template <typename Emit>
-std::size_t MergeEpochs(const std::vector<CsiRecord>& fwd, const Epoch& fe,
-                        const std::vector<CsiRecord>& rev, const Epoch& re, Emit emit) {
+std::size_t MergeEpochs(const std::vector<CsiRecord>& fwd, const Epoch& fe, const std::vector<CsiRecord>& rev,
+                        const Epoch& re, Emit emit) {
   std::size_t k = 0, l = 0, n = 0;
   while (k < re.order.size() && l < fe.order.size()) {
     const uint32_t rid = rev[re.order[k]].packet_id;
@@ -119,15 +117,12 @@ std::vector<CsiRecord> FilterByMac(const std::vector<CsiRecord>& records, const 
   return out;
 }
 
-PairingResult PairByPacketId(const std::vector<CsiRecord>& forward,
-                             const std::vector<CsiRecord>& reverse) {
+PairingResult PairByPacketId(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse) {
   PairingResult result;
   result.stats.forward_in = forward.size();
   result.stats.reverse_in = reverse.size();
-  const std::vector<Epoch> fe =
-      SplitEpochs(forward, &result.stats.duplicate_forward, &result.stats.restarts);
-  const std::vector<Epoch> re =
-      SplitEpochs(reverse, &result.stats.duplicate_reverse, &result.stats.restarts);
+  const std::vector<Epoch> fe = SplitEpochs(forward, &result.stats.duplicate_forward, &result.stats.restarts);
+  const std::vector<Epoch> re = SplitEpochs(reverse, &result.stats.duplicate_reverse, &result.stats.restarts);
   // Match epochs in order: each forward epoch takes the remaining reverse epoch sharing most ids.
   std::size_t cursor = 0;
   for (const Epoch& f : fe) {
@@ -153,9 +148,8 @@ PairingResult PairByPacketId(const std::vector<CsiRecord>& forward,
   return result;
 }
 
-PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward,
-                              const std::vector<CsiRecord>& reverse, double offset_s,
-                              double threshold_s) {
+PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+                              double offset_s, double threshold_s) {
   PairingResult result;
   result.stats.forward_in = forward.size();
   result.stats.reverse_in = reverse.size();
@@ -195,8 +189,7 @@ int ChainOf(const CsiRecord& r, int antenna) {
 
 }  // namespace
 
-std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse,
-                                                    int antenna) {
+std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse, int antenna) {
   std::array<std::complex<double>, 30> p{};
   const int cf = ChainOf(forward, antenna), cr = ChainOf(reverse, antenna);
   for (int s = 0; s < 30; ++s) p[s] = forward.Raw(s, cf, 0) * reverse.Raw(s, cr, 0);

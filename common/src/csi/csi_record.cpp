@@ -10,8 +10,8 @@ namespace {
 
 uint16_t ReadLe16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
 uint32_t ReadLe32(const uint8_t* p) {
-  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) |
-         (static_cast<uint32_t>(p[2]) << 16) | (static_cast<uint32_t>(p[3]) << 24);
+  return static_cast<uint32_t>(p[0]) | (static_cast<uint32_t>(p[1]) << 8) | (static_cast<uint32_t>(p[2]) << 16) |
+         (static_cast<uint32_t>(p[3]) << 24);
 }
 void WriteLe16(uint8_t* p, uint16_t v) {
   p[0] = static_cast<uint8_t>(v);
@@ -44,8 +44,7 @@ void WriteBits8(uint8_t* payload, std::size_t size, std::size_t bit, int8_t valu
 
 std::string FormatMac(const MacAddress& mac) {
   char buf[18];
-  std::snprintf(buf, sizeof(buf), "%02X:%02X:%02X:%02X:%02X:%02X", mac[0], mac[1], mac[2], mac[3],
-                mac[4], mac[5]);
+  std::snprintf(buf, sizeof(buf), "%02X:%02X:%02X:%02X:%02X:%02X", mac[0], mac[1], mac[2], mac[3], mac[4], mac[5]);
   return buf;
 }
 
@@ -100,11 +99,16 @@ std::complex<double> CsiRecord::AtAntenna(int s, int antenna, int tx) const {
 
 const char* ToString(RecordError e) {
   switch (e) {
-    case RecordError::kTooShort: return "too short";
-    case RecordError::kZeroStreams: return "zero streams";
-    case RecordError::kTooManyStreams: return "too many streams";
-    case RecordError::kLenMismatch: return "len disagrees with Nrx/Ntx";
-    case RecordError::kSizeMismatch: return "body size mismatch";
+    case RecordError::kTooShort:
+      return "too short";
+    case RecordError::kZeroStreams:
+      return "zero streams";
+    case RecordError::kTooManyStreams:
+      return "too many streams";
+    case RecordError::kLenMismatch:
+      return "len disagrees with Nrx/Ntx";
+    case RecordError::kSizeMismatch:
+      return "body size mismatch";
   }
   return "unknown";
 }
@@ -142,9 +146,8 @@ DecodeResult DecodeRecordBody(const uint8_t* body, std::size_t size) {
   }
   const std::size_t expected_len = CsiPayloadBytes(r.Streams());
   if (len != expected_len) {
-    return fail(RecordError::kLenMismatch, "len=" + std::to_string(len) + " but Nrx×Ntx=" +
-                                               std::to_string(r.nrx) + "×" + std::to_string(r.ntx) +
-                                               " needs " + std::to_string(expected_len));
+    return fail(RecordError::kLenMismatch, "len=" + std::to_string(len) + " but Nrx×Ntx=" + std::to_string(r.nrx) +
+                                               "×" + std::to_string(r.ntx) + " needs " + std::to_string(expected_len));
   }
   std::size_t payload_offset = 0;
   if (size == kStockHeaderBytes + len) {
@@ -158,8 +161,8 @@ DecodeResult DecodeRecordBody(const uint8_t* body, std::size_t size) {
     std::memcpy(r.mac.data(), body + 28, 6);
     r.packet_id = ReadLe32(body + 34);
   } else {
-    return fail(RecordError::kSizeMismatch, "body of " + std::to_string(size) + " bytes with len=" +
-                                                std::to_string(len) + " is neither stock (" +
+    return fail(RecordError::kSizeMismatch, "body of " + std::to_string(size) +
+                                                " bytes with len=" + std::to_string(len) + " is neither stock (" +
                                                 std::to_string(kStockHeaderBytes + len) + ") nor WSR (" +
                                                 std::to_string(kWsrHeaderBytes + len) + ")");
   }

@@ -41,11 +41,16 @@ std::string Hex(std::size_t v) {
 
 const char* ToString(DatIssueKind kind) {
   switch (kind) {
-    case DatIssueKind::kTornTail: return "torn tail";
-    case DatIssueKind::kZeroPadding: return "zero padding";
-    case DatIssueKind::kBadLength: return "bad length";
-    case DatIssueKind::kUnknownCode: return "unknown code";
-    case DatIssueKind::kBadRecord: return "bad record";
+    case DatIssueKind::kTornTail:
+      return "torn tail";
+    case DatIssueKind::kZeroPadding:
+      return "zero padding";
+    case DatIssueKind::kBadLength:
+      return "bad length";
+    case DatIssueKind::kUnknownCode:
+      return "unknown code";
+    case DatIssueKind::kBadRecord:
+      return "bad record";
   }
   return "unknown";
 }
@@ -70,8 +75,7 @@ void DatStreamParser::Finish() {
     ++stats_.torn_tail;
     std::string what = "record at offset " + std::to_string(consumed_offset_) + " is cut off: ";
     if (buffer_.size() >= 2) {
-      what += std::to_string(buffer_.size() - 2) + " of " + std::to_string(ReadBe16(buffer_.data())) +
-              " bytes present";
+      what += std::to_string(buffer_.size() - 2) + " of " + std::to_string(ReadBe16(buffer_.data())) + " bytes present";
     } else {
       what += "only 1 byte of its length field present";
     }
@@ -107,8 +111,7 @@ void DatStreamParser::Parse() {
       while (end + 2 <= n && d[end] == 0 && d[end + 1] == 0) end += 2;
       stats_.zero_padding_bytes += end - pos;
       issues_.push_back({offset, DatIssueKind::kZeroPadding,
-                         std::to_string(end - pos) + " bytes of zero padding at offset " +
-                             std::to_string(offset)});
+                         std::to_string(end - pos) + " bytes of zero padding at offset " + std::to_string(offset)});
       pos = end;
       continue;
     }
@@ -116,9 +119,8 @@ void DatStreamParser::Parse() {
       ++stats_.bad_length;
       const std::size_t next = resync(pos + 1);
       issues_.push_back({offset, DatIssueKind::kBadLength,
-                         "length field " + std::to_string(l) + " (" + Hex(l) + ") at offset " +
-                             std::to_string(offset) + " is impossible; skipped " +
-                             std::to_string(next - pos) + " bytes to the next record"});
+                         "length field " + std::to_string(l) + " (" + Hex(l) + ") at offset " + std::to_string(offset) +
+                             " is impossible; skipped " + std::to_string(next - pos) + " bytes to the next record"});
       pos = next;
       continue;
     }
@@ -126,9 +128,9 @@ void DatStreamParser::Parse() {
     const uint8_t code = d[pos + 2];
     if (code != kBfeeCode) {
       ++stats_.unknown_code;
-      issues_.push_back({offset, DatIssueKind::kUnknownCode,
-                         "record code " + Hex(code) + " at offset " + std::to_string(offset) +
-                             " is not CSI (0xbb); skipped"});
+      issues_.push_back(
+          {offset, DatIssueKind::kUnknownCode,
+           "record code " + Hex(code) + " at offset " + std::to_string(offset) + " is not CSI (0xbb); skipped"});
       pos += 2 + l;
       continue;
     }
@@ -137,9 +139,8 @@ void DatStreamParser::Parse() {
       ++stats_.bad_record;
       const std::size_t next = resync(pos + 1);
       issues_.push_back({offset, DatIssueKind::kBadRecord,
-                         "CSI record at offset " + std::to_string(offset) + ": " +
-                             ToString(*decoded.error) + " (" + decoded.detail + "); skipped " +
-                             std::to_string(next - pos) + " bytes"});
+                         "CSI record at offset " + std::to_string(offset) + ": " + ToString(*decoded.error) + " (" +
+                             decoded.detail + "); skipped " + std::to_string(next - pos) + " bytes"});
       pos = next;
       continue;
     }

@@ -54,8 +54,8 @@ std::vector<RunFiles> FindRuns(const std::string& root) {
     run.location = dir.filename().string();
     run.set = dir.parent_path().filename().string();
     run.rx_csi_path = it->path().string();
-    const std::regex tx_re("csi_(tx[0-9]+)_" + std::regex_replace(run.run, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") +
-                           "\\.dat");
+    const std::regex tx_re("csi_(tx[0-9]+)_" +
+                           std::regex_replace(run.run, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") + "\\.dat");
     for (const auto& e : fs::directory_iterator(dir, ec)) {
       std::smatch tm;
       const std::string fname = e.path().filename().string();
@@ -104,15 +104,19 @@ GroundTruth ReadGroundTruth(const std::string& path) {
 
 Eigen::Vector3d DefaultAntennaOffset(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::kT265: return {0.0, 0.0, 0.06};
-    case TrajectoryFormat::kOdom: return {-0.15, -0.07, 0.06};
-    default: return {0.0, 0.0, 0.0};
+    case TrajectoryFormat::kT265:
+      return {0.0, 0.0, 0.06};
+    case TrajectoryFormat::kOdom:
+      return {-0.15, -0.07, 0.06};
+    default:
+      return {0.0, 0.0, 0.0};
   }
 }
 
 DatasetConfig ReadDatasetConfig(const std::string& root) {
   DatasetConfig cfg;
-  for (auto f : {TrajectoryFormat::kMocap, TrajectoryFormat::kT265, TrajectoryFormat::kOdom, TrajectoryFormat::kGeneric}) {
+  for (auto f :
+       {TrajectoryFormat::kMocap, TrajectoryFormat::kT265, TrajectoryFormat::kOdom, TrajectoryFormat::kGeneric}) {
     cfg.antenna_offset_m[f] = DefaultAntennaOffset(f);
   }
   const std::string path = root + "/config_files/dataset.json";
@@ -139,13 +143,16 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
   }
   if (j.contains("antenna_position_offset")) {
     const auto& o = j["antenna_position_offset"];
-    const std::pair<const char*, TrajectoryFormat> keys[] = {
-        {"mocap_offset", TrajectoryFormat::kMocap}, {"t265_offset", TrajectoryFormat::kT265}, {"odom_offset", TrajectoryFormat::kOdom}};
+    const std::pair<const char*, TrajectoryFormat> keys[] = {{"mocap_offset", TrajectoryFormat::kMocap},
+                                                             {"t265_offset", TrajectoryFormat::kT265},
+                                                             {"odom_offset", TrajectoryFormat::kOdom}};
     for (const auto& [key, fmt] : keys) {
       if (!o.contains(key)) continue;
       const auto& a = o[key];
-      if (!a.is_array() || a.size() != 3) throw InputError(path + ": antenna_position_offset." + key + " must be [x, y, z]");
-      cfg.antenna_offset_m[fmt] = Eigen::Vector3d(Number(a[0], path, key), Number(a[1], path, key), Number(a[2], path, key));
+      if (!a.is_array() || a.size() != 3)
+        throw InputError(path + ": antenna_position_offset." + key + " must be [x, y, z]");
+      cfg.antenna_offset_m[fmt] =
+          Eigen::Vector3d(Number(a[0], path, key), Number(a[1], path, key), Number(a[2], path, key));
     }
   }
   return cfg;

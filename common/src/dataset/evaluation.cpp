@@ -186,7 +186,8 @@ std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>&
   for (auto& [key, sets] : groups) {
     std::size_t max_runs = 0;
     for (auto& [set, list] : sets) {
-      std::sort(list.begin(), list.end(), [](const RunResult* a, const RunResult* b) { return a->files.run < b->files.run; });
+      std::sort(list.begin(), list.end(),
+                [](const RunResult* a, const RunResult* b) { return a->files.run < b->files.run; });
       max_runs = std::max(max_runs, list.size());
     }
     for (std::size_t i = 0; i < max_runs; ++i) {

@@ -65,8 +65,7 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
   int usable = 0;
   for (std::size_t j = 0; j < rays.size(); ++j) {
     const BearingRay& r = rays[j];
-    use[j] = std::isfinite(r.azimuth_rad) && r.AnchorM().allFinite() && std::isfinite(r.weight) &&
-             r.weight > 0.0;
+    use[j] = std::isfinite(r.azimuth_rad) && r.AnchorM().allFinite() && std::isfinite(r.weight) && r.weight > 0.0;
     usable += use[j];
   }
   // Drop rays the solution lies behind (the bearing would point away from the neighbour), the worst

@@ -25,22 +25,32 @@ std::string Fmt(double v) {
 
 const char* ToString(SteeringMethod m) {
   switch (m) {
-    case SteeringMethod::kPlanarFreeScale: return "planar-free-scale";
-    case SteeringMethod::kPlanar: return "planar";
-    case SteeringMethod::kSpatial: return "spatial";
+    case SteeringMethod::kPlanarFreeScale:
+      return "planar-free-scale";
+    case SteeringMethod::kPlanar:
+      return "planar";
+    case SteeringMethod::kSpatial:
+      return "spatial";
   }
   return "unknown";
 }
 
 const char* ToString(BearingStatus s) {
   switch (s) {
-    case BearingStatus::kOk: return "ok";
-    case BearingStatus::kNoForwardPackets: return "no_forward_packets";
-    case BearingStatus::kNoReversePackets: return "no_reverse_packets";
-    case BearingStatus::kNoPairs: return "no_pairs";
-    case BearingStatus::kTooFewPackets: return "too_few_packets";
-    case BearingStatus::kNoMotion: return "no_motion";
-    case BearingStatus::kTrajectoryGap: return "trajectory_gap";
+    case BearingStatus::kOk:
+      return "ok";
+    case BearingStatus::kNoForwardPackets:
+      return "no_forward_packets";
+    case BearingStatus::kNoReversePackets:
+      return "no_reverse_packets";
+    case BearingStatus::kNoPairs:
+      return "no_pairs";
+    case BearingStatus::kTooFewPackets:
+      return "too_few_packets";
+    case BearingStatus::kNoMotion:
+      return "no_motion";
+    case BearingStatus::kTrajectoryGap:
+      return "trajectory_gap";
   }
   return "unknown";
 }
@@ -212,8 +222,7 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
     }
     est.azimuth_deg = est.top_peaks.front().azimuth_deg;
     est.polar_deg = 90.0;
-    est.peaks_above_threshold =
-        compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
+    est.peaks_above_threshold = compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
     est.profile_variance = compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
     est.rejected = RejectByVariance(est.profile_variance, config.variance_threshold);
     return est;
@@ -291,7 +300,9 @@ TrueBearing BearingBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& t
 Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture) {
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& d : aperture.data.displacement_m) sum += d;
-  return aperture.data.displacement_m.empty() ? sum : Eigen::Vector3d(sum / static_cast<double>(aperture.data.displacement_m.size()));
+  return aperture.data.displacement_m.empty()
+             ? sum
+             : Eigen::Vector3d(sum / static_cast<double>(aperture.data.displacement_m.size()));
 }
 
 }  // namespace wsr

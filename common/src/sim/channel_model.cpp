@@ -37,9 +37,7 @@ void AxisCrossings(double a, double b, double lo, double hi, int k, std::vector<
 
 bool SegmentsCross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eigen::Vector2d& a,
                    const Eigen::Vector2d& b) {
-  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) {
-    return u.x() * v.y() - u.y() * v.x();
-  };
+  auto cross = [](const Eigen::Vector2d& u, const Eigen::Vector2d& v) { return u.x() * v.y() - u.y() * v.x(); };
   const Eigen::Vector2d r = q - p, s = b - a;
   const double denom = cross(r, s);
   if (std::abs(denom) < 1e-15) return false;  // parallel: a grazing path does not go through
@@ -53,8 +51,7 @@ bool SegmentsCross(const Eigen::Vector2d& p, const Eigen::Vector2d& q, const Eig
 ChannelModel::ChannelModel(const RoomSpec& room, const std::vector<Wall>& walls, int channel)
     : room_(room), walls_(walls), centre_hz_(ChannelCentreHz(channel)) {}
 
-double ChannelModel::WallLossDb(const Eigen::Vector3d& p_m, const Eigen::Vector3d& q_m,
-                                int* crossings) const {
+double ChannelModel::WallLossDb(const Eigen::Vector3d& p_m, const Eigen::Vector3d& q_m, int* crossings) const {
   double loss = 0.0;
   int n = 0;
   for (const Wall& w : walls_) {
@@ -67,8 +64,7 @@ double ChannelModel::WallLossDb(const Eigen::Vector3d& p_m, const Eigen::Vector3
   return loss;
 }
 
-std::vector<PropagationPath> ChannelModel::Paths(const Eigen::Vector3d& a_m,
-                                                 const Eigen::Vector3d& b_m) const {
+std::vector<PropagationPath> ChannelModel::Paths(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) const {
   const double lambda = kSpeedOfLightMps / centre_hz_;
   std::vector<PropagationPath> paths;
   const int order = room_.enabled ? std::max(room_.reflection_order, 0) : 0;
@@ -111,8 +107,7 @@ std::vector<PropagationPath> ChannelModel::Paths(const Eigen::Vector3d& a_m,
           const int side = std::abs(kx) + std::abs(ky);
           path.amplitude = lambda / (4.0 * kPi * std::max(path.length_m, 1e-3)) *
                            std::pow(room_.wall_reflection_coefficient, side) *
-                           std::pow(room_.floor_reflection_coefficient, std::abs(kz)) *
-                           std::pow(10.0, -loss_db / 20.0);
+                           std::pow(room_.floor_reflection_coefficient, std::abs(kz)) * std::pow(10.0, -loss_db / 20.0);
           paths.push_back(std::move(path));
         }
       }
@@ -121,8 +116,7 @@ std::vector<PropagationPath> ChannelModel::Paths(const Eigen::Vector3d& a_m,
   return paths;
 }
 
-SubcarrierResponse ChannelModel::ResponseOfPaths(const std::vector<PropagationPath>& paths,
-                                                 double centre_hz) {
+SubcarrierResponse ChannelModel::ResponseOfPaths(const std::vector<PropagationPath>& paths, double centre_hz) {
   SubcarrierResponse h{};
   for (int s = 0; s < kNumSubcarriers; ++s) {
     const double f = centre_hz + SubcarrierOffsetHz(s);
@@ -135,8 +129,7 @@ SubcarrierResponse ChannelModel::ResponseOfPaths(const std::vector<PropagationPa
   return h;
 }
 
-SubcarrierResponse ChannelModel::Response(const Eigen::Vector3d& a_m,
-                                          const Eigen::Vector3d& b_m) const {
+SubcarrierResponse ChannelModel::Response(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) const {
   return ResponseOfPaths(Paths(a_m, b_m), centre_hz_);
 }
 

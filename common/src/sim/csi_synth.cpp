@@ -7,9 +7,7 @@ namespace wsr::sim {
 
 namespace {
 
-int8_t QuantizeInt8(double v) {
-  return static_cast<int8_t>(std::clamp(std::lround(v), -128L, 127L));
-}
+int8_t QuantizeInt8(double v) { return static_cast<int8_t>(std::clamp(std::lround(v), -128L, 127L)); }
 
 }  // namespace
 
@@ -22,12 +20,10 @@ double CsiSynthesizer::ReceivedPowerDbm(const SubcarrierResponse& h) const {
   return radio_.tx_power_dbm + 10.0 * std::log10(std::max(p, 1e-30));
 }
 
-SubcarrierResponse CsiSynthesizer::Impaired(const SubcarrierResponse& h,
-                                            const FrameImpairments& imp) const {
+SubcarrierResponse CsiSynthesizer::Impaired(const SubcarrierResponse& h, const FrameImpairments& imp) const {
   SubcarrierResponse out{};
   for (int s = 0; s < kNumSubcarriers; ++s) {
-    const double phase =
-        imp.common_phase_rad - 2.0 * kPi * SubcarrierOffsetHz(s) * imp.detection_delay_s;
+    const double phase = imp.common_phase_rad - 2.0 * kPi * SubcarrierOffsetHz(s) * imp.detection_delay_s;
     out[s] = h[s] * std::polar(1.0, phase);
   }
   return out;

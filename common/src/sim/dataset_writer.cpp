@@ -35,9 +35,7 @@ std::vector<uint8_t> EncodeLog(const std::vector<CsiRecord>& records, bool torn_
     boundaries.push_back(bytes.size());
   }
   if (!torn_tail || records.empty()) return bytes;
-  auto on_boundary = [&](std::size_t cut) {
-    return std::binary_search(boundaries.begin(), boundaries.end(), cut);
-  };
+  auto on_boundary = [&](std::size_t cut) { return std::binary_search(boundaries.begin(), boundaries.end(), cut); };
   constexpr std::size_t kPage = 4096;
   std::size_t cut = bytes.size() / kPage * kPage;
   while (cut > 0 && on_boundary(cut)) cut -= kPage;
@@ -73,7 +71,8 @@ ordered_json BaseDatasetConfig() {
   c["c"] = DescValue("Speed of light, default 3e8 m/s", 3e8);
   c["bandwidth"] = DescValue("20 MHz", 20e6);
   c["channel"] = DescValue("wireless channel used in the 5.0 GHz range", 108);
-  c["subCarrier"] = DescValue("subcarrier for the channel [1,..,30]. Default is 15.5 that corresponds to the center freqency.", 15.5);
+  c["subCarrier"] =
+      DescValue("subcarrier for the channel [1,..,30]. Default is 15.5 that corresponds to the center freqency.", 15.5);
   c["scnum_start"] = DescValue("starting subcarrier number for forward-reverse music/bartlett", 15);
   c["scnum_end"] = DescValue("end subcarrier number for forward-reverse music/bartlett", 16);
   c["multiple_sub_carriers"] = DescValue("Use multiple sub-carriers", false);
@@ -88,8 +87,10 @@ ordered_json BaseDatasetConfig() {
   c["Magic_MAC_ID"] = DescValue("MAC ID of RX_SAR robot", "00:16:EA:12:34:56");
   c["use_magic_mac"] = DescValue("Flag to use magic mac-id or not", false);
   c["true_tx_positions"] = DescValue("True groundtruth positions of TX for checking accuracy", json::object());
-  c["input_TX_channel_csi_fn"] = DescValue("Forward channel csi File for each of the neighboring TX robots", json::object());
-  c["input_RX_channel_csi_fn"] = DescValue("Reverse channel csi File stored on the RX robot which is performing 3D SAR", json::object());
+  c["input_TX_channel_csi_fn"] =
+      DescValue("Forward channel csi File for each of the neighboring TX robots", json::object());
+  c["input_RX_channel_csi_fn"] =
+      DescValue("Reverse channel csi File stored on the RX robot which is performing 3D SAR", json::object());
   c["max_packets_to_process"] = DescValue("Maximum number of csi packets to process", 1500);
   c["min_packets_to_process"] = DescValue("Minimum number of csi packets to process", 1);
   c["use_max_packets_threshold"] = DescValue("Flag to enable/disable max packet threshold", true);
@@ -99,14 +100,18 @@ ordered_json BaseDatasetConfig() {
   c["time_threshold"] = DescValue("threshold for paring forward and backward channel", 0.0006);
   c["peak_radius"] = DescValue("radius of patch to ignore neighbor peak in degree", 4);
   c["trajectory_type"] = DescValue("Trajectory of robots (2D or 3D). Impacts AOA error calculation", "2D");
-  c["sub_sample_channel_data"] = DescValue("flag for enabling subsampling of channle data to reduce packet count", false);
+  c["sub_sample_channel_data"] =
+      DescValue("flag for enabling subsampling of channle data to reduce packet count", false);
   c["antenna_position_offset"] = json{{"desc", "offset between center of displacement center and antenna tip (meters)"},
                                       {"mocap_offset", {0.0, 0.0, 0.0}},
                                       {"t265_offset", {0.0, 0.0, 0.06}},
                                       {"odom_offset", {-0.15, -0.07, 0.06}}};
   c["get_mean_pose_RX"] = DescValue("Get mean pose of the RX along its sub-trajectory", false);
   c["use_packet_id"] = DescValue("Match forward-reverse packets using packet id instead of timestamps", true);
-  c["top_N_magnitude"] = DescValue("Minumum realtive magnitude of a peak with respect to the top peak (in precentage) in order to be considered in top N peaks", 40);
+  c["top_N_magnitude"] = DescValue(
+      "Minumum realtive magnitude of a peak with respect to the top peak (in precentage) in order to be considered in "
+      "top N peaks",
+      40);
   c["simulated"] = DescValue("written by 'wsr simulate' (not part of the published file)", true);
   return c;
 }
@@ -171,13 +176,13 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
   SimulatedTeam team(scenario);
   StepOutput all = team.RunToEnd();
   RunTruth truth = ComputeRunTruth(team, all.records);
-  truth.run_name = !run_name.empty() ? run_name
+  truth.run_name = !run_name.empty()                   ? run_name
                    : !scenario.output.run_name.empty() ? scenario.output.run_name
                                                        : RunNameFromEpoch(scenario.start_epoch_s);
   const std::string& run = truth.run_name;
   const fs::path root(out_dir);
-  const fs::path loc = root / "Dataset" / "2D-Displacement_raw_data" / scenario.output.set_name /
-                       scenario.output.location_name;
+  const fs::path loc =
+      root / "Dataset" / "2D-Displacement_raw_data" / scenario.output.set_name / scenario.output.location_name;
   std::error_code ec;
   fs::create_directories(loc, ec);
   if (ec) throw InputError("cannot create " + loc.string() + ": " + ec.message());
@@ -216,7 +221,8 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
   // groundtruth_positions.json, the real file's structure.
   ordered_json gt;
   gt["channel"] = DescValue("wireless channel used in the 5.0 GHz range", scenario.radio.channel);
-  gt["true_rx_position"] = DescValue("Position of RX_SAR robot as per the dataset map", scenario.output.true_rx_position);
+  gt["true_rx_position"] =
+      DescValue("Position of RX_SAR robot as per the dataset map", scenario.output.true_rx_position);
   json tx = json::object();
   for (const LinkTruth& l : truth.links) {
     tx[l.name] = json{{"position", Xyz(l.position_m)}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 0}}}};
@@ -245,7 +251,8 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
                        "; use another --out or the same MACs");
     }
   };
-  const fs::path rel = fs::path("Dataset") / "2D-Displacement_raw_data" / scenario.output.set_name / scenario.output.location_name;
+  const fs::path rel =
+      fs::path("Dataset") / "2D-Displacement_raw_data" / scenario.output.set_name / scenario.output.location_name;
   ordered_json& rx_entry = cfg["input_RX_channel_csi_fn"]["value"];
   check_mac(rx_entry, "input_RX_channel_csi_fn", scenario.robots[rq].mac);
   rx_entry["mac_id"] = FormatMac(scenario.robots[rq].mac);
@@ -264,7 +271,8 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
   cfg["antenna_position_offset"]["t265_offset"] = Vec(scenario.sensors.t265.antenna_offset_m);
   cfg["antenna_position_offset"]["odom_offset"] = Vec(scenario.sensors.odom.antenna_offset_m);
   for (const LinkTruth& l : truth.links) {
-    cfg["true_tx_positions"]["value"][l.name] = json{{"position", Xyz(l.position_m)}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 0}}}};
+    cfg["true_tx_positions"]["value"][l.name] =
+        json{{"position", Xyz(l.position_m)}, {"orientation", {{"x", 0}, {"y", 0}, {"z", 0}, {"w", 0}}}};
   }
   WriteText(cfg_path, cfg.dump(4) + "\n");
 

@@ -32,9 +32,8 @@ MotionPath::MotionPath(const TrajectorySpec& spec) : spec_(spec) {
     Piece piece;
     piece.segment = seg;
     piece.t0_s = t;
-    const double duration = seg.kind == MotionSegment::Kind::kWait
-                                ? seg.duration_s
-                                : PieceLengthM(seg) / std::max(spec.speed_mps, 1e-9);
+    const double duration =
+        seg.kind == MotionSegment::Kind::kWait ? seg.duration_s : PieceLengthM(seg) / std::max(spec.speed_mps, 1e-9);
     piece.t1_s = t + duration;
     piece.start = state;
     pieces_.push_back(piece);
@@ -62,16 +61,15 @@ MotionState MotionPath::Evaluate(const Piece& piece, double t_s) const {
     case MotionSegment::Kind::kWait:
       break;
     case MotionSegment::Kind::kLine:
-      s.position_m += Eigen::Vector3d(frac * seg.length_m * std::cos(h0),
-                                      frac * seg.length_m * std::sin(h0), frac * seg.climb_m);
+      s.position_m +=
+          Eigen::Vector3d(frac * seg.length_m * std::cos(h0), frac * seg.length_m * std::sin(h0), frac * seg.climb_m);
       break;
     case MotionSegment::Kind::kArc: {
       // Centre to the left of the heading for CCW sweeps, to the right for CW.
       const double sweep = DegToRad(seg.sweep_deg);
       const double side = sweep >= 0.0 ? 1.0 : -1.0;
       const Eigen::Vector2d p0 = piece.start.position_m.head<2>();
-      const Eigen::Vector2d centre =
-          p0 + side * seg.radius_m * Eigen::Vector2d(-std::sin(h0), std::cos(h0));
+      const Eigen::Vector2d centre = p0 + side * seg.radius_m * Eigen::Vector2d(-std::sin(h0), std::cos(h0));
       const double a0 = std::atan2(p0.y() - centre.y(), p0.x() - centre.x());
       const double a = a0 + frac * sweep;
       s.position_m.x() = centre.x() + seg.radius_m * std::cos(a);

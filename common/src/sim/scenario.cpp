@@ -12,25 +12,44 @@ namespace wsr::sim {
 
 const char* ToString(ScenarioErrorCode code) {
   switch (code) {
-    case ScenarioErrorCode::kFileNotFound: return "file_not_found";
-    case ScenarioErrorCode::kYamlSyntax: return "yaml_syntax";
-    case ScenarioErrorCode::kUnknownKey: return "unknown_key";
-    case ScenarioErrorCode::kMissingKey: return "missing_key";
-    case ScenarioErrorCode::kWrongType: return "wrong_type";
-    case ScenarioErrorCode::kOutOfRange: return "out_of_range";
-    case ScenarioErrorCode::kBadMac: return "bad_mac";
-    case ScenarioErrorCode::kDuplicateMac: return "duplicate_mac";
-    case ScenarioErrorCode::kDuplicateName: return "duplicate_name";
-    case ScenarioErrorCode::kBadNeighbourName: return "bad_neighbour_name";
-    case ScenarioErrorCode::kUnknownRole: return "unknown_role";
-    case ScenarioErrorCode::kNoRequester: return "no_requester";
-    case ScenarioErrorCode::kMultipleRequesters: return "multiple_requesters";
-    case ScenarioErrorCode::kNoNeighbours: return "no_neighbours";
-    case ScenarioErrorCode::kUnknownSegmentType: return "unknown_segment_type";
-    case ScenarioErrorCode::kBadRoom: return "bad_room";
-    case ScenarioErrorCode::kDegenerateWall: return "degenerate_wall";
-    case ScenarioErrorCode::kRobotOutsideRoom: return "robot_outside_room";
-    case ScenarioErrorCode::kBadChains: return "bad_chains";
+    case ScenarioErrorCode::kFileNotFound:
+      return "file_not_found";
+    case ScenarioErrorCode::kYamlSyntax:
+      return "yaml_syntax";
+    case ScenarioErrorCode::kUnknownKey:
+      return "unknown_key";
+    case ScenarioErrorCode::kMissingKey:
+      return "missing_key";
+    case ScenarioErrorCode::kWrongType:
+      return "wrong_type";
+    case ScenarioErrorCode::kOutOfRange:
+      return "out_of_range";
+    case ScenarioErrorCode::kBadMac:
+      return "bad_mac";
+    case ScenarioErrorCode::kDuplicateMac:
+      return "duplicate_mac";
+    case ScenarioErrorCode::kDuplicateName:
+      return "duplicate_name";
+    case ScenarioErrorCode::kBadNeighbourName:
+      return "bad_neighbour_name";
+    case ScenarioErrorCode::kUnknownRole:
+      return "unknown_role";
+    case ScenarioErrorCode::kNoRequester:
+      return "no_requester";
+    case ScenarioErrorCode::kMultipleRequesters:
+      return "multiple_requesters";
+    case ScenarioErrorCode::kNoNeighbours:
+      return "no_neighbours";
+    case ScenarioErrorCode::kUnknownSegmentType:
+      return "unknown_segment_type";
+    case ScenarioErrorCode::kBadRoom:
+      return "bad_room";
+    case ScenarioErrorCode::kDegenerateWall:
+      return "degenerate_wall";
+    case ScenarioErrorCode::kRobotOutsideRoom:
+      return "robot_outside_room";
+    case ScenarioErrorCode::kBadChains:
+      return "bad_chains";
   }
   return "unknown";
 }
@@ -73,8 +92,7 @@ Scenario DefaultScenario() {
   s.output.set_name = "LOS_Set_Sim";
   s.output.location_name = "sim_default_L1";
   s.radio.loss_probability = 0.02;
-  auto robot = [](const std::string& name, Role role, const char* mac, double clock_offset_s,
-                  Eigen::Vector3d start_m) {
+  auto robot = [](const std::string& name, Role role, const char* mac, double clock_offset_s, Eigen::Vector3d start_m) {
     RobotSpec r;
     r.name = name;
     r.role = role;
@@ -149,9 +167,7 @@ void CheckSensor(const std::string& f, const PoseSensorSpec& s) {
   Range(f + ".start_delay_s", s.start_delay_s, 0.0, 3600.0);
 }
 
-bool NameOk(const std::string& n) {
-  return !n.empty() && n.find('/') == std::string::npos && n != "." && n != "..";
-}
+bool NameOk(const std::string& n) { return !n.empty() && n.find('/') == std::string::npos && n != "." && n != ".."; }
 
 }  // namespace
 
@@ -175,8 +191,8 @@ void ValidateScenario(const Scenario& s) {
   Range("radio.signal_chains", r.signal_chains, 1, 3);
   if (r.signal_chains > r.receive_chains) {
     Fail(ScenarioErrorCode::kBadChains, "radio.signal_chains",
-         std::to_string(r.signal_chains) + " chains with signal but only " +
-             std::to_string(r.receive_chains) + " receive chains");
+         std::to_string(r.signal_chains) + " chains with signal but only " + std::to_string(r.receive_chains) +
+             " receive chains");
   }
   Range("radio.iq_rms_target", r.iq_rms_target, 1.0, 90.0);
   Range("radio.rssi_target_db", r.rssi_target_db, 1, 100);
@@ -185,9 +201,9 @@ void ValidateScenario(const Scenario& s) {
 
   const RoomSpec& room = s.room;
   if (room.enabled) {
-    if (!(room.x_min_m < room.x_max_m) || !(room.y_min_m < room.y_max_m) ||
-        !(room.floor_z_m < room.ceiling_z_m)) {
-      Fail(ScenarioErrorCode::kBadRoom, "room", "needs x_min_m < x_max_m, y_min_m < y_max_m and floor_z_m < ceiling_z_m");
+    if (!(room.x_min_m < room.x_max_m) || !(room.y_min_m < room.y_max_m) || !(room.floor_z_m < room.ceiling_z_m)) {
+      Fail(ScenarioErrorCode::kBadRoom, "room",
+           "needs x_min_m < x_max_m, y_min_m < y_max_m and floor_z_m < ceiling_z_m");
     }
     Range("room.wall_reflection_coefficient", room.wall_reflection_coefficient, 0.0, 1.0);
     Range("room.floor_reflection_coefficient", room.floor_reflection_coefficient, 0.0, 1.0);
@@ -202,7 +218,8 @@ void ValidateScenario(const Scenario& s) {
   }
 
   if (!NameOk(s.output.set_name)) Fail(ScenarioErrorCode::kOutOfRange, "output.set", "must be a non-empty folder name");
-  if (!NameOk(s.output.location_name)) Fail(ScenarioErrorCode::kOutOfRange, "output.location", "must be a non-empty folder name");
+  if (!NameOk(s.output.location_name))
+    Fail(ScenarioErrorCode::kOutOfRange, "output.location", "must be a non-empty folder name");
 
   std::set<std::string> names;
   std::set<MacAddress> macs;
@@ -210,12 +227,17 @@ void ValidateScenario(const Scenario& s) {
     const RobotSpec& rb = s.robots[i];
     const std::string f = "robots[" + std::to_string(i) + "]";
     if (!NameOk(rb.name)) Fail(ScenarioErrorCode::kOutOfRange, f + ".name", "must be a non-empty name");
-    if (!names.insert(rb.name).second) Fail(ScenarioErrorCode::kDuplicateName, f + ".name", "'" + rb.name + "' used twice");
-    if (!macs.insert(rb.mac).second) Fail(ScenarioErrorCode::kDuplicateMac, f + ".mac", FormatMac(rb.mac) + " used twice");
+    if (!names.insert(rb.name).second)
+      Fail(ScenarioErrorCode::kDuplicateName, f + ".name", "'" + rb.name + "' used twice");
+    if (!macs.insert(rb.mac).second)
+      Fail(ScenarioErrorCode::kDuplicateMac, f + ".mac", FormatMac(rb.mac) + " used twice");
     if (rb.role == Role::kNeighbour) {
       const bool ok = rb.name.size() > 2 && rb.name.compare(0, 2, "tx") == 0 &&
-                      std::all_of(rb.name.begin() + 2, rb.name.end(), [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
-      if (!ok) Fail(ScenarioErrorCode::kBadNeighbourName, f + ".name", "'" + rb.name + "': neighbours are named tx<N> (tx2, tx3, ...)");
+                      std::all_of(rb.name.begin() + 2, rb.name.end(),
+                                  [](char c) { return std::isdigit(static_cast<unsigned char>(c)); });
+      if (!ok)
+        Fail(ScenarioErrorCode::kBadNeighbourName, f + ".name",
+             "'" + rb.name + "': neighbours are named tx<N> (tx2, tx3, ...)");
     }
     Range(f + ".clock_offset_s", rb.clock_offset_s, -1e6, 1e6);
     Range(f + ".clock_drift_ppm", rb.clock_drift_ppm, -1000.0, 1000.0);
@@ -225,7 +247,9 @@ void ValidateScenario(const Scenario& s) {
       const MotionSegment& seg = t.segments[k];
       const std::string g = f + ".trajectory.segments[" + std::to_string(k) + "]";
       switch (seg.kind) {
-        case MotionSegment::Kind::kWait: Range(g + ".duration_s", seg.duration_s, 0.0, 36000.0); break;
+        case MotionSegment::Kind::kWait:
+          Range(g + ".duration_s", seg.duration_s, 0.0, 36000.0);
+          break;
         case MotionSegment::Kind::kLine:
           Range(g + ".length_m", seg.length_m, -1000.0, 1000.0);
           Range(g + ".climb_m", seg.climb_m, -100.0, 100.0);
@@ -244,8 +268,8 @@ void ValidateScenario(const Scenario& s) {
       for (int k = 0; k <= n; ++k) {
         const double ts = end * k / n;
         const Eigen::Vector3d p = path.At(ts).position_m;
-        if (p.x() <= room.x_min_m || p.x() >= room.x_max_m || p.y() <= room.y_min_m ||
-            p.y() >= room.y_max_m || p.z() <= room.floor_z_m || p.z() >= room.ceiling_z_m) {
+        if (p.x() <= room.x_min_m || p.x() >= room.x_max_m || p.y() <= room.y_min_m || p.y() >= room.y_max_m ||
+            p.z() <= room.floor_z_m || p.z() >= room.ceiling_z_m) {
           std::ostringstream os;
           os << "'" << rb.name << "' is at (" << p.x() << ", " << p.y() << ", " << p.z() << ") at t = " << ts
              << " s, outside the room";

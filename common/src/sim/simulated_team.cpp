@@ -19,9 +19,12 @@ bool EarlierRecord(const LoggedRecord& a, const LoggedRecord& b) { return a.sim_
 
 const char* ToString(PoseSensor sensor) {
   switch (sensor) {
-    case PoseSensor::kMocap: return "mocap";
-    case PoseSensor::kT265: return "t265";
-    case PoseSensor::kOdom: return "odom";
+    case PoseSensor::kMocap:
+      return "mocap";
+    case PoseSensor::kT265:
+      return "t265";
+    case PoseSensor::kOdom:
+      return "odom";
   }
   return "?";
 }
@@ -50,8 +53,7 @@ SimulatedTeam::SimulatedTeam(const Scenario& scenario)
     chain_phase_rad_[i] = {0.0, setup.Uniform(0, 2 * kPi), setup.Uniform(0, 2 * kPi)};
   }
 
-  const PoseSensorSpec* specs[3] = {&scenario_.sensors.mocap, &scenario_.sensors.t265,
-                                    &scenario_.sensors.odom};
+  const PoseSensorSpec* specs[3] = {&scenario_.sensors.mocap, &scenario_.sensors.t265, &scenario_.sensors.odom};
   const PoseSensor kinds[3] = {PoseSensor::kMocap, PoseSensor::kT265, PoseSensor::kOdom};
   for (int i = 0; i < 3; ++i) {
     if (!specs[i]->enabled) continue;
@@ -64,9 +66,12 @@ SimulatedTeam::SimulatedTeam(const Scenario& scenario)
 
 const PoseSensorSpec& SimulatedTeam::SpecOf(PoseSensor kind) const {
   switch (kind) {
-    case PoseSensor::kMocap: return scenario_.sensors.mocap;
-    case PoseSensor::kT265: return scenario_.sensors.t265;
-    case PoseSensor::kOdom: return scenario_.sensors.odom;
+    case PoseSensor::kMocap:
+      return scenario_.sensors.mocap;
+    case PoseSensor::kT265:
+      return scenario_.sensors.t265;
+    case PoseSensor::kOdom:
+      return scenario_.sensors.odom;
   }
   return scenario_.sensors.mocap;
 }
@@ -81,8 +86,8 @@ double SimulatedTeam::SimTimeOfRequesterHostS(double host_t_s) const {
   return (host_t_s - scenario_.start_epoch_s - r.clock_offset_s) / (1.0 + 1e-6 * r.clock_drift_ppm);
 }
 
-LoggedRecord SimulatedTeam::MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s,
-                                       double t_rx_s, double phase_rad, uint32_t id) {
+LoggedRecord SimulatedTeam::MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s, double t_rx_s,
+                                       double phase_rad, uint32_t id) {
   const RadioSpec& radio = scenario_.radio;
   const Eigen::Vector3d p_tx = paths_[tx].At(t_tx_s).position_m;
   const Eigen::Vector3d p_rx = paths_[rx].At(t_rx_s).position_m;
@@ -187,12 +192,12 @@ void SimulatedTeam::SamplePose(SensorState* s, double t_s, std::vector<PoseOutpu
   p.sensor = s->kind;
   p.sim_time_s = t_s;
   p.sample.t_s = HostTimeS(requester_, t_s);
-  p.sample.position_m = s->estimate_m + Eigen::Vector3d(s->rng.Normal(0.0, spec.noise_std_m),
-                                                        s->rng.Normal(0.0, spec.noise_std_m),
-                                                        s->rng.Normal(0.0, spec.noise_std_m));
+  p.sample.position_m =
+      s->estimate_m + Eigen::Vector3d(s->rng.Normal(0.0, spec.noise_std_m), s->rng.Normal(0.0, spec.noise_std_m),
+                                      s->rng.Normal(0.0, spec.noise_std_m));
   if (s->kind == PoseSensor::kOdom) p.sample.position_m.z() = 0.0;  // wheel odometry is planar
-  p.sample.orientation = Eigen::Quaterniond(
-      Eigen::AngleAxisd(truth.heading_rad - frame_yaw + s->yaw_error_rad, Eigen::Vector3d::UnitZ()));
+  p.sample.orientation =
+      Eigen::Quaterniond(Eigen::AngleAxisd(truth.heading_rad - frame_yaw + s->yaw_error_rad, Eigen::Vector3d::UnitZ()));
   out->push_back(p);
 }
 

@@ -1,11 +1,11 @@
 #include "wsr/trajectory/trajectory.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <algorithm>
-#include <cctype>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -17,10 +17,13 @@ namespace {
 
 std::size_t ColumnCount(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::kMocap: return 5;
+    case TrajectoryFormat::kMocap:
+      return 5;
     case TrajectoryFormat::kT265:
-    case TrajectoryFormat::kOdom: return 15;
-    case TrajectoryFormat::kGeneric: return 9;
+    case TrajectoryFormat::kOdom:
+      return 15;
+    case TrajectoryFormat::kGeneric:
+      return 9;
   }
   return 0;
 }
@@ -36,10 +39,14 @@ std::string Trim(const std::string& s) {
 
 const char* ToString(TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::kMocap: return "mocap";
-    case TrajectoryFormat::kT265: return "t265";
-    case TrajectoryFormat::kOdom: return "odom";
-    case TrajectoryFormat::kGeneric: return "generic";
+    case TrajectoryFormat::kMocap:
+      return "mocap";
+    case TrajectoryFormat::kT265:
+      return "t265";
+    case TrajectoryFormat::kOdom:
+      return "odom";
+    case TrajectoryFormat::kGeneric:
+      return "generic";
   }
   return "unknown";
 }
@@ -73,7 +80,8 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
     std::size_t column = 0;
     while (true) {
       const std::size_t comma = line.find(',', start);
-      const std::string field = Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+      const std::string field =
+          Trim(line.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
       ++column;
       char* end = nullptr;
       errno = 0;
@@ -91,8 +99,8 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
       start = comma + 1;
     }
     if (v.size() != want) {
-      throw InputError(source_name + ":" + std::to_string(line_no) + ": " + std::to_string(v.size()) +
-                       " values, the " + ToString(format) + " layout has " + std::to_string(want));
+      throw InputError(source_name + ":" + std::to_string(line_no) + ": " + std::to_string(v.size()) + " values, the " +
+                       ToString(format) + " layout has " + std::to_string(want));
     }
     PoseSample p;
     p.t_s = v[0] + 1e-9 * v[1];
@@ -112,13 +120,13 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
   if (poses.empty()) throw InputError(source_name + ": no trajectory rows");
   rep.rows = poses.size();
   if (rep.rows_out_of_order > 0) {
-    std::stable_sort(poses.begin(), poses.end(), [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+    std::stable_sort(poses.begin(), poses.end(),
+                     [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
   }
   return poses;
 }
 
-std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format,
-                                           TrajectoryReport* report) {
+std::vector<PoseSample> ReadTrajectoryFile(const std::string& path, TrajectoryFormat format, TrajectoryReport* report) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open trajectory: " + std::strerror(errno));
   std::stringstream ss;
@@ -132,8 +140,8 @@ std::string FormatTrajectoryCsv(const std::vector<PoseSample>& poses, Trajectory
   for (const PoseSample& p : poses) {
     const Eigen::Quaterniond q = p.orientation.value_or(Eigen::Quaterniond::Identity());
     if (format == TrajectoryFormat::kMocap) {
-      std::snprintf(buf, sizeof(buf), "%.6f,0.000000,%.6f,%.6f,%.6f,\n", p.t_s, p.position_m.x(),
-                    p.position_m.y(), p.position_m.z());
+      std::snprintf(buf, sizeof(buf), "%.6f,0.000000,%.6f,%.6f,%.6f,\n", p.t_s, p.position_m.x(), p.position_m.y(),
+                    p.position_m.z());
     } else {
       const double sec = std::floor(p.t_s);
       const double nsec = std::round((p.t_s - sec) * 1e9);
@@ -155,8 +163,7 @@ double HeadingRad(const Eigen::Quaterniond& q) {
   return std::atan2(x.y(), x.x());
 }
 
-std::vector<PoseSample> ApplyAntennaOffset(const std::vector<PoseSample>& poses,
-                                           const Eigen::Vector3d& offset_m) {
+std::vector<PoseSample> ApplyAntennaOffset(const std::vector<PoseSample>& poses, const Eigen::Vector3d& offset_m) {
   std::vector<PoseSample> out = poses;
   if (poses.empty()) return out;
   const double heading0 = poses.front().orientation ? HeadingRad(*poses.front().orientation) : 0.0;

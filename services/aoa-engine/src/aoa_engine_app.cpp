@@ -16,18 +16,18 @@ AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& s) {
   b.compat = s.Bool("compat", b.compat);
   b.channel = s.Int("channel", b.channel, 1, 196);
   // Defaults are the core's (BearingConfig{}), i.e. what `wsr aoa` / `wsr eval` use.
-  const char* method_default = b.method == SteeringMethod::kPlanar ? "planar"
+  const char* method_default = b.method == SteeringMethod::kPlanar    ? "planar"
                                : b.method == SteeringMethod::kSpatial ? "spatial"
                                                                       : "planar_free_scale";
   const std::string method = s.Enum("method", {"planar_free_scale", "planar", "spatial"}, method_default);
-  b.method = method == "planar" ? SteeringMethod::kPlanar
+  b.method = method == "planar"    ? SteeringMethod::kPlanar
              : method == "spatial" ? SteeringMethod::kSpatial
                                    : SteeringMethod::kPlanarFreeScale;
-  const char* sub_default = b.subcarriers == SubcarrierMode::kCentre ? "centre"
+  const char* sub_default = b.subcarriers == SubcarrierMode::kCentre             ? "centre"
                             : b.subcarriers == SubcarrierMode::kAllTrueFrequency ? "all_true_frequency"
                                                                                  : "all_slope_removed";
   const std::string sub = s.Enum("subcarriers", {"centre", "all_slope_removed", "all_true_frequency"}, sub_default);
-  b.subcarriers = sub == "centre" ? SubcarrierMode::kCentre
+  b.subcarriers = sub == "centre"               ? SubcarrierMode::kCentre
                   : sub == "all_true_frequency" ? SubcarrierMode::kAllTrueFrequency
                                                 : SubcarrierMode::kAllSlopeRemoved;
   if (const auto g = s.OptionalChild("grid")) {
@@ -59,7 +59,7 @@ AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   bearings_ = participant_->CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(dds::kBearingTopic,
-                                                                                       dds::TopicKind::kBearing);
+                                                                                         dds::TopicKind::kBearing);
   profiles_ = participant_->CreateWriter<wsr::msg::AoaProfile, wsr::msg::AoaProfilePubSubType>(
       dds::kAoaProfileTopic, dds::TopicKind::kAoaProfile);
   windows_in_ = participant_->CreateReader<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
@@ -100,7 +100,8 @@ void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
   if (data->robot != context_.robot.name || !context_.robot.FindNeighbour(data->neighbour)) {
     ++status_->counters().rejected;
     if (logged_++ < 20) {
-      context_.logger->warn("link window {}->{} is not one of this robot's links: rejected", data->robot, data->neighbour);
+      context_.logger->warn("link window {}->{} is not one of this robot's links: rejected", data->robot,
+                            data->neighbour);
     }
     return;
   }
@@ -174,7 +175,8 @@ void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& r) {
   const std::string invalid = dds::ValidateRequest(r);
   if (!invalid.empty()) {
     ++status_->counters().dropped;
-    if (logged_++ < 20) context_.logger->warn("malformed request {} from '{}' dropped: {}", r.request_id(), r.requester(), invalid);
+    if (logged_++ < 20)
+      context_.logger->warn("malformed request {} from '{}' dropped: {}", r.request_id(), r.requester(), invalid);
     // Answer only when it is recognisably addressed to this robot.
     if (r.robot() == context_.robot.name) Fail(r, r.neighbour(), dds::BearingCode::kBadRequest, invalid);
     return;

@@ -25,12 +25,12 @@ namespace wsr::engine {
 
 struct AoaEngineConfig {
   BearingConfig bearing;
-  bool auto_publish = true;           // a bearing (request_id 0) per link after every motion window
-  double default_timeout_s = 30.0;    // for requests with timeout_s = 0
+  bool auto_publish = true;         // a bearing (request_id 0) per link after every motion window
+  double default_timeout_s = 30.0;  // for requests with timeout_s = 0
   int max_pending_requests = 256;
   int windows_per_neighbour = 4;
   double status_period_s = 1.0;
-  std::string frame_id = "world";     // the trajectory frame the azimuths are in
+  std::string frame_id = "world";  // the trajectory frame the azimuths are in
 };
 AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& section);
 

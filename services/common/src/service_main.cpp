@@ -78,14 +78,19 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
       return true;
     };
     bool ok = true;
-    if (a == "--config") ok = value(&config_path);
-    else if (a == "--domain") ok = value(&domain_text);
-    else if (a == "--profiles") ok = value(&profiles);
-    else if (a == "--log-level") ok = value(&level);
+    if (a == "--config")
+      ok = value(&config_path);
+    else if (a == "--domain")
+      ok = value(&domain_text);
+    else if (a == "--profiles")
+      ok = value(&profiles);
+    else if (a == "--log-level")
+      ok = value(&level);
     else if (a == "-h" || a == "--help") {
       Usage(service);
       return 0;
-    } else ok = false;
+    } else
+      ok = false;
     if (!ok) {
       std::fprintf(stderr, "wsr-%s: bad argument '%s'\n", service.c_str(), a.c_str());
       Usage(service);
@@ -124,8 +129,8 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
       context.dds.domain_id = static_cast<int>(d);
     }
     if (!profiles.empty()) context.dds.profiles_file = profiles;
-    logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id,
-                 config_path, context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file);
+    logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id, config_path,
+                 context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file);
     app = make_app(context);
   } catch (const ConfigError& e) {
     logger->error("config error: {}", e.what());

@@ -102,8 +102,8 @@ void CsiCaptureApp::SetupRadio(const service::ConfigNode& section) {
     return lb ? lb->NextUntil(deadline) : nl->NextUntil(deadline);
   };
   CsiSource* src = source_.get();
-  radio_ = std::make_unique<RadioSession>(radio_settings_, next, [src] { return src->stats().overruns; }, sink,
-                                          first_slot, context_.logger);
+  radio_ = std::make_unique<RadioSession>(
+      radio_settings_, next, [src] { return src->stats().overruns; }, sink, first_slot, context_.logger);
   if (radio_settings_.requester.enabled && radio_settings_.requester.token) {
     token_.emplace(radio_settings_.requester.token_config, MonotonicNowNs());
     token_writer_ = participant_->CreateWriter<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
@@ -115,17 +115,19 @@ void CsiCaptureApp::SetupRadio(const service::ConfigNode& section) {
                           radio_settings_.channel, radio_settings_.requester.token_config.lease_ns / 1'000'000,
                           1e-9 * static_cast<double>(radio_settings_.requester.token_config.turn_ns));
   }
-  context_.logger->info("radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
-                        radio_settings_.stock_kernel ? "stock" : "wsr", radio_settings_.own_ack_len,
-                        radio_settings_.requester.enabled ? "on" : "off",
-                        radio_settings_.responder.enabled ? "on" : "off",
-                        radio_settings_.logger.enabled ? radio_settings_.logger.directory + "/" + radio_settings_.logger.prefix
-                                                       : std::string("off"));
+  context_.logger->info(
+      "radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
+      radio_settings_.stock_kernel ? "stock" : "wsr", radio_settings_.own_ack_len,
+      radio_settings_.requester.enabled ? "on" : "off", radio_settings_.responder.enabled ? "on" : "off",
+      radio_settings_.logger.enabled ? radio_settings_.logger.directory + "/" + radio_settings_.logger.prefix
+                                     : std::string("off"));
 }
 
 void CsiCaptureApp::WriteToken(const TokenMessage& m) {
-  if (token_writer_->Write(ToTokenMsg(m))) ++token_published_;
-  else ++token_write_errors_;
+  if (token_writer_->Write(ToTokenMsg(m)))
+    ++token_published_;
+  else
+    ++token_write_errors_;
 }
 
 void CsiCaptureApp::PumpToken(int64_t now) {
@@ -173,8 +175,8 @@ bool CsiCaptureApp::Start(std::chrono::milliseconds period) {
   status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
   if (config_.wait_for_readers > 0) {
     const bool ok = writer_->WaitForReaders(
-        config_.wait_for_readers, std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
-        [&] {
+        config_.wait_for_readers,
+        std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)), [&] {
           status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
           context_.notifier->Tick();
           return !stop_.load();
@@ -242,13 +244,23 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
   }
   if (token_) {
     const auto& t = token_->stats();
-    s["token"] = {{"state", ToString(token_->state())}, {"seq", token_->seq()}, {"holder", token_->holder()},
-                  {"claims", t.claims}, {"claims_lost", t.claims_lost}, {"acquired_by_claim", t.acquired_by_claim},
-                  {"acquired_by_handover", t.acquired_by_handover}, {"handovers_sent", t.handovers_sent},
-                  {"releases", t.releases}, {"lost", t.lost}, {"lease_lapses", t.lease_lapses},
-                  {"expiries_seen", t.expiries_seen}, {"messages_in", t.messages_in},
-                  {"messages_ignored", t.messages_ignored}, {"published", token_published_},
-                  {"write_errors", token_write_errors_}, {"dropped", token_dropped_}};
+    s["token"] = {{"state", ToString(token_->state())},
+                  {"seq", token_->seq()},
+                  {"holder", token_->holder()},
+                  {"claims", t.claims},
+                  {"claims_lost", t.claims_lost},
+                  {"acquired_by_claim", t.acquired_by_claim},
+                  {"acquired_by_handover", t.acquired_by_handover},
+                  {"handovers_sent", t.handovers_sent},
+                  {"releases", t.releases},
+                  {"lost", t.lost},
+                  {"lease_lapses", t.lease_lapses},
+                  {"expiries_seen", t.expiries_seen},
+                  {"messages_in", t.messages_in},
+                  {"messages_ignored", t.messages_ignored},
+                  {"published", token_published_},
+                  {"write_errors", token_write_errors_},
+                  {"dropped", token_dropped_}};
   }
   const std::string tmp = radio_settings_.summary_file + ".tmp";
   {

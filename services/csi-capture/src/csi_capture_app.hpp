@@ -24,9 +24,9 @@
 namespace wsr::capture {
 
 struct CsiCaptureConfig {
-  int wait_for_readers = 0;           // start only once this many readers matched (0 = at once)
+  int wait_for_readers = 0;  // start only once this many readers matched (0 = at once)
   double wait_for_readers_timeout_s = 10.0;
-  bool exit_at_end = false;           // exit when a finite source is done (else stay up, FINISHED)
+  bool exit_at_end = false;  // exit when a finite source is done (else stay up, FINISHED)
   double status_period_s = 1.0;
 };
 CsiCaptureConfig LoadCsiCaptureConfig(const service::ConfigNode& section);

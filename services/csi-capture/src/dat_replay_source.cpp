@@ -34,7 +34,8 @@ DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(con
     }
     Item item;
     item.message.code = data[pos + 2];
-    item.message.body.assign(data.begin() + static_cast<long>(pos + 3), data.begin() + static_cast<long>(pos + 2 + len));
+    item.message.body.assign(data.begin() + static_cast<long>(pos + 3),
+                             data.begin() + static_cast<long>(pos + 2 + len));
     double t = have_t ? last_t : 0.0;
     if (item.message.code == kBfeeCode) {
       const DecodeResult d = DecodeRecordBody(item.message.body.data(), item.message.body.size());
@@ -85,9 +86,8 @@ std::optional<ConnectorMessage> DatReplaySource::Next(std::chrono::milliseconds 
     config_.start_at_unix_ms = 0;
   }
   if (!started_) {
-    start_wall_ = config_.start_at_unix_ms > 0
-                      ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                      : Clock::now();
+    start_wall_ = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                                               : Clock::now();
     started_ = true;
   }
   Item& item = messages_[next_];

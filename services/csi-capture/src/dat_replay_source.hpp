@@ -16,11 +16,11 @@ namespace wsr::capture {
 
 struct DatReplayConfig {
   std::string path;
-  double speed_factor = 1.0;     // 1 = recorded pace, 2 = twice as fast, 0 = as fast as possible
-  double reference_time_s = 0.0; // recorded time shown at the start instant; 0 = the first record's
-  int64_t start_at_unix_ms = 0;  // wall-clock start instant; 0 = the first call to Next()
-  double max_gap_s = 2.0;        // longer recorded gaps (clock steps) are shortened to this
-  bool loop = false;             // start over at the end (a soak test source)
+  double speed_factor = 1.0;      // 1 = recorded pace, 2 = twice as fast, 0 = as fast as possible
+  double reference_time_s = 0.0;  // recorded time shown at the start instant; 0 = the first record's
+  int64_t start_at_unix_ms = 0;   // wall-clock start instant; 0 = the first call to Next()
+  double max_gap_s = 2.0;         // longer recorded gaps (clock steps) are shortened to this
+  bool loop = false;              // start over at the end (a soak test source)
 };
 
 class DatReplaySource : public CsiSource {

@@ -38,8 +38,9 @@ LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const 
   if (t0_ms > 0) {
     a.t0_realtime_ns = static_cast<int64_t>(t0_ms * 1e6);
   } else {
-    a.t0_realtime_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                           std::chrono::system_clock::now().time_since_epoch()).count();
+    a.t0_realtime_ns =
+        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+            .count();
   }
   out.channel_model = s.Enum("channel_model", {"plane", "sim"}, "plane");
   out.room = s.Bool("room", true);
@@ -49,7 +50,8 @@ LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const 
   a.duplicate_probability = s.Double("duplicate_probability", 0.0, 0.0, 1.0);
   a.latency_us = s.Double("latency_us", 20.0, 0.0, 1e6);
   a.jitter_us = s.Double("jitter_us", 0.0, 0.0, 1e6);
-  if (a.jitter_us > a.latency_us) s.Fail("jitter_us", "must not exceed latency_us (frames cannot arrive before they are sent)");
+  if (a.jitter_us > a.latency_us)
+    s.Fail("jitter_us", "must not exceed latency_us (frames cannot arrive before they are sent)");
   a.turnaround_us = s.Double("turnaround_us", 100.0, 0.0, 1e6);
   a.turnaround_jitter_us = s.Double("turnaround_jitter_us", 50.0, 0.0, 1e6);
   if (a.turnaround_jitter_us > a.turnaround_us) s.Fail("turnaround_jitter_us", "must not exceed turnaround_us");
@@ -100,7 +102,8 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
   const AirRobot* me = air ? &air->robots[air->self] : nullptr;
   out.own_ack_len = AckLen(section, "ack_len", me ? static_cast<int>(me->ack_len) : 0);
   if (me && section.Has("ack_len") && out.own_ack_len != me->ack_len) {
-    section.Fail("ack_len", "differs from this robot's ack_len on the loopback air (" + std::to_string(me->ack_len) + ")");
+    section.Fail("ack_len",
+                 "differs from this robot's ack_len on the loopback air (" + std::to_string(me->ack_len) + ")");
   }
   out.channel = static_cast<uint32_t>(section.Int("channel", 108, 1, 196));
   if (const auto m = section.OptionalChild("mon0")) out.mon0_interface = m->String("interface", "mon0");
@@ -202,7 +205,8 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
     g.enabled = l->Bool("enabled", true);
     g.directory = l->Path("directory", DirOf(section.file()));
     g.prefix = l->String("prefix", "csi_" + robot.name);
-    if (g.prefix.empty() || g.prefix.find('/') != std::string::npos) l->Fail("prefix", "must be a plain file name prefix");
+    if (g.prefix.empty() || g.prefix.find('/') != std::string::npos)
+      l->Fail("prefix", "must be a plain file name prefix");
     g.rotation.max_bytes = static_cast<uint64_t>(l->Double("rotate_bytes", 0.0, 0.0, 1e13));
     g.rotation.max_duration_ns = Ns(l->Double("rotate_s", 0.0, 0.0, 1e7));
     g.rotation.sync_interval_ns = Ns(l->Double("sync_interval_ms", 50.0, 0.0, 60000.0) / 1000.0);

@@ -4,11 +4,11 @@
 #include <sched.h>
 #include <time.h>
 
+#include <linux/capability.h>
 #include <cerrno>
 #include <climits>
 #include <cstring>
 #include <filesystem>
-#include <linux/capability.h>
 
 #include "sources/capabilities.hpp"
 #include "wsr/capture/mpdu.hpp"
@@ -75,7 +75,8 @@ RadioSession::RadioSession(RadioSettings settings, NextFn next, std::function<ui
   if (settings_.responder.enabled) {
     responder_.emplace(settings_.responder.rule, sink_);
     const std::string warning = TryRealtimePriority(settings_.responder.sched_fifo_priority);
-    if (!warning.empty()) log_->warn("{}", warning);
+    if (!warning.empty())
+      log_->warn("{}", warning);
     else if (settings_.responder.sched_fifo_priority > 0)
       log_->info("responder: SCHED_FIFO priority {}", settings_.responder.sched_fifo_priority);
   }
@@ -170,8 +171,11 @@ void RadioSession::Close() {
 
 namespace {
 nlohmann::json LatencyJson(const LatencyStats& l) {
-  return {{"count", l.count()}, {"mean_us", l.mean_us()}, {"p50_us", l.Quantile(0.5)},
-          {"p99_us", l.Quantile(0.99)}, {"max_us", l.max_us()}};
+  return {{"count", l.count()},
+          {"mean_us", l.mean_us()},
+          {"p50_us", l.Quantile(0.5)},
+          {"p99_us", l.Quantile(0.99)},
+          {"max_us", l.max_us()}};
 }
 }  // namespace
 
@@ -181,17 +185,27 @@ nlohmann::json RadioSession::Summary() const {
   s["records_logged"] = logged_;
   s["files"] = logger_ ? logger_->files() : std::vector<std::string>{};
   const auto& p = pairer_.stats();
-  s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
-                 {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};
+  s["pairer"] = {{"mpdus", p.mpdus},
+                 {"mpdus_bad", p.mpdus_bad},
+                 {"csi_in", p.csi_in},
+                 {"csi_out", p.csi_out},
+                 {"csi_no_mpdu", p.csi_no_mpdu},
+                 {"csi_repeat", p.csi_repeat},
+                 {"csi_invalid", p.csi_invalid}};
   s["bfee_gaps"] = gaps_.gaps();
   if (requester_) {
     const RoundRobinScheduler& sch = requester_->scheduler();
-    s["requests"] = {{"sent", sch.sent()}, {"first_id", requester_->first_id()}, {"last_id", requester_->last_id()},
-                     {"skipped_slots", sch.skipped_slots()}, {"per_neighbour", sent_per_neighbour_},
-                     {"reserved_until", sch.reserved_until()}, {"inject_failures", requester_->inject_failures()}};
+    s["requests"] = {{"sent", sch.sent()},
+                     {"first_id", requester_->first_id()},
+                     {"last_id", requester_->last_id()},
+                     {"skipped_slots", sch.skipped_slots()},
+                     {"per_neighbour", sent_per_neighbour_},
+                     {"reserved_until", sch.reserved_until()},
+                     {"inject_failures", requester_->inject_failures()}};
   }
   if (responder_) {
-    s["responder"] = {{"replies", responder_->replies()}, {"inject_failures", responder_->inject_failures()},
+    s["responder"] = {{"replies", responder_->replies()},
+                      {"inject_failures", responder_->inject_failures()},
                       {"latency", LatencyJson(responder_->latency())},
                       {"rejected_wrong_length", responder_->rejected(ResponderVerdict::kWrongLength)},
                       {"rejected_not_magic", responder_->rejected(ResponderVerdict::kNotMagic)},

@@ -11,8 +11,8 @@
 #include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
 #include <spdlog/spdlog.h>
+#include <nlohmann/json.hpp>
 
 #include "radio/frame_sink.hpp"
 #include "radio/requester_runner.hpp"

@@ -63,8 +63,9 @@ void SimulatedCsiSource::Advance(double until_s) {
 
 std::optional<ConnectorMessage> SimulatedCsiSource::Next(std::chrono::milliseconds timeout) {
   if (!started_) {
-    start_wall_ = config_.start_at_unix_ms > 0 ? WallClock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                                               : WallClock::now();
+    start_wall_ = config_.start_at_unix_ms > 0
+                      ? WallClock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                      : WallClock::now();
     started_ = true;
   }
   const auto deadline = WallClock::now() + timeout;
@@ -78,8 +79,8 @@ std::optional<ConnectorMessage> SimulatedCsiSource::Next(std::chrono::millisecon
     const auto now = WallClock::now();
     if (now >= deadline) return std::nullopt;
     // The exchange runs every few ms of simulated time: poll at 1 ms (0.5 ms at speed > 2).
-    std::this_thread::sleep_for(std::min<WallClock::duration>(deadline - now, std::chrono::microseconds(
-                                                                                 config_.speed_factor > 2 ? 500 : 1000)));
+    std::this_thread::sleep_for(std::min<WallClock::duration>(
+        deadline - now, std::chrono::microseconds(config_.speed_factor > 2 ? 500 : 1000)));
   }
   ConnectorMessage out = std::move(ready_.front());
   ready_.pop_front();

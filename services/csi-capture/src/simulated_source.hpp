@@ -19,10 +19,10 @@
 namespace wsr::capture {
 
 struct SimulatedSourceConfig {
-  std::string robot;              // whose log this source delivers (a scenario robot name)
-  double speed_factor = 1.0;      // simulated seconds per wall-clock second; 0 = as fast as possible
-  int64_t start_at_unix_ms = 0;   // wall-clock instant of simulation time 0; 0 = the first Next()
-  double step_s = 0.005;          // simulated time advanced per step (bounds the burst size)
+  std::string robot;             // whose log this source delivers (a scenario robot name)
+  double speed_factor = 1.0;     // simulated seconds per wall-clock second; 0 = as fast as possible
+  int64_t start_at_unix_ms = 0;  // wall-clock instant of simulation time 0; 0 = the first Next()
+  double step_s = 0.005;         // simulated time advanced per step (bounds the burst size)
 };
 
 class SimulatedCsiSource : public CsiSource {

@@ -23,7 +23,8 @@ PairingApp::PairingApp(const service::ServiceContext& context)
         dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
   }
   poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
-      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.max_poses), &notifier_);
+      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.max_poses),
+      &notifier_);
   statuses_ = participant_->CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
 }
@@ -80,7 +81,8 @@ void PairingApp::Drain() {
     const StreamEnd end{s.state() == static_cast<uint8_t>(dds::ServiceState::kFinished), s.published()};
     if (s.robot() == context_.robot.name && s.service() == "csi-capture") assembler_.SetOwnCsiEnd(end);
     if (s.robot() == context_.robot.name && s.service() == "pose-provider") assembler_.SetPoseEnd(end);
-    if (s.service() == "csi-capture" && context_.robot.FindNeighbour(s.robot())) assembler_.SetNeighbourEnd(s.robot(), end);
+    if (s.service() == "csi-capture" && context_.robot.FindNeighbour(s.robot()))
+      assembler_.SetNeighbourEnd(s.robot(), end);
   }
 }
 

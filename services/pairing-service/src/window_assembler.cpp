@@ -267,16 +267,15 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& li
       reverse.empty() || max_reverse_id + (link.max_forward_id - min_forward_id) / 10 < link.max_forward_id;
   if (link.forward.empty()) {
     d.status = dds::BearingCode::kNoForwardPackets;
-    d.status_message = "no frames from " + link.neighbour + " in " + robot_.name + "'s CSI during window " +
-                       std::to_string(w.id);
+    d.status_message =
+        "no frames from " + link.neighbour + " in " + robot_.name + "'s CSI during window " + std::to_string(w.id);
   } else if (short_coverage && !finished && silent_s >= config_.stale_neighbour_s) {
     d.status = dds::BearingCode::kNeighbourStreamStopped;
-    d.status_message = link.neighbour + "'s CSI stream stopped: " +
-                       (std::isfinite(silent_s) ? "silent for " + std::to_string(silent_s) + " s"
-                                                : std::string("never received")) +
-                       ", " + std::to_string(reverse.size()) + " reverse frames (last id " +
-                       std::to_string(max_reverse_id) + ") for forward ids up to " +
-                       std::to_string(link.max_forward_id);
+    d.status_message =
+        link.neighbour + "'s CSI stream stopped: " +
+        (std::isfinite(silent_s) ? "silent for " + std::to_string(silent_s) + " s" : std::string("never received")) +
+        ", " + std::to_string(reverse.size()) + " reverse frames (last id " + std::to_string(max_reverse_id) +
+        ") for forward ids up to " + std::to_string(link.max_forward_id);
   }
   // Reverse frames up to this window's last id are used up (wherever they are in the buffer: a
   // reordered frame must not survive into the next window), and so is any that arrives later.

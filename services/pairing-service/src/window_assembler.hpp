@@ -42,8 +42,8 @@
 namespace wsr::pairing {
 
 struct PairingConfig {
-  double idle_close_s = 0.5;       // close when own CSI and poses have both been silent this long
-  double settle_s = 0.0;           // close after moving, once still for this long (0 = off: replays)
+  double idle_close_s = 0.5;  // close when own CSI and poses have both been silent this long
+  double settle_s = 0.0;      // close after moving, once still for this long (0 = off: replays)
   double motion_threshold_m = 0.006;
   double pre_motion_keep_s = 1.0;  // settle mode: still data kept before the motion starts
   double reverse_wait_s = 2.0;     // after closing, wait at most this long for neighbours' frames
@@ -63,10 +63,10 @@ struct StreamEnd {
 struct AssemblerStats {
   uint64_t own_frames = 0;
   uint64_t neighbour_frames = 0;
-  uint64_t foreign_frames = 0;   // a neighbour's frames from someone else (not reverse for me)
+  uint64_t foreign_frames = 0;  // a neighbour's frames from someone else (not reverse for me)
   uint64_t poses = 0;
-  uint64_t overflow = 0;         // dropped by a buffer cap (or out-of-order poses)
-  uint64_t stale_reverse = 0;    // reverse frames for an already released window (dropped)
+  uint64_t overflow = 0;            // dropped by a buffer cap (or out-of-order poses)
+  uint64_t stale_reverse = 0;       // reverse frames for an already released window (dropped)
   uint64_t pre_motion_trimmed = 0;  // settle mode: still frames/poses before any motion, dropped
   uint64_t windows = 0;
   uint64_t links_published = 0;
@@ -141,7 +141,7 @@ class WindowAssembler {
   Eigen::Vector3d still_anchor_m_{0, 0, 0};
   int64_t still_since_ns_ = 0;
   bool moved_ = false;
-  std::map<std::string, std::deque<Timed>> reverse_;  // per neighbour: its frames of me
+  std::map<std::string, std::deque<Timed>> reverse_;     // per neighbour: its frames of me
   std::map<std::string, uint32_t> released_through_id_;  // per neighbour: last forward id of a released window
   std::map<std::string, int64_t> last_neighbour_rx_ns_;
   std::map<std::string, StreamEnd> neighbour_end_;

@@ -11,7 +11,8 @@ namespace wsr::pose {
 
 PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
   PoseProviderConfig c;
-  const std::string source = s.Enum("source", {"trajectory_file", "odometry_topic", "static", "simulated"}, "trajectory_file");
+  const std::string source =
+      s.Enum("source", {"trajectory_file", "odometry_topic", "static", "simulated"}, "trajectory_file");
   c.frame_id = s.String("frame_id", "world");
   c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
   c.antenna_offset_given = s.Has("antenna_offset_m");
@@ -39,7 +40,9 @@ PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
     c.scenario_path = t.Path("scenario_file");
     c.sim_robot = t.String("robot", "");
     const std::string sensor = t.Enum("sensor", {"mocap", "t265", "odom"}, "t265");
-    c.sim_sensor = sensor == "mocap" ? sim::PoseSensor::kMocap : sensor == "odom" ? sim::PoseSensor::kOdom : sim::PoseSensor::kT265;
+    c.sim_sensor = sensor == "mocap"  ? sim::PoseSensor::kMocap
+                   : sensor == "odom" ? sim::PoseSensor::kOdom
+                                      : sim::PoseSensor::kT265;
     c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
     c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
     c.sim_truth_rate_hz = t.Double("truth_rate_hz", 5.0, 0.1, 1000.0);
@@ -71,9 +74,9 @@ PoseProviderApp::PoseProviderApp(const service::ServiceContext& context) : conte
     }
     if (!config_.antenna_offset_given) {
       const auto& sensors = team_->scenario().sensors;
-      config_.antenna_offset_m = config_.sim_sensor == sim::PoseSensor::kMocap ? sensors.mocap.antenna_offset_m
+      config_.antenna_offset_m = config_.sim_sensor == sim::PoseSensor::kMocap  ? sensors.mocap.antenna_offset_m
                                  : config_.sim_sensor == sim::PoseSensor::kOdom ? sensors.odom.antenna_offset_m
-                                                                                 : sensors.t265.antenna_offset_m;
+                                                                                : sensors.t265.antenna_offset_m;
     }
   }
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
@@ -112,10 +115,18 @@ int PoseProviderApp::Run() {
   }
   context_.notifier->Ready("publishing " + dds::PoseTopic(context_.robot.name));
   switch (config_.source) {
-    case PoseSourceKind::kTrajectoryFile: RunTrajectory(); break;
-    case PoseSourceKind::kOdometryTopic: RunOdometry(); break;
-    case PoseSourceKind::kStatic: RunStatic(); break;
-    case PoseSourceKind::kSimulated: RunSimulated(); break;
+    case PoseSourceKind::kTrajectoryFile:
+      RunTrajectory();
+      break;
+    case PoseSourceKind::kOdometryTopic:
+      RunOdometry();
+      break;
+    case PoseSourceKind::kStatic:
+      RunStatic();
+      break;
+    case PoseSourceKind::kSimulated:
+      RunSimulated();
+      break;
   }
   status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
   return 0;
@@ -123,14 +134,16 @@ int PoseProviderApp::Run() {
 
 void PoseProviderApp::RunTrajectory() {
   using Clock = std::chrono::system_clock;
-  const auto start = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                                                  : Clock::now();
+  const auto start = config_.start_at_unix_ms > 0
+                         ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                         : Clock::now();
   const std::string detail = "replay " + config_.trajectory_path;
   std::size_t next = 0;
   while (!stop_ && next < trajectory_.size()) {
     const PoseSample& p = trajectory_[next];
     const double offset_s = config_.speed_factor > 0 ? (p.t_s - config_.reference_time_s) / config_.speed_factor : 0.0;
-    const auto due = start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, offset_s)));
+    const auto due =
+        start + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(std::max(0.0, offset_s)));
     const auto now = Clock::now();
     if (due > now + std::chrono::milliseconds(50)) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -207,8 +220,9 @@ void PoseProviderApp::RunSimulated() {
     if (team.scenario().robots[i].name == config_.sim_robot) self = i;
   }
   const bool requester = self == team.requester();
-  const auto start = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                                                  : Clock::now();
+  const auto start = config_.start_at_unix_ms > 0
+                         ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
+                         : Clock::now();
   const std::string detail = "simulated " + team.scenario().name + " as " + config_.sim_robot +
                              (requester ? std::string(" (") + sim::ToString(config_.sim_sensor) + ")" : " (truth)");
   const double truth_period_s = 1.0 / config_.sim_truth_rate_hz;
@@ -222,8 +236,8 @@ void PoseProviderApp::RunSimulated() {
       Heartbeat(dds::ServiceState::kStarting, detail);
       continue;
     }
-    const double sim_now_s = config_.speed_factor > 0.0 ? std::min(team.EndTimeS(), elapsed_s * config_.speed_factor)
-                                                        : team.EndTimeS();
+    const double sim_now_s =
+        config_.speed_factor > 0.0 ? std::min(team.EndTimeS(), elapsed_s * config_.speed_factor) : team.EndTimeS();
     // Small steps, so that flat-out runs interleave with heartbeats and stop requests.
     const double step_to_s = std::min(sim_now_s, done_s + 0.05);
     if (requester) {

@@ -38,10 +38,10 @@ struct PoseProviderConfig {
   double static_rate_hz = 5.0;
   // simulated (speed_factor and start_at_unix_ms as above)
   std::string scenario_path;
-  std::string sim_robot;                        // scenario robot name; "" = robot.name
+  std::string sim_robot;  // scenario robot name; "" = robot.name
   sim::PoseSensor sim_sensor = sim::PoseSensor::kT265;
-  bool antenna_offset_given = false;            // else the scenario's offset for that sensor
-  double sim_truth_rate_hz = 5.0;               // robots without pose sensors: true position at this rate
+  bool antenna_offset_given = false;  // else the scenario's offset for that sensor
+  double sim_truth_rate_hz = 5.0;     // robots without pose sensors: true position at this rate
   // common
   int wait_for_readers = 0;
   double wait_for_readers_timeout_s = 10.0;

@@ -51,8 +51,8 @@ const std::vector<Robot> kTeam = {
 int BasePort() { return 20000 + static_cast<int>((::getpid() * 37) % 20000) / 8 * 8; }
 
 std::string MakeDir(const std::string& tag) {
-  const std::string dir = std::string(WSR_BINARY_DIR) + "/test-output/capture-protocol-" + tag + "-" +
-                          std::to_string(::getpid());
+  const std::string dir =
+      std::string(WSR_BINARY_DIR) + "/test-output/capture-protocol-" + tag + "-" + std::to_string(::getpid());
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
   return dir;
 }
@@ -92,9 +92,9 @@ int64_t RealNowNs() {
 struct RunOptions {
   std::string tag;
   double duration_s = 10.0;
-  std::vector<std::string> air_args;      // given to every process
+  std::vector<std::string> air_args;  // given to every process
   std::vector<std::string> requester_args;
-  double sigterm_responder_at_s = 0.0;    // > 0: SIGTERM robot D then
+  double sigterm_responder_at_s = 0.0;  // > 0: SIGTERM robot D then
 };
 
 struct RunResult {
@@ -125,8 +125,16 @@ RunResult RunTeam(const RunOptions& o) {
   std::vector<pid_t> pids;
   for (const Robot& robot : kTeam) {
     const bool requester = robot.name == "A";
-    std::vector<std::string> args = {WSR_RADIO_NODE, "--self", robot.name, "--role", requester ? "requester" : "responder",
-                                     "--out", r.dir, "--t0-ns", std::to_string(r.t0_ns), "--duration-s",
+    std::vector<std::string> args = {WSR_RADIO_NODE,
+                                     "--self",
+                                     robot.name,
+                                     "--role",
+                                     requester ? "requester" : "responder",
+                                     "--out",
+                                     r.dir,
+                                     "--t0-ns",
+                                     std::to_string(r.t0_ns),
+                                     "--duration-s",
                                      std::to_string(o.duration_s + (requester ? 0.0 : 0.5))};
     // The last second only collects late replies: a process starved of CPU on a loaded machine
     // (the test shares two cores) can fall a few hundred ms behind.
@@ -146,7 +154,8 @@ RunResult RunTeam(const RunOptions& o) {
   for (std::size_t i = 0; i < pids.size(); ++i) {
     int status = 0;
     ::waitpid(pids[i], &status, 0);
-    INFO("robot " << kTeam[i].name << " stderr: " << ReadAll(r.dir + "/stderr_" + kTeam[i].name + ".txt").size() << " bytes");
+    INFO("robot " << kTeam[i].name << " stderr: " << ReadAll(r.dir + "/stderr_" + kTeam[i].name + ".txt").size()
+                  << " bytes");
     REQUIRE(WIFEXITED(status));
     REQUIRE(WEXITSTATUS(status) == 0);
   }
@@ -157,12 +166,13 @@ RunResult RunTeam(const RunOptions& o) {
     r.dat_bytes[robot.name] = ReadAll(r.dir + "/csi_" + robot.name + ".dat");
     r.dat[robot.name] = wsr::ParseDat(r.dat_bytes[robot.name].data(), r.dat_bytes[robot.name].size());
     const auto& air = r.summary[robot.name]["air"];
-    std::printf("  robot %s: %zu records, %llu frames received, %llu dropped by a full socket buffer, "
-                "%llu sent to an unbound port\n",
-                robot.name.c_str(), r.dat[robot.name].records.size(),
-                static_cast<unsigned long long>(air["frames_delivered"].get<uint64_t>()),
-                static_cast<unsigned long long>(air.value("socket_drops", uint64_t{0})),
-                static_cast<unsigned long long>(air.value("unreachable", uint64_t{0})));
+    std::printf(
+        "  robot %s: %zu records, %llu frames received, %llu dropped by a full socket buffer, "
+        "%llu sent to an unbound port\n",
+        robot.name.c_str(), r.dat[robot.name].records.size(),
+        static_cast<unsigned long long>(air["frames_delivered"].get<uint64_t>()),
+        static_cast<unsigned long long>(air.value("socket_drops", uint64_t{0})),
+        static_cast<unsigned long long>(air.value("unreachable", uint64_t{0})));
   }
   return r;
 }
@@ -253,8 +263,9 @@ std::map<std::string, LinkFigures> PairLinks(const RunResult& r) {
     f.sent = req[robot.name].get<std::size_t>();
     f.pairs = p.pairs.size();
     f.rate = f.sent ? static_cast<double>(f.pairs) / static_cast<double>(f.sent) : 0.0;
-    std::printf("  link A-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%, restarts %zu\n",
-                robot.name.c_str(), f.sent, forward.size(), reverse.size(), f.pairs, 100.0 * f.rate, p.stats.restarts);
+    std::printf(
+        "  link A-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%, restarts %zu\n",
+        robot.name.c_str(), f.sent, forward.size(), reverse.size(), f.pairs, 100.0 * f.rate, p.stats.restarts);
     out[robot.name] = f;
   }
   return out;
@@ -347,10 +358,11 @@ TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
   }
   for (const char* n : {"B", "C", "D"}) {
     const auto& resp = r.summary.at(n)["responder"];
-    std::printf("  user-space responder %s: %llu replies, latency mean %.1f us, p50 %.0f us, p99 %.0f us, max %.0f us\n", n,
-                static_cast<unsigned long long>(resp["replies"].get<uint64_t>()), resp["latency"]["mean_us"].get<double>(),
-                resp["latency"]["p50_us"].get<double>(), resp["latency"]["p99_us"].get<double>(),
-                resp["latency"]["max_us"].get<double>());
+    std::printf(
+        "  user-space responder %s: %llu replies, latency mean %.1f us, p50 %.0f us, p99 %.0f us, max %.0f us\n", n,
+        static_cast<unsigned long long>(resp["replies"].get<uint64_t>()), resp["latency"]["mean_us"].get<double>(),
+        resp["latency"]["p50_us"].get<double>(), resp["latency"]["p99_us"].get<double>(),
+        resp["latency"]["max_us"].get<double>());
     CHECK(resp["replies"].get<uint64_t>() == r.summary.at("A")["requests"]["per_neighbour"][n].get<uint64_t>());
   }
 #ifdef WSR_HAVE_PIPELINE
@@ -398,7 +410,8 @@ TEST_CASE("protocol: the length-only kernel rule answers foreign frames of its l
   o.air_args = {"--foreign-hz", "50"};
   const RunResult r = RunTeam(o);
   uint64_t foreign_replies = 0;
-  for (const char* n : {"B", "C", "D"}) foreign_replies += r.summary.at(n)["air"]["kernel_replies_to_foreign"].get<uint64_t>();
+  for (const char* n : {"B", "C", "D"})
+    foreign_replies += r.summary.at(n)["air"]["kernel_replies_to_foreign"].get<uint64_t>();
   CHECK(foreign_replies > 0);  // pitfall 5 of the driver notes, reproduced
 }
 
@@ -407,9 +420,9 @@ TEST_CASE("protocol: packet ids continue across a requester restart") {
   const int port = BasePort() + 4;
   std::vector<uint32_t> first, last;
   for (int run = 0; run < 2; ++run) {
-    std::vector<std::string> args = {WSR_RADIO_NODE, "--self", "A", "--role", "requester", "--out", dir,
-                                     "--duration-s", "1.0", "--start-delay-s", "0.05",
-                                     "--id-state", dir + "/ids.state"};
+    std::vector<std::string> args = {
+        WSR_RADIO_NODE, "--self",          "A",    "--role",     "requester",       "--out", dir, "--duration-s",
+        "1.0",          "--start-delay-s", "0.05", "--id-state", dir + "/ids.state"};
     const auto ra = RobotArgs(port);
     args.insert(args.end(), ra.begin(), ra.end());
     if (run == 1) args.push_back("--rotate-bytes=1000");  // a different logger setup, same id state

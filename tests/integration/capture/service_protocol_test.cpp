@@ -16,8 +16,8 @@
 
 #include <catch2/catch.hpp>
 
-#include <linux/capability.h>
 #include <arpa/inet.h>
+#include <linux/capability.h>
 #include <linux/if_packet.h>
 #include <net/ethernet.h>
 #include <net/if.h>
@@ -41,8 +41,8 @@
 #include <thread>
 #include <vector>
 
-#include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
+#include <nlohmann/json.hpp>
 
 #include "wsr/channel/pairing.hpp"
 #include "wsr/core/angles.hpp"
@@ -63,7 +63,7 @@ using json = nlohmann::json;
 
 const std::vector<std::string> kNames = {"A", "B", "C", "D"};
 constexpr uint32_t kSecondRange = 1'000'000'000;  // the second requester's first id
-constexpr int kSlotUs = 2000;                      // requester slot period in these runs
+constexpr int kSlotUs = 2000;                     // requester slot period in these runs
 
 int64_t RealNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -288,8 +288,8 @@ int64_t LastRequestNs(const std::string& dir, const std::string& requester) {
   in.read(&tail[0], static_cast<std::streamsize>(tail.size()));
   for (std::size_t end = tail.size(); end > 0;) {
     const std::size_t start = tail.rfind('\n', end - 1);
-    const std::string line = tail.substr(start == std::string::npos ? 0 : start + 1,
-                                         end - (start == std::string::npos ? 0 : start + 1));
+    const std::string line =
+        tail.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1));
     if (line.find("\"request_sent\"") != std::string::npos) {
       const auto j = json::parse(line, nullptr, false);
       if (!j.is_discarded()) return j["real_ns"].get<int64_t>();
@@ -307,7 +307,8 @@ std::vector<std::vector<uint8_t>> RawBodies(const std::vector<uint8_t>& bytes) {
   while (i + 3 <= bytes.size()) {
     const std::size_t len = (static_cast<std::size_t>(bytes[i]) << 8) | bytes[i + 1];
     if (len < 1 || i + 2 + len > bytes.size()) break;
-    if (bytes[i + 2] == 0xBB) out.emplace_back(bytes.begin() + static_cast<long>(i + 3), bytes.begin() + static_cast<long>(i + 2 + len));
+    if (bytes[i + 2] == 0xBB)
+      out.emplace_back(bytes.begin() + static_cast<long>(i + 3), bytes.begin() + static_cast<long>(i + 2 + len));
     i += 2 + len;
   }
   return out;
@@ -377,8 +378,8 @@ double PairRate(const Result& r, const std::string& req, const std::string& n, s
   const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, req));
   const auto p = wsr::PairByPacketId(forward, reverse);
   const double rate = sent ? static_cast<double>(p.pairs.size()) / static_cast<double>(sent) : 0.0;
-  std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n", req.c_str(),
-              n.c_str(), sent, forward.size(), reverse.size(), p.pairs.size(), 100.0 * rate);
+  std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n",
+              req.c_str(), n.c_str(), sent, forward.size(), reverse.size(), p.pairs.size(), 100.0 * rate);
   return rate;
 }
 
@@ -434,7 +435,7 @@ void CheckBearings(const Result& r, double tolerance_deg) {
 }  // namespace
 
 #ifdef WSR_SLOW_BUILD
-constexpr double kLeadS = 6.0;  // sanitizer builds start processes several times slower
+constexpr double kLeadS = 6.0;      // sanitizer builds start processes several times slower
 constexpr double kRateFloor = 0.1;  // and skip more slots: fraction of the nominal 1 kHz required
 #else
 constexpr double kLeadS = 2.5;
@@ -539,11 +540,11 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
     if (all[i - 1].first < a.back().realtime_ns) handover_ms.push_back(gap_ms);  // not the kill's gap
   }
   std::sort(handover_ms.begin(), handover_ms.end());
-  std::printf("two requesters: A %zu requests, D %zu, %zu switches, %zu overlapping; handover gap min %.2f ms, "
-              "median %.2f ms, max %.2f ms\n", a.size(), d.size(), switches, overlaps,
-              handover_ms.empty() ? 0.0 : handover_ms.front(),
-              handover_ms.empty() ? 0.0 : handover_ms[handover_ms.size() / 2],
-              handover_ms.empty() ? 0.0 : handover_ms.back());
+  std::printf(
+      "two requesters: A %zu requests, D %zu, %zu switches, %zu overlapping; handover gap min %.2f ms, "
+      "median %.2f ms, max %.2f ms\n",
+      a.size(), d.size(), switches, overlaps, handover_ms.empty() ? 0.0 : handover_ms.front(),
+      handover_ms.empty() ? 0.0 : handover_ms[handover_ms.size() / 2], handover_ms.empty() ? 0.0 : handover_ms.back());
   CHECK(overlaps == 0);
   // ~5 s of 1 s turns before the kill: at least 3 handovers, and not many more (no ping-pong).
   CHECK(handover_ms.size() >= 3);
@@ -608,10 +609,11 @@ TEST_CASE("csi-capture service: stock kernel, user-space responders, 0xC1 pairin
     INFO("link A-" << n);
     CHECK(PairRate(r, "A", n, per[n].get<std::size_t>()) >= 0.95);
     const auto& resp = r.summary.at(n)["responder"];
-    std::printf("  user-space responder %s: %llu replies, latency mean %.1f us, p50 %.0f us, p99 %.0f us, max %.0f us\n",
-                n, static_cast<unsigned long long>(resp["replies"].get<uint64_t>()), resp["latency"]["mean_us"].get<double>(),
-                resp["latency"]["p50_us"].get<double>(), resp["latency"]["p99_us"].get<double>(),
-                resp["latency"]["max_us"].get<double>());
+    std::printf(
+        "  user-space responder %s: %llu replies, latency mean %.1f us, p50 %.0f us, p99 %.0f us, max %.0f us\n", n,
+        static_cast<unsigned long long>(resp["replies"].get<uint64_t>()), resp["latency"]["mean_us"].get<double>(),
+        resp["latency"]["p50_us"].get<double>(), resp["latency"]["p99_us"].get<double>(),
+        resp["latency"]["max_us"].get<double>());
     // Every request addressed to it was answered exactly once (0 % loss on the air).
     CHECK(resp["replies"].get<uint64_t>() == per[n].get<uint64_t>());
   }
@@ -705,7 +707,8 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
   }
   // Without CAP_SYS_NICE in the bounding set (setpriv needs CAP_SETPCAP to drop it).
   if (wsr::capture::CheckEffectiveCapabilities({CAP_SETPCAP}, "").ok() && ::access("/usr/bin/setpriv", X_OK) == 0) {
-    const std::string dropped = run({"/usr/bin/setpriv", "--bounding-set=-sys_nice", "--inh-caps=-sys_nice"}, "dropped");
+    const std::string dropped =
+        run({"/usr/bin/setpriv", "--bounding-set=-sys_nice", "--inh-caps=-sys_nice"}, "dropped");
     CHECK(dropped.find("SCHED_FIFO refused (CAP_SYS_NICE is missing)") != std::string::npos);
     CHECK(dropped.find("AmbientCapabilities") != std::string::npos);
   } else {
@@ -719,7 +722,8 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
 // with an AF_PACKET socket. Every frame on the wire must be the radiotap header + the request MPDU
 // without FCS (driver notes §3.9), in the order and with the ids the sidecar says were sent.
 TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)") {
-  const std::string dir = std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());
+  const std::string dir =
+      std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());
   std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
   YAML::Node c;
   c["robot"]["name"] = "A";

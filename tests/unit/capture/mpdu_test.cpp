@@ -10,7 +10,8 @@ using namespace wsr::capture;
 namespace {
 std::vector<uint8_t> Hex(const std::string& s) {
   std::vector<uint8_t> out;
-  for (std::size_t i = 0; i + 1 < s.size(); i += 2) out.push_back(static_cast<uint8_t>(std::stoi(s.substr(i, 2), nullptr, 16)));
+  for (std::size_t i = 0; i + 1 < s.size(); i += 2)
+    out.push_back(static_cast<uint8_t>(std::stoi(s.substr(i, 2), nullptr, 16)));
   return out;
 }
 const wsr::MacAddress kRequester{0x00, 0x21, 0x6a, 0x30, 0xd2, 0x3c};
@@ -85,10 +86,10 @@ TEST_CASE("radiotap header for injection: 12 bytes, flags/rate/tx-flags present,
   REQUIRE(h.size() == 12);
   CHECK(h[2] == 12);
   CHECK(h[3] == 0);
-  CHECK(h[4] == 0x06);  // bits 1 (flags) and 2 (rate)
-  CHECK(h[5] == 0x80);  // bit 15 (TX flags)
-  CHECK(h[8] == 0x00);  // no FCS in the injected frame
-  CHECK(h[10] == 0x08); // IEEE80211_RADIOTAP_F_TX_NOACK
+  CHECK(h[4] == 0x06);   // bits 1 (flags) and 2 (rate)
+  CHECK(h[5] == 0x80);   // bit 15 (TX flags)
+  CHECK(h[8] == 0x00);   // no FCS in the injected frame
+  CHECK(h[10] == 0x08);  // IEEE80211_RADIOTAP_F_TX_NOACK
 }
 
 TEST_CASE("responder rule: length, magic addr1, FCS") {

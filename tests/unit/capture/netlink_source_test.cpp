@@ -53,7 +53,9 @@ struct FakeKernel {
   ~FakeKernel() {
     if (fds[0] >= 0) ::close(fds[0]);
   }
-  void Send(const std::vector<uint8_t>& d) { REQUIRE(::send(fds[0], d.data(), d.size(), 0) == static_cast<ssize_t>(d.size())); }
+  void Send(const std::vector<uint8_t>& d) {
+    REQUIRE(::send(fds[0], d.data(), d.size(), 0) == static_cast<ssize_t>(d.size()));
+  }
 };
 
 // Garbage datagram number 'k' (five kinds, cycled).
@@ -83,7 +85,8 @@ std::vector<uint8_t> Garbage(int k, const std::vector<uint8_t>& body) {
 
 TEST_CASE("netlink source: real dataset records through a fake kernel, garbage counted, gaps found") {
   const std::string root = wsr::test::RequireDataset();
-  const auto bodies = RealBodies(root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_rx_2021-06-27_204108.dat", 600);
+  const auto bodies = RealBodies(
+      root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_rx_2021-06-27_204108.dat", 600);
   REQUIRE(bodies.size() == 600);
 
   // Withhold three records whose neighbours are consecutive in bfee_count: each one is a gap of 1.
@@ -151,7 +154,8 @@ TEST_CASE("netlink source: real dataset records through a fake kernel, garbage c
 
 TEST_CASE("netlink source: ENOBUFS overruns are counted and reading continues") {
   const std::string root = wsr::test::RequireDataset();
-  const auto bodies = RealBodies(root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_tx2_2021-06-27_203220.dat", 200);
+  const auto bodies = RealBodies(
+      root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_tx2_2021-06-27_203220.dat", 200);
   REQUIRE(bodies.size() == 200);
   FakeKernel kernel;
   std::atomic<int> calls{0};

@@ -43,8 +43,8 @@ TEST_CASE("packet-id state: absent = 2, stored values survive, malformed files a
   CHECK(PacketIdStateFile(dir + "/ids.state").Load() == 123456u);  // a new process reads the same
   CHECK(::access((dir + "/ids.state.tmp").c_str(), F_OK) != 0);    // replaced atomically, no leftovers
 
-  for (const char* bad : {"next_packet_id\n", "next_packet_id 1\n", "next_packet_id 4294967295\n",
-                          "garbage 7\n", "next_packet_id 12 extra\n"}) {
+  for (const char* bad : {"next_packet_id\n", "next_packet_id 1\n", "next_packet_id 4294967295\n", "garbage 7\n",
+                          "next_packet_id 12 extra\n"}) {
     std::ofstream(dir + "/bad.state") << bad;
     try {
       PacketIdStateFile(dir + "/bad.state").Load();

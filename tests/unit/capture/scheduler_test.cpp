@@ -72,8 +72,8 @@ TEST_CASE("scheduler: ids are reserved in blocks and never reused across restart
       auto r = s.Poll(static_cast<int64_t>(i) * kMs);
       REQUIRE(r);
       if (auto p = s.TakePersistRequest()) persisted = *p;  // persisted before the id is used
-      CHECK(r->packet_id < persisted);                       // the id is covered by the file
-      CHECK(r->packet_id > last);                            // strictly increasing across runs
+      CHECK(r->packet_id < persisted);                      // the id is covered by the file
+      CHECK(r->packet_id > last);                           // strictly increasing across runs
       CHECK(used.insert(r->packet_id).second);
       last = r->packet_id;
     }

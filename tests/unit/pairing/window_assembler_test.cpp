@@ -265,7 +265,7 @@ TEST_CASE("A neighbour that sends nothing is reported as stopped and the other l
   for (uint32_t id = 1; id <= n; ++id) {
     const int64_t now = WallNs(id * kPacketPeriodS);
     f.Own(kTx2Mac, id, now);
-    f.Own(kTx3Mac, id, now);   // tx3's frames reach me ...
+    f.Own(kTx3Mac, id, now);    // tx3's frames reach me ...
     f.Reverse("tx2", id, now);  // ... but its own CSI stream (my frames in its log) never arrives
     f.PoseAt(RobotTime(id), 0.001 * id, now);
   }
@@ -362,7 +362,7 @@ TEST_CASE("Frames after a close go to the next window, used-up and late reverse 
   CHECK(w1.packets.size() == 50);
   for (const auto& p : w1.packets) CHECK(IdOf(p.t_s) <= 50);
 
-  const double t2 = 1.5;  // window 2 starts here on the wall clock
+  const double t2 = 1.5;             // window 2 starts here on the wall clock
   f.Reverse("tx2", 30, WallNs(t2));  // a late duplicate of a frame window 1 already used
   for (uint32_t id = 51; id <= 100; ++id) {
     const int64_t now = WallNs(t2 + (id - 50) * kPacketPeriodS);

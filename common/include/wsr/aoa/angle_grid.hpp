@@ -27,9 +27,7 @@ struct AngleGrid {
   int Cells() const { return n_azimuth * n_polar; }
   // True when the azimuth axis covers the full circle without a duplicated endpoint, so that
   // neighbours wrap around.
-  bool AzimuthWraps() const {
-    return !inclusive_endpoints && azimuth_max_deg - azimuth_min_deg >= 360.0 - 1e-9;
-  }
+  bool AzimuthWraps() const { return !inclusive_endpoints && azimuth_max_deg - azimuth_min_deg >= 360.0 - 1e-9; }
 };
 
 // The grid of the benchmark and of 3D profiles: 360×180, φ from −180°, θ from 0°, half-open.

@@ -17,8 +17,8 @@ namespace wsr {
 
 // One channel value per packet at one wavenumber.
 struct SubcarrierChannel {
-  double wavenumber_rad_per_m = 0.0;           // κ
-  std::vector<std::complex<double>> values;    // h_t, one per displacement
+  double wavenumber_rad_per_m = 0.0;         // κ
+  std::vector<std::complex<double>> values;  // h_t, one per displacement
 };
 
 // The input of a profile: packet displacements and one or more channels over them.
@@ -28,8 +28,8 @@ struct ApertureData {
 };
 
 enum class ProfileDimension {
-  kPlanar,  // 2D: u = (cosφ, sinφ, 0); the profile has one polar row (θ = 90°)
-  kSpatial, // 3D: full u(φ, θ)
+  kPlanar,   // 2D: u = (cosφ, sinφ, 0); the profile has one polar row (θ = 90°)
+  kSpatial,  // 3D: full u(φ, θ)
 };
 
 // How the profiles of several channels combine.
@@ -60,12 +60,10 @@ AngleGrid ProfileGrid(const AngleGrid& grid, ProfileDimension dimension);
 
 // Straightforward double-precision direct sum over cells × packets (memory O(grid + packets)).
 // This is the reference implementation that the fast engine is checked against.
-AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
-                                const ProfileOptions& options);
+AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
 // The production entry point: the fast engine (fast_bartlett.hpp) when it supports the request,
 // the direct sum otherwise. Every caller (CLI, services) uses this.
-AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid,
-                          const ProfileOptions& options);
+AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
 }  // namespace wsr

@@ -54,9 +54,8 @@ AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, c
 class IncrementalBartlett {
  public:
   // One wavenumber per channel (κ = 4πf/c); the channel values of AddPacket follow this order.
-  IncrementalBartlett(const AngleGrid& grid, const ProfileOptions& options,
-                      std::vector<double> wavenumbers_rad_per_m, int block_packets = 64,
-                      const std::string& isa = "auto");
+  IncrementalBartlett(const AngleGrid& grid, const ProfileOptions& options, std::vector<double> wavenumbers_rad_per_m,
+                      int block_packets = 64, const std::string& isa = "auto");
   ~IncrementalBartlett();
   IncrementalBartlett(const IncrementalBartlett&) = delete;
   IncrementalBartlett& operator=(const IncrementalBartlett&) = delete;

@@ -17,9 +17,9 @@ struct ProfilePeak {
 };
 
 struct PeakOptions {
-  int max_peaks = 5;                 // N
+  int max_peaks = 5;                    // N
   double min_relative_magnitude = 0.4;  // K: a peak must reach this fraction of the maximum
-  double min_separation_deg = 4.0;   // α: peaks closer than this (per axis) are one peak
+  double min_separation_deg = 4.0;      // α: peaks closer than this (per axis) are one peak
 };
 
 // Global maximum (lowest flat index among exact ties).

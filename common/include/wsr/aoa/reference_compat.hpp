@@ -17,8 +17,7 @@ int MaximumRow(const std::vector<double>& row_values);
 std::vector<int> TopPeakRows(const std::vector<double>& row_values, int max_peaks, int radius_bins);
 
 // Number of peaks (the first included) whose magnitude reaches 'threshold_percent' of the maximum.
-int PeaksAboveThreshold(const std::vector<double>& row_values, const std::vector<int>& rows,
-                        double threshold_percent);
+int PeaksAboveThreshold(const std::vector<double>& row_values, const std::vector<int>& rows, double threshold_percent);
 
 // Profile variance (§9) of the reference's n_az × n_polar_ref grid (rows replicated), index units,
 // 360-bin wrap, peak at column n_polar_ref − 1.

@@ -39,16 +39,16 @@ const char* ToString(TokenOrigin origin);
 // One sample of the token topic (the IDL type wsr::msg::RequesterToken carries the same fields).
 struct TokenMessage {
   uint32_t channel = 0;
-  std::string sender;              // the requester that published this sample
-  bool sender_wants = false;       // the sender wants to transmit (asks for a turn)
-  uint64_t seq = 0;                // token generation, +1 per claim / handover / release
-  std::string holder;              // "" = free
+  std::string sender;         // the requester that published this sample
+  bool sender_wants = false;  // the sender wants to transmit (asks for a turn)
+  uint64_t seq = 0;           // token generation, +1 per claim / handover / release
+  std::string holder;         // "" = free
   TokenOrigin origin = TokenOrigin::kFree;
   int64_t lease_remaining_ns = 0;  // of the holder's lease, as the sender sees it when sending
 };
 
 struct ChannelTokenConfig {
-  std::string self;                         // this requester's name (robot name)
+  std::string self;  // this requester's name (robot name)
   uint32_t channel = 108;
   int64_t lease_ns = 500'000'000;           // a holder silent this long has lost the token
   int64_t heartbeat_ns = 50'000'000;        // publish period; must be well below lease_ns
@@ -62,17 +62,17 @@ struct ChannelTokenConfig {
 std::vector<std::string> CheckChannelTokenConfig(const ChannelTokenConfig& config);
 
 struct ChannelTokenStats {
-  uint64_t claims = 0;               // claims published
-  uint64_t claims_lost = 0;          // a better claim or holder was seen while claiming
+  uint64_t claims = 0;       // claims published
+  uint64_t claims_lost = 0;  // a better claim or holder was seen while claiming
   uint64_t acquired_by_claim = 0;
   uint64_t acquired_by_handover = 0;
   uint64_t handovers_sent = 0;
-  uint64_t releases = 0;             // released free (nobody waiting) at Release()
-  uint64_t lost = 0;                 // superseded while holding (another view won)
-  uint64_t lease_lapses = 0;         // own lease ran out before it was renewed (caller too slow)
-  uint64_t expiries_seen = 0;        // another holder's lease expired in my view
+  uint64_t releases = 0;       // released free (nobody waiting) at Release()
+  uint64_t lost = 0;           // superseded while holding (another view won)
+  uint64_t lease_lapses = 0;   // own lease ran out before it was renewed (caller too slow)
+  uint64_t expiries_seen = 0;  // another holder's lease expired in my view
   uint64_t messages_in = 0;
-  uint64_t messages_ignored = 0;     // other channel, own echo, stale or worse
+  uint64_t messages_ignored = 0;  // other channel, own echo, stale or worse
 };
 
 class ChannelTokenArbiter {

@@ -15,9 +15,9 @@ namespace wsr::capture {
 inline constexpr uint32_t kCsiConnectorIdx = 26;
 inline constexpr uint32_t kCsiConnectorVal = 1;
 // Message codes the driver emits (see docs/capture.md).
-inline constexpr uint8_t kCodeCsi = 0xBB;      // beamforming feedback (CSI record)
-inline constexpr uint8_t kCodeRxMpdu = 0xC1;   // raw received MPDU incl. FCS, sent before the CRC check
-inline constexpr uint8_t kCodeNoise = 0xD0;    // noise as a 4-byte int
+inline constexpr uint8_t kCodeCsi = 0xBB;     // beamforming feedback (CSI record)
+inline constexpr uint8_t kCodeRxMpdu = 0xC1;  // raw received MPDU incl. FCS, sent before the CRC check
+inline constexpr uint8_t kCodeNoise = 0xD0;   // noise as a 4-byte int
 
 inline constexpr std::size_t kNlMsgHdrBytes = 16;
 inline constexpr std::size_t kCnMsgBytes = 20;
@@ -60,8 +60,7 @@ struct DatagramParseResult {
 
 // Walks every nlmsghdr of one received datagram. A bad message is reported and skipped; a broken
 // nlmsg_len ends the walk (the next boundary is unknown).
-DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size,
-                                           const ConnectorId& expected = {});
+DatagramParseResult ParseConnectorDatagram(const uint8_t* data, std::size_t size, const ConnectorId& expected = {});
 
 // One datagram exactly as the kernel's cn_netlink_send builds it (nlmsg_len = 16 + 20 + 1 + body).
 std::vector<uint8_t> BuildConnectorDatagram(uint8_t code, const uint8_t* body, std::size_t body_size,

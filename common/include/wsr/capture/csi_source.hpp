@@ -21,9 +21,9 @@ struct ConnectorMessage {
 
 struct SourceStats {
   uint64_t messages = 0;
-  uint64_t overruns = 0;        // socket buffer overruns (ENOBUFS) or dropped by the source
-  uint64_t invalid = 0;         // malformed datagrams/records, skipped
-  uint64_t bfee_gaps = 0;       // messages missing according to bfee_count (u16 wrap)
+  uint64_t overruns = 0;   // socket buffer overruns (ENOBUFS) or dropped by the source
+  uint64_t invalid = 0;    // malformed datagrams/records, skipped
+  uint64_t bfee_gaps = 0;  // messages missing according to bfee_count (u16 wrap)
 };
 
 class CsiSource {

@@ -19,8 +19,8 @@
 namespace wsr::capture {
 
 struct RotationPolicy {
-  uint64_t max_bytes = 0;        // 0 = no size limit
-  int64_t max_duration_ns = 0;   // 0 = no time limit
+  uint64_t max_bytes = 0;       // 0 = no size limit
+  int64_t max_duration_ns = 0;  // 0 = no time limit
   // Every record is handed to the kernel with one write() at once (a killed process loses nothing);
   // fdatasync (power loss) runs at most this often, and on rotation and close. Syncing every
   // record costs milliseconds each on a disk and stalls a 1 kHz capture loop.
@@ -41,9 +41,9 @@ std::vector<uint8_t> FrameDatRecord(uint8_t code, const std::vector<uint8_t>& bo
 
 // One sidecar line per logged record (or per event such as a sent request).
 struct SidecarEntry {
-  std::string event = "record";   // "record", "request_sent", "reply_sent", "overrun", ...
-  std::string role;               // "reply" (forward), "request" (reverse), "overheard_request",
-                                  // "overheard_reply", "foreign", "" = unknown
+  std::string event = "record";  // "record", "request_sent", "reply_sent", "overrun", ...
+  std::string role;              // "reply" (forward), "request" (reverse), "overheard_request",
+                                 // "overheard_reply", "foreign", "" = unknown
   int64_t monotonic_ns = 0;
   int64_t realtime_ns = 0;
   std::optional<uint32_t> frame_length;
@@ -53,8 +53,8 @@ struct SidecarEntry {
   std::optional<double> latency_us;
   uint64_t overruns = 0;
   uint64_t bfee_gaps = 0;
-  std::string file;               // .dat part the record went to ("" for events)
-  uint64_t offset = 0;            // byte offset of the record in that part
+  std::string file;     // .dat part the record went to ("" for events)
+  uint64_t offset = 0;  // byte offset of the record in that part
 };
 std::string FormatSidecarLine(const SidecarEntry& entry);  // one JSON object, no newline
 

@@ -36,18 +36,17 @@ bool FcsValid(const uint8_t* frame, std::size_t size);
 
 // Request of total length 'length' (incl. FCS) carrying 'packet_id'. Filler is a 16-bit LFSR seeded
 // from the id, like the reference injector. Throws std::invalid_argument when length < 33.
-std::vector<uint8_t> BuildRequestMpdu(const MacAddress& requester, uint32_t packet_id,
-                                      std::size_t length);
+std::vector<uint8_t> BuildRequestMpdu(const MacAddress& requester, uint32_t packet_id, std::size_t length);
 
 // Reply to 'request' (as received, incl. its FCS): the same bytes with addr3 = 'responder', one pad
 // byte, and a new FCS; size() == request size + 5.
 std::vector<uint8_t> BuildReplyMpdu(const uint8_t* request, std::size_t size, const MacAddress& responder);
 
 struct MpduView {
-  std::size_t length = 0;   // incl. FCS
+  std::size_t length = 0;      // incl. FCS
   uint16_t frame_control = 0;  // bytes 0..1 as a little-endian value (0x0008 = data)
   MacAddress addr1{}, addr2{}, addr3{};
-  uint32_t packet_id = 0;   // bytes 24..27, big-endian (what the driver stamps into the record)
+  uint32_t packet_id = 0;  // bytes 24..27, big-endian (what the driver stamps into the record)
   bool fcs_ok = false;
 };
 // nullopt when the frame is shorter than header + id + FCS (32 bytes).

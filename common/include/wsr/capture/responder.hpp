@@ -12,12 +12,12 @@
 namespace wsr::capture {
 
 struct ResponderConfig {
-  std::size_t my_length = 0;        // my ack_len (odd, incl. FCS)
+  std::size_t my_length = 0;  // my ack_len (odd, incl. FCS)
   MacAddress my_mac{};
   bool require_magic_addr1 = true;  // false = the kernel's length-only rule
   bool require_magic_addr2 = false;
-  bool require_data_fc = false;     // FC == 08 00
-  bool require_fcs = true;          // the kernel only sees good-FCS frames at its hook
+  bool require_data_fc = false;  // FC == 08 00
+  bool require_fcs = true;       // the kernel only sees good-FCS frames at its hook
 };
 
 enum class ResponderVerdict { kReply, kWrongLength, kTooShort, kBadFcs, kNotMagic, kWrongFrameControl };

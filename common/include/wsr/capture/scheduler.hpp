@@ -27,16 +27,16 @@ struct Neighbour {
 struct SchedulerConfig {
   MacAddress own_mac{};
   std::vector<Neighbour> neighbours;
-  int requests_per_visit = 1;         // N: 1 = WSR's per-packet interleave
-  int64_t slot_period_ns = 1'000'000; // one request per slot
-  uint32_t id_block = 4096;           // ids reserved (and persisted) per state-file write
+  int requests_per_visit = 1;          // N: 1 = WSR's per-packet interleave
+  int64_t slot_period_ns = 1'000'000;  // one request per slot
+  uint32_t id_block = 4096;            // ids reserved (and persisted) per state-file write
 };
 
 struct PlannedRequest {
   uint32_t packet_id = 0;
   std::size_t neighbour = 0;  // index into SchedulerConfig::neighbours
   uint32_t length = 0;
-  int64_t slot_ns = 0;        // nominal slot start
+  int64_t slot_ns = 0;  // nominal slot start
 };
 
 class RoundRobinScheduler {

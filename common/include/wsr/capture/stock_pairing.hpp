@@ -57,7 +57,7 @@ class StockModePairer {
 const char* ClassifyFrame(const FrameContext& frame, uint32_t my_ack_len, bool i_am_requester);
 
 // Inserts the 18 WSR bytes (tv_sec, tv_usec, MAC, id; little-endian) after the 20-byte stock header.
-std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns,
-                                     const MacAddress& mac, uint32_t packet_id);
+std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns, const MacAddress& mac,
+                                     uint32_t packet_id);
 
 }  // namespace wsr::capture

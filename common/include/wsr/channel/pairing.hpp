@@ -13,9 +13,9 @@ namespace wsr {
 
 struct PacketPair {
   uint32_t packet_id = 0;
-  double t_s = 0.0;             // forward record's host time (the moving robot's clock)
-  std::size_t forward = 0;      // index into the forward list
-  std::size_t reverse = 0;      // index into the reverse list
+  double t_s = 0.0;         // forward record's host time (the moving robot's clock)
+  std::size_t forward = 0;  // index into the forward list
+  std::size_t reverse = 0;  // index into the reverse list
 };
 
 struct PairingStats {
@@ -26,7 +26,7 @@ struct PairingStats {
   std::size_t duplicate_reverse = 0;
   std::size_t unmatched_forward = 0;
   std::size_t unmatched_reverse = 0;
-  std::size_t restarts = 0;           // id sequence fell back (a restarted requester)
+  std::size_t restarts = 0;  // id sequence fell back (a restarted requester)
 };
 
 struct PairingResult {
@@ -40,18 +40,16 @@ std::vector<CsiRecord> FilterByMac(const std::vector<CsiRecord>& records, const 
 // Pairs by packet id. Tolerates unsorted input, duplicates (first copy kept), gaps, and restarts of
 // the id counter: the logs are cut into epochs where the id falls back, and epoch e of the forward
 // log is matched with the reverse epoch that overlaps it in id and order.
-PairingResult PairByPacketId(const std::vector<CsiRecord>& forward,
-                             const std::vector<CsiRecord>& reverse);
+PairingResult PairByPacketId(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse);
 
 // Fallback for logs without ids on synchronized clocks: pairs when
 // |t_forward − t_reverse − offset_s| ≤ threshold_s (two-pointer merge, like the reference).
-PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward,
-                              const std::vector<CsiRecord>& reverse, double offset_s = 10e-6,
-                              double threshold_s = 600e-6);
+PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+                              double offset_s = 10e-6, double threshold_s = 600e-6);
 
 // Per-subcarrier product F[s]·R[s] of receive antenna 0 (CFO cancels; propagation phase doubles).
-std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward,
-                                                    const CsiRecord& reverse, int antenna = 0);
+std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse,
+                                                    int antenna = 0);
 
 enum class CentreValueRule {
   kFix,     // unwrap over the true subcarrier frequencies, evaluate the line at the band centre
@@ -59,8 +57,7 @@ enum class CentreValueRule {
 };
 // One channel value per packet from the 30 products: magnitude·e^{jψ}, ψ from a straight-line fit
 // of the unwrapped phase.
-std::complex<double> CentreValue(const std::array<std::complex<double>, 30>& product,
-                                 CentreValueRule rule);
+std::complex<double> CentreValue(const std::array<std::complex<double>, 30>& product, CentreValueRule rule);
 
 // Removes each packet's linear phase slope across subcarriers (its detection delay), leaving every
 // subcarrier at the centre-frequency phase with its own magnitude.

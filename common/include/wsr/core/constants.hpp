@@ -14,14 +14,12 @@ inline constexpr double kSubcarrierSpacingHz = 312.5e3;
 constexpr double ChannelCentreHz(int channel) { return (5000.0 + 5.0 * channel) * 1e6; }
 
 // Two-way wavenumber κ = 4πf/c: forward × reverse doubles the propagation phase.
-constexpr double TwoWayWavenumberRadPerM(double frequency_hz) {
-  return 4.0 * kPi * frequency_hz / kSpeedOfLightMps;
-}
+constexpr double TwoWayWavenumberRadPerM(double frequency_hz) { return 4.0 * kPi * frequency_hz / kSpeedOfLightMps; }
 
 // Subcarrier indices of the 30 grouped values in HT20 (Ng = 2), in the order the NIC reports them.
-inline constexpr int kHt20SubcarrierIndex[kNumSubcarriers] = {
-    -28, -26, -24, -22, -20, -18, -16, -14, -12, -10, -8, -6, -4, -2, -1,
-    1,   3,   5,   7,   9,   11,  13,  15,  17,  19,  21, 23, 25, 27, 28};
+inline constexpr int kHt20SubcarrierIndex[kNumSubcarriers] = {-28, -26, -24, -22, -20, -18, -16, -14, -12, -10,
+                                                              -8,  -6,  -4,  -2,  -1,  1,   3,   5,   7,   9,
+                                                              11,  13,  15,  17,  19,  21,  23,  25,  27,  28};
 
 // True frequency offset from the centre of reported subcarrier 's' (0..29), HT20.
 constexpr double SubcarrierOffsetHz(int s) { return kHt20SubcarrierIndex[s] * kSubcarrierSpacingHz; }

@@ -47,8 +47,8 @@ struct CsiRecord {
   // WSR-extended fields (zero for stock records).
   uint32_t host_time_sec = 0;
   uint32_t host_time_usec = 0;
-  MacAddress mac{};       // transmitter of the frame (addr3)
-  uint32_t packet_id = 0; // frame counter inserted by the modified driver
+  MacAddress mac{};        // transmitter of the frame (addr3)
+  uint32_t packet_id = 0;  // frame counter inserted by the modified driver
   // Signed 8-bit I/Q, raw stream order: iq[2·(s·streams + m)] = real, +1 = imag,
   // s = subcarrier 0..29, m = stream 0..Nrx·Ntx−1 with TX index fastest (m = rx·Ntx + tx).
   std::vector<int8_t> iq;
@@ -70,11 +70,11 @@ struct CsiRecord {
 
 // Problems a body can have; each is reported with the offending value.
 enum class RecordError {
-  kTooShort,          // shorter than the stock header
-  kZeroStreams,       // Nrx or Ntx is 0
-  kTooManyStreams,    // Nrx or Ntx above 3
-  kLenMismatch,       // 'len' disagrees with Nrx/Ntx
-  kSizeMismatch,      // body size is neither stock nor WSR for this 'len'
+  kTooShort,        // shorter than the stock header
+  kZeroStreams,     // Nrx or Ntx is 0
+  kTooManyStreams,  // Nrx or Ntx above 3
+  kLenMismatch,     // 'len' disagrees with Nrx/Ntx
+  kSizeMismatch,    // body size is neither stock nor WSR for this 'len'
 };
 const char* ToString(RecordError e);
 
@@ -97,8 +97,8 @@ std::vector<uint8_t> EncodeDatRecord(const CsiRecord& record);
 // Absolute-scale CSI as the CSI tool's get_scaled_csi computes it (units of √SNR).
 struct ScaledCsi {
   double total_rss_dbm = 0.0;
-  double scale = 0.0;          // rssi_pwr / (csi_pwr / 30)
-  double factor = 0.0;         // √(scale / total_noise), before the Ntx correction
+  double scale = 0.0;                        // rssi_pwr / (csi_pwr / 30)
+  double factor = 0.0;                       // √(scale / total_noise), before the Ntx correction
   std::vector<std::complex<double>> values;  // same layout as CsiRecord::iq (one complex per entry)
 };
 // Total received power: 10·log10(Σ_{rssi≠0} 10^(rssi/10)) − 44 − agc.

@@ -13,11 +13,11 @@
 namespace wsr {
 
 enum class DatIssueKind {
-  kTornTail,       // last record shorter than its length field says
-  kZeroPadding,    // zero length field(s): padding until the end or the next non-zero length
-  kBadLength,      // a length that no record can have (L < 2 or L > kMaxRecordLength)
-  kUnknownCode,    // a record with a code other than 0xBB (skipped, not an error in itself)
-  kBadRecord,      // a 0xBB record whose body does not decode (len vs Nrx/Ntx, sizes)
+  kTornTail,     // last record shorter than its length field says
+  kZeroPadding,  // zero length field(s): padding until the end or the next non-zero length
+  kBadLength,    // a length that no record can have (L < 2 or L > kMaxRecordLength)
+  kUnknownCode,  // a record with a code other than 0xBB (skipped, not an error in itself)
+  kBadRecord,    // a 0xBB record whose body does not decode (len vs Nrx/Ntx, sizes)
 };
 const char* ToString(DatIssueKind kind);
 

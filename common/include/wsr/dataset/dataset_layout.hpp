@@ -26,9 +26,9 @@ struct RunFiles {
   std::string run;       // "2021-06-27_202550"
   std::string dir;
   std::string rx_csi_path;
-  std::vector<NeighbourFiles> neighbours;  // sorted by name
+  std::vector<NeighbourFiles> neighbours;                // sorted by name
   std::map<TrajectoryFormat, std::string> trajectories;  // present files only
-  std::string groundtruth_path;  // empty when missing
+  std::string groundtruth_path;                          // empty when missing
   bool nlos() const { return set.find("NLOS") != std::string::npos; }
 };
 
@@ -38,7 +38,7 @@ std::vector<RunFiles> FindRuns(const std::string& root);
 
 struct GroundTruth {
   int channel = 108;
-  int rx_id = 0;  // true_rx_position: the location number
+  int rx_id = 0;                                                 // true_rx_position: the location number
   std::map<std::string, Eigen::Vector3d> neighbour_positions_m;  // "tx2" → position (mocap frame)
 };
 // Throws InputError naming the file and the missing/invalid key.
@@ -46,7 +46,7 @@ GroundTruth ReadGroundTruth(const std::string& path);
 
 struct DatasetConfig {
   std::optional<MacAddress> rx_mac;
-  std::map<std::string, MacAddress> neighbour_macs;             // "tx2" → MAC
+  std::map<std::string, MacAddress> neighbour_macs;              // "tx2" → MAC
   std::map<TrajectoryFormat, Eigen::Vector3d> antenna_offset_m;  // per displacement source
 };
 // Reads ROOT/config_files/dataset.json when present (missing keys stay empty); the published
@@ -60,7 +60,6 @@ Eigen::Vector3d DefaultAntennaOffset(TrajectoryFormat format);
 // subcarrier magnitudes of forward and reverse CSI).
 MacAddress InferRxMac(const std::vector<std::vector<CsiRecord>>& neighbour_logs);
 std::optional<MacAddress> InferNeighbourMac(const std::vector<CsiRecord>& rx_log,
-                                            const std::vector<CsiRecord>& neighbour_log,
-                                            const MacAddress& rx_mac);
+                                            const std::vector<CsiRecord>& neighbour_log, const MacAddress& rx_mac);
 
 }  // namespace wsr::dataset

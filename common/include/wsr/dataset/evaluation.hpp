@@ -15,9 +15,9 @@ namespace wsr::dataset {
 
 struct EvalOptions {
   TrajectoryFormat displacement = TrajectoryFormat::kT265;
-  BearingConfig bearing;          // channel is taken from each location's groundtruth file
+  BearingConfig bearing;  // channel is taken from each location's groundtruth file
   bool channel_from_groundtruth = true;
-  bool keep_profiles = false;     // keep each sample's profile (for PNG / profile output)
+  bool keep_profiles = false;  // keep each sample's profile (for PNG / profile output)
 };
 
 struct Sample {
@@ -38,7 +38,7 @@ struct Sample {
   std::size_t packets_forward = 0, packets_reverse = 0, packets_paired = 0, packets_used = 0;
   double compute_ms = 0.0;
   Eigen::Vector3d neighbour_position_m{0, 0, 0};
-  Eigen::Vector3d rx_start_position_m{0, 0, 0};       // mocap, start of motion
+  Eigen::Vector3d rx_start_position_m{0, 0, 0};         // mocap, start of motion
   Eigen::Vector3d estimated_start_position_m{0, 0, 0};  // in the displacement's own frame
   // Mean antenna displacement over the packets used, from the start pose (displacement frame): the
   // point a plane-wave fit measures the bearing from.

@@ -12,8 +12,8 @@ namespace wsr {
 
 struct BearingRay {
   Eigen::Vector2d neighbour_position_m{0, 0};  // known position of neighbour j (world frame)
-  double azimuth_rad = 0.0;  // bearing from the robot to j, CCW from +x (world frame)
-  double weight = 1.0;       // quality weight (e.g. 1 − profile variance), > 0
+  double azimuth_rad = 0.0;                    // bearing from the robot to j, CCW from +x (world frame)
+  double weight = 1.0;                         // quality weight (e.g. 1 − profile variance), > 0
   // Where the bearing was measured from, relative to the position solved for: a synthetic aperture's
   // bearing starts at its centroid, δ from the start pose. The ray from x + δ towards j is the ray
   // from x towards j − δ, so the solution stays x.
@@ -23,11 +23,11 @@ struct BearingRay {
 
 struct LocalizationResult {
   bool ok = false;
-  std::string status;                 // why it failed, when !ok
+  std::string status;  // why it failed, when !ok
   Eigen::Vector2d position_m{0, 0};
   Eigen::Matrix2d covariance_m2 = Eigen::Matrix2d::Zero();
   int rays_used = 0;
-  double rms_residual_m = 0.0;        // perpendicular distance of the solution to the rays
+  double rms_residual_m = 0.0;  // perpendicular distance of the solution to the rays
 };
 
 struct LocalizationOptions {
@@ -38,7 +38,6 @@ struct LocalizationOptions {
   double min_angle_spread_deg = 5.0;  // reject nearly parallel ray sets (ill-conditioned)
 };
 
-LocalizationResult IntersectRays(const std::vector<BearingRay>& rays,
-                                 const LocalizationOptions& options = {});
+LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const LocalizationOptions& options = {});
 
 }  // namespace wsr

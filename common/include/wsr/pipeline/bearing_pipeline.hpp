@@ -29,9 +29,9 @@ enum class SteeringMethod {
 const char* ToString(SteeringMethod m);
 
 enum class SubcarrierMode {
-  kCentre,           // one interpolated centre value per packet
-  kAllSlopeRemoved,  // 30 subcarriers with the per-packet delay slope removed, profiles summed
-  kAllTrueFrequency, // 30 raw subcarrier products, each steered at its true frequency, summed
+  kCentre,            // one interpolated centre value per packet
+  kAllSlopeRemoved,   // 30 subcarriers with the per-packet delay slope removed, profiles summed
+  kAllTrueFrequency,  // 30 raw subcarrier products, each steered at its true frequency, summed
 };
 
 struct BearingConfig {
@@ -51,8 +51,8 @@ struct BearingConfig {
   // Where the profile variance is measured for planar methods: the azimuth marginal (the paper's 2D
   // metric) or the whole steered (φ, θ) grid.
   VarianceDomain variance_domain = VarianceDomain::kAzimuth;
-  int min_packets = 50;             // fewer usable pairs → kTooFewPackets
-  int max_packets = 0;              // 0 = no cap; else keep this many, evenly spread over the window
+  int min_packets = 50;  // fewer usable pairs → kTooFewPackets
+  int max_packets = 0;   // 0 = no cap; else keep this many, evenly spread over the window
   double motion_threshold_m = 0.006;
   int threads = 1;
 };
@@ -60,12 +60,12 @@ struct BearingConfig {
 // Failure reasons a caller reports per link; kOk means the estimate is valid.
 enum class BearingStatus {
   kOk,
-  kNoForwardPackets,   // no record from the neighbour in my log
-  kNoReversePackets,   // no record from me in the neighbour's log
-  kNoPairs,            // records on both sides but no common packet id (or timestamp, for stock logs)
-  kTooFewPackets,      // pairs, but fewer than min_packets inside the motion window
-  kNoMotion,           // the trajectory never leaves its start position
-  kTrajectoryGap,      // the trajectory does not cover the packets' time span
+  kNoForwardPackets,  // no record from the neighbour in my log
+  kNoReversePackets,  // no record from me in the neighbour's log
+  kNoPairs,           // records on both sides but no common packet id (or timestamp, for stock logs)
+  kTooFewPackets,     // pairs, but fewer than min_packets inside the motion window
+  kNoMotion,          // the trajectory never leaves its start position
+  kTrajectoryGap,     // the trajectory does not cover the packets' time span
 };
 const char* ToString(BearingStatus s);
 
@@ -92,10 +92,8 @@ Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture);
 // Pairs forward/reverse (records already filtered to this link) by packet id — or by timestamp when
 // either side is a stock-format log without ids (synchronized clocks assumed) — selects the pairs
 // inside the trajectory's motion window, interpolates displacement and forms channel values.
-LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward,
-                               const std::vector<CsiRecord>& reverse,
-                               const std::vector<PoseSample>& trajectory,
-                               const BearingConfig& config);
+LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+                               const std::vector<PoseSample>& trajectory, const BearingConfig& config);
 
 // The same from already paired channel values (used by the services, where pairing happens in
 // another process): packets are (t, product) with positions interpolated from 'trajectory'.
@@ -103,15 +101,14 @@ struct PairedPacket {
   double t_s = 0.0;
   std::array<std::complex<double>, 30> product{};  // F[s]·R[s]
 };
-LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets,
-                                    const std::vector<PoseSample>& trajectory,
+LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets, const std::vector<PoseSample>& trajectory,
                                     const BearingConfig& config);
 
 struct BearingEstimate {
   BearingStatus status = BearingStatus::kOk;
   std::string detail;
-  double azimuth_deg = 0.0;    // CCW from +x of the trajectory frame
-  double polar_deg = 90.0;     // polar angle from +z (90° = horizon)
+  double azimuth_deg = 0.0;  // CCW from +x of the trajectory frame
+  double polar_deg = 90.0;   // polar angle from +z (90° = horizon)
   double elevation_deg() const { return 90.0 - polar_deg; }
   double profile_variance = 1.0;
   bool rejected = true;

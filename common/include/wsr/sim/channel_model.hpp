@@ -35,8 +35,7 @@ class ChannelModel {
   std::vector<PropagationPath> Paths(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) const;
   // H at the 30 reported subcarriers (NIC order), linear amplitude (1 = 0 dB path gain).
   SubcarrierResponse Response(const Eigen::Vector3d& a_m, const Eigen::Vector3d& b_m) const;
-  static SubcarrierResponse ResponseOfPaths(const std::vector<PropagationPath>& paths,
-                                            double centre_hz);
+  static SubcarrierResponse ResponseOfPaths(const std::vector<PropagationPath>& paths, double centre_hz);
   // Number of walls the segment p→q crosses and their total attenuation in dB.
   double WallLossDb(const Eigen::Vector3d& p_m, const Eigen::Vector3d& q_m, int* crossings) const;
 

@@ -58,7 +58,6 @@ RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedReco
 // Runs 'scenario' to the end and writes it under 'out_dir'. 'run_name' overrides the name derived
 // from start_epoch_s. Throws InputError naming the file on I/O failure or on a dataset.json in
 // 'out_dir' whose MAC for a robot name disagrees with this scenario.
-RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir,
-                      const std::string& run_name = "");
+RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, const std::string& run_name = "");
 
 }  // namespace wsr::sim

@@ -32,7 +32,7 @@ struct MotionSegment {
 struct TrajectorySpec {
   Eigen::Vector3d start_m{0, 0, 0};  // antenna position at t = 0 (world = motion-capture frame)
   double start_heading_deg = 0.0;
-  double speed_mps = 0.1;            // along the 3D path
+  double speed_mps = 0.1;               // along the 3D path
   std::vector<MotionSegment> segments;  // empty = stationary
 };
 
@@ -40,14 +40,14 @@ struct TrajectorySpec {
 struct PoseSensorSpec {
   bool enabled = true;
   double rate_hz = 44.0;
-  double period_jitter_ratio = 0.05;   // each sampling interval is period·(1 ± U(jitter))
-  double noise_std_m = 0.0005;         // white position noise per sample
-  double drift_std_m_per_sqrt_m = 0.0; // random-walk position error, grows with √(distance travelled)
+  double period_jitter_ratio = 0.05;          // each sampling interval is period·(1 ± U(jitter))
+  double noise_std_m = 0.0005;                // white position noise per sample
+  double drift_std_m_per_sqrt_m = 0.0;        // random-walk position error, grows with √(distance travelled)
   double yaw_drift_std_deg_per_sqrt_m = 0.0;  // random-walk heading error of the odometry frame
-  double scale_error_ratio = 0.0;      // reported displacement = (1 + ratio)·true displacement
+  double scale_error_ratio = 0.0;             // reported displacement = (1 + ratio)·true displacement
   Eigen::Vector3d antenna_offset_m{0, 0, 0};  // antenna − sensor, in the start pose's frame
   Eigen::Vector3d frame_origin_m{0, 0, 0};    // where the sensor frame puts the start pose
-  double start_delay_s = 0.0;          // the log starts this much after simulation time 0
+  double start_delay_s = 0.0;                 // the log starts this much after simulation time 0
 };
 
 struct SensorSuite {
@@ -59,7 +59,7 @@ struct SensorSuite {
 enum class Role { kRequester, kNeighbour };
 
 struct RobotSpec {
-  std::string name;          // requester: any ("rx"); neighbours: tx2, tx3, ... (file names)
+  std::string name;  // requester: any ("rx"); neighbours: tx2, tx3, ... (file names)
   Role role = Role::kNeighbour;
   MacAddress mac{};
   double clock_offset_s = 0.0;   // host clock − simulation clock
@@ -91,29 +91,29 @@ struct RoomSpec {
 struct RadioSpec {
   int channel = 108;
   double tx_power_dbm = 5.0;
-  double snr_db = 20.0;              // per record: mean signal power per subcarrier / noise power
-  double request_period_ms = 2.7;    // one request every period, neighbours round-robin
-  double request_jitter_ms = 0.05;   // uniform ± jitter on each request time
-  double airtime_us = 70.0;          // request start → CSI at the receiver
-  double turnaround_us = 100.0;      // responder delay, mean
+  double snr_db = 20.0;                // per record: mean signal power per subcarrier / noise power
+  double request_period_ms = 2.7;      // one request every period, neighbours round-robin
+  double request_jitter_ms = 0.05;     // uniform ± jitter on each request time
+  double airtime_us = 70.0;            // request start → CSI at the receiver
+  double turnaround_us = 100.0;        // responder delay, mean
   double turnaround_jitter_us = 50.0;  // responder delay, ± uniform
-  double loss_probability = 0.0;     // each frame (request, reply) lost independently
-  double phase_slope_std_ns = 25.0;  // per-packet detection delay → linear phase over subcarriers
-  int receive_chains = 3;            // Nrx in the records (the dataset: 3)
-  int signal_chains = 1;             // chains that carry signal; the rest are noise (dataset: 1)
-  double iq_rms_target = 40.0;       // AGC: RMS I/Q amplitude of the signal chains (int8 units)
-  int rssi_target_db = 39;           // AGC keeps rssi_a near this value
-  int noise_chain_rssi_db = 11;      // rssi_b/rssi_c of chains without signal
-  bool log_overheard = false;        // neighbours also log requests for others (HEAD driver)
-  bool torn_tail = true;             // every .dat ends in a torn record at a 4 KiB boundary
+  double loss_probability = 0.0;       // each frame (request, reply) lost independently
+  double phase_slope_std_ns = 25.0;    // per-packet detection delay → linear phase over subcarriers
+  int receive_chains = 3;              // Nrx in the records (the dataset: 3)
+  int signal_chains = 1;               // chains that carry signal; the rest are noise (dataset: 1)
+  double iq_rms_target = 40.0;         // AGC: RMS I/Q amplitude of the signal chains (int8 units)
+  int rssi_target_db = 39;             // AGC keeps rssi_a near this value
+  int noise_chain_rssi_db = 11;        // rssi_b/rssi_c of chains without signal
+  bool log_overheard = false;          // neighbours also log requests for others (HEAD driver)
+  bool torn_tail = true;               // every .dat ends in a torn record at a 4 KiB boundary
   uint32_t first_packet_id = 2;
 };
 
 struct OutputSpec {
-  std::string set_name = "LOS_Set_Sim";       // Dataset/2D-Displacement_raw_data/<set_name>/
-  std::string location_name = "sim_L1";       // .../<location_name>/
-  std::string run_name;                       // YYYY-MM-DD_HHMMSS; empty = from start_epoch_s (UTC)
-  int true_rx_position = 1;                   // groundtruth_positions.json: true_rx_position
+  std::string set_name = "LOS_Set_Sim";  // Dataset/2D-Displacement_raw_data/<set_name>/
+  std::string location_name = "sim_L1";  // .../<location_name>/
+  std::string run_name;                  // YYYY-MM-DD_HHMMSS; empty = from start_epoch_s (UTC)
+  int true_rx_position = 1;              // groundtruth_positions.json: true_rx_position
 };
 
 struct Scenario {
@@ -144,23 +144,23 @@ Scenario DefaultScenario();
 enum class ScenarioErrorCode {
   kFileNotFound,
   kYamlSyntax,
-  kUnknownKey,          // a key the schema does not have (usually a typo)
-  kMissingKey,          // a required key is absent
-  kWrongType,           // e.g. a string where a number is expected
-  kOutOfRange,          // a number outside its documented range
-  kBadMac,              // not six hex bytes
+  kUnknownKey,  // a key the schema does not have (usually a typo)
+  kMissingKey,  // a required key is absent
+  kWrongType,   // e.g. a string where a number is expected
+  kOutOfRange,  // a number outside its documented range
+  kBadMac,      // not six hex bytes
   kDuplicateMac,
   kDuplicateName,
-  kBadNeighbourName,    // neighbours must be named tx<N> (the dataset's file names)
+  kBadNeighbourName,  // neighbours must be named tx<N> (the dataset's file names)
   kUnknownRole,
   kNoRequester,
   kMultipleRequesters,
   kNoNeighbours,
   kUnknownSegmentType,
-  kBadRoom,             // min ≥ max, or ceiling below floor
-  kDegenerateWall,      // a wall of zero length
-  kRobotOutsideRoom,    // some trajectory leaves the reflecting room
-  kBadChains,           // signal_chains > receive_chains
+  kBadRoom,           // min ≥ max, or ceiling below floor
+  kDegenerateWall,    // a wall of zero length
+  kRobotOutsideRoom,  // some trajectory leaves the reflecting room
+  kBadChains,         // signal_chains > receive_chains
 };
 const char* ToString(ScenarioErrorCode code);
 

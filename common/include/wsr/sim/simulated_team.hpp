@@ -35,8 +35,8 @@ struct LoggedRecord {
   std::size_t robot = 0;        // whose log (index into Scenario::robots)
   std::size_t transmitter = 0;  // who sent the frame
   FrameKind kind = FrameKind::kRequest;
-  double sim_time_s = 0.0;      // reception time in simulation time
-  CsiRecord record;             // host time on the logging robot's clock
+  double sim_time_s = 0.0;  // reception time in simulation time
+  CsiRecord record;         // host time on the logging robot's clock
 };
 
 enum class PoseSensor { kMocap, kT265, kOdom };
@@ -100,8 +100,8 @@ class SimulatedTeam {
     double start_heading_rad = 0.0;
   };
   void GenerateRequest(std::vector<LoggedRecord>* out);
-  LoggedRecord MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s,
-                          double t_rx_s, double phase_rad, uint32_t id);
+  LoggedRecord MakeRecord(std::size_t tx, std::size_t rx, FrameKind kind, double t_tx_s, double t_rx_s,
+                          double phase_rad, uint32_t id);
   void SamplePose(SensorState* s, double t_s, std::vector<PoseOutput>* out);
   // By kind, not by pointer, so that a moved or copied team stays valid.
   const PoseSensorSpec& SpecOf(PoseSensor kind) const;

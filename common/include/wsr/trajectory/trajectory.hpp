@@ -12,7 +12,7 @@
 namespace wsr {
 
 struct PoseSample {
-  double t_s = 0.0;                 // seconds on the logging robot's host clock
+  double t_s = 0.0;  // seconds on the logging robot's host clock
   Eigen::Vector3d position_m{0, 0, 0};
   std::optional<Eigen::Quaterniond> orientation;  // body → world, when the source has one
 };
@@ -51,8 +51,7 @@ double HeadingRad(const Eigen::Quaterniond& q);
 // Adds the antenna's offset from the pose origin. When orientation is known, the offset is rotated
 // by the heading change since the first pose (the offset is measured in the start pose's frame),
 // which is how the dataset's offsets are defined; otherwise it is added unrotated.
-std::vector<PoseSample> ApplyAntennaOffset(const std::vector<PoseSample>& poses,
-                                           const Eigen::Vector3d& offset_m);
+std::vector<PoseSample> ApplyAntennaOffset(const std::vector<PoseSample>& poses, const Eigen::Vector3d& offset_m);
 
 // The moving part of a trajectory: rows [begin, end) where the robot has left its start position
 // by more than 'threshold_m' on some axis and not yet settled at its end position.

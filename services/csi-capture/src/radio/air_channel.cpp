@@ -34,8 +34,8 @@ double PlaneWaveLosChannel::PathLengthM(const AirRobot& tx, const AirRobot& rx, 
   return d0 + u.dot((rx.motion.PositionAt(t_s) - s_rx) - (tx.motion.PositionAt(t_s) - s_tx));
 }
 
-CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s,
-                                          double common_phase_rad, std::mt19937_64& rng) const {
+CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
+                                          std::mt19937_64& rng) const {
   std::normal_distribution<double> normal(0.0, 1.0);
   const double d = PathLengthM(tx, rx, t_s);
   const double fc = ChannelCentreHz(params_.channel);
@@ -50,8 +50,8 @@ CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx
   auto q = [](double v) { return static_cast<int8_t>(std::clamp(std::lround(v), -128L, 127L)); };
   for (int s = 0; s < kNumSubcarriers; ++s) {
     const double f = fc + SubcarrierOffsetHz(s);
-    const double phase = -2.0 * kPi * f * d / kSpeedOfLightMps + common_phase_rad -
-                         2.0 * kPi * SubcarrierOffsetHz(s) * delay_s;
+    const double phase =
+        -2.0 * kPi * f * d / kSpeedOfLightMps + common_phase_rad - 2.0 * kPi * SubcarrierOffsetHz(s) * delay_s;
     for (int c = 0; c < nrx; ++c) {
       const double amp = c == 0 ? params_.iq_rms : 0.0;
       const double re = amp * std::cos(phase) + noise_sigma / std::sqrt(2.0) * normal(rng);

@@ -31,19 +31,19 @@ struct RobotMotion {
 struct AirRobot {
   std::string name;
   MacAddress mac{};
-  uint32_t ack_len = 0;          // its kernel's ack_len (0 = never replies)
-  uint16_t port = 0;             // its UDP port on 127.0.0.1
+  uint32_t ack_len = 0;  // its kernel's ack_len (0 = never replies)
+  uint16_t port = 0;     // its UDP port on 127.0.0.1
   RobotMotion motion;
   uint32_t nic_clock_offset_us = 0;  // its NIC's timestamp_low offset
 };
 
 struct ChannelParams {
-  int channel = 108;             // 5 GHz channel: f_c = 5000 + 5·ch MHz
-  double snr_db = 30.0;          // per subcarrier, signal chain
-  double iq_rms = 40.0;          // AGC target of the signal chain, int8 units
-  double delay_std_ns = 10.0;    // per-frame detection delay → linear phase over subcarriers
+  int channel = 108;           // 5 GHz channel: f_c = 5000 + 5·ch MHz
+  double snr_db = 30.0;        // per subcarrier, signal chain
+  double iq_rms = 40.0;        // AGC target of the signal chain, int8 units
+  double delay_std_ns = 10.0;  // per-frame detection delay → linear phase over subcarriers
   double tx_power_dbm = 5.0;
-  int receive_chains = 3;        // Nrx (chain A carries the signal, B/C noise, as in the dataset)
+  int receive_chains = 3;  // Nrx (chain A carries the signal, B/C noise, as in the dataset)
 };
 
 class AirChannel {

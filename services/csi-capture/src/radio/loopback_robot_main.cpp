@@ -50,24 +50,37 @@ wsr::capture::AirRobot ParseRobot(const std::string& spec) {
     if (eq == std::string::npos) throw std::invalid_argument("--robot '" + spec + "': '" + item + "' is not key=value");
     const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
     try {
-      if (k == "name") r.name = v;
+      if (k == "name")
+        r.name = v;
       else if (k == "mac") {
         auto m = wsr::ParseMac(v);
         if (!m) throw std::invalid_argument("bad MAC");
         r.mac = *m;
         have_mac = true;
-      } else if (k == "len") r.ack_len = static_cast<uint32_t>(std::stoul(v));
-      else if (k == "port") r.port = static_cast<uint16_t>(std::stoul(v));
-      else if (k == "x") r.motion.start_m.x() = std::stod(v);
-      else if (k == "y") r.motion.start_m.y() = std::stod(v);
-      else if (k == "z") r.motion.start_m.z() = std::stod(v);
-      else if (k == "heading") r.motion.heading_deg = std::stod(v);
-      else if (k == "wait") r.motion.wait_s = std::stod(v);
-      else if (k == "radius") r.motion.radius_m = std::stod(v);
-      else if (k == "sweep") r.motion.sweep_deg = std::stod(v);
-      else if (k == "speed") r.motion.speed_mps = std::stod(v);
-      else if (k == "nic_offset_us") r.nic_clock_offset_us = static_cast<uint32_t>(std::stoul(v));
-      else throw std::invalid_argument("unknown key");
+      } else if (k == "len")
+        r.ack_len = static_cast<uint32_t>(std::stoul(v));
+      else if (k == "port")
+        r.port = static_cast<uint16_t>(std::stoul(v));
+      else if (k == "x")
+        r.motion.start_m.x() = std::stod(v);
+      else if (k == "y")
+        r.motion.start_m.y() = std::stod(v);
+      else if (k == "z")
+        r.motion.start_m.z() = std::stod(v);
+      else if (k == "heading")
+        r.motion.heading_deg = std::stod(v);
+      else if (k == "wait")
+        r.motion.wait_s = std::stod(v);
+      else if (k == "radius")
+        r.motion.radius_m = std::stod(v);
+      else if (k == "sweep")
+        r.motion.sweep_deg = std::stod(v);
+      else if (k == "speed")
+        r.motion.speed_mps = std::stod(v);
+      else if (k == "nic_offset_us")
+        r.nic_clock_offset_us = static_cast<uint32_t>(std::stoul(v));
+      else
+        throw std::invalid_argument("unknown key");
     } catch (const std::exception& e) {
       throw std::invalid_argument("--robot '" + spec + "': key '" + k + "' value '" + v + "': " + e.what());
     }
@@ -79,8 +92,11 @@ wsr::capture::AirRobot ParseRobot(const std::string& spec) {
 }
 
 nlohmann::json LatencyJson(const wsr::capture::LatencyStats& l) {
-  return {{"count", l.count()}, {"mean_us", l.mean_us()}, {"p50_us", l.Quantile(0.5)},
-          {"p99_us", l.Quantile(0.99)}, {"max_us", l.max_us()}};
+  return {{"count", l.count()},
+          {"mean_us", l.mean_us()},
+          {"p50_us", l.Quantile(0.5)},
+          {"p99_us", l.Quantile(0.99)},
+          {"max_us", l.max_us()}};
 }
 
 }  // namespace
@@ -103,7 +119,9 @@ int main(int argc, char** argv) {
 #endif
   uint64_t rotate_bytes = 0;
   double rotate_s = 0.0;
-  app.add_option("--robot", robot_specs, "robot on the air: name=,mac=,len=,port=,x=,y=,z=,heading=,wait=,radius=,sweep=,speed=")->required();
+  app.add_option("--robot", robot_specs,
+                 "robot on the air: name=,mac=,len=,port=,x=,y=,z=,heading=,wait=,radius=,sweep=,speed=")
+      ->required();
   app.add_option("--self", self_name, "which --robot this process is")->required();
   app.add_option("--role", role, "requester | responder")->check(CLI::IsMember({"requester", "responder"}));
   app.add_option("--neighbours", neighbour_names, "requester: robots to visit (default: all others)")->delimiter(',');
@@ -112,10 +130,12 @@ int main(int argc, char** argv) {
   app.add_option("--t0-ns", t0_ns, "scenario time 0, CLOCK_REALTIME ns (default: now)");
   app.add_option("--start-delay-s", start_delay_s, "requester: first request this long after t0");
   app.add_option("--slot-us", slot_us, "requester: slot period");
-  app.add_option("--drain-s", drain_s, "requester: stop requesting this long before the end (late replies still logged)");
+  app.add_option("--drain-s", drain_s,
+                 "requester: stop requesting this long before the end (late replies still logged)");
   app.add_option("--per-visit", per_visit, "requester: requests per neighbour visit");
   app.add_option("--id-state", id_state, "requester: packet-id state file (default: OUT/packet_id_<name>.state)");
-  app.add_option("--kernel", kernel, "wsr (kernel replies, records stamped) | stock (user-space responder, 0xC1 pairing)")
+  app.add_option("--kernel", kernel,
+                 "wsr (kernel replies, records stamped) | stock (user-space responder, 0xC1 pairing)")
       ->check(CLI::IsMember({"wsr", "stock"}));
   app.add_flag("--strict-kernel", strict_kernel, "emulated kernel also requires addr1 == magic");
   app.add_option("--loss", air.loss_probability, "per-frame loss probability");
@@ -177,12 +197,13 @@ int main(int argc, char** argv) {
       for (const AirRobot& r : air.robots) {
         if (r.name == me.name) continue;
         if (!neighbour_names.empty() &&
-            std::find(neighbour_names.begin(), neighbour_names.end(), r.name) == neighbour_names.end()) continue;
+            std::find(neighbour_names.begin(), neighbour_names.end(), r.name) == neighbour_names.end())
+          continue;
         sc.neighbours.push_back({r.name, r.mac, r.ack_len});
       }
-      requester_runner.emplace(sc, me.ack_len,
-                               PacketIdStateFile(id_state.empty() ? out_dir + "/packet_id_" + me.name + ".state" : id_state),
-                               &radio, mono_t0 + static_cast<int64_t>(start_delay_s * 1e9));
+      requester_runner.emplace(
+          sc, me.ack_len, PacketIdStateFile(id_state.empty() ? out_dir + "/packet_id_" + me.name + ".state" : id_state),
+          &radio, mono_t0 + static_cast<int64_t>(start_delay_s * 1e9));
       for (const auto& w : requester_runner->warnings()) std::fprintf(stderr, "warning: %s\n", w.c_str());
     }
 
@@ -269,18 +290,27 @@ int main(int argc, char** argv) {
     s["files"] = logger.files();
     s["air"] = AirStatsJson(radio.air_stats());
     const auto& p = pairer.stats();
-    s["pairer"] = {{"mpdus", p.mpdus}, {"mpdus_bad", p.mpdus_bad}, {"csi_in", p.csi_in}, {"csi_out", p.csi_out},
-                   {"csi_no_mpdu", p.csi_no_mpdu}, {"csi_repeat", p.csi_repeat}, {"csi_invalid", p.csi_invalid}};
+    s["pairer"] = {{"mpdus", p.mpdus},
+                   {"mpdus_bad", p.mpdus_bad},
+                   {"csi_in", p.csi_in},
+                   {"csi_out", p.csi_out},
+                   {"csi_no_mpdu", p.csi_no_mpdu},
+                   {"csi_repeat", p.csi_repeat},
+                   {"csi_invalid", p.csi_invalid}};
     s["bfee_gaps"] = gaps.gaps();
     if (requester_runner) {
       const RoundRobinScheduler& sch = requester_runner->scheduler();
-      s["requests"] = {{"sent", sch.sent()}, {"first_id", requester_runner->first_id()},
-                       {"last_id", requester_runner->last_id()}, {"skipped_slots", sch.skipped_slots()},
-                       {"per_neighbour", sent_per_neighbour}, {"reserved_until", sch.reserved_until()},
+      s["requests"] = {{"sent", sch.sent()},
+                       {"first_id", requester_runner->first_id()},
+                       {"last_id", requester_runner->last_id()},
+                       {"skipped_slots", sch.skipped_slots()},
+                       {"per_neighbour", sent_per_neighbour},
+                       {"reserved_until", sch.reserved_until()},
                        {"inject_failures", requester_runner->inject_failures()}};
     }
     if (stock && !requester) {
-      s["responder"] = {{"replies", responder.replies()}, {"inject_failures", responder.inject_failures()},
+      s["responder"] = {{"replies", responder.replies()},
+                        {"inject_failures", responder.inject_failures()},
                         {"latency", LatencyJson(responder.latency())},
                         {"rejected_wrong_length", responder.rejected(ResponderVerdict::kWrongLength)},
                         {"rejected_not_magic", responder.rejected(ResponderVerdict::kNotMagic)},

@@ -17,8 +17,7 @@
 
 namespace wsr::capture {
 
-Mon0PacketSocketInjector::Mon0PacketSocketInjector(const std::string& interface_name)
-    : interface_(interface_name) {
+Mon0PacketSocketInjector::Mon0PacketSocketInjector(const std::string& interface_name) : interface_(interface_name) {
   const unsigned index = ::if_nametoindex(interface_name.c_str());
   if (index == 0) {
     throw CaptureSetupError("injector: no interface '" + interface_name +

@@ -25,7 +25,8 @@ uint32_t PacketIdStateFile::Load() const {
   in >> key >> value;
   in >> rest;
   if (key != "next_packet_id" || !rest.empty() || value < kFirstPacketId || value > kMaxPacketId) {
-    throw CaptureSetupError(path_ + ": malformed packet-id state (expected 'next_packet_id N' with 2 <= N < 2^31); "
+    throw CaptureSetupError(path_ +
+                            ": malformed packet-id state (expected 'next_packet_id N' with 2 <= N < 2^31); "
                             "fix or remove it only if no log of this requester will be paired with new ones");
   }
   return static_cast<uint32_t>(value);

@@ -18,8 +18,8 @@ SchedulerConfig RequesterRunner::Checked(SchedulerConfig config, uint32_t own_ac
   return config;
 }
 
-RequesterRunner::RequesterRunner(SchedulerConfig config, uint32_t own_ack_len, PacketIdStateFile ids,
-                                 FrameSink* sink, int64_t start_monotonic_ns)
+RequesterRunner::RequesterRunner(SchedulerConfig config, uint32_t own_ack_len, PacketIdStateFile ids, FrameSink* sink,
+                                 int64_t start_monotonic_ns)
     : scheduler_(Checked(std::move(config), own_ack_len, &warnings_), ids.Load(), start_monotonic_ns),
       ids_(std::move(ids)),
       sink_(sink) {}

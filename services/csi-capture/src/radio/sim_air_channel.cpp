@@ -5,9 +5,7 @@
 namespace wsr::capture {
 
 SimAirChannel::SimAirChannel(const SimChannelOptions& options)
-    : options_(options),
-      model_(options.room, options.walls, options.radio.channel),
-      synth_(options.radio) {}
+    : options_(options), model_(options.room, options.walls, options.radio.channel), synth_(options.radio) {}
 
 CsiRecord SimAirChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
                                     std::mt19937_64& rng) const {

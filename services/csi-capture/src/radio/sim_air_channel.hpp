@@ -13,9 +13,9 @@
 namespace wsr::capture {
 
 struct SimChannelOptions {
-  sim::RoomSpec room;              // the simulator's default room: 10 m × 10 m × 3 m, first-order images
+  sim::RoomSpec room;  // the simulator's default room: 10 m × 10 m × 3 m, first-order images
   std::vector<sim::Wall> walls;
-  sim::RadioSpec radio;            // channel, SNR, chains, AGC target, phase-slope spread
+  sim::RadioSpec radio;  // channel, SNR, chains, AGC target, phase-slope spread
 };
 
 class SimAirChannel : public AirChannel {

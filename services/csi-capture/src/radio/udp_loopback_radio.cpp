@@ -67,8 +67,8 @@ UdpLoopbackRadio::UdpLoopbackRadio(LoopbackAirConfig config, std::unique_ptr<Air
   if (::bind(fd_, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0) {
     const int e = errno;
     ::close(fd_);
-    throw CaptureSetupError("loopback air: bind 127.0.0.1:" + std::to_string(config_.robots[config_.self].port) +
-                            ": " + std::strerror(e));
+    throw CaptureSetupError("loopback air: bind 127.0.0.1:" + std::to_string(config_.robots[config_.self].port) + ": " +
+                            std::strerror(e));
   }
   next_foreign_ns_ = Now(CLOCK_MONOTONIC);
 }
@@ -78,8 +78,8 @@ UdpLoopbackRadio::~UdpLoopbackRadio() {
 }
 
 std::string UdpLoopbackRadio::Describe() const {
-  return "loopback air, robot " + config_.robots[config_.self].name + " on 127.0.0.1:" +
-         std::to_string(config_.robots[config_.self].port) + ", channel model " + channel_->Name() +
+  return "loopback air, robot " + config_.robots[config_.self].name +
+         " on 127.0.0.1:" + std::to_string(config_.robots[config_.self].port) + ", channel model " + channel_->Name() +
          (config_.stock_kernel ? ", stock kernel" : ", WSR kernel");
 }
 
@@ -145,8 +145,10 @@ void UdpLoopbackRadio::DrainErrors() {
       if (c->cmsg_level != IPPROTO_IP || c->cmsg_type != IP_RECVERR) continue;
       sock_extended_err ee{};
       std::memcpy(&ee, CMSG_DATA(c), sizeof(ee));
-      if (ee.ee_origin == SO_EE_ORIGIN_ICMP && ee.ee_type == 3 && ee.ee_code == 3) ++air_.unreachable;
-      else ++air_.send_errors_other;
+      if (ee.ee_origin == SO_EE_ORIGIN_ICMP && ee.ee_type == 3 && ee.ee_code == 3)
+        ++air_.unreachable;
+      else
+        ++air_.send_errors_other;
     }
   }
 }
@@ -217,7 +219,7 @@ void UdpLoopbackRadio::DrainSocket(int64_t now_ns) {
 void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
   ++air_.frames_delivered;
   const auto view = ParseMpdu(e.frame.data(), e.frame.size());
-  if (!view) return;  // too short for the NIC to report anything
+  if (!view) return;              // too short for the NIC to report anything
   const int64_t real = e.air_ns;  // the kernel's gettimeofday at (logical) reception
   if (config_.emit_rx_mpdu || config_.stock_kernel) {
     ConnectorMessage c1;
@@ -241,8 +243,8 @@ void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
         Event tx;
         tx.transmit = true;
         tx.frame = std::move(d.reply);
-        const int64_t turnaround_ns = static_cast<int64_t>(
-            std::max(10.0, Draw(config_.turnaround_us, config_.turnaround_jitter_us)) * 1000.0);
+        const int64_t turnaround_ns =
+            static_cast<int64_t>(std::max(10.0, Draw(config_.turnaround_us, config_.turnaround_jitter_us)) * 1000.0);
         tx.due_ns = now_ns + turnaround_ns;
         tx.air_ns = e.air_ns + turnaround_ns;
         tx.order = event_order_++;
@@ -266,7 +268,7 @@ void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
     r.format = RecordFormat::kWsr;
     r.host_time_sec = static_cast<uint32_t>(real / 1'000'000'000);
     r.host_time_usec = static_cast<uint32_t>((real % 1'000'000'000) / 1000);
-    r.mac = last_mac_;   // a bad-FCS frame keeps the previous frame's label, as in the driver
+    r.mac = last_mac_;  // a bad-FCS frame keeps the previous frame's label, as in the driver
     r.packet_id = last_id_;
   }
   ConnectorMessage bb;

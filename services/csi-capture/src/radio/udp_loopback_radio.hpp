@@ -28,28 +28,28 @@ namespace wsr::capture {
 
 struct LoopbackAirConfig {
   std::vector<AirRobot> robots;
-  std::size_t self = 0;             // index of this process's robot
-  int64_t t0_realtime_ns = 0;       // scenario time 0 (CLOCK_REALTIME), shared by all processes
-  bool stock_kernel = false;        // Mode B: stock 0xBB after 0xC1, no kernel responder
-  bool kernel_responder = true;     // WSR kernel auto-reply (ignored in stock mode)
-  bool kernel_length_only = true;   // the real kernel's rule; false = also require addr1 == magic
-  bool emit_rx_mpdu = true;         // 0xC1 before every 0xBB (always in stock mode)
-  double loss_probability = 0.0;    // per frame and receiver
+  std::size_t self = 0;            // index of this process's robot
+  int64_t t0_realtime_ns = 0;      // scenario time 0 (CLOCK_REALTIME), shared by all processes
+  bool stock_kernel = false;       // Mode B: stock 0xBB after 0xC1, no kernel responder
+  bool kernel_responder = true;    // WSR kernel auto-reply (ignored in stock mode)
+  bool kernel_length_only = true;  // the real kernel's rule; false = also require addr1 == magic
+  bool emit_rx_mpdu = true;        // 0xC1 before every 0xBB (always in stock mode)
+  double loss_probability = 0.0;   // per frame and receiver
   double duplicate_probability = 0.0;
-  double latency_us = 20.0;         // air + driver delay before the receiver sees the frame
-  double jitter_us = 0.0;           // ± uniform on the latency
-  double turnaround_us = 100.0;     // emulated kernel responder delay
+  double latency_us = 20.0;      // air + driver delay before the receiver sees the frame
+  double jitter_us = 0.0;        // ± uniform on the latency
+  double turnaround_us = 100.0;  // emulated kernel responder delay
   double turnaround_jitter_us = 50.0;
-  double foreign_rate_hz = 0.0;     // frames of a neighbour's length that are not requests
+  double foreign_rate_hz = 0.0;  // frames of a neighbour's length that are not requests
   uint64_t seed = 1;
   ChannelParams channel;
 };
 
 struct LoopbackAirStats {
-  uint64_t frames_sent = 0;          // by this process (requests, replies, foreign)
+  uint64_t frames_sent = 0;  // by this process (requests, replies, foreign)
   uint64_t datagrams_received = 0;
-  uint64_t bad_datagrams = 0;        // not an air datagram (wrong magic/sender/size)
-  uint64_t frames_lost = 0;          // dropped by the configured loss
+  uint64_t bad_datagrams = 0;  // not an air datagram (wrong magic/sender/size)
+  uint64_t frames_lost = 0;    // dropped by the configured loss
   uint64_t frames_duplicated = 0;
   uint64_t frames_delivered = 0;
   uint64_t kernel_replies = 0;
@@ -57,11 +57,11 @@ struct LoopbackAirStats {
   uint64_t foreign_sent = 0;
   uint64_t csi_emitted = 0;
   uint64_t fcs_bad = 0;
-  uint64_t socket_drops = 0;         // datagrams the kernel dropped: our receive buffer was full
-  uint64_t send_failures = 0;        // datagrams this process could not hand to the kernel
-  uint64_t unreachable = 0;          // sent to a port nobody had bound (ICMP port unreachable): that
-                                     // robot's process was not up yet, or had exited
-  uint64_t send_errors_other = 0;    // other ICMP/local errors reported for our sends
+  uint64_t socket_drops = 0;       // datagrams the kernel dropped: our receive buffer was full
+  uint64_t send_failures = 0;      // datagrams this process could not hand to the kernel
+  uint64_t unreachable = 0;        // sent to a port nobody had bound (ICMP port unreachable): that
+                                   // robot's process was not up yet, or had exited
+  uint64_t send_errors_other = 0;  // other ICMP/local errors reported for our sends
 };
 
 class UdpLoopbackRadio : public CsiSource, public FrameSink {
@@ -86,7 +86,9 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
 
   const LoopbackAirStats& air_stats() const { return air_; }
   const LoopbackAirConfig& config() const { return config_; }
-  double ScenarioTimeS(int64_t realtime_ns) const { return 1e-9 * static_cast<double>(realtime_ns - config_.t0_realtime_ns); }
+  double ScenarioTimeS(int64_t realtime_ns) const {
+    return 1e-9 * static_cast<double>(realtime_ns - config_.t0_realtime_ns);
+  }
 
  private:
   struct Event {

@@ -23,11 +23,16 @@ bool GetCaps(__user_cap_data_struct data[2]) {
 
 std::string CapabilityName(int cap) {
   switch (cap) {
-    case CAP_NET_ADMIN: return "CAP_NET_ADMIN";
-    case CAP_NET_RAW: return "CAP_NET_RAW";
-    case CAP_SYS_NICE: return "CAP_SYS_NICE";
-    case CAP_SYS_ADMIN: return "CAP_SYS_ADMIN";
-    default: return "capability " + std::to_string(cap);
+    case CAP_NET_ADMIN:
+      return "CAP_NET_ADMIN";
+    case CAP_NET_RAW:
+      return "CAP_NET_RAW";
+    case CAP_SYS_NICE:
+      return "CAP_SYS_NICE";
+    case CAP_SYS_ADMIN:
+      return "CAP_SYS_ADMIN";
+    default:
+      return "capability " + std::to_string(cap);
   }
 }
 
@@ -51,8 +56,7 @@ CapabilityCheck CheckEffectiveCapabilities(const std::vector<int>& caps, const s
       for (char& c : n) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
       lower += (lower.empty() ? "" : ",") + n;
     }
-    check.message = "missing " + names + " " + purpose +
-                    "; grant it without root, e.g. `sudo setcap " + lower +
+    check.message = "missing " + names + " " + purpose + "; grant it without root, e.g. `sudo setcap " + lower +
                     "+ep <binary>` or AmbientCapabilities=" + names + " in the systemd unit";
   }
   return check;

@@ -50,8 +50,7 @@ void NetlinkConnectorSource::Setup() {
   fd_ = ::socket(AF_NETLINK, SOCK_DGRAM | SOCK_CLOEXEC, NETLINK_CONNECTOR);
   if (fd_ < 0) {
     const int e = errno;
-    throw CaptureSetupError(std::string("netlink: cannot open a NETLINK_CONNECTOR socket: ") +
-                            std::strerror(e) +
+    throw CaptureSetupError(std::string("netlink: cannot open a NETLINK_CONNECTOR socket: ") + std::strerror(e) +
                             (e == EPROTONOSUPPORT ? " (kernel built without CONFIG_CONNECTOR?)" : ""));
   }
   sockaddr_nl addr{};
@@ -178,8 +177,8 @@ std::optional<ConnectorMessage> NetlinkConnectorSource::NextUntil(int64_t deadli
 
 std::string NetlinkConnectorSource::Describe() const {
   if (config_.injected_fd >= 0) return "netlink (injected fd " + std::to_string(fd_) + ")";
-  return "netlink connector group " + std::to_string(config_.group) + ", rcvbuf " +
-         std::to_string(rcvbuf_bytes_) + " B";
+  return "netlink connector group " + std::to_string(config_.group) + ", rcvbuf " + std::to_string(rcvbuf_bytes_) +
+         " B";
 }
 
 namespace {
@@ -191,8 +190,8 @@ class StockPairingSource : public CsiSource {
   std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
     for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
-          deadline - std::chrono::steady_clock::now());
+      const auto left =
+          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
       auto m = inner_->Next(left.count() > 0 ? left : std::chrono::milliseconds(0));
       if (!m) return std::nullopt;
       auto out = pairer_.Feed(*m);

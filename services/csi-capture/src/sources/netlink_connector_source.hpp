@@ -23,9 +23,9 @@ struct NetlinkSourceConfig {
   // Connector group to join: CN_NETLINK_USERS + 0xf of the kernel the driver was built for
   // (26 on 4.15). EINVAL on join means the wrong value for this kernel.
   uint32_t group = kCsiConnectorIdx;
-  ConnectorId expected_id{};        // cn_msg id accepted: {group, 1} normally
+  ConnectorId expected_id{};  // cn_msg id accepted: {group, 1} normally
   int receive_buffer_bytes = 4 << 20;
-  bool only_csi = false;            // drop codes other than 0xBB (0xC1 is needed in stock mode)
+  bool only_csi = false;  // drop codes other than 0xBB (0xC1 is needed in stock mode)
   // Tests: an already open datagram socket (e.g. socketpair); no bind, no group join. Owned.
   int injected_fd = -1;
   // Tests: replaces recv(fd, buf, cap, MSG_DONTWAIT | MSG_TRUNC); same return/errno contract.

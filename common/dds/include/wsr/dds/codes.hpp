@@ -18,11 +18,11 @@ enum class BearingCode : int32_t {
   kTooFewPackets = 4,
   kNoMotion = 5,
   kTrajectoryGap = 6,
-  kNoWindow = 20,               // no complete motion window for this link (yet)
-  kUnknownNeighbour = 21,       // not a neighbour in the robot's configuration
-  kTimeout = 22,                // request deadline passed before a window completed
-  kBadRequest = 23,             // malformed request (empty robot, bad window ...)
-  kNeighbourStreamStopped = 24, // the neighbour's CSI stream went silent during the window
+  kNoWindow = 20,                // no complete motion window for this link (yet)
+  kUnknownNeighbour = 21,        // not a neighbour in the robot's configuration
+  kTimeout = 22,                 // request deadline passed before a window completed
+  kBadRequest = 23,              // malformed request (empty robot, bad window ...)
+  kNeighbourStreamStopped = 24,  // the neighbour's CSI stream went silent during the window
   kInternalError = 25,
 };
 const char* ToString(BearingCode code);

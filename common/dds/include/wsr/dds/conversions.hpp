@@ -33,9 +33,8 @@ builtin_interfaces::msg::Time WallClockNow();
 // ---- CSI ---------------------------------------------------------------------------------------
 // A 0xBB connector message into a CsiFrame: the body is decoded once so that the header fields are
 // filled in; nullopt (and 'error') when the body does not decode.
-std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message,
-                                                const std::string& robot, uint32_t frame_seq,
-                                                SourceKind source, std::string* error);
+std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
+                                                uint32_t frame_seq, SourceKind source, std::string* error);
 // Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx, host time).
 struct CsiFrameDecode {
   std::optional<CsiRecord> record;
@@ -88,12 +87,10 @@ struct BearingContext {
 wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstimate& estimate,
                                const LinkAperture& aperture, double compute_time_ms);
 // A failure answer (status != 0): no angles, the reason in status_message.
-wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code,
-                                   const std::string& message);
+wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message);
 wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const AoaProfile& profile);
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
-                                         const LocalizationResult& result,
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id, const LocalizationResult& result,
                                          const std::vector<std::string>& neighbours_used);
 geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& result,
                                                                 const std::string& frame_id);

@@ -38,9 +38,9 @@ namespace wsr::dds {
 struct ParticipantOptions {
   int domain_id = 0;
   std::string name = "wsr";
-  std::string profiles_file;                   // Fast DDS XML; "" = built-in loopback participant
+  std::string profiles_file;  // Fast DDS XML; "" = built-in loopback participant
   std::string participant_profile = "wsr_participant";
-  int max_initial_peers_range = 32;            // built-in loopback: processes per host to announce to
+  int max_initial_peers_range = 32;  // built-in loopback: processes per host to announce to
 };
 
 // Wakes a worker thread when any reader has data. Shared by all readers of one service.
@@ -178,8 +178,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
-    while (reader->take_next_sample(&sample, &info) ==
-           eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+    while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (info.valid_data) queue_.Push(std::move(sample), WallClockNs());
       sample = T();
     }

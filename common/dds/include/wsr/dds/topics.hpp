@@ -17,9 +17,7 @@ inline constexpr const char* kRequesterTokenTopic = "rt/wsr/requester_token";  /
 inline std::string CsiTopic(const std::string& robot) { return "rt/wsr/" + robot + "/csi"; }
 inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose"; }
 inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
-inline std::string PoseEstimateTopic(const std::string& robot) {
-  return "rt/wsr/" + robot + "/pose_estimate";
-}
+inline std::string PoseEstimateTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose_estimate"; }
 
 // A robot name usable in a ROS topic: [A-Za-z][A-Za-z0-9_]*.
 bool IsValidRobotName(const std::string& name);

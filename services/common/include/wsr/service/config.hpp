@@ -27,7 +27,7 @@ class ConfigNode {
       : node_(std::move(node)), path_(std::move(path)), file_(std::move(file)) {}
 
   bool Has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined() && !node_[key].IsNull(); }
-  ConfigNode Child(const std::string& key) const;          // required map
+  ConfigNode Child(const std::string& key) const;  // required map
   std::optional<ConfigNode> OptionalChild(const std::string& key) const;
   std::vector<ConfigNode> List(const std::string& key) const;  // required sequence (may be empty)
 
@@ -40,8 +40,7 @@ class ConfigNode {
   Eigen::Vector3d Vector3(const std::string& key) const;
   Eigen::Vector3d Vector3(const std::string& key, const Eigen::Vector3d& fallback) const;
   // One of 'choices' (error lists them).
-  std::string Enum(const std::string& key, const std::vector<std::string>& choices,
-                   const std::string& fallback) const;
+  std::string Enum(const std::string& key, const std::vector<std::string>& choices, const std::string& fallback) const;
   // A path; relative paths are resolved against the config file's directory.
   std::string Path(const std::string& key) const;
   std::string Path(const std::string& key, const std::string& fallback) const;
