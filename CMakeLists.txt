@@ -16,35 +16,48 @@ include(GNUInstallDirs)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
 include(WsrTargetDefaults)
 
+# Every dependency is found once, here (all from Debian 12's archive: tools/install-deps.sh).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PNG REQUIRED)
 find_package(yaml-cpp REQUIRED)
-
-add_subdirectory(common)
+find_package(Python3 COMPONENTS Interpreter REQUIRED)  # tests, benchmarks and deployment scripts
 if(WSR_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps 2.9 REQUIRED)
-  find_package(yaml-cpp REQUIRED)
   find_package(spdlog REQUIRED)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
-  add_subdirectory(idl)
-  add_subdirectory(common/dds)
-  add_subdirectory(services)
 endif()
-add_subdirectory(tools)
-add_subdirectory(bench)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/deploy/CMakeLists.txt)
-  add_subdirectory(deploy)
-endif()
-
 if(WSR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)
+  if(WSR_BUILD_DDS)
+    enable_language(C)                      # Cyclone's idlc generates C
+    find_package(CycloneDDS 0.10 REQUIRED)  # the independent DDS side of the interop tests
+  endif()
   include(CTest)
   include(Catch)
+endif()
+
+# Real data outside the repository (the development subset of the public dataset and the CSI tool's
+# sample logs); the tests and benchmarks that need it skip when it is absent.
+set(WSR_DEV_DATASET_DIR "${CMAKE_SOURCE_DIR}/../shared/data/wsr-dataset-dev" CACHE PATH
+    "WSR development dataset (tests that need it skip when absent)")
+set(WSR_CSITOOL_SAMPLES_DIR "${CMAKE_SOURCE_DIR}/../shared/data/csitool-samples" CACHE PATH
+    "CSI-tool sample logs (tests that need them skip when absent)")
+
+add_subdirectory(common)
+if(WSR_BUILD_DDS)
+  add_subdirectory(idl)
+  add_subdirectory(common/dds)
+endif()
+add_subdirectory(services)
+add_subdirectory(tools)
+add_subdirectory(bench)
+add_subdirectory(deploy)
+if(WSR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 

@@ -8,8 +8,7 @@ wsr_target_defaults(wsr-bench)
 
 # Smoke tests of 'wsr bench': they check the JSON fields and the exactness bound
 # (max_abs_diff_rel ≤ 1e-4, the same argmax), never timing. (No spaces in names: CMP0110.)
-if(WSR_BUILD_TESTS AND TARGET wsr)
-  enable_testing()
+if(WSR_BUILD_TESTS)
   set(_check ${CMAKE_CURRENT_SOURCE_DIR}/check_bench_json.cmake)
   add_test(NAME bench_smoke_3d
            COMMAND ${CMAKE_COMMAND} -DWSR=$<TARGET_FILE:wsr> "-DARGS=bench;--reps;3;--baseline-reps;1"
@@ -34,19 +33,11 @@ endif()
 # The DDS services benchmark (bench/dds_services_bench.py): `wsr demo` replays through every service
 # process; prints last packet -> bearing latency and CPU / RSS / peak RSS per service. A custom target,
 # never a test (timing). The first target simulates the default scenario, the second replays the dev
-# dataset run (WSR_TEST_DATASET_DIR, as the tests).
-if(WSR_BUILD_DDS AND TARGET wsr)
-  find_package(Python3 COMPONENTS Interpreter QUIET)
-  if(Python3_Interpreter_FOUND)
-    set(_dds_bench ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_services_bench.py --wsr $<TARGET_FILE:wsr> --runs 5)
-    set(_dds_bench_deps wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
-    add_custom_target(dds_services_bench COMMAND ${_dds_bench} DEPENDS ${_dds_bench_deps} USES_TERMINAL)
-    # tests/CMakeLists.txt defines the cache variable later in a fresh configure: same default here.
-    set(_dev_dataset "${CMAKE_SOURCE_DIR}/../shared/data/wsr-dataset-dev")
-    if(DEFINED WSR_TEST_DATASET_DIR)
-      set(_dev_dataset "${WSR_TEST_DATASET_DIR}")
-    endif()
-    add_custom_target(dds_services_bench_dev COMMAND ${_dds_bench} --dataset ${_dev_dataset}
-                      DEPENDS ${_dds_bench_deps} USES_TERMINAL)
-  endif()
+# dataset run (WSR_DEV_DATASET_DIR).
+if(WSR_BUILD_DDS)
+  set(_dds_bench ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/dds_services_bench.py --wsr $<TARGET_FILE:wsr> --runs 5)
+  set(_dds_bench_deps wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
+  add_custom_target(dds_services_bench COMMAND ${_dds_bench} DEPENDS ${_dds_bench_deps} USES_TERMINAL)
+  add_custom_target(dds_services_bench_dev COMMAND ${_dds_bench} --dataset ${WSR_DEV_DATASET_DIR}
+                    DEPENDS ${_dds_bench_deps} USES_TERMINAL)
 endif()

@@ -16,9 +16,7 @@ add_subdirectory(src/localization)
 add_subdirectory(src/pipeline)
 add_subdirectory(src/dataset)
 add_subdirectory(src/sim)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/capture/CMakeLists.txt)
-  add_subdirectory(src/capture)  # capture logic (owned by the capture helper)
-endif()
+add_subdirectory(src/capture)
 
 add_library(wsr_core INTERFACE)
 target_link_libraries(wsr_core INTERFACE wsr_csi wsr_trajectory wsr_channel wsr_aoa

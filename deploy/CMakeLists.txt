@@ -29,6 +29,4 @@ install(FILES systemd/wsr.sysusers.conf DESTINATION lib/sysusers.d RENAME wsr.co
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/systemd/robot.env DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/systemd)
 install(DIRECTORY dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/dds FILES_MATCHING PATTERN "*.xml")
 install(DIRECTORY compose/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/compose USE_SOURCE_PERMISSIONS)
-if(EXISTS ${CMAKE_SOURCE_DIR}/docs/deploy.md)
-  install(FILES ${CMAKE_SOURCE_DIR}/docs/deploy.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
-endif()
+install(FILES ${CMAKE_SOURCE_DIR}/docs/deploy.md DESTINATION ${CMAKE_INSTALL_DOCDIR})

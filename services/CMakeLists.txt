@@ -1,4 +1,12 @@
 # The five services, one subdirectory each, plus their shared shell (config, logging, signals, sd_notify).
+# csi-capture's OS adaptors (kernel sources, radio) need no DDS: they are built, and tested, in every
+# configuration; the services themselves only with WSR_BUILD_DDS.
+add_subdirectory(csi-capture/src/sources)
+add_subdirectory(csi-capture/src/radio)
+if(NOT WSR_BUILD_DDS)
+  return()
+endif()
+
 add_library(wsr_service_common STATIC
   common/src/config.cpp
   common/src/service_main.cpp)
@@ -17,7 +25,5 @@ function(wsr_add_service name binary)
 endfunction()
 
 foreach(svc csi-capture pose-provider pairing-service aoa-engine localizer)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${svc}/CMakeLists.txt)
-    add_subdirectory(${svc})
-  endif()
+  add_subdirectory(${svc})
 endforeach()

@@ -5,17 +5,12 @@
 #   integration/ real processes and a real Fast DDS participant over loopback
 #   system/      network-namespace multi-host tests (root only)
 
-# Where the shared data lives; a user's clone has none of it and those tests skip.
-set(WSR_TEST_DATASET_DIR "${CMAKE_SOURCE_DIR}/../shared/data/wsr-dataset-dev" CACHE PATH
-    "WSR development dataset (tests skip when absent)")
-set(WSR_TEST_CSITOOL_DIR "${CMAKE_SOURCE_DIR}/../shared/data/csitool-samples" CACHE PATH
-    "CSI-tool sample logs (tests skip when absent)")
 
 add_library(wsr_test_support INTERFACE)
 target_include_directories(wsr_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(wsr_test_support INTERFACE
-  WSR_TEST_DATASET_DIR="${WSR_TEST_DATASET_DIR}"
-  WSR_TEST_CSITOOL_DIR="${WSR_TEST_CSITOOL_DIR}"
+  WSR_TEST_DATASET_DIR="${WSR_DEV_DATASET_DIR}"
+  WSR_TEST_CSITOOL_DIR="${WSR_CSITOOL_SAMPLES_DIR}"
   WSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   WSR_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
@@ -32,12 +27,8 @@ endfunction()
 add_subdirectory(unit)
 add_subdirectory(cli)
 add_subdirectory(robustness)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/sim/CMakeLists.txt)
-  add_subdirectory(sim)
-endif()
-if(WSR_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/integration/CMakeLists.txt)
-  add_subdirectory(integration)
-endif()
-if(WSR_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/system/CMakeLists.txt)
+add_subdirectory(sim)
+add_subdirectory(integration)
+if(WSR_BUILD_DDS)
   add_subdirectory(system)
 endif()

@@ -1,33 +1,25 @@
-# Integration tests: real service processes and real Fast DDS participants over loopback only
-# (built-in loopback participant or deploy/dds/loopback.xml), each test on its own domain (pid % 100 + 1).
+# Integration tests: real processes over loopback only. The capture protocol on the loopback radio
+# needs no DDS; the rest runs real service processes and real Fast DDS participants (built-in
+# loopback participant or deploy/dds/loopback.xml), each test on its own domain (pid % 100 + 1).
+add_subdirectory(capture)
+if(NOT WSR_BUILD_DDS)
+  return()
+endif()
+
 wsr_add_catch_test(dds_integration_test
   SOURCES dds_integration_test.cpp
   LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json)
 # The tests run `wsr demo` and the services from this build tree.
 add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 
-find_package(CycloneDDS 0.10 QUIET)
-if(CycloneDDS_FOUND)
-  # idlc generates C; the project is CXX-only otherwise.
-  enable_language(C)
-  # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten
-  # from ours at build time (idl/cyclone_rewrite.cmake).
-  idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)
-  add_dependencies(wsr_cyclone_types wsr_cyclone_idl)
-  # idlc_generate's own target depends on the rewritten IDL, a file generated in idl/: order it after
-  # the target that writes it (a file dependency alone does not cross directories; a fresh build failed).
-  if(TARGET wsr_cyclone_types_generate)
-    add_dependencies(wsr_cyclone_types_generate wsr_cyclone_idl)
-  endif()
-  wsr_add_catch_test(cyclone_interop_test
-    SOURCES cyclone_interop_test.cpp
-    LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
-  add_dependencies(cyclone_interop_test wsr-pose-provider)
-else()
-  message(STATUS "Cyclone DDS not found: the interop test is skipped (apt-get install cyclonedds-dev cyclonedds-tools)")
-endif()
-
-# The capture protocol tests (another part of the project).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/capture/CMakeLists.txt)
-  add_subdirectory(capture)
-endif()
+# The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten from
+# ours at build time (idl/cyclone_rewrite.cmake).
+idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)
+# idlc_generate's own target depends on the rewritten IDL, a file generated in idl/: order it after
+# the target that writes it (a file dependency alone does not cross directories; a fresh build failed).
+add_dependencies(wsr_cyclone_types wsr_cyclone_idl)
+add_dependencies(wsr_cyclone_types_generate wsr_cyclone_idl)
+wsr_add_catch_test(cyclone_interop_test
+  SOURCES cyclone_interop_test.cpp
+  LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
+add_dependencies(cyclone_interop_test wsr-pose-provider)

@@ -1,7 +1,6 @@
 # Deployment tests (docs/deploy.md): systemd units, sd_notify readiness and watchdog, the compose
 # files, the Dockerfile's build steps, and the multi-host team in network namespaces (root only).
 # A test whose tool or privilege is missing prints why and exits 77 (skipped).
-find_package(Python3 COMPONENTS Interpreter REQUIRED)
 set(WSR_SERVICES csi-capture pose-provider pairing-service aoa-engine localizer)
 
 # Units verified against a `cmake --install` of this build into a temporary prefix (needs the whole build).
@@ -18,12 +17,10 @@ add_test(NAME system_compose_config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_
 add_test(NAME system_dockerfile_steps COMMAND Python3::Interpreter
          ${CMAKE_CURRENT_SOURCE_DIR}/dockerfile_steps_test.py ${CMAKE_SOURCE_DIR})
 
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns_team_test.py)
-  add_test(NAME system_netns_team
-           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/netns_team_test.py
-                   --wsr $<TARGET_FILE:wsr> --services-dir ${CMAKE_BINARY_DIR}/services --source-dir ${CMAKE_SOURCE_DIR})
-  set_tests_properties(system_netns_team PROPERTIES RUN_SERIAL TRUE)
-endif()
+add_test(NAME system_netns_team
+         COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/netns_team_test.py
+                 --wsr $<TARGET_FILE:wsr> --services-dir ${CMAKE_BINARY_DIR}/services --source-dir ${CMAKE_SOURCE_DIR})
+set_tests_properties(system_netns_team PROPERTIES RUN_SERIAL TRUE)
 
 get_property(system_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${system_tests} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)

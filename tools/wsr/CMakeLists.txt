@@ -8,21 +8,15 @@ add_library(wsr_cli_commands STATIC
   results_json.cpp
   png_writer.cpp
   progress_bar.cpp)
-target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset CLI11::CLI11
+target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_sim_scenario CLI11::CLI11
                                        nlohmann_json::nlohmann_json PNG::PNG yaml-cpp)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
-if(TARGET wsr_sim)
-  target_link_libraries(wsr_cli_commands PUBLIC wsr_sim)
-endif()
-if(TARGET wsr_sim_scenario)  # YAML scenarios for 'wsr simulate'
-  target_link_libraries(wsr_cli_commands PUBLIC wsr_sim_scenario)
-endif()
 
 add_executable(wsr main.cpp)
 target_link_libraries(wsr PRIVATE wsr_cli_commands)
 wsr_target_defaults(wsr)
-if(WSR_BUILD_DDS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/dds_commands.cpp)
+if(WSR_BUILD_DDS)
   target_sources(wsr PRIVATE dds_commands.cpp)
   target_link_libraries(wsr PRIVATE wsr_dds)
   target_compile_definitions(wsr PRIVATE WSR_WITH_DDS=1)

@@ -5,9 +5,7 @@
 #include "radio_config.hpp"
 #include "simulated_source.hpp"
 #include "wsr/sim/scenario_loader.hpp"
-#ifdef WSR_HAVE_NETLINK_SOURCE
 #include "sources/netlink_connector_source.hpp"
-#endif
 
 namespace wsr::capture {
 
@@ -48,7 +46,6 @@ std::unique_ptr<CsiSource> MakeLoopback(const service::ConfigNode& section, cons
   return MakeLoopbackRadio(l.air, l.channel_model, l.room);
 }
 
-#ifdef WSR_HAVE_NETLINK_SOURCE
 std::unique_ptr<CsiSource> MakeNetlink(const service::ConfigNode& section) {
   NetlinkSourceConfig c;
   if (const auto n = section.OptionalChild("netlink")) {
@@ -58,7 +55,6 @@ std::unique_ptr<CsiSource> MakeNetlink(const service::ConfigNode& section) {
   }
   return MakeNetlinkSource(c);
 }
-#endif
 
 }  // namespace
 
@@ -78,17 +74,10 @@ std::unique_ptr<CsiSource> MakeCsiSource(const service::ConfigNode& section, con
     return MakeLoopback(section, robot);
   }
   if (source == "netlink") {
-#ifdef WSR_HAVE_NETLINK_SOURCE
     *kind = dds::SourceKind::kNetlink;
     return MakeNetlink(section);
-#endif
   }
-  section.Fail("source", "source kind '" + source +
-                             "' is not available in this build yet (built in: dat_replay, simulated, loopback_radio"
-#ifdef WSR_HAVE_NETLINK_SOURCE
-                             ", netlink"
-#endif
-                             ")");
+  section.Fail("source", "unknown source kind '" + source + "'");
 }
 
 }  // namespace wsr::capture

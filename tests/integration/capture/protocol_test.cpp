@@ -27,9 +27,7 @@
 #include "wsr/channel/pairing.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/csi/dat_io.hpp"
-#ifdef WSR_HAVE_PIPELINE
 #include "wsr/pipeline/bearing_pipeline.hpp"
-#endif
 #include "radio/air_channel.hpp"
 
 namespace {
@@ -271,7 +269,6 @@ std::map<std::string, LinkFigures> PairLinks(const RunResult& r) {
   return out;
 }
 
-#ifdef WSR_HAVE_PIPELINE
 // tolerance_deg <= 0: print only (figures for the physical channel, whose near-field and reflections
 // move the estimate by a few degrees from the start-to-start bearing).
 void CheckBearings(const RunResult& r, double tolerance_deg) {
@@ -309,7 +306,6 @@ void CheckBearings(const RunResult& r, double tolerance_deg) {
     if (tolerance_deg > 0) CHECK(err < tolerance_deg);
   }
 }
-#endif
 
 }  // namespace
 
@@ -335,9 +331,7 @@ TEST_CASE("protocol: 4 robots, WSR kernel, 10 s, no loss") {
     INFO("link A-" << name);
     CHECK(f.rate >= 0.95);
   }
-#ifdef WSR_HAVE_PIPELINE
   CheckBearings(r, 3.0);
-#endif
 }
 
 TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
@@ -365,10 +359,8 @@ TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
         resp["latency"]["max_us"].get<double>());
     CHECK(resp["replies"].get<uint64_t>() == r.summary.at("A")["requests"]["per_neighbour"][n].get<uint64_t>());
   }
-#ifdef WSR_HAVE_PIPELINE
   std::printf("  bearings over the simulator's channel (room reflections, spherical waves), for information:\n");
   CheckBearings(r, 0.0);
-#endif
 }
 
 TEST_CASE("protocol: loss, duplication, jitter, foreign frames, SIGTERM of a responder") {

@@ -50,9 +50,7 @@
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
 #include "wsr_idl/wsr_interfacesPubSubTypes.h"
-#ifdef WSR_HAVE_PIPELINE
 #include "wsr/pipeline/bearing_pipeline.hpp"
-#endif
 #include "radio/air_channel.hpp"
 #include "sources/capabilities.hpp"
 #include "wsr/capture/mpdu.hpp"
@@ -394,7 +392,6 @@ Eigen::Vector3d Start(const Result& r, const std::string& n) {
   return {};
 }
 
-#ifdef WSR_HAVE_PIPELINE
 void CheckBearings(const Result& r, double tolerance_deg) {
   // The requester's antenna path as configured, on its host clock (the records' tv_sec/tv_usec).
   const YAML::Node a = r.config.at("A")["csi_capture"]["loopback_radio"]["robots"][0];
@@ -430,7 +427,6 @@ void CheckBearings(const Result& r, double tolerance_deg) {
     CHECK(err < tolerance_deg);
   }
 }
-#endif
 
 }  // namespace
 
@@ -464,9 +460,7 @@ TEST_CASE("csi-capture service: 4 robots on the loopback radio, 10 s, no loss") 
     INFO("link A-" << n);
     CHECK(PairRate(r, "A", n, per[n].get<std::size_t>()) >= 0.95);
   }
-#ifdef WSR_HAVE_PIPELINE
   CheckBearings(r, 3.0);
-#endif
 }
 
 TEST_CASE("csi-capture service: two requesters share the channel through the token") {

@@ -1,16 +1,13 @@
 #include "radio/air_channel_factory.hpp"
 
 #include "sources/capture_error.hpp"
-#ifdef WSR_CAPTURE_HAVE_SIM
 #include "radio/sim_air_channel.hpp"
-#endif
 
 namespace wsr::capture {
 
 std::unique_ptr<AirChannel> MakeAirChannel(const std::string& model, const ChannelParams& params, bool room) {
   if (model == "plane") return std::make_unique<PlaneWaveLosChannel>(params);
   if (model == "sim") {
-#ifdef WSR_CAPTURE_HAVE_SIM
     SimChannelOptions so;
     so.room.enabled = room;
     so.radio.channel = params.channel;
@@ -20,10 +17,6 @@ std::unique_ptr<AirChannel> MakeAirChannel(const std::string& model, const Chann
     so.radio.iq_rms_target = params.iq_rms;
     so.radio.phase_slope_std_ns = params.delay_std_ns;
     return std::make_unique<SimAirChannel>(so);
-#else
-    (void)room;
-    throw CaptureSetupError("channel model 'sim': this build has no simulator (wsr_sim); use 'plane'");
-#endif
   }
   throw CaptureSetupError("unknown channel model '" + model + "' (expected sim or plane)");
 }

@@ -112,11 +112,7 @@ int main(int argc, char** argv) {
   int64_t t0_ns = 0;
   LoopbackAirConfig air;
   bool strict_kernel = false, log_all_codes = false, no_room = false;
-#ifdef WSR_CAPTURE_HAVE_SIM
   std::string channel_model = "sim";
-#else
-  std::string channel_model = "plane";
-#endif
   uint64_t rotate_bytes = 0;
   double rotate_s = 0.0;
   app.add_option("--robot", robot_specs,
