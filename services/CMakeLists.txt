@@ -1,25 +1,19 @@
-# The five services, one subdirectory each, plus their shared shell (config, logging, signals, sd_notify).
+# The five services, one subdirectory each, plus what they share (services/common).
 # csi-capture's OS adaptors (kernel sources, radio) need no DDS: they are built, and tested, in every
 # configuration; the services themselves only with WSR_BUILD_DDS.
+add_subdirectory(common)
 add_subdirectory(csi-capture/src/sources)
 add_subdirectory(csi-capture/src/radio)
 if(NOT WSR_BUILD_DDS)
   return()
 endif()
 
-add_library(wsr_service_common STATIC
-  common/src/config.cpp
-  common/src/service_main.cpp)
-target_include_directories(wsr_service_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
-target_link_libraries(wsr_service_common PUBLIC wsr_dds yaml-cpp spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
-wsr_target_defaults(wsr_service_common)
-
 # wsr_add_service(<name> <binary> SOURCES ... [LIBS ...]), called from services/<name>/.
 function(wsr_add_service name binary)
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${binary} ${ARG_SOURCES})
   target_include_directories(${binary} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-  target_link_libraries(${binary} PRIVATE wsr_service_common ${ARG_LIBS})
+  target_link_libraries(${binary} PRIVATE wsr_service ${ARG_LIBS})
   wsr_target_defaults(${binary})
   install(TARGETS ${binary} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endfunction()

@@ -105,7 +105,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
     }
   }
   const std::string config_path = dir + "/cyc.yaml";
-  const int64_t start_ms = wsr::dds::WallClockNs() / 1000000 + 4000;
+  const int64_t start_ms = wsr::WallClockNs() / 1000000 + 4000;
   {
     std::ofstream c(config_path);
     c << "robot:\n  name: cyc\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n    - name: nb\n      mac: "
@@ -198,7 +198,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   }
   w.window_start_s = w.trajectory.front().t_s;
   w.window_end_s = w.trajectory.back().t_s;
-  w.last_packet_received_ns = wsr::dds::WallClockNs();
+  w.last_packet_received_ns = wsr::WallClockNs();
   w.packets_forward = w.packets_reverse = static_cast<uint32_t>(w.packets.size());
   REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
 

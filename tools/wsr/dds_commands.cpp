@@ -62,7 +62,10 @@ dds::ParticipantOptions Options(const DdsFlags& flags, const std::string& name) 
   o.domain_id = flags.domain_id;
   if (o.domain_id < 0) {
     const char* env = std::getenv("WSR_DDS_DOMAIN");
-    o.domain_id = env ? std::atoi(env) : 0;
+    const auto d = dds::ParseDomainId(env ? env : "0");
+    if (!d)
+      Die(std::string("$WSR_DDS_DOMAIN: '") + env + "' is not a domain id 0.." + std::to_string(dds::kMaxDomainId), 2);
+    o.domain_id = *d;
   }
   if (flags.profiles_file.empty()) {
     const char* env = std::getenv("WSR_DDS_PROFILES_FILE");
@@ -738,7 +741,7 @@ void RunDemo(DemoArgs a) {
     }
 
     // Phase 2: the producers, starting together.
-    const int64_t start_ms = dds::WallClockNs() / 1000000 + 1500;
+    const int64_t start_ms = WallClockNs() / 1000000 + 1500;
     for (const auto& r : team) {
       const std::string cfg = write_config(r, true, start_ms);
       for (const char* svc : {"csi-capture", "pose-provider"}) launch(r, svc, cfg);

@@ -11,9 +11,15 @@ namespace wsr::dds {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::types::ReturnCode_t;
 
-int64_t WallClockNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
+std::optional<int> ParseDomainId(const std::string& text) {
+  if (text.empty() || text.size() > 3) return std::nullopt;
+  int value = 0;
+  for (const char c : text) {
+    if (c < '0' || c > '9') return std::nullopt;
+    value = value * 10 + (c - '0');
+  }
+  if (value > kMaxDomainId) return std::nullopt;
+  return value;
 }
 
 fdds::DomainParticipantQos LoopbackParticipantQos(const std::string& name, int max_initial_peers_range) {

@@ -194,7 +194,7 @@ void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& r) {
   }
   const double timeout_s = r.timeout_s() > 0.0 ? r.timeout_s() : config_.default_timeout_s;
   const int64_t deadline = dds::TimeToNs(r.header().stamp()) + static_cast<int64_t>(timeout_s * kNsPerS);
-  if (deadline < dds::WallClockNs()) {
+  if (deadline < WallClockNs()) {
     // Already past its deadline (history replayed to a restarted engine): answered before, or moot.
     ++expired_;
     return;
@@ -277,7 +277,7 @@ int AoaEngineApp::Run() {
       (void)rx_ns;
       HandleRequest(msg);
     }
-    ServicePending(dds::WallClockNs());
+    ServicePending(WallClockNs());
     status_->SetCounter("pending_requests", pending_.size());
     status_->SetCounter("answered_requests", answered_);
     status_->SetCounter("timeouts", timeouts_);

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <set>
 
+#include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::service {
@@ -189,8 +190,7 @@ DdsConfig LoadDdsConfig(const ConfigNode& root) {
   DdsConfig c;
   const auto d = root.OptionalChild("dds");
   if (!d) return c;
-  // Domain ids near 232 overflow the RTPS port formula; ROS 2 recommends <= 101 (dds-notes §2 item 8).
-  c.domain_id = d->Int("domain_id", 0, 0, 101);
+  c.domain_id = d->Int("domain_id", 0, 0, dds::kMaxDomainId);
   c.profiles_file = d->Path("profiles_file", "");
   c.participant_profile = d->String("participant_profile", c.participant_profile);
   c.max_initial_peers_range = d->Int("max_initial_peers_range", 32, 1, 256);

@@ -123,10 +123,12 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     ConfigNode root = LoadConfigFile(config_path);
     ServiceContext context{service, root, LoadRobotConfig(root), LoadDdsConfig(root), logger, &notifier};
     if (!domain_text.empty()) {
-      char* end = nullptr;
-      const long d = std::strtol(domain_text.c_str(), &end, 10);
-      if (*end != '\0' || d < 0 || d > 101) throw ConfigError("--domain: '" + domain_text + "' is not in 0..101");
-      context.dds.domain_id = static_cast<int>(d);
+      const auto d = dds::ParseDomainId(domain_text);
+      if (!d) {
+        throw ConfigError("--domain (or $WSR_DDS_DOMAIN): '" + domain_text + "' is not a domain id 0.." +
+                          std::to_string(dds::kMaxDomainId));
+      }
+      context.dds.domain_id = *d;
     }
     if (!profiles.empty()) context.dds.profiles_file = profiles;
     logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id, config_path,

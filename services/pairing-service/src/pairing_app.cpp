@@ -97,7 +97,7 @@ int PairingApp::Run() {
     // pings every 0.15 s, and a loaded machine adds its own delay).
     auto timeout = std::chrono::milliseconds(50);
     if (const auto deadline = assembler_.NextDeadlineNs()) {
-      const int64_t until_ms = (*deadline - dds::WallClockNs()) / 1000000 + 1;
+      const int64_t until_ms = (*deadline - WallClockNs()) / 1000000 + 1;
       timeout = std::chrono::milliseconds(std::clamp<int64_t>(until_ms, 1, timeout.count()));
     }
     notifier_.Wait(timeout);
@@ -105,11 +105,11 @@ int PairingApp::Run() {
     // One link at a time: each is published as soon as it is built, so the aoa-engine starts on the
     // first while the next is paired.
     for (;;) {
-      const int64_t poll_ns = dds::WallClockNs();
+      const int64_t poll_ns = WallClockNs();
       const std::vector<dds::LinkWindowData> ready = assembler_.Poll(poll_ns, 1);
       if (ready.empty()) break;
       const dds::LinkWindowData& w = ready.front();
-      const double built_ms = (dds::WallClockNs() - poll_ns) * 1e-6;
+      const double built_ms = (WallClockNs() - poll_ns) * 1e-6;
       if (writer_->Write(dds::ToLinkWindowMsg(w))) {
         ++status_->counters().published;
       } else {
@@ -119,7 +119,7 @@ int PairingApp::Run() {
           "window {} {}->{}: {} forward, {} reverse, {} pairs, published {:.1f} ms after its last packet "
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
           w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
-          (dds::WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
+          (WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
           assembler_.last_release_reason(), built_ms, w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
     }

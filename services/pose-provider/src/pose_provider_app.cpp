@@ -195,7 +195,7 @@ void PoseProviderApp::RunStatic() {
   while (!stop_) {
     if (std::chrono::steady_clock::now() >= next) {
       PoseSample p;
-      p.t_s = static_cast<double>(dds::WallClockNs()) * 1e-9;
+      p.t_s = static_cast<double>(WallClockNs()) * 1e-9;
       p.position_m = config_.static_position_m;
       Publish(p);
       next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);

@@ -11,6 +11,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -27,6 +28,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/dds/qos.hpp"
 
 namespace wsr::dds {
@@ -42,6 +44,13 @@ struct ParticipantOptions {
   std::string participant_profile = "wsr_participant";
   int max_initial_peers_range = 32;  // built-in loopback: processes per host to announce to
 };
+
+// DDS domain ids: 0..101. Higher ids overflow the RTPS port formula (7400 + 250·domain + offsets)
+// near 232 and collide with Linux's ephemeral ports; ROS 2 recommends the same limit.
+constexpr int kMaxDomainId = 101;
+// The one parser of a domain id given as text (a flag or $WSR_DDS_DOMAIN): "7" → 7; nullopt for
+// anything else ("", "abc", "7x", "-1", "300").
+std::optional<int> ParseDomainId(const std::string& text);
 
 // Wakes a worker thread when any reader has data. Shared by all readers of one service.
 class Notifier {
@@ -103,8 +112,6 @@ class SampleQueue {
   std::deque<std::pair<T, int64_t>> queue_;
   uint64_t overflow_ = 0;
 };
-
-int64_t WallClockNs();
 
 class Participant;
 
