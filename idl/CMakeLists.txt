@@ -3,8 +3,8 @@
 include(FastddsIdl)
 wsr_fastdds_idl(wsr_idl IDL wsr_interfaces.idl OUTPUT_SUBDIR wsr_idl)
 
-# The same IDL rewritten for Cyclone DDS (module dds_, trailing '_' on type names; dds-notes §7), for the
-# interop test. Generated at build time from the one source of truth above.
+# The same IDL rewritten for Cyclone DDS (module dds_, trailing '_' on type names; docs/dds.md pitfall 15),
+# for the interop test. Generated at build time from the one source of truth above.
 set(WSR_CYCLONE_IDL ${CMAKE_CURRENT_BINARY_DIR}/gen/cyclone/wsr_interfaces.idl CACHE INTERNAL "")
 add_custom_command(
   OUTPUT ${WSR_CYCLONE_IDL}

@@ -2,9 +2,9 @@
 <!-- wsr: loopback-only Fast DDS profile for tests and single-machine replay (wsr demo).
      UDPv4 on 127.0.0.1 only, unicast discovery to 127.0.0.1 (no multicast leaves the host),
      maxInitialPeersRange 32: every service is its own participant and a 4-robot team is 20+
-     participants on one host (the default range of 4 silently misses the 5th; dds-notes §2 item 7).
-     4 MB socket buffers for the ~1 MB link windows (§2 item 9). Faster initial announcements: a lost
-     first announcement otherwise costs the 3 s period (§2 item 5).
+     participants on one host (the default range of 4 silently misses the 5th; docs/dds.md pitfall 7).
+     4 MB socket buffers for the ~1 MB link windows (pitfall 8). Faster initial announcements: a lost
+     first announcement otherwise costs the 3 s period (pitfall 5).
      Per-topic QoS is set in code (common/dds/src/qos.cpp, docs/dds.md); a data_writer/data_reader
      profile named "wsr.<topic kind>" in this file would override it. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">

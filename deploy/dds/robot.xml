@@ -1,7 +1,7 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- wsr: Fast DDS profile for real robots on a shared network. UDPv4 on every interface plus shared
      memory between the services of one robot (8 MB segment: the default 512 KB holds only one large
-     sample at a time, dds-notes §2 item 9), multicast discovery (SPDP) as ROS 2 does, 4 MB socket
+     sample at a time, docs/dds.md pitfall 8), multicast discovery (SPDP) as ROS 2 does, 4 MB socket
      buffers. Restrict the interfaces with <interfaceWhiteList> when the robot has several networks,
      or use the Discovery Server (ROS_DISCOVERY_SERVER) for large teams.
      Per-topic QoS is set in code (docs/dds.md). -->

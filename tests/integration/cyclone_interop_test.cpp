@@ -2,7 +2,7 @@
 // Cyclone's own idlc from the IDL rewritten at build time) subscribes to the running services' poses
 // and bearings and decodes them field for field, as a ROS 2 node on rmw_cyclonedds would.
 // Everything runs on loopback: Fast DDS with the built-in 127.0.0.1 participant, Cyclone with
-// NetworkInterface 127.0.0.1, no multicast, unicast peer 127.0.0.1 (dds-notes §7).
+// NetworkInterface 127.0.0.1, no multicast, unicast peer 127.0.0.1 (docs/dds.md, pitfall 15).
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -61,7 +61,7 @@ struct CycloneReader {
 CycloneReader MakeCycloneReader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const char* name,
                                 bool transient_local) {
   CycloneReader r;
-  // Every QoS explicit: the two implementations' defaults differ (dds-notes §7).
+  // Every QoS explicit: the two implementations' defaults differ (docs/dds.md, pitfall 15).
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
   dds_qset_durability(qos, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);

@@ -1,4 +1,4 @@
-// The pipeline against the published toolbox's regression anchors (reference-algorithm.md §16) in
+// The pipeline against the published toolbox's regression anchors (docs/reference-algorithm.md §13) in
 // compat mode, and against physics (a simulated plane wave) in the default mode.
 #include <catch2/catch.hpp>
 
@@ -67,7 +67,7 @@ wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::Li
 
 TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104)") {
   const std::string root = wsr::test::RequireDataset();
-  // Table of §16: AOA_max, profile variance, pairs and packets used; top-5 azimuths too.
+  // The LOS table of docs/reference-algorithm.md §13: AOA_max, variance, pairs, packets used, top-5.
   const Anchor anchors[] = {
       {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 3, 104, 90, -36.6016713, 0.4905, 1546, 874},
       {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 2, 104, 90, 132.8690808, 0.6034, 1544, 873},
@@ -94,7 +94,7 @@ TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104
 TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both channels") {
   const std::string root = wsr::test::RequireDataset();
   using F = wsr::TrajectoryFormat;
-  // "Other AOA_max values (same config)" of §16, channel 104; then the dataset's channel 108 / θ 180.
+  // The further AOA_max values of docs/reference-algorithm.md §13, channel 104; then channel 108 / θ 180.
   const Anchor anchors[] = {
       {kLosRun, kLosStamp, F::kT265, 2, 104, 90, 125.850, -1, -1, -1},
       {kLosRun, kLosStamp, F::kT265, 3, 104, 90, -31.588, -1, -1, -1},
@@ -145,7 +145,7 @@ TEST_CASE("A neighbour with no pairs is reported as such, never with another lin
 
 TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular aperture") {
   // Forward/reverse products of a plane wave from azimuth 40°, on the horizon: P_t = e^{+jκ d_t·û}
-  // (the two-way phase, reference-algorithm.md §4 and §7.4), random per-packet phase cancelled.
+  // (the two-way phase, docs/reference-algorithm.md §4 and §6), random per-packet phase cancelled.
   const double az_true_deg = 40.0;
   const double kappa = wsr::TwoWayWavenumberRadPerM(wsr::ChannelCentreHz(108));
   const Eigen::Vector3d u(std::cos(wsr::DegToRad(az_true_deg)), std::sin(wsr::DegToRad(az_true_deg)), 0);

@@ -1,4 +1,4 @@
-// Record codec: golden values from the CSI tool's own sample (capture-and-driver.md, "Golden vector")
+// Record codec: golden values from the CSI tool's own sample (docs/capture.md, "Golden vectors")
 // and round trips on every shipped log.
 #include <catch2/catch.hpp>
 
@@ -20,7 +20,7 @@ std::vector<uint8_t> ReadAll(const std::string& path) {
 }  // namespace
 
 TEST_CASE("Payload size follows ceil(30*(16*streams+3)/8)") {
-  // Table in capture-and-driver.md §3.9.
+  // The table in docs/capture.md, "The .dat framing".
   CHECK(wsr::CsiPayloadBytes(1) == 72);
   CHECK(wsr::CsiPayloadBytes(2) == 132);
   CHECK(wsr::CsiPayloadBytes(3) == 192);

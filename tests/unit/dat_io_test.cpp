@@ -41,7 +41,7 @@ TEST_CASE("Records of every size up to 3x3 round trip, stock and WSR") {
         r.mac = {};
       }
       const auto bytes = wsr::EncodeDatRecord(r);
-      // Length field = 1 + header + payload (table in capture-and-driver.md §3.9).
+      // Length field = 1 + header + payload (table in docs/capture.md, "The .dat framing").
       const std::size_t header = fmt == wsr::RecordFormat::kWsr ? 38 : 20;
       CHECK(((bytes[0] << 8) | bytes[1]) == static_cast<int>(1 + header + wsr::CsiPayloadBytes(nrx * ntx)));
       const auto back = wsr::ParseDat(bytes.data(), bytes.size());

@@ -2,7 +2,7 @@
 // synthetic plane waves: every kernel this machine runs, one and two threads, the grid conventions
 // (half-open and the reference's inclusive grid, planar and spatial, both z signs), several
 // channels, odd grids, tiny and empty apertures, and the incremental builder. The physical check:
-// a plane wave h_t = e^{+jκ d_t·û} peaks at û (reference-algorithm.md §7.4). No timing here.
+// a plane wave h_t = e^{+jκ d_t·û} peaks at û (docs/reference-algorithm.md §6). No timing here.
 #include <algorithm>
 #include <cmath>
 #include <complex>
@@ -124,7 +124,7 @@ TEST_CASE("fast engine: helix, full sphere 360x180, both z signs, peak at the si
     CheckAgainstDirect(data, FullSphereGrid(), options);
     const ProfilePeak top = FindMaximum(ComputeProfileFast(data, FullSphereGrid(), options));
     CHECK(top.azimuth_deg == Approx(40.0).margin(1e-9));
-    // s_z = −1 mirrors the elevation (reference quirk, §7.5).
+    // s_z = −1 mirrors the elevation (the reference's quirk, docs/reference-algorithm.md §6).
     CHECK(top.polar_deg == Approx(z_sign > 0 ? 70.0 : 110.0).margin(1e-9));
   }
 }

@@ -89,7 +89,7 @@ TEST_CASE("No common id gives no pairs, while the timestamp fallback pairs synch
 }
 
 TEST_CASE("Forward times reverse cancels the per-packet phase offset and doubles the path phase") {
-  // Model (reference-algorithm.md §4): F = A e^{−j2πfτ} e^{+jψ}, R = A e^{−j2πfτ} e^{−jψ}.
+  // Model (docs/reference-algorithm.md §4): F = A e^{−j2πfτ} e^{+jψ}, R = A e^{−j2πfτ} e^{−jψ}.
   const double tau_s = 12e-9, psi = 1.234;
   wsr::CsiRecord f, r;
   f.nrx = r.nrx = 1;

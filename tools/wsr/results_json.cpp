@@ -96,7 +96,7 @@ nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& 
         {"c_INFO_Performance",
          {{"azimuth_profile_resolution", config.grid.n_azimuth},
           {"elevation_profile_resolution", config.grid.n_polar},
-          {"Forward_channel_packets", s.packets_reverse},  // the reference's naming is swapped (§2)
+          {"Forward_channel_packets", s.packets_reverse},  // swapped as published (docs/reference-algorithm.md §11)
           {"Reverse_channel_packets", s.packets_forward},
           {"Packets_Used", s.packets_used},
           {"time(sec)", s.compute_ms / 1000.0},

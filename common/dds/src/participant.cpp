@@ -25,7 +25,7 @@ std::optional<int> ParseDomainId(const std::string& text) {
 fdds::DomainParticipantQos LoopbackParticipantQos(const std::string& name, int max_initial_peers_range) {
   fdds::DomainParticipantQos qos = fdds::PARTICIPANT_QOS_DEFAULT;
   qos.name(name);
-  // UDPv4 on 127.0.0.1 only, unicast discovery (dds-notes §2 items 6, 7, 9).
+  // UDPv4 on 127.0.0.1 only, unicast discovery (docs/dds.md, pitfalls 6, 7 and 8).
   qos.transport().use_builtin_transports = false;
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   udp->interfaceWhiteList.emplace_back("127.0.0.1");
@@ -39,7 +39,7 @@ fdds::DomainParticipantQos LoopbackParticipantQos(const std::string& name, int m
   eprosima::fastrtps::rtps::IPLocator::setIPv4(peer, 127, 0, 0, 1);
   peer.kind = LOCATOR_KIND_UDPv4;
   qos.wire_protocol().builtin.initialPeersList.push_back(peer);
-  // More initial announcements, faster: a lost first announcement otherwise costs ~3 s (§2 item 5).
+  // More initial announcements, faster: a lost first announcement otherwise costs ~3 s (docs/dds.md, pitfall 5).
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.initial_announcements.count = 5;
   discovery.initial_announcements.period = eprosima::fastrtps::Duration_t(0, 100000000);
@@ -52,7 +52,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (!options.profiles_file.empty()) {
-    // A malformed XML only logs and continues with defaults (dds-notes §4): treat it as fatal here.
+    // A malformed XML only logs and continues with defaults (docs/dds.md, pitfall 13): fatal here.
     if (factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("cannot load DDS profiles file '" + options.profiles_file + "'");
     }
@@ -65,7 +65,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   } else {
     qos = LoopbackParticipantQos(options.name, options.max_initial_peers_range);
   }
-  // The default StatusMask would let on_data_on_readers swallow data (dds-notes §2, gotcha 1): no
+  // The default StatusMask would let on_data_on_readers swallow data (docs/dds.md, pitfall 2): no
   // participant listener at all.
   participant_ = factory->create_participant(options.domain_id, qos, nullptr, fdds::StatusMask::none());
   if (!participant_) {

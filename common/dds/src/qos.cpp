@@ -10,7 +10,7 @@ struct Choice {
   bool reliable;
   bool transient_local;
   int depth;
-  bool large;  // samples of hundreds of KB: no heartbeat piggyback (dds-notes §7)
+  bool large;  // samples of hundreds of KB: no heartbeat piggyback (docs/dds.md, pitfall 9)
 };
 
 // The per-topic table that docs/dds.md and deploy/dds/*.xml restate.

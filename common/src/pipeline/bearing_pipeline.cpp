@@ -10,7 +10,7 @@
 namespace wsr {
 namespace {
 
-// The reference steers its interpolated column with f_c + (15.5 − 30)·20 MHz/30 (its quirk §7.2).
+// The reference steers its interpolated column with f_c + (15.5 − 30)·20 MHz/30 (docs/reference-algorithm.md §6).
 constexpr double kCompatFrequencyShiftHz = (15.5 - 30.0) * 20e6 / 30.0;
 
 AngleGrid CompatGrid() { return AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, true}; }

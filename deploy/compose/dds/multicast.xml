@@ -1,7 +1,8 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- wsr compose team: UDPv4 only (shared memory does not cross containers: every container has its
      own /dev/shm), simple discovery by multicast on the compose network, 4 MB socket buffers for the
-     ~1 MB link windows, faster initial announcements (dds-notes §2). Per-topic QoS is set in code. -->
+     ~1 MB link windows, faster initial announcements (docs/dds.md, pitfalls 5 and 8). Per-topic QoS is
+     set in code. -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
   <profiles>
     <transport_descriptors>

@@ -24,11 +24,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "radio/air_channel.hpp"
 #include "wsr/channel/pairing.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
-#include "radio/air_channel.hpp"
 
 namespace {
 
@@ -404,7 +404,7 @@ TEST_CASE("protocol: the length-only kernel rule answers foreign frames of its l
   uint64_t foreign_replies = 0;
   for (const char* n : {"B", "C", "D"})
     foreign_replies += r.summary.at(n)["air"]["kernel_replies_to_foreign"].get<uint64_t>();
-  CHECK(foreign_replies > 0);  // pitfall 5 of the driver notes, reproduced
+  CHECK(foreign_replies > 0);  // the real driver's length-only rule, reproduced (docs/capture.md)
 }
 
 TEST_CASE("protocol: packet ids continue across a requester restart") {

@@ -44,16 +44,16 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
+#include "radio/air_channel.hpp"
+#include "sources/capabilities.hpp"
+#include "wsr/capture/mpdu.hpp"
 #include "wsr/channel/pairing.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
-#include "wsr_idl/wsr_interfacesPubSubTypes.h"
 #include "wsr/pipeline/bearing_pipeline.hpp"
-#include "radio/air_channel.hpp"
-#include "sources/capabilities.hpp"
-#include "wsr/capture/mpdu.hpp"
+#include "wsr_idl/wsr_interfacesPubSubTypes.h"
 
 namespace {
 
@@ -714,7 +714,7 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
 // connector group is joined; nothing arrives), the requester injecting through
 // Mon0PacketSocketInjector on "mon0" — here one end of a veth pair whose other end this test reads
 // with an AF_PACKET socket. Every frame on the wire must be the radiotap header + the request MPDU
-// without FCS (driver notes §3.9), in the order and with the ids the sidecar says were sent.
+// without FCS (docs/capture.md, "Request MPDU"), in the order and with the ids the sidecar says were sent.
 TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)") {
   const std::string dir =
       std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());

@@ -17,7 +17,8 @@ std::vector<uint8_t> Body(std::size_t n, uint8_t seed) {
 TEST_CASE("connector datagram: layout is nlmsghdr + cn_msg + code + body") {
   const auto body = Body(230, 3);
   const auto d = BuildConnectorDatagram(kCodeCsi, body.data(), body.size());
-  // §1.7: the largest CSI message (3x3 WSR) is 16 + 20 + 1 + 38 + 552 = 627 bytes; here 16+20+1+230.
+  // The largest CSI message (3x3 WSR) is 16 + 20 + 1 + 38 + 552 = 627 bytes (docs/capture.md, "The netlink
+  // connector"); here 16+20+1+230.
   REQUIRE(d.size() == 16 + 20 + 1 + 230);
   uint32_t nl_len, idx, val;
   uint16_t type, cn_len;

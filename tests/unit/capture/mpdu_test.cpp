@@ -23,7 +23,7 @@ TEST_CASE("CRC-32: the standard check value") {
   CHECK(Crc32(reinterpret_cast<const uint8_t*>(s.data()), s.size()) == 0xCBF43926u);
 }
 
-TEST_CASE("request MPDU: byte layout of the §3.9 table and a known FCS") {
+TEST_CASE("request MPDU: byte layout of the documented table and a known FCS") {
   const auto f = BuildRequestMpdu(kRequester, 2, 57);
   REQUIRE(f.size() == 57);
   // Header bytes per the table: FC 08 00, duration ff ff, addr1 = addr2 = magic, addr3 = requester,

@@ -8,7 +8,7 @@
 //  * The token of a channel is (seq, holder, origin). Every requester publishes its view every
 //    heartbeat; a holder's heartbeat renews its lease. Leases travel as *remaining* durations and
 //    each receiver turns them into an expiry on its own clock at reception: the robots' clocks
-//    are not synchronised (driver notes §1.5), only their rates are close.
+//    are not synchronised (the dataset's hosts differ by 38–56 s), only their rates are close.
 //  * A view is replaced only by a better one: higher seq, or equal seq and higher priority
 //    (origin handover > claim > free, then the smaller holder name). Every requester applies the
 //    same order to the same samples, so ties end the same way everywhere.

@@ -134,7 +134,7 @@ class Writer {
     writer_->get_publication_matched_status(status);
     return status.current_count;
   }
-  // Waits until at least 'count' readers matched (dds-notes §2.4: VOLATILE samples written before the
+  // Waits until at least 'count' readers matched (docs/dds.md, pitfall 3: VOLATILE samples written before the
   // match are lost). True when reached.
   bool WaitForReaders(int count, std::chrono::milliseconds timeout,
                       const std::function<bool()>& keep_waiting = {}) const {
