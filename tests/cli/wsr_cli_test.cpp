@@ -10,8 +10,10 @@
 
 #include "run_command.hpp"
 #include "test_data.hpp"
+#include "wsr/core/statistics.hpp"
 
 namespace fs = std::filesystem;
+using wsr::Median;
 using wsr::test::RunCommand;
 
 namespace {
@@ -22,11 +24,6 @@ const char* kL1 = "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-lin
 nlohmann::json ReadJson(const std::string& path) {
   std::ifstream in(path);
   return nlohmann::json::parse(in);
-}
-
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
 }
 
 }  // namespace

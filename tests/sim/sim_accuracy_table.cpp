@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "sim_support.hpp"
+#include "wsr/core/statistics.hpp"
 #include "wsr/sim/scenario_loader.hpp"
 
 using namespace wsr;
@@ -25,18 +26,13 @@ struct Stats {
   int rejected = 0;
 };
 
-double Mean(const std::vector<double>& v) {
-  if (v.empty()) return NAN;
-  double s = 0;
-  for (double x : v) s += std::abs(x);
-  return s / v.size();
-}
-double Percentile(std::vector<double> v, double q) {
-  if (v.empty()) return NAN;
+// The table's statistics are of absolute errors.
+std::vector<double> Abs(std::vector<double> v) {
   for (double& x : v) x = std::abs(x);
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::min<double>(v.size() - 1, std::floor(q * (v.size() - 1) + 0.5)))];
+  return v;
 }
+double MeanAbs(const std::vector<double>& v) { return Mean(Abs(v)); }
+double PercentileAbs(const std::vector<double>& v, double q) { return Percentile(Abs(v), q); }
 
 sim::Scenario Load(const std::string& name) {
   return sim::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
@@ -99,11 +95,12 @@ void Header(const char* first, bool with_polar) {
 
 void Row(const std::string& label, const Stats& st, bool with_polar, bool spatial = false) {
   const std::size_t n = st.az_start.size() + st.failed;
-  std::printf("| %s | %zu | %.2f | %.2f | %.2f / %.2f | %.2f |", label.c_str(), n, Mean(st.az_start),
-              Mean(st.az_centroid), Percentile(st.az_centroid, 0.5), Percentile(st.az_centroid, 0.9), Spread(st));
+  std::printf("| %s | %zu | %.2f | %.2f | %.2f / %.2f | %.2f |", label.c_str(), n, MeanAbs(st.az_start),
+              MeanAbs(st.az_centroid), PercentileAbs(st.az_centroid, 0.5), PercentileAbs(st.az_centroid, 0.9),
+              Spread(st));
   if (with_polar) {
     if (spatial)
-      std::printf(" %.2f |", Mean(st.polar));
+      std::printf(" %.2f |", MeanAbs(st.polar));
     else
       std::printf(" (2D) |");
   }

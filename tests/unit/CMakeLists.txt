@@ -1,4 +1,5 @@
 # One test file per core header.
+wsr_add_catch_test(unit_statistics SOURCES statistics_test.cpp LIBS wsr_base)
 wsr_add_catch_test(unit_csi SOURCES csi_record_test.cpp dat_io_test.cpp LIBS wsr_csi)
 wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp LIBS wsr_trajectory)
 wsr_add_catch_test(unit_channel SOURCES pairing_test.cpp LIBS wsr_channel)

@@ -13,8 +13,8 @@
 #include "png_writer.hpp"
 #include "progress_bar.hpp"
 #include "results_json.hpp"
-#include "summary_stats.hpp"
 #include "wsr/core/error.hpp"
+#include "wsr/core/statistics.hpp"
 
 namespace wsr::cli {
 namespace {
@@ -38,7 +38,7 @@ struct Group {
 
 void PrintRow(const char* name, const std::vector<double>& all, const std::vector<double>& kept, std::size_t n_total,
               double loc_median, double loc_mean, std::size_t loc_n, double compute_ms) {
-  const ErrorStats a = Stats(all), k = Stats(kept);
+  const SummaryStats a = Summarize(all), k = Summarize(kept);
   const double rej = n_total ? 100.0 * (n_total - kept.size()) / n_total : NAN;
   std::printf("%-22s %4zu  %6.2f %6.2f %6.2f   %6.2f %6.2f %6.2f  %5.1f%%   %5.2f %5.2f (%zu)  %7.1f\n", name, a.n,
               a.mean, a.median, a.p90, k.mean, k.median, k.p90, rej, loc_median, loc_mean, loc_n, compute_ms);
@@ -169,7 +169,7 @@ int Run(const EvalArgs& args) {
                       (g.name == "NLOS (pooled)" && r.files.nlos());
       if (in && r.localization.ok) le.push_back(r.localization.error_m);
     }
-    const ErrorStats ls = Stats(le);
+    const SummaryStats ls = Summarize(le);
     PrintRow(g.name.c_str(), a, k, valid, ls.median, ls.mean, ls.n, valid ? ms / valid : NAN);
   }
   std::size_t proto_ok = 0;
@@ -181,7 +181,7 @@ int Run(const EvalArgs& args) {
       ++trials;
       if (l.ok) le.push_back(l.error_m);
     }
-    const ErrorStats ls = Stats(le);
+    const SummaryStats ls = Summarize(le);
     proto_ok += le.size();
     std::printf("protocol localization %-5s: %zu of %zu trials localized, median %.2f m, mean %.2f m\n",
                 nlos ? "NLOS" : "LOS", le.size(), trials, ls.median, ls.mean);
