@@ -17,6 +17,7 @@
 #include "wsr/capture/mpdu.hpp"
 #include "wsr/capture/scheduler.hpp"
 #include "wsr/core/constants.hpp"
+#include "wsr/core/statistics.hpp"
 
 using namespace wsr::capture;
 
@@ -73,12 +74,27 @@ TEST_CASE("responder runner: replies once per matching frame, latency recorded")
   CHECK(runner.latency().count() == 1);
 
   LatencyStats s;
-  for (int i = 1; i <= 100; ++i) s.Add(i);  // 1..100 µs
+  std::vector<double> samples_us;
+  for (int i = 1; i <= 100; ++i) {  // 1..100 µs
+    s.Add(i);
+    samples_us.push_back(i);
+  }
   CHECK(s.mean_us() == Approx(50.5));
-  // Bins are [5k, 5k+5): the 50th value (50) lies in [50, 55); the upper edge is reported.
-  CHECK(s.Quantile(0.5) == Approx(55.0));
-  CHECK(s.Quantile(0.99) == Approx(100.0));
+  // Bins are [5k, 5k+5): [0, 5) holds 1..4, [5k, 5k+5) holds 5k..5k+4, [100, 105) holds 100. The
+  // j-th of k samples of a bin is placed at 5k + (j + ½)·5/k.
+  // q = 0.5: rank h = 0.5·99 = 49.5, between ranks 49 and 50, the 1st and 2nd of bin [50, 55)
+  // (4 + 9·5 = 49 samples below it): 50.5 and 51.5, so 51.0 (exact percentile: 50.5).
+  CHECK(s.Quantile(0.5) == Approx(51.0));
+  // q = 0.99: h = 98.01, ranks 98 (the 5th of [95, 100): 99.5) and 99 (the only one of [100, 105):
+  // 102.5, clamped to the maximum 100): 99.5 + 0.01·0.5 = 99.505 (exact: 99.01).
+  CHECK(s.Quantile(0.99) == Approx(99.505));
+  CHECK(s.Quantile(0.0) == 1.0);  // the exact minimum and maximum at the ends
+  CHECK(s.Quantile(1.0) == 100.0);
+  for (const double q : {0.1, 0.25, 0.5, 0.75, 0.9, 0.99}) {  // within one bin of the exact rule
+    CHECK(std::abs(s.Quantile(q) - wsr::Percentile(samples_us, q)) <= 5.0);
+  }
   CHECK(s.max_us() == 100.0);
+  CHECK(LatencyStats().Quantile(0.5) == 0.0);
 }
 
 TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to its length") {

@@ -12,21 +12,28 @@
 
 namespace wsr::capture {
 
-// Latency histogram in 5 µs bins up to 20 ms (the last bin collects everything above).
+// Latency histogram in 5 µs bins up to 20 ms (the last bin collects everything above): a responder
+// runs for the service's lifetime, so a fixed 16 KB and O(1) per reply rather than every sample.
 class LatencyStats {
  public:
   void Add(double latency_us);
   uint64_t count() const { return count_; }
   double mean_us() const { return count_ ? sum_us_ / static_cast<double>(count_) : 0.0; }
   double max_us() const { return max_us_; }
-  double Quantile(double q) const;  // upper edge of the bin holding quantile q
+  // Quantile q ∈ [0, 1], estimated from the bins: the project's percentile rule (wsr::Percentile,
+  // linear between the order statistics at rank q·(n − 1)) applied to the samples placed evenly
+  // within their bin (the j-th of k in [a, a + w) at a + (j + ½)·w/k) and clamped to the exact
+  // minimum and maximum. Within one bin width of the exact percentile; 0 when empty.
+  double Quantile(double q) const;
 
  private:
   static constexpr double kBinUs = 5.0;
   static constexpr std::size_t kBins = 4000;
+  double OrderStatisticUs(uint64_t rank) const;  // the rank-th smallest (0-based), placed as above
   std::array<uint32_t, kBins> bins_{};
   uint64_t count_ = 0;
   double sum_us_ = 0.0;
+  double min_us_ = 0.0;
   double max_us_ = 0.0;
 };
 
