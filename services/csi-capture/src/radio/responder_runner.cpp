@@ -1,10 +1,9 @@
 #include "radio/responder_runner.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/core/statistics.hpp"
 
 namespace wsr::capture {
@@ -53,10 +52,7 @@ bool ResponderRunner::OnFrame(const std::vector<uint8_t>& frame, int64_t rx_mono
     ++inject_failures_;
     return false;
   }
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  const int64_t now = static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-  const double us = static_cast<double>(now - rx_monotonic_ns) / 1000.0;
+  const double us = static_cast<double>(MonotonicNs() - rx_monotonic_ns) / 1000.0;
   latency_.Add(us);
   if (latency_us) *latency_us = us;
   ++replies_;
