@@ -26,6 +26,8 @@ if(WSR_BUILD_TESTS)
                    "-DARGS=bench;--grid;360x180,72x36;--reps;3;--input;${CMAKE_CURRENT_SOURCE_DIR}/data/helix_200.csv"
                    -DEXPECT_LINES=2 -DEXPECT_PHI=-75 -DEXPECT_THETA=120 "-DEXPECT_STDERR=helix_200.csv:104: field 'y'.*1 bad record"
                    -P ${_check})
+  # The benchmark scripts' percentile rule, against the hand-computed values in its docstring.
+  add_test(NAME bench_sample_stats COMMAND ${Python3_EXECUTABLE} -m doctest ${CMAKE_CURRENT_SOURCE_DIR}/sample_stats.py)
   set_tests_properties(bench_smoke_3d bench_smoke_2d_threads_portable
                        bench_smoke_input_multigrid PROPERTIES TIMEOUT 300)
 endif()

@@ -21,6 +21,8 @@ A CMake target runs it on the build tree: `cmake --build BUILD --target dds_serv
 """
 import argparse, json, os, re, shutil, statistics, subprocess, sys, tempfile, time
 
+from sample_stats import median  # the project's percentile rule (bench/sample_stats.py)
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
@@ -83,7 +85,7 @@ def fmt(v, spec=".1f"):
 
 
 def med(v):
-    return statistics.median(v) if v else None
+    return median(v)  # None when empty
 
 
 def main():
