@@ -1,9 +1,14 @@
 # Benchmarks print figures; they never fail a build or a test on timing.
 #
-# wsr-bench: 'wsr bench' as a standalone program linking only the AOA core.
-add_executable(wsr-bench bench_main.cpp ${PROJECT_SOURCE_DIR}/tools/wsr/cmd_bench.cpp)
-target_include_directories(wsr-bench PRIVATE ${PROJECT_SOURCE_DIR}/tools/wsr)
-target_link_libraries(wsr-bench PRIVATE wsr_aoa CLI11::CLI11 nlohmann_json::nlohmann_json)
+# wsr_aoa_bench: the AOA engine benchmark, registered as a CLI11 subcommand by 'wsr bench' (tools/wsr)
+# and by the standalone wsr-bench, which links only the AOA core.
+add_library(wsr_aoa_bench STATIC aoa_bench.cpp)
+target_include_directories(wsr_aoa_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(wsr_aoa_bench PUBLIC wsr_aoa CLI11::CLI11 PRIVATE nlohmann_json::nlohmann_json)
+wsr_target_defaults(wsr_aoa_bench)
+
+add_executable(wsr-bench bench_main.cpp)
+target_link_libraries(wsr-bench PRIVATE wsr_aoa_bench)
 wsr_target_defaults(wsr-bench)
 
 # Smoke tests of 'wsr bench': they check the JSON fields and the exactness bound
@@ -28,8 +33,12 @@ if(WSR_BUILD_TESTS)
                    -P ${_check})
   # The benchmark scripts' percentile rule, against the hand-computed values in its docstring.
   add_test(NAME bench_sample_stats COMMAND ${Python3_EXECUTABLE} -m doctest ${CMAKE_CURRENT_SOURCE_DIR}/sample_stats.py)
+  # The standalone program: the same subcommand, the same fields.
+  add_test(NAME bench_smoke_standalone
+           COMMAND ${CMAKE_COMMAND} -DWSR=$<TARGET_FILE:wsr-bench> "-DARGS=bench;--mode;2d;--reps;3;--packets;220"
+                   -DEXPECT_LINES=1 -P ${_check})
   set_tests_properties(bench_smoke_3d bench_smoke_2d_threads_portable
-                       bench_smoke_input_multigrid PROPERTIES TIMEOUT 300)
+                       bench_smoke_input_multigrid bench_smoke_standalone PROPERTIES TIMEOUT 300)
 endif()
 
 # The DDS services benchmark (bench/dds_services_bench.py): `wsr demo` replays through every service

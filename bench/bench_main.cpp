@@ -4,12 +4,12 @@
 #include <cstdio>
 #include <exception>
 
-#include "commands.hpp"
+#include "aoa_bench.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"wsr-bench: fast AOA engine benchmark (same options as 'wsr bench')"};
   app.require_subcommand(1);
-  wsr::cli::RegisterBenchCommand(app);
+  wsr::bench::RegisterBenchCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -2,7 +2,6 @@
 add_library(wsr_cli_commands STATIC
   cmd_aoa.cpp
   cmd_eval.cpp
-  cmd_bench.cpp
   cmd_simulate.cpp
   bearing_options.cpp
   results_json.cpp
@@ -14,7 +13,7 @@ target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
 
 add_executable(wsr main.cpp)
-target_link_libraries(wsr PRIVATE wsr_cli_commands)
+target_link_libraries(wsr PRIVATE wsr_cli_commands wsr_aoa_bench)  # wsr bench: bench/aoa_bench.hpp
 wsr_target_defaults(wsr)
 if(WSR_BUILD_DDS)
   target_sources(wsr PRIVATE dds_commands.cpp)

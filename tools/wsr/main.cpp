@@ -2,6 +2,7 @@
 #include <cstdio>
 #include <exception>
 
+#include "aoa_bench.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
@@ -10,7 +11,7 @@ int main(int argc, char** argv) {
   wsr::cli::RegisterAoaCommand(app);
   wsr::cli::RegisterEvalCommand(app);
   wsr::cli::RegisterProfilePngCommand(app);
-  wsr::cli::RegisterBenchCommand(app);
+  wsr::bench::RegisterBenchCommand(app);
   wsr::cli::RegisterSimulateCommand(app);
 #ifdef WSR_WITH_DDS
   wsr::cli::RegisterDdsCommands(app);

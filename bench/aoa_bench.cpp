@@ -6,12 +6,14 @@
 // "same_argmax", "baseline_reps" and, with --incremental,
 // "incremental_median_ms"/"incremental_p10_ms" (last packet → finished profile).
 // --grid, --packets and --threads take comma-separated lists (one line per combination).
+// Medians and p10s follow the project's one percentile rule (wsr/core/statistics.hpp).
+#include "aoa_bench.hpp"
+
 #include <sys/resource.h>
 #include <time.h>
 
 #include <algorithm>
 #include <cctype>
-#include <chrono>
 #include <cmath>
 #include <complex>
 #include <cstdint>
@@ -26,13 +28,14 @@
 
 #include <nlohmann/json.hpp>
 
-#include "commands.hpp"
 #include "wsr/aoa/fast_bartlett.hpp"
 #include "wsr/aoa/peaks.hpp"
 #include "wsr/core/angles.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/core/constants.hpp"
+#include "wsr/core/statistics.hpp"
 
-namespace wsr::cli {
+namespace wsr::bench {
 namespace {
 
 struct BenchArgs {
@@ -57,28 +60,14 @@ struct BenchArgs {
   throw CLI::RuntimeError(2);
 }
 
-double NowMs() {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
+// Wall-clock time is CLOCK_MONOTONIC; CPU time is the process's (all threads): with one thread it is
+// the compute time even when other processes share the cores (wall-clock figures then include
+// waiting).
+int64_t CpuNs() { return ClockNs(CLOCK_PROCESS_CPUTIME_ID); }
+double ElapsedMs(int64_t from_ns, int64_t to_ns) { return static_cast<double>(to_ns - from_ns) * 1e-6; }
 
-// Sorted-sample statistics: the median and the 10th percentile (nearest rank).
-double Median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-double P10(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(std::floor(0.1 * (v.size() - 1)))];
-}
-
-// Process CPU time (all threads): with one thread, the compute time even when other processes
-// share the cores (wall-clock figures then include waiting).
-double CpuMs() {
-  timespec ts{};
-  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
-  return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
-}
+// The 10th percentile of the timings (the figure to compare: the least disturbed runs).
+double P10(std::vector<double> v) { return Percentile(std::move(v), 0.1); }
 
 double PeakRssMb() {
   rusage usage{};
@@ -209,10 +198,10 @@ std::vector<double> TimeIncremental(const ApertureData& data, const AngleGrid& g
       inc.AddPacket(data.displacement_m[t], values);
     }
     for (std::size_t c = 0; c < kappas.size(); ++c) values[c] = data.channels[c].values[n - 1];
-    const double t0 = NowMs();
+    const int64_t t0 = MonotonicNs();
     inc.AddPacket(data.displacement_m[n - 1], values);
     const AoaProfile profile = inc.Finish();
-    times.push_back(NowMs() - t0);
+    times.push_back(ElapsedMs(t0, MonotonicNs()));
     if (reference != nullptr && r == 0) *diff = MaxAbsDiffRel(profile, *reference);
   }
   return times;
@@ -262,9 +251,9 @@ void RunBench(const BenchArgs& args) {
       if (!args.no_baseline) {
         std::vector<double> times;
         for (int r = 0; r < args.baseline_reps; ++r) {
-          const double t0 = NowMs();
+          const int64_t t0 = MonotonicNs();
           baseline = ComputeProfileDirect(data, grid, options);
-          times.push_back(NowMs() - t0);
+          times.push_back(ElapsedMs(t0, MonotonicNs()));
         }
         baseline_median = Median(times);
       }
@@ -274,10 +263,10 @@ void RunBench(const BenchArgs& args) {
         AoaProfile fast = ComputeProfileFast(data, grid, options, args.isa);  // warm-up (pages, threads)
         std::vector<double> times, cpu_times;
         for (int r = 0; r < args.reps; ++r) {
-          const double t0 = NowMs(), c0 = CpuMs();
+          const int64_t t0 = MonotonicNs(), c0 = CpuNs();
           fast = ComputeProfileFast(data, grid, options, args.isa);
-          times.push_back(NowMs() - t0);
-          cpu_times.push_back(CpuMs() - c0);
+          times.push_back(ElapsedMs(t0, MonotonicNs()));
+          cpu_times.push_back(ElapsedMs(c0, CpuNs()));
         }
         const ProfilePeak top = FindMaximum(fast);
         const double median = Median(times);
@@ -334,7 +323,7 @@ void RunBench(const BenchArgs& args) {
 
 }  // namespace
 
-void RegisterBenchCommand(CLI::App& app) {
+CLI::App* RegisterBenchCommand(CLI::App& app) {
   auto args = std::make_shared<BenchArgs>();
   CLI::App* cmd = app.add_subcommand(
       "bench", "Time the fast AOA engine against the double direct sum (one JSON line per configuration)");
@@ -362,6 +351,7 @@ void RegisterBenchCommand(CLI::App& app) {
   cmd->add_option("--profile-out", args->profile_out,
                   "write the last fast profile: int32 n_phi, int32 n_theta, n_theta*n_phi float64 (phi fastest)");
   cmd->callback([args] { RunBench(*args); });
+  return cmd;
 }
 
-}  // namespace wsr::cli
+}  // namespace wsr::bench
