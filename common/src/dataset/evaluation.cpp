@@ -157,7 +157,7 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, c
     }
     if (s->status != BearingStatus::kOk || s->rejected) continue;
     BearingRay ray{s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
-                   std::max(0.05, 1.0 - s->profile_variance)};
+                   RayWeight(s->profile_variance)};
     // The truth refers to the start pose; the bearing was measured from the aperture centroid.
     if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
     rays.push_back(ray);

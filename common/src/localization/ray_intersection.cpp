@@ -59,6 +59,8 @@ double MaxAngleSpreadDeg(const std::vector<BearingRay>& rays, const std::vector<
 
 }  // namespace
 
+double RayWeight(double profile_variance) { return std::max(0.05, 1.0 - profile_variance); }
+
 LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const LocalizationOptions& options) {
   LocalizationResult out;
   std::vector<bool> use(rays.size(), false);

@@ -82,8 +82,7 @@ void LocalizerApp::Solve(uint32_t window_id) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
     // The bearing was measured from the aperture centroid; the solution is the window's start pose.
-    rays.push_back(
-        {pos->second.head<2>(), DegToRad(ray.azimuth_deg), std::max(0.05, 1.0 - ray.variance), ray.centroid_m});
+    rays.push_back({pos->second.head<2>(), DegToRad(ray.azimuth_deg), RayWeight(ray.variance), ray.centroid_m});
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {
