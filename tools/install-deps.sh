@@ -12,7 +12,7 @@ apt-get install -y -qq --no-install-recommends \
   cmake g++ make pkg-config \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2 libcli11-dev nlohmann-json3-dev \
-  libsystemd-dev libpng-dev \
+  libsystemd-dev libcairo2-dev fonts-dejavu-core \
   cyclonedds-dev cyclonedds-tools \
   iproute2 python3 systemd docker-compose >/dev/null
 echo "install-deps: done"

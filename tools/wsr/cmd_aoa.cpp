@@ -6,7 +6,7 @@
 
 #include "bearing_options.hpp"
 #include "commands.hpp"
-#include "png_writer.hpp"
+#include "plot.hpp"
 #include "results_json.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
@@ -133,18 +133,23 @@ int RunAoa(const AoaArgs& a) {
       s.groundtruth_polar_deg = tb.polar_deg;
     }
     dataset::RecordEstimate(ap, est, /*keep_profile=*/false, s);
-    if (est.status == BearingStatus::kOk) {
+    if (est.status == BearingStatus::kOk && (!a.profile_out.empty() || !a.png_dir.empty())) {
+      ProfileFigure figure = MakeProfileFigure(est, config);
+      figure.run = s.run;
+      figure.neighbour = name;
+      figure.displacement = fmt_name;
+      if (pos != positions.end()) {
+        figure.truth_azimuth_deg = s.groundtruth_azimuth_deg;
+        figure.truth_elevation_deg = 90.0 - s.groundtruth_polar_deg;
+      }
       if (!a.profile_out.empty()) {
-        std::ofstream out(a.profile_out + "/" + name + "_profile.json");
-        out << ProfileToJson(est.profile).dump() << "\n";
+        const std::string path = a.profile_out + "/" + name + "_profile.json";
+        std::ofstream out(path);
+        out << ProfileFigureToJson(figure).dump() << "\n";
+        if (!out) throw InputError(path + ": write failed");
       }
-      if (!a.png_dir.empty()) {
-        const double truth = s.groundtruth_azimuth_deg;
-        DrawProfilePng(est.profile, est.top_peaks, pos != positions.end() ? &truth : nullptr,
-                       name + " AZIMUTH " + std::to_string(static_cast<int>(std::lround(est.azimuth_deg))),
-                       a.png_dir + "/" + name + "_profile.png");
-      }
-    } else {
+      if (!a.png_dir.empty()) DrawProfilePng(figure, "", a.png_dir + "/" + name + "_profile.png");
+    } else if (est.status != BearingStatus::kOk) {
       std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
     }
     nlohmann::json j = SampleToJson(s);
@@ -183,31 +188,26 @@ struct PngArgs {
   std::string title;
 };
 
-AoaProfile ProfileFromJson(const std::string& path) {
+ProfileFigure ReadProfileFile(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open profile");
   const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.contains("azimuth_deg") || !j.contains("polar_deg") || !j.contains("values")) {
-    throw InputError(path + ": not a wsr profile (needs azimuth_deg, polar_deg, values)");
+  if (j.is_discarded()) throw InputError(path + ": not JSON");
+  return ProfileFigureFromJson(j, path);
+}
+
+int RunProfilePng(const PngArgs& a) {
+  ProfileFigure figure = ReadProfileFile(a.profile);
+  if (figure.peaks.empty()) {
+    std::fprintf(stderr, "wsr profile-png: %s lists no reported peaks (written by an older wsr?); none drawn\n",
+                 a.profile.c_str());
   }
-  AoaProfile p;
-  const auto& az = j["azimuth_deg"];
-  const auto& pol = j["polar_deg"];
-  if (az.size() < 2 || pol.empty() || j["values"].size() != pol.size())
-    throw InputError(path + ": inconsistent profile sizes");
-  p.grid.n_azimuth = static_cast<int>(az.size());
-  p.grid.n_polar = static_cast<int>(pol.size());
-  p.grid.azimuth_min_deg = az[0].get<double>();
-  p.grid.azimuth_max_deg = p.grid.azimuth_min_deg + (az[1].get<double>() - az[0].get<double>()) * az.size();
-  p.grid.polar_min_deg = pol[0].get<double>();
-  p.grid.polar_max_deg = pol.size() > 1
-                             ? p.grid.polar_min_deg + (pol[1].get<double>() - pol[0].get<double>()) * pol.size()
-                             : p.grid.polar_min_deg;
-  for (const auto& row : j["values"]) {
-    if (row.size() != az.size()) throw InputError(path + ": a profile row has the wrong length");
-    for (const auto& v : row) p.values.push_back(v.get<double>());
+  if (a.truth_deg) {
+    figure.truth_azimuth_deg = *a.truth_deg;
+    figure.truth_elevation_deg.reset();
   }
-  return p;
+  DrawProfilePng(figure, a.title, a.out);
+  return 0;
 }
 
 }  // namespace
@@ -222,8 +222,10 @@ void RegisterAoaCommand(CLI::App& app) {
   cmd->add_option("--tx-mac", a->tx_mac, "NAME=MAC (default: inferred by channel reciprocity)");
   cmd->add_option("--neighbour-position", a->positions, "NAME=x,y,z in metres (for errors and localization)");
   cmd->add_option("--groundtruth", a->groundtruth, "groundtruth_positions.json (positions and channel)");
-  cmd->add_option("--profile-out", a->profile_out, "directory for each neighbour's profile (JSON)");
-  cmd->add_option("--png", a->png_dir, "directory for each neighbour's profile as a PNG heat map");
+  cmd->add_option("--profile-out", a->profile_out,
+                  "directory for each neighbour's profile, reported peaks and truth (NAME_profile.json; drawn by "
+                  "'wsr profile-png')");
+  cmd->add_option("--png", a->png_dir, "directory for each neighbour's profile plot (NAME_profile.png)");
   cmd->add_option("--json", a->json_out, "output file ('-' = stdout)")->required();
   AddBearingFlags(cmd, a->bearing);
   cmd->callback([a] {
@@ -238,18 +240,18 @@ void RegisterAoaCommand(CLI::App& app) {
 
 void RegisterProfilePngCommand(CLI::App& app) {
   auto a = std::make_shared<PngArgs>();
-  CLI::App* cmd = app.add_subcommand("profile-png", "draw a profile written by 'wsr aoa --profile-out' as a PNG");
-  cmd->add_option("--profile", a->profile, "profile JSON")->required();
+  CLI::App* cmd =
+      app.add_subcommand("profile-png",
+                         "draw a profile written by 'wsr aoa --profile-out' (the map and/or the azimuth profile, the "
+                         "reported peaks, the truth) as a PNG");
+  cmd->add_option("--profile", a->profile, "profile JSON (NAME_profile.json)")->required();
   cmd->add_option("--out", a->out, "PNG file")->required();
-  cmd->add_option("--truth-azimuth", a->truth_deg, "ground-truth azimuth to mark (deg)");
-  cmd->add_option("--title", a->title, "title (upper-case letters and digits)");
+  cmd->add_option("--truth-azimuth", a->truth_deg, "ground-truth azimuth to mark (deg; replaces the file's)");
+  cmd->add_option("--title", a->title, "title (default: neighbour, run and displacement from the file)");
+  cmd->footer(std::string("Profile file: ") + kProfileFileFormat);
   cmd->callback([a] {
     try {
-      const AoaProfile p = ProfileFromJson(a->profile);
-      PeakOptions options;
-      const auto peaks = FindTopPeaks(p, options);
-      DrawProfilePng(p, peaks, a->truth_deg ? &*a->truth_deg : nullptr, a->title.empty() ? "AOA PROFILE" : a->title,
-                     a->out);
+      RunProfilePng(*a);
     } catch (const InputError& e) {
       std::fprintf(stderr, "wsr profile-png: error: %s\n", e.what());
       throw CLI::RuntimeError(2);

@@ -1,5 +1,6 @@
 // wsr eval — bearings and localization for every run of a dataset in the published layout.
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <filesystem>
@@ -10,7 +11,7 @@
 
 #include "bearing_options.hpp"
 #include "commands.hpp"
-#include "png_writer.hpp"
+#include "plot.hpp"
 #include "progress_bar.hpp"
 #include "results_json.hpp"
 #include "summary_stats.hpp"
@@ -192,7 +193,8 @@ int Run(const EvalArgs& args) {
         "   than 5 kept rays; a subset with one set per class has no such trials)\n");
   }
 
-  // The published toolbox's results for the same samples, when available.
+  // The published toolbox's results for the same samples, when available ([0] LOS, [1] NLOS).
+  std::array<std::vector<double>, 2> published_all, published_kept;
   std::string ref_path = args.reference;
   if (ref_path.empty() && fs::is_regular_file(args.dataset + "/reference_results_dev.json", ec)) {
     ref_path = args.dataset + "/reference_results_dev.json";
@@ -227,22 +229,58 @@ int Run(const EvalArgs& args) {
         if (!s->rejected) ok.push_back(std::abs(s->azimuth_error_deg));
       }
       PrintRow(nlos ? "NLOS published" : "LOS published", ra, rk, matched, NAN, NAN, 0, NAN);
+      published_all[nlos] = ra;
+      published_kept[nlos] = rk;
       PrintRow(nlos ? "NLOS this run" : "LOS this run", oa, ok, matched, NAN, NAN, 0, NAN);
     }
   }
 
-  std::vector<CdfSeries> series = {{"LOS", {}, {30, 90, 200}}, {"NLOS", {}, {220, 80, 30}}};
-  double max_err = 10;
-  for (const auto* s : all) {
-    if (s->status != BearingStatus::kOk) continue;
-    series[s->nlos ? 1 : 0].abs_errors_deg.push_back(std::abs(s->azimuth_error_deg));
-    max_err = std::max(max_err, std::min(90.0, std::abs(s->azimuth_error_deg)));
+  // Per class: ours kept (solid) and all valid (dashed), and the published toolbox's on the same samples.
+  const Rgb ours{0.0, 0.447, 0.698}, published{0.835, 0.369, 0.0};  // Okabe-Ito blue and vermillion
+  auto label = [](const std::string& who, const std::string& which, const std::vector<double>& e) {
+    char buf[160];
+    if (e.empty()) {
+      std::snprintf(buf, sizeof(buf), "%s, %s (n = 0)", who.c_str(), which.c_str());
+    } else {
+      std::snprintf(buf, sizeof(buf), "%s, %s (n = %zu): median %.1f\u00b0, p90 %.1f\u00b0", who.c_str(), which.c_str(),
+                    e.size(), Percentile(e, 0.5), Percentile(e, 0.9));
+    }
+    return std::string(buf);
+  };
+  const std::string ref_name = fs::path(ref_path).filename().string();
+  CdfFigure cdf;
+  std::string dataset_name = fs::path(args.dataset).lexically_normal().filename().string();
+  if (dataset_name.empty()) dataset_name = fs::path(args.dataset).lexically_normal().parent_path().filename().string();
+  cdf.title = "CDF of |azimuth error|: " + dataset_name + ", displacement " + args.displacement;
+  char threshold[32];
+  std::snprintf(threshold, sizeof(threshold), "%.2f", offline.bearing.variance_threshold);
+  const bool have_published = !published_all[0].empty() || !published_all[1].empty();
+  cdf.subtitle =
+      std::string("wsr ") +
+      (offline.bearing.compat ? "compat (the published toolbox's algorithm)" : ToString(offline.bearing.method)) +
+      "; kept = profile variance below " + threshold;
+  if (have_published) cdf.subtitle += "; published toolbox: " + ref_name + ", same samples";
+  for (const bool nlos : {false, true}) {
+    std::vector<double> all_err, kept_err;
+    for (const auto* s : all) {
+      if (s->nlos != nlos || s->status != BearingStatus::kOk) continue;
+      all_err.push_back(std::abs(s->azimuth_error_deg));
+      if (!s->rejected) kept_err.push_back(std::abs(s->azimuth_error_deg));
+    }
+    if (all_err.empty()) continue;
+    CdfPanel panel;
+    panel.title = std::string(nlos ? "NLOS" : "LOS") + " (" + std::to_string(all_err.size()) + " valid samples)";
+    panel.curves.push_back({label("wsr", "kept", kept_err), kept_err, ours, false});
+    panel.curves.push_back({label("wsr", "all", all_err), all_err, ours, true});
+    if (!published_all[nlos].empty()) {
+      panel.curves.push_back(
+          {label("published toolbox", "kept", published_kept[nlos]), published_kept[nlos], published, false});
+      panel.curves.push_back(
+          {label("published toolbox", "all", published_all[nlos]), published_all[nlos], published, true});
+    }
+    cdf.panels.push_back(std::move(panel));
   }
-  max_err = std::ceil(max_err / 10) * 10;
-  series.erase(
-      std::remove_if(series.begin(), series.end(), [](const CdfSeries& c) { return c.abs_errors_deg.empty(); }),
-      series.end());
-  DrawErrorCdfPng(series, max_err, args.out + "/error_cdf.png");
+  DrawErrorCdfPng(cdf, args.out + "/error_cdf.png");
   std::printf("\nwrote %s/results.json and %s/error_cdf.png\n", args.out.c_str(), args.out.c_str());
   return 0;
 }

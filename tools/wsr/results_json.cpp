@@ -1,8 +1,10 @@
 #include "results_json.hpp"
 
 #include <cmath>
+#include <optional>
 
 #include "wsr/core/angles.hpp"
+#include "wsr/core/error.hpp"
 
 namespace wsr::cli {
 
@@ -110,16 +112,154 @@ nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& 
   return out;
 }
 
-nlohmann::json ProfileToJson(const AoaProfile& p) {
+nlohmann::json ProfileFigureToJson(const ProfileFigure& f) {
+  const AoaProfile& p = f.profile;
+  const AngleGrid& g = p.grid;
   nlohmann::json az = nlohmann::json::array(), pol = nlohmann::json::array(), rows = nlohmann::json::array();
-  for (int i = 0; i < p.grid.n_azimuth; ++i) az.push_back(p.grid.AzimuthDeg(i));
-  for (int k = 0; k < p.grid.n_polar; ++k) {
-    pol.push_back(p.grid.n_polar == 1 ? p.grid.polar_min_deg : p.grid.PolarDeg(k));
+  for (int i = 0; i < g.n_azimuth; ++i) az.push_back(g.AzimuthDeg(i));
+  for (int k = 0; k < g.n_polar; ++k) {
+    pol.push_back(g.n_polar == 1 ? g.polar_min_deg : g.PolarDeg(k));
     nlohmann::json row = nlohmann::json::array();
-    for (int i = 0; i < p.grid.n_azimuth; ++i) row.push_back(p.At(i, k));
+    for (int i = 0; i < g.n_azimuth; ++i) row.push_back(p.At(i, k));
     rows.push_back(row);
   }
-  return {{"azimuth_deg", az}, {"polar_deg", pol}, {"values", rows}};
+  nlohmann::json peaks = nlohmann::json::array();
+  for (const ReportedPeak& pk : f.peaks) {
+    peaks.push_back({{"azimuth_deg", pk.azimuth_deg},
+                     {"elevation_deg", pk.elevation_deg},
+                     {"map_polar_deg", pk.map_polar_deg},
+                     {"magnitude", pk.magnitude}});
+  }
+  nlohmann::json truth = nullptr;
+  if (f.truth_azimuth_deg) {
+    truth = {{"azimuth_deg", *f.truth_azimuth_deg}, {"elevation_deg", nullptr}};
+    if (f.truth_elevation_deg) truth["elevation_deg"] = *f.truth_elevation_deg;
+  }
+  nlohmann::json j = {{"run", f.run},
+                      {"neighbour", f.neighbour},
+                      {"displacement", f.displacement},
+                      {"method", f.method},
+                      {"grid",
+                       {{"n_azimuth", g.n_azimuth},
+                        {"n_polar", g.n_polar},
+                        {"azimuth_min_deg", g.azimuth_min_deg},
+                        {"azimuth_max_deg", g.azimuth_max_deg},
+                        {"polar_min_deg", g.polar_min_deg},
+                        {"polar_max_deg", g.polar_max_deg},
+                        {"inclusive_endpoints", g.inclusive_endpoints}}},
+                      {"azimuth_deg", az},
+                      {"polar_deg", pol},
+                      {"values", rows},
+                      {"peaks", peaks},
+                      {"profile_variance", nullptr},
+                      {"rejected", nullptr},
+                      {"groundtruth", truth}};
+  if (f.profile_variance) j["profile_variance"] = *f.profile_variance;
+  if (f.rejected) j["rejected"] = *f.rejected;
+  return j;
+}
+
+namespace {
+
+double NumberField(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.is_object() || !j.contains(key) || !j[key].is_number()) {
+    throw InputError(where + ": '" + key + "' must be a number");
+  }
+  return j[key].get<double>();
+}
+
+std::optional<double> OptionalNumber(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j[key].is_null()) return std::nullopt;
+  return NumberField(j, key, where);
+}
+
+std::string OptionalString(const nlohmann::json& j, const char* key, const std::string& where) {
+  if (!j.contains(key) || j[key].is_null()) return "";
+  if (!j[key].is_string()) throw InputError(where + ": '" + key + "' must be a string");
+  return j[key].get<std::string>();
+}
+
+}  // namespace
+
+ProfileFigure ProfileFigureFromJson(const nlohmann::json& j, const std::string& path) {
+  if (!j.is_object()) throw InputError(path + ": not a wsr profile (a JSON object)");
+  for (const char* key : {"azimuth_deg", "polar_deg", "values"}) {
+    if (!j.contains(key) || !j[key].is_array()) {
+      throw InputError(path + ": not a wsr profile ('" + key + "' must be an array)");
+    }
+  }
+  ProfileFigure f;
+  const auto& az = j["azimuth_deg"];
+  const auto& pol = j["polar_deg"];
+  const auto& values = j["values"];
+  if (az.size() < 2 || pol.empty() || values.size() != pol.size()) {
+    throw InputError(path + ": inconsistent profile sizes (" + std::to_string(az.size()) + " azimuths, " +
+                     std::to_string(pol.size()) + " polar angles, " + std::to_string(values.size()) + " rows)");
+  }
+  AngleGrid& g = f.profile.grid;
+  if (j.contains("grid")) {
+    const auto& jg = j["grid"];
+    const std::string where = path + ": grid";
+    g.n_azimuth = static_cast<int>(NumberField(jg, "n_azimuth", where));
+    g.n_polar = static_cast<int>(NumberField(jg, "n_polar", where));
+    g.azimuth_min_deg = NumberField(jg, "azimuth_min_deg", where);
+    g.azimuth_max_deg = NumberField(jg, "azimuth_max_deg", where);
+    g.polar_min_deg = NumberField(jg, "polar_min_deg", where);
+    g.polar_max_deg = NumberField(jg, "polar_max_deg", where);
+    g.inclusive_endpoints = jg.value("inclusive_endpoints", false);
+    if (g.n_azimuth != static_cast<int>(az.size()) || g.n_polar != static_cast<int>(pol.size())) {
+      throw InputError(where + ": n_azimuth/n_polar do not match the azimuth_deg/polar_deg arrays");
+    }
+    if (!(g.azimuth_max_deg > g.azimuth_min_deg) || g.polar_max_deg < g.polar_min_deg) {
+      throw InputError(where + ": empty or reversed angle range");
+    }
+  } else {
+    // A profile from before the grid was written: a half-open grid from the sample angles.
+    const double az_step = az[1].get<double>() - az[0].get<double>();
+    g.n_azimuth = static_cast<int>(az.size());
+    g.n_polar = static_cast<int>(pol.size());
+    g.azimuth_min_deg = az[0].get<double>();
+    g.azimuth_max_deg = g.azimuth_min_deg + az_step * g.n_azimuth;
+    g.polar_min_deg = pol[0].get<double>();
+    g.polar_max_deg =
+        pol.size() > 1 ? g.polar_min_deg + (pol[1].get<double>() - pol[0].get<double>()) * g.n_polar : g.polar_min_deg;
+  }
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    const auto& row = values[k];
+    if (!row.is_array() || row.size() != az.size()) {
+      throw InputError(path + ": values[" + std::to_string(k) + "] must hold " + std::to_string(az.size()) +
+                       " numbers");
+    }
+    for (const auto& v : row) {
+      if (!v.is_number()) throw InputError(path + ": values[" + std::to_string(k) + "] holds a non-number");
+      f.profile.values.push_back(v.get<double>());
+    }
+  }
+  f.run = OptionalString(j, "run", path);
+  f.neighbour = OptionalString(j, "neighbour", path);
+  f.displacement = OptionalString(j, "displacement", path);
+  f.method = OptionalString(j, "method", path);
+  f.profile_variance = OptionalNumber(j, "profile_variance", path);
+  if (j.contains("rejected") && j["rejected"].is_boolean()) f.rejected = j["rejected"].get<bool>();
+  if (j.contains("peaks")) {
+    if (!j["peaks"].is_array()) throw InputError(path + ": 'peaks' must be an array");
+    for (std::size_t i = 0; i < j["peaks"].size(); ++i) {
+      const auto& jp = j["peaks"][i];
+      const std::string where = path + ": peaks[" + std::to_string(i) + "]";
+      ReportedPeak pk;
+      pk.azimuth_deg = NumberField(jp, "azimuth_deg", where);
+      pk.elevation_deg = OptionalNumber(jp, "elevation_deg", where).value_or(0.0);
+      pk.map_polar_deg = OptionalNumber(jp, "map_polar_deg", where).value_or(90.0 - pk.elevation_deg);
+      pk.magnitude = NumberField(jp, "magnitude", where);
+      f.peaks.push_back(pk);
+    }
+  }
+  if (j.contains("groundtruth") && !j["groundtruth"].is_null()) {
+    const std::string where = path + ": groundtruth";
+    f.truth_azimuth_deg = NumberField(j["groundtruth"], "azimuth_deg", where);
+    f.truth_elevation_deg = OptionalNumber(j["groundtruth"], "elevation_deg", where);
+  }
+  return f;
 }
 
 }  // namespace wsr::cli
