@@ -7,6 +7,7 @@ add_library(wsr_cli_commands STATIC
   bearing_options.cpp
   results_json.cpp
   plot.cpp
+  canvas.cpp
   progress_bar.cpp)
 target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_sim_scenario CLI11::CLI11
                                        nlohmann_json::nlohmann_json PkgConfig::CAIRO yaml-cpp)

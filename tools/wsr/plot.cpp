@@ -1,12 +1,7 @@
 #include "plot.hpp"
 
-#include <cairo.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
-#include <cstdio>
-#include <cstring>
 #include <utility>
 
 #include "summary_stats.hpp"
@@ -15,10 +10,6 @@
 
 namespace wsr::cli {
 namespace {
-
-// Viridis at v = 0, 1/8, ..., 1 (matplotlib's table sampled at 9 points); linear in between.
-constexpr double kViridis[9][3] = {{68, 1, 84},    {71, 44, 122}, {59, 81, 139},  {44, 113, 142}, {33, 144, 141},
-                                   {39, 173, 129}, {92, 200, 99}, {170, 220, 50}, {253, 231, 37}};
 
 constexpr Rgb kBlack{0.0, 0.0, 0.0};
 constexpr Rgb kWhite{1.0, 1.0, 1.0};
@@ -32,221 +23,7 @@ constexpr Rgb kTruthLine{0.25, 0.25, 0.25};  // ground truth on a white panel
 // Sizes in pixels.
 constexpr double kTitlePx = 18.0, kSubtitlePx = 13.5, kLabelPx = 14.0, kTickPx = 12.5, kLegendPx = 13.0;
 
-// fontconfig resolves the generic family to an installed font (DejaVu Sans on Debian); without any
-// font cairo falls back to its built-in stroke font, so a plot is still written.
-constexpr const char* kFontFamily = "sans-serif";
-
-enum class HAlign { kLeft, kCentre, kRight };
-enum class VAlign { kTop, kMiddle, kBaseline, kBottom };
-
-// A white RGB image with the few drawing operations the plots need.
-class Canvas {
- public:
-  Canvas(int width_px, int height_px)
-      : surface_(cairo_image_surface_create(CAIRO_FORMAT_RGB24, width_px, height_px)), cr_(cairo_create(surface_)) {
-    Colour(kWhite);
-    cairo_paint(cr_);
-    cairo_set_line_join(cr_, CAIRO_LINE_JOIN_ROUND);
-    // No installed font: cairo draws with its built-in stroke font (a "user" font), which has ASCII only.
-    Font(kLabelPx, false);
-    ascii_only_ = cairo_scaled_font_get_type(cairo_get_scaled_font(cr_)) == CAIRO_FONT_TYPE_USER;
-    static bool warned = false;
-    if (ascii_only_ && !warned) {
-      warned = true;
-      std::fprintf(stderr, "wsr: no font found (Debian: fonts-dejavu-core); plots use cairo's built-in font\n");
-    }
-  }
-  ~Canvas() {
-    cairo_destroy(cr_);
-    cairo_surface_destroy(surface_);
-  }
-  Canvas(const Canvas&) = delete;
-  Canvas& operator=(const Canvas&) = delete;
-
-  cairo_t* cr() { return cr_; }
-  void Colour(Rgb c) { cairo_set_source_rgb(cr_, c.r, c.g, c.b); }
-
-  double TextWidth(const std::string& utf8, double size_px, bool bold = false) {
-    const std::string text = Printable(utf8);
-    Font(size_px, bold);
-    cairo_text_extents_t e;
-    cairo_text_extents(cr_, text.c_str(), &e);
-    return e.x_advance;
-  }
-
-  // Text anchored at (x, y), turned by angle_rad (−π/2 reads upwards); with a halo, an outline of
-  // that colour first (labels over the heat map).
-  void Text(const std::string& utf8, double x, double y, double size_px, HAlign h, VAlign v, Rgb colour,
-            bool bold = false, double angle_rad = 0.0, const Rgb* halo = nullptr) {
-    const std::string text = Printable(utf8);
-    Font(size_px, bold);
-    cairo_text_extents_t te;
-    cairo_text_extents(cr_, text.c_str(), &te);
-    cairo_font_extents_t fe;
-    cairo_font_extents(cr_, &fe);
-    cairo_text_extents_t digit;  // the height of a digit: labels of one axis line up whatever they hold
-    cairo_text_extents(cr_, "0", &digit);
-    const double cap = -digit.y_bearing;
-    const double dx = h == HAlign::kLeft ? 0.0 : h == HAlign::kCentre ? -te.x_advance / 2 : -te.x_advance;
-    const double dy = v == VAlign::kBaseline ? 0.0
-                      : v == VAlign::kTop    ? cap
-                      : v == VAlign::kMiddle ? cap / 2
-                                             : -fe.descent;
-    cairo_save(cr_);
-    cairo_translate(cr_, x, y);
-    cairo_rotate(cr_, angle_rad);
-    cairo_move_to(cr_, dx, dy);
-    if (halo) {
-      cairo_text_path(cr_, text.c_str());
-      Colour(*halo);
-      cairo_set_line_width(cr_, 3.0);
-      cairo_stroke_preserve(cr_);
-      Colour(colour);
-      cairo_fill(cr_);
-    } else {
-      Colour(colour);
-      cairo_show_text(cr_, text.c_str());
-    }
-    cairo_restore(cr_);
-  }
-
-  void Line(double x0, double y0, double x1, double y1, Rgb c, double width, bool dashed = false) {
-    cairo_move_to(cr_, x0, y0);
-    cairo_line_to(cr_, x1, y1);
-    Stroke(c, width, dashed);
-  }
-
-  void Polyline(const std::vector<std::pair<double, double>>& points, Rgb c, double width, bool dashed = false) {
-    if (points.empty()) return;
-    cairo_move_to(cr_, points[0].first, points[0].second);
-    for (std::size_t i = 1; i < points.size(); ++i) cairo_line_to(cr_, points[i].first, points[i].second);
-    Stroke(c, width, dashed);
-  }
-
-  // A frame on whole pixels (crisp 1 px lines).
-  void Frame(const PixelRect& r, Rgb c) {
-    cairo_rectangle(cr_, std::round(r.x) - 0.5, std::round(r.y) - 0.5, std::round(r.w) + 1, std::round(r.h) + 1);
-    Stroke(c, 1.0);
-  }
-
-  void Circle(double x, double y, double radius, Rgb c, double width) {
-    cairo_new_sub_path(cr_);
-    cairo_arc(cr_, x, y, radius, 0, 2 * kPi);
-    Stroke(c, width);
-  }
-
-  void ClipTo(const PixelRect& r) {
-    cairo_save(cr_);
-    cairo_rectangle(cr_, r.x, r.y, r.w, r.h);
-    cairo_clip(cr_);
-  }
-  void Unclip() { cairo_restore(cr_); }
-
-  void Write(const std::string& path) {
-    cairo_surface_flush(surface_);
-    const cairo_status_t status = cairo_surface_write_to_png(surface_, path.c_str());
-    if (status != CAIRO_STATUS_SUCCESS) {
-      throw InputError(path + ": cannot write PNG (" + cairo_status_to_string(status) + ")");
-    }
-  }
-
- private:
-  // The text, or an ASCII spelling of it when the font has ASCII only.
-  std::string Printable(const std::string& utf8) const {
-    if (!ascii_only_) return utf8;
-    static const std::pair<const char*, const char*> kAscii[] = {{"\u2212", "-"}, {"\u00b0", " deg"}, {"\u00d7", "x"},
-                                                                 {"\u00b7", "|"}, {"\u2013", "-"},    {"\u2264", "<="}};
-    std::string out = utf8;
-    for (const auto& [from, to] : kAscii) {
-      for (std::size_t at = out.find(from); at != std::string::npos; at = out.find(from, at + std::strlen(to))) {
-        out.replace(at, std::strlen(from), to);
-      }
-    }
-    return out;
-  }
-  void Font(double size_px, bool bold) {
-    cairo_select_font_face(cr_, kFontFamily, CAIRO_FONT_SLANT_NORMAL,
-                           bold ? CAIRO_FONT_WEIGHT_BOLD : CAIRO_FONT_WEIGHT_NORMAL);
-    cairo_set_font_size(cr_, size_px);
-  }
-  void Stroke(Rgb c, double width, bool dashed = false) {
-    Colour(c);
-    cairo_set_line_width(cr_, width);
-    const double dash[2] = {6.0, 4.0};
-    cairo_set_dash(cr_, dash, dashed ? 2 : 0, 0.0);
-    cairo_stroke(cr_);
-    cairo_set_dash(cr_, dash, 0, 0.0);
-  }
-
-  cairo_surface_t* surface_;
-  cairo_t* cr_;
-  bool ascii_only_ = false;
-};
-
-// Splits 'text' at 'sep' into lines no wider than max_w_px (a part wider than that gets a line of its
-// own); a line that was split ends with 'line_end'.
-std::vector<std::string> Wrap(const std::string& text, const std::string& sep, const std::string& line_end,
-                              double size_px, double max_w_px) {
-  std::vector<std::string> parts;
-  for (std::size_t from = 0;;) {
-    const std::size_t at = text.find(sep, from);
-    parts.push_back(text.substr(from, at == std::string::npos ? std::string::npos : at - from));
-    if (at == std::string::npos) break;
-    from = at + sep.size();
-  }
-  Canvas measure(1, 1);
-  std::vector<std::string> lines;
-  std::string line;
-  for (const std::string& part : parts) {
-    const std::string joined = line.empty() ? part : line + sep + part;
-    if (!line.empty() && measure.TextWidth(joined + line_end, size_px) > max_w_px) {
-      lines.push_back(line + line_end);
-      line = part;
-    } else {
-      line = joined;
-    }
-  }
-  lines.push_back(line);
-  return lines;
-}
-
 constexpr double kSubtitleLine = 18;  // pixels between subtitle lines
-
-// A linear axis: value lo at pixel p0, hi at p1.
-struct Axis {
-  double lo, hi, p0, p1;
-  double operator()(double v) const { return p0 + (v - lo) / (hi - lo) * (p1 - p0); }
-};
-
-// The first step in 1, 2, 5, 10, 15, 30, 45, 90, 180 degrees giving at most max_ticks intervals.
-double DegreeStep(double span_deg, int max_ticks) {
-  for (const double s : {1.0, 2.0, 5.0, 10.0, 15.0, 30.0, 45.0, 90.0}) {
-    if (span_deg / s <= max_ticks + 1e-9) return s;
-  }
-  return 180.0;
-}
-
-std::vector<double> Ticks(double lo, double hi, double step) {
-  std::vector<double> t;
-  const double a = std::min(lo, hi), b = std::max(lo, hi);
-  for (double v = std::ceil(a / step - 1e-9) * step; v <= b + 1e-9 * step; v += step) {
-    t.push_back(std::abs(v) < 1e-9 ? 0.0 : v);
-  }
-  return t;
-}
-
-// "%.*f" with a typographic minus sign.
-std::string Number(double v, int decimals) {
-  char buf[48];
-  std::snprintf(buf, sizeof(buf), "%.*f", decimals, v);
-  std::string s = buf;
-  if (s == "-0" || s.rfind("-0.", 0) == 0) {
-    if (std::strtod(buf, nullptr) == 0.0) s.erase(0, 1);
-  }
-  if (!s.empty() && s[0] == '-') s.replace(0, 1, "\u2212");
-  return s;
-}
-std::string Degrees(double v, int decimals = 0) { return Number(v, decimals) + "\u00b0"; }
 
 void RingMarker(Canvas& c, double x, double y, double radius, Rgb colour, Rgb halo) {
   c.Circle(x, y, radius, halo, 5.0);
@@ -308,10 +85,13 @@ class LabelPlacer {
 };
 
 // Ring markers for the peaks (peak 1, the estimate, in red and on top) with their numbers.
-void DrawPeakMarks(Canvas& c, const std::vector<std::pair<double, double>>& at, const PixelRect& bounds, Rgb ring,
+// 'avoid': other marks the numbers must not cover.
+void DrawPeakMarks(Canvas& c, const std::vector<std::pair<double, double>>& at,
+                   const std::vector<std::pair<double, double>>& avoid, const PixelRect& bounds, Rgb ring,
                    Rgb ring_halo, Rgb text, Rgb text_halo, bool numbered) {
   LabelPlacer placer(bounds);
   for (std::size_t i = 0; i < at.size(); ++i) placer.Reserve(at[i].first, at[i].second, i == 0 ? 8.5 : 7.0);
+  for (const auto& [x, y] : avoid) placer.Reserve(x, y, 10.0);
   for (std::size_t i = at.size(); i-- > 0;) {
     if (i == 0) {
       RingMarker(c, at[i].first, at[i].second, 7.5, kMaxMarker, kWhite);
@@ -406,44 +186,27 @@ int PeakTableRows(const ProfileFigure& f) {
   return f.peaks.empty() ? 0 : 1 + static_cast<int>((f.peaks.size() + PeakColumns(f) - 1) / PeakColumns(f));
 }
 
+// Each pixel takes the colour of the nearest grid cell, so cells are centred on their angles.
 void DrawHeatMap(Canvas& c, const ProfileLayout& l, const AoaProfile& p, double scale) {
   const int w = static_cast<int>(std::lround(l.map.w)), h = static_cast<int>(std::lround(l.map.h));
-  cairo_surface_t* img = cairo_image_surface_create(CAIRO_FORMAT_RGB24, w, h);
-  cairo_surface_flush(img);
-  unsigned char* data = cairo_image_surface_get_data(img);
-  const int stride = cairo_image_surface_get_stride(img);
   const AngleGrid& g = p.grid;
   std::vector<int> column(w);
   for (int x = 0; x < w; ++x) {
     const double az = l.azimuth_min_deg + (x + 0.5) / w * (l.azimuth_max_deg - l.azimuth_min_deg);
     column[x] = NearestIndex(az, g.azimuth_min_deg, g.AzimuthStepDeg(), g.n_azimuth, g.AzimuthWraps());
   }
+  std::vector<Rgb> pixels;
+  pixels.reserve(static_cast<std::size_t>(w) * h);
   for (int y = 0; y < h; ++y) {
     const double polar = l.polar_min_deg + (y + 0.5) / h * (l.polar_max_deg - l.polar_min_deg);
     const int k = NearestIndex(polar, g.polar_min_deg, g.PolarStepDeg(), g.n_polar, false);
-    for (int x = 0; x < w; ++x) {
-      const Rgb v = Viridis(p.At(column[x], k) / scale);
-      const uint32_t px = (static_cast<uint32_t>(std::lround(v.r * 255)) << 16) |
-                          (static_cast<uint32_t>(std::lround(v.g * 255)) << 8) |
-                          static_cast<uint32_t>(std::lround(v.b * 255));
-      std::memcpy(data + static_cast<std::size_t>(y) * stride + 4 * x, &px, 4);
-    }
+    for (int x = 0; x < w; ++x) pixels.push_back(Viridis(p.At(column[x], k) / scale));
   }
-  cairo_surface_mark_dirty(img);
-  cairo_set_source_surface(c.cr(), img, l.map.x, l.map.y);
-  cairo_paint(c.cr());
-  cairo_surface_destroy(img);
+  c.Raster(l.map.x, l.map.y, w, h, pixels);
 }
 
 void DrawColourBar(Canvas& c, const PixelRect& r) {
-  cairo_pattern_t* grad = cairo_pattern_create_linear(0, r.y + r.h, 0, r.y);
-  for (int s = 0; s < 9; ++s) {
-    cairo_pattern_add_color_stop_rgb(grad, s / 8.0, kViridis[s][0] / 255, kViridis[s][1] / 255, kViridis[s][2] / 255);
-  }
-  cairo_rectangle(c.cr(), r.x, r.y, r.w, r.h);
-  cairo_set_source(c.cr(), grad);
-  cairo_fill(c.cr());
-  cairo_pattern_destroy(grad);
+  c.ViridisBar(r);
   c.Frame(r, kInk);
   const Axis y{0.0, 1.0, r.y + r.h, r.y};
   for (int t = 0; t <= 5; ++t) {
@@ -506,16 +269,6 @@ std::vector<std::string> SubtitleLines(const ProfileFigure& f) {
 }
 
 }  // namespace
-
-Rgb Viridis(double v) {
-  if (!(v > 0.0)) v = 0.0;  // NaN too
-  v = std::min(v, 1.0);
-  const double x = v * 8.0;
-  const int i = std::min(7, static_cast<int>(x));
-  const double t = x - i;
-  auto mix = [&](int ch) { return (kViridis[i][ch] + t * (kViridis[i + 1][ch] - kViridis[i][ch])) / 255.0; };
-  return {mix(0), mix(1), mix(2)};
-}
 
 std::string MethodName(const BearingConfig& config) { return config.compat ? "compat" : ToString(config.method); }
 
@@ -606,15 +359,14 @@ void DrawProfilePng(const ProfileFigure& f, const std::string& title, const std:
       const double tx = x(OnAzimuthAxis(l, *f.truth_azimuth_deg));
       c.Line(tx, l.map.y, tx, l.map.y + l.map.h, kWhite, 1.5, true);
     }
-    if (truth_point) {
-      PlusMarker(c, x(OnAzimuthAxis(l, *f.truth_azimuth_deg)), y(90.0 - *f.truth_elevation_deg), 9, kWhite, kBlack);
-    }
     c.Unclip();
-    std::vector<std::pair<double, double>> at;
+    std::vector<std::pair<double, double>> at, avoid;
     for (const ReportedPeak& pk : f.peaks) at.emplace_back(x(OnAzimuthAxis(l, pk.azimuth_deg)), y(pk.map_polar_deg));
+    if (truth_point) avoid.emplace_back(x(OnAzimuthAxis(l, *f.truth_azimuth_deg)), y(90.0 - *f.truth_elevation_deg));
     // With the azimuth profile below, the numbers are there (same azimuth axis); here they would crowd.
-    DrawPeakMarks(c, at, {l.map.x, l.map.y - 12, l.map.w, l.map.h + 12}, kWhite, kBlack, kWhite, kBlack,
+    DrawPeakMarks(c, at, avoid, {l.map.x, l.map.y - 12, l.map.w, l.map.h + 12}, kWhite, kBlack, kWhite, kBlack,
                   !l.has_marginal);
+    for (const auto& [tx, ty] : avoid) PlusMarker(c, tx, ty, 9, kWhite, kBlack);  // on top: the rings are hollow
     c.Frame(l.map, kInk);
     const double step = DegreeStep(l.polar_max_deg - l.polar_min_deg, static_cast<int>(l.map.h / 40));
     for (double t : Ticks(90.0 - l.polar_max_deg, 90.0 - l.polar_min_deg, step)) {
@@ -655,11 +407,7 @@ void DrawProfilePng(const ProfileFigure& f, const std::string& title, const std:
     std::vector<std::pair<double, double>> area = curve;
     area.insert(area.begin(), {curve.front().first, y(0.0)});
     area.emplace_back(curve.back().first, y(0.0));
-    cairo_move_to(c.cr(), area[0].first, area[0].second);
-    for (const auto& [ax, ay] : area) cairo_line_to(c.cr(), ax, ay);
-    cairo_close_path(c.cr());
-    cairo_set_source_rgba(c.cr(), kCurve.r, kCurve.g, kCurve.b, 0.12);
-    cairo_fill(c.cr());
+    c.FillPolygon(area, kCurve, 0.12);
     c.Polyline(curve, kCurve, 1.6);
     if (f.truth_azimuth_deg) {
       const double tx = x(OnAzimuthAxis(l, *f.truth_azimuth_deg));
@@ -669,7 +417,7 @@ void DrawProfilePng(const ProfileFigure& f, const std::string& title, const std:
     std::vector<std::pair<double, double>> at;
     for (const ReportedPeak& pk : f.peaks)
       at.emplace_back(x(OnAzimuthAxis(l, pk.azimuth_deg)), y(pk.magnitude / scale));
-    DrawPeakMarks(c, at, r, kInk, kWhite, kInk, kWhite, true);
+    DrawPeakMarks(c, at, {}, r, kInk, kWhite, kInk, kWhite, true);
     c.Frame(r, kInk);
     DrawAzimuthTicks(c, l, r, true);
   }

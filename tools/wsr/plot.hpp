@@ -8,17 +8,11 @@
 #include <string>
 #include <vector>
 
+#include "canvas.hpp"
 #include "wsr/aoa/bartlett_profile.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 
 namespace wsr::cli {
-
-struct Rgb {
-  double r = 0.0, g = 0.0, b = 0.0;  // each in [0, 1]
-};
-
-// Viridis (perceptually uniform, colour-blind safe, monotonic in lightness) for v in [0, 1].
-Rgb Viridis(double v);
 
 // A peak as the estimate reported it.
 struct ReportedPeak {
@@ -47,10 +41,6 @@ ProfileFigure MakeProfileFigure(const BearingEstimate& estimate, const BearingCo
 
 // "planar-free-scale" etc., or "compat", as in the profile file.
 std::string MethodName(const BearingConfig& config);
-
-struct PixelRect {
-  double x = 0.0, y = 0.0, w = 0.0, h = 0.0;  // top-left corner and size, pixels
-};
 
 // Where a profile plot puts things. Both panels share the azimuth axis: azimuth_min_deg at the left
 // edge, azimuth_max_deg at the right edge (linear). The map shows polar_min_deg at its top edge and
