@@ -290,5 +290,30 @@ TEST_CASE("profile-png names the file and the field of a broken profile and exit
   CHECK(r.err.find("peaks[0]") != std::string::npos);
   CHECK(r.err.find("magnitude") != std::string::npos);
   CHECK_FALSE(fs::exists(dir + "/p.png"));
+  // A field of the wrong type is named the same way.
+  j = wsr::cli::ProfileFigureToJson(f);
+  j["grid"]["inclusive_endpoints"] = "yes";
+  WriteJson(dir + "/bad2.json", j);
+  const auto r2 = RunCommand(kWsr + " profile-png --profile " + dir + "/bad2.json --out " + dir + "/p.png");
+  CHECK(r2.exit_code == 2);
+  CHECK(r2.err.find(dir + "/bad2.json") != std::string::npos);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("a profile file from before the peaks were written is drawn, with a note that it lists none") {
+  const std::string dir = wsr::test::MakeTempDir("wsr_plotold");
+  // The earlier --profile-out layout: only the angles and the values.
+  nlohmann::json az = nlohmann::json::array(), row = nlohmann::json::array();
+  for (int i = 0; i < 360; ++i) {
+    az.push_back(-180.0 + i);
+    row.push_back(std::exp(-(i - 100) * (i - 100) / 50.0));
+  }
+  WriteJson(dir + "/old.json", {{"azimuth_deg", az}, {"polar_deg", {90.0}}, {"values", {row}}});
+  const auto r = RunCommand(kWsr + " profile-png --profile " + dir + "/old.json --out " + dir + "/p.png");
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  CHECK(r.err.find("no reported peaks") != std::string::npos);
+  const Image img(dir + "/p.png");
+  CHECK(img.ok());
   fs::remove_all(dir);
 }

@@ -4,7 +4,6 @@
 #include <cmath>
 #include <utility>
 
-#include "summary_stats.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 
@@ -84,21 +83,17 @@ class LabelPlacer {
   std::vector<Circle> circles_;
 };
 
-// Ring markers for the peaks (peak 1, the estimate, in red and on top) with their numbers.
-// 'avoid': other marks the numbers must not cover.
+// Ring markers for the peaks with their numbers, and '+' for the truth points: the other peaks
+// first, then the truth, then peak 1 (the estimate, red) on top.
 void DrawPeakMarks(Canvas& c, const std::vector<std::pair<double, double>>& at,
-                   const std::vector<std::pair<double, double>>& avoid, const PixelRect& bounds, Rgb ring,
+                   const std::vector<std::pair<double, double>>& truth, const PixelRect& bounds, Rgb ring,
                    Rgb ring_halo, Rgb text, Rgb text_halo, bool numbered) {
   LabelPlacer placer(bounds);
   for (std::size_t i = 0; i < at.size(); ++i) placer.Reserve(at[i].first, at[i].second, i == 0 ? 8.5 : 7.0);
-  for (const auto& [x, y] : avoid) placer.Reserve(x, y, 10.0);
-  for (std::size_t i = at.size(); i-- > 0;) {
-    if (i == 0) {
-      RingMarker(c, at[i].first, at[i].second, 7.5, kMaxMarker, kWhite);
-    } else {
-      RingMarker(c, at[i].first, at[i].second, 6.0, ring, ring_halo);
-    }
-  }
+  for (const auto& [x, y] : truth) placer.Reserve(x, y, 10.0);
+  for (std::size_t i = at.size(); i-- > 1;) RingMarker(c, at[i].first, at[i].second, 6.0, ring, ring_halo);
+  for (const auto& [x, y] : truth) PlusMarker(c, x, y, 9, kWhite, kBlack);
+  if (!at.empty()) RingMarker(c, at[0].first, at[0].second, 7.5, kMaxMarker, kWhite);
   for (std::size_t i = 0; numbered && i < at.size(); ++i) {
     const std::string label = std::to_string(i + 1);
     const double w = c.TextWidth(label, kTickPx, true), h = kTickPx * 0.75;
@@ -251,11 +246,11 @@ std::string Subtitle(const ProfileFigure& f) {
     s += sep + "estimate " + Degrees(f.peaks[0].azimuth_deg, 1);
     if (IsSpatial(f)) s += ", elevation " + Degrees(f.peaks[0].elevation_deg, 1);
     if (f.truth_azimuth_deg) {
-      s += sep + "truth " + Degrees(*f.truth_azimuth_deg, 1) + " (error " +
+      s += sep + "truth " + Degrees(WrapDeg180(*f.truth_azimuth_deg), 1) + " (error " +
            Degrees(WrapDeg180(*f.truth_azimuth_deg - f.peaks[0].azimuth_deg), 1) + ")";
     }
   } else if (f.truth_azimuth_deg) {
-    s += sep + "truth " + Degrees(*f.truth_azimuth_deg, 1);
+    s += sep + "truth " + Degrees(WrapDeg180(*f.truth_azimuth_deg), 1);
   }
   if (f.profile_variance) {
     s += sep + "profile variance " + Number(*f.profile_variance, 2);
@@ -360,13 +355,12 @@ void DrawProfilePng(const ProfileFigure& f, const std::string& title, const std:
       c.Line(tx, l.map.y, tx, l.map.y + l.map.h, kWhite, 1.5, true);
     }
     c.Unclip();
-    std::vector<std::pair<double, double>> at, avoid;
+    std::vector<std::pair<double, double>> at, truth;
     for (const ReportedPeak& pk : f.peaks) at.emplace_back(x(OnAzimuthAxis(l, pk.azimuth_deg)), y(pk.map_polar_deg));
-    if (truth_point) avoid.emplace_back(x(OnAzimuthAxis(l, *f.truth_azimuth_deg)), y(90.0 - *f.truth_elevation_deg));
+    if (truth_point) truth.emplace_back(x(OnAzimuthAxis(l, *f.truth_azimuth_deg)), y(90.0 - *f.truth_elevation_deg));
     // With the azimuth profile below, the numbers are there (same azimuth axis); here they would crowd.
-    DrawPeakMarks(c, at, avoid, {l.map.x, l.map.y - 12, l.map.w, l.map.h + 12}, kWhite, kBlack, kWhite, kBlack,
+    DrawPeakMarks(c, at, truth, {l.map.x, l.map.y - 12, l.map.w, l.map.h + 12}, kWhite, kBlack, kWhite, kBlack,
                   !l.has_marginal);
-    for (const auto& [tx, ty] : avoid) PlusMarker(c, tx, ty, 9, kWhite, kBlack);  // on top: the rings are hollow
     c.Frame(l.map, kInk);
     const double step = DegreeStep(l.polar_max_deg - l.polar_min_deg, static_cast<int>(l.map.h / 40));
     for (double t : Ticks(90.0 - l.polar_max_deg, 90.0 - l.polar_min_deg, step)) {

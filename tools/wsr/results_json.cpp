@@ -179,9 +179,7 @@ std::string OptionalString(const nlohmann::json& j, const char* key, const std::
   return j[key].get<std::string>();
 }
 
-}  // namespace
-
-ProfileFigure ProfileFigureFromJson(const nlohmann::json& j, const std::string& path) {
+ProfileFigure ProfileFromJsonUnchecked(const nlohmann::json& j, const std::string& path) {
   if (!j.is_object()) throw InputError(path + ": not a wsr profile (a JSON object)");
   for (const char* key : {"azimuth_deg", "polar_deg", "values"}) {
     if (!j.contains(key) || !j[key].is_array()) {
@@ -210,12 +208,14 @@ ProfileFigure ProfileFigureFromJson(const nlohmann::json& j, const std::string& 
     if (g.n_azimuth != static_cast<int>(az.size()) || g.n_polar != static_cast<int>(pol.size())) {
       throw InputError(where + ": n_azimuth/n_polar do not match the azimuth_deg/polar_deg arrays");
     }
-    if (!(g.azimuth_max_deg > g.azimuth_min_deg) || g.polar_max_deg < g.polar_min_deg) {
+    if (!(g.azimuth_max_deg > g.azimuth_min_deg) || g.polar_max_deg < g.polar_min_deg ||
+        (g.n_polar > 1 && !(g.polar_max_deg > g.polar_min_deg))) {
       throw InputError(where + ": empty or reversed angle range");
     }
   } else {
     // A profile from before the grid was written: a half-open grid from the sample angles.
     const double az_step = az[1].get<double>() - az[0].get<double>();
+    if (!(az_step > 0.0)) throw InputError(path + ": azimuth_deg must increase");
     g.n_azimuth = static_cast<int>(az.size());
     g.n_polar = static_cast<int>(pol.size());
     g.azimuth_min_deg = az[0].get<double>();
@@ -260,6 +260,16 @@ ProfileFigure ProfileFigureFromJson(const nlohmann::json& j, const std::string& 
     f.truth_elevation_deg = OptionalNumber(j["groundtruth"], "elevation_deg", where);
   }
   return f;
+}
+
+}  // namespace
+
+ProfileFigure ProfileFigureFromJson(const nlohmann::json& j, const std::string& path) {
+  try {
+    return ProfileFromJsonUnchecked(j, path);
+  } catch (const nlohmann::json::exception& e) {  // a field of the wrong type
+    throw InputError(path + ": " + e.what());
+  }
 }
 
 }  // namespace wsr::cli
