@@ -1,19 +1,25 @@
 # Settings for 'wsr aoa --config' and 'wsr eval --config'. Every key is optional; the values shown
-# are the defaults. Units are in the key names.
+# are the defaults. Units are in the key names; unknown keys are errors; enum values are
+# case-insensitive. Every key with its range and its command-line flag: docs/configuration.md
+# (the flags are the same names with '_' -> '-', e.g. --variance-threshold; flags win over this file).
 bearing:
+  # Reproduce the published toolbox: its rules, and its settings as the defaults of the keys below
+  # (at most 1500 packets, at least 1).
+  compat: false
   # 5 GHz channel number; the steering frequency is 5000 + 5·channel MHz. 'wsr eval' takes it from
   # each location's groundtruth_positions.json unless --channel is given.
   channel: 108
-  # planar-free-scale (ground robots: 3D steering over a polar window, which absorbs odometry
+  # planar_free_scale (ground robots: 3D steering over a polar window, which absorbs odometry
   # scale error), planar (exact planar steering), spatial (3D motion: full sphere, elevation).
-  method: planar-free-scale
-  # all (30 subcarriers, each packet's delay slope removed, profiles summed), centre (one
-  # interpolated value per packet) or all-raw (30 raw subcarrier products at their true frequencies).
-  subcarriers: all
+  method: planar_free_scale
+  # all_slope_removed (30 subcarriers, each packet's delay slope removed, profiles summed), centre
+  # (one interpolated value per packet) or all_true_frequency (30 raw subcarrier products at their
+  # true frequencies).
+  subcarriers: all_slope_removed
   # Profile grid: azimuth bins over 360° (half-open from −180°) and polar bins over 0..180°.
   azimuth_bins: 360
   polar_bins: 180
-  # Polar window of planar-free-scale, degrees: sin(65°) = 0.906 allows ~10 % odometry scale error.
+  # Polar window of planar_free_scale, degrees: sin(65°) = 0.906 allows ~10 % odometry scale error.
   planar_polar_min_deg: 65
   planar_polar_max_deg: 115
   # Outlier rejection: a bearing whose profile variance is at least this is rejected (0 = delta, 1 = flat).
@@ -28,10 +34,10 @@ bearing:
   # The robot counts as moving once it is this far (per axis) from its start / end position.
   motion_threshold_m: 0.006
   peaks:
-    max_count: 5               # top-N multipath peaks reported
+    max_count: 5                 # top-N multipath peaks reported
     min_relative_magnitude: 0.4  # a peak must reach this fraction of the maximum
-    min_separation_deg: 4      # peaks closer than this are one peak
-  # Antenna position relative to the trajectory's origin, metres, in the robot frame at the start
-  # pose (overrides the dataset's per-sensor offsets when given).
-  # antenna_offset_m: [0.0, 0.0, 0.06]
-  threads: 1                   # worker threads per profile
+    min_separation_deg: 4        # peaks closer than this are one peak
+  threads: 1                     # worker threads per profile
+# Antenna position relative to the trajectory's origin, metres, in the robot frame at the start pose
+# (overrides the dataset's per-sensor offsets when given; not a bearing setting).
+# antenna_offset_m: [0.0, 0.0, 0.06]

@@ -1,7 +1,8 @@
 # wsr services of one robot: the moving ("SAR") robot of the WSR development dataset, run
 # 0627_2D-multi-link_A_L1 / 2021-06-27_202550, replayed from its logs. Every service reads the
 # `robot:` and `dds:` sections and its own section; keys carry their units; relative paths are
-# resolved against this file's directory. Start a service with
+# resolved against this file's directory; unknown keys are errors (docs/configuration.md lists every
+# key). Start a service with
 #   wsr-<service> --config config/robots/rx.yaml [--domain N] [--profiles deploy/dds/loopback.xml]
 # (`wsr demo` writes configs like this one for a whole team by itself.)
 
@@ -90,24 +91,25 @@ pairing_service:
   status_period_s: 1.0
 
 aoa_engine:
-  channel: 108                      # 5 GHz channel (5.54 GHz): the steering frequency
-  method: planar_free_scale         # planar_free_scale | planar | spatial (drones)
-  subcarriers: all_slope_removed    # centre | all_slope_removed | all_true_frequency (core default: all_slope_removed)
-  compat: false                     # reproduce the published toolbox's quirks
-  grid:
-    n_azimuth_cells: 360            # azimuth bins over [-180, 180)
-    n_polar_cells: 180              # polar bins over [0, 180)
-  planar_polar_min_deg: 50          # planar_free_scale polar window
-  planar_polar_max_deg: 130
-  peaks:
-    max_peaks: 5                    # top-N peaks reported
-    min_relative_magnitude: 0.4     # a peak must reach this fraction of the maximum
-    min_separation_deg: 4           # closer peaks are one
-  variance_threshold: 0.9           # profile variance >= this: rejected (outlier)
-  min_packets: 50                   # fewer usable pairs: TOO_FEW_PACKETS
-  max_packets: 0                    # 0 = all; else this many, evenly spread
-  motion_threshold_m: 0.006
-  threads: 2                        # profile worker threads
+  bearing:                          # the bearing settings: keys, units, defaults and ranges in docs/configuration.md
+    compat: false                   # reproduce the published toolbox (its rules and settings)
+    channel: 108                    # 5 GHz channel (5.54 GHz): the steering frequency
+    method: planar_free_scale       # planar_free_scale | planar | spatial (drones)
+    subcarriers: all_slope_removed  # centre | all_slope_removed | all_true_frequency
+    azimuth_bins: 360               # azimuth bins over [-180, 180)
+    polar_bins: 180                 # polar bins over [0, 180)
+    planar_polar_min_deg: 50        # planar_free_scale polar window (the core's default: 65..115)
+    planar_polar_max_deg: 130
+    variance_threshold: 0.9         # profile variance >= this: rejected (outlier)
+    variance_domain: azimuth        # azimuth | full | sphere: where the variance is measured
+    min_packets: 50                 # fewer usable pairs: TOO_FEW_PACKETS
+    max_packets: 0                  # 0 = all; else this many, evenly spread
+    motion_threshold_m: 0.006       # moving once this far (per axis) from the start position
+    peaks:
+      max_count: 5                  # top-N peaks reported
+      min_relative_magnitude: 0.4   # a peak must reach this fraction of the maximum
+      min_separation_deg: 4         # closer peaks are one
+    threads: 2                      # profile worker threads
   auto_publish: true                # also publish a bearing per link after every window (request_id 0)
   default_timeout_s: 30             # deadline of requests that give timeout_s 0
   max_pending_requests: 256

@@ -36,7 +36,8 @@ pairing_service:
   idle_close_s: 1.0                 # a static robot never closes a motion window: it never moves
 
 aoa_engine:
-  channel: 108
+  bearing:
+    channel: 108
   auto_publish: false
 
 localizer:

@@ -1,16 +1,23 @@
 # What every service shares.
-#   wsr_service_base  no DDS: the host clocks, replay pacing (and the YAML config reader). The OS
-#                     adaptors of csi-capture link it too, so it is built in every configuration.
+#   wsr_service_base  no DDS: the host clocks, replay pacing, and the one YAML reader (wsr/config/) with
+#                     the loaders every service and tool shares: robot and dds sections, bearing
+#                     settings, config/offline.yaml, simulator scenarios. Built in every configuration
+#                     (the CLI, csi-capture's OS adaptors and the per-service config libraries use it).
 #   wsr_service       the DDS shell of a service process: arguments, one logger, signals, sd_notify.
-add_library(wsr_service_base STATIC src/replay_clock.cpp)
+add_library(wsr_service_base STATIC
+  src/replay_clock.cpp
+  src/node.cpp
+  src/robot_config.cpp
+  src/bearing_config.cpp
+  src/offline_config.cpp
+  src/scenario_loader.cpp)
 target_include_directories(wsr_service_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wsr_service_base PUBLIC wsr_base)
+target_link_libraries(wsr_service_base PUBLIC wsr_base wsr_csi wsr_pipeline wsr_sim PRIVATE yaml-cpp)
 wsr_target_defaults(wsr_service_base)
 if(NOT WSR_BUILD_DDS)
   return()
 endif()
 
-add_library(wsr_service STATIC src/config.cpp src/service_main.cpp)
-target_link_libraries(wsr_service PUBLIC wsr_service_base wsr_dds yaml-cpp spdlog::spdlog PkgConfig::SYSTEMD
-                                         Threads::Threads)
+add_library(wsr_service STATIC src/service_main.cpp)
+target_link_libraries(wsr_service PUBLIC wsr_service_base wsr_dds spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
 wsr_target_defaults(wsr_service)

@@ -1,68 +1,110 @@
-// The shipped offline config loads to the code defaults; every broken config fails with a named error.
+// The bearing settings of 'wsr aoa' / 'wsr eval': defaults -> --config FILE -> flags, the flags being
+// the bearing keys with '_' -> '-', read and checked by the same loader as the YAML. (The YAML files
+// themselves, broken ones included, are tested with the loaders in tests/unit/service.)
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <filesystem>
+#include <fstream>
+#include <set>
 
 #include "bearing_options.hpp"
-#include "test_data.hpp"
-#include "wsr/core/error.hpp"
+#include "run_command.hpp"
+#include "wsr/config/bearing_config.hpp"
+#include "wsr/config/node.hpp"
 
-TEST_CASE("config/offline.yaml loads and equals the built-in defaults") {
+namespace {
+
+// Parses 'args' as the flags of a subcommand that has the bearing flags.
+wsr::cli::BearingFlags Parse(std::vector<std::string> args) {
+  CLI::App app;
   wsr::cli::BearingFlags flags;
-  flags.config_path = std::string(WSR_SOURCE_DIR) + "/config/offline.yaml";
-  const auto loaded = wsr::cli::MakeOfflineConfig(flags).bearing;
-  const wsr::BearingConfig d;
-  CHECK(loaded.channel == d.channel);
-  CHECK(loaded.method == d.method);
-  CHECK(loaded.subcarriers == d.subcarriers);
-  CHECK(loaded.grid.n_azimuth == d.grid.n_azimuth);
-  CHECK(loaded.grid.n_polar == d.grid.n_polar);
-  CHECK(loaded.planar_polar_min_deg == d.planar_polar_min_deg);
-  CHECK(loaded.planar_polar_max_deg == d.planar_polar_max_deg);
-  CHECK(loaded.variance_threshold == d.variance_threshold);
-  CHECK(loaded.variance_domain == d.variance_domain);
-  CHECK(loaded.min_packets == d.min_packets);
-  CHECK(loaded.max_packets == d.max_packets);
-  CHECK(loaded.peaks.max_peaks == d.peaks.max_peaks);
-  CHECK(loaded.peaks.min_relative_magnitude == d.peaks.min_relative_magnitude);
-  CHECK(loaded.peaks.min_separation_deg == d.peaks.min_separation_deg);
+  wsr::cli::AddBearingFlags(&app, flags);
+  std::reverse(args.begin(), args.end());  // CLI11 takes them last-first
+  app.parse(args);
+  return flags;
 }
 
-TEST_CASE("Each broken config under tests/data/bad_config fails with an error naming file and key") {
-  // file → the text the error must contain
-  const std::vector<std::pair<std::string, std::string>> cases = {
-      {"channel_out_of_range.yaml", "bearing.channel"},
-      {"unknown_method.yaml", "unknown steering method 'music'"},
-      {"unknown_subcarriers.yaml", "unknown subcarrier mode 'half'"},
-      {"negative_threshold.yaml", "bearing.variance_threshold"},
-      {"fractional_bins.yaml", "bearing.azimuth_bins: must be an integer"},
-      {"peak_magnitude_above_one.yaml", "bearing.peaks.min_relative_magnitude"},
-      {"offset_not_three_values.yaml", "bearing.antenna_offset_m: must be [x, y, z]"},
-      {"unknown_key.yaml", "bearing.colour: unknown key"},
-      {"invalid_yaml.yaml", "invalid YAML"},
-      {"missing_bearing_section.yaml", "missing top-level section 'bearing'"},
-      {"not_a_number.yaml", "bearing.min_packets: must be a number"},
-  };
-  const std::string dir = std::string(WSR_SOURCE_DIR) + "/tests/data/bad_config/";
-  std::size_t files = 0;
-  for (const auto& e : std::filesystem::directory_iterator(dir)) files += e.path().extension() == ".yaml";
-  CHECK(files == cases.size());  // one case per file, none forgotten
-  for (const auto& [file, text] : cases) {
-    INFO(file);
+std::string TempYaml(const std::string& text) {
+  const std::string path = wsr::test::MakeTempDir("wsr_cli_config") + "/offline.yaml";
+  std::ofstream(path) << text;
+  return path;
+}
+
+}  // namespace
+
+TEST_CASE("Every bearing key has its flag, named as the key with '_' -> '-'") {
+  CLI::App app;
+  wsr::cli::BearingFlags flags;
+  wsr::cli::AddBearingFlags(&app, flags);
+  for (const std::string& key : wsr::config::BearingKeys()) {
+    INFO(key);
+    CHECK(app.get_option_no_throw(wsr::cli::FlagOf(key)) != nullptr);
+  }
+  CHECK(wsr::cli::FlagOf("peaks.min_relative_magnitude") == "--peaks-min-relative-magnitude");
+  CHECK(wsr::cli::FlagOf("variance_threshold") == "--variance-threshold");
+}
+
+TEST_CASE("Without a file or flags the settings are the core's defaults; config/offline.yaml equals them") {
+  const wsr::BearingConfig d;
+  for (const bool with_file : {false, true}) {
+    INFO(with_file);
     wsr::cli::BearingFlags flags;
-    flags.config_path = dir + file;
-    CHECK_THROWS_WITH(wsr::cli::MakeOfflineConfig(flags), Catch::Contains(file) && Catch::Contains(text));
+    if (with_file) flags.config_path = std::string(WSR_SOURCE_DIR) + "/config/offline.yaml";
+    const auto s = wsr::cli::MakeOfflineConfig(flags);
+    CHECK(s.bearing.method == d.method);
+    CHECK(s.bearing.subcarriers == d.subcarriers);
+    CHECK(s.bearing.grid.n_azimuth == d.grid.n_azimuth);
+    CHECK(s.bearing.variance_threshold == d.variance_threshold);
+    CHECK(s.bearing.peaks.max_count == d.peaks.max_count);
+    CHECK_FALSE(s.channel_given);
   }
 }
 
-TEST_CASE("Command-line grid and threshold are validated") {
+TEST_CASE("Precedence: defaults, then the YAML file, then the flags") {
+  const std::string path =
+      TempYaml("bearing:\n  variance_threshold: 0.7\n  polar_bins: 90\n  peaks:\n    max_count: 3\n");
+  auto flags = Parse({"--config", path, "--variance-threshold", "0.5", "--method", "Spatial"});
+  const auto s = wsr::cli::MakeOfflineConfig(flags);
+  CHECK(s.bearing.variance_threshold == 0.5);                // flag over file
+  CHECK(s.bearing.grid.n_polar == 90);                       // file over default
+  CHECK(s.bearing.peaks.max_count == 3);                     // file over default
+  CHECK(s.bearing.grid.n_azimuth == 360);                    // default
+  CHECK(s.bearing.method == wsr::SteeringMethod::kSpatial);  // enum values are case-insensitive
+}
+
+TEST_CASE("--compat starts from the published settings, the file and flags still win") {
+  const std::string path = TempYaml("bearing:\n  polar_bins: 90\n  max_packets: 2500\n");
+  const auto s = wsr::cli::MakeOfflineConfig(Parse({"--compat", "--config", path, "--channel", "104"}));
+  CHECK(s.bearing.compat);
+  CHECK(s.bearing.min_packets == 1);  // published (dataset.json): every packet counts
+  CHECK(s.bearing.max_packets == 2500);
+  CHECK(s.bearing.grid.n_polar == 90);
+  CHECK(s.bearing.channel == 104);
+  CHECK(s.channel_given);
+  const auto plain = wsr::cli::MakeOfflineConfig(Parse({"--compat"}));
+  CHECK(plain.bearing.max_packets == 1500);
+}
+
+TEST_CASE("A bad flag value is a config error naming the flag") {
+  const auto make = wsr::cli::MakeOfflineConfig;
+  CHECK_THROWS_WITH(make(Parse({"--variance-threshold", "-0.5"})), "--variance-threshold: -0.5 is outside [0, 10]");
+  CHECK_THROWS_WITH(make(Parse({"--azimuth-bins", "360x180"})), "--azimuth-bins: '360x180' is not a whole number");
+  CHECK_THROWS_WITH(make(Parse({"--subcarriers", "all"})),
+                    "--subcarriers: 'all' is not one of: centre, all_slope_removed, all_true_frequency");
+  CHECK_THROWS_AS(make(Parse({"--polar-bins", ".nan"})), wsr::config::ConfigError);
+}
+
+TEST_CASE("The second spellings of the flags are gone") {
+  for (const char* old : {"--threshold", "--grid", "--mode"}) {
+    INFO(old);
+    CHECK_THROWS_AS(Parse({old, "1"}), CLI::ParseError);
+  }
+}
+
+TEST_CASE("A broken --config file names the file, the line and the key") {
+  const std::string path = TempYaml("bearing:\n  min_packets: 50\n  colour: blue\n");
   wsr::cli::BearingFlags flags;
-  flags.grid = "360by180";
-  CHECK_THROWS_AS(wsr::cli::MakeOfflineConfig(flags), wsr::InputError);
-  flags.grid = "720x360";
-  const auto cfg = wsr::cli::MakeOfflineConfig(flags);
-  CHECK(cfg.bearing.grid.n_azimuth == 720);
-  CHECK(cfg.bearing.grid.n_polar == 360);
-  flags.threshold = -0.5;
-  CHECK_THROWS_AS(wsr::cli::MakeOfflineConfig(flags), wsr::InputError);
+  flags.config_path = path;
+  CHECK_THROWS_WITH(wsr::cli::MakeOfflineConfig(flags), Catch::StartsWith(path + ":3:3: bearing.colour: unknown key"));
 }

@@ -203,7 +203,8 @@ TEST_CASE("Bad arguments and missing files give one clear line and a non-zero ex
   CHECK(no_ds.err.find("/nonexistent") != std::string::npos);
   const auto no_cmd = RunCommand(kWsr);
   CHECK(no_cmd.exit_code != 0);
-  const auto bad_grid = RunCommand(kWsr + " eval --dataset /tmp --out /tmp/wsr_x --grid 10");
-  CHECK(bad_grid.exit_code != 0);
-  CHECK(bad_grid.err.find("--grid") != std::string::npos);
+  // A bearing flag out of its range is a config error (exit 2) naming the flag and the range.
+  const auto bad_bins = RunCommand(kWsr + " eval --dataset /tmp --out /tmp/wsr_x --azimuth-bins 4");
+  CHECK(bad_bins.exit_code == 2);
+  CHECK(bad_bins.err.find("--azimuth-bins: 4 is outside [8, 7200]") != std::string::npos);
 }

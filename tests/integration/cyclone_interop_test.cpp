@@ -113,7 +113,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
       << "dds:\n  domain_id: " << domain << "\n"
       << "pose_provider:\n  source: trajectory_file\n  wait_for_readers: 1\n  trajectory_file:\n    file: " << traj_path
       << "\n    format: generic\n    speed_factor: 0\n    start_at_unix_ms: " << start_ms << "\n"
-      << "aoa_engine:\n  channel: 108\n  auto_publish: true\n";
+      << "aoa_engine:\n  bearing:\n    channel: 108\n  auto_publish: true\n";
   }
 
   // Cyclone DDS on loopback only.

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "sim_support.hpp"
-#include "wsr/sim/scenario_loader.hpp"
+#include "wsr/config/scenario_loader.hpp"
 
 using namespace wsr;
 
@@ -39,7 +39,7 @@ double Percentile(std::vector<double> v, double q) {
 }
 
 sim::Scenario Load(const std::string& name) {
-  return sim::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
+  return config::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
 }
 
 // 'mode' empty = the pipeline's default (BearingConfig{}.subcarriers).

@@ -5,7 +5,7 @@
 #include <cstdio>
 
 #include "sim_support.hpp"
-#include "wsr/sim/scenario_loader.hpp"
+#include "wsr/config/scenario_loader.hpp"
 
 using namespace wsr;
 
@@ -26,7 +26,7 @@ std::string ScenarioPath(const std::string& name) {
 // *start* pose (the dataset's ground-truth convention) differs from it by 3.5–6.3°, which is the
 // estimator's near-field bias and is reported separately in docs/simulation.md.
 TEST_CASE("LOS 1 m arc at 20 dB SNR: mean azimuth error below 2 degrees") {
-  sim::Scenario s = sim::LoadScenarioFile(ScenarioPath("default"));
+  sim::Scenario s = config::LoadScenarioFile(ScenarioPath("default"));
   s.radio.snr_db = 20.0;
   double sum_abs = 0.0;
   int n = 0;
@@ -57,7 +57,7 @@ TEST_CASE("LOS 1 m arc at 20 dB SNR: mean azimuth error below 2 degrees") {
 // and centroid bearings now agree within 1.3°, and the estimate must match the dataset's convention
 // (bearing from the start of the motion) too.
 TEST_CASE("LOS far links: mean azimuth error from the start pose below 2 degrees") {
-  sim::Scenario s = sim::LoadScenarioFile(ScenarioPath("default"));
+  sim::Scenario s = config::LoadScenarioFile(ScenarioPath("default"));
   s.room.x_min_m = -25;
   s.room.x_max_m = 25;
   s.room.y_min_m = -25;
@@ -86,7 +86,7 @@ TEST_CASE("LOS far links: mean azimuth error from the start pose below 2 degrees
 // 10–11° below the horizon (polar ≈ 100°); the mirrored answer (polar ≈ 80°, what a wrong z sign
 // gives) would be 20° off, so a 10° bound separates the two with margin for near-field bias.
 TEST_CASE("3D drone helix: azimuth and elevation of ground neighbours") {
-  sim::Scenario s = sim::LoadScenarioFile(ScenarioPath("drone_3d"));
+  sim::Scenario s = config::LoadScenarioFile(ScenarioPath("drone_3d"));
   double az = 0.0, polar = 0.0;
   int n = 0;
   for (uint64_t seed = 1; seed <= 3; ++seed) {

@@ -1,5 +1,5 @@
 // Scenario files: the shipped ones load; every documented failure has an example that fails with
-// exactly that error name.
+// exactly that error name, at the file, line and column of its fault.
 #include <catch2/catch.hpp>
 
 #include <filesystem>
@@ -8,7 +8,7 @@
 #include <set>
 
 #include "sim_support.hpp"
-#include "wsr/sim/scenario_loader.hpp"
+#include "wsr/config/scenario_loader.hpp"
 
 using namespace wsr;
 namespace fs = std::filesystem;
@@ -25,16 +25,20 @@ TEST_CASE("every bad scenario fails with the error it is named after, naming the
     const std::string expected = entry.path().stem().string();
     INFO(entry.path().string());
     try {
-      sim::LoadScenarioFile(entry.path().string());
+      config::LoadScenarioFile(entry.path().string());
       FAIL("loaded without error");
-    } catch (const sim::ScenarioError& e) {
+    } catch (const config::ScenarioConfigError& e) {
       CHECK(std::string(sim::ToString(e.code())) == expected);
-      CHECK(std::string(e.what()).find(entry.path().string()) != std::string::npos);
+      // FILE:LINE:COLUMN of the offending node.
+      const std::string what = e.what();
+      const std::string prefix = entry.path().string() + ":";
+      REQUIRE_THAT(what, Catch::StartsWith(prefix));
+      CHECK(std::regex_search(what.substr(prefix.size()), std::regex("^[0-9]+:[0-9]+: ")));
     }
     seen.insert(expected);
   }
   // One example per error code (file_not_found is a missing file, tested below).
-  for (int c = 0; c <= static_cast<int>(sim::ScenarioErrorCode::kBadChains); ++c) {
+  for (int c = 0; c <= static_cast<int>(sim::ScenarioErrorCode::kNotFinite); ++c) {
     const auto code = static_cast<sim::ScenarioErrorCode>(c);
     if (code == sim::ScenarioErrorCode::kFileNotFound) continue;
     INFO(sim::ToString(code));
@@ -44,9 +48,9 @@ TEST_CASE("every bad scenario fails with the error it is named after, naming the
 
 TEST_CASE("a missing scenario file is file_not_found") {
   try {
-    sim::LoadScenarioFile(kSource + "/config/scenarios/no_such_scenario.yaml");
+    config::LoadScenarioFile(kSource + "/config/scenarios/no_such_scenario.yaml");
     FAIL("loaded");
-  } catch (const sim::ScenarioError& e) {
+  } catch (const config::ScenarioConfigError& e) {
     CHECK(e.code() == sim::ScenarioErrorCode::kFileNotFound);
   }
 }
@@ -54,12 +58,12 @@ TEST_CASE("a missing scenario file is file_not_found") {
 TEST_CASE("the shipped scenarios load, and default.yaml is the built-in default team") {
   for (const char* name : {"default", "nlos_office", "drone_3d"}) {
     INFO(name);
-    const sim::Scenario s = sim::LoadScenarioFile(kSource + "/config/scenarios/" + name + ".yaml");
+    const sim::Scenario s = config::LoadScenarioFile(kSource + "/config/scenarios/" + name + ".yaml");
     CHECK(s.name == name);
     CHECK(s.NeighbourIndices().size() == 3);
   }
   // Same team, same seed → the same bytes: the YAML documents the code's default exactly.
-  sim::Scenario from_yaml = sim::LoadScenarioFile(kSource + "/config/scenarios/default.yaml");
+  sim::Scenario from_yaml = config::LoadScenarioFile(kSource + "/config/scenarios/default.yaml");
   sim::Scenario built_in = sim::DefaultScenario();
   from_yaml.duration_s = built_in.duration_s = 2.5;
   const auto a = simtest::RunScenario(from_yaml), b = simtest::RunScenario(built_in);
@@ -74,7 +78,7 @@ TEST_CASE("the shipped scenarios load, and default.yaml is the built-in default 
 }
 
 TEST_CASE("the NLOS scenario's walls block the direct paths of tx2 and tx3 only") {
-  const sim::Scenario s = sim::LoadScenarioFile(kSource + "/config/scenarios/nlos_office.yaml");
+  const sim::Scenario s = config::LoadScenarioFile(kSource + "/config/scenarios/nlos_office.yaml");
   sim::SimulatedTeam team(s);
   const Eigen::Vector3d rx = team.TrueState(team.requester(), 0.0).position_m;
   int blocked = 0;

@@ -11,4 +11,9 @@ add_subdirectory(capture)
 if(WSR_BUILD_DDS)
   add_subdirectory(pairing)
 endif()
-wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp LIBS wsr_service_base)
+wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp service/config_node_test.cpp
+                   LIBS wsr_service_base)
+# Every service's config loader on the shipped and the broken configs (DDS-free: every configuration).
+wsr_add_catch_test(unit_service_config SOURCES service/config_files_test.cpp
+                   LIBS wsr_aoa_engine_config wsr_csi_capture_config wsr_localizer_config wsr_pairing_config
+                        wsr_pose_provider_config)

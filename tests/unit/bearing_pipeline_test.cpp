@@ -54,7 +54,7 @@ wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::Li
   config.grid.n_polar = a.n_polar_ref;
   config.min_packets = 1;
   config.max_packets = 2500;
-  config.peaks.max_peaks = 5;
+  config.peaks.max_count = 5;
   config.peaks.min_separation_deg = 4;
   const auto forward = wsr::FilterByMac(rx.records, kTxMac[a.tx - 2]);
   const auto reverse = wsr::FilterByMac(tx.records, kSarMac);

@@ -8,8 +8,8 @@ add_library(wsr_cli_commands STATIC
   results_json.cpp
   png_writer.cpp
   progress_bar.cpp)
-target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_sim_scenario CLI11::CLI11
-                                       nlohmann_json::nlohmann_json PNG::PNG yaml-cpp)
+target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_service_base CLI11::CLI11
+                                       nlohmann_json::nlohmann_json PNG::PNG)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
 

@@ -1,6 +1,10 @@
 #pragma once
-// Command-line and YAML options shared by 'wsr aoa' and 'wsr eval', turned into a BearingConfig.
+// The bearing settings of 'wsr aoa' and 'wsr eval': defaults (the core's) -> `--config FILE` (the
+// config/offline.yaml layout) -> flags. The flags are the keys of a bearing section with '_' -> '-'
+// (--variance-threshold, --peaks-max-count, ...), read by the same loader as the YAML, so that they
+// take the same values and ranges (docs/configuration.md).
 
+#include <map>
 #include <optional>
 #include <string>
 
@@ -13,29 +17,22 @@ namespace wsr::cli {
 
 struct BearingFlags {
   bool compat = false;
-  std::string mode;         // "", "2d", "3d"
-  std::string method;       // "", "planar-free-scale", "planar", "spatial"
-  std::string subcarriers;  // "", "centre", "all"
-  std::string config_path;  // YAML (config/offline.yaml layout)
-  std::optional<double> threshold;
-  std::optional<int> channel;
-  std::string grid;  // "360x180"
-  int threads = 1;
+  std::string config_path;                    // YAML with a `bearing:` section
+  std::map<std::string, std::string> values;  // bearing key ("peaks.max_count") -> the flag's text
 };
 
+// Adds --compat, --config and one flag per bearing key.
 void AddBearingFlags(CLI::App* cmd, BearingFlags& flags);
+// The flag of a bearing key: "peaks.max_count" -> "--peaks-max-count".
+std::string FlagOf(const std::string& key);
 
-struct OfflineConfig {
+struct OfflineSettings {
   BearingConfig bearing;
   std::optional<Eigen::Vector3d> antenna_offset_m;  // overrides the dataset/default offset
+  bool channel_given = false;                       // --channel (else the data's channel wins)
 };
 
-// Defaults → YAML file (validated, one named error per failure, throws InputError) → flags.
-// compat uses the reference's published settings (dataset.json): θ 180 bins, 1500 packets cap,
-// top-N 5 / 40 % / 4 bins, threshold 0.9.
-OfflineConfig MakeOfflineConfig(const BearingFlags& flags);
-
-// Parses "360x180".
-bool ParseGrid(const std::string& text, int* n_azimuth, int* n_polar);
+// Throws config::ConfigError (an InputError) naming the file, line and key, or the flag.
+OfflineSettings MakeOfflineConfig(const BearingFlags& flags);
 
 }  // namespace wsr::cli

@@ -40,7 +40,7 @@ std::pair<std::string, std::string> SplitAt(const std::string& s, char sep, cons
 }
 
 int RunAoa(const AoaArgs& a) {
-  const OfflineConfig offline = MakeOfflineConfig(a.bearing);
+  const OfflineSettings offline = MakeOfflineConfig(a.bearing);
   BearingConfig config = offline.bearing;
   const auto [fmt_name, traj_path] = SplitAt(a.trajectory, ':', "--trajectory");
   const auto format = ParseTrajectoryFormat(fmt_name);
@@ -50,7 +50,7 @@ int RunAoa(const AoaArgs& a) {
   if (!a.groundtruth.empty()) {
     const dataset::GroundTruth gt = dataset::ReadGroundTruth(a.groundtruth);
     positions = gt.neighbour_positions_m;
-    if (!a.bearing.channel) config.channel = gt.channel;
+    if (!offline.channel_given) config.channel = gt.channel;
   }
   for (const std::string& p : a.positions) {
     const auto [name, xyz] = SplitAt(p, '=', "--neighbour-position");

@@ -55,11 +55,11 @@ int Run(const EvalArgs& args) {
   if (!displacement || *displacement == TrajectoryFormat::kGeneric) {
     throw InputError("--displacement must be mocap, t265 or odom, got '" + args.displacement + "'");
   }
-  const OfflineConfig offline = MakeOfflineConfig(args.bearing);
+  const OfflineSettings offline = MakeOfflineConfig(args.bearing);
   dataset::EvalOptions options;
   options.displacement = *displacement;
   options.bearing = offline.bearing;
-  options.channel_from_groundtruth = !args.bearing.channel.has_value();
+  options.channel_from_groundtruth = !offline.channel_given;
   dataset::DatasetConfig ds_config = dataset::ReadDatasetConfig(args.dataset);
   if (offline.antenna_offset_m) ds_config.antenna_offset_m[*displacement] = *offline.antenna_offset_m;
   const std::vector<dataset::RunFiles> runs = dataset::FindRuns(args.dataset);

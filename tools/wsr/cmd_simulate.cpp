@@ -5,10 +5,10 @@
 #include <string>
 
 #include "commands.hpp"
+#include "wsr/config/scenario_loader.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/sim/dataset_writer.hpp"
-#include "wsr/sim/scenario_loader.hpp"
 
 namespace wsr::cli {
 
@@ -27,12 +27,12 @@ struct SimulateArgs {
 void RunSimulate(const SimulateArgs& a) {
   sim::Scenario scenario;
   try {
-    scenario = sim::LoadScenarioFile(a.scenario_path);
+    scenario = config::LoadScenarioFile(a.scenario_path);
     if (a.seed >= 0) scenario.seed = static_cast<uint64_t>(a.seed);
     if (a.snr_db > -1e8) scenario.radio.snr_db = a.snr_db;
     if (a.loss_probability >= 0.0) scenario.radio.loss_probability = a.loss_probability;
     sim::ValidateScenario(scenario);  // the overrides too
-  } catch (const sim::ScenarioError& e) {
+  } catch (const InputError& e) {     // config::ScenarioConfigError, or sim::ScenarioError for an override
     std::fprintf(stderr, "wsr simulate: %s\n", e.what());
     throw CLI::RuntimeError(2);
   }

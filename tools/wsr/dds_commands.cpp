@@ -23,6 +23,7 @@
 #include <nlohmann/json.hpp>
 
 #include "commands.hpp"
+#include "wsr/config/scenario_loader.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"
@@ -31,7 +32,6 @@
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
-#include "wsr/sim/scenario_loader.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::cli {
@@ -541,7 +541,7 @@ void RunDemo(DemoArgs a) {
     if (live_sim) {
       char resolved[4096];
       if (::realpath(a.scenario.c_str(), resolved)) a.scenario = resolved;
-      const sim::Scenario scenario = sim::LoadScenarioFile(a.scenario);
+      const sim::Scenario scenario = config::LoadScenarioFile(a.scenario);
       sim_requester = scenario.robots.at(scenario.RequesterIndex()).name;
     }
   }
@@ -664,9 +664,9 @@ void RunDemo(DemoArgs a) {
       }
     }
     o << "pairing_service:\n  idle_close_s: 1.0\n  reverse_wait_s: 3.0\n  stale_neighbour_s: 2.0\n";
-    o << "aoa_engine:\n  channel: " << gt.channel << "\n  auto_publish: false\n  threads: 2\n";
-    if (spatial) o << "  method: spatial\n";
-    if (!a.subcarriers.empty()) o << "  subcarriers: " << a.subcarriers << "\n";
+    o << "aoa_engine:\n  auto_publish: false\n  bearing:\n    channel: " << gt.channel << "\n    threads: 2\n";
+    if (spatial) o << "    method: spatial\n";
+    if (!a.subcarriers.empty()) o << "    subcarriers: " << a.subcarriers << "\n";
     o << "localizer:\n  neighbour_positions: config\n";
     return path;
   };

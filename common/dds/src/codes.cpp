@@ -1,9 +1,5 @@
 #include "wsr/dds/codes.hpp"
 
-#include <cctype>
-
-#include "wsr/dds/topics.hpp"
-
 namespace wsr::dds {
 
 const char* ToString(BearingCode code) {
@@ -72,14 +68,6 @@ const char* ToString(ServiceState state) {
       return "STOPPING";
   }
   return "UNKNOWN";
-}
-
-bool IsValidRobotName(const std::string& name) {
-  if (name.empty() || !std::isalpha(static_cast<unsigned char>(name[0]))) return false;
-  for (char c : name) {
-    if (!std::isalnum(static_cast<unsigned char>(c)) && c != '_') return false;
-  }
-  return true;
 }
 
 }  // namespace wsr::dds

@@ -80,7 +80,7 @@ std::vector<ProfilePeak> FindTopPeaks(const AoaProfile& profile, const PeakOptio
                    [](const ProfilePeak& a, const ProfilePeak& b) { return a.magnitude > b.magnitude; });
   std::vector<ProfilePeak> accepted;
   for (const ProfilePeak& c : candidates) {
-    if (static_cast<int>(accepted.size()) >= options.max_peaks) break;
+    if (static_cast<int>(accepted.size()) >= options.max_count) break;
     bool separated = true;
     for (const ProfilePeak& a : accepted) {
       const double daz = WrappedAzimuthDistanceDeg(g, c.azimuth_deg, a.azimuth_deg);
@@ -91,6 +91,18 @@ std::vector<ProfilePeak> FindTopPeaks(const AoaProfile& profile, const PeakOptio
   }
   for (ProfilePeak& p : accepted) p.magnitude /= max_value;
   return accepted;
+}
+
+const char* ToString(VarianceDomain d) {
+  switch (d) {
+    case VarianceDomain::kAzimuth:
+      return "azimuth";
+    case VarianceDomain::kFull:
+      return "full";
+    case VarianceDomain::kSphere:
+      return "sphere";
+  }
+  return "unknown";
 }
 
 double ProfileVariance(const AoaProfile& profile, VarianceDomain domain) {

@@ -26,13 +26,37 @@ std::string Fmt(double v) {
 const char* ToString(SteeringMethod m) {
   switch (m) {
     case SteeringMethod::kPlanarFreeScale:
-      return "planar-free-scale";
+      return "planar_free_scale";
     case SteeringMethod::kPlanar:
       return "planar";
     case SteeringMethod::kSpatial:
       return "spatial";
   }
   return "unknown";
+}
+
+const char* ToString(SubcarrierMode m) {
+  switch (m) {
+    case SubcarrierMode::kCentre:
+      return "centre";
+    case SubcarrierMode::kAllSlopeRemoved:
+      return "all_slope_removed";
+    case SubcarrierMode::kAllTrueFrequency:
+      return "all_true_frequency";
+  }
+  return "unknown";
+}
+
+BearingConfig CompatBearingConfig() {
+  BearingConfig c;
+  c.compat = true;
+  c.grid.n_polar = 180;
+  c.max_packets = 1500;
+  c.min_packets = 1;
+  c.peaks.max_count = 5;
+  c.peaks.min_relative_magnitude = 0.40;
+  c.peaks.min_separation_deg = 4;
+  return c;
 }
 
 const char* ToString(BearingStatus s) {
@@ -212,7 +236,7 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
     est.profile = ComputeProfile(aperture.data, CompatGrid(), options);
     const std::vector<double>& v = est.profile.values;
     const int radius = std::max(1, static_cast<int>(std::lround(config.peaks.min_separation_deg)));
-    const std::vector<int> rows = compat::TopPeakRows(v, config.peaks.max_peaks, radius);
+    const std::vector<int> rows = compat::TopPeakRows(v, config.peaks.max_count, radius);
     for (int r : rows) {
       ProfilePeak p;
       p.azimuth_index = r;

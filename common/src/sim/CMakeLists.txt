@@ -12,4 +12,4 @@ target_link_libraries(wsr_sim PUBLIC wsr_base wsr_csi wsr_trajectory
 set_target_properties(wsr_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_sim)
 
-# YAML scenario files -> typed Scenario: tools/scenario (wsr_sim_scenario), outside the pure core.
+# YAML scenario files -> typed Scenario: services/common (wsr_service_base), outside the pure core.

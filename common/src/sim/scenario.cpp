@@ -50,6 +50,8 @@ const char* ToString(ScenarioErrorCode code) {
       return "robot_outside_room";
     case ScenarioErrorCode::kBadChains:
       return "bad_chains";
+    case ScenarioErrorCode::kNotFinite:
+      return "not_finite";
   }
   return "unknown";
 }

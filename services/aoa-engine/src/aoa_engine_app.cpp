@@ -10,52 +10,8 @@ namespace {
 constexpr int64_t kNsPerS = 1000000000;
 }
 
-AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& s) {
-  AoaEngineConfig c;
-  BearingConfig& b = c.bearing;
-  b.compat = s.Bool("compat", b.compat);
-  b.channel = s.Int("channel", b.channel, 1, 196);
-  // Defaults are the core's (BearingConfig{}), i.e. what `wsr aoa` / `wsr eval` use.
-  const char* method_default = b.method == SteeringMethod::kPlanar    ? "planar"
-                               : b.method == SteeringMethod::kSpatial ? "spatial"
-                                                                      : "planar_free_scale";
-  const std::string method = s.Enum("method", {"planar_free_scale", "planar", "spatial"}, method_default);
-  b.method = method == "planar"    ? SteeringMethod::kPlanar
-             : method == "spatial" ? SteeringMethod::kSpatial
-                                   : SteeringMethod::kPlanarFreeScale;
-  const char* sub_default = b.subcarriers == SubcarrierMode::kCentre             ? "centre"
-                            : b.subcarriers == SubcarrierMode::kAllTrueFrequency ? "all_true_frequency"
-                                                                                 : "all_slope_removed";
-  const std::string sub = s.Enum("subcarriers", {"centre", "all_slope_removed", "all_true_frequency"}, sub_default);
-  b.subcarriers = sub == "centre"               ? SubcarrierMode::kCentre
-                  : sub == "all_true_frequency" ? SubcarrierMode::kAllTrueFrequency
-                                                : SubcarrierMode::kAllSlopeRemoved;
-  if (const auto g = s.OptionalChild("grid")) {
-    b.grid = FullSphereGrid(g->Int("n_azimuth_cells", 360, 8, 7200), g->Int("n_polar_cells", 180, 1, 3600));
-  }
-  b.planar_polar_min_deg = s.Double("planar_polar_min_deg", b.planar_polar_min_deg, 0.0, 90.0);
-  b.planar_polar_max_deg = s.Double("planar_polar_max_deg", b.planar_polar_max_deg, 90.0, 180.0);
-  if (const auto p = s.OptionalChild("peaks")) {
-    b.peaks.max_peaks = p->Int("max_peaks", b.peaks.max_peaks, 1, 100);
-    b.peaks.min_relative_magnitude = p->Double("min_relative_magnitude", b.peaks.min_relative_magnitude, 0.0, 1.0);
-    b.peaks.min_separation_deg = p->Double("min_separation_deg", b.peaks.min_separation_deg, 0.0, 180.0);
-  }
-  b.variance_threshold = s.Double("variance_threshold", b.variance_threshold, 0.0, 10.0);
-  b.min_packets = s.Int("min_packets", b.min_packets, 1, 1000000);
-  b.max_packets = s.Int("max_packets", b.max_packets, 0, 1000000);
-  b.motion_threshold_m = s.Double("motion_threshold_m", b.motion_threshold_m, 1e-6, 10.0);
-  b.threads = s.Int("threads", b.threads, 1, 256);
-  c.auto_publish = s.Bool("auto_publish", c.auto_publish);
-  c.default_timeout_s = s.Double("default_timeout_s", c.default_timeout_s, 0.1, 3600.0);
-  c.max_pending_requests = s.Int("max_pending_requests", c.max_pending_requests, 1, 100000);
-  c.windows_per_neighbour = s.Int("windows_per_neighbour", c.windows_per_neighbour, 1, 1000);
-  c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
-  c.frame_id = s.String("frame_id", c.frame_id);
-  return c;
-}
-
 AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
-    : context_(context), config_(LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
+    : context_(context), config_(aoa_engine::LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   bearings_ = participant_->CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(dds::kBearingTopic,

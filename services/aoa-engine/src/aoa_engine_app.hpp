@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "aoa_engine_config.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
@@ -22,17 +23,6 @@
 #include "wsr/service/service_main.hpp"
 
 namespace wsr::engine {
-
-struct AoaEngineConfig {
-  BearingConfig bearing;
-  bool auto_publish = true;         // a bearing (request_id 0) per link after every motion window
-  double default_timeout_s = 30.0;  // for requests with timeout_s = 0
-  int max_pending_requests = 256;
-  int windows_per_neighbour = 4;
-  double status_period_s = 1.0;
-  std::string frame_id = "world";  // the trajectory frame the azimuths are in
-};
-AoaEngineConfig LoadAoaEngineConfig(const service::ConfigNode& section);
 
 class AoaEngineApp : public service::ServiceApp {
  public:
@@ -71,7 +61,7 @@ class AoaEngineApp : public service::ServiceApp {
   void ServicePending(int64_t now_ns);
 
   service::ServiceContext context_;
-  AoaEngineConfig config_;
+  aoa_engine::AoaEngineConfig config_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;

@@ -120,13 +120,16 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   SystemdNotifier notifier;
   std::unique_ptr<ServiceApp> app;
   try {
-    ConfigNode root = LoadConfigFile(config_path);
-    ServiceContext context{service, root, LoadRobotConfig(root), LoadDdsConfig(root), logger, &notifier};
+    const config::Node root = config::Node::LoadFile(config_path);
+    config::RobotConfig robot = config::LoadRobotConfig(root);
+    config::DdsConfig dds_config = config::LoadDdsConfig(root);
+    ServiceContext context{service, root, std::move(robot), std::move(dds_config), logger, &notifier};
     if (!domain_text.empty()) {
       const auto d = dds::ParseDomainId(domain_text);
       if (!d) {
-        throw ConfigError("--domain (or $WSR_DDS_DOMAIN): '" + domain_text + "' is not a domain id 0.." +
-                          std::to_string(dds::kMaxDomainId));
+        const std::string why = "--domain (or $WSR_DDS_DOMAIN): '" + domain_text + "' is not a domain id 0.." +
+                                std::to_string(dds::kMaxDomainId);
+        throw config::ConfigError(config::ConfigErrorKind::kInvalidValue, why);
       }
       context.dds.domain_id = *d;
     }
@@ -134,7 +137,11 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id, config_path,
                  context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file);
     app = make_app(context);
-  } catch (const ConfigError& e) {
+    for (const std::string& section : config::ServiceSections()) {
+      if (section != config::SectionOf(service)) root.Skip(section);
+    }
+    root.Close();
+  } catch (const config::ConfigError& e) {
     logger->error("config error: {}", e.what());
     return 2;
   } catch (const std::exception& e) {

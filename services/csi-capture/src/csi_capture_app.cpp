@@ -53,48 +53,33 @@ bool FromTokenMsg(const wsr::msg::RequesterToken& in, TokenMessage* m, std::stri
 
 }  // namespace
 
-CsiCaptureConfig LoadCsiCaptureConfig(const service::ConfigNode& s) {
-  CsiCaptureConfig c;
-  c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
-  c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
-  c.exit_at_end = s.Bool("exit_at_end", false);
-  c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
-  return c;
-}
-
-CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context) : context_(context) {
-  const service::ConfigNode section = context.root.Child("csi_capture");
-  config_ = LoadCsiCaptureConfig(section);
-  source_ = MakeCsiSource(section, context.robot, &kind_);
+CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
+    : context_(context), config_(csi_capture::LoadCsiCaptureConfig(context.root.Child("csi_capture"), context.robot)) {
+  source_ = MakeCsiSource(config_, &kind_);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
   context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
-  SetupRadio(section);
+  SetupRadio();
 }
 
-void CsiCaptureApp::SetupRadio(const service::ConfigNode& section) {
+void CsiCaptureApp::SetupRadio() {
   loopback_ = dynamic_cast<UdpLoopbackRadio*>(source_.get());
   netlink_ = dynamic_cast<NetlinkConnectorSource*>(source_.get());
   if (!loopback_ && !netlink_) return;
-  radio_settings_ = LoadRadioSettings(section, context_.robot, loopback_ ? &loopback_->config() : nullptr);
-  if (netlink_ && !radio_settings_.Active()) return;  // plain netlink capture: the kernel does the rest
-  if (netlink_ && radio_settings_.stock_kernel && section.OptionalChild("netlink") &&
-      section.Child("netlink").Bool("only_csi", false)) {
-    section.Child("netlink").Fail("only_csi", "must be false with kernel: stock (0xC1 frames give MAC and id)");
-  }
+  if (netlink_ && !config_.radio.Active()) return;  // plain netlink capture: the kernel does the rest
   FrameSink* sink = loopback_;
-  if (netlink_ && (radio_settings_.requester.enabled || radio_settings_.responder.enabled)) {
-    RequireEffectiveCapabilities({CAP_NET_RAW}, "to inject on " + radio_settings_.mon0_interface);
-    injector_ = std::make_unique<Mon0PacketSocketInjector>(radio_settings_.mon0_interface);
+  if (netlink_ && (config_.radio.requester.enabled || config_.radio.responder.enabled)) {
+    RequireEffectiveCapabilities({CAP_NET_RAW}, "to inject on " + config_.radio.mon0_interface);
+    injector_ = std::make_unique<Mon0PacketSocketInjector>(config_.radio.mon0_interface);
     sink = injector_.get();
   }
-  int64_t first_slot = MonotonicNowNs() + static_cast<int64_t>(radio_settings_.requester.start_delay_s * 1e9);
+  int64_t first_slot = MonotonicNowNs() + static_cast<int64_t>(config_.radio.requester.start_delay_s * 1e9);
   if (loopback_) {
     // Every process of the loopback air shares t0 (CLOCK_REALTIME); the slot plan starts from it.
     first_slot = MonotonicNowNs() + (loopback_->config().t0_realtime_ns - RealtimeNowNs()) +
-                 static_cast<int64_t>(radio_settings_.requester.start_delay_s * 1e9);
+                 static_cast<int64_t>(config_.radio.requester.start_delay_s * 1e9);
   }
   NetlinkConnectorSource* nl = netlink_;
   UdpLoopbackRadio* lb = loopback_;
@@ -103,24 +88,24 @@ void CsiCaptureApp::SetupRadio(const service::ConfigNode& section) {
   };
   CsiSource* src = source_.get();
   radio_ = std::make_unique<RadioSession>(
-      radio_settings_, next, [src] { return src->stats().overruns; }, sink, first_slot, context_.logger);
-  if (radio_settings_.requester.enabled && radio_settings_.requester.token) {
-    token_.emplace(radio_settings_.requester.token_config, MonotonicNowNs());
+      config_.radio, next, [src] { return src->stats().overruns; }, sink, first_slot, context_.logger);
+  if (config_.radio.requester.enabled && config_.radio.requester.token) {
+    token_.emplace(config_.radio.requester.token_config, MonotonicNowNs());
     token_writer_ = participant_->CreateWriter<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken);
     token_reader_ = participant_->CreateReader<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken, 1024, nullptr);
     radio_->SetTransmitAllowed(false);
     context_.logger->info("requester token on {} (channel {}): lease {} ms, turn {} s", dds::kRequesterTokenTopic,
-                          radio_settings_.channel, radio_settings_.requester.token_config.lease_ns / 1'000'000,
-                          1e-9 * static_cast<double>(radio_settings_.requester.token_config.turn_ns));
+                          config_.radio.channel, config_.radio.requester.token_config.lease_ns / 1'000'000,
+                          1e-9 * static_cast<double>(config_.radio.requester.token_config.turn_ns));
   }
-  context_.logger->info(
-      "radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
-      radio_settings_.stock_kernel ? "stock" : "wsr", radio_settings_.own_ack_len,
-      radio_settings_.requester.enabled ? "on" : "off", radio_settings_.responder.enabled ? "on" : "off",
-      radio_settings_.logger.enabled ? radio_settings_.logger.directory + "/" + radio_settings_.logger.prefix
-                                     : std::string("off"));
+  context_.logger->info("radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
+                        config_.radio.stock_kernel ? "stock" : "wsr", config_.radio.own_ack_len,
+                        config_.radio.requester.enabled ? "on" : "off", config_.radio.responder.enabled ? "on" : "off",
+                        config_.radio.logger.enabled
+                            ? config_.radio.logger.directory + "/" + config_.radio.logger.prefix
+                            : std::string("off"));
 }
 
 void CsiCaptureApp::WriteToken(const TokenMessage& m) {
@@ -231,7 +216,7 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
 }
 
 void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
-  if (radio_settings_.summary_file.empty()) return;
+  if (config_.radio.summary_file.empty()) return;
   nlohmann::json s = radio_->Summary();
   s["name"] = context_.robot.name;
   s["mac"] = FormatMac(context_.robot.mac);
@@ -262,12 +247,12 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
                   {"write_errors", token_write_errors_},
                   {"dropped", token_dropped_}};
   }
-  const std::string tmp = radio_settings_.summary_file + ".tmp";
+  const std::string tmp = config_.radio.summary_file + ".tmp";
   {
     std::ofstream out(tmp);
     out << s.dump(2) << "\n";
   }
-  std::rename(tmp.c_str(), radio_settings_.summary_file.c_str());
+  std::rename(tmp.c_str(), config_.radio.summary_file.c_str());
 }
 
 int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {

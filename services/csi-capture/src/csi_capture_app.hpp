@@ -11,8 +11,8 @@
 #include <memory>
 #include <optional>
 
+#include "csi_capture_config.hpp"
 #include "radio/frame_sink.hpp"
-#include "radio_config.hpp"
 #include "radio_session.hpp"
 #include "sources/netlink_connector_source.hpp"
 #include "wsr/capture/channel_token.hpp"
@@ -22,14 +22,6 @@
 #include "wsr/service/service_main.hpp"
 
 namespace wsr::capture {
-
-struct CsiCaptureConfig {
-  int wait_for_readers = 0;  // start only once this many readers matched (0 = at once)
-  double wait_for_readers_timeout_s = 10.0;
-  bool exit_at_end = false;  // exit when a finite source is done (else stay up, FINISHED)
-  double status_period_s = 1.0;
-};
-CsiCaptureConfig LoadCsiCaptureConfig(const service::ConfigNode& section);
 
 class CsiCaptureApp : public service::ServiceApp {
  public:
@@ -42,13 +34,13 @@ class CsiCaptureApp : public service::ServiceApp {
   bool Start(std::chrono::milliseconds period);
   int RunPlain(std::chrono::milliseconds period);
   int RunRadio(std::chrono::milliseconds period);
-  void SetupRadio(const service::ConfigNode& section);
+  void SetupRadio();
   void PumpToken(int64_t now_ns);
   void WriteToken(const TokenMessage& m);
   void WriteSummary(bool stopped_by_signal) const;
 
   service::ServiceContext context_;
-  CsiCaptureConfig config_;
+  csi_capture::CsiCaptureConfig config_;
   dds::SourceKind kind_ = dds::SourceKind::kDatReplay;
   std::unique_ptr<CsiSource> source_;
   // Declaration order = destruction order reversed: endpoints go before the participant.
@@ -56,7 +48,6 @@ class CsiCaptureApp : public service::ServiceApp {
   std::unique_ptr<dds::StatusReporter> status_;
   std::unique_ptr<dds::Writer<wsr::msg::CsiFrame>> writer_;
   // Radio side (null when not configured). loopback_ / netlink_ alias source_.
-  RadioSettings radio_settings_;
   UdpLoopbackRadio* loopback_ = nullptr;
   NetlinkConnectorSource* netlink_ = nullptr;
   std::unique_ptr<FrameSink> injector_;

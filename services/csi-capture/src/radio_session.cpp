@@ -42,8 +42,8 @@ std::string TryRealtimePriority(int priority) {
          "e.g. AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE in the unit)";
 }
 
-RadioSession::RadioSession(RadioSettings settings, NextFn next, std::function<uint64_t()> overruns, FrameSink* sink,
-                           int64_t first_slot_ns, std::shared_ptr<spdlog::logger> log)
+RadioSession::RadioSession(csi_capture::RadioSettings settings, NextFn next, std::function<uint64_t()> overruns,
+                           FrameSink* sink, int64_t first_slot_ns, std::shared_ptr<spdlog::logger> log)
     : settings_(std::move(settings)),
       next_(std::move(next)),
       overruns_(std::move(overruns)),

@@ -14,10 +14,10 @@
 #include <spdlog/spdlog.h>
 #include <nlohmann/json.hpp>
 
+#include "csi_capture_config.hpp"
 #include "radio/frame_sink.hpp"
 #include "radio/requester_runner.hpp"
 #include "radio/responder_runner.hpp"
-#include "radio_config.hpp"
 #include "wsr/capture/connector.hpp"
 #include "wsr/capture/dat_logger.hpp"
 #include "wsr/capture/stock_pairing.hpp"
@@ -40,7 +40,7 @@ class RadioSession {
   // monotonic time of the requester's first slot. Throws CaptureSetupError (guardrails, state file)
   // or InputError (logger files).
   // 'overruns' reads the source's overrun counter for the sidecar.
-  RadioSession(RadioSettings settings, NextFn next, std::function<uint64_t()> overruns, FrameSink* sink,
+  RadioSession(csi_capture::RadioSettings settings, NextFn next, std::function<uint64_t()> overruns, FrameSink* sink,
                int64_t first_slot_ns, std::shared_ptr<spdlog::logger> log);
   ~RadioSession();
 
@@ -66,7 +66,7 @@ class RadioSession {
  private:
   void Handle(const ConnectorMessage& m, const CsiFn& on_csi);
 
-  RadioSettings settings_;
+  csi_capture::RadioSettings settings_;
   NextFn next_;
   std::function<uint64_t()> overruns_;
   FrameSink* sink_;

@@ -10,23 +10,13 @@
 #include <optional>
 #include <string>
 
+#include "localizer_config.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/localization/ray_intersection.hpp"
 #include "wsr/service/service_main.hpp"
 
 namespace wsr::localizer {
-
-struct LocalizerConfig {
-  bool positions_from_pose_topics = false;  // else robot.neighbours[].position_m
-  double variance_threshold = 0.9;          // reject bearings with profile variance >= this
-  double azimuth_offset_deg = 0.0;          // trajectory frame → world frame rotation
-  LocalizationOptions options;
-  int windows_kept = 8;
-  double status_period_s = 1.0;
-  std::string frame_id = "world";
-};
-LocalizerConfig LoadLocalizerConfig(const service::ConfigNode& section, const service::RobotConfig& robot);
 
 class LocalizerApp : public service::ServiceApp {
  public:

@@ -9,7 +9,7 @@ namespace wsr::pairing {
 
 PairingApp::PairingApp(const service::ServiceContext& context)
     : context_(context),
-      config_(LoadPairingConfig(context.root.Child("pairing_service"))),
+      config_(pairing_service::LoadPairingConfig(context.root.Child("pairing_service"))),
       assembler_(config_, context.robot) {
   const std::size_t cap = static_cast<std::size_t>(config_.max_frames_per_stream);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());

@@ -28,7 +28,7 @@ class PairingApp : public service::ServiceApp {
   void HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns);
 
   service::ServiceContext context_;
-  PairingConfig config_;
+  pairing_service::PairingConfig config_;
   WindowAssembler assembler_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;

@@ -34,25 +34,13 @@
 #include <string>
 #include <vector>
 
+#include "pairing_config.hpp"
+#include "wsr/config/robot_config.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/dds/conversions.hpp"
-#include "wsr/service/config.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::pairing {
-
-struct PairingConfig {
-  double idle_close_s = 0.5;  // close when own CSI and poses have both been silent this long
-  double settle_s = 0.0;      // close after moving, once still for this long (0 = off: replays)
-  double motion_threshold_m = 0.006;
-  double pre_motion_keep_s = 1.0;  // settle mode: still data kept before the motion starts
-  double reverse_wait_s = 2.0;     // after closing, wait at most this long for neighbours' frames
-  double stale_neighbour_s = 1.0;  // a neighbour silent this long at close "stopped"
-  int max_frames_per_stream = 50000;
-  int max_poses = 100000;
-  double status_period_s = 1.0;
-};
-PairingConfig LoadPairingConfig(const service::ConfigNode& section);
 
 // End-of-stream announcement of a finite source (its FINISHED heartbeat with the published count).
 struct StreamEnd {
@@ -74,7 +62,7 @@ struct AssemblerStats {
 
 class WindowAssembler {
  public:
-  WindowAssembler(PairingConfig config, service::RobotConfig robot);
+  WindowAssembler(pairing_service::PairingConfig config, config::RobotConfig robot);
 
   // Valid frames/poses received per stream, compared with the source's end-of-stream total.
   void CountOwnMessage() { ++own_messages_; }
@@ -130,8 +118,8 @@ class WindowAssembler {
   dds::LinkWindowData Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
   void TrimPreMotion(int64_t now_ns);
 
-  PairingConfig config_;
-  service::RobotConfig robot_;
+  pairing_service::PairingConfig config_;
+  config::RobotConfig robot_;
   std::deque<Timed> own_frames_;
   std::deque<PoseSample> poses_;
   std::deque<int64_t> pose_rx_ns_;  // parallel to poses_

@@ -5,80 +5,21 @@
 
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
-#include "wsr/sim/scenario_loader.hpp"
 
 namespace wsr::pose {
 
-PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& s) {
-  PoseProviderConfig c;
-  const std::string source =
-      s.Enum("source", {"trajectory_file", "odometry_topic", "static", "simulated"}, "trajectory_file");
-  c.frame_id = s.String("frame_id", "world");
-  c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
-  c.antenna_offset_given = s.Has("antenna_offset_m");
-  c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
-  c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
-  c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
-  if (source == "trajectory_file") {
-    c.source = PoseSourceKind::kTrajectoryFile;
-    const service::ConfigNode t = s.Child("trajectory_file");
-    c.trajectory_path = t.Path("file");
-    const std::string format = t.Enum("format", {"mocap", "t265", "odom", "generic"}, "mocap");
-    c.trajectory_format = *ParseTrajectoryFormat(format);
-    c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
-    c.reference_time_s = t.Double("reference_time_s", 0.0, 0.0, 1e10);
-    c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
-  } else if (source == "odometry_topic") {
-    c.source = PoseSourceKind::kOdometryTopic;
-    c.odometry_topic = s.Child("odometry_topic").String("topic");
-    if (c.odometry_topic.rfind("rt/", 0) != 0) {
-      s.Fail("odometry_topic.topic", "'" + c.odometry_topic + "' must be a DDS topic name (ROS /x/odom is rt/x/odom)");
-    }
-  } else if (source == "simulated") {
-    c.source = PoseSourceKind::kSimulated;
-    const service::ConfigNode t = s.Child("simulated");
-    c.scenario_path = t.Path("scenario_file");
-    c.sim_robot = t.String("robot", "");
-    const std::string sensor = t.Enum("sensor", {"mocap", "t265", "odom"}, "t265");
-    c.sim_sensor = sensor == "mocap"  ? sim::PoseSensor::kMocap
-                   : sensor == "odom" ? sim::PoseSensor::kOdom
-                                      : sim::PoseSensor::kT265;
-    c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
-    c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
-    c.sim_truth_rate_hz = t.Double("truth_rate_hz", 5.0, 0.1, 1000.0);
-  } else {
-    c.source = PoseSourceKind::kStatic;
-    const service::ConfigNode t = s.Child("static");
-    c.static_position_m = t.Vector3("position_m");
-    c.static_rate_hz = t.Double("rate_hz", 5.0, 0.1, 1000.0);
-  }
-  return c;
-}
+using pose_provider::PoseSourceKind;
 
-PoseProviderApp::PoseProviderApp(const service::ServiceContext& context) : context_(context) {
-  config_ = LoadPoseProviderConfig(context.root.Child("pose_provider"));
+PoseProviderApp::PoseProviderApp(const service::ServiceContext& context)
+    : context_(context),
+      config_(pose_provider::LoadPoseProviderConfig(context.root.Child("pose_provider"), context.robot)) {
   if (config_.source == PoseSourceKind::kTrajectoryFile) {
     trajectory_ = ApplyAntennaOffset(ReadTrajectoryFile(config_.trajectory_path, config_.trajectory_format),
                                      config_.antenna_offset_m);
     if (trajectory_.empty()) throw std::runtime_error(config_.trajectory_path + ": no poses");
     if (config_.reference_time_s <= 0.0) config_.reference_time_s = trajectory_.front().t_s;
   }
-  if (config_.source == PoseSourceKind::kSimulated) {
-    team_.emplace(sim::LoadScenarioFile(config_.scenario_path));
-    if (config_.sim_robot.empty()) config_.sim_robot = context.robot.name;
-    bool found = false;
-    for (const auto& r : team_->scenario().robots) found = found || r.name == config_.sim_robot;
-    if (!found) {
-      throw service::ConfigError(context.root.file() + ": pose_provider.simulated.robot: scenario " +
-                                 config_.scenario_path + " has no robot '" + config_.sim_robot + "'");
-    }
-    if (!config_.antenna_offset_given) {
-      const auto& sensors = team_->scenario().sensors;
-      config_.antenna_offset_m = config_.sim_sensor == sim::PoseSensor::kMocap  ? sensors.mocap.antenna_offset_m
-                                 : config_.sim_sensor == sim::PoseSensor::kOdom ? sensors.odom.antenna_offset_m
-                                                                                : sensors.t265.antenna_offset_m;
-    }
-  }
+  if (config_.source == PoseSourceKind::kSimulated) team_.emplace(*config_.scenario);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(

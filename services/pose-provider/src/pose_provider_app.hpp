@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "pose_provider_config.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/service/service_main.hpp"
@@ -18,36 +19,6 @@
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::pose {
-
-enum class PoseSourceKind { kTrajectoryFile, kOdometryTopic, kStatic, kSimulated };
-
-struct PoseProviderConfig {
-  PoseSourceKind source = PoseSourceKind::kTrajectoryFile;
-  std::string frame_id = "world";
-  Eigen::Vector3d antenna_offset_m{0, 0, 0};
-  // trajectory_file
-  std::string trajectory_path;
-  TrajectoryFormat trajectory_format = TrajectoryFormat::kMocap;
-  double speed_factor = 1.0;      // 0 = as fast as possible
-  double reference_time_s = 0.0;  // recorded time at the start instant; 0 = first pose
-  int64_t start_at_unix_ms = 0;
-  // odometry_topic
-  std::string odometry_topic;
-  // static
-  Eigen::Vector3d static_position_m{0, 0, 0};
-  double static_rate_hz = 5.0;
-  // simulated (speed_factor and start_at_unix_ms as above)
-  std::string scenario_path;
-  std::string sim_robot;  // scenario robot name; "" = robot.name
-  sim::PoseSensor sim_sensor = sim::PoseSensor::kT265;
-  bool antenna_offset_given = false;  // else the scenario's offset for that sensor
-  double sim_truth_rate_hz = 5.0;     // robots without pose sensors: true position at this rate
-  // common
-  int wait_for_readers = 0;
-  double wait_for_readers_timeout_s = 10.0;
-  double status_period_s = 1.0;
-};
-PoseProviderConfig LoadPoseProviderConfig(const service::ConfigNode& section);
 
 class PoseProviderApp : public service::ServiceApp {
  public:
@@ -67,7 +38,7 @@ class PoseProviderApp : public service::ServiceApp {
   bool Publish(const PoseSample& pose);
 
   service::ServiceContext context_;
-  PoseProviderConfig config_;
+  pose_provider::PoseProviderConfig config_;
   std::vector<PoseSample> trajectory_;
   std::optional<sim::SimulatedTeam> team_;
   dds::Notifier notifier_;

@@ -1,2 +1,3 @@
 bearing:
-  antenna_offset_m: [0, 1]
+  channel: 108
+antenna_offset_m: [0, 1]

@@ -11,9 +11,9 @@
 
 namespace {
 
-using wsr::pairing::PairingConfig;
 using wsr::pairing::StreamEnd;
 using wsr::pairing::WindowAssembler;
+using wsr::pairing_service::PairingConfig;
 
 constexpr int64_t kNsPerS = 1000000000;
 constexpr int64_t kWall0 = 1700000000LL * kNsPerS;  // wall clock at the start of each scenario
@@ -28,8 +28,8 @@ int64_t WallNs(double s) { return kWall0 + static_cast<int64_t>(std::llround(s *
 double RobotTime(uint32_t id) { return kRobot0 + id * kPacketPeriodS; }
 uint32_t IdOf(double t_s) { return static_cast<uint32_t>(std::lround((t_s - kRobot0) / kPacketPeriodS)); }
 
-wsr::service::RobotConfig Robot() {
-  wsr::service::RobotConfig r;
+wsr::config::RobotConfig Robot() {
+  wsr::config::RobotConfig r;
   r.name = "rx";
   r.mac = kRxMac;
   r.neighbours.push_back({"tx2", kTx2Mac, std::nullopt});

@@ -17,7 +17,7 @@ struct ProfilePeak {
 };
 
 struct PeakOptions {
-  int max_peaks = 5;                    // N
+  int max_count = 5;                    // N: at most this many peaks are reported
   double min_relative_magnitude = 0.4;  // K: a peak must reach this fraction of the maximum
   double min_separation_deg = 4.0;      // α: peaks closer than this (per axis) are one peak
 };
@@ -34,6 +34,7 @@ std::vector<ProfilePeak> FindTopPeaks(const AoaProfile& profile, const PeakOptio
 // kAzimuth: on the azimuth marginal (max over polar per azimuth), the default for planar motion;
 // kFull: over the whole (φ, θ) grid.
 enum class VarianceDomain { kAzimuth, kFull, kSphere };  // kSphere: kFull of a full-sphere profile
+const char* ToString(VarianceDomain d);                  // "azimuth", "full", "sphere"
 double ProfileVariance(const AoaProfile& profile, VarianceDomain domain);
 
 // Outlier decision: reject when variance ≥ τ.

@@ -26,6 +26,7 @@ enum class SteeringMethod {
   kPlanar,   // planar motion, u = (cosφ, sinφ, 0): exact when displacement is exact
   kSpatial,  // 3D motion (drones): full sphere, elevation reported
 };
+// The names of the config vocabulary (docs/configuration.md): "planar_free_scale", "planar", "spatial".
 const char* ToString(SteeringMethod m);
 
 enum class SubcarrierMode {
@@ -33,13 +34,14 @@ enum class SubcarrierMode {
   kAllSlopeRemoved,   // 30 subcarriers with the per-packet delay slope removed, profiles summed
   kAllTrueFrequency,  // 30 raw subcarrier products, each steered at its true frequency, summed
 };
+const char* ToString(SubcarrierMode m);  // "centre", "all_slope_removed", "all_true_frequency"
 
 struct BearingConfig {
   bool compat = false;  // reproduce the published toolbox (grid, κ, elevation sign, variance, peaks)
   int channel = 108;    // 5 GHz channel number; the steering frequency follows from it
   SteeringMethod method = SteeringMethod::kPlanarFreeScale;
   // All 30 subcarriers with each packet's delay slope removed: frequency diversity against multipath
-  // (with exact displacement it lowers the NLOS median error on the real data; accuracy-notes.md §2).
+  // (with exact displacement it lowers the NLOS median error on the real data; docs/accuracy.md).
   SubcarrierMode subcarriers = SubcarrierMode::kAllSlopeRemoved;
   AngleGrid grid = FullSphereGrid(360, 180);
   // kPlanarFreeScale polar window: sinθ ≥ sin 65° = 0.906 absorbs odometry scale errors up to ~10 %
@@ -56,6 +58,10 @@ struct BearingConfig {
   double motion_threshold_m = 0.006;
   int threads = 1;
 };
+
+// The published toolbox's settings (its config_files/dataset.json), the starting point of compat
+// runs: compat on, at most 1500 packets, at least 1, top-5 peaks at 40 % and 4° apart.
+BearingConfig CompatBearingConfig();
 
 // Failure reasons a caller reports per link; kOk means the estimate is valid.
 enum class BearingStatus {

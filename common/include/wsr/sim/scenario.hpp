@@ -1,7 +1,7 @@
 #pragma once
 // The typed description of a simulated team: robots and their motion, the room and walls, the radio
-// and the sensors. Built by the YAML loader (tools/scenario: wsr/sim/scenario_loader.hpp) or directly in code; the
-// simulator itself never parses text. Units are in the member names.
+// and the sensors. Built by the YAML loader (services/common: wsr/config/scenario_loader.hpp) or
+// directly in code; the simulator itself never parses text. Units are in the member names.
 
 #include <optional>
 #include <string>
@@ -161,6 +161,7 @@ enum class ScenarioErrorCode {
   kDegenerateWall,    // a wall of zero length
   kRobotOutsideRoom,  // some trajectory leaves the reflecting room
   kBadChains,         // signal_chains > receive_chains
+  kNotFinite,         // NaN or infinity where a number is expected (the loader's check)
 };
 const char* ToString(ScenarioErrorCode code);
 

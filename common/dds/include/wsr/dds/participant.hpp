@@ -29,6 +29,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include "wsr/core/clock.hpp"
+#include "wsr/core/names.hpp"
 #include "wsr/dds/qos.hpp"
 
 namespace wsr::dds {
@@ -45,9 +46,8 @@ struct ParticipantOptions {
   int max_initial_peers_range = 32;  // built-in loopback: processes per host to announce to
 };
 
-// DDS domain ids: 0..101. Higher ids overflow the RTPS port formula (7400 + 250·domain + offsets)
-// near 232 and collide with Linux's ephemeral ports; ROS 2 recommends the same limit.
-constexpr int kMaxDomainId = 101;
+// DDS domain ids: 0..kMaxDomainId (the limit and why: wsr/core/names.hpp).
+constexpr int kMaxDomainId = kMaxDdsDomainId;
 // The one parser of a domain id given as text (a flag or $WSR_DDS_DOMAIN): "7" → 7; nullopt for
 // anything else ("", "abc", "7x", "-1", "300").
 std::optional<int> ParseDomainId(const std::string& text);

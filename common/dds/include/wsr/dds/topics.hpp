@@ -5,6 +5,8 @@
 
 #include <string>
 
+#include "wsr/core/names.hpp"
+
 namespace wsr::dds {
 
 inline constexpr const char* kBearingRequestTopic = "rt/wsr/bearing_request";
@@ -19,7 +21,7 @@ inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robo
 inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
 inline std::string PoseEstimateTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose_estimate"; }
 
-// A robot name usable in a ROS topic: [A-Za-z][A-Za-z0-9_]*.
-bool IsValidRobotName(const std::string& name);
+// The naming rule lives in the core (wsr/core/names.hpp): the config loaders need it without DDS.
+using ::wsr::IsValidRobotName;
 
 }  // namespace wsr::dds

@@ -12,8 +12,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "wsr/config/node.hpp"
+#include "wsr/config/robot_config.hpp"
 #include "wsr/dds/participant.hpp"
-#include "wsr/service/config.hpp"
 
 namespace wsr::service {
 
@@ -37,9 +38,9 @@ class SystemdNotifier {
 // What a service app receives.
 struct ServiceContext {
   std::string service;  // "csi-capture", ...
-  ConfigNode root;
-  RobotConfig robot;
-  DdsConfig dds;
+  config::Node root;    // the whole file: the app loads its own section from it
+  config::RobotConfig robot;
+  config::DdsConfig dds;
   std::shared_ptr<spdlog::logger> logger;
   SystemdNotifier* notifier = nullptr;
   dds::ParticipantOptions ParticipantOptions() const;
@@ -58,7 +59,9 @@ using AppFactory = std::function<std::unique_ptr<ServiceApp>(const ServiceContex
 
 // Usage: wsr-<service> --config FILE [--domain N] [--profiles FILE] [--log-level L].
 // Environment fallbacks (systemd EnvironmentFile): WSR_CONFIG, WSR_DDS_DOMAIN, WSR_DDS_PROFILES_FILE,
-// WSR_LOG_LEVEL. Exit codes: 0 clean stop, 1 runtime failure, 2 usage or config error.
+// WSR_LOG_LEVEL. Exit codes: 0 clean stop, 1 runtime failure, 2 usage or config error. Once the app is
+// made, the file is closed: a key in `robot:`, `dds:` or the service's own section that nothing read,
+// or an unknown top-level section, is a config error (the other services' sections are theirs).
 int RunService(int argc, char** argv, const std::string& service, const AppFactory& make_app);
 
 // For services that pass large buffers through many allocations (link windows of ~0.8 MB: pairs, the

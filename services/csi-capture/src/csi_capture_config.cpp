@@ -1,19 +1,17 @@
-#include "radio_config.hpp"
+#include "csi_capture_config.hpp"
 
-#include <chrono>
 #include <set>
 
-namespace wsr::capture {
+#include "wsr/config/scenario_loader.hpp"
+
+namespace wsr::csi_capture {
+
 namespace {
 
-MacAddress Mac(const service::ConfigNode& n, const std::string& key) {
-  const std::string text = n.String(key);
-  const auto mac = ParseMac(text);
-  if (!mac) n.Fail(key, "'" + text + "' is not a MAC address (aa:bb:cc:dd:ee:ff)");
-  return *mac;
-}
+using capture::AirRobot;
+using capture::LoopbackAirConfig;
 
-uint32_t AckLen(const service::ConfigNode& n, const std::string& key, int fallback) {
+uint32_t AckLen(const config::Node& n, const std::string& key, int fallback) {
   const int v = n.Int(key, fallback, 0, 2304);  // 0 = none; the driver's max MPDU is far larger than needed
   if (v != 0 && (v % 2 == 0 || v < 33)) {
     n.Fail(key, std::to_string(v) + " must be odd and at least 33 (24-byte header + id + FCS + 1; replies are even)");
@@ -23,26 +21,41 @@ uint32_t AckLen(const service::ConfigNode& n, const std::string& key, int fallba
 
 int64_t Ns(double s) { return static_cast<int64_t>(s * 1e9); }
 
-std::string DirOf(const std::string& file) {
-  const auto slash = file.find_last_of('/');
-  return slash == std::string::npos ? std::string(".") : file.substr(0, slash);
+capture::DatReplayConfig LoadDatReplay(const config::Node& r) {
+  capture::DatReplayConfig c;
+  c.path = r.Path("file");
+  c.speed_factor = r.Double("speed_factor", 1.0, 0.0, 1000.0);
+  c.reference_time_s = r.Double("reference_time_s", 0.0, 0.0, 1e10);
+  c.start_at_unix_ms = static_cast<int64_t>(r.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  c.max_gap_s = r.Double("max_gap_s", 2.0, 0.001, 3600.0);
+  c.loop = r.Bool("loop", false);
+  return c;
 }
 
-}  // namespace
+capture::NetlinkSourceConfig LoadNetlink(const config::Node& n) {
+  capture::NetlinkSourceConfig c;
+  c.group = static_cast<uint32_t>(n.Int("group", static_cast<int>(c.group), 1, 31));
+  c.receive_buffer_bytes = n.Int("receive_buffer_bytes", c.receive_buffer_bytes, 65536, 1 << 30);
+  c.only_csi = n.Bool("only_csi", c.only_csi);
+  return c;
+}
 
-LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const service::RobotConfig& robot) {
-  const service::ConfigNode s = section.Child("loopback_radio");
+SimulatedSettings LoadSimulated(const config::Node& s, const config::RobotConfig& robot) {
+  SimulatedSettings c;
+  c.scenario_path = s.Path("scenario_file");
+  c.source.robot = s.String("robot", robot.name);
+  c.source.speed_factor = s.Double("speed_factor", 1.0, 0.0, 1000.0);
+  c.source.start_at_unix_ms = static_cast<int64_t>(s.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  return c;
+}
+
+// Section csi_capture.loopback_radio. With 'chosen', 'robot' must be on the air.
+LoopbackSettings LoadLoopback(const config::Node& section, const config::RobotConfig& robot, bool chosen) {
+  const config::Node s = section.Child("loopback_radio");
   LoopbackSettings out;
   LoopbackAirConfig& a = out.air;
-  const double t0_ms = s.Double("t0_unix_ms", 0.0, 0.0, 1e14);
-  if (t0_ms > 0) {
-    a.t0_realtime_ns = static_cast<int64_t>(t0_ms * 1e6);
-  } else {
-    a.t0_realtime_ns =
-        std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-            .count();
-  }
-  out.channel_model = s.Enum("channel_model", {"plane", "sim"}, "plane");
+  a.t0_realtime_ns = static_cast<int64_t>(s.Double("t0_unix_ms", 0.0, 0.0, 1e14) * 1e6);
+  out.channel_model = s.Choice("channel_model", {"plane", "sim"}, "plane");
   out.room = s.Bool("room", true);
   a.kernel_length_only = !s.Bool("strict_kernel", false);
   a.emit_rx_mpdu = true;
@@ -64,14 +77,13 @@ LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const 
   std::set<std::string> names;
   std::set<int> ports;
   bool found = false;
-  for (const service::ConfigNode& r : s.List("robots")) {
+  for (const config::Node& r : s.List("robots")) {
     AirRobot ar;
     ar.name = r.String("name");
     if (!names.insert(ar.name).second) r.Fail("name", "robot '" + ar.name + "' is listed twice");
-    ar.mac = Mac(r, "mac");
+    ar.mac = config::ReadMac(r, "mac");
     ar.ack_len = AckLen(r, "ack_len", 0);
-    const int port = r.Int("port", 0, 1024, 65535);
-    if (port == 0) r.Fail("port", "missing key (UDP port on 127.0.0.1)");
+    const int port = r.Int("port", 1024, 65535);
     if (!ports.insert(port).second) r.Fail("port", std::to_string(port) + " is used by two robots");
     ar.port = static_cast<uint16_t>(port);
     ar.motion.start_m = r.Vector3("start_m", Eigen::Vector3d::Zero());
@@ -82,7 +94,7 @@ LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const 
     ar.motion.speed_mps = r.Double("speed_mps", 0.2, 0.001, 100.0);
     ar.nic_clock_offset_us = static_cast<uint32_t>(r.Double("nic_clock_offset_us", 0.0, 0.0, 4294967295.0));
     if (ar.name == robot.name) {
-      if (ar.mac != robot.mac) {
+      if (chosen && ar.mac != robot.mac) {
         r.Fail("mac", "robot '" + ar.name + "' has MAC " + FormatMac(ar.mac) + " on the air but " +
                           FormatMac(robot.mac) + " in robot.mac");
       }
@@ -91,14 +103,15 @@ LoopbackSettings LoadLoopbackSettings(const service::ConfigNode& section, const 
     }
     a.robots.push_back(ar);
   }
-  if (!found) s.Fail("robots", "this robot ('" + robot.name + "') is not on the air");
+  if (chosen && !found) s.Fail("robots", "this robot ('" + robot.name + "') is not on the air");
   return out;
 }
 
-RadioSettings LoadRadioSettings(const service::ConfigNode& section, const service::RobotConfig& robot,
-                                const LoopbackAirConfig* air) {
+// The radio keys of csi_capture; 'air' (loopback only) supplies defaults: own ack_len, channel, and
+// the neighbour table (every other robot on the air).
+RadioSettings LoadRadio(const config::Node& section, const config::RobotConfig& robot, const LoopbackAirConfig* air) {
   RadioSettings out;
-  out.stock_kernel = section.Enum("kernel", {"wsr", "stock"}, "wsr") == "stock";
+  out.stock_kernel = section.Choice("kernel", {"wsr", "stock"}, "wsr") == "stock";
   const AirRobot* me = air ? &air->robots[air->self] : nullptr;
   out.own_ack_len = AckLen(section, "ack_len", me ? static_cast<int>(me->ack_len) : 0);
   if (me && section.Has("ack_len") && out.own_ack_len != me->ack_len) {
@@ -112,22 +125,23 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
   if (const auto r = section.OptionalChild("requester")) {
     RequesterSettings& q = out.requester;
     q.enabled = r->Bool("enabled", true);
-    SchedulerConfig& sc = q.scheduler;
+    capture::SchedulerConfig& sc = q.scheduler;
     sc.own_mac = robot.mac;
     sc.requests_per_visit = r->Int("requests_per_visit", 1, 1, 100000);
     sc.slot_period_ns = static_cast<int64_t>(r->Double("slot_period_us", 1000.0, 200.0, 1e7) * 1000.0);
     sc.id_block = static_cast<uint32_t>(r->Int("id_block", 4096, 1, 1 << 24));
     q.start_delay_s = r->Double("start_delay_s", 0.3, 0.0, 3600.0);
     q.stop_after_s = r->Double("stop_after_s", 0.0, 0.0, 1e9);
-    q.first_packet_id = static_cast<uint32_t>(
-        r->Double("first_packet_id", kFirstPacketId, kFirstPacketId, static_cast<double>(kMaxPacketId) / 2));
-    q.id_state_file = r->Path("packet_id_state_file", DirOf(section.file()) + "/packet_id_" + robot.name + ".state");
+    q.first_packet_id =
+        static_cast<uint32_t>(r->Double("first_packet_id", capture::kFirstPacketId, capture::kFirstPacketId,
+                                        static_cast<double>(capture::kMaxPacketId) / 2));
+    q.id_state_file = r->Path("packet_id_state_file", section.dir() + "/packet_id_" + robot.name + ".state");
     if (r->Has("neighbours")) {
-      for (const service::ConfigNode& n : r->List("neighbours")) {
-        Neighbour nb;
+      for (const config::Node& n : r->List("neighbours")) {
+        capture::Neighbour nb;
         nb.name = n.String("name");
         if (n.Has("mac")) {
-          nb.mac = Mac(n, "mac");
+          nb.mac = config::ReadMac(n, "mac");
         } else if (const auto* rn = robot.FindNeighbour(nb.name)) {
           nb.mac = rn->mac;
         } else if (air) {
@@ -140,7 +154,8 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
           }
           if (!got) n.Fail("name", "'" + nb.name + "' is not on the loopback air; give its mac");
         } else {
-          n.Fail("mac", "missing key (and '" + nb.name + "' is not in robot.neighbours)");
+          n.Fail("mac", "missing key (and '" + nb.name + "' is not in robot.neighbours)",
+                 config::ConfigErrorKind::kMissingKey);
         }
         uint32_t fallback = 0;
         if (air) {
@@ -149,7 +164,9 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
           }
         }
         nb.request_length = AckLen(n, "request_length", static_cast<int>(fallback));
-        if (nb.request_length == 0) n.Fail("request_length", "missing key (the neighbour's ack_len)");
+        if (nb.request_length == 0) {
+          n.Fail("request_length", "missing key (the neighbour's ack_len)", config::ConfigErrorKind::kMissingKey);
+        }
         sc.neighbours.push_back(nb);
       }
     } else if (air) {
@@ -159,13 +176,14 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
         sc.neighbours.push_back({ar.name, ar.mac, ar.ack_len});
       }
     } else if (q.enabled) {
-      r->Fail("neighbours", "missing list (name, mac, request_length per neighbour)");
+      r->Fail("neighbours", "missing list (name, mac, request_length per neighbour)",
+              config::ConfigErrorKind::kMissingKey);
     }
     if (q.enabled && sc.neighbours.empty()) r->Fail("neighbours", "no neighbour to request from");
     // Guardrails are checked (and every error listed) when the requester starts.
     const auto t = r->OptionalChild("token");
     q.token = t ? t->Bool("enabled", true) : false;
-    ChannelTokenConfig& tc = q.token_config;
+    capture::ChannelTokenConfig& tc = q.token_config;
     tc.self = robot.name;
     tc.channel = out.channel;
     if (t) {
@@ -176,7 +194,7 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
       tc.startup_listen_ns = Ns(t->Double("startup_listen_ms", 300.0, 0.0, 60000.0) / 1000.0);
       tc.peer_timeout_ns = Ns(t->Double("peer_timeout_ms", 1000.0, 1.0, 600000.0) / 1000.0);
       tc.handover_guard_ns = Ns(t->Double("handover_guard_ms", 2.0, 0.0, 1000.0) / 1000.0);
-      const auto errors = CheckChannelTokenConfig(tc);
+      const auto errors = capture::CheckChannelTokenConfig(tc);
       if (!errors.empty()) {
         std::string all;
         for (const auto& e : errors) all += (all.empty() ? "" : "; ") + e;
@@ -203,7 +221,7 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
   if (const auto l = section.OptionalChild("logger")) {
     LoggerSettings& g = out.logger;
     g.enabled = l->Bool("enabled", true);
-    g.directory = l->Path("directory", DirOf(section.file()));
+    g.directory = l->Path("directory", section.dir());
     g.prefix = l->String("prefix", "csi_" + robot.name);
     if (g.prefix.empty() || g.prefix.find('/') != std::string::npos)
       l->Fail("prefix", "must be a plain file name prefix");
@@ -216,4 +234,56 @@ RadioSettings LoadRadioSettings(const service::ConfigNode& section, const servic
   return out;
 }
 
-}  // namespace wsr::capture
+}  // namespace
+
+const std::vector<std::pair<std::string, CsiSourceKind>>& CsiSourceChoices() {
+  static const std::vector<std::pair<std::string, CsiSourceKind>> choices{
+      {"dat_replay", CsiSourceKind::kDatReplay},
+      {"netlink", CsiSourceKind::kNetlink},
+      {"simulated", CsiSourceKind::kSimulated},
+      {"loopback_radio", CsiSourceKind::kLoopbackRadio}};
+  return choices;
+}
+
+CsiCaptureConfig LoadCsiCaptureConfig(const config::Node& s, const config::RobotConfig& robot) {
+  CsiCaptureConfig c;
+  c.source = s.Enum("source", CsiSourceChoices(), CsiSourceKind::kDatReplay);
+  c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
+  c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
+  c.exit_at_end = s.Bool("exit_at_end", false);
+  c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
+
+  // Every source section present is read; the chosen one must be there (netlink has defaults).
+  if (c.source == CsiSourceKind::kDatReplay || s.Has("dat_replay")) c.dat_replay = LoadDatReplay(s.Child("dat_replay"));
+  if (const auto n = s.OptionalChild("netlink")) c.netlink = LoadNetlink(*n);
+  if (c.source == CsiSourceKind::kSimulated || s.Has("simulated")) {
+    c.simulated = LoadSimulated(s.Child("simulated"), robot);
+  }
+  const bool loopback = c.source == CsiSourceKind::kLoopbackRadio;
+  if (loopback || s.Has("loopback_radio")) c.loopback = LoadLoopback(s, robot, loopback);
+  c.radio = LoadRadio(s, robot, loopback ? &c.loopback.air : nullptr);
+  c.loopback.air.stock_kernel = c.radio.stock_kernel;
+  c.loopback.air.kernel_responder = true;
+
+  if (c.source == CsiSourceKind::kNetlink && c.radio.Active() && c.radio.stock_kernel && c.netlink.only_csi) {
+    s.Child("netlink").Fail("only_csi", "must be false with kernel: stock (0xC1 frames give MAC and id)");
+  }
+  if (c.source == CsiSourceKind::kSimulated) {
+    const config::Node sim_section = s.Child("simulated");
+    c.simulated.scenario = config::LoadScenarioFile(c.simulated.scenario_path);
+    bool found = false;
+    std::string names;
+    for (const auto& r : c.simulated.scenario->robots) {
+      found = found || r.name == c.simulated.source.robot;
+      names += (names.empty() ? "" : ", ") + r.name;
+    }
+    if (!found) {
+      sim_section.Fail("robot", "scenario " + c.simulated.scenario_path + " has no robot '" + c.simulated.source.robot +
+                                    "' (it has: " + names + ")");
+    }
+  }
+  s.Close();
+  return c;
+}
+
+}  // namespace wsr::csi_capture

@@ -1,0 +1,25 @@
+#pragma once
+// The aoa-engine's section of a robot's config (aoa_engine:), DDS-free so that it is testable alone.
+// Its bearing settings are the `bearing:` sub-section (wsr/config/bearing_config.hpp).
+
+#include <string>
+
+#include "wsr/config/node.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+namespace wsr::aoa_engine {
+
+struct AoaEngineConfig {
+  BearingConfig bearing;            // aoa_engine.bearing (the core's defaults, as `wsr aoa`)
+  bool auto_publish = true;         // a bearing (request_id 0) per link after every motion window
+  double default_timeout_s = 30.0;  // for requests with timeout_s = 0
+  int max_pending_requests = 256;
+  int windows_per_neighbour = 4;
+  double status_period_s = 1.0;
+  std::string frame_id = "world";  // the trajectory frame the azimuths are in
+};
+
+// Reads and closes the section.
+AoaEngineConfig LoadAoaEngineConfig(const config::Node& section);
+
+}  // namespace wsr::aoa_engine

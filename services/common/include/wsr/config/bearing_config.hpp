@@ -1,0 +1,36 @@
+#pragma once
+// The bearing settings, one schema for every reader: the `bearing:` section of config/offline.yaml,
+// `aoa_engine.bearing:` of a robot's config, and the flags of `wsr aoa` / `wsr eval` (the same names
+// with '_' -> '-'). Every key, unit, default and range: docs/configuration.md. The defaults are the
+// core's (wsr::BearingConfig{}).
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "wsr/config/node.hpp"
+#include "wsr/pipeline/bearing_pipeline.hpp"
+
+namespace wsr::config {
+
+// Ranges shared by every reader of the keys.
+inline constexpr int kMinChannel = 1, kMaxChannel = 196;
+inline constexpr int kMinAzimuthBins = 8, kMaxAzimuthBins = 7200;
+inline constexpr int kMinPolarBins = 1, kMaxPolarBins = 3600;
+// A motion threshold beyond 1 m would never see a ~1 m aperture move.
+inline constexpr double kMaxMotionThresholdM = 1.0;
+
+// The enum spellings (wsr::ToString of each value), for loaders and flags alike.
+const std::vector<std::pair<std::string, SteeringMethod>>& SteeringMethodChoices();
+const std::vector<std::pair<std::string, SubcarrierMode>>& SubcarrierModeChoices();
+const std::vector<std::pair<std::string, VarianceDomain>>& VarianceDomainChoices();
+
+// The keys of a bearing section, in the order docs/configuration.md lists them (peaks.* nested).
+const std::vector<std::string>& BearingKeys();
+
+// Reads a bearing section over 'base' (keys absent keep base's values) and closes it. `compat: true`
+// over a non-compat base starts from wsr::CompatBearingConfig(): the published settings become the
+// defaults of the keys not given.
+BearingConfig LoadBearingConfig(const Node& section, const BearingConfig& base = BearingConfig{});
+
+}  // namespace wsr::config

@@ -1,0 +1,2 @@
+bearing:
+  variance_threshold: .nan

@@ -1,0 +1,2 @@
+bearing:
+  method: planar-free-scale
