@@ -25,11 +25,15 @@ wsr::cli::BearingFlags Parse(std::vector<std::string> args) {
   return flags;
 }
 
-std::string TempYaml(const std::string& text) {
-  const std::string path = wsr::test::MakeTempDir("wsr_cli_config") + "/offline.yaml";
-  std::ofstream(path) << text;
-  return path;
-}
+// A YAML file in a fresh directory, removed with the object.
+struct TempYaml {
+  explicit TempYaml(const std::string& text)
+      : dir(wsr::test::MakeTempDir("wsr_cli_config")), path(dir + "/offline.yaml") {
+    std::ofstream(path) << text;
+  }
+  ~TempYaml() { std::filesystem::remove_all(dir); }
+  std::string dir, path;
+};
 
 }  // namespace
 
@@ -45,7 +49,7 @@ TEST_CASE("Every bearing key has its flag, named as the key with '_' -> '-'") {
   CHECK(wsr::cli::FlagOf("variance_threshold") == "--variance-threshold");
 }
 
-TEST_CASE("Without a file or flags the settings are the core's defaults; config/offline.yaml equals them") {
+TEST_CASE("Without a file or flags the settings are the core's defaults, and config/offline.yaml equals them") {
   const wsr::BearingConfig d;
   for (const bool with_file : {false, true}) {
     INFO(with_file);
@@ -62,9 +66,8 @@ TEST_CASE("Without a file or flags the settings are the core's defaults; config/
 }
 
 TEST_CASE("Precedence: defaults, then the YAML file, then the flags") {
-  const std::string path =
-      TempYaml("bearing:\n  variance_threshold: 0.7\n  polar_bins: 90\n  peaks:\n    max_count: 3\n");
-  auto flags = Parse({"--config", path, "--variance-threshold", "0.5", "--method", "Spatial"});
+  const TempYaml file("bearing:\n  variance_threshold: 0.7\n  polar_bins: 90\n  peaks:\n    max_count: 3\n");
+  auto flags = Parse({"--config", file.path, "--variance-threshold", "0.5", "--method", "Spatial"});
   const auto s = wsr::cli::MakeOfflineConfig(flags);
   CHECK(s.bearing.variance_threshold == 0.5);                // flag over file
   CHECK(s.bearing.grid.n_polar == 90);                       // file over default
@@ -73,9 +76,9 @@ TEST_CASE("Precedence: defaults, then the YAML file, then the flags") {
   CHECK(s.bearing.method == wsr::SteeringMethod::kSpatial);  // enum values are case-insensitive
 }
 
-TEST_CASE("--compat starts from the published settings, the file and flags still win") {
-  const std::string path = TempYaml("bearing:\n  polar_bins: 90\n  max_packets: 2500\n");
-  const auto s = wsr::cli::MakeOfflineConfig(Parse({"--compat", "--config", path, "--channel", "104"}));
+TEST_CASE("The compat flag starts from the published settings, the file and flags still win") {
+  const TempYaml file("bearing:\n  polar_bins: 90\n  max_packets: 2500\n");
+  const auto s = wsr::cli::MakeOfflineConfig(Parse({"--compat", "--config", file.path, "--channel", "104"}));
   CHECK(s.bearing.compat);
   CHECK(s.bearing.min_packets == 1);  // published (dataset.json): every packet counts
   CHECK(s.bearing.max_packets == 2500);
@@ -103,8 +106,9 @@ TEST_CASE("The second spellings of the flags are gone") {
 }
 
 TEST_CASE("A broken --config file names the file, the line and the key") {
-  const std::string path = TempYaml("bearing:\n  min_packets: 50\n  colour: blue\n");
+  const TempYaml file("bearing:\n  min_packets: 50\n  colour: blue\n");
   wsr::cli::BearingFlags flags;
-  flags.config_path = path;
-  CHECK_THROWS_WITH(wsr::cli::MakeOfflineConfig(flags), Catch::StartsWith(path + ":3:3: bearing.colour: unknown key"));
+  flags.config_path = file.path;
+  CHECK_THROWS_WITH(wsr::cli::MakeOfflineConfig(flags),
+                    Catch::StartsWith(file.path + ":3:3: bearing.colour: unknown key"));
 }

@@ -140,7 +140,7 @@ TEST_CASE("config/offline.yaml loads and equals the core's defaults (it document
   CHECK_FALSE(loaded.antenna_offset_m.has_value());  // commented out: the dataset's offsets
 }
 
-TEST_CASE("compat: true starts from the published settings; keys given still win") {
+TEST_CASE("compat true starts from the published settings, and keys given still win") {
   const auto only = wsr::config::LoadBearingConfig(Node::Parse("compat: true\n", "t.yaml"));
   CHECK(only.compat);
   CHECK(only.max_packets == 1500);  // the published dataset.json's cap

@@ -50,7 +50,7 @@ TEST_CASE("An unknown key is rejected with its file, line, column and path, at a
   CHECK_THAT(e.what(), Catch::Contains("known here: depth_m"));
 }
 
-TEST_CASE("A key asked for with a default counts as known even when absent; Skip accepts a section unread") {
+TEST_CASE("A key asked for with a default counts as known even when absent, and Skip accepts a section unread") {
   const Node root = Node::Parse("a: 1\nother_service:\n  anything: [1, 2]\n", "t.yaml");
   CHECK(root.Int("a", 0, 10) == 1);
   CHECK(root.Int("b", 7, 0, 10) == 7);  // absent: the default
@@ -110,7 +110,7 @@ TEST_CASE("NaN and infinity are errors, alone and inside vectors") {
   CHECK_THAT(w.what(), Catch::Contains("w: must be a list of 3 numbers [x, y, z]"));
 }
 
-TEST_CASE("Enum values are case-insensitive; the error lists the choices") {
+TEST_CASE("Enum values are case-insensitive, and the error lists the choices") {
   const auto& choices = wsr::config::SteeringMethodChoices();
   const Node root = Node::Parse("m1: Planar_Free_Scale\nm2: SPATIAL\nm3: planar-free-scale\n", "t.yaml");
   CHECK(root.Enum("m1", choices) == wsr::SteeringMethod::kPlanarFreeScale);
