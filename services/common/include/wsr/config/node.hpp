@@ -2,7 +2,7 @@
 // The one YAML reader of wsr (docs/configuration.md). Every loader reads its section through a Node:
 // typed getters with ranges and defaults, and one error type that names the file, the line and column
 // of the offending node and the dotted key path:
-//   config/robots/rx.yaml:57:13: aoa_engine.bearing.method: 'foo' is not one of: planar_free_scale, ...
+//   config/robots/rx.yaml:97:13: aoa_engine.bearing.method: 'foo' is not one of: planar_free_scale, ...
 // Unknown keys: every lookup records the key it asked for (present or not); Close() then rejects any
 // key of the section, at any depth, that no loader asked for (typos must not fall back to defaults).
 // A loader closes the section it owns; the service shell closes the whole file.
