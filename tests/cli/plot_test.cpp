@@ -222,7 +222,7 @@ TEST_CASE("wsr aoa writes the reported peaks and the truth into the profile file
   CHECK(profile["groundtruth"]["azimuth_deg"].get<double>() == sample["groundtruth_azimuth_deg"].get<double>());
   CHECK(profile["displacement"] == "t265");
   CHECK(profile["neighbour"] == "tx3");
-  CHECK(profile["method"] == "planar-free-scale");
+  CHECK(profile["method"] == "planar_free_scale");
 
   const wsr::cli::ProfileLayout l =
       wsr::cli::LayoutProfile(wsr::cli::ProfileFigureFromJson(profile, out + "/tx3_profile.json"));

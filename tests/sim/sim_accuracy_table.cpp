@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "sim_support.hpp"
+#include "wsr/config/scenario_loader.hpp"
 #include "wsr/core/statistics.hpp"
-#include "wsr/sim/scenario_loader.hpp"
 
 using namespace wsr;
 
@@ -35,7 +35,7 @@ double MeanAbs(const std::vector<double>& v) { return Mean(Abs(v)); }
 double PercentileAbs(const std::vector<double>& v, double q) { return Percentile(Abs(v), q); }
 
 sim::Scenario Load(const std::string& name) {
-  return sim::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
+  return config::LoadScenarioFile(std::string(WSR_SOURCE_DIR) + "/config/scenarios/" + name + ".yaml");
 }
 
 // 'mode' empty = the pipeline's default (BearingConfig{}.subcarriers).

@@ -298,7 +298,7 @@ ProfileLayout LayoutProfile(const ProfileFigure& f) {
   const AngleGrid& g = f.profile.grid;
   ProfileLayout l;
   l.has_map = g.n_polar > 1;
-  l.has_marginal = !l.has_map || f.method == "planar-free-scale";
+  l.has_marginal = !l.has_map || f.method == "planar_free_scale";
   l.azimuth_min_deg = g.azimuth_min_deg;
   l.azimuth_max_deg = g.azimuth_max_deg;
   l.polar_min_deg = g.polar_min_deg;
