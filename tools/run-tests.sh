@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# One command on a fresh Debian 12 machine: install, build, run every test; then the same core,
+# One command on a fresh Debian 12 machine: install, check the formatting, build, run every test; then the same core,
 # CLI and robustness tests again under AddressSanitizer + UndefinedBehaviorSanitizer.
 # Tests that need ../shared/data skip (ctest reports them as skipped) when it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 tools/install-deps.sh
+tools/check-format.sh
 BUILD_DIR=build tools/build.sh -DWSR_BUILD_TESTS=ON
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 900)
 # Sanitizer build: the pure core, the CLI and their tests (the DDS services are exercised above).
