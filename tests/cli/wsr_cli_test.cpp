@@ -95,7 +95,7 @@ TEST_CASE("wsr eval --compat reproduces the reference's AOA_max and packet count
   INFO(r.err);
   REQUIRE(r.exit_code == 0);
   const auto res = ReadJson(out + "/results.json");
-  // reference-algorithm.md §16: LOS 2021-06-27_202550 (unchanged by channel 108), NLOS tx3 −70.696 with 108.
+  // docs/reference-algorithm.md §13: LOS 2021-06-27_202550 (unchanged by channel 108), NLOS tx3 −70.696 with 108.
   const std::map<std::string, std::pair<double, int>> anchors = {
       {"2021-06-27_202550tx3", {-36.6016713, 874}},  {"2021-06-27_202550tx2", {132.8690808, 873}},
       {"2021-06-27_202550tx4", {-167.9665738, 872}}, {"2021-06-28_193409tx3", {-70.696, -1}},
