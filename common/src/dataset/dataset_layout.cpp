@@ -35,45 +35,51 @@ double Number(const nlohmann::json& j, const std::string& path, const std::strin
 
 }  // namespace
 
+std::optional<RunFiles> RunFilesOf(const std::string& rx_csi_path) {
+  static const std::regex rx_re("csi_rx_(.+)\\.dat");
+  std::smatch m;
+  const fs::path rx_path(rx_csi_path);
+  const std::string name = rx_path.filename().string();
+  if (!std::regex_match(name, m, rx_re)) return std::nullopt;
+  std::error_code ec;
+  RunFiles run;
+  run.run = m[1];
+  const fs::path dir = rx_path.parent_path();
+  run.dir = dir.string();
+  run.location = dir.filename().string();
+  run.set = dir.parent_path().filename().string();
+  run.rx_csi_path = rx_path.string();
+  const std::regex tx_re("csi_(tx[0-9]+)_" +
+                         std::regex_replace(run.run, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") + "\\.dat");
+  for (const auto& e : fs::directory_iterator(dir.empty() ? fs::path(".") : dir, ec)) {
+    std::smatch tm;
+    const std::string fname = e.path().filename().string();
+    if (std::regex_match(fname, tm, tx_re)) run.neighbours.push_back({tm[1], (dir / fname).string()});
+  }
+  std::sort(run.neighbours.begin(), run.neighbours.end(),
+            [](const NeighbourFiles& a, const NeighbourFiles& b) { return a.name < b.name; });
+  const std::pair<TrajectoryFormat, std::string> traj[] = {
+      {TrajectoryFormat::kMocap, "rx_trajectory_" + run.run + "_.csv"},
+      {TrajectoryFormat::kT265, "t265_rx_trajectory_" + run.run + "_.csv"},
+      {TrajectoryFormat::kOdom, "odom_rx_trajectory_" + run.run + "_.csv"}};
+  for (const auto& [fmt, fname] : traj) {
+    if (fs::is_regular_file(dir / fname, ec)) run.trajectories[fmt] = (dir / fname).string();
+  }
+  if (fs::is_regular_file(dir / "groundtruth_positions.json", ec)) {
+    run.groundtruth_path = (dir / "groundtruth_positions.json").string();
+  }
+  return run;
+}
+
 std::vector<RunFiles> FindRuns(const std::string& root) {
   std::error_code ec;
   if (!fs::is_directory(root, ec)) throw InputError(root + ": not a directory");
-  static const std::regex rx_re("csi_rx_(.+)\\.dat");
   std::vector<RunFiles> runs;
   for (auto it = fs::recursive_directory_iterator(root, fs::directory_options::skip_permission_denied, ec);
        it != fs::recursive_directory_iterator(); it.increment(ec)) {
     if (ec) break;
     if (!it->is_regular_file(ec)) continue;
-    std::smatch m;
-    const std::string name = it->path().filename().string();
-    if (!std::regex_match(name, m, rx_re)) continue;
-    RunFiles run;
-    run.run = m[1];
-    const fs::path dir = it->path().parent_path();
-    run.dir = dir.string();
-    run.location = dir.filename().string();
-    run.set = dir.parent_path().filename().string();
-    run.rx_csi_path = it->path().string();
-    const std::regex tx_re("csi_(tx[0-9]+)_" +
-                           std::regex_replace(run.run, std::regex("[.^$|()\\[\\]{}*+?\\\\]"), "\\$&") + "\\.dat");
-    for (const auto& e : fs::directory_iterator(dir, ec)) {
-      std::smatch tm;
-      const std::string fname = e.path().filename().string();
-      if (std::regex_match(fname, tm, tx_re)) run.neighbours.push_back({tm[1], e.path().string()});
-    }
-    std::sort(run.neighbours.begin(), run.neighbours.end(),
-              [](const NeighbourFiles& a, const NeighbourFiles& b) { return a.name < b.name; });
-    const std::pair<TrajectoryFormat, std::string> traj[] = {
-        {TrajectoryFormat::kMocap, "rx_trajectory_" + run.run + "_.csv"},
-        {TrajectoryFormat::kT265, "t265_rx_trajectory_" + run.run + "_.csv"},
-        {TrajectoryFormat::kOdom, "odom_rx_trajectory_" + run.run + "_.csv"}};
-    for (const auto& [fmt, fname] : traj) {
-      if (fs::is_regular_file(dir / fname, ec)) run.trajectories[fmt] = (dir / fname).string();
-    }
-    if (fs::is_regular_file(dir / "groundtruth_positions.json", ec)) {
-      run.groundtruth_path = (dir / "groundtruth_positions.json").string();
-    }
-    runs.push_back(std::move(run));
+    if (auto run = RunFilesOf(it->path().string())) runs.push_back(std::move(*run));
   }
   if (runs.empty()) throw InputError(root + ": no runs found (no csi_rx_*.dat below it)");
   std::sort(runs.begin(), runs.end(), [](const RunFiles& a, const RunFiles& b) {

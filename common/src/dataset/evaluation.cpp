@@ -8,6 +8,7 @@
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"
+#include "wsr/dataset/team.hpp"
 
 namespace wsr::dataset {
 
@@ -37,37 +38,14 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   if (traj_it == run.trajectories.end()) {
     throw InputError(run.dir + ": run " + run.run + " has no " + ToString(options.displacement) + " trajectory");
   }
-  const auto mocap_it = run.trajectories.find(TrajectoryFormat::kMocap);
-  if (mocap_it == run.trajectories.end()) {
-    throw InputError(run.dir + ": run " + run.run + " has no motion-capture trajectory (rx_trajectory_" + run.run +
-                     "_.csv) for the ground truth");
-  }
-  if (run.groundtruth_path.empty()) throw InputError(run.dir + ": missing groundtruth_positions.json");
-  const GroundTruth gt = ReadGroundTruth(run.groundtruth_path);
-
-  const DatReadResult rx = ReadDatFile(run.rx_csi_path);
-  std::vector<DatReadResult> tx_logs;
-  for (const NeighbourFiles& n : run.neighbours) tx_logs.push_back(ReadDatFile(n.csi_path));
-  MacAddress rx_mac;
-  if (config.rx_mac) {
-    rx_mac = *config.rx_mac;
-  } else {
-    std::vector<std::vector<CsiRecord>> logs;
-    for (const auto& l : tx_logs) logs.push_back(l.records);
-    rx_mac = InferRxMac(logs);
-  }
-
-  const Eigen::Vector3d offset = config.antenna_offset_m.count(options.displacement)
-                                     ? config.antenna_offset_m.at(options.displacement)
-                                     : DefaultAntennaOffset(options.displacement);
-  TrajectoryReport traj_report, mocap_report;
+  // The logs, the ground truth and who is who; the truth is the bearing from the mocap start pose
+  // (the released convention).
+  const RunTeam rt = ReadRunTeam(run, config, options.bearing.motion_threshold_m);
+  TrajectoryReport traj_report;
   const std::vector<PoseSample> poses =
-      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement, &traj_report), offset);
-  const Eigen::Vector3d mocap_offset = config.antenna_offset_m.count(TrajectoryFormat::kMocap)
-                                           ? config.antenna_offset_m.at(TrajectoryFormat::kMocap)
-                                           : Eigen::Vector3d::Zero();
-  const std::vector<PoseSample> mocap =
-      ApplyAntennaOffset(ReadTrajectoryFile(mocap_it->second, TrajectoryFormat::kMocap, &mocap_report), mocap_offset);
+      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement, &traj_report),
+                         AntennaOffsetOf(config, options.displacement));
+  const std::string& mocap_path = run.trajectories.at(TrajectoryFormat::kMocap);
   auto report_order = [&](const std::string& path, const TrajectoryReport& rep) {
     if (rep.rows_out_of_order == 0) return;
     result.problems.push_back(path + ": " + std::to_string(rep.rows_out_of_order) + " of " + std::to_string(rep.rows) +
@@ -75,12 +53,11 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
                               "); sorted by time");
   };
   report_order(traj_it->second, traj_report);
-  if (mocap_it->second != traj_it->second) report_order(mocap_it->second, mocap_report);
-  // Ground truth is the bearing from the mocap start pose (the released convention).
-  const MotionSegment mocap_seg = DetectMotionSegment(mocap, options.bearing.motion_threshold_m);
-  const Eigen::Vector3d rx_start = mocap[mocap_seg.empty() ? 0 : mocap_seg.begin].position_m;
-  const MotionSegment seg = DetectMotionSegment(poses, options.bearing.motion_threshold_m);
-  const Eigen::Vector3d est_start = poses[seg.empty() ? 0 : seg.begin].position_m;
+  if (mocap_path != traj_it->second) report_order(mocap_path, rt.mocap_report);
+  const Eigen::Vector3d rx_start = *rt.team.truth_origin_m;
+  const Eigen::Vector3d est_start = StartOfMotion(poses, options.bearing.motion_threshold_m);
+  const GroundTruth& gt = rt.groundtruth;
+  const std::vector<CsiRecord>& rx_records = rt.rx.records;
 
   BearingConfig bearing = options.bearing;
   if (options.channel_from_groundtruth) bearing.channel = gt.channel;
@@ -96,19 +73,13 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
     s.nlos = run.nlos();
     s.rx_start_position_m = rx_start;
     s.estimated_start_position_m = est_start;
-    const auto pos_it = gt.neighbour_positions_m.find(nf.name);
-    if (pos_it == gt.neighbour_positions_m.end()) {
+    const TeamNeighbour& member = rt.team.neighbours[n];
+    if (!member.position_m) {
       result.problems.push_back(nf.name + ": no ground-truth position in " + run.groundtruth_path + "; skipped");
       continue;
     }
-    s.neighbour_position_m = pos_it->second;
-    std::optional<MacAddress> mac;
-    const auto mac_it = config.neighbour_macs.find(nf.name);
-    if (mac_it != config.neighbour_macs.end()) {
-      mac = mac_it->second;
-    } else {
-      mac = InferNeighbourMac(rx.records, tx_logs[n].records, rx_mac);
-    }
+    s.neighbour_position_m = *member.position_m;
+    const std::optional<MacAddress>& mac = member.mac;
     if (!mac) {
       s.status = BearingStatus::kNoPairs;
       s.detail = "cannot identify " + nf.name + "'s MAC: no records pair with " + nf.csi_path;
@@ -122,8 +93,8 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
     s.groundtruth_polar_deg = truth.polar_deg;
 
     const auto t_begin = std::chrono::steady_clock::now();
-    const LinkAperture aperture =
-        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(tx_logs[n].records, rx_mac), poses, bearing);
+    const LinkAperture aperture = BuildLinkAperture(
+        FilterByMac(rx_records, *mac), FilterByMac(rt.neighbours[n].records, rt.team.rx_mac), poses, bearing);
     const BearingEstimate est = EstimateBearing(aperture, bearing);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin).count();
     RecordEstimate(aperture, est, options.keep_profiles, s);

@@ -32,6 +32,10 @@ struct RunFiles {
   bool nlos() const { return set.find("NLOS") != std::string::npos; }
 };
 
+// The run of one rx log DIR/csi_rx_<run>.dat: the files of that run in DIR (what is missing stays
+// empty); nullopt when the file name is not csi_rx_<run>.dat.
+std::optional<RunFiles> RunFilesOf(const std::string& rx_csi_path);
+
 // Every run under 'root' (recursively), sorted by set, location, run. Throws InputError when 'root'
 // has no runs at all. Runs with missing pieces are still listed (the caller reports what is missing).
 std::vector<RunFiles> FindRuns(const std::string& root);
