@@ -1,4 +1,4 @@
-// wsr aoa — bearings for every neighbour of one run; wsr profile-png — a profile as a picture.
+// wsr aoa — bearings for every neighbour of one recorded run, given as files.
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -6,11 +6,13 @@
 
 #include "bearing_options.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "plot.hpp"
 #include "results_json.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"
+#include "wsr/dataset/team.hpp"
 
 namespace wsr::cli {
 namespace {
@@ -25,6 +27,7 @@ struct AoaArgs {
   std::vector<std::string> tx_mac;     // NAME=MAC
   std::vector<std::string> positions;  // NAME=x,y,z
   std::string groundtruth;             // groundtruth_positions.json
+  std::string truth_trajectory;        // mocap CSV: the truth's origin
   std::string profile_out;
   std::string png_dir;
   std::string json_out;
@@ -39,7 +42,21 @@ std::pair<std::string, std::string> SplitAt(const std::string& s, char sep, cons
   return {s.substr(0, p), s.substr(p + 1)};
 }
 
-int RunAoa(const AoaArgs& a) {
+// The moving robot in the ground truth's frame (motion capture): --truth-trajectory, else the run's
+// rx_trajectory_<run>_.csv beside --rx-csi (the published layout) unless the displacement is mocap
+// itself. Empty: none (the displacement then stands for it).
+std::vector<PoseSample> ReadTruthTrajectory(const AoaArgs& a, TrajectoryFormat displacement) {
+  std::string path = a.truth_trajectory;
+  if (path.empty() && displacement != TrajectoryFormat::kMocap) {
+    const auto run = dataset::RunFilesOf(a.rx_csi);
+    if (run && run->trajectories.count(TrajectoryFormat::kMocap)) path = run->trajectories.at(TrajectoryFormat::kMocap);
+  }
+  if (path.empty()) return {};
+  return ApplyAntennaOffset(ReadTrajectoryFile(path, TrajectoryFormat::kMocap),
+                            dataset::DefaultAntennaOffset(TrajectoryFormat::kMocap));
+}
+
+void RunAoa(const AoaArgs& a) {
   const OfflineSettings offline = MakeOfflineConfig(a.bearing);
   BearingConfig config = offline.bearing;
   const auto [fmt_name, traj_path] = SplitAt(a.trajectory, ':', "--trajectory");
@@ -74,8 +91,7 @@ int RunAoa(const AoaArgs& a) {
     std::fprintf(stderr, "wsr aoa: %s: %zu rows out of time order (first at line %zu); sorted by time\n",
                  traj_path.c_str(), report.rows_out_of_order, report.first_out_of_order_line);
   }
-  const MotionSegment seg = DetectMotionSegment(poses, config.motion_threshold_m);
-  const Eigen::Vector3d start = poses[seg.empty() ? 0 : seg.begin].position_m;
+  const std::vector<PoseSample> truth = ReadTruthTrajectory(a, *format);
 
   std::vector<std::pair<std::string, DatReadResult>> tx;
   for (const std::string& t : a.tx_csi) {
@@ -83,35 +99,41 @@ int RunAoa(const AoaArgs& a) {
     tx.emplace_back(name, ReadDatFile(path));
   }
   if (tx.empty()) throw InputError("--tx-csi: at least one NAME=FILE is needed");
-  MacAddress rx_mac;
+  dataset::TeamInputs inputs;
+  inputs.rx_log = &rx.records;
+  for (const auto& [name, log] : tx) inputs.neighbour_logs.emplace_back(name, &log.records);
   if (!a.rx_mac.empty()) {
     const auto m = ParseMac(a.rx_mac);
     if (!m) throw InputError("--rx-mac: not a MAC address: '" + a.rx_mac + "'");
-    rx_mac = *m;
-  } else {
-    std::vector<std::vector<CsiRecord>> logs;
-    for (const auto& [name, log] : tx) logs.push_back(log.records);
-    rx_mac = dataset::InferRxMac(logs);
+    inputs.rx_mac = *m;
   }
-  std::map<std::string, MacAddress> tx_macs;
   for (const std::string& t : a.tx_mac) {
     const auto [name, mac] = SplitAt(t, '=', "--tx-mac");
     const auto m = ParseMac(mac);
     if (!m) throw InputError("--tx-mac " + name + ": not a MAC address: '" + mac + "'");
-    tx_macs[name] = *m;
+    inputs.neighbour_macs[name] = *m;
   }
+  inputs.neighbour_positions_m = positions;
+  // Without a trajectory in the truth's frame, the truth is measured from the displacement's own start.
+  inputs.truth_trajectory = truth.empty() ? &poses : &truth;
+  inputs.motion_threshold_m = config.motion_threshold_m;
+  const dataset::Team team = dataset::ResolveTeam(inputs);
+  const Eigen::Vector3d truth_start = *team.truth_origin_m;
+  const Eigen::Vector3d start = dataset::StartOfMotion(poses, config.motion_threshold_m);
 
   nlohmann::json samples = nlohmann::json::array();
   std::vector<dataset::Sample> kept;
   if (!a.profile_out.empty()) fs::create_directories(a.profile_out);
   if (!a.png_dir.empty()) fs::create_directories(a.png_dir);
-  for (const auto& [name, log] : tx) {
+  for (std::size_t i = 0; i < tx.size(); ++i) {
+    const auto& [name, log] = tx[i];
+    const dataset::TeamNeighbour& member = team.neighbours[i];
     dataset::Sample s;
     s.neighbour = name;
     s.run = fs::path(a.rx_csi).stem().string();
-    s.estimated_start_position_m = s.rx_start_position_m = start;
-    std::optional<MacAddress> mac = tx_macs.count(name) ? std::optional<MacAddress>(tx_macs[name])
-                                                        : dataset::InferNeighbourMac(rx.records, log.records, rx_mac);
+    s.rx_start_position_m = truth_start;
+    s.estimated_start_position_m = start;
+    const std::optional<MacAddress>& mac = member.mac;
     if (!mac) {
       s.status = BearingStatus::kNoPairs;
       s.detail = "cannot identify " + name + "'s MAC (no records pair by id); give --tx-mac " + name + "=MAC";
@@ -122,13 +144,13 @@ int RunAoa(const AoaArgs& a) {
     s.mac = FormatMac(*mac);
     const auto t0 = std::chrono::steady_clock::now();
     const LinkAperture ap =
-        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, rx_mac), poses, config);
+        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, team.rx_mac), poses, config);
     const BearingEstimate est = EstimateBearing(ap, config);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-    const auto pos = positions.find(name);
-    if (pos != positions.end()) {
-      s.neighbour_position_m = pos->second;
-      const TrueBearing tb = BearingBetween(start, pos->second);
+    const bool has_truth = member.position_m.has_value();
+    if (has_truth) {
+      s.neighbour_position_m = *member.position_m;
+      const TrueBearing tb = BearingBetween(truth_start, s.neighbour_position_m);
       s.groundtruth_azimuth_deg = tb.azimuth_deg;
       s.groundtruth_polar_deg = tb.polar_deg;
     }
@@ -138,7 +160,7 @@ int RunAoa(const AoaArgs& a) {
       figure.run = s.run;
       figure.neighbour = name;
       figure.displacement = fmt_name;
-      if (pos != positions.end()) {
+      if (has_truth) {
         figure.truth_azimuth_deg = s.groundtruth_azimuth_deg;
         figure.truth_elevation_deg = 90.0 - s.groundtruth_polar_deg;
       }
@@ -153,13 +175,13 @@ int RunAoa(const AoaArgs& a) {
       std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
     }
     nlohmann::json j = SampleToJson(s);
-    if (pos == positions.end()) {
+    if (!has_truth) {
       j["groundtruth_azimuth_deg"] = nullptr;
       j["groundtruth_elevation_deg"] = nullptr;
       j["azimuth_error_deg"] = nullptr;
     }
     samples.push_back(j);
-    if (pos != positions.end()) kept.push_back(s);
+    if (has_truth) kept.push_back(s);
   }
   nlohmann::json out = {{"samples", samples}};
   if (kept.size() >= 2) {
@@ -168,7 +190,7 @@ int RunAoa(const AoaArgs& a) {
     const dataset::RunLocalization loc =
         dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOriginFor(config));
     nlohmann::json l = LocalizationToJson(loc);
-    // Without an independent ground truth of the robot, rx_true is the trajectory's start pose.
+    // rx_true is the truth origin: the start in the truth trajectory (else the displacement's own).
     out["localizations"] = nlohmann::json::array({l});
   }
   if (a.json_out == "-") {
@@ -178,36 +200,6 @@ int RunAoa(const AoaArgs& a) {
     f << out.dump(1) << "\n";
     if (!f) throw InputError(a.json_out + ": write failed");
   }
-  return 0;
-}
-
-struct PngArgs {
-  std::string profile;
-  std::string out;
-  std::optional<double> truth_deg;
-  std::string title;
-};
-
-ProfileFigure ReadProfileFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open profile");
-  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
-  if (j.is_discarded()) throw InputError(path + ": not JSON");
-  return ProfileFigureFromJson(j, path);
-}
-
-int RunProfilePng(const PngArgs& a) {
-  ProfileFigure figure = ReadProfileFile(a.profile);
-  if (figure.peaks.empty()) {
-    std::fprintf(stderr, "wsr profile-png: %s lists no reported peaks (written by an older wsr?); none drawn\n",
-                 a.profile.c_str());
-  }
-  if (a.truth_deg) {
-    figure.truth_azimuth_deg = *a.truth_deg;
-    figure.truth_elevation_deg.reset();
-  }
-  DrawProfilePng(figure, a.title, a.out);
-  return 0;
 }
 
 }  // namespace
@@ -222,41 +214,17 @@ void RegisterAoaCommand(CLI::App& app) {
   cmd->add_option("--tx-mac", a->tx_mac, "NAME=MAC (default: inferred by channel reciprocity)");
   cmd->add_option("--neighbour-position", a->positions, "NAME=x,y,z in metres (for errors and localization)");
   cmd->add_option("--groundtruth", a->groundtruth, "groundtruth_positions.json (positions and channel)");
+  cmd->add_option("--truth-trajectory", a->truth_trajectory,
+                  "the moving robot's motion-capture trajectory: the truth is measured from its start of motion "
+                  "(default: --trajectory when mocap, else rx_trajectory_RUN_.csv beside --rx-csi, else the "
+                  "--trajectory's own start)");
   cmd->add_option("--profile-out", a->profile_out,
                   "directory for each neighbour's profile, reported peaks and truth (NAME_profile.json; drawn by "
                   "'wsr profile-png')");
   cmd->add_option("--png", a->png_dir, "directory for each neighbour's profile plot (NAME_profile.png)");
   cmd->add_option("--json", a->json_out, "output file ('-' = stdout)")->required();
   AddBearingFlags(cmd, a->bearing);
-  cmd->callback([a] {
-    try {
-      RunAoa(*a);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "wsr aoa: error: %s\n", e.what());
-      throw CLI::RuntimeError(2);
-    }
-  });
-}
-
-void RegisterProfilePngCommand(CLI::App& app) {
-  auto a = std::make_shared<PngArgs>();
-  CLI::App* cmd =
-      app.add_subcommand("profile-png",
-                         "draw a profile written by 'wsr aoa --profile-out' (the map and/or the azimuth profile, the "
-                         "reported peaks, the truth) as a PNG");
-  cmd->add_option("--profile", a->profile, "profile JSON (NAME_profile.json)")->required();
-  cmd->add_option("--out", a->out, "PNG file")->required();
-  cmd->add_option("--truth-azimuth", a->truth_deg, "ground-truth azimuth to mark (deg; replaces the file's)");
-  cmd->add_option("--title", a->title, "title (default: neighbour, run and displacement from the file)");
-  cmd->footer(std::string("Profile file: ") + kProfileFileFormat);
-  cmd->callback([a] {
-    try {
-      RunProfilePng(*a);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "wsr profile-png: error: %s\n", e.what());
-      throw CLI::RuntimeError(2);
-    }
-  });
+  cmd->callback(Guarded("aoa", [a] { RunAoa(*a); }));
 }
 
 }  // namespace wsr::cli
