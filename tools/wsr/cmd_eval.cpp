@@ -11,6 +11,7 @@
 
 #include "bearing_options.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 #include "plot.hpp"
 #include "progress_bar.hpp"
 #include "results_json.hpp"
@@ -51,7 +52,7 @@ void PrintHeader(const char* title) {
               "k.mean", "k.med", "k.p90", "reject", "loc med/mean (n)", "ms");
 }
 
-int Run(const EvalArgs& args) {
+void Run(const EvalArgs& args) {
   const auto displacement = ParseTrajectoryFormat(args.displacement);
   if (!displacement || *displacement == TrajectoryFormat::kGeneric) {
     throw InputError("--displacement must be mocap, t265 or odom, got '" + args.displacement + "'");
@@ -282,7 +283,6 @@ int Run(const EvalArgs& args) {
   }
   DrawErrorCdfPng(cdf, args.out + "/error_cdf.png");
   std::printf("\nwrote %s/results.json and %s/error_cdf.png\n", args.out.c_str(), args.out.c_str());
-  return 0;
 }
 
 }  // namespace
@@ -300,15 +300,7 @@ void RegisterEvalCommand(CLI::App& app) {
                   "published results to compare with (default: ROOT/reference_results_dev.json)");
   cmd->add_option("--jobs", args->jobs, "runs evaluated in parallel (default: all cores)")->check(CLI::Range(1, 256));
   AddBearingFlags(cmd, args->bearing);
-  cmd->callback([args] {
-    try {
-      const int rc = Run(*args);
-      if (rc != 0) throw CLI::RuntimeError(rc);
-    } catch (const InputError& e) {
-      std::fprintf(stderr, "wsr eval: error: %s\n", e.what());
-      throw CLI::RuntimeError(2);
-    }
-  });
+  cmd->callback(Guarded("eval", [args] { Run(*args); }));
 }
 
 }  // namespace wsr::cli

@@ -1,12 +1,11 @@
 // wsr: WiFi relative-bearing sensor — command line.
-#include <cstdio>
-#include <exception>
-
 #include "aoa_bench.hpp"
 #include "commands.hpp"
+#include "exit_codes.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"wsr: WiFi relative bearings for robot teams (synthetic-aperture AOA from CSI)"};
+  app.set_version_flag("--version", std::string("wsr ") + WSR_VERSION);
   app.require_subcommand(1);
   wsr::cli::RegisterAoaCommand(app);
   wsr::cli::RegisterEvalCommand(app);
@@ -14,15 +13,10 @@ int main(int argc, char** argv) {
   wsr::bench::RegisterBenchCommand(app);
   wsr::cli::RegisterSimulateCommand(app);
 #ifdef WSR_WITH_DDS
-  wsr::cli::RegisterDdsCommands(app);
+  wsr::cli::RegisterRequestCommand(app);
+  wsr::cli::RegisterEchoCommand(app);
+  wsr::cli::RegisterStatusCommand(app);
+  wsr::cli::RegisterDemoCommand(app);
 #endif
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    return app.exit(e);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "wsr: error: %s\n", e.what());
-    return 1;
-  }
-  return 0;
+  return wsr::cli::RunApp(app, argc, argv);
 }
