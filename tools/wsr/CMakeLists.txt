@@ -1,24 +1,42 @@
-# The 'wsr' command line: offline bearings and evaluation, benchmark, simulator, and DDS tools.
+# The 'wsr' command line: offline bearings and evaluation, simulator, and the DDS tools (request, echo,
+# status, demo). `wsr bench` comes from bench/.
 add_library(wsr_cli_commands STATIC
+  exit_codes.cpp
   cmd_aoa.cpp
   cmd_eval.cpp
+  cmd_profile_png.cpp
   cmd_simulate.cpp
   bearing_options.cpp
   results_json.cpp
   plot.cpp
   canvas.cpp
-  progress_bar.cpp)
+  progress_bar.cpp
+  demo_team.cpp
+  demo_config.cpp
+  demo_report.cpp
+  process_supervisor.cpp)
 target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_service_base CLI11::CLI11
-                                       nlohmann_json::nlohmann_json PkgConfig::CAIRO)
+                                       nlohmann_json::nlohmann_json PkgConfig::CAIRO PRIVATE yaml-cpp)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
 
 add_executable(wsr main.cpp)
 target_link_libraries(wsr PRIVATE wsr_cli_commands wsr_aoa_bench)  # wsr bench: bench/aoa_bench.hpp
+target_compile_definitions(wsr PRIVATE WSR_VERSION="${PROJECT_VERSION}")
 wsr_target_defaults(wsr)
-if(WSR_BUILD_DDS)
-  target_sources(wsr PRIVATE dds_commands.cpp)
-  target_link_libraries(wsr PRIVATE wsr_dds)
-  target_compile_definitions(wsr PRIVATE WSR_WITH_DDS=1)
-endif()
 install(TARGETS wsr RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+if(WSR_BUILD_DDS)
+  add_library(wsr_cli_dds_commands STATIC
+    dds_options.cpp
+    dds_json.cpp
+    cmd_request.cpp
+    cmd_echo.cpp
+    cmd_status.cpp
+    cmd_demo.cpp
+    demo_run.cpp)
+  target_link_libraries(wsr_cli_dds_commands PUBLIC wsr_cli_commands wsr_dds)
+  target_compile_definitions(wsr_cli_dds_commands PUBLIC WSR_WITH_DDS=1)
+  wsr_target_defaults(wsr_cli_dds_commands)
+  target_link_libraries(wsr PRIVATE wsr_cli_dds_commands)
+endif()

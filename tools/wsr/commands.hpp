@@ -1,7 +1,7 @@
 #pragma once
-// Subcommands of 'wsr'. Each Register* adds one subcommand to 'app'; the callback returns through
-// CLI::RuntimeError(exit_code) on failure, after printing one clear line to stderr. ('wsr bench' is
-// registered by the benchmark library, bench/aoa_bench.hpp.)
+// Subcommands of 'wsr'. Each Register* adds one subcommand to 'app'; the callback ends through
+// CLI::RuntimeError(exit code) on failure, after printing one clear line to stderr (exit_codes.hpp).
+// ('wsr bench' is registered by the benchmark library, bench/aoa_bench.hpp.)
 
 #include <CLI/CLI.hpp>
 
@@ -12,7 +12,10 @@ void RegisterEvalCommand(CLI::App& app);        // wsr eval
 void RegisterProfilePngCommand(CLI::App& app);  // wsr profile-png
 void RegisterSimulateCommand(CLI::App& app);    // wsr simulate
 #ifdef WSR_WITH_DDS
-void RegisterDdsCommands(CLI::App& app);  // wsr request | echo | status | demo
+void RegisterRequestCommand(CLI::App& app);  // wsr request
+void RegisterEchoCommand(CLI::App& app);     // wsr echo
+void RegisterStatusCommand(CLI::App& app);   // wsr status
+void RegisterDemoCommand(CLI::App& app);     // wsr demo
 #endif
 
 }  // namespace wsr::cli

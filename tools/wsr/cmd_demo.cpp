@@ -1,0 +1,202 @@
+// wsr demo — a whole team on this machine: every robot's five services as separate processes over DDS
+// on loopback, replaying one run of a dataset, or stepping the simulator live (default); then every
+// bearing against ground truth, and the localization.
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "dds_options.hpp"
+#include "demo_report.hpp"
+#include "demo_run.hpp"
+#include "demo_team.hpp"
+#include "exit_codes.hpp"
+#include "process_supervisor.hpp"
+#include "wsr/config/scenario_loader.hpp"
+#include "wsr/core/clock.hpp"
+#include "wsr/core/error.hpp"
+
+namespace wsr::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct DemoArgs {
+  DdsFlags dds;
+  std::string dataset;
+  std::string run;
+  std::string scenario;
+  std::string displacement = "t265";
+  std::string work_dir;
+  double speed = 2.0;
+  double timeout_s = 120.0;
+  bool json = false;
+  bool keep = false;
+  // Without --dataset: the services run the simulator live (source: simulated); with this flag they
+  // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
+  bool replay_simulated = false;
+  std::string subcarriers;  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
+  DemoFaults faults;
+};
+
+// Progress lines: stdout, or stderr when stdout carries the JSON.
+class Say {
+ public:
+  explicit Say(bool to_stderr) : to_stderr_(to_stderr) {}
+  void operator()(const std::string& s) const {
+    std::fprintf(to_stderr_ ? stderr : stdout, "%s\n", s.c_str());
+    std::fflush(to_stderr_ ? stderr : stdout);
+  }
+
+ private:
+  bool to_stderr_;
+};
+
+// A path given on the command line, made absolute (symlinks resolved): the services resolve a relative
+// path in their config against the config's directory (the work directory), not where `wsr demo` ran.
+std::string Absolute(const std::string& path) { return path.empty() ? path : fs::weakly_canonical(path).string(); }
+
+std::string FindDefaultScenario() {
+  const std::string self = SelfDir();
+  for (const std::string& c :
+       {self + "/../../../config/scenarios/default.yaml", self + "/../etc/wsr/scenarios/default.yaml",
+        std::string("/etc/wsr/scenarios/default.yaml")}) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return Absolute(c);
+  }
+  return "";
+}
+
+// Without --dataset: simulates the scenario into WORK/sim and, unless --replay-simulated, has the
+// team step the same scenario live (settings.scenario_file, sim_requester).
+void Simulate(DemoArgs& a, DemoSettings& settings, const Say& say) {
+  if (a.scenario.empty()) a.scenario = FindDefaultScenario();
+  if (a.scenario.empty()) {
+    throw InputError("no --dataset given and config/scenarios/default.yaml not found (use --scenario FILE)");
+  }
+  a.dataset = a.work_dir + "/sim";
+  say("simulating " + a.scenario + " into " + a.dataset);
+  const int rc = RunToEnd({SelfPath(), "simulate", "--scenario", a.scenario, "--out", a.dataset, "--quiet"},
+                          a.work_dir + "/simulate.log");
+  if (rc != 0) {
+    // `wsr simulate` exits 2 for a bad scenario: that is the demo's usage error too.
+    const std::string why = "wsr simulate failed (see " + a.work_dir + "/simulate.log)";
+    if (rc == kExitUsage) throw InputError(why);
+    throw std::runtime_error(why);
+  }
+  if (a.replay_simulated) return;
+  const sim::Scenario scenario = config::LoadScenarioFile(a.scenario);
+  settings.scenario_file = a.scenario;
+  settings.sim_requester = scenario.robots.at(scenario.RequesterIndex()).name;
+}
+
+std::string MakeWorkDir(const std::string& given) {
+  if (!given.empty()) {
+    fs::create_directories(given);
+    return given;
+  }
+  char tmpl[] = "/tmp/wsr-demo-XXXXXX";
+  if (!::mkdtemp(tmpl)) throw std::runtime_error("cannot create a work directory in /tmp");
+  return tmpl;
+}
+
+void RunDemo(DemoArgs a) {
+  const int64_t t_start_ns = MonotonicNs();
+  const Say say(a.json);
+  a.dataset = Absolute(a.dataset);
+  a.scenario = Absolute(a.scenario);
+  a.work_dir = MakeWorkDir(a.work_dir.empty() ? a.work_dir : fs::absolute(a.work_dir).string());
+  const auto displacement = ParseTrajectoryFormat(a.displacement);
+  if (!displacement) throw InputError("--displacement: unknown format '" + a.displacement + "'");
+
+  DemoPlan plan;
+  plan.work_dir = a.work_dir;
+  plan.timeout_s = a.timeout_s;
+  plan.faults = a.faults;
+  DemoSettings& settings = plan.settings;
+  // A domain of the demo's own unless --domain says otherwise.
+  settings.domain_id = DomainFlag(a.dds).value_or(static_cast<int>(::getpid() % 100) + 1);
+  settings.profiles_file = Absolute(ChosenProfiles(a.dds));
+  settings.speed = a.speed;
+  settings.subcarriers = a.subcarriers;
+  plan.participant = ParticipantOptionsOf(a.dds, "wsr/cli/demo");
+  plan.participant.domain_id = settings.domain_id;
+  plan.participant.profiles_file = settings.profiles_file;
+
+  if (a.dataset.empty()) Simulate(a, settings, say);
+  const bool live = !settings.scenario_file.empty();
+  const std::vector<dataset::RunFiles> runs = dataset::FindRuns(a.dataset);
+  const dataset::RunFiles& run = SelectRun(runs, a.run, a.dataset);
+  const DemoTeam team = ResolveDemoTeam(run, dataset::ReadDatasetConfig(a.dataset), *displacement);
+  for (const std::string& line : team.left_out) say(line);
+  say("run " + team.location + "/" + team.run + ": " + std::to_string(team.robots.size()) + " robots, " +
+      std::to_string(team.robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
+      (live ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) +
+      (team.spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
+
+  ProcessSupervisor procs;
+  const DemoOutcome outcome = RunDemoTeam(team, plan, procs, [&say](const std::string& s) { say(s); });
+  const nlohmann::json report = DemoReportJson(team, outcome);
+  if (!a.json) PrintDemoReport(report, team);
+
+  procs.StopAll(3.0);
+  double worst_s = 0.0;
+  int unclean = 0;
+  for (const auto& c : procs.children()) {
+    worst_s = std::max(worst_s, c.stop_s);
+    if (c.exit_code != 0) {
+      ++unclean;
+      say("service " + c.name + " exited with " + std::to_string(c.exit_code));
+    }
+  }
+  say("\n" + std::to_string(procs.children().size()) + " services stopped in " + std::to_string(worst_s).substr(0, 5) +
+      " s (" + std::to_string(unclean) + " unclean); total " +
+      std::to_string((MonotonicNs() - t_start_ns) * 1e-9).substr(0, 5) + " s");
+  if (a.json) std::printf("%s\n", report.dump(2).c_str());
+  const bool failed = AnyUnanswered(outcome) || unclean > 0;
+  if (!a.keep && !failed) {
+    std::error_code ec;
+    fs::remove_all(a.work_dir, ec);
+    if (ec) say("could not remove " + a.work_dir + ": " + ec.message());
+  } else {
+    say("configs and service logs kept in " + a.work_dir);
+  }
+  if (failed) throw CLI::RuntimeError(kExitFailure);
+}
+
+}  // namespace
+
+void RegisterDemoCommand(CLI::App& app) {
+  auto args = std::make_shared<DemoArgs>();
+  auto* cmd =
+      app.add_subcommand("demo", "Run a whole team on this machine: the simulator live (default) or a recorded run");
+  cmd->add_option("--dataset", args->dataset, "Dataset root (default: simulate config/scenarios/default.yaml)");
+  cmd->add_option("--run", args->run, "Run stamp or location directory (default: the first run)");
+  cmd->add_option("--scenario", args->scenario, "Simulator scenario when no --dataset is given");
+  cmd->add_option("--displacement", args->displacement, "Pose source of the moving robot: t265, mocap or odom")
+      ->check(CLI::IsMember({"t265", "mocap", "odom"}));
+  cmd->add_option("--speed", args->speed, "Replay speed factor (default 2; 1 = recorded pace)")
+      ->check(CLI::Range(0.1, 100.0));
+  cmd->add_option("--timeout", args->timeout_s, "Give up after S seconds (default 120)");
+  cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
+  cmd->add_flag("--keep", args->keep, "Keep the work directory");
+  cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
+  cmd->add_option("--subcarriers", args->subcarriers,
+                  "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
+                  "centre (one profile per link, ~1/30 of the compute)")
+      ->check(CLI::IsMember({"all_slope_removed", "centre", "all_true_frequency"}));
+  cmd->add_flag("--replay-simulated", args->replay_simulated,
+                "Without --dataset: replay the simulated run's files instead of running the simulator live");
+  cmd->add_option("--fault-restart-engine-after", args->faults.restart_engine_after_s,
+                  "Fault injection: kill and restart the moving robot's aoa-engine after S s of replay");
+  cmd->add_option("--fault-stop-csi", args->faults.stop_csi_robot, "Fault injection: kill this robot's csi-capture");
+  cmd->add_option("--fault-stop-csi-after", args->faults.stop_csi_after_s, "... after S s of replay (default 1)");
+  AddDdsFlags(cmd, args->dds);
+  cmd->callback(Guarded("demo", [args] { RunDemo(*args); }));
+}
+
+}  // namespace wsr::cli

@@ -1,0 +1,33 @@
+#pragma once
+// Each robot's service config for `wsr demo`, in the layout the services read (config/robots/<robot>.yaml,
+// docs/configuration.md): `robot:`, `dds:` and one section per service, written with yaml-cpp's emitter.
+
+#include <cstdint>
+#include <string>
+
+#include "demo_team.hpp"
+
+namespace wsr::cli {
+
+// What every robot's config of one demo shares.
+struct DemoSettings {
+  int domain_id = 0;
+  std::string profiles_file;  // absolute; "" = the built-in loopback participant
+  double speed = 2.0;         // replay (or simulation) speed factor
+  std::string subcarriers;    // the aoa-engine's subcarriers; "" = its default
+  // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
+  // they replay the team's files.
+  std::string scenario_file;
+  std::string sim_requester;  // the scenario's name of the moving robot
+};
+
+// The YAML of 'robot's config. 'start_at_unix_ms' is the common instant the producers start at (0 for
+// the consumers' copy, which does not read it). Paths are written as given: pass absolute ones (a
+// service resolves a relative path against the config file's own directory).
+std::string DemoConfigYaml(const DemoTeam& team, const DemoRobot& robot, const DemoSettings& settings,
+                           int64_t start_at_unix_ms);
+
+// Writes 'yaml' to 'path'; throws std::runtime_error naming the file when it cannot.
+void WriteTextFile(const std::string& path, const std::string& text);
+
+}  // namespace wsr::cli

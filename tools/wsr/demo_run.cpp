@@ -1,0 +1,220 @@
+#include "demo_run.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <thread>
+
+#include "wsr/core/clock.hpp"
+#include "wsr/dds/codes.hpp"
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace wsr::cli {
+namespace {
+
+constexpr const char* kConsumers[] = {"pairing-service", "aoa-engine", "localizer"};
+constexpr const char* kProducers[] = {"csi-capture", "pose-provider"};
+constexpr double kStartupTimeoutS = 30.0;
+
+double SecondsSince(int64_t start_ns) { return (MonotonicNs() - start_ns) * 1e-9; }
+
+std::string Requester() { return "wsr-cli-" + std::to_string(::getpid()); }
+
+DemoAnswer AnswerOf(const wsr::msg::Bearing& b, int64_t rx_ns) {
+  DemoAnswer a;
+  a.ok = b.status() == 0;
+  a.status_name = dds::ToString(static_cast<dds::BearingCode>(b.status()));
+  a.status_message = b.status_message();
+  a.azimuth_deg = b.azimuth_deg();
+  a.elevation_deg = b.elevation_deg();
+  a.profile_variance = b.profile_variance();
+  a.accepted = b.accepted();
+  a.packets_used = b.packets_used();
+  a.latency_ms = (rx_ns - dds::TimeToNs(b.last_packet_received())) * 1e-6;
+  return a;
+}
+
+DemoLocalization LocalizationOf(const wsr::msg::Localization& l) {
+  return {l.ok(), l.status_message(), static_cast<int>(l.rays_used()), l.x_m(), l.y_m()};
+}
+
+class DemoTeamRun {
+ public:
+  DemoTeamRun(const DemoTeam& team, const DemoPlan& plan, ProcessSupervisor& procs,
+              const std::function<void(const std::string&)>& say)
+      : team_(team),
+        plan_(plan),
+        procs_(procs),
+        say_(say),
+        participant_(plan.participant),
+        statuses_(participant_.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+            dds::kStatusTopic, dds::TopicKind::kStatus, 100000, &notifier_)),
+        bearings_(participant_.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+            dds::kBearingTopic, dds::TopicKind::kBearing, 10000, &notifier_)),
+        localizations_(participant_.CreateReader<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(
+            dds::kLocalizationTopic, dds::TopicKind::kLocalization, 10000, &notifier_)),
+        requests_(participant_.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+            dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest)) {}
+
+  DemoOutcome Run() {
+    const int64_t t_start_ns = MonotonicNs();
+    for (const DemoRobot& r : team_.robots) {
+      const std::string cfg = WriteConfig(r, /*producers=*/false, 0);
+      for (const char* svc : kConsumers) Launch(r, svc, cfg);
+    }
+    WaitForConsumers();
+    say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
+    const double timeout_s = std::min(team_.duration_s / std::max(plan_.settings.speed, 0.01) + 30.0, plan_.timeout_s);
+    Request(timeout_s);
+
+    // The producers start together, 1.5 s from now.
+    const int64_t start_ms = WallClockNs() / 1000000 + 1500;
+    for (const DemoRobot& r : team_.robots) {
+      const std::string cfg = WriteConfig(r, /*producers=*/true, start_ms);
+      for (const char* svc : kProducers) Launch(r, svc, cfg);
+    }
+    const bool live = !plan_.settings.scenario_file.empty();
+    say_(std::string(live ? "simulating live (" : "replaying (") +
+         std::to_string(team_.duration_s / std::max(plan_.settings.speed, 0.01)) + " s)...");
+    Collect(timeout_s);
+    return outcome_;
+  }
+
+ private:
+  std::string ConfigPath(const DemoRobot& r, bool producers) const {
+    return plan_.work_dir + "/" + r.name + (producers ? "-replay" : "") + ".yaml";
+  }
+
+  std::string WriteConfig(const DemoRobot& r, bool producers, int64_t start_ms) const {
+    const std::string path = ConfigPath(r, producers);
+    WriteTextFile(path, DemoConfigYaml(team_, r, plan_.settings, start_ms));
+    return path;
+  }
+
+  void Launch(const DemoRobot& r, const std::string& svc, const std::string& config) {
+    // The config names the domain and the profiles: the services' environment must not override them.
+    procs_.Start(r.name + "/" + svc, {FindService(svc), "--config", config},
+                 plan_.work_dir + "/" + r.name + "-" + svc + ".log", {"WSR_DDS_DOMAIN", "WSR_DDS_PROFILES_FILE"});
+  }
+
+  // Every consumer announces itself on rt/wsr/status once it runs.
+  void WaitForConsumers() {
+    const std::size_t expected = team_.robots.size() * std::size(kConsumers);
+    std::set<std::string> up;
+    const int64_t start_ns = MonotonicNs();
+    while (up.size() < expected && SecondsSince(start_ns) < kStartupTimeoutS) {
+      notifier_.Wait(std::chrono::milliseconds(50));
+      for (auto& [s, rx_ns] : statuses_->queue().TakeAll()) {
+        (void)rx_ns;
+        up.insert(s.robot() + "/" + s.service());
+      }
+      if (const auto ended = procs_.FirstEnded()) {
+        throw std::runtime_error(ended->name + " exited at startup (see " + ended->log_path + ")");
+      }
+    }
+    if (up.size() < expected) {
+      throw std::runtime_error("only " + std::to_string(up.size()) + " of " + std::to_string(expected) +
+                               " services came up (logs in " + plan_.work_dir + ")");
+    }
+  }
+
+  // Every moving robot, every neighbour, the next motion window.
+  void Request(double timeout_s) {
+    uint32_t next_id = 1;
+    for (const DemoRobot& r : team_.robots) {
+      if (!r.moving) continue;
+      wsr::msg::BearingRequest q;
+      q.header().stamp(dds::WallClockNow());
+      q.request_id(next_id);
+      q.requester(Requester());
+      q.robot(r.name);
+      q.neighbour("");
+      q.mode(static_cast<uint8_t>(dds::RequestMode::kNextMotion));
+      q.timeout_s(timeout_s);
+      requests_->Write(q);
+      request_ids_.insert(next_id++);
+      for (const DemoRobot& nb : team_.robots) {
+        if (nb.name != r.name) outcome_.answers[{r.name, nb.name}] = std::nullopt;
+      }
+    }
+  }
+
+  void InjectFaults(double t_s) {
+    const DemoFaults& f = plan_.faults;
+    if (f.restart_engine_after_s >= 0 && !engine_restarted_ && t_s >= f.restart_engine_after_s) {
+      engine_restarted_ = true;
+      const DemoRobot& r = team_.robots.front();
+      if (procs_.Kill(r.name + "/aoa-engine")) {
+        say_("fault: killed " + r.name + "/aoa-engine at " + std::to_string(t_s) + " s; restarting it");
+        std::this_thread::sleep_for(std::chrono::milliseconds(300));
+        Launch(r, "aoa-engine", ConfigPath(r, false));
+      }
+    }
+    if (!f.stop_csi_robot.empty() && !csi_stopped_ && t_s >= f.stop_csi_after_s) {
+      csi_stopped_ = true;
+      if (procs_.Kill(f.stop_csi_robot + "/csi-capture")) {
+        say_("fault: killed " + f.stop_csi_robot + "/csi-capture at " + std::to_string(t_s) + " s");
+      }
+    }
+  }
+
+  // Until every request is answered and the localizer has used every accepted bearing (or 2 s more),
+  // or the timeout.
+  void Collect(double timeout_s) {
+    std::optional<int64_t> all_answered_ns;
+    const int64_t start_ns = MonotonicNs();
+    while (SecondsSince(start_ns) < timeout_s + 5.0) {
+      notifier_.Wait(std::chrono::milliseconds(50));
+      InjectFaults(SecondsSince(start_ns));
+      statuses_->queue().TakeAll();
+      for (auto& [b, rx_ns] : bearings_->queue().TakeAll()) {
+        if (b.requester() != Requester() || !request_ids_.count(b.request_id())) continue;
+        auto it = outcome_.answers.find({b.robot(), b.neighbour()});
+        if (it != outcome_.answers.end() && !it->second) it->second = AnswerOf(b, rx_ns);
+      }
+      for (auto& [l, rx_ns] : localizations_->queue().TakeAll()) {
+        (void)rx_ns;
+        outcome_.located[l.robot()] = LocalizationOf(l);
+      }
+      const bool done = std::all_of(outcome_.answers.begin(), outcome_.answers.end(),
+                                    [](const auto& kv) { return kv.second.has_value(); });
+      if (done && !all_answered_ns) all_answered_ns = MonotonicNs();
+      // The localizer solves after each accepted bearing: wait for the one that used all of them.
+      int accepted = 0;
+      for (const auto& [k, v] : outcome_.answers) accepted += v && v->ok && v->accepted;
+      const auto rx = outcome_.located.find("rx");
+      const bool located_all = rx != outcome_.located.end() && rx->second.ok && rx->second.rays_used >= accepted;
+      if (all_answered_ns && (SecondsSince(*all_answered_ns) > 2.0 || located_all)) break;
+    }
+  }
+
+  const DemoTeam& team_;
+  const DemoPlan& plan_;
+  ProcessSupervisor& procs_;
+  const std::function<void(const std::string&)>& say_;
+  dds::Participant participant_;
+  dds::Notifier notifier_;
+  std::unique_ptr<dds::Reader<wsr::msg::ServiceStatus>> statuses_;
+  std::unique_ptr<dds::Reader<wsr::msg::Bearing>> bearings_;
+  std::unique_ptr<dds::Reader<wsr::msg::Localization>> localizations_;
+  std::unique_ptr<dds::Writer<wsr::msg::BearingRequest>> requests_;
+  std::set<uint32_t> request_ids_;
+  DemoOutcome outcome_;
+  bool engine_restarted_ = false, csi_stopped_ = false;
+};
+
+}  // namespace
+
+DemoOutcome RunDemoTeam(const DemoTeam& team, const DemoPlan& plan, ProcessSupervisor& procs,
+                        const std::function<void(const std::string&)>& say) {
+  return DemoTeamRun(team, plan, procs, say).Run();
+}
+
+}  // namespace wsr::cli
