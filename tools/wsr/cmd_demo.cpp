@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "commands.hpp"
@@ -109,12 +110,10 @@ void RunDemo(DemoArgs a) {
   const Say say(a.json);
   a.dataset = Absolute(a.dataset);
   a.scenario = Absolute(a.scenario);
-  a.work_dir = MakeWorkDir(a.work_dir.empty() ? a.work_dir : fs::absolute(a.work_dir).string());
   const auto displacement = ParseTrajectoryFormat(a.displacement);
   if (!displacement) throw InputError("--displacement: unknown format '" + a.displacement + "'");
 
   DemoPlan plan;
-  plan.work_dir = a.work_dir;
   plan.timeout_s = a.timeout_s;
   plan.faults = a.faults;
   DemoSettings& settings = plan.settings;
@@ -127,21 +126,31 @@ void RunDemo(DemoArgs a) {
   plan.participant.domain_id = settings.domain_id;
   plan.participant.profiles_file = settings.profiles_file;
 
-  if (a.dataset.empty()) Simulate(a, settings, say);
+  // A given dataset is checked before the work directory exists; a simulated one is written into it.
+  std::optional<DemoTeam> team;
+  const auto resolve = [&] {
+    const std::vector<dataset::RunFiles> runs = dataset::FindRuns(a.dataset);
+    const dataset::RunFiles& run = SelectRun(runs, a.run, a.dataset);
+    team = ResolveDemoTeam(run, dataset::ReadDatasetConfig(a.dataset), *displacement);
+  };
+  if (!a.dataset.empty()) resolve();
+  a.work_dir = MakeWorkDir(a.work_dir.empty() ? a.work_dir : fs::absolute(a.work_dir).string());
+  plan.work_dir = a.work_dir;
+  if (a.dataset.empty()) {
+    Simulate(a, settings, say);
+    resolve();
+  }
   const bool live = !settings.scenario_file.empty();
-  const std::vector<dataset::RunFiles> runs = dataset::FindRuns(a.dataset);
-  const dataset::RunFiles& run = SelectRun(runs, a.run, a.dataset);
-  const DemoTeam team = ResolveDemoTeam(run, dataset::ReadDatasetConfig(a.dataset), *displacement);
-  for (const std::string& line : team.left_out) say(line);
-  say("run " + team.location + "/" + team.run + ": " + std::to_string(team.robots.size()) + " robots, " +
-      std::to_string(team.robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
+  for (const std::string& line : team->left_out) say(line);
+  say("run " + team->location + "/" + team->run + ": " + std::to_string(team->robots.size()) + " robots, " +
+      std::to_string(team->robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
       (live ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) +
-      (team.spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
+      (team->spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
 
   ProcessSupervisor procs;
-  const DemoOutcome outcome = RunDemoTeam(team, plan, procs, [&say](const std::string& s) { say(s); });
-  const nlohmann::json report = DemoReportJson(team, outcome);
-  if (!a.json) PrintDemoReport(report, team);
+  const DemoOutcome outcome = RunDemoTeam(*team, plan, procs, [&say](const std::string& s) { say(s); });
+  const nlohmann::json report = DemoReportJson(*team, outcome);
+  if (!a.json) PrintDemoReport(report, *team);
 
   procs.StopAll(3.0);
   double worst_s = 0.0;
