@@ -205,3 +205,72 @@ TEST_CASE("Bad arguments and missing files give one clear line and a non-zero ex
   CHECK(bad_bins.exit_code == 2);
   CHECK(bad_bins.err.find("--azimuth-bins: 4 is outside [8, 7200]") != std::string::npos);
 }
+
+TEST_CASE("wsr aoa on one dev run gives wsr eval's truth and errors for the same estimates") {
+  const std::string root = wsr::test::RequireDataset();
+  const std::string tmp = wsr::test::MakeTempDir("wsr_aoa_eval");
+  // wsr eval on a layout holding only this run (and the dataset's config).
+  const fs::path run_dir = fs::path(tmp) / "Dataset" / "2D" / "LOS_Set_A" / "0627_2D-multi-link_A_L1";
+  fs::create_directories(run_dir);
+  for (const auto& e : fs::directory_iterator(root + kL1)) fs::create_symlink(e.path(), run_dir / e.path().filename());
+  fs::create_directory_symlink(root + "/config_files", fs::path(tmp) / "config_files");
+  const auto ev = RunCommand(kWsr + " eval --dataset " + tmp + " --displacement t265 --out " + tmp + "/eval");
+  INFO(ev.err);
+  REQUIRE(ev.exit_code == 0);
+  const auto eval = ReadJson(tmp + "/eval/results.json");
+  REQUIRE(eval["samples"].size() == 3);
+  // wsr aoa as the README spells it: in the run's directory, the T265 trajectory and the ground truth.
+  const std::string r = "2021-06-27_202550";
+  const auto aoa = RunCommand("cd " + root + kL1 + " && " + kWsr + " aoa --rx-csi csi_rx_" + r +
+                              ".dat --tx-csi tx2=csi_tx2_" + r + ".dat --tx-csi tx3=csi_tx3_" + r +
+                              ".dat --tx-csi tx4=csi_tx4_" + r + ".dat --trajectory t265:t265_rx_trajectory_" + r +
+                              "_.csv --groundtruth groundtruth_positions.json --json -");
+  INFO(aoa.err);
+  REQUIRE(aoa.exit_code == 0);
+  const auto res = nlohmann::json::parse(aoa.out);
+  REQUIRE(res["samples"].size() == 3);
+  for (const auto& e : eval["samples"]) {
+    for (const auto& a : res["samples"]) {
+      if (a["neighbour"] != e["neighbour"]) continue;
+      INFO(e["neighbour"]);
+      CHECK(a["mac"] == e["mac"]);
+      CHECK(a["estimated_azimuth_deg"].get<double>() == e["estimated_azimuth_deg"].get<double>());
+      // The truth is the bearing from the mocap start pose in both (not from the T265's own start).
+      CHECK(a["groundtruth_azimuth_deg"].get<double>() == e["groundtruth_azimuth_deg"].get<double>());
+      CHECK(a["azimuth_error_deg"].get<double>() == e["azimuth_error_deg"].get<double>());
+    }
+  }
+  const auto& la = res["localizations"][0];
+  const auto& le = eval["localizations"][0];
+  CHECK(la["rx_true"] == le["rx_true"]);
+  CHECK(la["rx_est"] == le["rx_est"]);
+  CHECK(la["error_m"].get<double>() == le["error_m"].get<double>());
+  fs::remove_all(tmp);
+}
+
+TEST_CASE("Exit codes: 0 for help and version on stdout, 2 for usage errors with CLI11's message") {
+  const auto help = RunCommand(kWsr + " --help");
+  CHECK(help.exit_code == 0);
+  CHECK(help.out.find("eval") != std::string::npos);
+  CHECK(help.err.empty());
+  const auto sub_help = RunCommand(kWsr + " aoa --help");
+  CHECK(sub_help.exit_code == 0);
+  CHECK(sub_help.out.find("--truth-trajectory") != std::string::npos);
+  const auto version = RunCommand(kWsr + " --version");
+  CHECK(version.exit_code == 0);
+  CHECK(version.out.rfind("wsr ", 0) == 0);
+  for (const std::string& args : {std::string(""), std::string(" nosuch"), std::string(" eval --out /tmp/x"),
+                                  std::string(" eval --dataset /tmp --out /tmp/x --bogus"),
+                                  std::string(" eval --dataset /tmp --out /tmp/x --displacement vicon")}) {
+    const auto r = RunCommand(kWsr + args);
+    INFO("wsr" << args << ": " << r.err);
+    CHECK(r.exit_code == 2);
+    CHECK_FALSE(r.err.empty());
+  }
+  // Input that cannot be read is a usage error too, naming the file.
+  const auto missing = RunCommand(kWsr +
+                                  " aoa --rx-csi /nonexistent/rx.dat --tx-csi tx2=/nonexistent/tx.dat"
+                                  " --trajectory mocap:/nonexistent/t.csv --json -");
+  CHECK(missing.exit_code == 2);
+  CHECK(missing.err.find("wsr aoa: error: /nonexistent/") != std::string::npos);
+}

@@ -1,0 +1,93 @@
+// The DDS subcommands of 'wsr' as processes: bad flags are usage errors (exit 2) with one clear line,
+// and `wsr demo` takes a relative --dataset (the README's spelling) and gives the offline bearings.
+#include <catch2/catch.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "run_command.hpp"
+#include "test_data.hpp"
+#include "wsr/dataset/evaluation.hpp"
+
+namespace fs = std::filesystem;
+using wsr::test::RunCommand;
+
+namespace {
+
+const std::string kWsr = WSR_CLI_PATH;
+
+std::string Domain() { return std::to_string(::getpid() % 100 + 1); }
+
+}  // namespace
+
+TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 2") {
+  const auto high = RunCommand(kWsr + " status --listen 0.1 --domain 300");
+  CHECK(high.exit_code == 2);
+  CHECK(high.err.find("--domain: '300' is not a domain id 0..101") != std::string::npos);
+  const auto env = RunCommand("WSR_DDS_DOMAIN=abc " + kWsr + " status --listen 0.1");
+  CHECK(env.exit_code == 2);
+  CHECK(env.err.find("$WSR_DDS_DOMAIN: 'abc' is not a domain id") != std::string::npos);
+  const auto topic = RunCommand(kWsr + " echo rt/wsr/nonsense --timeout 0.1 --domain " + Domain());
+  CHECK(topic.exit_code == 2);
+  CHECK(topic.err.find("unknown topic 'rt/wsr/nonsense'") != std::string::npos);
+  const auto robot = RunCommand(kWsr + " request --robot 9rx --timeout 0.1 --domain " + Domain());
+  CHECK(robot.exit_code == 2);
+  CHECK(robot.err.find("--robot '9rx' is not a robot name") != std::string::npos);
+  const auto mode = RunCommand(kWsr + " request --robot rx --mode sometimes");
+  CHECK(mode.exit_code == 2);
+  CHECK(mode.err.find("--mode") != std::string::npos);  // CLI11's own message
+  const auto no_dataset = RunCommand(kWsr + " demo --dataset /nonexistent/wsr --domain " + Domain());
+  CHECK(no_dataset.exit_code == 2);
+  CHECK(no_dataset.err.find("/nonexistent/wsr: not a directory") != std::string::npos);
+  const std::string work = wsr::test::MakeTempDir("wsr_demo_bad");
+  const auto no_scenario =
+      RunCommand(kWsr + " demo --scenario /nonexistent/s.yaml --work-dir " + work + " --domain " + Domain());
+  CHECK(no_scenario.exit_code == 2);
+  CHECK(no_scenario.err.find("wsr simulate failed") != std::string::npos);
+  fs::remove_all(work);
+}
+
+TEST_CASE("No engine answering a request is a runtime failure with exit code 1") {
+  const auto r = RunCommand(kWsr + " request --robot rx --timeout 0.5 --domain " + Domain());
+  CHECK(r.exit_code == 1);
+  CHECK(r.err.find("no answer from robot rx's aoa-engine") != std::string::npos);
+}
+
+TEST_CASE("wsr demo with a relative --dataset path replays the run and gives the offline bearings") {
+  const std::string root = fs::weakly_canonical(wsr::test::RequireDataset()).string();
+  // As the README spells it: a path relative to where wsr runs. The services read their configs in the
+  // work directory, here deeper than the working directory: a relative path resolved there would miss.
+  const std::string tmp = wsr::test::MakeTempDir("wsr_demo_rel");
+  const std::string cwd = tmp + "/cwd";
+  fs::create_directories(cwd);
+  const std::string relative = fs::relative(root, cwd).string();
+  REQUIRE(relative.rfind("..", 0) == 0);
+  const auto r = RunCommand("cd " + cwd + " && " + kWsr + " demo --dataset " + relative + " --work-dir " + tmp +
+                            "/deeper/work --speed 4 --json --domain " + Domain());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto demo = nlohmann::json::parse(r.out);
+
+  const auto runs = wsr::dataset::FindRuns(root);
+  wsr::dataset::EvalOptions options;  // the demo's settings: T265, the default bearing config
+  const auto offline = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);
+  REQUIRE(demo["bearings"].size() == offline.samples.size());
+  for (const auto& s : offline.samples) {
+    const nlohmann::json* b = nullptr;
+    for (const auto& x : demo["bearings"]) {
+      if (x["neighbour"] == s.neighbour) b = &x;
+    }
+    REQUIRE(b != nullptr);
+    INFO(b->dump());
+    REQUIRE((*b)["status"] == "OK");
+    CHECK(std::abs((*b)["azimuth_deg"].get<double>() - s.estimated_azimuth_deg) < 1e-9);
+    CHECK(std::abs((*b)["groundtruth_azimuth_deg"].get<double>() - s.groundtruth_azimuth_deg) < 1e-9);
+    CHECK((*b)["packets_used"].get<std::size_t>() == s.packets_used);
+  }
+  CHECK(demo["localizations"][0]["ok"].get<bool>());
+  fs::remove_all(tmp);
+}

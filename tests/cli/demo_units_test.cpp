@@ -1,0 +1,213 @@
+// The DDS-free parts of `wsr demo`: each robot's config is read back by the services' own loaders
+// (unknown keys rejected) with the values it was written from; the team of a dev run is `wsr eval`'s;
+// the report's truth and errors follow from the geometry; the supervisor collects exit codes and logs.
+#include <catch2/catch.hpp>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "aoa_engine_config.hpp"
+#include "csi_capture_config.hpp"
+#include "demo_config.hpp"
+#include "demo_report.hpp"
+#include "demo_team.hpp"
+#include "localizer_config.hpp"
+#include "pairing_config.hpp"
+#include "pose_provider_config.hpp"
+#include "process_supervisor.hpp"
+#include "run_command.hpp"
+#include "test_data.hpp"
+#include "wsr/config/node.hpp"
+#include "wsr/config/robot_config.hpp"
+#include "wsr/dataset/evaluation.hpp"
+
+namespace fs = std::filesystem;
+using namespace wsr;
+using wsr::config::Node;
+
+namespace {
+
+MacAddress Mac(const std::string& text) { return *ParseMac(text); }
+
+// Three robots as a recorded run would give them; values with full double precision.
+cli::DemoTeam SmallTeam(const std::string& dir) {
+  cli::DemoTeam team;
+  team.location = "L1";
+  team.run = "2021-06-27_202550";
+  team.channel = 108;
+  team.displacement = TrajectoryFormat::kT265;
+  team.trajectory_path = dir + "/t265_rx_trajectory_2021-06-27_202550_.csv";
+  team.antenna_offset_m = {0.0, 0.0, 0.06};
+  team.rx_reference_time_s = 1624825551.123456789;
+  team.lead_s = 0.25;
+  team.duration_s = 40.0;
+  cli::DemoRobot rx{"rx", Mac("00:21:6A:53:89:D2"), dir + "/csi_rx.dat", std::nullopt, true, 1624825551.373456789};
+  cli::DemoRobot tx2{
+      "tx2", Mac("00:21:6A:3F:17:5A"), dir + "/csi_tx2.dat", Eigen::Vector3d(-2.42, 2.65, 0.72), false, 1624825560.1};
+  cli::DemoRobot tx3{
+      "tx3",       Mac("00:21:6A:30:D2:3C"), dir + "/csi_tx3.dat", Eigen::Vector3d(1.0 / 3, -2.65, 0.85), false,
+      1624825560.2};
+  team.robots = {rx, tx2, tx3};
+  return team;
+}
+
+// Loads a robot's config as its five services do and closes the file (no key left unread).
+void LoadAsServices(const Node& root) {
+  const config::RobotConfig robot = config::LoadRobotConfig(root);
+  config::LoadDdsConfig(root);
+  csi_capture::LoadCsiCaptureConfig(root.Child("csi_capture"), robot);
+  pose_provider::LoadPoseProviderConfig(root.Child("pose_provider"), robot);
+  pairing_service::LoadPairingConfig(root.Child("pairing_service"));
+  aoa_engine::LoadAoaEngineConfig(root.Child("aoa_engine"));
+  localizer::LoadLocalizerConfig(root.Child("localizer"), robot);
+  root.Close();
+}
+
+}  // namespace
+
+TEST_CASE("Every demo robot's config is read by the services' loaders with the values it was written from") {
+  const std::string dir = test::MakeTempDir("wsr_demo_cfg");
+  const cli::DemoTeam team = SmallTeam(dir);
+  cli::DemoSettings settings;
+  settings.domain_id = 42;
+  settings.profiles_file = dir + "/profiles.xml";
+  settings.speed = 4.0;
+  settings.subcarriers = "centre";
+  for (const cli::DemoRobot& r : team.robots) {
+    INFO("robot " << r.name);
+    const std::string yaml = cli::DemoConfigYaml(team, r, settings, 1700000000123);
+    const Node root = Node::Parse(yaml, r.name + ".yaml", "/elsewhere");
+    REQUIRE_NOTHROW(LoadAsServices(root));
+
+    const Node again = Node::Parse(yaml, r.name + ".yaml", "/elsewhere");
+    const config::RobotConfig robot = config::LoadRobotConfig(again);
+    CHECK(robot.name == r.name);
+    CHECK(robot.mac == r.mac);
+    REQUIRE(robot.neighbours.size() == team.robots.size() - 1);
+    for (const config::NeighbourConfig& nb : robot.neighbours) {
+      const cli::DemoRobot* written = team.Find(nb.name);
+      REQUIRE(written != nullptr);
+      CHECK(nb.mac == written->mac);
+      CHECK(nb.position_m.has_value() == written->position_m.has_value());
+      if (nb.position_m) CHECK(*nb.position_m == *written->position_m);  // exact: 17 significant digits
+    }
+    const config::DdsConfig dds = config::LoadDdsConfig(again);
+    CHECK(dds.domain_id == 42);
+    CHECK(dds.profiles_file == settings.profiles_file);
+
+    const Node csi = again.Child("csi_capture");
+    CHECK(csi.Int("wait_for_readers", 0, 1000) == 3);
+    const Node replay = csi.Child("dat_replay");
+    CHECK(replay.Path("file") == r.csi_path);  // absolute in, absolute out: not against /elsewhere
+    CHECK(replay.Double("reference_time_s", 0, 1e12) == team.ReferenceTimeOf(r));
+    CHECK(replay.Double("speed_factor", 0, 100) == 4.0);
+    CHECK(replay.Int64("start_at_unix_ms", 0, 0, INT64_MAX) == 1700000000123);
+    const pose_provider::PoseProviderConfig pose =
+        pose_provider::LoadPoseProviderConfig(again.Child("pose_provider"), robot);
+    if (r.moving) {
+      CHECK(pose.trajectory_path == team.trajectory_path);
+      CHECK(pose.trajectory_format == TrajectoryFormat::kT265);
+      CHECK(pose.reference_time_s == team.rx_reference_time_s);
+      CHECK(pose.antenna_offset_m == team.antenna_offset_m);
+    } else {
+      CHECK(pose.static_position_m == *r.position_m);
+    }
+    const aoa_engine::AoaEngineConfig engine = aoa_engine::LoadAoaEngineConfig(again.Child("aoa_engine"));
+    CHECK(engine.bearing.channel == 108);
+    CHECK(engine.bearing.subcarriers == SubcarrierMode::kCentre);
+    CHECK_FALSE(engine.auto_publish);
+  }
+  fs::remove_all(dir);
+}
+
+TEST_CASE("A neighbour's log starts the replay with the moving robot's lead, never before time zero") {
+  cli::DemoTeam team = SmallTeam("/d");
+  // The moving robot's CSI leads its trajectory by lead_s; a neighbour's log is shifted by the same lead.
+  CHECK(team.ReferenceTimeOf(team.robots[0]) == team.rx_reference_time_s);
+  CHECK(team.ReferenceTimeOf(team.robots[1]) == team.robots[1].csi_first_s - 0.25);
+  team.robots[2].csi_first_s = 0.1;  // a log without host times
+  CHECK(team.ReferenceTimeOf(team.robots[2]) == 0.0);
+}
+
+TEST_CASE("The demo report measures each bearing and the localization from the truth origin") {
+  cli::DemoTeam team = SmallTeam("/d");
+  team.truth_origin_m = {1.0, 1.0, 0.72};
+  team.robots[1].position_m = Eigen::Vector3d(2.0, 2.0, 0.72);  // 45 deg from the origin
+  cli::DemoOutcome outcome;
+  cli::DemoAnswer ok;
+  ok.ok = true;
+  ok.status_name = "OK";
+  ok.azimuth_deg = 40.0;
+  ok.accepted = true;
+  ok.packets_used = 900;
+  outcome.answers[{"rx", "tx2"}] = ok;
+  outcome.answers[{"rx", "tx3"}] = std::nullopt;
+  outcome.located["rx"] = {true, "", 2, 4.0, 5.0};  // 3-4-5 from the origin
+  const nlohmann::json report = cli::DemoReportJson(team, outcome);
+  REQUIRE(report["bearings"].size() == 2);
+  const auto& b = report["bearings"][0];
+  CHECK(b["neighbour"] == "tx2");
+  CHECK(b["groundtruth_azimuth_deg"].get<double>() == Approx(45.0).margin(1e-12));
+  CHECK(b["error_deg"].get<double>() == Approx(5.0).margin(1e-12));  // truth − estimate
+  CHECK_FALSE(b.contains("groundtruth_elevation_deg"));              // planar team
+  CHECK(report["bearings"][1]["status"] == "NO_ANSWER");
+  CHECK(cli::AnyUnanswered(outcome));
+  REQUIRE(report["localizations"].size() == 1);
+  CHECK(report["localizations"][0]["error_m"].get<double>() == Approx(5.0).margin(1e-12));
+}
+
+TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, positions and truth origin") {
+  const std::string root = test::RequireDataset();
+  const auto runs = dataset::FindRuns(root);
+  const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
+  const cli::DemoTeam team = cli::ResolveDemoTeam(runs.front(), config, TrajectoryFormat::kT265);
+  dataset::EvalOptions options;
+  const dataset::RunResult eval = dataset::EvaluateRun(runs.front(), config, options);
+  REQUIRE(team.robots.size() == eval.samples.size() + 1);
+  CHECK(team.robots.front().moving);
+  for (const dataset::Sample& s : eval.samples) {
+    const cli::DemoRobot* r = team.Find(s.neighbour);
+    REQUIRE(r != nullptr);
+    CHECK(FormatMac(r->mac) == s.mac);
+    REQUIRE(r->position_m);
+    CHECK(*r->position_m == s.neighbour_position_m);
+  }
+  CHECK(team.truth_origin_m == eval.samples.front().rx_start_position_m);
+  CHECK(team.channel == 108);
+  CHECK_FALSE(team.spatial);  // a ground robot
+  CHECK_THROWS_WITH(cli::SelectRun(runs, "no-such-run", root), Catch::Contains("no run 'no-such-run'"));
+}
+
+TEST_CASE("The supervisor collects exit codes and output, and stops what still runs") {
+  const std::string dir = test::MakeTempDir("wsr_supervisor");
+  ::setenv("WSR_SUPERVISOR_TEST", "leaks", 1);
+  {
+    cli::ProcessSupervisor procs;
+    procs.Start("says", {"/bin/sh", "-c", "echo out; echo err >&2; echo ${WSR_SUPERVISOR_TEST:-unset}; exit 3"},
+                dir + "/says.log", {"WSR_SUPERVISOR_TEST"});
+    procs.Start("sleeps", {"/bin/sleep", "600"}, dir + "/sleeps.log");
+    procs.Start("killed", {"/bin/sleep", "600"}, dir + "/killed.log");
+    std::optional<cli::ProcessSupervisor::Child> ended;
+    while (!(ended = procs.FirstEnded())) ::usleep(10000);
+    CHECK(ended->name == "says");
+    CHECK(ended->exit_code == 3);
+    CHECK(test::Slurp(dir + "/says.log") == "out\nerr\nunset\n");
+    CHECK(procs.Kill("killed"));
+    CHECK_FALSE(procs.Kill("killed"));  // already gone
+    procs.StopAll(5.0);
+    for (const auto& c : procs.children()) {
+      INFO(c.name);
+      CHECK(c.pid == -1);
+      if (c.name == "sleeps") CHECK(c.exit_code == 128 + SIGTERM);
+      if (c.name == "killed") CHECK(c.exit_code == 0);  // on purpose
+    }
+  }
+  ::unsetenv("WSR_SUPERVISOR_TEST");
+  CHECK(cli::RunToEnd({"/bin/sh", "-c", "exit 7"}, dir + "/rc.log") == 7);
+  fs::remove_all(dir);
+}
