@@ -4,6 +4,7 @@ add_library(wsr_cli_commands STATIC
   exit_codes.cpp
   cmd_aoa.cpp
   cmd_eval.cpp
+  eval_report.cpp
   cmd_profile_png.cpp
   cmd_simulate.cpp
   bearing_options.cpp
