@@ -122,7 +122,7 @@ void RunDemo(DemoArgs a) {
   settings.profiles_file = Absolute(ChosenProfiles(a.dds));
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
-  plan.participant = ParticipantOptionsOf(a.dds, "wsr/cli/demo");
+  plan.participant.name = "wsr/cli/demo";
   plan.participant.domain_id = settings.domain_id;
   plan.participant.profiles_file = settings.profiles_file;
 

@@ -45,9 +45,9 @@ std::string ChosenProfiles(const DdsFlags& flags) {
   return env ? env : "";
 }
 
-dds::ParticipantOptions ParticipantOptionsOf(const DdsFlags& flags, const std::string& name, int default_domain) {
+dds::ParticipantOptions ParticipantOptionsOf(const DdsFlags& flags, const std::string& name) {
   dds::ParticipantOptions o;
-  o.domain_id = ChosenDomain(flags).value_or(default_domain);
+  o.domain_id = ChosenDomain(flags).value_or(0);
   o.profiles_file = ChosenProfiles(flags);
   o.name = name;
   return o;

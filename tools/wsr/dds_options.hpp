@@ -28,7 +28,7 @@ std::optional<int> DomainFlag(const DdsFlags& flags);
 // --profiles, else $WSR_DDS_PROFILES_FILE (empty counts as unset), else "".
 std::string ChosenProfiles(const DdsFlags& flags);
 
-// The participant: ChosenDomain (else 'default_domain'), ChosenProfiles, named 'name'.
-dds::ParticipantOptions ParticipantOptionsOf(const DdsFlags& flags, const std::string& name, int default_domain = 0);
+// The participant: ChosenDomain (else 0) and ChosenProfiles, named 'name'.
+dds::ParticipantOptions ParticipantOptionsOf(const DdsFlags& flags, const std::string& name);
 
 }  // namespace wsr::cli
