@@ -7,5 +7,5 @@ add_library(wsr_dds STATIC
   src/qos.cpp
   src/status.cpp)
 target_include_directories(wsr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
-target_link_libraries(wsr_dds PUBLIC wsr_idl wsr_core Threads::Threads fastrtps fastcdr)
+target_link_libraries(wsr_dds PUBLIC wsr_idl wsr_core wsr_pairing Threads::Threads fastrtps fastcdr)
 wsr_target_defaults(wsr_dds)

@@ -173,7 +173,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   auto windows = fast.CreateWriter<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
       wsr::dds::LinkWindowTopic("cyc"), wsr::dds::TopicKind::kLinkWindow);
   REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(20)));
-  wsr::dds::LinkWindowData w;
+  wsr::pairing::LinkWindow w;
   w.robot = "cyc";
   w.neighbour = "nb";
   w.window_id = 7;
@@ -196,6 +196,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
       w.packets.push_back(p);
     }
   }
+  wsr::PositionPackets(w.trajectory, &w.packets);  // as the pairing-service ships them
   w.window_start_s = w.trajectory.front().t_s;
   w.window_end_s = w.trajectory.back().t_s;
   w.last_packet_received_ns = wsr::WallClockNs();

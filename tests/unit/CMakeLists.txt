@@ -9,9 +9,7 @@ wsr_add_catch_test(unit_localization SOURCES ray_intersection_test.cpp ray_weigh
 wsr_add_catch_test(unit_pipeline SOURCES bearing_pipeline_test.cpp LIBS wsr_pipeline)
 wsr_add_catch_test(unit_evaluation SOURCES evaluation_test.cpp LIBS wsr_dataset)
 add_subdirectory(capture)
-if(WSR_BUILD_DDS)
-  add_subdirectory(pairing)
-endif()
+add_subdirectory(pairing)
 wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp service/config_node_test.cpp
                    LIBS wsr_service_base)
 # Every service's config loader on the shipped and the broken configs (DDS-free: every configuration).

@@ -2,7 +2,9 @@
 // compat mode, and against physics (a simulated plane wave) in the default mode.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "test_data.hpp"
@@ -174,6 +176,7 @@ TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular
     }
     packets.push_back(pk);
   }
+  wsr::PositionPackets(traj, &packets);  // what the pairing-service ships with each pair
   (void)kappa;
   for (auto method : {wsr::SteeringMethod::kPlanar, wsr::SteeringMethod::kPlanarFreeScale}) {
     for (auto sub : {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved}) {
@@ -243,4 +246,81 @@ TEST_CASE("Stock-format logs without ids pair by timestamp, all three subcarrier
     const auto est = wsr::EstimateBearing(aperture, config);
     CHECK(std::abs(wsr::WrapDeg180(est.azimuth_deg - az_true_deg)) <= 1.0);
   }
+}
+
+namespace {
+
+// Still at x = −0.005 m until 100.1 s, then from x = 0.01 m at 100.2 s (the motion start: 15 mm from
+// the first pose) on at 0.2 m/s until 101.2 s, then still.
+std::vector<wsr::PoseSample> StepTrajectory() {
+  std::vector<wsr::PoseSample> traj;
+  for (int i = 0; i <= 14; ++i) {
+    wsr::PoseSample p;
+    p.t_s = 100.0 + 0.1 * i;
+    const double x_m = i < 2 ? -0.005 : 0.01 + 0.02 * std::min(i - 2, 10);
+    p.position_m = Eigen::Vector3d(x_m, 0.0, 0.2);
+    traj.push_back(p);
+  }
+  return traj;
+}
+
+std::vector<wsr::PairedPacket> PacketsAt(const std::vector<double>& times_s) {
+  std::vector<wsr::PairedPacket> packets;
+  for (double t : times_s) {
+    wsr::PairedPacket p;
+    p.t_s = t;
+    p.product.fill({1.0, 0.0});
+    packets.push_back(p);
+  }
+  return packets;
+}
+
+}  // namespace
+
+TEST_CASE("PositionPackets interpolates each pair over the trajectory, NaN outside it, in any order") {
+  const auto traj = StepTrajectory();
+  auto packets = PacketsAt({100.45, 99.0, 100.25, 101.3, 102.0});
+  wsr::PositionPackets(traj, &packets);
+  // Between 100.4 s (x 0.05) and 100.5 s (x 0.07); between 100.2 s and 100.3 s; after the motion.
+  CHECK(packets[0].position_m.x() == Approx(0.06));
+  CHECK(packets[2].position_m.x() == Approx(0.02));
+  CHECK(packets[3].position_m.x() == Approx(0.21));
+  CHECK(packets[0].position_m.z() == 0.2);
+  CHECK(packets[1].position_m.array().isNaN().all());  // before the trajectory
+  CHECK(packets[4].position_m.array().isNaN().all());  // after it
+}
+
+TEST_CASE("The aperture takes each pair's displacement from the position it carries") {
+  const auto traj = StepTrajectory();
+  auto packets = PacketsAt({100.25, 100.35, 100.45, 100.55, 100.65});
+  wsr::PositionPackets(traj, &packets);
+  packets[1].position_m.y() += 0.25;  // a position the trajectory alone would not give
+  packets[3].position_m.fill(std::numeric_limits<double>::quiet_NaN());
+  wsr::BearingConfig config;
+  config.min_packets = 1;
+  const wsr::LinkAperture a = wsr::BuildApertureFromPairs(packets, traj, config);
+  REQUIRE(a.status == wsr::BearingStatus::kOk);
+  CHECK(a.start_position_m == traj[2].position_m);
+  CHECK(a.packets_used == 5);
+  // The pair without a position is skipped; the others are their position minus the start.
+  REQUIRE(a.data.displacement_m.size() == 4);
+  CHECK(a.data.displacement_m[1] == packets[1].position_m - traj[2].position_m);
+  CHECK(a.data.displacement_m[1].y() == 0.25);
+  CHECK(a.data.displacement_m[3] == packets[4].position_m - traj[2].position_m);
+}
+
+TEST_CASE("A pair at the motion start's pose time is at the start position exactly") {
+  const auto traj = StepTrajectory();
+  auto packets = PacketsAt({100.2, 100.3});
+  wsr::PositionPackets(traj, &packets);
+  // Interpolated from the pose before, the start comes out as −0.005 + (0.01 − (−0.005)), which is
+  // not 0.01 in binary floating point; the aperture must still see a displacement of exactly 0 there,
+  // as when it interpolated over the motion window alone.
+  REQUIRE(packets[0].position_m.x() != 0.01);
+  wsr::BearingConfig config;
+  config.min_packets = 1;
+  const wsr::LinkAperture a = wsr::BuildApertureFromPairs(packets, traj, config);
+  REQUIRE(a.data.displacement_m.size() == 2);
+  CHECK(a.data.displacement_m[0] == Eigen::Vector3d::Zero());
+  CHECK(a.data.displacement_m[1].x() == Approx(0.02));
 }

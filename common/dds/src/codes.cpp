@@ -54,6 +54,27 @@ BearingCode FromCore(BearingStatus status) {
   return BearingCode::kInternalError;
 }
 
+std::optional<BearingCode> BearingCodeOf(int32_t code) {
+  const auto c = static_cast<BearingCode>(code);
+  switch (c) {
+    case BearingCode::kOk:
+    case BearingCode::kNoForwardPackets:
+    case BearingCode::kNoReversePackets:
+    case BearingCode::kNoPairs:
+    case BearingCode::kTooFewPackets:
+    case BearingCode::kNoMotion:
+    case BearingCode::kTrajectoryGap:
+    case BearingCode::kNoWindow:
+    case BearingCode::kUnknownNeighbour:
+    case BearingCode::kTimeout:
+    case BearingCode::kBadRequest:
+    case BearingCode::kNeighbourStreamStopped:
+    case BearingCode::kInternalError:
+      return c;
+  }
+  return std::nullopt;
+}
+
 const char* ToString(ServiceState state) {
   switch (state) {
     case ServiceState::kStarting:

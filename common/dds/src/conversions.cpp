@@ -54,9 +54,16 @@ builtin_interfaces::msg::Time ToTimeMsg(double t_s) {
 }
 
 builtin_interfaces::msg::Time TimeFromNs(int64_t ns) {
+  // Floor division: nanosec stays in [0, 1e9) before 1970 too.
+  int64_t sec = ns / 1000000000;
+  int64_t rem = ns % 1000000000;
+  if (rem < 0) {
+    rem += 1000000000;
+    --sec;
+  }
   builtin_interfaces::msg::Time t;
-  t.sec(static_cast<int32_t>(ns / 1000000000));
-  t.nanosec(static_cast<uint32_t>(ns % 1000000000));
+  t.sec(static_cast<int32_t>(sec));
+  t.nanosec(static_cast<uint32_t>(rem));
   return t;
 }
 
@@ -118,6 +125,8 @@ std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage&
 
 CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
   CsiFrameDecode out;
+  out.robot = frame.robot();
+  out.frame_seq = frame.frame_seq();
   const auto& payload = frame.payload();
   if (payload.empty()) {
     out.error = "payload: empty";
@@ -205,7 +214,29 @@ std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, st
 
 // ---- link windows ------------------------------------------------------------------------------
 
-wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& d) {
+BearingCode ToBearingCode(pairing::LinkStatus status) {
+  switch (status) {
+    case pairing::LinkStatus::kOk:
+      return BearingCode::kOk;
+    case pairing::LinkStatus::kNoForwardPackets:
+      return BearingCode::kNoForwardPackets;
+    case pairing::LinkStatus::kNeighbourStreamStopped:
+      return BearingCode::kNeighbourStreamStopped;
+  }
+  return BearingCode::kInternalError;
+}
+
+namespace {
+std::optional<pairing::LinkStatus> LinkStatusOf(int32_t code) {
+  for (const auto s : {pairing::LinkStatus::kOk, pairing::LinkStatus::kNoForwardPackets,
+                       pairing::LinkStatus::kNeighbourStreamStopped}) {
+    if (static_cast<int32_t>(ToBearingCode(s)) == code) return s;
+  }
+  return std::nullopt;
+}
+}  // namespace
+
+wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
   wsr::msg::LinkWindow m;
   m.header().stamp(WallClockNow());
   m.header().frame_id(d.robot);
@@ -215,7 +246,7 @@ wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& d) {
   m.window_start(ToTimeMsg(d.window_start_s));
   m.window_end(ToTimeMsg(d.window_end_s));
   m.last_packet_received(TimeFromNs(d.last_packet_received_ns));
-  m.status(static_cast<int32_t>(d.status));
+  m.status(static_cast<int32_t>(ToBearingCode(d.status)));
   m.status_message(d.status_message);
   m.packets_forward(d.packets_forward);
   m.packets_reverse(d.packets_reverse);
@@ -228,18 +259,15 @@ wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& d) {
   t.reserve(d.packets.size());
   prod.reserve(d.packets.size() * 60);
   pos.reserve(d.packets.size() * 3);
-  for (std::size_t i = 0; i < d.packets.size(); ++i) {
-    t.push_back(d.packets[i].t_s);
-    for (const auto& c : d.packets[i].product) {
+  for (const PairedPacket& p : d.packets) {
+    t.push_back(p.t_s);
+    for (const auto& c : p.product) {
       prod.push_back(c.real());
       prod.push_back(c.imag());
     }
-    const Eigen::Vector3d p = i < d.packet_positions_m.size()
-                                  ? d.packet_positions_m[i]
-                                  : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
-    pos.push_back(p.x());
-    pos.push_back(p.y());
-    pos.push_back(p.z());
+    pos.push_back(p.position_m.x());
+    pos.push_back(p.position_m.y());
+    pos.push_back(p.position_m.z());
   }
   for (const auto& s : d.trajectory) {
     m.pose_time_s().push_back(s.t_s);
@@ -250,16 +278,16 @@ wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& d) {
   return m;
 }
 
-std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, std::string* error) {
+std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
-    return std::optional<LinkWindowData>();
+    return std::optional<pairing::LinkWindow>();
   };
   const std::size_t n = m.packet_time_s().size();
   if (m.product().size() != 60 * n) {
     return fail("product has " + std::to_string(m.product().size()) + " values, expected 60 x " + std::to_string(n));
   }
-  if (!m.packet_position_m().empty() && m.packet_position_m().size() != 3 * n) {
+  if (m.packet_position_m().size() != 3 * n) {
     return fail("packet_position_m has " + std::to_string(m.packet_position_m().size()) + " values, expected 3 x " +
                 std::to_string(n));
   }
@@ -268,40 +296,25 @@ std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, s
     return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) + " values, expected 3 x " +
                 std::to_string(np));
   }
-  LinkWindowData d;
+  const std::optional<pairing::LinkStatus> status = LinkStatusOf(m.status());
+  if (!status) return fail("status " + std::to_string(m.status()) + " is not a link window status (0, 1 or 24)");
+  for (const auto* stamp : {&m.window_start(), &m.window_end(), &m.last_packet_received()}) {
+    if (stamp->nanosec() >= 1000000000u) return fail("a window time has nanosec " + std::to_string(stamp->nanosec()));
+  }
+  pairing::LinkWindow d;
   d.robot = m.robot();
   d.neighbour = m.neighbour();
   d.window_id = m.window_id();
   d.window_start_s = FromTimeMsg(m.window_start());
   d.window_end_s = FromTimeMsg(m.window_end());
   d.last_packet_received_ns = TimeToNs(m.last_packet_received());
-  d.status = static_cast<BearingCode>(m.status());
+  d.status = *status;
   d.status_message = m.status_message();
   d.packets_forward = m.packets_forward();
   d.packets_reverse = m.packets_reverse();
   d.duplicate_forward = m.duplicate_forward();
   d.duplicate_reverse = m.duplicate_reverse();
   d.restarts = m.restarts();
-  d.packets.resize(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    d.packets[i].t_s = m.packet_time_s()[i];
-    if (!std::isfinite(d.packets[i].t_s)) return fail("packet_time_s[" + std::to_string(i) + "] is not finite");
-    for (std::size_t s = 0; s < 30; ++s) {
-      const double re = m.product()[60 * i + 2 * s];
-      const double im = m.product()[60 * i + 2 * s + 1];
-      if (!std::isfinite(re) || !std::isfinite(im)) {
-        return fail("product[" + std::to_string(i) + "][" + std::to_string(s) + "] is not finite");
-      }
-      d.packets[i].product[s] = {re, im};
-    }
-  }
-  if (!m.packet_position_m().empty()) {
-    d.packet_positions_m.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-      d.packet_positions_m[i] = Eigen::Vector3d(m.packet_position_m()[3 * i], m.packet_position_m()[3 * i + 1],
-                                                m.packet_position_m()[3 * i + 2]);
-    }
-  }
   d.trajectory.resize(np);
   for (std::size_t i = 0; i < np; ++i) {
     PoseSample& s = d.trajectory[i];
@@ -313,6 +326,29 @@ std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, s
     }
     if (i > 0 && s.t_s < d.trajectory[i - 1].t_s) {
       return fail("pose_time_s goes backwards at pose " + std::to_string(i));
+    }
+  }
+  d.packets.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    PairedPacket& p = d.packets[i];
+    p.t_s = m.packet_time_s()[i];
+    if (!std::isfinite(p.t_s)) return fail("packet_time_s[" + std::to_string(i) + "] is not finite");
+    for (std::size_t s = 0; s < 30; ++s) {
+      const double re = m.product()[60 * i + 2 * s];
+      const double im = m.product()[60 * i + 2 * s + 1];
+      if (!std::isfinite(re) || !std::isfinite(im)) {
+        return fail("product[" + std::to_string(i) + "][" + std::to_string(s) + "] is not finite");
+      }
+      p.product[s] = {re, im};
+    }
+    p.position_m = Eigen::Vector3d(m.packet_position_m()[3 * i], m.packet_position_m()[3 * i + 1],
+                                   m.packet_position_m()[3 * i + 2]);
+    // NaN marks a pair outside the trajectory; inside it a position must be given.
+    const bool inside = np > 0 && p.t_s >= d.trajectory.front().t_s && p.t_s <= d.trajectory.back().t_s;
+    const bool finite = p.position_m.allFinite();
+    if (inside ? !finite : !(finite || p.position_m.array().isNaN().all())) {
+      return fail("packet_position_m[" + std::to_string(i) + "] is not " +
+                  (inside ? "finite inside the trajectory" : "finite or NaN"));
     }
   }
   return d;
@@ -439,37 +475,100 @@ geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const Localizati
   return m;
 }
 
-std::string ValidateRequest(const wsr::msg::BearingRequest& r) {
-  if (r.robot().empty()) return "robot is empty";
-  if (!IsValidRobotName(r.robot())) return "robot '" + r.robot() + "' is not a valid robot name";
+// ---- requests, bearings, heartbeats ------------------------------------------------------------
+
+std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingRequest& r, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return std::optional<BearingRequestData>();
+  };
+  if (r.robot().empty()) return fail("robot is empty");
+  if (!IsValidRobotName(r.robot())) return fail("robot '" + r.robot() + "' is not a valid robot name");
   if (!r.neighbour().empty() && !IsValidRobotName(r.neighbour())) {
-    return "neighbour '" + r.neighbour() + "' is not a valid robot name";
+    return fail("neighbour '" + r.neighbour() + "' is not a valid robot name");
   }
-  if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow))
-    return "mode " + std::to_string(r.mode()) + " is unknown";
+  if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow)) {
+    return fail("mode " + std::to_string(r.mode()) + " is unknown");
+  }
   if (!std::isfinite(r.timeout_s()) || r.timeout_s() < 0.0 || r.timeout_s() > 3600.0) {
-    return "timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]";
+    return fail("timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]");
   }
-  if (r.header().stamp().nanosec() >= 1000000000u) return "header.stamp.nanosec >= 1e9";
-  if (r.mode() == static_cast<uint8_t>(RequestMode::kTimeWindow) &&
-      FromTimeMsg(r.window_end()) < FromTimeMsg(r.window_start())) {
-    return "window_end is before window_start";
+  if (r.header().stamp().nanosec() >= 1000000000u) return fail("header.stamp.nanosec >= 1e9");
+  BearingRequestData d;
+  d.request_id = r.request_id();
+  d.requester = r.requester();
+  d.robot = r.robot();
+  d.neighbour = r.neighbour();
+  d.mode = static_cast<RequestMode>(r.mode());
+  d.sent_ns = TimeToNs(r.header().stamp());
+  d.want_profile = r.want_profile();
+  d.timeout_s = r.timeout_s();
+  if (d.mode == RequestMode::kTimeWindow) {
+    d.window_start_s = FromTimeMsg(r.window_start());
+    d.window_end_s = FromTimeMsg(r.window_end());
+    if (d.window_end_s < d.window_start_s) return fail("window_end is before window_start");
   }
-  return "";
+  return d;
 }
 
-std::string ValidateBearing(const wsr::msg::Bearing& b) {
-  if (!IsValidRobotName(b.robot())) return "robot '" + b.robot() + "' is not a valid robot name";
-  if (!IsValidRobotName(b.neighbour())) return "neighbour '" + b.neighbour() + "' is not a valid robot name";
-  if (b.status() == 0) {
-    if (!std::isfinite(b.azimuth_deg()) || b.azimuth_deg() < -360.0 || b.azimuth_deg() > 360.0) {
-      return "azimuth_deg " + std::to_string(b.azimuth_deg()) + " is out of range";
-    }
-    if (!std::isfinite(b.profile_variance()) || b.profile_variance() < 0.0 || b.profile_variance() > 10.0) {
-      return "profile_variance " + std::to_string(b.profile_variance()) + " is out of range";
-    }
+std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing& b, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return std::optional<localization::LinkBearing>();
+  };
+  if (!IsValidRobotName(b.robot())) return fail("robot '" + b.robot() + "' is not a valid robot name");
+  if (!BearingCodeOf(b.status())) return fail("status " + std::to_string(b.status()) + " is unknown");
+  localization::LinkBearing out;
+  out.robot = b.robot();
+  out.neighbour = b.neighbour();
+  out.window_id = b.window_id();
+  out.ok = b.status() == static_cast<int32_t>(BearingCode::kOk);
+  out.packets_used = b.packets_used();
+  if (!out.ok) {
+    // A failure answer echoes the request's neighbour, which may be "" (every neighbour) or the very
+    // name that made the request malformed.
+    out.status_message = b.status_message();
+    return out;
   }
-  return "";
+  if (!IsValidRobotName(b.neighbour())) return fail("neighbour '" + b.neighbour() + "' is not a valid robot name");
+  if (!std::isfinite(b.azimuth_deg()) || b.azimuth_deg() < -360.0 || b.azimuth_deg() > 360.0) {
+    return fail("azimuth_deg " + std::to_string(b.azimuth_deg()) + " is out of range");
+  }
+  if (!std::isfinite(b.elevation_deg()) || b.elevation_deg() < -90.0 || b.elevation_deg() > 90.0) {
+    return fail("elevation_deg " + std::to_string(b.elevation_deg()) + " is outside [-90, 90]");
+  }
+  if (!std::isfinite(b.profile_variance()) || b.profile_variance() < 0.0 || b.profile_variance() > 10.0) {
+    return fail("profile_variance " + std::to_string(b.profile_variance()) + " is out of range");
+  }
+  const auto& s = b.start_position();
+  const auto& c = b.aperture_centroid();
+  if (!Finite3(s.x(), s.y(), s.z())) return fail("start_position is not finite");
+  if (!Finite3(c.x(), c.y(), c.z())) return fail("aperture_centroid is not finite");
+  out.azimuth_deg = b.azimuth_deg();
+  out.elevation_deg = b.elevation_deg();
+  out.profile_variance = b.profile_variance();
+  out.accepted = b.accepted();
+  out.start_position_m = Eigen::Vector3d(s.x(), s.y(), s.z());
+  out.aperture_centroid_m = Eigen::Vector3d(c.x(), c.y(), c.z());
+  return out;
+}
+
+std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceStatus& m, std::string* error) {
+  auto fail = [&](const std::string& why) {
+    if (error) *error = why;
+    return std::optional<ServiceStatusData>();
+  };
+  if (!IsValidRobotName(m.robot())) return fail("robot '" + m.robot() + "' is not a valid robot name");
+  if (m.service().empty()) return fail("service is empty");
+  if (m.state() > static_cast<uint8_t>(ServiceState::kStopping)) {
+    return fail("state " + std::to_string(m.state()) + " is unknown");
+  }
+  ServiceStatusData d;
+  d.robot = m.robot();
+  d.service = m.service();
+  d.state = static_cast<ServiceState>(m.state());
+  d.published = m.published();
+  return d;
 }
 
 }  // namespace wsr::dds

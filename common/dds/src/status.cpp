@@ -19,8 +19,10 @@ void StatusReporter::SetCounter(const std::string& name, uint64_t value) {
 }
 
 void StatusReporter::Tick(ServiceState state, const std::string& detail, std::chrono::milliseconds period) {
-  const auto now = std::chrono::steady_clock::now();
-  if (!have_last_ || state != last_state_ || now - last_ >= period) PublishNow(state, detail);
+  const int64_t since_ns = MonotonicNs() - last_ns_;
+  if (!have_last_ || state != last_state_ || since_ns >= std::chrono::nanoseconds(period).count()) {
+    PublishNow(state, detail);
+  }
 }
 
 void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
@@ -32,8 +34,8 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
   s.pid(static_cast<uint32_t>(::getpid()));
   s.state(static_cast<uint8_t>(state));
   s.detail(detail);
-  const auto now = std::chrono::steady_clock::now();
-  s.uptime_s(std::chrono::duration<double>(now - start_).count());
+  const int64_t now_ns = MonotonicNs();
+  s.uptime_s(static_cast<double>(now_ns - start_ns_) * 1e-9);
   s.received(counters_.received.load());
   s.published(counters_.published.load());
   s.dropped(counters_.dropped.load());
@@ -49,7 +51,7 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
     }
   }
   writer_->Write(s);
-  last_ = now;
+  last_ns_ = now_ns;
   have_last_ = true;
   last_state_ = state;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "wsr/aoa/reference_compat.hpp"
 #include "wsr/core/angles.hpp"
@@ -110,13 +111,33 @@ LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std:
   std::vector<PairedPacket> packets;
   packets.reserve(pairing.pairs.size());
   for (const PacketPair& pair : pairing.pairs) {
-    packets.push_back({pair.t_s, ChannelProduct(forward[pair.forward], reverse[pair.reverse])});
+    PairedPacket packet;
+    packet.t_s = pair.t_s;
+    packet.product = ChannelProduct(forward[pair.forward], reverse[pair.reverse]);
+    packets.push_back(packet);
   }
-  LinkAperture built = BuildApertureFromPairs(packets, trajectory, config);
+  std::vector<PoseSample> sorted = trajectory;
+  std::stable_sort(sorted.begin(), sorted.end(),
+                   [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+  PositionPackets(sorted, &packets);
+  LinkAperture built = BuildApertureFromPairs(packets, sorted, config);
   built.packets_forward = forward.size();
   built.packets_reverse = reverse.size();
   built.pairing = pairing.stats;
   return built;
+}
+
+void PositionPackets(const std::vector<PoseSample>& trajectory, std::vector<PairedPacket>* packets) {
+  // The hint follows time-ordered packets; it restarts when time goes back, so every position is the
+  // one a search from the trajectory's start finds.
+  std::size_t hint = 0;
+  double last_t_s = -std::numeric_limits<double>::infinity();
+  for (PairedPacket& p : *packets) {
+    if (p.t_s < last_t_s) hint = 0;
+    last_t_s = p.t_s;
+    const std::optional<Eigen::Vector3d> pos = InterpolatePosition(trajectory, p.t_s, &hint);
+    p.position_m = pos ? *pos : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  }
 }
 
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
@@ -200,12 +221,14 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
     out.data.channels[s].values.reserve(selected.size());
   }
   out.data.displacement_m.reserve(selected.size());
-  std::size_t hint = 0;
   for (std::size_t idx : selected) {
     const PairedPacket& p = packets[idx];
-    const std::optional<Eigen::Vector3d> pos = InterpolatePosition(moving, p.t_s, &hint);
-    if (!pos) continue;  // cannot happen inside the window; kept defensive
-    out.data.displacement_m.push_back(*pos - out.start_position_m);
+    if (!p.position_m.allFinite()) continue;  // not inside the trajectory: cannot happen for a positioned packet
+    // A packet at the motion start's own time is at the start position. Interpolated over the whole
+    // trajectory it comes out as previous + (start − previous), which may round differently.
+    const Eigen::Vector3d displacement_m =
+        p.t_s == t0 ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(p.position_m - out.start_position_m);
+    out.data.displacement_m.push_back(displacement_m);
     out.packet_times_s.push_back(p.t_s);
     if (mode == SubcarrierMode::kAllSlopeRemoved) {
       const auto flat = RemoveDelaySlope(p.product);

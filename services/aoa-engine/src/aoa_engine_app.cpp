@@ -2,16 +2,17 @@
 
 #include <chrono>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/dds/topics.hpp"
 
-namespace wsr::engine {
+namespace wsr::aoa_engine {
 
 namespace {
 constexpr int64_t kNsPerS = 1000000000;
 }
 
 AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
-    : context_(context), config_(aoa_engine::LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
+    : context_(context), config_(LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   bearings_ = participant_->CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(dds::kBearingTopic,
@@ -32,11 +33,11 @@ void AoaEngineApp::Publish(const wsr::msg::Bearing& b) {
   }
 }
 
-void AoaEngineApp::Fail(const wsr::msg::BearingRequest& r, const std::string& neighbour, dds::BearingCode code,
-                        const std::string& message) {
+void AoaEngineApp::Fail(uint32_t request_id, const std::string& requester, const std::string& neighbour,
+                        dds::BearingCode code, const std::string& message) {
   dds::BearingContext c;
-  c.request_id = r.request_id();
-  c.requester = r.requester();
+  c.request_id = request_id;
+  c.requester = requester;
   c.robot = context_.robot.name;
   c.neighbour = neighbour;
   c.frame_id = config_.frame_id;
@@ -71,7 +72,7 @@ void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
   context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.data.packets.size());
   if (config_.auto_publish) {
     Pending unasked;
-    unasked.request.robot(context_.robot.name);
+    unasked.request.robot = context_.robot.name;
     unasked.neighbour = w.data.neighbour;
     Answer(unasked, w);
   }
@@ -79,14 +80,16 @@ void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
 
 const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   if (w.computed) return *w.computed;
-  const auto begin = std::chrono::steady_clock::now();
+  const int64_t begin_ns = MonotonicNs();
   Computed c;
+  // Each pair carries the antenna position the pairing-service interpolated for it; the trajectory
+  // gives the motion window and its start.
   c.aperture = BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
   // The pairing-service's counts are the link's; the aperture only sees the pairs.
   c.aperture.packets_forward = w.data.packets_forward;
   c.aperture.packets_reverse = w.data.packets_reverse;
   c.estimate = EstimateBearing(c.aperture, config_.bearing);
-  c.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - begin).count();
+  c.compute_ms = static_cast<double>(MonotonicNs() - begin_ns) * 1e-6;
   // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
   // the channel samples (30 subcarriers per packet).
   c.aperture.data.channels = {};
@@ -101,8 +104,8 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
 
 void AoaEngineApp::Answer(const Pending& p, Window& w) {
   dds::BearingContext c;
-  c.request_id = p.request.request_id();
-  c.requester = p.request.requester();
+  c.request_id = p.request.request_id;
+  c.requester = p.request.requester;
   c.robot = context_.robot.name;
   c.neighbour = p.neighbour;
   c.window_id = w.data.window_id;
@@ -110,65 +113,70 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
   c.window_end_s = w.data.window_end_s;
   c.last_packet_received_ns = w.data.last_packet_received_ns;
   c.frame_id = config_.frame_id;
-  if (w.data.status != dds::BearingCode::kOk) {
+  if (w.data.status != pairing::LinkStatus::kOk) {
     // The window itself is unusable (e.g. the neighbour's stream stopped): say so, compute nothing.
-    wsr::msg::Bearing b = dds::ToBearingFailure(c, w.data.status, w.data.status_message);
+    wsr::msg::Bearing b = dds::ToBearingFailure(c, dds::ToBearingCode(w.data.status), w.data.status_message);
     b.packets_forward(w.data.packets_forward);
     b.packets_reverse(w.data.packets_reverse);
     Publish(b);
   } else {
     const Computed& r = Compute(w);
     Publish(dds::ToBearingMsg(c, r.estimate, r.aperture, r.compute_ms));
-    if (p.request.want_profile() && r.estimate.status == BearingStatus::kOk) {
+    if (p.request.want_profile && r.estimate.status == BearingStatus::kOk) {
       if (profiles_->Write(dds::ToAoaProfileMsg(c, r.estimate.profile))) ++status_->counters().published;
     }
   }
-  if (p.request.request_id() != 0) ++answered_;
+  if (p.request.request_id != 0) ++answered_;
 }
 
-void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& r) {
+void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& msg) {
   ++status_->counters().received;
-  const std::string invalid = dds::ValidateRequest(r);
-  if (!invalid.empty()) {
+  std::string invalid;
+  const std::optional<dds::BearingRequestData> request = dds::FromBearingRequestMsg(msg, &invalid);
+  if (!request) {
     ++status_->counters().dropped;
-    if (logged_++ < 20)
-      context_.logger->warn("malformed request {} from '{}' dropped: {}", r.request_id(), r.requester(), invalid);
+    if (logged_++ < 20) {
+      context_.logger->warn("malformed request {} from '{}' dropped: {}", msg.request_id(), msg.requester(), invalid);
+    }
     // Answer only when it is recognisably addressed to this robot.
-    if (r.robot() == context_.robot.name) Fail(r, r.neighbour(), dds::BearingCode::kBadRequest, invalid);
+    if (msg.robot() == context_.robot.name) {
+      Fail(msg.request_id(), msg.requester(), msg.neighbour(), dds::BearingCode::kBadRequest, invalid);
+    }
     return;
   }
-  if (r.robot() != context_.robot.name) {
+  const dds::BearingRequestData& r = *request;
+  if (r.robot != context_.robot.name) {
     ++other_robot_;
     return;
   }
-  const auto key = std::make_pair(r.requester(), r.request_id());
+  const auto key = std::make_pair(r.requester, r.request_id);
   if (!seen_requests_.insert(key).second) return;  // re-delivered
   seen_order_.push_back(key);
   if (seen_order_.size() > 4096) {
     seen_requests_.erase(seen_order_.front());
     seen_order_.pop_front();
   }
-  const double timeout_s = r.timeout_s() > 0.0 ? r.timeout_s() : config_.default_timeout_s;
-  const int64_t deadline = dds::TimeToNs(r.header().stamp()) + static_cast<int64_t>(timeout_s * kNsPerS);
+  const double timeout_s = r.timeout_s > 0.0 ? r.timeout_s : config_.default_timeout_s;
+  const int64_t deadline = r.sent_ns + static_cast<int64_t>(timeout_s * kNsPerS);
   if (deadline < WallClockNs()) {
     // Already past its deadline (history replayed to a restarted engine): answered before, or moot.
     ++expired_;
     return;
   }
   std::vector<std::string> targets;
-  if (r.neighbour().empty()) {
+  if (r.neighbour.empty()) {
     for (const auto& nb : context_.robot.neighbours) targets.push_back(nb.name);
-  } else if (context_.robot.FindNeighbour(r.neighbour())) {
-    targets.push_back(r.neighbour());
+  } else if (context_.robot.FindNeighbour(r.neighbour)) {
+    targets.push_back(r.neighbour);
   } else {
-    Fail(r, r.neighbour(), dds::BearingCode::kUnknownNeighbour,
-         "'" + r.neighbour() + "' is not a neighbour of " + context_.robot.name);
+    Fail(r.request_id, r.requester, r.neighbour, dds::BearingCode::kUnknownNeighbour,
+         "'" + r.neighbour + "' is not a neighbour of " + context_.robot.name);
     return;
   }
   for (const auto& nb : targets) {
     if (pending_.size() >= static_cast<std::size_t>(config_.max_pending_requests)) {
       ++status_->counters().rejected;
-      Fail(r, nb, dds::BearingCode::kInternalError, "too many pending requests");
+      Fail(r.request_id, r.requester, nb, dds::BearingCode::kInternalError, "too many pending requests");
       continue;
     }
     pending_.push_back({r, nb, deadline});
@@ -179,19 +187,18 @@ AoaEngineApp::Window* AoaEngineApp::Match(const Pending& p) {
   auto it = windows_.find(p.neighbour);
   if (it == windows_.end() || it->second.empty()) return nullptr;
   auto& list = it->second;
-  switch (static_cast<dds::RequestMode>(p.request.mode())) {
+  switch (p.request.mode) {
     case dds::RequestMode::kLatest:
       return &list.back();
     case dds::RequestMode::kNextMotion: {
-      const int64_t asked = dds::TimeToNs(p.request.header().stamp());
       for (Window& w : list) {
-        if (w.data.last_packet_received_ns > asked) return &w;
+        if (w.data.last_packet_received_ns > p.request.sent_ns) return &w;
       }
       return nullptr;
     }
     case dds::RequestMode::kTimeWindow: {
-      const double a = dds::FromTimeMsg(p.request.window_start());
-      const double b = dds::FromTimeMsg(p.request.window_end());
+      const double a = p.request.window_start_s;
+      const double b = p.request.window_end_s;
       for (auto w = list.rbegin(); w != list.rend(); ++w) {
         if (w->data.window_start_s <= b && w->data.window_end_s >= a) return &*w;
       }
@@ -208,7 +215,8 @@ void AoaEngineApp::ServicePending(int64_t now_ns) {
       it = pending_.erase(it);
     } else if (now_ns >= it->deadline_ns) {
       const bool any = windows_.count(it->neighbour) && !windows_[it->neighbour].empty();
-      Fail(it->request, it->neighbour, any ? dds::BearingCode::kTimeout : dds::BearingCode::kNoWindow,
+      Fail(it->request.request_id, it->request.requester, it->neighbour,
+           any ? dds::BearingCode::kTimeout : dds::BearingCode::kNoWindow,
            std::string(any ? "no matching" : "no") + " motion window of " + context_.robot.name + " for " +
                it->neighbour + " completed before the request's deadline");
       ++timeouts_;
@@ -248,4 +256,4 @@ int AoaEngineApp::Run() {
   return 0;
 }
 
-}  // namespace wsr::engine
+}  // namespace wsr::aoa_engine

@@ -1,6 +1,7 @@
 #pragma once
 // aoa-engine: keeps the latest link windows of its robot (rt/wsr/<robot>/link_window), answers
-// BearingRequests (rt/wsr/bearing_request) with wsr::EstimateBearing, publishes Bearings
+// BearingRequests (rt/wsr/bearing_request) with wsr::BuildApertureFromPairs (each pair at the antenna
+// position the pairing-service sent with it) and wsr::EstimateBearing, publishes Bearings
 // (rt/wsr/bearing) and, on request, AOA profiles; optionally one bearing per link after every window.
 // Requests wait (bounded) until a matching window exists or their deadline passes; a failure is
 // always answered with a status code, never with an older window's numbers.
@@ -19,10 +20,11 @@
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
+#include "wsr/pairing/link_window.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 #include "wsr/service/service_main.hpp"
 
-namespace wsr::engine {
+namespace wsr::aoa_engine {
 
 class AoaEngineApp : public service::ServiceApp {
  public:
@@ -40,28 +42,28 @@ class AoaEngineApp : public service::ServiceApp {
     double compute_ms = 0.0;
   };
   struct Window {
-    dds::LinkWindowData data;
+    pairing::LinkWindow data;
     std::optional<Computed> computed;
   };
   struct Pending {
-    wsr::msg::BearingRequest request;
+    dds::BearingRequestData request;
     std::string neighbour;  // resolved: one entry per neighbour
     int64_t deadline_ns = 0;
   };
 
   void HandleWindow(wsr::msg::LinkWindow&& msg);
-  void HandleRequest(const wsr::msg::BearingRequest& request);
+  void HandleRequest(const wsr::msg::BearingRequest& msg);
   // The window a request is satisfied by, or nullptr (still pending).
   Window* Match(const Pending& pending);
   const Computed& Compute(Window& window);
   void Answer(const Pending& pending, Window& window);
-  void Fail(const wsr::msg::BearingRequest& request, const std::string& neighbour, dds::BearingCode code,
+  void Fail(uint32_t request_id, const std::string& requester, const std::string& neighbour, dds::BearingCode code,
             const std::string& message);
   void Publish(const wsr::msg::Bearing& bearing);
   void ServicePending(int64_t now_ns);
 
   service::ServiceContext context_;
-  aoa_engine::AoaEngineConfig config_;
+  AoaEngineConfig config_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
@@ -79,4 +81,4 @@ class AoaEngineApp : public service::ServiceApp {
   uint64_t logged_ = 0;
 };
 
-}  // namespace wsr::engine
+}  // namespace wsr::aoa_engine

@@ -28,28 +28,31 @@ LocalizerApp::LocalizerApp(const service::ServiceContext& context)
   }
 }
 
-void LocalizerApp::HandleBearing(const wsr::msg::Bearing& b) {
-  if (b.robot() != context_.robot.name) return;  // another robot's bearing
-  ++status_->counters().received;
-  const std::string invalid = dds::ValidateBearing(b);
-  if (!invalid.empty()) {
+void LocalizerApp::HandleBearing(const wsr::msg::Bearing& msg) {
+  std::string invalid;
+  const std::optional<localization::LinkBearing> b = dds::FromBearingMsg(msg, &invalid);
+  if (!b) {
+    // Unreadable: whose it is cannot be trusted either, so every malformed sample is counted.
+    ++status_->counters().received;
     ++status_->counters().dropped;
     if (logged_++ < 20) context_.logger->warn("malformed bearing dropped: {}", invalid);
     return;
   }
-  if (!context_.robot.FindNeighbour(b.neighbour())) {
+  if (b->robot != context_.robot.name) return;  // another robot's bearing
+  ++status_->counters().received;
+  if (!context_.robot.FindNeighbour(b->neighbour)) {
     ++status_->counters().rejected;
     return;
   }
-  if (b.status() != 0 || !b.accepted() || b.profile_variance() >= config_.variance_threshold) {
+  if (!b->ok || !b->accepted || b->profile_variance >= config_.variance_threshold) {
     ++status_->counters().rejected;  // failed or an outlier by the variance threshold
     return;
   }
-  auto& window = windows_[b.window_id()];
-  window[b.neighbour()] = Ray{b.azimuth_deg() + config_.azimuth_offset_deg, b.profile_variance(),
-                              Eigen::Vector2d(b.aperture_centroid().x(), b.aperture_centroid().y())};
+  auto& window = windows_[b->window_id];
+  window[b->neighbour] =
+      Ray{b->azimuth_deg + config_.azimuth_offset_deg, b->profile_variance, b->aperture_centroid_m.head<2>()};
   while (windows_.size() > static_cast<std::size_t>(config_.windows_kept)) windows_.erase(windows_.begin());
-  Solve(b.window_id());
+  Solve(b->window_id);
 }
 
 void LocalizerApp::Solve(uint32_t window_id) {

@@ -2,16 +2,17 @@
 
 #include <algorithm>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
 
-namespace wsr::pairing {
+namespace wsr::pairing_service {
 
 PairingApp::PairingApp(const service::ServiceContext& context)
     : context_(context),
-      config_(pairing_service::LoadPairingConfig(context.root.Child("pairing_service"))),
-      assembler_(config_, context.robot) {
-  const std::size_t cap = static_cast<std::size_t>(config_.max_frames_per_stream);
+      config_(LoadPairingConfig(context.root.Child("pairing_service"))),
+      assembler_(config_.assembler, LinksOf(context.robot)) {
+  const std::size_t cap = static_cast<std::size_t>(config_.assembler.max_frames_per_stream);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
@@ -23,7 +24,7 @@ PairingApp::PairingApp(const service::ServiceContext& context)
         dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
   }
   poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
-      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.max_poses),
+      dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.assembler.max_poses),
       &notifier_);
   statuses_ = participant_->CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
@@ -33,18 +34,18 @@ void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::Cs
   auto& counters = status_->counters();
   ++counters.received;
   const bool own = stream_robot == context_.robot.name;
-  if (frame.robot() != stream_robot) {
+  const dds::CsiFrameDecode decoded = dds::FromCsiFrameMsg(frame);
+  if (decoded.robot != stream_robot) {
     ++counters.rejected;
     if (logged_drops_++ < 20) {
-      context_.logger->warn("frame on {}'s topic claims robot '{}': rejected", stream_robot, frame.robot());
+      context_.logger->warn("frame on {}'s topic claims robot '{}': rejected", stream_robot, decoded.robot);
     }
     return;
   }
-  const dds::CsiFrameDecode decoded = dds::FromCsiFrameMsg(frame);
   if (!decoded.record) {
     ++counters.dropped;
     if (logged_drops_++ < 20) {
-      context_.logger->warn("malformed frame {} from {} dropped: {}", frame.frame_seq(), stream_robot, decoded.error);
+      context_.logger->warn("malformed frame {} from {} dropped: {}", decoded.frame_seq, stream_robot, decoded.error);
     }
     return;
   }
@@ -76,13 +77,19 @@ void PairingApp::Drain() {
     assembler_.CountPoseMessage();
     assembler_.AddPose(*pose, rx_ns);
   }
-  for (auto& [s, rx_ns] : statuses_->queue().TakeAll()) {
+  for (auto& [msg, rx_ns] : statuses_->queue().TakeAll()) {
     (void)rx_ns;
-    const StreamEnd end{s.state() == static_cast<uint8_t>(dds::ServiceState::kFinished), s.published()};
-    if (s.robot() == context_.robot.name && s.service() == "csi-capture") assembler_.SetOwnCsiEnd(end);
-    if (s.robot() == context_.robot.name && s.service() == "pose-provider") assembler_.SetPoseEnd(end);
-    if (s.service() == "csi-capture" && context_.robot.FindNeighbour(s.robot()))
-      assembler_.SetNeighbourEnd(s.robot(), end);
+    std::string error;
+    const auto s = dds::FromServiceStatusMsg(msg, &error);
+    if (!s) {
+      if (logged_drops_++ < 20) context_.logger->warn("malformed status heartbeat ignored: {}", error);
+      continue;
+    }
+    const pairing::StreamEnd end{s->state == dds::ServiceState::kFinished, s->published};
+    if (s->robot == context_.robot.name && s->service == "csi-capture") assembler_.SetOwnCsiEnd(end);
+    if (s->robot == context_.robot.name && s->service == "pose-provider") assembler_.SetPoseEnd(end);
+    if (s->service == "csi-capture" && context_.robot.FindNeighbour(s->robot))
+      assembler_.SetNeighbourEnd(s->robot, end);
   }
 }
 
@@ -106,9 +113,9 @@ int PairingApp::Run() {
     // first while the next is paired.
     for (;;) {
       const int64_t poll_ns = WallClockNs();
-      const std::vector<dds::LinkWindowData> ready = assembler_.Poll(poll_ns, 1);
+      const std::vector<pairing::LinkWindow> ready = assembler_.Poll(poll_ns, 1);
       if (ready.empty()) break;
-      const dds::LinkWindowData& w = ready.front();
+      const pairing::LinkWindow& w = ready.front();
       const double built_ms = (WallClockNs() - poll_ns) * 1e-6;
       if (writer_->Write(dds::ToLinkWindowMsg(w))) {
         ++status_->counters().published;
@@ -120,10 +127,11 @@ int PairingApp::Run() {
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
           w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
           (WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
-          assembler_.last_release_reason(), built_ms, w.status == dds::BearingCode::kOk ? "" : ", ", w.status_message);
+          assembler_.last_release_reason(), built_ms, w.status == pairing::LinkStatus::kOk ? "" : ", ",
+          w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
     }
-    const AssemblerStats& st = assembler_.stats();
+    const pairing::AssemblerStats& st = assembler_.stats();
     status_->SetCounter("own_frames", st.own_frames);
     status_->SetCounter("reverse_frames", st.neighbour_frames);
     status_->SetCounter("foreign_frames", st.foreign_frames);
@@ -141,4 +149,4 @@ int PairingApp::Run() {
   return 0;
 }
 
-}  // namespace wsr::pairing
+}  // namespace wsr::pairing_service

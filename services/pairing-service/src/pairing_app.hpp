@@ -1,18 +1,20 @@
 #pragma once
 // pairing-service: subscribes to this robot's CSI, each neighbour's CSI, this robot's poses and the
-// status heartbeats (end-of-stream marks); a WindowAssembler turns them into link windows published on
-// rt/wsr/<robot>/link_window for the aoa-engine.
+// status heartbeats (end-of-stream marks), converts them at the boundary, and the core's
+// pairing::WindowAssembler turns them into link windows published on rt/wsr/<robot>/link_window for the
+// aoa-engine.
 
 #include <atomic>
 #include <map>
 #include <memory>
 
-#include "window_assembler.hpp"
+#include "pairing_config.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
+#include "wsr/pairing/window_assembler.hpp"
 #include "wsr/service/service_main.hpp"
 
-namespace wsr::pairing {
+namespace wsr::pairing_service {
 
 class PairingApp : public service::ServiceApp {
  public:
@@ -28,8 +30,8 @@ class PairingApp : public service::ServiceApp {
   void HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns);
 
   service::ServiceContext context_;
-  pairing_service::PairingConfig config_;
-  WindowAssembler assembler_;
+  PairingConfig config_;
+  pairing::WindowAssembler assembler_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
@@ -42,4 +44,4 @@ class PairingApp : public service::ServiceApp {
   uint64_t logged_drops_ = 0;
 };
 
-}  // namespace wsr::pairing
+}  // namespace wsr::pairing_service

@@ -1,4 +1,4 @@
-// WindowAssembler (services/pairing-service): when a motion window closes, when each link is released,
+// WindowAssembler (the core's pairing of one robot's streams): when a motion window closes, when each link is released,
 // what a link window holds, and the bounds on memory. Time is passed in, so every expectation below
 // follows from the frames, poses and clock values the test constructs.
 #include <catch2/catch.hpp>
@@ -6,14 +6,16 @@
 #include <cmath>
 #include <set>
 
-#include "window_assembler.hpp"
+#include "wsr/pairing/window_assembler.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 
 namespace {
 
+using wsr::pairing::AssemblerOptions;
+using wsr::pairing::LinkStatus;
+using wsr::pairing::LinkWindow;
 using wsr::pairing::StreamEnd;
 using wsr::pairing::WindowAssembler;
-using wsr::pairing_service::PairingConfig;
 
 constexpr int64_t kNsPerS = 1000000000;
 constexpr int64_t kWall0 = 1700000000LL * kNsPerS;  // wall clock at the start of each scenario
@@ -28,12 +30,12 @@ int64_t WallNs(double s) { return kWall0 + static_cast<int64_t>(std::llround(s *
 double RobotTime(uint32_t id) { return kRobot0 + id * kPacketPeriodS; }
 uint32_t IdOf(double t_s) { return static_cast<uint32_t>(std::lround((t_s - kRobot0) / kPacketPeriodS)); }
 
-wsr::config::RobotConfig Robot() {
-  wsr::config::RobotConfig r;
+wsr::pairing::RobotLinks Robot() {
+  wsr::pairing::RobotLinks r;
   r.name = "rx";
   r.mac = kRxMac;
-  r.neighbours.push_back({"tx2", kTx2Mac, std::nullopt});
-  r.neighbours.push_back({"tx3", kTx3Mac, std::nullopt});
+  r.neighbours.push_back({"tx2", kTx2Mac});
+  r.neighbours.push_back({"tx3", kTx3Mac});
   return r;
 }
 
@@ -76,15 +78,15 @@ struct Feeder {
   }
 };
 
-const wsr::dds::LinkWindowData* Find(const std::vector<wsr::dds::LinkWindowData>& v, const std::string& nb) {
+const LinkWindow* Find(const std::vector<LinkWindow>& v, const std::string& nb) {
   for (const auto& w : v) {
     if (w.neighbour == nb) return &w;
   }
   return nullptr;
 }
 
-PairingConfig ReplayConfig() {
-  PairingConfig c;
+AssemblerOptions ReplayConfig() {
+  AssemblerOptions c;
   c.idle_close_s = 0.5;
   c.settle_s = 0.0;
   c.reverse_wait_s = 2.0;
@@ -124,8 +126,8 @@ TEST_CASE("A finite replay's window closes the moment every announced frame and 
   const auto* tx3 = Find(out, "tx3");
   REQUIRE(tx2);
   REQUIRE(tx3);
-  CHECK(tx2->status == wsr::dds::BearingCode::kOk);
-  CHECK(tx3->status == wsr::dds::BearingCode::kOk);
+  CHECK(tx2->status == LinkStatus::kOk);
+  CHECK(tx3->status == LinkStatus::kOk);
   CHECK(tx2->packets_forward == n + 1);
   CHECK(tx2->packets_reverse == n);
   CHECK(tx2->packets.size() == n);  // id n + 1 has no reverse frame
@@ -141,7 +143,7 @@ TEST_CASE("A finite replay's window closes the moment every announced frame and 
     const double v = 1 + id % 7;
     CHECK(tx3->packets[i].product[0].real() == Approx(0.0).margin(1e-12));
     CHECK(tx3->packets[i].product[29].imag() == Approx(2 * v * v));
-    CHECK(tx3->packet_positions_m[i].x() == Approx(0.001 * id));
+    CHECK(tx3->packets[i].position_m.x() == Approx(0.001 * id));
   }
   CHECK(a.stats().windows == 1);
   CHECK(a.stats().links_published == 2);
@@ -174,7 +176,7 @@ TEST_CASE("A link is released as soon as its reverse stream covers the window, w
   REQUIRE(out.size() == 1);
   CHECK(out[0].neighbour == "tx3");
   CHECK(out[0].packets.size() == n);
-  CHECK(out[0].status == wsr::dds::BearingCode::kOk);
+  CHECK(out[0].status == LinkStatus::kOk);
   CHECK(a.pending_links() == 0);
 }
 
@@ -224,7 +226,7 @@ TEST_CASE("Without end-of-stream marks the window closes after idle_close_s of s
 }
 
 TEST_CASE("A live robot's window closes settle_s after it stops, not while it moves slowly") {
-  PairingConfig c = ReplayConfig();
+  AssemblerOptions c = ReplayConfig();
   c.settle_s = 0.3;
   c.idle_close_s = 10.0;
   c.motion_threshold_m = 0.006;
@@ -234,7 +236,7 @@ TEST_CASE("A live robot's window closes settle_s after it stops, not while it mo
   // threshold, the motion as a whole is 0.1 m. Then the robot stands still at x = 0.1 m.
   const uint32_t moving = 100, total = 200;
   std::optional<double> closed_at_s;
-  std::vector<wsr::dds::LinkWindowData> out;
+  std::vector<LinkWindow> out;
   for (uint32_t id = 1; id <= total && !closed_at_s; ++id) {
     const double t = id * kPacketPeriodS;
     const int64_t now = WallNs(t);
@@ -276,7 +278,7 @@ TEST_CASE("A neighbour that sends nothing is reported as stopped and the other l
   auto out = a.Poll(last);
   REQUIRE(out.size() == 1);
   CHECK(out[0].neighbour == "tx2");
-  CHECK(out[0].status == wsr::dds::BearingCode::kOk);
+  CHECK(out[0].status == LinkStatus::kOk);
   CHECK(out[0].packets.size() == n);
   // tx3 is released min(reverse_wait_s, idle_close_s) = 0.5 s after the close, not before.
   REQUIRE(a.NextDeadlineNs().has_value());
@@ -286,7 +288,7 @@ TEST_CASE("A neighbour that sends nothing is reported as stopped and the other l
   REQUIRE(out.size() == 1);
   CHECK(out[0].neighbour == "tx3");
   CHECK(a.last_release_reason() == "neighbour silent");
-  CHECK(out[0].status == wsr::dds::BearingCode::kNeighbourStreamStopped);
+  CHECK(out[0].status == LinkStatus::kNeighbourStreamStopped);
   CHECK(out[0].status_message.find("never received") != std::string::npos);
   CHECK(out[0].packets_forward == n);
   CHECK(out[0].packets.empty());
@@ -306,13 +308,13 @@ TEST_CASE("A neighbour absent from my own CSI gets NO_FORWARD_PACKETS") {
   a.SetPoseEnd({true, 80});
   const auto out = a.Poll(WallNs(0.8));
   REQUIRE(out.size() == 2);
-  CHECK(Find(out, "tx2")->status == wsr::dds::BearingCode::kOk);
-  CHECK(Find(out, "tx3")->status == wsr::dds::BearingCode::kNoForwardPackets);
+  CHECK(Find(out, "tx2")->status == LinkStatus::kOk);
+  CHECK(Find(out, "tx3")->status == LinkStatus::kNoForwardPackets);
   CHECK(Find(out, "tx3")->packets_forward == 0);
 }
 
 TEST_CASE("Buffer caps bound memory, keep the newest entries and count what they drop") {
-  PairingConfig c = ReplayConfig();
+  AssemblerOptions c = ReplayConfig();
   c.max_frames_per_stream = 100;
   c.max_poses = 40;
   WindowAssembler a(c, Robot());
@@ -387,7 +389,7 @@ TEST_CASE("Frames after a close go to the next window, used-up and late reverse 
 }
 
 TEST_CASE("A robot that never moves closes no live window and its buffers stay bounded") {
-  PairingConfig c = ReplayConfig();
+  AssemblerOptions c = ReplayConfig();
   c.settle_s = 0.3;
   c.idle_close_s = 0.5;
   c.pre_motion_keep_s = 1.0;
@@ -414,7 +416,7 @@ TEST_CASE("A robot that never moves closes no live window and its buffers stay b
 
   // Now it moves (1 mm per pose for 1 s) and stops: the window holds the kept still second plus the
   // motion and the settle time, not the 10 s of standing still.
-  std::vector<wsr::dds::LinkWindowData> out;
+  std::vector<LinkWindow> out;
   uint32_t id = n;
   while (a.stats().windows == 0 && id < n + 300) {
     ++id;
@@ -427,7 +429,7 @@ TEST_CASE("A robot that never moves closes no live window and its buffers stay b
   REQUIRE(a.stats().windows == 1);
   const auto* tx2 = Find(out, "tx2");
   REQUIRE(tx2);
-  CHECK(tx2->status == wsr::dds::BearingCode::kOk);
+  CHECK(tx2->status == LinkStatus::kOk);
   // Trimming stops with the first pose more than 6 mm from the still position (id n + 7, or n + 6 by
   // rounding); the last trim kept the ids of the second before it (≥ n + 6 − 100). So the window's
   // forward frames are ids n − 94 .. id (±1 for that rounding and the boundary sample).

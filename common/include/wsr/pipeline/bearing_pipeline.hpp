@@ -4,6 +4,9 @@
 // services can run them in different processes (pairing-service builds apertures, aoa-engine
 // estimates).
 
+#include <array>
+#include <complex>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -101,12 +104,21 @@ Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture);
 LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
                                const std::vector<PoseSample>& trajectory, const BearingConfig& config);
 
-// The same from already paired channel values (used by the services, where pairing happens in
-// another process): packets are (t, product) with positions interpolated from 'trajectory'.
+// One pair's channel value and where the antenna was when it was received.
 struct PairedPacket {
   double t_s = 0.0;
   std::array<std::complex<double>, 30> product{};  // F[s]·R[s]
+  // Antenna position at t_s (trajectory frame), NaN outside the trajectory: set by PositionPackets.
+  Eigen::Vector3d position_m = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
 };
+
+// Sets every packet's position_m to InterpolatePosition('trajectory', t_s) ('trajectory' sorted by
+// time): what the pairing-service ships with each pair, and what the offline path does the same way.
+void PositionPackets(const std::vector<PoseSample>& trajectory, std::vector<PairedPacket>* packets);
+
+// The same from already paired and positioned packets (used by the services, where pairing happens in
+// another process): 'trajectory' gives the motion window and its start position; each packet's
+// displacement is its position_m minus that start (a packet without a position is skipped).
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets, const std::vector<PoseSample>& trajectory,
                                     const BearingConfig& config);
 

@@ -2,6 +2,7 @@
 // Numeric codes carried in the IDL types (idl/wsr_interfaces.idl lists the same values next to the fields).
 
 #include <cstdint>
+#include <optional>
 #include <string>
 
 #include "wsr/pipeline/bearing_pipeline.hpp"
@@ -27,6 +28,8 @@ enum class BearingCode : int32_t {
 };
 const char* ToString(BearingCode code);
 BearingCode FromCore(BearingStatus status);
+// The code with this number; nullopt for a number that is none of the above.
+std::optional<BearingCode> BearingCodeOf(int32_t code);
 
 enum class RequestMode : uint8_t { kLatest = 0, kNextMotion = 1, kTimeWindow = 2 };
 

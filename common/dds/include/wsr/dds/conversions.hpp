@@ -1,7 +1,8 @@
 #pragma once
 // Conversions between core types (wsr::) and the IDL types (wsr::msg::, geometry_msgs::msg:: ...).
-// The only place where the two meet (style rule 4). FromMsg functions validate and return an error string
-// naming the field instead of throwing: the services log, count and drop such samples.
+// The only place where the two meet: services hand core values in and get core values out, and never
+// read a wire field themselves. FromX functions validate and return an error string naming the field
+// instead of throwing: the services log, count and drop such samples.
 
 #include <array>
 #include <complex>
@@ -13,7 +14,9 @@
 #include "wsr/capture/csi_source.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/dds/codes.hpp"
+#include "wsr/localization/link_bearing.hpp"
 #include "wsr/localization/ray_intersection.hpp"
+#include "wsr/pairing/link_window.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 #include "wsr_idl/wsr_interfacesPubSubTypes.h"
@@ -26,6 +29,7 @@ namespace wsr::dds {
 // so poses and CSI times survive the wire exactly and the DDS pipeline reproduces the offline numbers.
 builtin_interfaces::msg::Time ToTimeMsg(double t_s);
 double FromTimeMsg(const builtin_interfaces::msg::Time& t);
+// Integer nanoseconds (wall clock) ↔ Time, exact both ways (nanosec in [0, 1e9), also before 1970).
 builtin_interfaces::msg::Time TimeFromNs(int64_t ns);
 int64_t TimeToNs(const builtin_interfaces::msg::Time& t);
 builtin_interfaces::msg::Time WallClockNow();
@@ -35,8 +39,10 @@ builtin_interfaces::msg::Time WallClockNow();
 // filled in; nullopt (and 'error') when the body does not decode.
 std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
                                                 uint32_t frame_seq, SourceKind source, std::string* error);
-// Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx, host time).
+// Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx).
 struct CsiFrameDecode {
+  std::string robot;       // the capturing robot the frame claims (always set)
+  uint32_t frame_seq = 0;  // the publisher's counter (always set)
   std::optional<CsiRecord> record;
   std::string error;  // names the field: "payload: kLenMismatch ...", "packet_id 12 != payload 13"
 };
@@ -51,26 +57,12 @@ std::optional<PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg
 std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error);
 
 // ---- link windows (pairing-service → aoa-engine) ----------------------------------------------
-struct LinkWindowData {
-  std::string robot;
-  std::string neighbour;
-  uint32_t window_id = 0;
-  double window_start_s = 0.0;
-  double window_end_s = 0.0;
-  int64_t last_packet_received_ns = 0;
-  BearingCode status = BearingCode::kOk;
-  std::string status_message;
-  uint32_t packets_forward = 0;
-  uint32_t packets_reverse = 0;
-  uint32_t duplicate_forward = 0;
-  uint32_t duplicate_reverse = 0;
-  uint32_t restarts = 0;
-  std::vector<PairedPacket> packets;
-  std::vector<Eigen::Vector3d> packet_positions_m;  // interpolated; NaN outside the trajectory
-  std::vector<PoseSample> trajectory;
-};
-wsr::msg::LinkWindow ToLinkWindowMsg(const LinkWindowData& data);
-std::optional<LinkWindowData> FromLinkWindowMsg(const wsr::msg::LinkWindow& msg, std::string* error);
+// LinkWindow.status carries BearingCode 0, 1 (NO_FORWARD_PACKETS) or 24 (NEIGHBOUR_STREAM_STOPPED).
+BearingCode ToBearingCode(pairing::LinkStatus status);
+wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& window);
+// Rejects sequences of the wrong size, non-finite times, products and poses, poses out of time order,
+// a pair inside the trajectory's span without a finite position, and an unknown status.
+std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow& msg, std::string* error);
 
 // ---- results -----------------------------------------------------------------------------------
 struct BearingContext {
@@ -95,9 +87,35 @@ wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t wind
 geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& result,
                                                                 const std::string& frame_id);
 
-// Checks a request; "" when usable, else the reason.
-std::string ValidateRequest(const wsr::msg::BearingRequest& request);
-// Checks a bearing's numbers (used by the localizer and the CLI).
-std::string ValidateBearing(const wsr::msg::Bearing& bearing);
+// ---- requests, bearings, heartbeats as their consumers read them --------------------------------
+struct BearingRequestData {
+  uint32_t request_id = 0;
+  std::string requester;
+  std::string robot;      // the moving robot asked
+  std::string neighbour;  // "" = every neighbour
+  RequestMode mode = RequestMode::kLatest;
+  int64_t sent_ns = 0;          // header.stamp (wall clock): the origin of timeout_s and of mode kNextMotion
+  double window_start_s = 0.0;  // mode kTimeWindow: the interval the window must overlap (robot clock)
+  double window_end_s = 0.0;
+  bool want_profile = false;
+  double timeout_s = 0.0;  // 0 = the engine's default
+};
+// Rejects an empty or invalid robot name, an invalid neighbour name, an unknown mode, timeout_s outside
+// [0, 3600], a stamp with nanosec >= 1e9 and (mode kTimeWindow) window_end before window_start.
+std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingRequest& msg, std::string* error);
+
+// Rejects an invalid robot name, an unknown status code and, for a computed bearing, an invalid
+// neighbour name and angles, variance and positions that are not finite or out of range. A failure
+// answer converts with ok = false and its neighbour as sent (the request's, possibly "").
+std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing& msg, std::string* error);
+
+struct ServiceStatusData {
+  std::string robot;
+  std::string service;  // "csi-capture", ...
+  ServiceState state = ServiceState::kStarting;
+  uint64_t published = 0;  // samples written so far; final once the state is kFinished
+};
+// Rejects an invalid robot name, an empty service name and an unknown state.
+std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceStatus& msg, std::string* error);
 
 }  // namespace wsr::dds

@@ -10,6 +10,7 @@
 #include <mutex>
 #include <string>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/dds/codes.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr_idl/wsr_interfacesPubSubTypes.h"
@@ -41,8 +42,8 @@ class StatusReporter {
   ServiceCounters counters_;
   std::mutex mutex_;
   std::map<std::string, uint64_t> extra_;
-  std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
-  std::chrono::steady_clock::time_point last_;
+  int64_t start_ns_ = MonotonicNs();
+  int64_t last_ns_ = 0;
   bool have_last_ = false;
   ServiceState last_state_ = ServiceState::kStarting;
 };

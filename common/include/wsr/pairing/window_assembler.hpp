@@ -2,7 +2,8 @@
 // The pairing logic of one robot, without DDS: buffers its own CSI (forward frames from each neighbour),
 // each neighbour's CSI of this robot (reverse frames) and its own poses; decides when a motion window is
 // complete; then pairs forward/reverse by packet id (wsr::PairByPacketId), forms F·R products
-// (wsr::ChannelProduct), attaches interpolated positions and hands one LinkWindowData per neighbour.
+// (wsr::ChannelProduct), attaches each pair's interpolated antenna position (wsr::PositionPackets) and
+// hands one LinkWindow per neighbour.
 // Memory is bounded: every buffer has a cap and drops its oldest entries (counted).
 // Time is passed in (wall-clock ns); nothing here reads a clock.
 //
@@ -27,6 +28,7 @@
 // Reverse frames up to a released window's last forward id are used up and dropped; later frames (and
 // any that arrive late for an already released window) never enter another window's pairs.
 
+#include <cstddef>
 #include <cstdint>
 #include <deque>
 #include <map>
@@ -34,13 +36,36 @@
 #include <string>
 #include <vector>
 
-#include "pairing_config.hpp"
-#include "wsr/config/robot_config.hpp"
 #include "wsr/csi/csi_record.hpp"
-#include "wsr/dds/conversions.hpp"
+#include "wsr/pairing/link_window.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
 namespace wsr::pairing {
+
+// When windows close and links are released (the rules above). Defaults suit a finite replay; live
+// robots set settle_s.
+struct AssemblerOptions {
+  double idle_close_s = 0.5;  // close when own CSI and poses have both been silent this long
+  double settle_s = 0.0;      // close after moving, once still for this long (0 = off: replays)
+  double motion_threshold_m = 0.006;
+  double pre_motion_keep_s = 1.0;  // settle mode: still data kept before the motion starts
+  double reverse_wait_s = 2.0;     // after closing, wait at most this long for neighbours' frames
+  double stale_neighbour_s = 1.0;  // a neighbour silent this long at close "stopped"
+  int max_frames_per_stream = 50000;
+  int max_poses = 100000;
+};
+
+// The robot whose windows are assembled, and its links: a neighbour's frames are told apart by the
+// transmitter MAC in this robot's CSI, this robot's frames in the neighbour's CSI by 'mac'.
+struct NeighbourLink {
+  std::string name;
+  MacAddress mac{};
+};
+struct RobotLinks {
+  std::string name;
+  MacAddress mac{};
+  std::vector<NeighbourLink> neighbours;
+};
 
 // End-of-stream announcement of a finite source (its FINISHED heartbeat with the published count).
 struct StreamEnd {
@@ -62,7 +87,7 @@ struct AssemblerStats {
 
 class WindowAssembler {
  public:
-  WindowAssembler(pairing_service::PairingConfig config, config::RobotConfig robot);
+  WindowAssembler(AssemblerOptions options, RobotLinks robot);
 
   // Valid frames/poses received per stream, compared with the source's end-of-stream total.
   void CountOwnMessage() { ++own_messages_; }
@@ -79,7 +104,7 @@ class WindowAssembler {
   // Closes the open window when complete and returns the link windows that are ready, at most
   // 'max_links' of them (the rest stay ready for the next call: a caller can publish each link as soon
   // as it is built instead of after all of them).
-  std::vector<dds::LinkWindowData> Poll(int64_t now_ns, std::size_t max_links = SIZE_MAX);
+  std::vector<LinkWindow> Poll(int64_t now_ns, std::size_t max_links = SIZE_MAX);
 
   // The earliest wall-clock time at which a time-based rule (idle, settle, reverse waits) could fire;
   // nullopt when only a new message can change anything. Count-based rules fire on the Poll that
@@ -115,11 +140,11 @@ class WindowAssembler {
   bool ShouldClose(int64_t now_ns);
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
-  dds::LinkWindowData Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
+  LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
   void TrimPreMotion(int64_t now_ns);
 
-  pairing_service::PairingConfig config_;
-  config::RobotConfig robot_;
+  AssemblerOptions options_;
+  RobotLinks robot_;
   std::deque<Timed> own_frames_;
   std::deque<PoseSample> poses_;
   std::deque<int64_t> pose_rx_ns_;  // parallel to poses_

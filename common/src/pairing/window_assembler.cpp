@@ -1,4 +1,4 @@
-#include "window_assembler.hpp"
+#include "wsr/pairing/window_assembler.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -20,12 +20,12 @@ bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshol
 }
 }  // namespace
 
-WindowAssembler::WindowAssembler(pairing_service::PairingConfig config, config::RobotConfig robot)
-    : config_(config), robot_(std::move(robot)) {}
+WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot)
+    : options_(options), robot_(std::move(robot)) {}
 
 void WindowAssembler::AddOwnFrame(const CsiRecord& record, int64_t now_ns) {
   own_frames_.push_back({record, now_ns});
-  if (own_frames_.size() > static_cast<std::size_t>(config_.max_frames_per_stream)) {
+  if (own_frames_.size() > static_cast<std::size_t>(options_.max_frames_per_stream)) {
     own_frames_.pop_front();
     ++stats_.overflow;
   }
@@ -48,7 +48,7 @@ void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const CsiR
   }
   auto& buffer = reverse_[neighbour];
   buffer.push_back({record, now_ns});
-  if (buffer.size() > static_cast<std::size_t>(config_.max_frames_per_stream)) {
+  if (buffer.size() > static_cast<std::size_t>(options_.max_frames_per_stream)) {
     buffer.pop_front();
     ++stats_.overflow;
   }
@@ -62,14 +62,15 @@ void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
   }
   // Still = within the threshold of one anchor position. Comparing consecutive poses instead would
   // call a slow robot with a fast pose source (0.1 m/s at 200 Hz: 0.5 mm per pose) still while moving.
-  if (poses_.empty() || Departs(pose.position_m, still_anchor_m_, config_.motion_threshold_m)) {
+  if (poses_.empty() || Departs(pose.position_m, still_anchor_m_, options_.motion_threshold_m)) {
     still_anchor_m_ = pose.position_m;
     still_since_ns_ = now_ns;
   }
-  if (!poses_.empty() && Departs(pose.position_m, poses_.front().position_m, config_.motion_threshold_m)) moved_ = true;
+  if (!poses_.empty() && Departs(pose.position_m, poses_.front().position_m, options_.motion_threshold_m))
+    moved_ = true;
   poses_.push_back(pose);
   pose_rx_ns_.push_back(now_ns);
-  if (poses_.size() > static_cast<std::size_t>(config_.max_poses)) {
+  if (poses_.size() > static_cast<std::size_t>(options_.max_poses)) {
     poses_.pop_front();
     pose_rx_ns_.pop_front();
     ++stats_.overflow;
@@ -81,8 +82,8 @@ void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
 void WindowAssembler::TrimPreMotion(int64_t now_ns) {
   // Live robots only (settle mode): before any motion the buffers hold nothing but a still robot's
   // data; keep its last pre_motion_keep_s so that memory stays flat while it stands still.
-  if (config_.settle_s <= 0.0 || moved_) return;
-  const int64_t keep_from = now_ns - Ns(config_.pre_motion_keep_s);
+  if (options_.settle_s <= 0.0 || moved_) return;
+  const int64_t keep_from = now_ns - Ns(options_.pre_motion_keep_s);
   while (!own_frames_.empty() && own_frames_.front().rx_ns < keep_from) {
     own_frames_.pop_front();
     ++stats_.pre_motion_trimmed;
@@ -95,7 +96,7 @@ void WindowAssembler::TrimPreMotion(int64_t now_ns) {
   }
   if (closed_.empty()) {
     // Reverse frames lag the forward ones by up to reverse_wait_s.
-    const int64_t reverse_from = keep_from - Ns(config_.reverse_wait_s);
+    const int64_t reverse_from = keep_from - Ns(options_.reverse_wait_s);
     for (auto& [name, buffer] : reverse_) {
       while (!buffer.empty() && buffer.front().rx_ns < reverse_from) {
         buffer.pop_front();
@@ -113,13 +114,13 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
     close_reason_ = "end of stream";
     return true;
   }
-  if (config_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= config_.settle_s) {
+  if (options_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= options_.settle_s) {
     close_reason_ = "settled";
     return true;
   }
-  if (config_.idle_close_s > 0.0) {
+  if (options_.idle_close_s > 0.0) {
     const int64_t last = std::max(last_own_rx_ns_, last_pose_rx_ns_);
-    if (SecondsBetween(now_ns, last) >= config_.idle_close_s) {
+    if (SecondsBetween(now_ns, last) >= options_.idle_close_s) {
       close_reason_ = "idle";
       return true;
     }
@@ -179,18 +180,18 @@ bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, in
     }
   }
   const auto last = last_neighbour_rx_ns_.find(link.neighbour);
-  if (last == last_neighbour_rx_ns_.end() || SecondsBetween(now_ns, last->second) >= config_.idle_close_s) {
+  if (last == last_neighbour_rx_ns_.end() || SecondsBetween(now_ns, last->second) >= options_.idle_close_s) {
     // Silent neighbour: waiting longer only helps if it is merely late.
-    if (SecondsBetween(now_ns, closed_ns) >= std::min(config_.reverse_wait_s, config_.idle_close_s)) {
+    if (SecondsBetween(now_ns, closed_ns) >= std::min(options_.reverse_wait_s, options_.idle_close_s)) {
       return release("neighbour silent");
     }
   }
-  if (SecondsBetween(now_ns, closed_ns) >= config_.reverse_wait_s) return release("reverse wait expired");
+  if (SecondsBetween(now_ns, closed_ns) >= options_.reverse_wait_s) return release("reverse wait expired");
   return false;
 }
 
-dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64_t now_ns) {
-  dds::LinkWindowData d;
+LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64_t now_ns) {
+  LinkWindow d;
   d.robot = robot_.name;
   d.neighbour = link.neighbour;
   d.window_id = w.id;
@@ -225,17 +226,16 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& li
   d.duplicate_reverse = static_cast<uint32_t>(pr.stats.duplicate_reverse);
   d.restarts = static_cast<uint32_t>(pr.stats.restarts);
   d.packets.reserve(pr.pairs.size());
-  d.packet_positions_m.reserve(pr.pairs.size());
-  std::size_t hint = 0;
   for (const PacketPair& p : pr.pairs) {
     PairedPacket packet;
     packet.t_s = p.t_s;
     packet.product = ChannelProduct(link.forward[p.forward], reverse[p.reverse]);
     d.packets.push_back(packet);
     d.last_packet_received_ns = std::max(d.last_packet_received_ns, reverse_rx[p.reverse]);
-    const auto pos = InterpolatePosition(w.poses, p.t_s, &hint);
-    d.packet_positions_m.push_back(pos ? *pos : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN()));
   }
+  // Each pair's antenna position travels with it: the engine takes it from here instead of
+  // interpolating again.
+  PositionPackets(w.poses, &d.packets);
 
   // A neighbour whose stream went silent before covering the window is reported as such, instead of
   // whatever the remaining packets would give.
@@ -249,11 +249,11 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& li
   const bool short_coverage =
       reverse.empty() || max_reverse_id + (link.max_forward_id - min_forward_id) / 10 < link.max_forward_id;
   if (link.forward.empty()) {
-    d.status = dds::BearingCode::kNoForwardPackets;
+    d.status = LinkStatus::kNoForwardPackets;
     d.status_message =
         "no frames from " + link.neighbour + " in " + robot_.name + "'s CSI during window " + std::to_string(w.id);
-  } else if (short_coverage && !finished && silent_s >= config_.stale_neighbour_s) {
-    d.status = dds::BearingCode::kNeighbourStreamStopped;
+  } else if (short_coverage && !finished && silent_s >= options_.stale_neighbour_s) {
+    d.status = LinkStatus::kNeighbourStreamStopped;
     d.status_message =
         link.neighbour + "'s CSI stream stopped: " +
         (std::isfinite(silent_s) ? "silent for " + std::to_string(silent_s) + " s" : std::string("never received")) +
@@ -270,13 +270,13 @@ dds::LinkWindowData WindowAssembler::Build(const ClosedWindow& w, ClosedLink& li
   return d;
 }
 
-std::vector<dds::LinkWindowData> WindowAssembler::Poll(int64_t now_ns, std::size_t max_links) {
+std::vector<LinkWindow> WindowAssembler::Poll(int64_t now_ns, std::size_t max_links) {
   if (ShouldClose(now_ns)) {
     Close(now_ns);
   } else {
     TrimPreMotion(now_ns);
   }
-  std::vector<dds::LinkWindowData> out;
+  std::vector<LinkWindow> out;
   for (auto& w : closed_) {
     for (auto it = w.links.begin(); it != w.links.end() && out.size() < max_links;) {
       if (ReverseComplete(*it, now_ns, w.closed_ns)) {
@@ -303,16 +303,16 @@ std::optional<int64_t> WindowAssembler::NextDeadlineNs() const {
     if (!next || t < *next) next = t;
   };
   if (window_open()) {
-    if (config_.idle_close_s > 0.0) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(config_.idle_close_s));
-    if (config_.settle_s > 0.0 && moved_) consider(still_since_ns_ + Ns(config_.settle_s));
+    if (options_.idle_close_s > 0.0) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(options_.idle_close_s));
+    if (options_.settle_s > 0.0 && moved_) consider(still_since_ns_ + Ns(options_.settle_s));
   }
   for (const auto& w : closed_) {
     for (const auto& link : w.links) {
-      consider(w.closed_ns + Ns(config_.reverse_wait_s));
+      consider(w.closed_ns + Ns(options_.reverse_wait_s));
       // The "neighbour silent" rule needs both its silence and the shorter wait since the close.
       const auto last = last_neighbour_rx_ns_.find(link.neighbour);
-      const int64_t silent_at = last == last_neighbour_rx_ns_.end() ? 0 : last->second + Ns(config_.idle_close_s);
-      consider(std::max(silent_at, w.closed_ns + Ns(std::min(config_.reverse_wait_s, config_.idle_close_s))));
+      const int64_t silent_at = last == last_neighbour_rx_ns_.end() ? 0 : last->second + Ns(options_.idle_close_s);
+      consider(std::max(silent_at, w.closed_ns + Ns(std::min(options_.reverse_wait_s, options_.idle_close_s))));
     }
   }
   return next;

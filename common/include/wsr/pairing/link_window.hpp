@@ -1,0 +1,43 @@
+#pragma once
+// One link's paired packets over one motion window of the moving robot, with the window's trajectory:
+// what the pairing-service hands the aoa-engine (on the wire: wsr::msg::LinkWindow, converted in
+// common/dds conversions).
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "wsr/pipeline/bearing_pipeline.hpp"
+#include "wsr/trajectory/trajectory.hpp"
+
+namespace wsr::pairing {
+
+// Why a link window cannot give a bearing (the engine answers with this instead of computing one).
+enum class LinkStatus {
+  kOk,
+  kNoForwardPackets,        // no frame from the neighbour in this robot's CSI during the window
+  kNeighbourStreamStopped,  // the neighbour's CSI stream went silent before covering the window
+};
+const char* ToString(LinkStatus status);  // "ok", "no_forward_packets", "neighbour_stream_stopped"
+
+struct LinkWindow {
+  std::string robot;      // the moving robot (whose CSI holds the forward frames)
+  std::string neighbour;  // the other end of the link
+  uint32_t window_id = 0;
+  double window_start_s = 0.0;  // first and last pose of the window, robot clock
+  double window_end_s = 0.0;
+  int64_t last_packet_received_ns = 0;  // wall clock at which the last frame of the link arrived
+  LinkStatus status = LinkStatus::kOk;
+  std::string status_message;
+  uint32_t packets_forward = 0;
+  uint32_t packets_reverse = 0;
+  uint32_t duplicate_forward = 0;
+  uint32_t duplicate_reverse = 0;
+  uint32_t restarts = 0;
+  // Per pair: forward host time, F·R product and the antenna position at that time (PositionPackets
+  // over 'trajectory').
+  std::vector<PairedPacket> packets;
+  std::vector<PoseSample> trajectory;  // the window's antenna positions, sorted by time
+};
+
+}  // namespace wsr::pairing
