@@ -3,7 +3,8 @@
 #                     the loaders every service and tool shares: robot and dds sections, bearing
 #                     settings, config/offline.yaml, simulator scenarios. Built in every configuration
 #                     (the CLI, csi-capture's OS adaptors and the per-service config libraries use it).
-#   wsr_service       the DDS shell of a service process: arguments, one logger, signals, sd_notify.
+#   wsr_service       the DDS shell of a service process: arguments (CLI11), one logger (journal or
+#                     stderr, Fast DDS's log routed into it), signals, sd_notify.
 add_library(wsr_service_base STATIC
   src/replay_clock.cpp
   src/node.cpp
@@ -18,6 +19,9 @@ if(NOT WSR_BUILD_DDS)
   return()
 endif()
 
-add_library(wsr_service STATIC src/service_main.cpp)
-target_link_libraries(wsr_service PUBLIC wsr_service_base wsr_dds spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads)
+add_library(wsr_service STATIC src/service_main.cpp src/log_setup.cpp)
+target_link_libraries(wsr_service PUBLIC wsr_service_base wsr_dds spdlog::spdlog PkgConfig::SYSTEMD Threads::Threads
+                                  PRIVATE CLI11::CLI11)
+# --version prints the project's version.
+target_compile_definitions(wsr_service PRIVATE WSR_VERSION="${PROJECT_VERSION}")
 wsr_target_defaults(wsr_service)

@@ -1,5 +1,6 @@
-# Deployment tests (docs/deploy.md): systemd units, sd_notify readiness and watchdog, the compose
-# files, the Dockerfile's build steps, and the multi-host team in network namespaces (root only).
+# Deployment tests (docs/deploy.md): systemd units, sd_notify readiness and watchdog, the service
+# shell's command line and exit codes, the compose files, the Dockerfile's build steps, and the
+# multi-host team in network namespaces (root only).
 # A test whose tool or privilege is missing prints why and exits 77 (skipped).
 set(WSR_SERVICES csi-capture pose-provider pairing-service aoa-engine localizer)
 
@@ -11,6 +12,13 @@ foreach(svc ${WSR_SERVICES})
   add_test(NAME system_sd_notify_${svc}
            COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/sd_notify_test.py $<TARGET_FILE:wsr-${svc}>
                    ${CMAKE_SOURCE_DIR}/config/robots/rx.yaml)
+endforeach()
+
+# The service shell's command line, exit codes and log routing (every service has the same shell).
+foreach(svc ${WSR_SERVICES})
+  add_test(NAME system_service_shell_${svc}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/service_shell_test.py $<TARGET_FILE:wsr-${svc}>
+                   ${CMAKE_SOURCE_DIR}/config/robots/rx.yaml ${PROJECT_VERSION})
 endforeach()
 
 add_test(NAME system_compose_config COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/compose_config_test.sh ${CMAKE_SOURCE_DIR})

@@ -2,8 +2,8 @@
 # Every systemd unit of deploy/systemd passes `systemd-analyze verify` against the binaries that
 # `cmake --install` put in a temporary prefix, with no warning at all (verify exits 0 on many
 # mistakes, e.g. a bad Type=, and only prints them), and carries the deployment contract:
-# Type=notify + WatchdogSec, Restart=on-failure, the EnvironmentFile, User=wsr, hardening, and
-# capabilities only for csi-capture.
+# Type=notify + WatchdogSec, Restart=on-failure but not after exit 2 (a config error), the
+# EnvironmentFile, User=wsr, hardening, and capabilities only for csi-capture.
 # Usage: verify_units.sh BUILD_DIR CONFIGURED_BINDIR        (exit 77 = skipped)
 set -uo pipefail
 build=$1
@@ -48,8 +48,8 @@ rm -f missing.service
 need() { grep -qx -- "$2" "$1" || bad "$1 lacks '$2'"; }
 for s in $services; do
   u=wsr-$s.service
-  for line in Type=notify WatchdogSec=10s Restart=on-failure User=wsr Group=wsr StateDirectory=wsr LogsDirectory=wsr \
-      ProtectSystem=strict PrivateTmp=yes NoNewPrivileges=yes PartOf=wsr.target WantedBy=wsr.target; do
+  for line in Type=notify WatchdogSec=10s Restart=on-failure RestartPreventExitStatus=2 User=wsr Group=wsr \
+      StateDirectory=wsr LogsDirectory=wsr ProtectSystem=strict PrivateTmp=yes NoNewPrivileges=yes PartOf=wsr.target WantedBy=wsr.target; do
     need "$u" "$line"
   done
   grep -q '^EnvironmentFile=/.*/wsr/robot.env$' "$u" || bad "$u has no EnvironmentFile=.../wsr/robot.env"

@@ -10,6 +10,10 @@ wsr_add_catch_test(unit_pipeline SOURCES bearing_pipeline_test.cpp LIBS wsr_pipe
 wsr_add_catch_test(unit_evaluation SOURCES evaluation_test.cpp LIBS wsr_dataset)
 add_subdirectory(capture)
 add_subdirectory(pairing)
+if(WSR_BUILD_DDS)
+  # The service shell's logging: Fast DDS's log through our logger, the journal choice.
+  wsr_add_catch_test(unit_service_log SOURCES service/log_setup_test.cpp LIBS wsr_service)
+endif()
 wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp service/config_node_test.cpp
                    LIBS wsr_service_base)
 # Every service's config loader on the shipped and the broken configs (DDS-free: every configuration).

@@ -1,6 +1,9 @@
 #include "wsr/dds/participant.hpp"
 
+#include <cerrno>
 #include <chrono>
+#include <cstring>
+#include <fstream>
 
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
@@ -20,6 +23,22 @@ std::optional<int> ParseDomainId(const std::string& text) {
   }
   if (value > kMaxDomainId) return std::nullopt;
   return value;
+}
+
+void LoadProfilesFile(const std::string& file, const std::string& participant_profile) {
+  std::ifstream probe(file);
+  if (!probe) {
+    throw ProfilesError("cannot read DDS profiles file '" + file + "': " + std::strerror(errno));
+  }
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  // A malformed XML only logs and continues with defaults (docs/dds.md, pitfall 13): fatal here.
+  if (factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    throw ProfilesError("cannot load DDS profiles file '" + file + "' (Fast DDS's XMLPARSER errors say why)");
+  }
+  fdds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    throw ProfilesError("DDS profiles file '" + file + "' has no participant profile '" + participant_profile + "'");
+  }
 }
 
 fdds::DomainParticipantQos LoopbackParticipantQos(const std::string& name, int max_initial_peers_range) {
@@ -52,14 +71,8 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   auto* factory = fdds::DomainParticipantFactory::get_instance();
   fdds::DomainParticipantQos qos;
   if (!options.profiles_file.empty()) {
-    // A malformed XML only logs and continues with defaults (docs/dds.md, pitfall 13): fatal here.
-    if (factory->load_XML_profiles_file(options.profiles_file) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("cannot load DDS profiles file '" + options.profiles_file + "'");
-    }
-    if (factory->get_participant_qos_from_profile(options.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
-      throw std::runtime_error("DDS profiles file '" + options.profiles_file + "' has no participant profile '" +
-                               options.participant_profile + "'");
-    }
+    LoadProfilesFile(options.profiles_file, options.participant_profile);
+    factory->get_participant_qos_from_profile(options.participant_profile, qos);
     qos.name(options.name);
     have_profiles_ = true;
   } else {

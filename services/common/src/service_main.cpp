@@ -7,10 +7,14 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <map>
 #include <thread>
 
-#include <spdlog/sinks/stdout_sinks.h>
 #include <systemd/sd-daemon.h>
+#include <CLI/CLI.hpp>
+
+#include "wsr/core/clock.hpp"
+#include "wsr/service/log_setup.hpp"
 
 namespace wsr::service {
 
@@ -29,10 +33,10 @@ void SystemdNotifier::Stopping() { sd_notify(0, "STOPPING=1"); }
 
 void SystemdNotifier::Tick() {
   if (!watchdog_enabled()) return;
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_ping_ >= watchdog_period_ / 2) {
+  const int64_t now_ns = MonotonicNs();
+  if (last_ping_ns_ == 0 || now_ns - last_ping_ns_ >= watchdog_period_.count() * 1000 / 2) {
     sd_notify(0, "WATCHDOG=1");
-    last_ping_ = now;
+    last_ping_ns_ = now_ns;
   }
 }
 
@@ -48,59 +52,51 @@ dds::ParticipantOptions ServiceContext::ParticipantOptions() const {
 
 namespace {
 
-const char* Env(const char* name) {
-  const char* v = std::getenv(name);
-  return v && *v ? v : nullptr;
-}
-
-void Usage(const std::string& service) {
-  std::fprintf(stderr,
-               "usage: wsr-%s --config FILE [--domain N] [--profiles FILE] [--log-level LEVEL]\n"
-               "  --config FILE     the robot's YAML config (env WSR_CONFIG)\n"
-               "  --domain N        DDS domain id 0..101, overrides dds.domain_id (env WSR_DDS_DOMAIN)\n"
-               "  --profiles FILE   Fast DDS XML profiles, overrides dds.profiles_file (env WSR_DDS_PROFILES_FILE)\n"
-               "  --log-level L     trace|debug|info|warn|error (env WSR_LOG_LEVEL, default info)\n",
-               service.c_str());
+// One line per service for --help.
+std::string Describe(const std::string& service) {
+  static const std::map<std::string, std::string> kWhat{
+      {"csi-capture", "publishes this robot's CSI records (kernel, .dat replay, simulator or loopback radio)"},
+      {"pose-provider", "publishes this robot's antenna pose"},
+      {"pairing-service", "joins forward and reverse CSI by packet id into motion windows"},
+      {"aoa-engine", "answers bearing requests from the motion windows"},
+      {"localizer", "localizes this robot from its bearings to neighbours with known positions"}};
+  const auto it = kWhat.find(service);
+  return "wsr-" + service + (it == kWhat.end() ? std::string() : ": " + it->second);
 }
 
 }  // namespace
 
 int RunService(int argc, char** argv, const std::string& service, const AppFactory& make_app) {
-  std::string config_path = Env("WSR_CONFIG") ? Env("WSR_CONFIG") : "";
-  std::string domain_text = Env("WSR_DDS_DOMAIN") ? Env("WSR_DDS_DOMAIN") : "";
-  std::string profiles = Env("WSR_DDS_PROFILES_FILE") ? Env("WSR_DDS_PROFILES_FILE") : "";
-  std::string level = Env("WSR_LOG_LEVEL") ? Env("WSR_LOG_LEVEL") : "info";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string* out) {
-      if (i + 1 >= argc) return false;
-      *out = argv[++i];
-      return true;
-    };
-    bool ok = true;
-    if (a == "--config")
-      ok = value(&config_path);
-    else if (a == "--domain")
-      ok = value(&domain_text);
-    else if (a == "--profiles")
-      ok = value(&profiles);
-    else if (a == "--log-level")
-      ok = value(&level);
-    else if (a == "-h" || a == "--help") {
-      Usage(service);
-      return 0;
-    } else
-      ok = false;
-    if (!ok) {
-      std::fprintf(stderr, "wsr-%s: bad argument '%s'\n", service.c_str(), a.c_str());
-      Usage(service);
-      return 2;
-    }
-  }
-  if (config_path.empty()) {
-    std::fprintf(stderr, "wsr-%s: --config is required\n", service.c_str());
-    Usage(service);
-    return 2;
+  std::string config_path;
+  std::string domain_text;
+  std::string profiles;
+  std::string level = "info";
+  CLI::App cli{Describe(service), "wsr-" + service};
+  cli.add_option("--config", config_path, "the robot's YAML config (docs/configuration.md)")
+      ->envname("WSR_CONFIG")
+      ->required();
+  cli.add_option("--domain", domain_text,
+                 "DDS domain id 0.." + std::to_string(dds::kMaxDomainId) + ", overrides dds.domain_id")
+      ->envname("WSR_DDS_DOMAIN")
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            return dds::ParseDomainId(text)
+                       ? std::string()
+                       : "'" + text + "' (the flag or $WSR_DDS_DOMAIN) is not a DDS domain id 0.." +
+                             std::to_string(dds::kMaxDomainId);
+          },
+          "0.." + std::to_string(dds::kMaxDomainId)));
+  cli.add_option("--profiles", profiles, "Fast DDS XML profiles, overrides dds.profiles_file")
+      ->envname("WSR_DDS_PROFILES_FILE");
+  cli.add_option("--log-level", level, "log level (default info)")
+      ->envname("WSR_LOG_LEVEL")
+      ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error", "critical", "off"}, CLI::ignore_case));
+  cli.set_version_flag("--version", "wsr-" + service + " " + WSR_VERSION);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    // --help and --version print to stdout and exit 0; every usage error exits 2.
+    return cli.exit(e) == 0 ? 0 : 2;
   }
 
   // Block the termination signals before any thread exists (DDS threads inherit the mask); one
@@ -111,11 +107,11 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
 
-  // One logger per service, to stderr (journald adds time and unit).
-  auto logger = std::make_shared<spdlog::logger>(service, std::make_shared<spdlog::sinks::stderr_sink_mt>());
-  logger->set_pattern("%Y-%m-%d %H:%M:%S.%e %n[%P] %l: %v");
+  // One logger per service: the journal under systemd, else stderr text.
+  const std::shared_ptr<spdlog::logger> logger = MakeServiceLogger(service, StderrIsJournal());
   logger->set_level(spdlog::level::from_str(level));
   logger->flush_on(spdlog::level::info);
+  const FastDdsLogRoute fastdds_log(logger);
 
   SystemdNotifier notifier;
   std::unique_ptr<ServiceApp> app;
@@ -124,16 +120,12 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     config::RobotConfig robot = config::LoadRobotConfig(root);
     config::DdsConfig dds_config = config::LoadDdsConfig(root);
     ServiceContext context{service, root, std::move(robot), std::move(dds_config), logger, &notifier};
-    if (!domain_text.empty()) {
-      const auto d = dds::ParseDomainId(domain_text);
-      if (!d) {
-        const std::string why = "--domain (or $WSR_DDS_DOMAIN): '" + domain_text + "' is not a domain id 0.." +
-                                std::to_string(dds::kMaxDomainId);
-        throw config::ConfigError(config::ConfigErrorKind::kInvalidValue, why);
-      }
-      context.dds.domain_id = *d;
-    }
+    if (!domain_text.empty()) context.dds.domain_id = *dds::ParseDomainId(domain_text);
     if (!profiles.empty()) context.dds.profiles_file = profiles;
+    // A profiles file that cannot be used is a config error, found before the app starts anything.
+    if (!context.dds.profiles_file.empty()) {
+      dds::LoadProfilesFile(context.dds.profiles_file, context.dds.participant_profile);
+    }
     logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id, config_path,
                  context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file);
     app = make_app(context);
@@ -142,6 +134,10 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     }
     root.Close();
   } catch (const config::ConfigError& e) {
+    logger->error("config error: {}", e.what());
+    return 2;
+  } catch (const dds::ProfilesError& e) {
+    FastDdsLogRoute::Flush();  // Fast DDS's own reasons first
     logger->error("config error: {}", e.what());
     return 2;
   } catch (const std::exception& e) {

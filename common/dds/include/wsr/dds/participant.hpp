@@ -52,6 +52,17 @@ constexpr int kMaxDomainId = kMaxDdsDomainId;
 // anything else ("", "abc", "7x", "-1", "300").
 std::optional<int> ParseDomainId(const std::string& text);
 
+// A Fast DDS XML profiles file that cannot be read, does not parse, or lacks the participant profile:
+// a configuration error (a service exits with 2 for it, and systemd does not restart it).
+class ProfilesError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Loads 'file' into the participant factory and checks that it defines 'participant_profile'. Throws
+// ProfilesError naming the file. Loading the same file again is harmless (Fast DDS parses it once).
+void LoadProfilesFile(const std::string& file, const std::string& participant_profile);
+
 // Wakes a worker thread when any reader has data. Shared by all readers of one service.
 class Notifier {
  public:
@@ -138,9 +149,9 @@ class Writer {
   // match are lost). True when reached.
   bool WaitForReaders(int count, std::chrono::milliseconds timeout,
                       const std::function<bool()>& keep_waiting = {}) const {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(timeout).count();
     while (MatchedReaders() < count) {
-      if (std::chrono::steady_clock::now() >= deadline) return false;
+      if (MonotonicNs() >= deadline_ns) return false;
       if (keep_waiting && !keep_waiting()) return false;
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
     }
@@ -204,7 +215,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
 
 class Participant {
  public:
-  // Throws std::runtime_error naming what failed (profiles file, participant, ...).
+  // Throws ProfilesError for the profiles file, std::runtime_error naming anything else that failed.
   explicit Participant(const ParticipantOptions& options);
   ~Participant();
   Participant(const Participant&) = delete;

@@ -1,10 +1,11 @@
 #pragma once
 // The shell every service main() shares: arguments, one named spdlog logger, SIGINT/SIGTERM → Stop(),
-// sd_notify READY/WATCHDOG/STOPPING, and startup errors → exit code (style rule 5, 15).
+// sd_notify READY/WATCHDOG/STOPPING, and startup errors → exit code.
 
 #include <atomic>
 #include <chrono>
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -32,7 +33,7 @@ class SystemdNotifier {
 
  private:
   std::chrono::microseconds watchdog_period_{0};
-  std::chrono::steady_clock::time_point last_ping_{};
+  int64_t last_ping_ns_ = 0;  // MonotonicNs of the last WATCHDOG=1 (0 = none yet)
 };
 
 // What a service app receives.
@@ -57,11 +58,14 @@ class ServiceApp {
 
 using AppFactory = std::function<std::unique_ptr<ServiceApp>(const ServiceContext&)>;
 
-// Usage: wsr-<service> --config FILE [--domain N] [--profiles FILE] [--log-level L].
-// Environment fallbacks (systemd EnvironmentFile): WSR_CONFIG, WSR_DDS_DOMAIN, WSR_DDS_PROFILES_FILE,
-// WSR_LOG_LEVEL. Exit codes: 0 clean stop, 1 runtime failure, 2 usage or config error. Once the app is
-// made, the file is closed: a key in `robot:`, `dds:` or the service's own section that nothing read,
-// or an unknown top-level section, is a config error (the other services' sections are theirs).
+// Usage: wsr-<service> --config FILE [--domain N] [--profiles FILE] [--log-level L] | --help | --version
+// (CLI11, like `wsr`: --config=FILE works too). Environment fallbacks (systemd EnvironmentFile):
+// WSR_CONFIG, WSR_DDS_DOMAIN, WSR_DDS_PROFILES_FILE, WSR_LOG_LEVEL. Exit codes: 0 clean stop (and
+// --help, --version), 1 runtime failure, 2 usage or config error; a profiles file that cannot be read,
+// parsed or lacks the participant profile is a config error. Once the app is made, the file is
+// closed: a key in `robot:`, `dds:` or the service's own section that nothing read, or an unknown
+// top-level section, is a config error (the other services' sections are theirs). The log goes to the
+// journal under systemd, else to stderr, Fast DDS's own log with it (wsr/service/log_setup.hpp).
 int RunService(int argc, char** argv, const std::string& service, const AppFactory& make_app);
 
 // For services that pass large buffers through many allocations (link windows of ~0.8 MB: pairs, the
