@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   return wsr::service::RunService(argc, argv, "pose-provider", [](const wsr::service::ServiceContext& context) {
-    return std::make_unique<wsr::pose::PoseProviderApp>(context);
+    return std::make_unique<wsr::pose_provider::PoseProviderApp>(context);
   });
 }

@@ -4,9 +4,7 @@
 
 namespace wsr::pose_provider {
 
-namespace {
-
-const std::vector<std::pair<std::string, PoseSourceKind>>& SourceChoices() {
+const std::vector<std::pair<std::string, PoseSourceKind>>& PoseSourceChoices() {
   static const std::vector<std::pair<std::string, PoseSourceKind>> choices{
       {"trajectory_file", PoseSourceKind::kTrajectoryFile},
       {"odometry_topic", PoseSourceKind::kOdometryTopic},
@@ -15,50 +13,76 @@ const std::vector<std::pair<std::string, PoseSourceKind>>& SourceChoices() {
   return choices;
 }
 
+const char* ToString(PoseSourceKind kind) {
+  for (const auto& [name, k] : PoseSourceChoices()) {
+    if (k == kind) return name.c_str();
+  }
+  return "unknown";
+}
+
+namespace {
+
+TrajectoryFileConfig LoadTrajectoryFile(const config::Node& t) {
+  TrajectoryFileConfig c;
+  c.path = t.Path("file");
+  c.format = t.Enum("format",
+                    {{"mocap", TrajectoryFormat::kMocap},
+                     {"t265", TrajectoryFormat::kT265},
+                     {"odom", TrajectoryFormat::kOdom},
+                     {"generic", TrajectoryFormat::kGeneric}},
+                    c.format);
+  c.speed_factor = t.Double("speed_factor", c.speed_factor, 0.0, 1000.0);
+  c.reference_time_s = t.Double("reference_time_s", c.reference_time_s, 0.0, 1e10);
+  c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  return c;
+}
+
+OdometryTopicConfig LoadOdometryTopic(const config::Node& t) {
+  OdometryTopicConfig c;
+  c.topic = t.String("topic");
+  if (c.topic.rfind("rt/", 0) != 0) {
+    t.Fail("topic", "'" + c.topic + "' must be a DDS topic name (ROS /x/odom is rt/x/odom)");
+  }
+  return c;
+}
+
+StaticPoseConfig LoadStatic(const config::Node& t) {
+  StaticPoseConfig c;
+  c.position_m = t.Vector3("position_m");
+  c.rate_hz = t.Double("rate_hz", c.rate_hz, 0.1, 1000.0);
+  return c;
+}
+
+SimulatedPoseConfig LoadSimulated(const config::Node& t) {
+  SimulatedPoseConfig c;
+  c.scenario_path = t.Path("scenario_file");
+  c.robot = t.String("robot", "");
+  c.sensor =
+      t.Enum("sensor",
+             {{"mocap", sim::PoseSensor::kMocap}, {"t265", sim::PoseSensor::kT265}, {"odom", sim::PoseSensor::kOdom}},
+             c.sensor);
+  c.speed_factor = t.Double("speed_factor", c.speed_factor, 0.0, 1000.0);
+  c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+  c.truth_rate_hz = t.Double("truth_rate_hz", c.truth_rate_hz, 0.1, 1000.0);
+  return c;
+}
+
 // The sub-section of one source kind into 'c'.
 void LoadKind(const config::Node& s, PoseSourceKind kind, PoseProviderConfig& c) {
+  const config::Node t = s.Child(ToString(kind));
   switch (kind) {
-    case PoseSourceKind::kTrajectoryFile: {
-      const config::Node t = s.Child("trajectory_file");
-      c.trajectory_path = t.Path("file");
-      c.trajectory_format = t.Enum("format",
-                                   {{"mocap", TrajectoryFormat::kMocap},
-                                    {"t265", TrajectoryFormat::kT265},
-                                    {"odom", TrajectoryFormat::kOdom},
-                                    {"generic", TrajectoryFormat::kGeneric}},
-                                   TrajectoryFormat::kMocap);
-      c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
-      c.reference_time_s = t.Double("reference_time_s", 0.0, 0.0, 1e10);
-      c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
+    case PoseSourceKind::kTrajectoryFile:
+      c.trajectory_file = LoadTrajectoryFile(t);
       return;
-    }
-    case PoseSourceKind::kOdometryTopic: {
-      const config::Node t = s.Child("odometry_topic");
-      c.odometry_topic = t.String("topic");
-      if (c.odometry_topic.rfind("rt/", 0) != 0) {
-        t.Fail("topic", "'" + c.odometry_topic + "' must be a DDS topic name (ROS /x/odom is rt/x/odom)");
-      }
+    case PoseSourceKind::kOdometryTopic:
+      c.odometry_topic = LoadOdometryTopic(t);
       return;
-    }
-    case PoseSourceKind::kSimulated: {
-      const config::Node t = s.Child("simulated");
-      c.scenario_path = t.Path("scenario_file");
-      c.sim_robot = t.String("robot", "");
-      c.sim_sensor = t.Enum(
-          "sensor",
-          {{"mocap", sim::PoseSensor::kMocap}, {"t265", sim::PoseSensor::kT265}, {"odom", sim::PoseSensor::kOdom}},
-          sim::PoseSensor::kT265);
-      c.speed_factor = t.Double("speed_factor", 1.0, 0.0, 1000.0);
-      c.start_at_unix_ms = static_cast<int64_t>(t.Double("start_at_unix_ms", 0.0, 0.0, 1e14));
-      c.sim_truth_rate_hz = t.Double("truth_rate_hz", 5.0, 0.1, 1000.0);
+    case PoseSourceKind::kStatic:
+      c.static_pose = LoadStatic(t);
       return;
-    }
-    case PoseSourceKind::kStatic: {
-      const config::Node t = s.Child("static");
-      c.static_position_m = t.Vector3("position_m");
-      c.static_rate_hz = t.Double("rate_hz", 5.0, 0.1, 1000.0);
+    case PoseSourceKind::kSimulated:
+      c.simulated = LoadSimulated(t);
       return;
-    }
   }
 }
 
@@ -66,7 +90,7 @@ void LoadKind(const config::Node& s, PoseSourceKind kind, PoseProviderConfig& c)
 
 PoseProviderConfig LoadPoseProviderConfig(const config::Node& s, const config::RobotConfig& robot) {
   PoseProviderConfig c;
-  c.source = s.Enum("source", SourceChoices(), PoseSourceKind::kTrajectoryFile);
+  c.source = s.Enum("source", PoseSourceChoices(), PoseSourceKind::kTrajectoryFile);
   c.frame_id = s.String("frame_id", "world");
   const bool offset_given = s.Has("antenna_offset_m");
   c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
@@ -75,24 +99,26 @@ PoseProviderConfig LoadPoseProviderConfig(const config::Node& s, const config::R
   c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
   LoadKind(s, c.source, c);
   // The other kinds' sections, when present, are checked too (into a scratch copy).
-  for (const auto& [name, kind] : SourceChoices()) {
+  for (const auto& [name, kind] : PoseSourceChoices()) {
     if (kind == c.source || !s.Has(name)) continue;
     PoseProviderConfig scratch;
     LoadKind(s, kind, scratch);
   }
   if (c.source == PoseSourceKind::kSimulated) {
-    c.scenario = config::LoadScenarioFile(c.scenario_path);
-    if (c.sim_robot.empty()) c.sim_robot = robot.name;
+    SimulatedPoseConfig& sim_config = c.simulated;
+    sim_config.scenario = config::LoadScenarioFile(sim_config.scenario_path);
+    if (sim_config.robot.empty()) sim_config.robot = robot.name;
     bool found = false;
-    for (const auto& r : c.scenario->robots) found = found || r.name == c.sim_robot;
+    for (const auto& r : sim_config.scenario->robots) found = found || r.name == sim_config.robot;
     if (!found) {
-      s.Child("simulated").Fail("robot", "scenario " + c.scenario_path + " has no robot '" + c.sim_robot + "'");
+      s.Child("simulated")
+          .Fail("robot", "scenario " + sim_config.scenario_path + " has no robot '" + sim_config.robot + "'");
     }
     if (!offset_given) {
-      const auto& sensors = c.scenario->sensors;
-      c.antenna_offset_m = c.sim_sensor == sim::PoseSensor::kMocap  ? sensors.mocap.antenna_offset_m
-                           : c.sim_sensor == sim::PoseSensor::kOdom ? sensors.odom.antenna_offset_m
-                                                                    : sensors.t265.antenna_offset_m;
+      const auto& sensors = sim_config.scenario->sensors;
+      c.antenna_offset_m = sim_config.sensor == sim::PoseSensor::kMocap  ? sensors.mocap.antenna_offset_m
+                           : sim_config.sensor == sim::PoseSensor::kOdom ? sensors.odom.antenna_offset_m
+                                                                         : sensors.t265.antenna_offset_m;
     }
   }
   s.Close();
