@@ -13,6 +13,7 @@ add_subdirectory(pairing)
 # The pose-provider's DDS-free sources (trajectory file, static, simulated).
 wsr_add_catch_test(unit_pose_sources SOURCES pose_provider/pose_sources_test.cpp LIBS wsr_pose_sources)
 if(WSR_BUILD_DDS)
+  add_subdirectory(dds)
   # The service shell's logging: Fast DDS's log through our logger, the journal choice.
   wsr_add_catch_test(unit_service_log SOURCES service/log_setup_test.cpp LIBS wsr_service)
 endif()

@@ -1,0 +1,3 @@
+# The DDS adaptor's conversions between core values and the IDL types (links Fast DDS for the
+# generated types; no participant is created).
+wsr_add_catch_test(unit_dds_conversions SOURCES conversions_test.cpp LIBS wsr_dds)
