@@ -9,8 +9,13 @@ wsr_add_catch_test(unit_localization SOURCES ray_intersection_test.cpp ray_weigh
 wsr_add_catch_test(unit_pipeline SOURCES bearing_pipeline_test.cpp LIBS wsr_pipeline)
 wsr_add_catch_test(unit_evaluation SOURCES evaluation_test.cpp team_test.cpp LIBS wsr_dataset)
 add_subdirectory(capture)
+add_subdirectory(pairing)
+# The pose-provider's DDS-free sources (trajectory file, static, simulated).
+wsr_add_catch_test(unit_pose_sources SOURCES pose_provider/pose_sources_test.cpp LIBS wsr_pose_sources)
 if(WSR_BUILD_DDS)
-  add_subdirectory(pairing)
+  add_subdirectory(dds)
+  # The service shell's logging: Fast DDS's log through our logger, the journal choice.
+  wsr_add_catch_test(unit_service_log SOURCES service/log_setup_test.cpp LIBS wsr_service)
 endif()
 wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp service/config_node_test.cpp
                    LIBS wsr_service_base)
