@@ -110,12 +110,12 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
     const pose_provider::PoseProviderConfig pose =
         pose_provider::LoadPoseProviderConfig(again.Child("pose_provider"), robot);
     if (r.moving) {
-      CHECK(pose.trajectory_path == team.trajectory_path);
-      CHECK(pose.trajectory_format == TrajectoryFormat::kT265);
-      CHECK(pose.reference_time_s == team.rx_reference_time_s);
+      CHECK(pose.trajectory_file.path == team.trajectory_path);
+      CHECK(pose.trajectory_file.format == TrajectoryFormat::kT265);
+      CHECK(pose.trajectory_file.reference_time_s == team.rx_reference_time_s);
       CHECK(pose.antenna_offset_m == team.antenna_offset_m);
     } else {
-      CHECK(pose.static_position_m == *r.position_m);
+      CHECK(pose.static_pose.position_m == *r.position_m);
     }
     const aoa_engine::AoaEngineConfig engine = aoa_engine::LoadAoaEngineConfig(again.Child("aoa_engine"));
     CHECK(engine.bearing.channel == 108);
