@@ -11,6 +11,8 @@ wsr_add_catch_test(unit_evaluation SOURCES evaluation_test.cpp LIBS wsr_dataset)
 add_subdirectory(capture)
 if(WSR_BUILD_DDS)
   add_subdirectory(pairing)
+  # The requester-token conversions of common/dds (csi-capture's token on DDS).
+  wsr_add_catch_test(unit_dds_token SOURCES dds/token_conversions_test.cpp LIBS wsr_dds)
 endif()
 wsr_add_catch_test(unit_service_base SOURCES service/replay_clock_test.cpp service/config_node_test.cpp
                    LIBS wsr_service_base)

@@ -472,4 +472,43 @@ std::string ValidateBearing(const wsr::msg::Bearing& b) {
   return "";
 }
 
+// ---- requester token ---------------------------------------------------------------------------
+
+wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& m, int64_t stamp_wall_ns) {
+  wsr::msg::RequesterToken out;
+  out.header().stamp(TimeFromNs(stamp_wall_ns));
+  out.header().frame_id(m.sender);
+  out.channel(static_cast<uint16_t>(m.channel));
+  out.sender(m.sender);
+  out.sender_wants(m.sender_wants);
+  out.seq(m.seq);
+  out.holder(m.holder);
+  out.origin(static_cast<uint8_t>(m.origin));
+  int64_t lease_us = m.lease_remaining_ns / 1000;
+  if (lease_us < 0) lease_us = 0;
+  if (lease_us > static_cast<int64_t>(UINT32_MAX)) lease_us = UINT32_MAX;
+  out.lease_remaining_us(static_cast<uint32_t>(lease_us));
+  return out;
+}
+
+std::optional<capture::TokenMessage> FromTokenMsg(const wsr::msg::RequesterToken& in, std::string* error) {
+  if (in.sender().empty()) {
+    *error = "sender is empty";
+    return std::nullopt;
+  }
+  if (in.origin() > static_cast<uint8_t>(capture::TokenOrigin::kHandover)) {
+    *error = "origin " + std::to_string(in.origin()) + " is not 0, 1 or 2";
+    return std::nullopt;
+  }
+  capture::TokenMessage m;
+  m.channel = in.channel();
+  m.sender = in.sender();
+  m.sender_wants = in.sender_wants();
+  m.seq = in.seq();
+  m.holder = in.holder();
+  m.origin = static_cast<capture::TokenOrigin>(in.origin());
+  m.lease_remaining_ns = static_cast<int64_t>(in.lease_remaining_us()) * 1000;
+  return m;
+}
+
 }  // namespace wsr::dds

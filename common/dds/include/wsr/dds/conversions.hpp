@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "wsr/capture/channel_token.hpp"
 #include "wsr/capture/csi_source.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/dds/codes.hpp"
@@ -99,5 +100,14 @@ geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const Localizati
 std::string ValidateRequest(const wsr::msg::BearingRequest& request);
 // Checks a bearing's numbers (used by the localizer and the CLI).
 std::string ValidateBearing(const wsr::msg::Bearing& bearing);
+
+// ---- requester token (csi-capture ↔ csi-capture) ----------------------------------------------
+// One arbiter sample on rt/wsr/requester_token. The header is stamped with 'stamp_wall_ns' (the
+// sender's wall clock, information only) and names the sender; the lease travels in whole µs, held
+// to the u32 field's 0 .. 4295 s (leases are at most a minute).
+wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& message, int64_t stamp_wall_ns);
+// nullopt (and 'error' set) for a sample no requester could have sent: an empty sender, an origin
+// other than FREE, CLAIM or HANDOVER.
+std::optional<capture::TokenMessage> FromTokenMsg(const wsr::msg::RequesterToken& msg, std::string* error);
 
 }  // namespace wsr::dds
