@@ -1,9 +1,7 @@
 # The five services, one subdirectory each, plus what they share (services/common).
-# Each service's config loader and csi-capture's OS adaptors (kernel sources, radio) need no DDS: they
-# are built, and tested, in every configuration; the service executables only with WSR_BUILD_DDS.
+# Each service's config loader and csi-capture's OS adaptors (sources, radio, wsr-radio-node) need no
+# DDS: they are built, and tested, in every configuration; the service executables only with WSR_BUILD_DDS.
 add_subdirectory(common)
-add_subdirectory(csi-capture/src/sources)
-add_subdirectory(csi-capture/src/radio)
 
 # wsr_add_service(<name> <binary> SOURCES ... [LIBS ...]), called from services/<name>/ (with DDS).
 function(wsr_add_service name binary)

@@ -11,7 +11,5 @@ add_dependencies(sim_cli wsr)
 add_executable(sim_accuracy_table sim_accuracy_table.cpp)
 target_link_libraries(sim_accuracy_table PRIVATE ${WSR_SIM_LIBS} wsr_service_base wsr_test_support)
 wsr_target_defaults(sim_accuracy_table)
-# csi-capture's simulated source (compiled from the service's sources: it has no library of its own).
-wsr_add_catch_test(sim_live_source SOURCES sim_live_source_test.cpp
-                   ${CMAKE_SOURCE_DIR}/services/csi-capture/src/simulated_source.cpp LIBS ${WSR_SIM_LIBS} wsr_capture)
-target_include_directories(sim_live_source PRIVATE ${CMAKE_SOURCE_DIR}/services/csi-capture/src)
+# csi-capture's simulated source (in its OS adaptors library).
+wsr_add_catch_test(sim_live_source SOURCES sim_live_source_test.cpp LIBS ${WSR_SIM_LIBS} wsr_capture_os)

@@ -9,7 +9,7 @@
 #include <filesystem>
 #include <string>
 
-#include "simulated_source.hpp"
+#include "sources/simulated_source.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/sim/dataset_writer.hpp"
@@ -20,7 +20,7 @@ using namespace wsr;
 
 namespace {
 
-std::vector<std::vector<uint8_t>> Drain(capture::SimulatedCsiSource& source) {
+std::vector<std::vector<uint8_t>> Drain(csi_capture::SimulatedCsiSource& source) {
   std::vector<std::vector<uint8_t>> bodies;
   while (!source.AtEnd()) {
     auto m = source.Next(std::chrono::milliseconds(100));
@@ -47,10 +47,10 @@ TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it"
     const DatReadResult file = ReadDatFile(dat);
     REQUIRE(!file.records.empty());
 
-    capture::SimulatedSourceConfig c;
+    csi_capture::SimulatedSourceConfig c;
     c.robot = robot.name;
     c.speed_factor = 0.0;  // as fast as possible
-    capture::SimulatedCsiSource source(s, c);
+    csi_capture::SimulatedCsiSource source(s, c);
     const auto bodies = Drain(source);
     INFO(dat);
     // The file is cut at a 4 KiB boundary inside a record (the scenario's torn_tail, like the
@@ -73,13 +73,13 @@ TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it"
 TEST_CASE("Simulated source paces records by their simulated reception time") {
   sim::Scenario s = sim::DefaultScenario();
   s.duration_s = 0.6;
-  capture::SimulatedSourceConfig c;
+  csi_capture::SimulatedSourceConfig c;
   c.robot = s.robots.at(s.RequesterIndex()).name;
   c.speed_factor = 2.0;
   const auto start = std::chrono::system_clock::now() + std::chrono::milliseconds(200);
   c.start_at_unix_ms = std::chrono::duration_cast<std::chrono::milliseconds>(start.time_since_epoch()).count();
   const double start_s = 1e-3 * static_cast<double>(c.start_at_unix_ms);
-  capture::SimulatedCsiSource source(s, c);
+  csi_capture::SimulatedCsiSource source(s, c);
   // The reference: the same team stepped offline gives each record's simulated reception time.
   sim::SimulatedTeam team(s);
   std::vector<double> due_s;
@@ -99,10 +99,10 @@ TEST_CASE("Simulated source paces records by their simulated reception time") {
 }
 
 TEST_CASE("Simulated source refuses a robot that is not in the scenario, naming it") {
-  capture::SimulatedSourceConfig c;
+  csi_capture::SimulatedSourceConfig c;
   c.robot = "tx9";
   try {
-    capture::SimulatedCsiSource source(sim::DefaultScenario(), c);
+    csi_capture::SimulatedCsiSource source(sim::DefaultScenario(), c);
     FAIL("no error");
   } catch (const InputError& e) {
     CHECK(std::string(e.what()).find("'tx9'") != std::string::npos);

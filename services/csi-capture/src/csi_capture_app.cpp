@@ -1,96 +1,56 @@
 #include "csi_capture_app.hpp"
 
-#include <linux/capability.h>
-
-#include <cstdio>
-#include <fstream>
 #include <thread>
 
-#include "radio/air_stats_json.hpp"
-#include "radio/mon0_injector.hpp"
-#include "radio/udp_loopback_radio.hpp"
-#include "source_factory.hpp"
-#include "sources/capabilities.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
+
+using capture::ConnectorMessage;
+
 namespace {
 
-wsr::msg::RequesterToken ToTokenMsg(const TokenMessage& m) {
-  wsr::msg::RequesterToken out;
-  out.header().stamp(dds::TimeFromNs(RealtimeNowNs()));
-  out.header().frame_id(m.sender);
-  out.channel(static_cast<uint16_t>(m.channel));
-  out.sender(m.sender);
-  out.sender_wants(m.sender_wants);
-  out.seq(m.seq);
-  out.holder(m.holder);
-  out.origin(static_cast<uint8_t>(m.origin));
-  out.lease_remaining_us(static_cast<uint32_t>(std::min<int64_t>(m.lease_remaining_ns / 1000, UINT32_MAX)));
-  return out;
-}
-
-// False (and 'error' set) for a sample no requester could have sent.
-bool FromTokenMsg(const wsr::msg::RequesterToken& in, TokenMessage* m, std::string* error) {
-  if (in.sender().empty()) {
-    *error = "sender is empty";
-    return false;
+dds::SourceKind WireKind(CsiSourceKind kind) {
+  switch (kind) {
+    case CsiSourceKind::kDatReplay:
+      return dds::SourceKind::kDatReplay;
+    case CsiSourceKind::kNetlink:
+      return dds::SourceKind::kNetlink;
+    case CsiSourceKind::kSimulated:
+      return dds::SourceKind::kSimulated;
+    case CsiSourceKind::kLoopbackRadio:
+      return dds::SourceKind::kLoopbackRadio;
   }
-  if (in.origin() > static_cast<uint8_t>(TokenOrigin::kHandover)) {
-    *error = "origin " + std::to_string(in.origin()) + " is not 0, 1 or 2";
-    return false;
-  }
-  m->channel = in.channel();
-  m->sender = in.sender();
-  m->sender_wants = in.sender_wants();
-  m->seq = in.seq();
-  m->holder = in.holder();
-  m->origin = static_cast<TokenOrigin>(in.origin());
-  m->lease_remaining_ns = static_cast<int64_t>(in.lease_remaining_us()) * 1000;
-  return true;
+  return dds::SourceKind::kDatReplay;
 }
 
 }  // namespace
 
 CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
-    : context_(context), config_(csi_capture::LoadCsiCaptureConfig(context.root.Child("csi_capture"), context.robot)) {
-  source_ = MakeCsiSource(config_, &kind_);
+    : context_(context), config_(LoadCsiCaptureConfig(context.root.Child("csi_capture"), context.robot)) {
+  made_ = MakeCsiSource(config_.source);
+  source_ = made_.source.get();
+  kind_ = WireKind(made_.kind);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
   context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
-  SetupRadio();
+  if (made_.radio && config_.RunsRadio()) SetupRadio();
 }
 
 void CsiCaptureApp::SetupRadio() {
-  loopback_ = dynamic_cast<UdpLoopbackRadio*>(source_.get());
-  netlink_ = dynamic_cast<NetlinkConnectorSource*>(source_.get());
-  if (!loopback_ && !netlink_) return;
-  if (netlink_ && !config_.radio.Active()) return;  // plain netlink capture: the kernel does the rest
-  FrameSink* sink = loopback_;
-  if (netlink_ && (config_.radio.requester.enabled || config_.radio.responder.enabled)) {
-    RequireEffectiveCapabilities({CAP_NET_RAW}, "to inject on " + config_.radio.mon0_interface);
-    injector_ = std::make_unique<Mon0PacketSocketInjector>(config_.radio.mon0_interface);
-    sink = injector_.get();
+  radio_ = std::make_unique<RadioSession>(config_.radio, *made_.radio);
+  for (const RadioNote& note : radio_->notes()) {
+    if (note.warning)
+      context_.logger->warn("{}", note.text);
+    else
+      context_.logger->info("{}", note.text);
   }
-  int64_t first_slot = MonotonicNowNs() + static_cast<int64_t>(config_.radio.requester.start_delay_s * 1e9);
-  if (loopback_) {
-    // Every process of the loopback air shares t0 (CLOCK_REALTIME); the slot plan starts from it.
-    first_slot = MonotonicNowNs() + (loopback_->config().t0_realtime_ns - RealtimeNowNs()) +
-                 static_cast<int64_t>(config_.radio.requester.start_delay_s * 1e9);
-  }
-  NetlinkConnectorSource* nl = netlink_;
-  UdpLoopbackRadio* lb = loopback_;
-  RadioSession::NextFn next = [lb, nl](int64_t deadline) {
-    return lb ? lb->NextUntil(deadline) : nl->NextUntil(deadline);
-  };
-  CsiSource* src = source_.get();
-  radio_ = std::make_unique<RadioSession>(
-      config_.radio, next, [src] { return src->stats().overruns; }, sink, first_slot, context_.logger);
   if (config_.radio.requester.enabled && config_.radio.requester.token) {
-    token_.emplace(config_.radio.requester.token_config, MonotonicNowNs());
+    token_.emplace(config_.radio.requester.token_config, MonotonicNs());
     token_writer_ = participant_->CreateWriter<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken);
     token_reader_ = participant_->CreateReader<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
@@ -100,16 +60,11 @@ void CsiCaptureApp::SetupRadio() {
                           config_.radio.channel, config_.radio.requester.token_config.lease_ns / 1'000'000,
                           1e-9 * static_cast<double>(config_.radio.requester.token_config.turn_ns));
   }
-  context_.logger->info("radio: kernel {}, ack_len {}, requester {}, responder {}, logger {}",
-                        config_.radio.stock_kernel ? "stock" : "wsr", config_.radio.own_ack_len,
-                        config_.radio.requester.enabled ? "on" : "off", config_.radio.responder.enabled ? "on" : "off",
-                        config_.radio.logger.enabled
-                            ? config_.radio.logger.directory + "/" + config_.radio.logger.prefix
-                            : std::string("off"));
+  context_.logger->info("radio: {}", radio_->Describe());
 }
 
-void CsiCaptureApp::WriteToken(const TokenMessage& m) {
-  if (token_writer_->Write(ToTokenMsg(m)))
+void CsiCaptureApp::WriteToken(const capture::TokenMessage& m) {
+  if (token_writer_->Write(dds::ToTokenMsg(m, WallClockNs())))
     ++token_published_;
   else
     ++token_write_errors_;
@@ -118,13 +73,13 @@ void CsiCaptureApp::WriteToken(const TokenMessage& m) {
 void CsiCaptureApp::PumpToken(int64_t now) {
   for (auto& [msg, received_ns] : token_reader_->queue().TakeAll()) {
     (void)received_ns;
-    TokenMessage m;
     std::string error;
-    if (!FromTokenMsg(msg, &m, &error)) {
+    const auto m = dds::FromTokenMsg(msg, &error);
+    if (!m) {
       if (token_dropped_++ < 20) context_.logger->warn("dropped requester token sample: {}", error);
       continue;
     }
-    token_->OnMessage(m, MonotonicNowNs());
+    token_->OnMessage(*m, MonotonicNs());
   }
   token_->SetWants(radio_->RequesterActive(now));
   const auto out = token_->Poll(now);
@@ -185,26 +140,23 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
   // With a token the loop must notice a handover within a couple of ms; else the slots pace it.
   const int64_t max_wait_ns = token_ ? 1'000'000 : 20'000'000;
   while (!stop_) {
-    const int64_t now = MonotonicNowNs();
+    const int64_t now = MonotonicNs();
     if (token_) PumpToken(now);
-    radio_->RunRequests();
-    radio_->Receive(radio_->NextSlotNs(now + max_wait_ns), publish, stop_);
-    const SourceStats st = source_->stats();
-    status_->SetCounter("source_messages", st.messages);
-    status_->SetCounter("source_overruns", st.overruns);
-    status_->SetCounter("source_invalid", st.invalid);
-    status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
+    radio_->Step(now + max_wait_ns, publish, stop_);
+    SetSourceCounters();
     status_->SetCounter("records_logged", radio_->records_logged());
     if (const auto* r = radio_->requester()) status_->SetCounter("requests_sent", r->scheduler().sent());
     if (const auto* p = radio_->responder()) status_->SetCounter("replies_sent", p->replies());
-    if (token_) status_->SetCounter("token_holding", token_->state() == ChannelTokenArbiter::State::kHolding ? 1 : 0);
+    if (token_) {
+      status_->SetCounter("token_holding", token_->state() == capture::ChannelTokenArbiter::State::kHolding ? 1 : 0);
+    }
     status_->Tick(dds::ServiceState::kRunning, source_->Describe(), period);
     context_.notifier->Tick();
   }
   if (token_) {
     // Hand the channel to a waiting requester now rather than after a lease.
     radio_->SetTransmitAllowed(false);
-    if (const auto m = token_->Release(MonotonicNowNs())) WriteToken(*m);
+    if (const auto m = token_->Release(MonotonicNs())) WriteToken(*m);
     token_writer_->WaitForAcks(std::chrono::milliseconds(200));
   }
   radio_->Close();
@@ -217,19 +169,12 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
 
 void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
   if (config_.radio.summary_file.empty()) return;
-  nlohmann::json s = radio_->Summary();
-  s["name"] = context_.robot.name;
-  s["mac"] = FormatMac(context_.robot.mac);
-  s["stopped_by_signal"] = stopped_by_signal;
+  nlohmann::json s = radio_->Summary(context_.robot.name, context_.robot.mac, source_->Describe(), stopped_by_signal);
   s["published"] = status_->counters().published.load();
   s["dropped"] = status_->counters().dropped.load();
-  s["source"] = source_->Describe();
-  if (loopback_) {
-    s["air"] = AirStatsJson(loopback_->air_stats());
-  }
   if (token_) {
     const auto& t = token_->stats();
-    s["token"] = {{"state", ToString(token_->state())},
+    s["token"] = {{"state", capture::ToString(token_->state())},
                   {"seq", token_->seq()},
                   {"holder", token_->holder()},
                   {"claims", t.claims},
@@ -247,12 +192,7 @@ void CsiCaptureApp::WriteSummary(bool stopped_by_signal) const {
                   {"write_errors", token_write_errors_},
                   {"dropped", token_dropped_}};
   }
-  const std::string tmp = config_.radio.summary_file + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << s.dump(2) << "\n";
-  }
-  std::rename(tmp.c_str(), config_.radio.summary_file.c_str());
+  WriteSummaryFile(config_.radio.summary_file, s);
 }
 
 int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
@@ -275,11 +215,7 @@ int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
     } else {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
-    const SourceStats st = source_->stats();
-    status_->SetCounter("source_messages", st.messages);
-    status_->SetCounter("source_overruns", st.overruns);
-    status_->SetCounter("source_invalid", st.invalid);
-    status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
+    SetSourceCounters();
     status_->SetCounter("non_csi_messages", non_csi_);
     status_->SetCounter("matched_readers", static_cast<uint64_t>(writer_->MatchedReaders()));
     status_->Tick(finished ? dds::ServiceState::kFinished : dds::ServiceState::kRunning, source_->Describe(), period);
@@ -289,4 +225,12 @@ int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
   return 0;
 }
 
-}  // namespace wsr::capture
+void CsiCaptureApp::SetSourceCounters() {
+  const capture::SourceStats st = source_->stats();
+  status_->SetCounter("source_messages", st.messages);
+  status_->SetCounter("source_overruns", st.overruns);
+  status_->SetCounter("source_invalid", st.invalid);
+  status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
+}
+
+}  // namespace wsr::csi_capture

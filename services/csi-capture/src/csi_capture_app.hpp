@@ -12,16 +12,15 @@
 #include <optional>
 
 #include "csi_capture_config.hpp"
-#include "radio/frame_sink.hpp"
-#include "radio_session.hpp"
-#include "sources/netlink_connector_source.hpp"
+#include "radio/radio_session.hpp"
+#include "sources/source_factory.hpp"
 #include "wsr/capture/channel_token.hpp"
 #include "wsr/capture/csi_source.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/service/service_main.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 class CsiCaptureApp : public service::ServiceApp {
  public:
@@ -30,29 +29,28 @@ class CsiCaptureApp : public service::ServiceApp {
   void Stop() override { stop_ = true; }
 
  private:
-  void Publish(ConnectorMessage&& message);
+  void Publish(capture::ConnectorMessage&& message);
   bool Start(std::chrono::milliseconds period);
   int RunPlain(std::chrono::milliseconds period);
   int RunRadio(std::chrono::milliseconds period);
   void SetupRadio();
   void PumpToken(int64_t now_ns);
-  void WriteToken(const TokenMessage& m);
+  void WriteToken(const capture::TokenMessage& m);
   void WriteSummary(bool stopped_by_signal) const;
+  void SetSourceCounters();
 
   service::ServiceContext context_;
-  csi_capture::CsiCaptureConfig config_;
+  CsiCaptureConfig config_;
+  MadeSource made_;
+  capture::CsiSource* source_ = nullptr;  // made_.source
   dds::SourceKind kind_ = dds::SourceKind::kDatReplay;
-  std::unique_ptr<CsiSource> source_;
   // Declaration order = destruction order reversed: endpoints go before the participant.
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
   std::unique_ptr<dds::Writer<wsr::msg::CsiFrame>> writer_;
-  // Radio side (null when not configured). loopback_ / netlink_ alias source_.
-  UdpLoopbackRadio* loopback_ = nullptr;
-  NetlinkConnectorSource* netlink_ = nullptr;
-  std::unique_ptr<FrameSink> injector_;
+  // Radio side (null when not configured).
   std::unique_ptr<RadioSession> radio_;
-  std::optional<ChannelTokenArbiter> token_;
+  std::optional<capture::ChannelTokenArbiter> token_;
   std::unique_ptr<dds::Writer<wsr::msg::RequesterToken>> token_writer_;
   std::unique_ptr<dds::Reader<wsr::msg::RequesterToken>> token_reader_;
   uint64_t token_published_ = 0;
@@ -64,4 +62,4 @@ class CsiCaptureApp : public service::ServiceApp {
   uint64_t logged_drops_ = 0;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

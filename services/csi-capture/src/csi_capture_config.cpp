@@ -8,9 +8,6 @@ namespace wsr::csi_capture {
 
 namespace {
 
-using capture::AirRobot;
-using capture::LoopbackAirConfig;
-
 uint32_t AckLen(const config::Node& n, const std::string& key, int fallback) {
   const int v = n.Int(key, fallback, 0, 2304);  // 0 = none; the driver's max MPDU is far larger than needed
   if (v != 0 && (v % 2 == 0 || v < 33)) {
@@ -21,8 +18,8 @@ uint32_t AckLen(const config::Node& n, const std::string& key, int fallback) {
 
 int64_t Ns(double s) { return static_cast<int64_t>(s * 1e9); }
 
-capture::DatReplayConfig LoadDatReplay(const config::Node& r) {
-  capture::DatReplayConfig c;
+DatReplayConfig LoadDatReplay(const config::Node& r) {
+  DatReplayConfig c;
   c.path = r.Path("file");
   c.speed_factor = r.Double("speed_factor", 1.0, 0.0, 1000.0);
   c.reference_time_s = r.Double("reference_time_s", 0.0, 0.0, 1e10);
@@ -32,8 +29,8 @@ capture::DatReplayConfig LoadDatReplay(const config::Node& r) {
   return c;
 }
 
-capture::NetlinkSourceConfig LoadNetlink(const config::Node& n) {
-  capture::NetlinkSourceConfig c;
+NetlinkSourceConfig LoadNetlink(const config::Node& n) {
+  NetlinkSourceConfig c;
   c.group = static_cast<uint32_t>(n.Int("group", static_cast<int>(c.group), 1, 31));
   c.receive_buffer_bytes = n.Int("receive_buffer_bytes", c.receive_buffer_bytes, 65536, 1 << 30);
   c.only_csi = n.Bool("only_csi", c.only_csi);
@@ -247,39 +244,41 @@ const std::vector<std::pair<std::string, CsiSourceKind>>& CsiSourceChoices() {
 
 CsiCaptureConfig LoadCsiCaptureConfig(const config::Node& s, const config::RobotConfig& robot) {
   CsiCaptureConfig c;
-  c.source = s.Enum("source", CsiSourceChoices(), CsiSourceKind::kDatReplay);
+  SourceConfig& src = c.source;
+  src.kind = s.Enum("source", CsiSourceChoices(), CsiSourceKind::kDatReplay);
   c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);
   c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
   c.exit_at_end = s.Bool("exit_at_end", false);
   c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
 
   // Every source section present is read; the chosen one must be there (netlink has defaults).
-  if (c.source == CsiSourceKind::kDatReplay || s.Has("dat_replay")) c.dat_replay = LoadDatReplay(s.Child("dat_replay"));
-  if (const auto n = s.OptionalChild("netlink")) c.netlink = LoadNetlink(*n);
-  if (c.source == CsiSourceKind::kSimulated || s.Has("simulated")) {
-    c.simulated = LoadSimulated(s.Child("simulated"), robot);
+  if (src.kind == CsiSourceKind::kDatReplay || s.Has("dat_replay"))
+    src.dat_replay = LoadDatReplay(s.Child("dat_replay"));
+  if (const auto n = s.OptionalChild("netlink")) src.netlink = LoadNetlink(*n);
+  if (src.kind == CsiSourceKind::kSimulated || s.Has("simulated")) {
+    src.simulated = LoadSimulated(s.Child("simulated"), robot);
   }
-  const bool loopback = c.source == CsiSourceKind::kLoopbackRadio;
-  if (loopback || s.Has("loopback_radio")) c.loopback = LoadLoopback(s, robot, loopback);
-  c.radio = LoadRadio(s, robot, loopback ? &c.loopback.air : nullptr);
-  c.loopback.air.stock_kernel = c.radio.stock_kernel;
-  c.loopback.air.kernel_responder = true;
+  const bool loopback = src.kind == CsiSourceKind::kLoopbackRadio;
+  if (loopback || s.Has("loopback_radio")) src.loopback = LoadLoopback(s, robot, loopback);
+  c.radio = LoadRadio(s, robot, loopback ? &src.loopback.air : nullptr);
+  src.loopback.air.stock_kernel = c.radio.stock_kernel;
+  src.loopback.air.kernel_responder = true;
 
-  if (c.source == CsiSourceKind::kNetlink && c.radio.Active() && c.radio.stock_kernel && c.netlink.only_csi) {
+  if (src.kind == CsiSourceKind::kNetlink && c.radio.Active() && c.radio.stock_kernel && src.netlink.only_csi) {
     s.Child("netlink").Fail("only_csi", "must be false with kernel: stock (0xC1 frames give MAC and id)");
   }
-  if (c.source == CsiSourceKind::kSimulated) {
+  if (src.kind == CsiSourceKind::kSimulated) {
     const config::Node sim_section = s.Child("simulated");
-    c.simulated.scenario = config::LoadScenarioFile(c.simulated.scenario_path);
+    src.simulated.scenario = config::LoadScenarioFile(src.simulated.scenario_path);
     bool found = false;
     std::string names;
-    for (const auto& r : c.simulated.scenario->robots) {
-      found = found || r.name == c.simulated.source.robot;
+    for (const auto& r : src.simulated.scenario->robots) {
+      found = found || r.name == src.simulated.source.robot;
       names += (names.empty() ? "" : ", ") + r.name;
     }
     if (!found) {
-      sim_section.Fail("robot", "scenario " + c.simulated.scenario_path + " has no robot '" + c.simulated.source.robot +
-                                    "' (it has: " + names + ")");
+      sim_section.Fail("robot", "scenario " + src.simulated.scenario_path + " has no robot '" +
+                                    src.simulated.source.robot + "' (it has: " + names + ")");
     }
   }
   s.Close();

@@ -4,6 +4,6 @@
 
 int main(int argc, char** argv) {
   return wsr::service::RunService(argc, argv, "csi-capture", [](const wsr::service::ServiceContext& context) {
-    return std::make_unique<wsr::capture::CsiCaptureApp>(context);
+    return std::make_unique<wsr::csi_capture::CsiCaptureApp>(context);
   });
 }

@@ -13,6 +13,7 @@
 //    directions from the requester's start);
 //  * with two requesters: the token keeps their request intervals apart, hands over, and a
 //    requester killed while holding loses the channel after its lease.
+// The team and the checks on its logs are shared with the protocol test (loopback_team.hpp).
 
 #include <catch2/catch.hpp>
 
@@ -33,6 +34,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
@@ -44,82 +46,47 @@
 #include <yaml-cpp/yaml.h>
 #include <nlohmann/json.hpp>
 
-#include "radio/air_channel.hpp"
+#include "loopback_team.hpp"
 #include "sources/capabilities.hpp"
 #include "wsr/capture/mpdu.hpp"
-#include "wsr/channel/pairing.hpp"
-#include "wsr/core/angles.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
-#include "wsr/pipeline/bearing_pipeline.hpp"
 #include "wsr_idl/wsr_interfacesPubSubTypes.h"
 
 namespace {
 
 using json = nlohmann::json;
+using loopback_team::kNames;
+using loopback_team::PairRate;
+using loopback_team::ReadAll;
+using loopback_team::Sent;
+using loopback_team::SentRequests;
+using loopback_team::Team;
 
-const std::vector<std::string> kNames = {"A", "B", "C", "D"};
 constexpr uint32_t kSecondRange = 1'000'000'000;  // the second requester's first id
 constexpr int kSlotUs = 2000;                     // requester slot period in these runs
-
-int64_t RealNowNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-std::vector<uint8_t> ReadAll(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::vector<uint8_t>(std::istreambuf_iterator<char>(in), {});
-}
-
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
 
 // Domain and ports unique to this process (ctest runs tests in parallel; other tests use pid % 100 + 1).
 int Domain() { return static_cast<int>((::getpid() * 7) % 97) + 3; }
 int BasePort() { return 30000 + static_cast<int>((::getpid() * 53) % 20000) / 8 * 8; }
 
-struct Team {
-  std::string dir;
-  int64_t t0_ns = 0;
-  std::map<std::string, YAML::Node> config;  // as written
-  std::map<std::string, pid_t> pid;
-};
-
-// Takes the shipped configs and changes only what must be unique to this run.
+// The shipped configs on this test's DDS domain (loopback-only profile), each service waiting for the
+// test's reader, the requester at 'kSlotUs'.
 Team WriteConfigs(const std::string& tag, double lead_s, const std::function<void(Team&)>& edit) {
-  Team t;
-  t.dir = std::string(WSR_BINARY_DIR) + "/test-output/capture-service-" + tag + "-" + std::to_string(::getpid());
-  std::system(("rm -rf '" + t.dir + "' && mkdir -p '" + t.dir + "'").c_str());
-  t.t0_ns = RealNowNs() + static_cast<int64_t>(lead_s * 1e9);
-  const int port = BasePort();
-  for (const std::string& n : kNames) {
-    YAML::Node c = YAML::LoadFile(std::string(WSR_SOURCE_DIR) + "/config/robots/loopback-" + Lower(n) + ".yaml");
-    c["dds"]["domain_id"] = Domain();
-    c["dds"]["profiles_file"] = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
-    YAML::Node cc = c["csi_capture"];
-    cc["wait_for_readers"] = 1;  // this test's reader: nothing published before it matched is lost
-    cc["summary_file"] = t.dir + "/summary_" + n + ".json";
-    cc["loopback_radio"]["t0_unix_ms"] = static_cast<double>(t.t0_ns / 1'000'000);
-    YAML::Node robots = cc["loopback_radio"]["robots"];
-    for (std::size_t i = 0; i < robots.size(); ++i) robots[i]["port"] = port + static_cast<int>(i);
-    cc["logger"]["directory"] = t.dir;
-    if (cc["requester"]) {
-      cc["requester"]["packet_id_state_file"] = t.dir + "/packet_id_" + n + ".state";
+  return loopback_team::WriteConfigs("service-" + tag, lead_s, BasePort(), [&](Team& t) {
+    for (const std::string& n : kNames) {
+      YAML::Node c = t.config[n];
+      c["dds"]["domain_id"] = Domain();
+      c["dds"]["profiles_file"] = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
+      c["csi_capture"]["wait_for_readers"] = 1;  // this test's reader: nothing published before it matched is lost
       // 500 requests/s (the shipped 1 kHz halved): every responder logs and publishes every request
       // and every overheard reply, and the test shares two cores with other builds.
-      cc["requester"]["slot_period_us"] = kSlotUs;
+      if (c["csi_capture"]["requester"]) c["csi_capture"]["requester"]["slot_period_us"] = kSlotUs;
     }
-    t.config[n] = c;
-  }
-  if (edit) edit(t);
-  for (const std::string& n : kNames) {
-    std::ofstream(t.dir + "/" + n + ".yaml") << t.config[n] << "\n";
-  }
-  return t;
+    if (edit) edit(t);
+  });
 }
 
 pid_t Spawn(const std::string& config, const std::string& log) {
@@ -160,39 +127,19 @@ struct CsiTap {
   }
 };
 
-struct Result {
-  std::string dir;
-  int64_t t0_ns = 0;
-  std::map<std::string, json> summary;
-  std::map<std::string, std::vector<uint8_t>> dat_bytes;
-  std::map<std::string, wsr::DatReadResult> dat;
+// What the team left, and the CSI frames the test received over DDS.
+struct Result : loopback_team::Result {
   std::map<std::string, std::vector<wsr::msg::CsiFrame>> frames;
-  std::map<std::string, YAML::Node> config;
 };
-
-void Load(Result& r, const Team& t, const std::set<std::string>& killed = {}) {
-  r.dir = t.dir;
-  r.t0_ns = t.t0_ns;
-  r.config = t.config;
-  for (const std::string& n : kNames) {
-    if (!killed.count(n)) {
-      std::ifstream in(t.dir + "/summary_" + n + ".json");
-      REQUIRE(in);
-      r.summary[n] = json::parse(in);
-    }
-    r.dat_bytes[n] = ReadAll(t.dir + "/csi_" + n + ".dat");
-    r.dat[n] = wsr::ParseDat(r.dat_bytes[n].data(), r.dat_bytes[n].size());
-  }
-}
 
 // Runs the team until t0 + run_s, then SIGTERM; 'during' may act meanwhile (returns robots it killed).
 Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team&)>& during = {}) {
   CsiTap tap;
-  for (const std::string& n : kNames) t.pid[n] = Spawn(t.dir + "/" + n + ".yaml", t.dir + "/log_" + n + ".txt");
+  for (const std::string& n : kNames) t.pid[n] = Spawn(loopback_team::ConfigPath(t, n), t.dir + "/log_" + n + ".txt");
   // Each service binds its air port before it creates its CSI writer: once all four writers matched,
   // every robot can hear the first request (a datagram to an unbound port vanishes uncounted).
   for (const std::string& n : kNames) {
-    while (tap.readers[n]->MatchedWriters() < 1 && RealNowNs() < t.t0_ns) {
+    while (tap.readers[n]->MatchedWriters() < 1 && wsr::WallClockNs() < t.t0_ns) {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     INFO("robot " << n << " was not up before t0; raise the lead time (log: " << t.dir << "/log_" << n << ".txt)");
@@ -200,7 +147,7 @@ Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team
   }
   std::set<std::string> killed;
   if (during) killed = during(t);
-  while (RealNowNs() < t.t0_ns + static_cast<int64_t>(run_s * 1e9)) {
+  while (wsr::WallClockNs() < t.t0_ns + static_cast<int64_t>(run_s * 1e9)) {
     tap.Drain();
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
@@ -246,32 +193,9 @@ Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team
     tap.Drain();
   }
   Result r;
-  Load(r, t, killed);
+  static_cast<loopback_team::Result&>(r) = loopback_team::Load(t, killed);
   r.frames = tap.frames;
   return r;
-}
-
-wsr::MacAddress Mac(const Result& r, const std::string& name) {
-  return *wsr::ParseMac(r.config.at(name)["robot"]["mac"].as<std::string>());
-}
-
-struct Sent {
-  uint32_t id;
-  std::string neighbour;
-  int64_t realtime_ns;
-};
-
-std::vector<Sent> SentRequests(const std::string& dir, const std::string& requester) {
-  std::vector<Sent> out;
-  std::ifstream in(dir + "/csi_" + requester + ".jsonl");
-  std::string line;
-  while (std::getline(in, line)) {
-    const auto j = json::parse(line, nullptr, false);
-    if (j.is_discarded()) continue;  // a killed process may leave a torn last line
-    if (j.value("event", "") != "request_sent") continue;
-    out.push_back({j["id"].get<uint32_t>(), j["neighbour"].get<std::string>(), j["real_ns"].get<int64_t>()});
-  }
-  return out;
 }
 
 // Time of the requester's latest request_sent (0 = none yet), from the tail of its sidecar only:
@@ -313,18 +237,10 @@ std::vector<std::vector<uint8_t>> RawBodies(const std::vector<uint8_t>& bytes) {
 }
 
 void CheckByteExact(const Result& r, const std::string& n, bool check_dds) {
+  loopback_team::CheckDatByteExact(r, n);
   INFO("log of " << n);
-  const auto& bytes = r.dat_bytes.at(n);
-  const auto& parsed = r.dat.at(n);
-  CHECK(parsed.issues.empty());  // one write per record: no torn tail after SIGTERM or SIGKILL
-  std::vector<uint8_t> again;
-  for (const auto& rec : parsed.records) {
-    const auto framed = wsr::EncodeDatRecord(rec);
-    again.insert(again.end(), framed.begin(), framed.end());
-  }
-  CHECK(again == bytes);
-  if (r.summary.count(n)) CHECK(parsed.records.size() == r.summary.at(n)["records_logged"].get<std::size_t>());
   if (!check_dds) return;
+  const auto& bytes = r.dat_bytes.at(n);
   // What the service published is what it logged, record for record.
   const auto bodies = RawBodies(bytes);
   const auto& frames = r.frames.at(n);
@@ -336,96 +252,6 @@ void CheckByteExact(const Result& r, const std::string& n, bool check_dds) {
   CHECK(mismatches == 0);
   std::printf("  %s: %zu records logged, %zu frames received over DDS, %zu differ\n", n.c_str(), bodies.size(),
               frames.size(), mismatches);
-}
-
-// Nothing was sent to a port nobody had bound (a robot not up yet): it would vanish uncounted otherwise.
-void CheckAllUp(const Result& r) {
-  for (const std::string& n : kNames) {
-    INFO("robot " << n);
-    CHECK(r.summary.at(n)["air"]["unreachable"].get<uint64_t>() == 0);
-  }
-}
-
-void CheckIds(const Result& r, const std::string& req, const std::vector<Sent>& sent,
-              const std::vector<std::string>& neighbours) {
-  std::map<uint32_t, std::string> to;
-  uint32_t last = 0;
-  for (const Sent& s : sent) {
-    CHECK(s.id > last);  // strictly increasing: never reused
-    last = s.id;
-    to[s.id] = s.neighbour;
-  }
-  for (const std::string& n : neighbours) {
-    for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
-      const auto it = to.find(rec.packet_id);
-      REQUIRE(it != to.end());
-      CHECK(it->second == n);  // a forward record carries an id sent to that neighbour only
-    }
-    for (const auto& rec : wsr::FilterByMac(r.dat.at(n).records, Mac(r, req))) CHECK(to.count(rec.packet_id) == 1);
-  }
-}
-
-// With two requesters a responder's replies to both land in each requester's log under the same MAC:
-// 'ids' (when given) keeps the forward records of this requester's own id range.
-double PairRate(const Result& r, const std::string& req, const std::string& n, std::size_t sent,
-                std::pair<uint32_t, uint32_t> ids = {0, UINT32_MAX}) {
-  std::vector<wsr::CsiRecord> forward;
-  for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
-    if (rec.packet_id >= ids.first && rec.packet_id <= ids.second) forward.push_back(rec);
-  }
-  const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, req));
-  const auto p = wsr::PairByPacketId(forward, reverse);
-  const double rate = sent ? static_cast<double>(p.pairs.size()) / static_cast<double>(sent) : 0.0;
-  std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n",
-              req.c_str(), n.c_str(), sent, forward.size(), reverse.size(), p.pairs.size(), 100.0 * rate);
-  return rate;
-}
-
-Eigen::Vector3d Start(const Result& r, const std::string& n) {
-  for (const auto& robot : r.config.at("A")["csi_capture"]["loopback_radio"]["robots"]) {
-    if (robot["name"].as<std::string>() == n) {
-      const auto v = robot["start_m"];
-      return {v[0].as<double>(), v[1].as<double>(), v[2].as<double>()};
-    }
-  }
-  FAIL("no robot " << n);
-  return {};
-}
-
-void CheckBearings(const Result& r, double tolerance_deg) {
-  // The requester's antenna path as configured, on its host clock (the records' tv_sec/tv_usec).
-  const YAML::Node a = r.config.at("A")["csi_capture"]["loopback_radio"]["robots"][0];
-  REQUIRE(a["name"].as<std::string>() == "A");
-  wsr::capture::RobotMotion motion;
-  motion.start_m = Start(r, "A");
-  motion.heading_deg = a["heading_deg"].as<double>(0.0);
-  motion.wait_s = a["wait_s"].as<double>();
-  motion.radius_m = a["radius_m"].as<double>();
-  motion.sweep_deg = a["sweep_deg"].as<double>();
-  motion.speed_mps = a["speed_mps"].as<double>();
-  std::vector<wsr::PoseSample> trajectory;
-  for (double t = 0.0; t <= 15.0; t += 0.01) {
-    wsr::PoseSample p;
-    p.t_s = 1e-9 * static_cast<double>(r.t0_ns) + t;
-    p.position_m = motion.PositionAt(t);
-    trajectory.push_back(p);
-  }
-  wsr::BearingConfig cfg;
-  cfg.max_packets = 800;
-  for (const char* n : {"B", "C", "D"}) {
-    const auto forward = wsr::FilterByMac(r.dat.at("A").records, Mac(r, n));
-    const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, "A"));
-    const auto aperture = wsr::BuildLinkAperture(forward, reverse, trajectory, cfg);
-    INFO("link A-" << n << ": " << wsr::ToString(aperture.status) << " " << aperture.detail);
-    REQUIRE(aperture.status == wsr::BearingStatus::kOk);
-    const auto est = wsr::EstimateBearing(aperture, cfg);
-    // Ground truth: the plane wave's direction, from A's start to the neighbour's position.
-    const auto truth = wsr::BearingBetween(Start(r, "A"), Start(r, n));
-    const double err = std::abs(wsr::WrapDeg180(est.azimuth_deg - truth.azimuth_deg));
-    std::printf("  bearing A->%s: estimated %.2f deg, true %.2f deg, |error| %.2f deg (%zu packets)\n", n,
-                est.azimuth_deg, truth.azimuth_deg, err, aperture.packets_used);
-    CHECK(err < tolerance_deg);
-  }
 }
 
 }  // namespace
@@ -452,15 +278,15 @@ TEST_CASE("csi-capture service: 4 robots on the loopback radio, 10 s, no loss") 
   REQUIRE(sent.size() > 9.0e6 / kSlotUs * kRateFloor);  // 9 s of slots, less what a loaded machine skips
   CHECK(sent.front().id == 2);
   CHECK(r.summary.at("A")["token"]["acquired_by_claim"].get<int>() == 1);  // alone on the channel
-  CheckAllUp(r);
-  CheckIds(r, "A", sent, {"B", "C", "D"});
+  loopback_team::CheckAllUp(r);
+  loopback_team::CheckIds(r, "A", sent, {"B", "C", "D"});
   for (const std::string& n : kNames) CheckByteExact(r, n, true);
   const auto& per = r.summary.at("A")["requests"]["per_neighbour"];
   for (const char* n : {"B", "C", "D"}) {
     INFO("link A-" << n);
     CHECK(PairRate(r, "A", n, per[n].get<std::size_t>()) >= 0.95);
   }
-  CheckBearings(r, 3.0);
+  loopback_team::CheckBearings(r, 3.0);
 }
 
 TEST_CASE("csi-capture service: two requesters share the channel through the token") {
@@ -490,12 +316,12 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
     // From t0 + 5 s, kill A (SIGKILL: no release) the moment its sidecar shows it transmitting.
     std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(t.t0_ns)) +
                                   std::chrono::seconds(5));
-    const int64_t give_up = RealNowNs() + 3'000'000'000;
-    while (RealNowNs() < give_up) {
+    const int64_t give_up = wsr::WallClockNs() + 3'000'000'000;
+    while (wsr::WallClockNs() < give_up) {
       const int64_t last = LastRequestNs(t.dir, "A");
-      if (last > 0 && RealNowNs() - last < 20'000'000) {  // A transmitted within the last 20 ms
+      if (last > 0 && wsr::WallClockNs() - last < 20'000'000) {  // A transmitted within the last 20 ms
         ::kill(t.pid["A"], SIGKILL);
-        kill_ns = RealNowNs();
+        kill_ns = wsr::WallClockNs();
         return std::set<std::string>{"A"};
       }
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
@@ -593,8 +419,8 @@ TEST_CASE("csi-capture service: stock kernel, user-space responders, 0xC1 pairin
   const Result r = Run(team, 5.5);
   const auto sent = SentRequests(r.dir, "A");
   REQUIRE(sent.size() > 4.5e6 / kSlotUs * kRateFloor);  // 4.5 s of slots, less what a loaded machine skips
-  CheckAllUp(r);
-  CheckIds(r, "A", sent, {"B", "C", "D"});
+  loopback_team::CheckAllUp(r);
+  loopback_team::CheckIds(r, "A", sent, {"B", "C", "D"});
   for (const std::string& n : kNames) CheckByteExact(r, n, true);
   // The stock 0xBB records were extended with MAC and id from their 0xC1: WSR records on disk.
   for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::RecordFormat::kWsr);
@@ -692,7 +518,7 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
     CHECK(WEXITSTATUS(status) == 0);  // refused priority: a warning, the service runs on
     return text;
   };
-  const bool have_nice = wsr::capture::CheckEffectiveCapabilities({CAP_SYS_NICE}, "").ok();
+  const bool have_nice = wsr::csi_capture::CheckEffectiveCapabilities({CAP_SYS_NICE}, "").ok();
   const std::string plain = run({}, "plain");
   if (have_nice) {
     CHECK(plain.find("responder: SCHED_FIFO priority 10") != std::string::npos);
@@ -700,7 +526,7 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
     CHECK(plain.find("CAP_SYS_NICE") != std::string::npos);
   }
   // Without CAP_SYS_NICE in the bounding set (setpriv needs CAP_SETPCAP to drop it).
-  if (wsr::capture::CheckEffectiveCapabilities({CAP_SETPCAP}, "").ok() && ::access("/usr/bin/setpriv", X_OK) == 0) {
+  if (wsr::csi_capture::CheckEffectiveCapabilities({CAP_SETPCAP}, "").ok() && ::access("/usr/bin/setpriv", X_OK) == 0) {
     const std::string dropped =
         run({"/usr/bin/setpriv", "--bounding-set=-sys_nice", "--inh-caps=-sys_nice"}, "dropped");
     CHECK(dropped.find("SCHED_FIFO refused (CAP_SYS_NICE is missing)") != std::string::npos);
@@ -718,7 +544,8 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
 TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)") {
   const std::string dir =
       std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());
-  std::system(("rm -rf '" + dir + "' && mkdir -p '" + dir + "'").c_str());
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
   YAML::Node c;
   c["robot"]["name"] = "A";
   c["robot"]["mac"] = "00:16:ea:00:00:0a";

@@ -24,6 +24,7 @@
 #include "wsr/csi/dat_io.hpp"
 
 using namespace wsr::capture;
+using namespace wsr::csi_capture;
 using namespace std::chrono_literals;
 
 namespace {

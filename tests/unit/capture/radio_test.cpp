@@ -11,25 +11,22 @@
 #include "radio/packet_id_state_file.hpp"
 #include "radio/requester_runner.hpp"
 #include "radio/responder_runner.hpp"
-#include "radio/udp_loopback_radio.hpp"
 #include "sources/capture_error.hpp"
+#include "sources/udp_loopback_radio.hpp"
 #include "wsr/capture/connector.hpp"
 #include "wsr/capture/mpdu.hpp"
 #include "wsr/capture/scheduler.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/core/constants.hpp"
 #include "wsr/core/statistics.hpp"
 
 using namespace wsr::capture;
+using namespace wsr::csi_capture;
 
 namespace {
 std::string TempDir() {
   char tmpl[] = "/tmp/wsr_cap_radio_XXXXXX";
   return std::string(::mkdtemp(tmpl));
-}
-int64_t MonoNs() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 const wsr::MacAddress kA{0x00, 0x16, 0xea, 0x00, 0x00, 0x0a};
 const wsr::MacAddress kB{0x00, 0x16, 0xea, 0x00, 0x00, 0x0b};
@@ -64,10 +61,10 @@ TEST_CASE("responder runner: replies once per matching frame, latency recorded")
   ResponderRunner runner(cfg, &sink);
   const auto req = BuildRequestMpdu(kA, 10, 57);
   double latency = -1;
-  CHECK(runner.OnFrame(req, MonoNs() - 200'000, &latency));  // received 200 µs ago
+  CHECK(runner.OnFrame(req, wsr::MonotonicNs() - 200'000, &latency));  // received 200 µs ago
   CHECK(latency >= 200.0);
   CHECK(latency < 1e6);
-  CHECK_FALSE(runner.OnFrame(BuildRequestMpdu(kA, 11, 59), MonoNs()));
+  CHECK_FALSE(runner.OnFrame(BuildRequestMpdu(kA, 11, 59), wsr::MonotonicNs()));
   CHECK(runner.replies() == 1);
   CHECK(sink.frames() == 1);
   CHECK(runner.rejected(ResponderVerdict::kWrongLength) == 1);
@@ -116,9 +113,9 @@ TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to
   REQUIRE(a.Inject(BuildRequestMpdu(kA, 4243, 61)));  // for someone else: overheard, no reply
 
   std::vector<ConnectorMessage> at_b;
-  const int64_t end = MonoNs() + 300'000'000;
-  while (at_b.size() < 4 && MonoNs() < end) {
-    if (auto m = b.NextUntil(MonoNs() + 10'000'000)) at_b.push_back(*m);
+  const int64_t end = wsr::MonotonicNs() + 300'000'000;
+  while (at_b.size() < 4 && wsr::MonotonicNs() < end) {
+    if (auto m = b.NextUntil(wsr::MonotonicNs() + 10'000'000)) at_b.push_back(*m);
   }
   REQUIRE(at_b.size() == 4);  // 0xC1 + 0xBB per frame
   CHECK(at_b[0].code == kCodeRxMpdu);
@@ -134,10 +131,10 @@ TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to
 
   // B's kernel replied once (to 4242 only), L + 5 bytes, addr3 = B, same id.
   std::vector<ConnectorMessage> at_a;
-  const int64_t end_a = MonoNs() + 300'000'000;
-  while (at_a.size() < 2 && MonoNs() < end_a) {
-    b.NextUntil(MonoNs() + 1'000'000);  // lets B's pending reply go out
-    if (auto m = a.NextUntil(MonoNs() + 1'000'000)) at_a.push_back(*m);
+  const int64_t end_a = wsr::MonotonicNs() + 300'000'000;
+  while (at_a.size() < 2 && wsr::MonotonicNs() < end_a) {
+    b.NextUntil(wsr::MonotonicNs() + 1'000'000);  // lets B's pending reply go out
+    if (auto m = a.NextUntil(wsr::MonotonicNs() + 1'000'000)) at_a.push_back(*m);
   }
   REQUIRE(at_a.size() == 2);
   CHECK(at_a[0].body == BuildReplyMpdu(request.data(), request.size(), kB));
@@ -236,7 +233,7 @@ TEST_CASE("loopback radio: frames sent to a robot whose port nobody has bound ar
   UdpLoopbackRadio a(cfg, std::make_unique<PlaneWaveLosChannel>(cfg.channel));
   for (uint32_t id = 10; id < 15; ++id) {
     REQUIRE(a.Inject(BuildRequestMpdu(kA, id, 57)));
-    a.NextUntil(MonoNs() + 5'000'000);  // reads the error queue
+    a.NextUntil(wsr::MonotonicNs() + 5'000'000);  // reads the error queue
   }
   CHECK(a.air_stats().unreachable == 5);
   CHECK(a.air_stats().send_failures == 0);
@@ -246,7 +243,7 @@ TEST_CASE("loopback radio: frames sent to a robot whose port nobody has bound ar
   REQUIRE(a.Inject(BuildRequestMpdu(kA, 20, 57)));
   int csi = 0;
   for (int i = 0; i < 20 && csi == 0; ++i) {
-    while (auto m = b.NextUntil(MonoNs() + 5'000'000)) {
+    while (auto m = b.NextUntil(wsr::MonotonicNs() + 5'000'000)) {
       if (m->code == kCodeCsi) ++csi;
     }
   }
@@ -270,9 +267,9 @@ TEST_CASE("loopback radio: a backlog drained at once is delivered in arrival ord
   UdpLoopbackRadio b(cb, std::make_unique<PlaneWaveLosChannel>(cb.channel));
   for (uint32_t id = 100; id < 400; ++id) REQUIRE(a.Inject(BuildRequestMpdu(kA, id, 57)));
   std::vector<uint32_t> ids;
-  const int64_t end = MonoNs() + 500'000'000;
-  while (ids.size() < 300 && MonoNs() < end) {
-    if (auto m = b.NextUntil(MonoNs() + 10'000'000)) {
+  const int64_t end = wsr::MonotonicNs() + 500'000'000;
+  while (ids.size() < 300 && wsr::MonotonicNs() < end) {
+    if (auto m = b.NextUntil(wsr::MonotonicNs() + 10'000'000)) {
       if (m->code == kCodeRxMpdu) {
         const auto v = ParseMpdu(m->body.data(), m->body.size());
         REQUIRE(v);

@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 class FrameSink {
  public:
@@ -30,4 +30,4 @@ class NullSink : public FrameSink {
   uint64_t frames_ = 0;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -15,7 +15,7 @@
 #include "sources/capture_error.hpp"
 #include "wsr/capture/mpdu.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 Mon0PacketSocketInjector::Mon0PacketSocketInjector(const std::string& interface_name) : interface_(interface_name) {
   const unsigned index = ::if_nametoindex(interface_name.c_str());
@@ -41,7 +41,7 @@ Mon0PacketSocketInjector::Mon0PacketSocketInjector(const std::string& interface_
     fd_ = -1;
     throw CaptureSetupError("injector: bind to " + interface_name + ": " + std::strerror(e));
   }
-  buffer_ = BuildInjectionRadiotap();
+  buffer_ = capture::BuildInjectionRadiotap();
 }
 
 Mon0PacketSocketInjector::~Mon0PacketSocketInjector() {
@@ -49,11 +49,11 @@ Mon0PacketSocketInjector::~Mon0PacketSocketInjector() {
 }
 
 bool Mon0PacketSocketInjector::Inject(const std::vector<uint8_t>& frame_with_fcs) {
-  if (frame_with_fcs.size() < kFcsBytes) return false;
+  if (frame_with_fcs.size() < capture::kFcsBytes) return false;
   const std::size_t radiotap = buffer_[2] | (buffer_[3] << 8);
   buffer_.resize(radiotap);
   // The NIC appends the FCS: hand over everything before it.
-  buffer_.insert(buffer_.end(), frame_with_fcs.begin(), frame_with_fcs.end() - kFcsBytes);
+  buffer_.insert(buffer_.end(), frame_with_fcs.begin(), frame_with_fcs.end() - capture::kFcsBytes);
   const ssize_t n = ::send(fd_, buffer_.data(), buffer_.size(), 0);
   if (n != static_cast<ssize_t>(buffer_.size())) {
     ++failures_;
@@ -62,4 +62,4 @@ bool Mon0PacketSocketInjector::Inject(const std::vector<uint8_t>& frame_with_fcs
   return true;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -7,7 +7,7 @@
 
 #include "radio/frame_sink.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 class Mon0PacketSocketInjector : public FrameSink {
  public:
@@ -28,4 +28,4 @@ class Mon0PacketSocketInjector : public FrameSink {
   uint64_t failures_ = 0;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -11,12 +11,12 @@
 #include "sources/capture_error.hpp"
 #include "wsr/capture/scheduler.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 uint32_t PacketIdStateFile::Load() const {
   std::ifstream in(path_);
   if (!in) {
-    if (errno == ENOENT) return kFirstPacketId;
+    if (errno == ENOENT) return capture::kFirstPacketId;
     throw CaptureSetupError(path_ + ": cannot read packet-id state: " + std::strerror(errno));
   }
   std::string key;
@@ -24,7 +24,7 @@ uint32_t PacketIdStateFile::Load() const {
   std::string rest;
   in >> key >> value;
   in >> rest;
-  if (key != "next_packet_id" || !rest.empty() || value < kFirstPacketId || value > kMaxPacketId) {
+  if (key != "next_packet_id" || !rest.empty() || value < capture::kFirstPacketId || value > capture::kMaxPacketId) {
     throw CaptureSetupError(path_ +
                             ": malformed packet-id state (expected 'next_packet_id N' with 2 <= N < 2^31); "
                             "fix or remove it only if no log of this requester will be paired with new ones");
@@ -51,4 +51,4 @@ void PacketIdStateFile::Store(uint32_t next_id) const {
   }
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -7,7 +7,7 @@
 #include <cstdint>
 #include <string>
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 class PacketIdStateFile {
  public:
@@ -23,4 +23,4 @@ class PacketIdStateFile {
   std::string path_;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

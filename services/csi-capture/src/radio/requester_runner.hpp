@@ -14,7 +14,7 @@
 #include "wsr/capture/dat_logger.hpp"
 #include "wsr/capture/scheduler.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 struct SentRequest {
   uint32_t packet_id = 0;
@@ -27,28 +27,29 @@ struct SentRequest {
 };
 
 // The sidecar's "request_sent" event for a request (what the .dat cannot hold about it).
-SidecarEntry RequestSentEntry(const SentRequest& sent);
+capture::SidecarEntry RequestSentEntry(const SentRequest& sent);
 
 class RequesterRunner {
  public:
   // Throws CaptureSetupError listing every guardrail error, or naming the state file.
-  RequesterRunner(SchedulerConfig config, uint32_t own_ack_len, PacketIdStateFile ids, FrameSink* sink,
+  RequesterRunner(capture::SchedulerConfig config, uint32_t own_ack_len, PacketIdStateFile ids, FrameSink* sink,
                   int64_t start_monotonic_ns);
 
   std::optional<SentRequest> Tick(int64_t now_monotonic_ns, int64_t now_realtime_ns);
   void SetEnabled(bool enabled) { enabled_ = enabled; }
   bool enabled() const { return enabled_; }
   int64_t next_slot_ns() const { return scheduler_.next_slot_ns(); }
-  const RoundRobinScheduler& scheduler() const { return scheduler_; }
+  const capture::RoundRobinScheduler& scheduler() const { return scheduler_; }
   const std::vector<std::string>& warnings() const { return warnings_; }
   uint64_t inject_failures() const { return inject_failures_; }
   uint32_t first_id() const { return first_id_; }
   uint32_t last_id() const { return last_id_; }
 
  private:
-  static SchedulerConfig Checked(SchedulerConfig config, uint32_t own_ack_len, std::vector<std::string>* warnings);
+  static capture::SchedulerConfig Checked(capture::SchedulerConfig config, uint32_t own_ack_len,
+                                          std::vector<std::string>* warnings);
   std::vector<std::string> warnings_;
-  RoundRobinScheduler scheduler_;
+  capture::RoundRobinScheduler scheduler_;
   PacketIdStateFile ids_;
   FrameSink* sink_;
   bool enabled_ = true;
@@ -57,4 +58,4 @@ class RequesterRunner {
   uint32_t last_id_ = 0;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -6,7 +6,7 @@
 #include "wsr/core/clock.hpp"
 #include "wsr/core/statistics.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 void LatencyStats::Add(double latency_us) {
   const double v = std::max(0.0, latency_us);
@@ -43,8 +43,8 @@ double LatencyStats::Quantile(double q) const {
 }
 
 bool ResponderRunner::OnFrame(const std::vector<uint8_t>& frame, int64_t rx_monotonic_ns, double* latency_us) {
-  ResponderDecision d = DecideReply(config_, frame.data(), frame.size());
-  if (d.verdict != ResponderVerdict::kReply) {
+  capture::ResponderDecision d = capture::DecideReply(config_, frame.data(), frame.size());
+  if (d.verdict != capture::ResponderVerdict::kReply) {
     ++rejected_[static_cast<int>(d.verdict)];
     return false;
   }
@@ -59,4 +59,4 @@ bool ResponderRunner::OnFrame(const std::vector<uint8_t>& frame, int64_t rx_mono
   return true;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -10,7 +10,7 @@
 #include "radio/frame_sink.hpp"
 #include "wsr/capture/responder.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 // Latency histogram in 5 µs bins up to 20 ms (the last bin collects everything above): a responder
 // runs for the service's lifetime, so a fixed 16 KB and O(1) per reply rather than every sample.
@@ -39,16 +39,16 @@ class LatencyStats {
 
 class ResponderRunner {
  public:
-  ResponderRunner(ResponderConfig config, FrameSink* sink) : config_(config), sink_(sink) {}
+  ResponderRunner(capture::ResponderConfig config, FrameSink* sink) : config_(config), sink_(sink) {}
   // True when a reply was injected; 'latency_us' (optional) gets its latency.
   bool OnFrame(const std::vector<uint8_t>& frame, int64_t rx_monotonic_ns, double* latency_us = nullptr);
   const LatencyStats& latency() const { return latency_; }
   uint64_t replies() const { return replies_; }
   uint64_t inject_failures() const { return inject_failures_; }
-  uint64_t rejected(ResponderVerdict v) const { return rejected_[static_cast<int>(v)]; }
+  uint64_t rejected(capture::ResponderVerdict v) const { return rejected_[static_cast<int>(v)]; }
 
  private:
-  ResponderConfig config_;
+  capture::ResponderConfig config_;
   FrameSink* sink_;
   LatencyStats latency_;
   uint64_t replies_ = 0;
@@ -56,4 +56,4 @@ class ResponderRunner {
   std::array<uint64_t, 6> rejected_{};
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -9,7 +9,7 @@
 
 #include "sources/capture_error.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 namespace {
 
 bool GetCaps(__user_cap_data_struct data[2]) {
@@ -77,4 +77,4 @@ bool DropEffectiveCapability(int cap) {
   return ::syscall(SYS_capset, &header, data) == 0;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 std::string CapabilityName(int cap);  // "CAP_NET_ADMIN", ...
 
@@ -25,4 +25,4 @@ void RequireEffectiveCapabilities(const std::vector<int>& caps, const std::strin
 // when capset fails.
 bool DropEffectiveCapability(int cap);
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

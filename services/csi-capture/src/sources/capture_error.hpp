@@ -5,11 +5,11 @@
 #include <stdexcept>
 #include <string>
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 class CaptureSetupError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -13,19 +13,13 @@
 #include "sources/capabilities.hpp"
 #include "sources/capture_error.hpp"
 #include "wsr/capture/stock_pairing.hpp"
+#include "wsr/core/clock.hpp"
 
-#ifndef SOL_NETLINK
-#define SOL_NETLINK 270
-#endif
+namespace wsr::csi_capture {
 
-namespace wsr::capture {
+using capture::ConnectorMessage;
+
 namespace {
-
-int64_t NowNs(clockid_t clock) {
-  timespec ts{};
-  ::clock_gettime(clock, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // A datagram larger than any connector message the driver can send (RX_MPDU carries whole frames).
 constexpr std::size_t kReceiveBufferBytes = 64 * 1024;
@@ -118,23 +112,23 @@ bool NetlinkConnectorSource::Drain() {
       return any;
     }
     any = true;
-    const int64_t mono = NowNs(CLOCK_MONOTONIC);
-    const int64_t real = NowNs(CLOCK_REALTIME);
+    const int64_t mono = MonotonicNs();
+    const int64_t real = WallClockNs();
     ++datagrams_;
     if (static_cast<std::size_t>(n) > buffer_.size()) {
       Problem("datagram of " + std::to_string(n) + " bytes truncated to " + std::to_string(buffer_.size()));
       continue;
     }
-    const DatagramParseResult r =
-        ParseConnectorDatagram(buffer_.data(), static_cast<std::size_t>(n), config_.expected_id);
-    for (const DatagramProblem& p : r.problems) {
+    const capture::DatagramParseResult r =
+        capture::ParseConnectorDatagram(buffer_.data(), static_cast<std::size_t>(n), config_.expected_id);
+    for (const capture::DatagramProblem& p : r.problems) {
       Problem("datagram " + std::to_string(datagrams_) + " offset " + std::to_string(p.offset) + ": " +
               ToString(p.error) + ": " + p.detail);
     }
-    for (const DatagramMessage& m : r.messages) {
-      if (m.code == kCodeCsi) {
+    for (const capture::DatagramMessage& m : r.messages) {
+      if (m.code == capture::kCodeCsi) {
         uint16_t bfee = 0;
-        if (ReadBfeeCount(m.body, &bfee)) stats_.bfee_gaps += gaps_.Observe(bfee);
+        if (capture::ReadBfeeCount(m.body, &bfee)) stats_.bfee_gaps += gaps_.Observe(bfee);
       } else if (config_.only_csi) {
         continue;
       }
@@ -149,7 +143,7 @@ bool NetlinkConnectorSource::Drain() {
 }
 
 std::optional<ConnectorMessage> NetlinkConnectorSource::Next(std::chrono::milliseconds timeout) {
-  return NextUntil(NowNs(CLOCK_MONOTONIC) + static_cast<int64_t>(timeout.count()) * 1'000'000);
+  return NextUntil(MonotonicNs() + static_cast<int64_t>(timeout.count()) * 1'000'000);
 }
 
 std::optional<ConnectorMessage> NetlinkConnectorSource::NextUntil(int64_t deadline) {
@@ -161,11 +155,11 @@ std::optional<ConnectorMessage> NetlinkConnectorSource::NextUntil(int64_t deadli
       return m;
     }
     if (Drain()) continue;
-    const int64_t left_ns = deadline - NowNs(CLOCK_MONOTONIC);
+    const int64_t left_ns = deadline - MonotonicNs();
     if (left_ns <= 0) return std::nullopt;
     pollfd pfd{fd_, POLLIN, 0};
     // ppoll: a requester's slot deadline is sub-millisecond.
-    const timespec wait{static_cast<time_t>(left_ns / 1'000'000'000), static_cast<long>(left_ns % 1'000'000'000)};
+    const timespec wait = ToTimespec(left_ns);
     const int r = ::ppoll(&pfd, 1, &wait, nullptr);
     if (r < 0 && errno != EINTR) {
       Problem(std::string("poll: ") + std::strerror(errno));
@@ -183,45 +177,40 @@ std::string NetlinkConnectorSource::Describe() const {
 
 namespace {
 
-class StockPairingSource : public CsiSource {
+class StockPairingSource : public capture::CsiSource {
  public:
-  StockPairingSource(std::unique_ptr<CsiSource> inner, bool pass_mpdus)
+  StockPairingSource(std::unique_ptr<capture::CsiSource> inner, bool pass_mpdus)
       : inner_(std::move(inner)), pass_mpdus_(pass_mpdus) {}
   std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(timeout).count();
     for (;;) {
-      const auto left =
-          std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
-      auto m = inner_->Next(left.count() > 0 ? left : std::chrono::milliseconds(0));
+      const int64_t left_ms = (deadline_ns - MonotonicNs()) / 1'000'000;
+      auto m = inner_->Next(std::chrono::milliseconds(std::max<int64_t>(0, left_ms)));
       if (!m) return std::nullopt;
       auto out = pairer_.Feed(*m);
       if (out) return out;
-      if (pass_mpdus_ && m->code == kCodeRxMpdu) return m;
-      if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
+      if (pass_mpdus_ && m->code == capture::kCodeRxMpdu) return m;
+      if (MonotonicNs() >= deadline_ns) return std::nullopt;
     }
   }
   bool AtEnd() const override { return inner_->AtEnd(); }
-  SourceStats stats() const override {
-    SourceStats s = inner_->stats();
+  capture::SourceStats stats() const override {
+    capture::SourceStats s = inner_->stats();
     s.invalid += pairer_.stats().csi_invalid;
     return s;
   }
   std::string Describe() const override { return inner_->Describe() + ", stock-kernel pairing"; }
 
  private:
-  std::unique_ptr<CsiSource> inner_;
+  std::unique_ptr<capture::CsiSource> inner_;
   bool pass_mpdus_;
-  StockModePairer pairer_;
+  capture::StockModePairer pairer_;
 };
 
 }  // namespace
 
-std::unique_ptr<CsiSource> MakeStockPairingSource(std::unique_ptr<CsiSource> inner, bool pass_mpdus) {
+std::unique_ptr<capture::CsiSource> MakeStockPairingSource(std::unique_ptr<capture::CsiSource> inner, bool pass_mpdus) {
   return std::make_unique<StockPairingSource>(std::move(inner), pass_mpdus);
 }
 
-std::unique_ptr<CsiSource> MakeNetlinkSource(const NetlinkSourceConfig& config) {
-  return std::make_unique<NetlinkConnectorSource>(config);
-}
-
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

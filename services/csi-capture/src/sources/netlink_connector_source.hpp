@@ -14,16 +14,17 @@
 #include <string>
 #include <vector>
 
+#include "sources/radio_source.hpp"
 #include "wsr/capture/connector.hpp"
 #include "wsr/capture/csi_source.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 struct NetlinkSourceConfig {
   // Connector group to join: CN_NETLINK_USERS + 0xf of the kernel the driver was built for
   // (26 on 4.15). EINVAL on join means the wrong value for this kernel.
-  uint32_t group = kCsiConnectorIdx;
-  ConnectorId expected_id{};  // cn_msg id accepted: {group, 1} normally
+  uint32_t group = capture::kCsiConnectorIdx;
+  capture::ConnectorId expected_id{};  // cn_msg id accepted: {group, 1} normally
   int receive_buffer_bytes = 4 << 20;
   bool only_csi = false;  // drop codes other than 0xBB (0xC1 is needed in stock mode)
   // Tests: an already open datagram socket (e.g. socketpair); no bind, no group join. Owned.
@@ -32,7 +33,8 @@ struct NetlinkSourceConfig {
   std::function<ssize_t(int fd, uint8_t* buf, std::size_t cap)> recv_hook;
 };
 
-class NetlinkConnectorSource : public CsiSource {
+// A radio source too: the radio loop reads it with sub-millisecond deadlines; its frames go out on mon0.
+class NetlinkConnectorSource : public capture::CsiSource, public RadioSource {
  public:
   // Opens, binds and joins; throws CaptureSetupError naming the cause (missing CAP_NET_ADMIN, no
   // connector in the kernel, a group this kernel does not have).
@@ -41,12 +43,15 @@ class NetlinkConnectorSource : public CsiSource {
   NetlinkConnectorSource(const NetlinkConnectorSource&) = delete;
   NetlinkConnectorSource& operator=(const NetlinkConnectorSource&) = delete;
 
-  std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
-  // Like Next, with a CLOCK_MONOTONIC deadline in ns (the requester's sub-millisecond slots).
-  std::optional<ConnectorMessage> NextUntil(int64_t deadline_monotonic_ns);
+  std::optional<capture::ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
   bool AtEnd() const override { return false; }
-  SourceStats stats() const override { return stats_; }
+  capture::SourceStats stats() const override { return stats_; }
   std::string Describe() const override;
+
+  // RadioSource: reads until a CLOCK_MONOTONIC deadline (the requester's sub-millisecond slots).
+  std::optional<capture::ConnectorMessage> NextUntil(int64_t deadline_monotonic_ns) override;
+  FrameSink* OwnSink() override { return nullptr; }
+  int64_t SlotOriginWallNs() const override { return 0; }
 
   // Problems of the last invalid datagrams (at most 16 kept), for the service's log.
   const std::deque<std::string>& recent_problems() const { return recent_problems_; }
@@ -63,18 +68,15 @@ class NetlinkConnectorSource : public CsiSource {
   int fd_ = -1;
   int rcvbuf_bytes_ = 0;
   std::vector<uint8_t> buffer_;
-  std::deque<ConnectorMessage> pending_;
+  std::deque<capture::ConnectorMessage> pending_;
   std::deque<std::string> recent_problems_;
-  BfeeGapCounter gaps_;
-  SourceStats stats_;
+  capture::BfeeGapCounter gaps_;
+  capture::SourceStats stats_;
   uint64_t datagrams_ = 0;
 };
 
 // Mode B decorator: turns stock 0xBB records into WSR-extended ones using the preceding 0xC1
 // (see wsr/capture/stock_pairing.hpp); 0xC1 messages are still passed on when 'pass_mpdus'.
-std::unique_ptr<CsiSource> MakeStockPairingSource(std::unique_ptr<CsiSource> inner, bool pass_mpdus);
+std::unique_ptr<capture::CsiSource> MakeStockPairingSource(std::unique_ptr<capture::CsiSource> inner, bool pass_mpdus);
 
-// What the csi-capture app calls for source kind "netlink".
-std::unique_ptr<CsiSource> MakeNetlinkSource(const NetlinkSourceConfig& config);
-
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -5,12 +5,12 @@
 
 #include <vector>
 
-#include "radio/air_channel.hpp"
+#include "sources/air_channel.hpp"
 #include "wsr/sim/channel_model.hpp"
 #include "wsr/sim/csi_synth.hpp"
 #include "wsr/sim/scenario.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 struct SimChannelOptions {
   sim::RoomSpec room;  // the simulator's default room: 10 m × 10 m × 3 m, first-order images
@@ -31,4 +31,4 @@ class SimAirChannel : public AirChannel {
   sim::CsiSynthesizer synth_;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -1,4 +1,4 @@
-#include "dat_replay_source.hpp"
+#include "sources/dat_replay_source.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,11 +6,13 @@
 #include <iterator>
 #include <thread>
 
+#include "sources/wall_clock_wait.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/csi/dat_io.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(config)) {
   std::ifstream in(config_.path, std::ios::binary);
@@ -73,50 +75,30 @@ std::string DatReplaySource::Describe() const {
          (config_.speed_factor > 0 ? std::to_string(config_.speed_factor) : std::string("max")) + ")";
 }
 
-std::optional<ConnectorMessage> DatReplaySource::Next(std::chrono::milliseconds timeout) {
-  using Clock = std::chrono::system_clock;
+std::optional<capture::ConnectorMessage> DatReplaySource::Next(std::chrono::milliseconds timeout) {
   if (next_ >= messages_.size()) {
     if (!config_.loop || messages_.empty()) {
       std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
       return std::nullopt;
     }
     next_ = 0;
-    started_ = false;  // re-anchor the pacing at the loop point
+    clock_.reset();  // re-anchor the pacing at the loop point
     config_.reference_time_s = first_time_s_;
     config_.start_at_unix_ms = 0;
   }
-  if (!started_) {
-    start_wall_ = config_.start_at_unix_ms > 0 ? Clock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                                               : Clock::now();
-    started_ = true;
+  if (!clock_) {
+    const int64_t start_ns = config_.start_at_unix_ms > 0 ? config_.start_at_unix_ms * 1'000'000 : WallClockNs();
+    clock_.emplace(config_.reference_time_s, config_.speed_factor, start_ns);
   }
   Item& item = messages_[next_];
-  if (config_.speed_factor > 0.0) {
-    const double offset_s = (item.t_s - config_.reference_time_s) / config_.speed_factor;
-    const auto due = start_wall_ + std::chrono::duration_cast<Clock::duration>(
-                                       std::chrono::duration<double>(std::max(0.0, offset_s)));
-    const auto now = Clock::now();
-    if (due > now) {
-      if (due - now > timeout) {
-        std::this_thread::sleep_for(timeout);
-        return std::nullopt;
-      }
-      std::this_thread::sleep_until(due);
-    }
-  } else if (config_.start_at_unix_ms > 0 && Clock::now() < start_wall_) {
-    if (start_wall_ - Clock::now() > timeout) {
-      std::this_thread::sleep_for(timeout);
-      return std::nullopt;
-    }
-    std::this_thread::sleep_until(start_wall_);
-  }
-  ConnectorMessage out = config_.loop ? item.message : std::move(item.message);
-  out.host_realtime_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch()).count();
-  out.host_monotonic_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  // Unpaced (speed 0) the record is due at the start instant, so only a start in the future waits.
+  if (!WaitUntilWallNs(clock_->DueWallNs(item.t_s), timeout)) return std::nullopt;
+  capture::ConnectorMessage out = config_.loop ? item.message : std::move(item.message);
+  out.host_realtime_ns = WallClockNs();
+  out.host_monotonic_ns = MonotonicNs();
   ++next_;
   ++stats_.messages;
   return out;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -20,11 +20,12 @@
 #include <string>
 #include <vector>
 
-#include "radio/air_channel.hpp"
 #include "radio/frame_sink.hpp"
+#include "sources/air_channel.hpp"
+#include "sources/radio_source.hpp"
 #include "wsr/capture/csi_source.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 struct LoopbackAirConfig {
   std::vector<AirRobot> robots;
@@ -64,7 +65,15 @@ struct LoopbackAirStats {
   uint64_t send_errors_other = 0;  // other ICMP/local errors reported for our sends
 };
 
-class UdpLoopbackRadio : public CsiSource, public FrameSink {
+// csi_capture.loopback_radio: the air and the channel model of its CSI.
+struct LoopbackSettings {
+  LoopbackAirConfig air;                // air.t0_realtime_ns 0 = the process's start
+  std::string channel_model = "plane";  // plane | sim
+  bool room = true;                     // sim: image-source reflections of the default room
+};
+
+// A CsiSource, a RadioSource (its own FrameSink) and the FrameSink of its requests and replies.
+class UdpLoopbackRadio : public capture::CsiSource, public RadioSource, public FrameSink {
  public:
   // Binds 127.0.0.1:robots[self].port; throws CaptureSetupError when it cannot.
   UdpLoopbackRadio(LoopbackAirConfig config, std::unique_ptr<AirChannel> channel);
@@ -73,13 +82,16 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   UdpLoopbackRadio& operator=(const UdpLoopbackRadio&) = delete;
 
   // CsiSource
-  std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
+  std::optional<capture::ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
   bool AtEnd() const override { return false; }
-  SourceStats stats() const override { return source_stats_; }
+  capture::SourceStats stats() const override { return source_stats_; }
   std::string Describe() const override;
-  // Like Next, with a CLOCK_MONOTONIC deadline in ns (sub-millisecond scheduling). Also runs the
-  // emulated kernel's pending transmissions, so call it often.
-  std::optional<ConnectorMessage> NextUntil(int64_t deadline_monotonic_ns);
+
+  // RadioSource. NextUntil also runs the emulated kernel's pending transmissions, so call it often.
+  std::optional<capture::ConnectorMessage> NextUntil(int64_t deadline_monotonic_ns) override;
+  FrameSink* OwnSink() override { return this; }
+  int64_t SlotOriginWallNs() const override { return config_.t0_realtime_ns; }
+  void AddToSummary(nlohmann::json* summary) const override;  // "air": the counters below
 
   // FrameSink: transmit now to every other robot.
   bool Inject(const std::vector<uint8_t>& frame_with_fcs) override;
@@ -117,7 +129,7 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   std::mt19937_64 rng_;
   std::priority_queue<Event, std::vector<Event>, std::greater<Event>> events_;
   uint64_t event_order_ = 0;
-  std::deque<ConnectorMessage> ready_;
+  std::deque<capture::ConnectorMessage> ready_;
   // Emulated WSR kernel state: addr3 and id of the last good MPDU.
   MacAddress last_mac_{};
   uint32_t last_id_ = 1;  // the driver's init value
@@ -126,11 +138,11 @@ class UdpLoopbackRadio : public CsiSource, public FrameSink {
   uint64_t foreign_count_ = 0;
   uint32_t socket_drops_ = 0;
   LoopbackAirStats air_;
-  SourceStats source_stats_;
+  capture::SourceStats source_stats_;
 };
 
 // Common phase offset of packet 'id' as both ends of an exchange see it (with opposite signs):
 // a hash of the id, so that processes agree without talking.
 double ExchangePhaseRad(uint32_t packet_id);
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

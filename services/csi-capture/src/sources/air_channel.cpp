@@ -1,4 +1,4 @@
-#include "radio/air_channel.hpp"
+#include "sources/air_channel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "wsr/core/angles.hpp"
 #include "wsr/core/constants.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 double RobotMotion::EndTimeS() const {
   if (radius_m <= 0.0 || sweep_deg == 0.0 || speed_mps <= 0.0) return wait_s;
@@ -77,4 +77,4 @@ CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx
   return r;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -1,8 +1,8 @@
 #pragma once
-// A .dat log replayed as if the netlink connector delivered it: every framed record (any code) becomes
-// one ConnectorMessage, paced by the records' host time (WSR records) or NIC clock (stock records)
-// scaled by a speed factor, or as fast as possible. Torn tails and zero padding are skipped and
-// counted as 'invalid', exactly as a reader of the file would.
+// A .dat log replayed as if the netlink connector delivered it (source: dat_replay): every framed
+// record (any code) becomes one ConnectorMessage, paced by the records' host time (WSR records) or NIC
+// clock (stock records) scaled by a speed factor (wsr::service::ReplayClock), or as fast as possible.
+// Torn tails and zero padding are skipped and counted as 'invalid', exactly as a reader of the file would.
 
 #include <chrono>
 #include <cstdint>
@@ -11,8 +11,9 @@
 #include <vector>
 
 #include "wsr/capture/csi_source.hpp"
+#include "wsr/service/replay_clock.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 struct DatReplayConfig {
   std::string path;
@@ -23,14 +24,14 @@ struct DatReplayConfig {
   bool loop = false;              // start over at the end (a soak test source)
 };
 
-class DatReplaySource : public CsiSource {
+class DatReplaySource : public capture::CsiSource {
  public:
   // Reads the whole file; throws InputError naming it when it cannot be read.
   explicit DatReplaySource(DatReplayConfig config);
 
-  std::optional<ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
+  std::optional<capture::ConnectorMessage> Next(std::chrono::milliseconds timeout) override;
   bool AtEnd() const override { return !config_.loop && next_ >= messages_.size(); }
-  SourceStats stats() const override { return stats_; }
+  capture::SourceStats stats() const override { return stats_; }
   std::string Describe() const override;
 
   std::size_t size() const { return messages_.size(); }
@@ -38,16 +39,15 @@ class DatReplaySource : public CsiSource {
 
  private:
   struct Item {
-    ConnectorMessage message;
+    capture::ConnectorMessage message;
     double t_s = 0.0;  // pacing time (recorded), monotone after gap shortening
   };
   DatReplayConfig config_;
   std::vector<Item> messages_;
   std::size_t next_ = 0;
-  bool started_ = false;
-  std::chrono::system_clock::time_point start_wall_;
+  std::optional<service::ReplayClock> clock_;  // set by the first Next() (and again at each loop)
   double first_time_s_ = 0.0;
-  SourceStats stats_;
+  capture::SourceStats stats_;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -1,4 +1,4 @@
-#include "radio/udp_loopback_radio.hpp"
+#include "sources/udp_loopback_radio.hpp"
 
 #include <arpa/inet.h>
 #include <linux/errqueue.h>
@@ -15,21 +15,33 @@
 #include "wsr/capture/connector.hpp"
 #include "wsr/capture/mpdu.hpp"
 #include "wsr/capture/responder.hpp"
+#include "wsr/core/clock.hpp"
 #include "wsr/core/constants.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
+
+using capture::AppendFcs;
+using capture::BuildRequestMpdu;
+using capture::ConnectorMessage;
+using capture::DecideReply;
+using capture::kAddr1Offset;
+using capture::kCodeCsi;
+using capture::kCodeRxMpdu;
+using capture::KernelResponderConfig;
+using capture::kFcsBytes;
+using capture::kIdOffset;
+using capture::kMagicMac;
+using capture::ParseMpdu;
+using capture::ResponderConfig;
+using capture::ResponderDecision;
+using capture::ResponderVerdict;
+
 namespace {
 
 constexpr uint8_t kAirMagic[4] = {'W', 'S', 'R', 'A'};
 constexpr std::size_t kAirHeaderBytes = 16;  // magic, version, flags, sender u16, send time i64
 const MacAddress kForeignMac{0x02, 0x46, 0x4f, 0x52, 0x45, 0x49};
 const MacAddress kForeignAddr1{0x02, 0x00, 0x5e, 0x00, 0x00, 0x01};
-
-int64_t Now(clockid_t c) {
-  timespec ts{};
-  ::clock_gettime(c, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 uint64_t SplitMix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
@@ -70,7 +82,7 @@ UdpLoopbackRadio::UdpLoopbackRadio(LoopbackAirConfig config, std::unique_ptr<Air
     throw CaptureSetupError("loopback air: bind 127.0.0.1:" + std::to_string(config_.robots[config_.self].port) + ": " +
                             std::strerror(e));
   }
-  next_foreign_ns_ = Now(CLOCK_MONOTONIC);
+  next_foreign_ns_ = MonotonicNs();
 }
 
 UdpLoopbackRadio::~UdpLoopbackRadio() {
@@ -126,7 +138,7 @@ void UdpLoopbackRadio::SendToAll(const std::vector<uint8_t>& frame, int64_t air_
 }
 
 bool UdpLoopbackRadio::Inject(const std::vector<uint8_t>& frame_with_fcs) {
-  SendToAll(frame_with_fcs, Now(CLOCK_REALTIME));
+  SendToAll(frame_with_fcs, WallClockNs());
   return true;
 }
 
@@ -299,7 +311,7 @@ void UdpLoopbackRadio::SendForeign() {
   }
   ++foreign_count_;
   ++air_.foreign_sent;
-  SendToAll(f, Now(CLOCK_REALTIME));
+  SendToAll(f, WallClockNs());
 }
 
 std::optional<ConnectorMessage> UdpLoopbackRadio::NextUntil(int64_t deadline_ns) {
@@ -310,7 +322,7 @@ std::optional<ConnectorMessage> UdpLoopbackRadio::NextUntil(int64_t deadline_ns)
       ++source_stats_.messages;
       return m;
     }
-    int64_t now = Now(CLOCK_MONOTONIC);
+    int64_t now = MonotonicNs();
     DrainSocket(now);
     while (!events_.empty() && events_.top().due_ns <= now) {
       Event e = events_.top();
@@ -327,20 +339,39 @@ std::optional<ConnectorMessage> UdpLoopbackRadio::NextUntil(int64_t deadline_ns)
       if (next_foreign_ns_ < now) next_foreign_ns_ = now;
     }
     if (!ready_.empty()) continue;
-    now = Now(CLOCK_MONOTONIC);
+    now = MonotonicNs();
     if (now >= deadline_ns) return std::nullopt;
     int64_t wake = deadline_ns;
     if (!events_.empty()) wake = std::min(wake, events_.top().due_ns);
     if (config_.foreign_rate_hz > 0.0) wake = std::min(wake, next_foreign_ns_);
     const int64_t wait = std::max<int64_t>(0, wake - now);
-    timespec ts{static_cast<time_t>(wait / 1'000'000'000), static_cast<long>(wait % 1'000'000'000)};
+    const timespec ts = ToTimespec(wait);
     pollfd pfd{fd_, POLLIN, 0};
     if (::ppoll(&pfd, 1, &ts, nullptr) < 0 && errno == EINTR) return std::nullopt;  // let the caller see its signal
   }
 }
 
 std::optional<ConnectorMessage> UdpLoopbackRadio::Next(std::chrono::milliseconds timeout) {
-  return NextUntil(Now(CLOCK_MONOTONIC) + static_cast<int64_t>(timeout.count()) * 1'000'000);
+  return NextUntil(MonotonicNs() + static_cast<int64_t>(timeout.count()) * 1'000'000);
 }
 
-}  // namespace wsr::capture
+void UdpLoopbackRadio::AddToSummary(nlohmann::json* summary) const {
+  const LoopbackAirStats& a = air_;
+  (*summary)["air"] = {{"frames_sent", a.frames_sent},
+                       {"datagrams_received", a.datagrams_received},
+                       {"bad_datagrams", a.bad_datagrams},
+                       {"frames_lost", a.frames_lost},
+                       {"frames_duplicated", a.frames_duplicated},
+                       {"frames_delivered", a.frames_delivered},
+                       {"kernel_replies", a.kernel_replies},
+                       {"kernel_replies_to_foreign", a.kernel_replies_to_foreign},
+                       {"foreign_sent", a.foreign_sent},
+                       {"csi_emitted", a.csi_emitted},
+                       {"fcs_bad", a.fcs_bad},
+                       {"socket_drops", a.socket_drops},
+                       {"send_failures", a.send_failures},
+                       {"unreachable", a.unreachable},
+                       {"send_errors_other", a.send_errors_other}};
+}
+
+}  // namespace wsr::csi_capture

@@ -1,8 +1,8 @@
-#include "radio/sim_air_channel.hpp"
+#include "sources/sim_air_channel.hpp"
 
 #include "wsr/sim/rng.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 SimAirChannel::SimAirChannel(const SimChannelOptions& options)
     : options_(options), model_(options.room, options.walls, options.radio.channel), synth_(options.radio) {}
@@ -23,4 +23,4 @@ std::string SimAirChannel::Name() const {
          std::to_string(options_.walls.size()) + " walls)";
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -1,22 +1,13 @@
-#include "simulated_source.hpp"
+#include "sources/simulated_source.hpp"
 
 #include <algorithm>
 #include <thread>
 
+#include "wsr/core/clock.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/csi/csi_record.hpp"
 
-namespace wsr::capture {
-
-namespace {
-
-using WallClock = std::chrono::system_clock;
-
-int64_t NowNs(WallClock::time_point t) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
-}
-
-}  // namespace
+namespace wsr::csi_capture {
 
 SimulatedCsiSource::SimulatedCsiSource(const sim::Scenario& scenario, SimulatedSourceConfig config)
     : scenario_name_(scenario.name), config_(std::move(config)), team_(scenario) {
@@ -41,9 +32,8 @@ std::string SimulatedCsiSource::Describe() const {
 }
 
 double SimulatedCsiSource::SimNowS() const {
-  if (config_.speed_factor <= 0.0) return WallClock::now() >= start_wall_ ? team_.EndTimeS() : 0.0;
-  const double elapsed_s = std::chrono::duration<double>(WallClock::now() - start_wall_).count();
-  return std::min(team_.EndTimeS(), std::max(0.0, elapsed_s * config_.speed_factor));
+  // Unpaced, the data time reached is infinite once started: the whole run is due.
+  return std::min(team_.EndTimeS(), clock_->DataTimeAt(WallClockNs()));
 }
 
 void SimulatedCsiSource::Advance(double until_s) {
@@ -53,7 +43,7 @@ void SimulatedCsiSource::Advance(double until_s) {
     const sim::StepOutput out = team_.Step(t_s);
     for (const sim::LoggedRecord& r : out.records) {
       if (r.robot != self_) continue;
-      ConnectorMessage m;
+      capture::ConnectorMessage m;
       m.code = kBfeeCode;
       m.body = EncodeRecordBody(r.record);
       ready_.push_back(std::move(m));
@@ -61,14 +51,12 @@ void SimulatedCsiSource::Advance(double until_s) {
   }
 }
 
-std::optional<ConnectorMessage> SimulatedCsiSource::Next(std::chrono::milliseconds timeout) {
-  if (!started_) {
-    start_wall_ = config_.start_at_unix_ms > 0
-                      ? WallClock::time_point(std::chrono::milliseconds(config_.start_at_unix_ms))
-                      : WallClock::now();
-    started_ = true;
+std::optional<capture::ConnectorMessage> SimulatedCsiSource::Next(std::chrono::milliseconds timeout) {
+  if (!clock_) {
+    const int64_t start_ns = config_.start_at_unix_ms > 0 ? config_.start_at_unix_ms * 1'000'000 : WallClockNs();
+    clock_.emplace(0.0, config_.speed_factor, start_ns);
   }
-  const auto deadline = WallClock::now() + timeout;
+  const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(timeout).count();
   while (ready_.empty()) {
     if (team_.Done()) {
       std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
@@ -76,20 +64,18 @@ std::optional<ConnectorMessage> SimulatedCsiSource::Next(std::chrono::millisecon
     }
     Advance(SimNowS());
     if (!ready_.empty()) break;
-    const auto now = WallClock::now();
-    if (now >= deadline) return std::nullopt;
+    const int64_t left_ns = deadline_ns - MonotonicNs();
+    if (left_ns <= 0) return std::nullopt;
     // The exchange runs every few ms of simulated time: poll at 1 ms (0.5 ms at speed > 2).
-    std::this_thread::sleep_for(std::min<WallClock::duration>(
-        deadline - now, std::chrono::microseconds(config_.speed_factor > 2 ? 500 : 1000)));
+    const int64_t poll_ns = config_.speed_factor > 2 ? 500'000 : 1'000'000;
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::min(left_ns, poll_ns)));
   }
-  ConnectorMessage out = std::move(ready_.front());
+  capture::ConnectorMessage out = std::move(ready_.front());
   ready_.pop_front();
-  const auto now = WallClock::now();
-  out.host_realtime_ns = NowNs(now);
-  out.host_monotonic_ns =
-      std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  out.host_realtime_ns = WallClockNs();
+  out.host_monotonic_ns = MonotonicNs();
   ++stats_.messages;
   return out;
 }
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -13,7 +13,7 @@
 
 #include "wsr/csi/csi_record.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
 // Antenna motion: stand at start_m, wait wait_s, then drive an arc of radius_m sweeping sweep_deg
 // (+ = CCW, starting along heading_deg) at speed_mps, then stop. radius 0 or sweep 0 = static.
@@ -71,4 +71,4 @@ class PlaneWaveLosChannel : public AirChannel {
   ChannelParams params_;
 };
 
-}  // namespace wsr::capture
+}  // namespace wsr::csi_capture

@@ -1,32 +1,35 @@
-#include "radio_session.hpp"
+#include "radio/radio_session.hpp"
 
 #include <pthread.h>
 #include <sched.h>
-#include <time.h>
 
 #include <linux/capability.h>
 #include <cerrno>
 #include <climits>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 
+#include "radio/mon0_injector.hpp"
 #include "sources/capabilities.hpp"
 #include "wsr/capture/mpdu.hpp"
+#include "wsr/core/clock.hpp"
 
-namespace wsr::capture {
+namespace wsr::csi_capture {
 
-int64_t MonotonicNowNs() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+using capture::ClassifyFrame;
+using capture::ConnectorMessage;
+using capture::kCodeCsi;
+using capture::kCodeRxMpdu;
+using capture::ParseMpdu;
+using capture::ReadBfeeCount;
+using capture::SidecarEntry;
 
-int64_t RealtimeNowNs() {
-  timespec ts{};
-  ::clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+namespace {
 
+// Asks for SCHED_FIFO 'priority' for the calling thread. Returns "" on success, else a warning that
+// names CAP_SYS_NICE (the only way to get it without root) and what it costs.
 std::string TryRealtimePriority(int priority) {
   if (priority <= 0) return "";
   sched_param p{};
@@ -42,16 +45,29 @@ std::string TryRealtimePriority(int priority) {
          "e.g. AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE in the unit)";
 }
 
-RadioSession::RadioSession(csi_capture::RadioSettings settings, NextFn next, std::function<uint64_t()> overruns,
-                           FrameSink* sink, int64_t first_slot_ns, std::shared_ptr<spdlog::logger> log)
-    : settings_(std::move(settings)),
-      next_(std::move(next)),
-      overruns_(std::move(overruns)),
-      sink_(sink),
-      log_(std::move(log)),
-      first_slot_ns_(first_slot_ns) {
+nlohmann::json LatencyJson(const LatencyStats& l) {
+  return {{"count", l.count()},
+          {"mean_us", l.mean_us()},
+          {"p50_us", l.Quantile(0.5)},
+          {"p99_us", l.Quantile(0.99)},
+          {"max_us", l.max_us()}};
+}
+
+}  // namespace
+
+RadioSession::RadioSession(RadioSettings settings, RadioSource& radio)
+    : settings_(std::move(settings)), radio_(radio), sink_(radio.OwnSink()) {
+  if (!sink_ && (settings_.requester.enabled || settings_.responder.enabled)) {
+    RequireEffectiveCapabilities({CAP_NET_RAW}, "to inject on " + settings_.mon0_interface);
+    injector_ = std::make_unique<Mon0PacketSocketInjector>(settings_.mon0_interface);
+    sink_ = injector_.get();
+  }
+  // Every process of a loopback team shares t0 (CLOCK_REALTIME); the slot plan starts from it.
+  const int64_t origin_wall_ns = radio_.SlotOriginWallNs();
+  const int64_t origin_ns = MonotonicNs() + (origin_wall_ns > 0 ? origin_wall_ns - WallClockNs() : 0);
+  first_slot_ns_ = origin_ns + static_cast<int64_t>(settings_.requester.start_delay_s * 1e9);
   stop_ns_ = settings_.requester.stop_after_s > 0
-                 ? first_slot_ns + static_cast<int64_t>(settings_.requester.stop_after_s * 1e9)
+                 ? first_slot_ns_ + static_cast<int64_t>(settings_.requester.stop_after_s * 1e9)
                  : INT64_MAX;
   // Directories of the state file and logs are created on first use (a fresh robot or test dir).
   std::error_code ec;
@@ -65,25 +81,36 @@ RadioSession::RadioSession(csi_capture::RadioSettings settings, NextFn next, std
     PacketIdStateFile ids(settings_.requester.id_state_file);
     if (ids.Load() < settings_.requester.first_packet_id) ids.Store(settings_.requester.first_packet_id);
     requester_.emplace(settings_.requester.scheduler, settings_.own_ack_len,
-                       PacketIdStateFile(settings_.requester.id_state_file), sink_, first_slot_ns);
-    for (const auto& w : requester_->warnings()) log_->warn("requester: {}", w);
-    log_->info("requester: {} neighbours, slot {} us, {} per visit, ids from {} ({}), token {}",
-               settings_.requester.scheduler.neighbours.size(), settings_.requester.scheduler.slot_period_ns / 1000,
-               settings_.requester.scheduler.requests_per_visit, requester_->scheduler().next_id(),
-               settings_.requester.id_state_file, settings_.requester.token ? "on" : "off");
+                       PacketIdStateFile(settings_.requester.id_state_file), sink_, first_slot_ns_);
+    for (const auto& w : requester_->warnings()) notes_.push_back({true, "requester: " + w});
+    const auto& sc = settings_.requester.scheduler;
+    notes_.push_back(
+        {false, "requester: " + std::to_string(sc.neighbours.size()) + " neighbours, slot " +
+                    std::to_string(sc.slot_period_ns / 1000) + " us, " + std::to_string(sc.requests_per_visit) +
+                    " per visit, ids from " + std::to_string(requester_->scheduler().next_id()) + " (" +
+                    settings_.requester.id_state_file + "), token " + (settings_.requester.token ? "on" : "off")});
   }
   if (settings_.responder.enabled) {
     responder_.emplace(settings_.responder.rule, sink_);
     const std::string warning = TryRealtimePriority(settings_.responder.sched_fifo_priority);
-    if (!warning.empty())
-      log_->warn("{}", warning);
-    else if (settings_.responder.sched_fifo_priority > 0)
-      log_->info("responder: SCHED_FIFO priority {}", settings_.responder.sched_fifo_priority);
+    if (!warning.empty()) {
+      notes_.push_back({true, warning});
+    } else if (settings_.responder.sched_fifo_priority > 0) {
+      notes_.push_back(
+          {false, "responder: SCHED_FIFO priority " + std::to_string(settings_.responder.sched_fifo_priority)});
+    }
   }
   if (settings_.logger.enabled) {
-    logger_ = std::make_unique<RotatingDatLogger>(settings_.logger.directory, settings_.logger.prefix,
-                                                  settings_.logger.rotation, settings_.logger.sidecar);
+    logger_ = std::make_unique<capture::RotatingDatLogger>(settings_.logger.directory, settings_.logger.prefix,
+                                                           settings_.logger.rotation, settings_.logger.sidecar);
   }
+}
+
+std::string RadioSession::Describe() const {
+  return std::string("kernel ") + (settings_.stock_kernel ? "stock" : "wsr") + ", ack_len " +
+         std::to_string(settings_.own_ack_len) + ", requester " + (settings_.requester.enabled ? "on" : "off") +
+         ", responder " + (settings_.responder.enabled ? "on" : "off") + ", logger " +
+         (settings_.logger.enabled ? settings_.logger.directory + "/" + settings_.logger.prefix : std::string("off"));
 }
 
 RadioSession::~RadioSession() { Close(); }
@@ -99,29 +126,42 @@ bool RadioSession::RequesterActive(int64_t now_ns) const {
 
 void RadioSession::RunRequests() {
   if (!requester_) return;
-  const int64_t now = MonotonicNowNs();
+  const int64_t now = MonotonicNs();
   if (!RequesterActive(now)) {
     requester_->SetEnabled(false);
     return;
   }
   requester_->SetEnabled(allowed_);
-  while (auto sent = requester_->Tick(MonotonicNowNs(), RealtimeNowNs())) {
+  while (auto sent = requester_->Tick(MonotonicNs(), WallClockNs())) {
     ++sent_per_neighbour_[sent->neighbour];
     if (logger_) logger_->WriteEvent(RequestSentEntry(*sent));
   }
 }
 
 int64_t RadioSession::NextSlotNs(int64_t fallback) const {
-  if (!requester_ || !allowed_ || !RequesterActive(MonotonicNowNs())) return fallback;
+  if (!requester_ || !allowed_ || !RequesterActive(MonotonicNs())) return fallback;
   return std::min(fallback, requester_->next_slot_ns());
 }
 
 void RadioSession::Receive(int64_t deadline_ns, const CsiFn& on_csi, const std::atomic<bool>& stop) {
-  while (auto m = next_(deadline_ns)) {
+  while (auto m = radio_.NextUntil(deadline_ns)) {
     Handle(*m, on_csi);
     if (stop.load(std::memory_order_relaxed)) break;
     // A steady stream of frames must not make the requester miss its slot.
-    if (MonotonicNowNs() >= deadline_ns) break;
+    if (MonotonicNs() >= deadline_ns) break;
+  }
+}
+
+void RadioSession::Step(int64_t wait_until_ns, const CsiFn& on_csi, const std::atomic<bool>& stop) {
+  RunRequests();
+  Receive(NextSlotNs(wait_until_ns), on_csi, stop);
+}
+
+void RadioSession::Drain(int64_t quiet_ns, int64_t until_ns, const CsiFn& on_csi, const std::atomic<bool>& stop) {
+  while (!stop.load(std::memory_order_relaxed) && MonotonicNs() < until_ns) {
+    const auto m = radio_.NextUntil(std::min(until_ns, MonotonicNs() + quiet_ns));
+    if (!m) break;
+    Handle(*m, on_csi);
   }
 }
 
@@ -131,8 +171,8 @@ void RadioSession::Handle(const ConnectorMessage& m, const CsiFn& on_csi) {
     if (responder_->OnFrame(m.body, m.host_monotonic_ns, &latency) && logger_) {
       SidecarEntry e;
       e.event = "reply_sent";
-      e.monotonic_ns = MonotonicNowNs();
-      e.realtime_ns = RealtimeNowNs();
+      e.monotonic_ns = MonotonicNs();
+      e.realtime_ns = WallClockNs();
       e.latency_us = latency;
       if (auto v = ParseMpdu(m.body.data(), m.body.size())) e.packet_id = v->packet_id;
       logger_->WriteEvent(e);
@@ -157,7 +197,7 @@ void RadioSession::Handle(const ConnectorMessage& m, const CsiFn& on_csi) {
       side.mac = f->addr3;
       side.packet_id = f->packet_id;
     }
-    side.overruns = overruns_ ? overruns_() : 0;
+    side.overruns = radio_.stats().overruns;
     side.bfee_gaps = gaps_.gaps();
     logger_->Write(kCodeCsi, out->body, out->host_monotonic_ns, out->host_realtime_ns, &side);
   }
@@ -169,18 +209,13 @@ void RadioSession::Close() {
   if (logger_) logger_->Close();
 }
 
-namespace {
-nlohmann::json LatencyJson(const LatencyStats& l) {
-  return {{"count", l.count()},
-          {"mean_us", l.mean_us()},
-          {"p50_us", l.Quantile(0.5)},
-          {"p99_us", l.Quantile(0.99)},
-          {"max_us", l.max_us()}};
-}
-}  // namespace
-
-nlohmann::json RadioSession::Summary() const {
+nlohmann::json RadioSession::Summary(const std::string& robot, const MacAddress& mac, const std::string& source,
+                                     bool stopped_by_signal) const {
   nlohmann::json s;
+  s["name"] = robot;
+  s["mac"] = FormatMac(mac);
+  s["source"] = source;
+  s["stopped_by_signal"] = stopped_by_signal;
   s["kernel"] = settings_.stock_kernel ? "stock" : "wsr";
   s["records_logged"] = logged_;
   s["files"] = logger_ ? logger_->files() : std::vector<std::string>{};
@@ -194,7 +229,7 @@ nlohmann::json RadioSession::Summary() const {
                  {"csi_invalid", p.csi_invalid}};
   s["bfee_gaps"] = gaps_.gaps();
   if (requester_) {
-    const RoundRobinScheduler& sch = requester_->scheduler();
+    const capture::RoundRobinScheduler& sch = requester_->scheduler();
     s["requests"] = {{"sent", sch.sent()},
                      {"first_id", requester_->first_id()},
                      {"last_id", requester_->last_id()},
@@ -207,11 +242,21 @@ nlohmann::json RadioSession::Summary() const {
     s["responder"] = {{"replies", responder_->replies()},
                       {"inject_failures", responder_->inject_failures()},
                       {"latency", LatencyJson(responder_->latency())},
-                      {"rejected_wrong_length", responder_->rejected(ResponderVerdict::kWrongLength)},
-                      {"rejected_not_magic", responder_->rejected(ResponderVerdict::kNotMagic)},
-                      {"rejected_bad_fcs", responder_->rejected(ResponderVerdict::kBadFcs)}};
+                      {"rejected_wrong_length", responder_->rejected(capture::ResponderVerdict::kWrongLength)},
+                      {"rejected_not_magic", responder_->rejected(capture::ResponderVerdict::kNotMagic)},
+                      {"rejected_bad_fcs", responder_->rejected(capture::ResponderVerdict::kBadFcs)}};
   }
+  radio_.AddToSummary(&s);
   return s;
 }
 
-}  // namespace wsr::capture
+void WriteSummaryFile(const std::string& path, const nlohmann::json& summary) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    out << summary.dump(2) << "\n";
+  }
+  std::rename(tmp.c_str(), path.c_str());
+}
+
+}  // namespace wsr::csi_capture
