@@ -4,6 +4,8 @@
 // every sub-section present is validated), and the radio side (docs/capture.md "Configuration"): the
 // kernel mode, the round-robin requester with its channel token, the user-space responder (stock
 // kernels), the .dat logger, and the loopback air (source: loopback_radio). Keys carry their units.
+// The structs it fills live with what they configure: each source's in src/sources/, the radio's in
+// src/radio/radio_session.hpp.
 
 #include <string>
 #include <utility>

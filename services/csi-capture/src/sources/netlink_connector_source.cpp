@@ -70,7 +70,7 @@ void NetlinkConnectorSource::Setup() {
     if (e == EINVAL) {
       throw CaptureSetupError("netlink: group " + std::to_string(config_.group) +
                               " does not exist on this kernel's connector (it must equal the driver's "
-                              "CN_NETLINK_USERS + 0xf; 26 on 4.15): set capture.netlink_group");
+                              "CN_NETLINK_USERS + 0xf; 26 on 4.15): set csi_capture.netlink.group");
     }
     throw CaptureSetupError("netlink: NETLINK_ADD_MEMBERSHIP " + std::to_string(config_.group) +
                             " failed: " + std::strerror(e));
