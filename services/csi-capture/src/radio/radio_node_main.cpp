@@ -110,6 +110,9 @@ int main(int argc, char** argv) {
   } catch (const wsr::config::ConfigError& e) {
     std::fprintf(stderr, "wsr-radio-node: config error: %s\n", e.what());
     return 2;
+  } catch (const std::exception& e) {  // e.g. a file the config names that cannot be read
+    std::fprintf(stderr, "wsr-radio-node: startup failed: %s\n", e.what());
+    return 1;
   }
   try {
     return wsr::csi_capture::Run(config, duration_s);
