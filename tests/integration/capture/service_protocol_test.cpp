@@ -598,21 +598,30 @@ TEST_CASE("csi-capture service on a robot: netlink source, requests injected on 
       ::_exit(127);
     }
     std::ofstream cap(dir + "/mon0peer.cap", std::ios::binary);
-    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(2500);
     uint8_t buf[4096];
-    while (std::chrono::steady_clock::now() < end) {
-      pollfd p{fd, POLLIN, 0};
-      if (::poll(&p, 1, 20) <= 0) continue;
-      const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
-      if (n <= 0) continue;
-      const uint16_t len = static_cast<uint16_t>(n);
-      cap.write(reinterpret_cast<const char*>(&len), 2);
-      cap.write(reinterpret_cast<const char*>(buf), n);
-    }
-    cap.close();
+    // Reads what is on the wire until 'end' (or, with 'until_empty', until nothing is left).
+    const auto read_until = [&](std::chrono::steady_clock::time_point end, bool until_empty) {
+      while (std::chrono::steady_clock::now() < end) {
+        pollfd p{fd, POLLIN, 0};
+        if (::poll(&p, 1, until_empty ? 0 : 20) <= 0) {
+          if (until_empty) return;
+          continue;
+        }
+        const ssize_t n = ::recv(fd, buf, sizeof(buf), 0);
+        if (n <= 0) continue;
+        const uint16_t len = static_cast<uint16_t>(n);
+        cap.write(reinterpret_cast<const char*>(&len), 2);
+        cap.write(reinterpret_cast<const char*>(buf), n);
+      }
+    };
+    read_until(std::chrono::steady_clock::now() + std::chrono::milliseconds(2500), false);
     ::kill(svc, SIGTERM);
     int status = 0;
     ::waitpid(svc, &status, 0);
+    // Requests injected between the end of the reading and the service's stop are still queued on
+    // the socket (and in the sidecar): read them too, or a loaded machine loses the last ones.
+    read_until(std::chrono::steady_clock::now() + std::chrono::seconds(1), true);
+    cap.close();
     ::_exit(WIFEXITED(status) ? WEXITSTATUS(status) : 100);
   }
   int status = 0;
