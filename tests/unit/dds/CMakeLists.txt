@@ -1,3 +1,3 @@
-# The DDS adaptor's conversions between core values and the IDL types (links Fast DDS for the
-# generated types; no participant is created).
-wsr_add_catch_test(unit_dds_conversions SOURCES conversions_test.cpp LIBS wsr_dds)
+# The DDS adaptor's conversions between core values and the IDL types, the requester token's among
+# them (links Fast DDS for the generated types; no participant is created).
+wsr_add_catch_test(unit_dds_conversions SOURCES conversions_test.cpp token_conversions_test.cpp LIBS wsr_dds)

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "wsr/capture/channel_token.hpp"
 #include "wsr/capture/csi_source.hpp"
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/dds/codes.hpp"
@@ -117,5 +118,14 @@ struct ServiceStatusData {
 };
 // Rejects an invalid robot name, an empty service name and an unknown state.
 std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceStatus& msg, std::string* error);
+
+// ---- requester token (csi-capture ↔ csi-capture) ----------------------------------------------
+// One arbiter sample on rt/wsr/requester_token. The header is stamped with 'stamp_wall_ns' (the
+// sender's wall clock, information only) and names the sender; the lease travels in whole µs, held
+// to the u32 field's 0 .. 4295 s (leases are at most a minute).
+wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& message, int64_t stamp_wall_ns);
+// nullopt (and 'error' set) for a sample no requester could have sent: an empty sender, an origin
+// other than FREE, CLAIM or HANDOVER.
+std::optional<capture::TokenMessage> FromTokenMsg(const wsr::msg::RequesterToken& msg, std::string* error);
 
 }  // namespace wsr::dds
