@@ -1,9 +1,10 @@
-# Tests at three levels, all through ctest:
-#   unit/        one file per core header (Catch2)
+# Tests, all through ctest (docs/style.md, "Tests"):
+#   unit/        the core's modules, the DDS conversions, the config loaders and the service shell (Catch2)
 #   cli/         the 'wsr' command on real files (dataset when present, else skipped with code 77)
 #   robustness/  truncated, bit-flipped and random inputs: errors, never crashes
-#   integration/ real processes and a real Fast DDS participant over loopback
-#   system/      network-namespace multi-host tests (root only)
+#   sim/         the simulator end to end
+#   integration/ real processes and real Fast DDS participants over loopback
+#   system/      systemd units, compose files, network-namespace multi-host tests (root only)
 
 
 add_library(wsr_test_support INTERFACE)

@@ -28,7 +28,7 @@ dds:
   max_initial_peers_range: 32       # built-in participant: participants per host to announce to
 
 csi_capture:
-  source: dat_replay                # dat_replay | netlink (when built in) | simulated | loopback_radio
+  source: dat_replay                # dat_replay | netlink (Intel 5300 + CSI tool driver) | simulated | loopback_radio
   wait_for_readers: 4               # start once this many readers matched (own + 3 neighbours' pairing)
   wait_for_readers_timeout_s: 10    # then start anyway
   exit_at_end: false                # stay up (state FINISHED) after a finite source is done
