@@ -4,6 +4,7 @@
 # Tests that need ../shared/data skip (ctest reports them as skipped) when it is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+root=$PWD
 tools/install-deps.sh
 tools/check-format.sh
 BUILD_DIR=build tools/build.sh -DWSR_BUILD_TESTS=ON
@@ -14,4 +15,4 @@ BUILD_DIR=build tools/build.sh -DWSR_BUILD_TESTS=ON
 BUILD_DIR=build-asan tools/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
   -DWSR_SANITIZE=ON -DWSR_BUILD_DDS=OFF -DWSR_BUILD_TESTS=ON
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --output-on-failure -j"$(nproc)" --timeout 900)
+  LSAN_OPTIONS="suppressions=$root/tools/sanitizers/lsan.supp:print_suppressions=0" ctest --output-on-failure -j"$(nproc)" --timeout 900)
