@@ -75,21 +75,21 @@ double PeakRssMb() {
   return usage.ru_maxrss / 1024.0;  // Linux: kilobytes
 }
 
-AngleGrid ParseGrid(const std::string& text) {
+aoa::AngleGrid ParseGrid(const std::string& text) {
   int n_az = 0, n_pol = 0;
   char x = 0, extra = 0;
   if (std::sscanf(text.c_str(), "%d%c%d%c", &n_az, &x, &n_pol, &extra) != 3 || (x != 'x' && x != 'X') || n_az < 1 ||
       n_pol < 1) {
     Fail("--grid '" + text + "': expected <azimuth cells>x<polar cells>, e.g. 360x180");
   }
-  return FullSphereGrid(n_az, n_pol);
+  return aoa::FullSphereGrid(n_az, n_pol);
 }
 
 // The synthetic aperture: helix of radius 0.3 m, rise 0.3 m, one turn (relative to the first
 // pose), a plane wave from azimuth 40°, polar angle 70°; channel s at the s-th of 'subcarriers'
 // HT20 subcarriers spread over the 30 reported ones around 5.54 GHz.
-ApertureData SyntheticAperture(int n, int subcarriers) {
-  ApertureData data;
+aoa::ApertureData SyntheticAperture(int n, int subcarriers) {
+  aoa::ApertureData data;
   for (int i = 0; i < n; ++i) {
     const double s = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
     data.displacement_m.emplace_back(0.3 * (std::cos(2 * kPi * s) - 1.0), 0.3 * std::sin(2 * kPi * s), 0.3 * s);
@@ -100,7 +100,7 @@ ApertureData SyntheticAperture(int n, int subcarriers) {
     const int index =
         subcarriers > 1 ? static_cast<int>(std::lround(c * (kNumSubcarriers - 1.0) / (subcarriers - 1))) : -1;
     const double f = ChannelCentreHz(108) + (index >= 0 ? SubcarrierOffsetHz(index) : 0.0);
-    SubcarrierChannel ch;
+    aoa::SubcarrierChannel ch;
     ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(f);
     for (const Eigen::Vector3d& p : data.displacement_m)
       ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u)));
@@ -112,12 +112,12 @@ ApertureData SyntheticAperture(int n, int subcarriers) {
 // --input: lines "t,x,y,z,re,im" (displacement in metres from the first pose, channel value).
 // Blank lines, '#' comments and a non-numeric header are skipped; a bad record is reported with
 // its line and field, counted and skipped.
-ApertureData ReadInput(const std::string& path) {
+aoa::ApertureData ReadInput(const std::string& path) {
   std::ifstream in(path);
   if (!in) Fail("cannot open --input " + path);
   static const char* const kFields[] = {"t", "x", "y", "z", "re", "im"};
-  ApertureData data;
-  SubcarrierChannel ch;
+  aoa::ApertureData data;
+  aoa::SubcarrierChannel ch;
   ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(ChannelCentreHz(108));
   std::string line;
   int line_no = 0, bad = 0;
@@ -163,7 +163,7 @@ ApertureData ReadInput(const std::string& path) {
   return data;
 }
 
-void WriteProfile(const std::string& path, const AoaProfile& profile) {
+void WriteProfile(const std::string& path, const aoa::AoaProfile& profile) {
   std::ofstream out(path, std::ios::binary);
   if (!out) Fail("cannot write --profile-out " + path);
   const std::int32_t dims[2] = {profile.grid.n_azimuth, profile.grid.n_polar};
@@ -173,7 +173,7 @@ void WriteProfile(const std::string& path, const AoaProfile& profile) {
   if (!out) Fail("write error on --profile-out " + path);
 }
 
-double MaxAbsDiffRel(const AoaProfile& a, const AoaProfile& ref) {
+double MaxAbsDiffRel(const aoa::AoaProfile& a, const aoa::AoaProfile& ref) {
   const double scale = ref.values.empty() ? 0.0 : *std::max_element(ref.values.begin(), ref.values.end());
   double m = 0.0;
   for (std::size_t i = 0; i < a.values.size() && i < ref.values.size(); ++i) {
@@ -183,14 +183,15 @@ double MaxAbsDiffRel(const AoaProfile& a, const AoaProfile& ref) {
 }
 
 // Last packet → finished profile: all but the last packet are fed untimed.
-std::vector<double> TimeIncremental(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options,
-                                    const BenchArgs& args, int reps, const AoaProfile* reference, double* diff) {
+std::vector<double> TimeIncremental(const aoa::ApertureData& data, const aoa::AngleGrid& grid,
+                                    const aoa::ProfileOptions& options, const BenchArgs& args, int reps,
+                                    const aoa::AoaProfile* reference, double* diff) {
   std::vector<double> kappas;
-  for (const SubcarrierChannel& ch : data.channels) kappas.push_back(ch.wavenumber_rad_per_m);
+  for (const aoa::SubcarrierChannel& ch : data.channels) kappas.push_back(ch.wavenumber_rad_per_m);
   std::vector<double> times;
   const std::size_t n = data.displacement_m.size();
   std::vector<std::complex<double>> values(kappas.size());
-  IncrementalBartlett inc(grid, options, kappas, args.block_packets, args.isa);
+  aoa::IncrementalBartlett inc(grid, options, kappas, args.block_packets, args.isa);
   for (int r = 0; r < reps; ++r) {
     inc.Reset();
     for (std::size_t t = 0; t + 1 < n; ++t) {
@@ -200,7 +201,7 @@ std::vector<double> TimeIncremental(const ApertureData& data, const AngleGrid& g
     for (std::size_t c = 0; c < kappas.size(); ++c) values[c] = data.channels[c].values[n - 1];
     const int64_t t0 = MonotonicNs();
     inc.AddPacket(data.displacement_m[n - 1], values);
-    const AoaProfile profile = inc.Finish();
+    const aoa::AoaProfile profile = inc.Finish();
     times.push_back(ElapsedMs(t0, MonotonicNs()));
     if (reference != nullptr && r == 0) *diff = MaxAbsDiffRel(profile, *reference);
   }
@@ -214,15 +215,15 @@ void RunBench(const BenchArgs& args) {
   if (args.subcarriers < 1 || args.subcarriers > kNumSubcarriers) Fail("--subcarriers must be in 1..30");
   if (!args.input.empty() && args.subcarriers != 1)
     Fail("--input carries one channel value per packet: --subcarriers 1");
-  const std::vector<std::string> isas = AvailableFastIsas();
+  const std::vector<std::string> isas = aoa::AvailableFastIsas();
   if (args.isa != "auto" && std::find(isas.begin(), isas.end(), args.isa) == isas.end()) {
     Fail("--isa " + args.isa + " is not available on this CPU/build");
   }
-  const std::string isa_name = args.isa == "auto" ? ActiveFastIsa() : args.isa;
+  const std::string isa_name = args.isa == "auto" ? aoa::ActiveFastIsa() : args.isa;
 
-  std::vector<std::pair<int, ApertureData>> apertures;
+  std::vector<std::pair<int, aoa::ApertureData>> apertures;
   if (!args.input.empty()) {
-    ApertureData data = ReadInput(args.input);
+    aoa::ApertureData data = ReadInput(args.input);
     const int n = static_cast<int>(data.displacement_m.size());
     apertures.emplace_back(n, std::move(data));
   } else {
@@ -232,27 +233,27 @@ void RunBench(const BenchArgs& args) {
     }
   }
 
-  ProfileOptions options;
-  options.dimension = args.mode == "2d" ? ProfileDimension::kPlanar : ProfileDimension::kSpatial;
-  options.combine = args.combine == "product" ? ChannelCombine::kProduct : ChannelCombine::kSum;
+  aoa::ProfileOptions options;
+  options.dimension = args.mode == "2d" ? aoa::ProfileDimension::kPlanar : aoa::ProfileDimension::kSpatial;
+  options.combine = args.combine == "product" ? aoa::ChannelCombine::kProduct : aoa::ChannelCombine::kSum;
   options.normalize_max = true;
 
-  AoaProfile last_profile;
+  aoa::AoaProfile last_profile;
   for (const std::string& grid_text : args.grids) {
-    const AngleGrid grid = ParseGrid(grid_text);
+    const aoa::AngleGrid grid = ParseGrid(grid_text);
     for (const auto& [n_packets, data] : apertures) {
-      if (!FastEngineSupports(data, grid, options)) {
+      if (!aoa::FastEngineSupports(data, grid, options)) {
         std::fprintf(stderr,
                      "wsr bench: note: this aperture is outside the fast engine's range; timing the direct sum\n");
       }
       // The baseline does not depend on the thread count: once per grid × aperture.
-      AoaProfile baseline;
+      aoa::AoaProfile baseline;
       double baseline_median = 0.0;
       if (!args.no_baseline) {
         std::vector<double> times;
         for (int r = 0; r < args.baseline_reps; ++r) {
           const int64_t t0 = MonotonicNs();
-          baseline = ComputeProfileDirect(data, grid, options);
+          baseline = aoa::ComputeProfileDirect(data, grid, options);
           times.push_back(ElapsedMs(t0, MonotonicNs()));
         }
         baseline_median = Median(times);
@@ -260,15 +261,15 @@ void RunBench(const BenchArgs& args) {
       for (int threads : args.threads) {
         if (threads < 1) Fail("--threads must be ≥ 1");
         options.threads = threads;
-        AoaProfile fast = ComputeProfileFast(data, grid, options, args.isa);  // warm-up (pages, threads)
+        aoa::AoaProfile fast = aoa::ComputeProfileFast(data, grid, options, args.isa);  // warm-up (pages, threads)
         std::vector<double> times, cpu_times;
         for (int r = 0; r < args.reps; ++r) {
           const int64_t t0 = MonotonicNs(), c0 = CpuNs();
-          fast = ComputeProfileFast(data, grid, options, args.isa);
+          fast = aoa::ComputeProfileFast(data, grid, options, args.isa);
           times.push_back(ElapsedMs(t0, MonotonicNs()));
           cpu_times.push_back(ElapsedMs(c0, CpuNs()));
         }
-        const ProfilePeak top = FindMaximum(fast);
+        const aoa::ProfilePeak top = aoa::FindMaximum(fast);
         const double median = Median(times);
         nlohmann::ordered_json line;
         line["mode"] = args.mode;
@@ -297,7 +298,7 @@ void RunBench(const BenchArgs& args) {
         line["combine"] = args.combine;
         line["baseline_reps"] = args.no_baseline ? 0 : args.baseline_reps;
         if (!args.no_baseline) {
-          const ProfilePeak ref_top = FindMaximum(baseline);
+          const aoa::ProfilePeak ref_top = aoa::FindMaximum(baseline);
           line["same_argmax"] = ref_top.azimuth_index == top.azimuth_index && ref_top.polar_index == top.polar_index;
         } else {
           line["same_argmax"] = nullptr;

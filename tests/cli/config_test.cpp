@@ -50,7 +50,7 @@ TEST_CASE("Every bearing key has its flag, named as the key with '_' -> '-'") {
 }
 
 TEST_CASE("Without a file or flags the settings are the core's defaults, and config/offline.yaml equals them") {
-  const wsr::BearingConfig d;
+  const wsr::pipeline::BearingConfig d;
   for (const bool with_file : {false, true}) {
     INFO(with_file);
     wsr::cli::BearingFlags flags;
@@ -69,11 +69,11 @@ TEST_CASE("Precedence: defaults, then the YAML file, then the flags") {
   const TempYaml file("bearing:\n  variance_threshold: 0.7\n  polar_bins: 90\n  peaks:\n    max_count: 3\n");
   auto flags = Parse({"--config", file.path, "--variance-threshold", "0.5", "--method", "Spatial"});
   const auto s = wsr::cli::MakeOfflineConfig(flags);
-  CHECK(s.bearing.variance_threshold == 0.5);                // flag over file
-  CHECK(s.bearing.grid.n_polar == 90);                       // file over default
-  CHECK(s.bearing.peaks.max_count == 3);                     // file over default
-  CHECK(s.bearing.grid.n_azimuth == 360);                    // default
-  CHECK(s.bearing.method == wsr::SteeringMethod::kSpatial);  // enum values are case-insensitive
+  CHECK(s.bearing.variance_threshold == 0.5);                          // flag over file
+  CHECK(s.bearing.grid.n_polar == 90);                                 // file over default
+  CHECK(s.bearing.peaks.max_count == 3);                               // file over default
+  CHECK(s.bearing.grid.n_azimuth == 360);                              // default
+  CHECK(s.bearing.method == wsr::pipeline::SteeringMethod::kSpatial);  // enum values are case-insensitive
 }
 
 TEST_CASE("The compat flag starts from the published settings, the file and flags still win") {

@@ -32,7 +32,7 @@ using wsr::config::Node;
 
 namespace {
 
-MacAddress Mac(const std::string& text) { return *ParseMac(text); }
+csi::MacAddress Mac(const std::string& text) { return *csi::ParseMac(text); }
 
 // Three robots as a recorded run would give them; values with full double precision.
 cli::DemoTeam SmallTeam(const std::string& dir) {
@@ -40,7 +40,7 @@ cli::DemoTeam SmallTeam(const std::string& dir) {
   team.location = "L1";
   team.run = "2021-06-27_202550";
   team.channel = 108;
-  team.displacement = TrajectoryFormat::kT265;
+  team.displacement = trajectory::TrajectoryFormat::kT265;
   team.trajectory_path = dir + "/t265_rx_trajectory_2021-06-27_202550_.csv";
   team.antenna_offset_m = {0.0, 0.0, 0.06};
   team.rx_reference_time_s = 1624825551.123456789;
@@ -111,7 +111,7 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
         pose_provider::LoadPoseProviderConfig(again.Child("pose_provider"), robot);
     if (r.moving) {
       CHECK(pose.trajectory_file.path == team.trajectory_path);
-      CHECK(pose.trajectory_file.format == TrajectoryFormat::kT265);
+      CHECK(pose.trajectory_file.format == trajectory::TrajectoryFormat::kT265);
       CHECK(pose.trajectory_file.reference_time_s == team.rx_reference_time_s);
       CHECK(pose.antenna_offset_m == team.antenna_offset_m);
     } else {
@@ -119,7 +119,7 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
     }
     const aoa_engine::AoaEngineConfig engine = aoa_engine::LoadAoaEngineConfig(again.Child("aoa_engine"));
     CHECK(engine.bearing.channel == 108);
-    CHECK(engine.bearing.subcarriers == SubcarrierMode::kCentre);
+    CHECK(engine.bearing.subcarriers == pipeline::SubcarrierMode::kCentre);
     CHECK_FALSE(engine.auto_publish);
   }
   fs::remove_all(dir);
@@ -165,7 +165,7 @@ TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, posit
   const std::string root = test::RequireDataset();
   const auto runs = dataset::FindRuns(root);
   const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
-  const cli::DemoTeam team = cli::ResolveDemoTeam(runs.front(), config, TrajectoryFormat::kT265);
+  const cli::DemoTeam team = cli::ResolveDemoTeam(runs.front(), config, trajectory::TrajectoryFormat::kT265);
   dataset::EvalOptions options;
   const dataset::RunResult eval = dataset::EvaluateRun(runs.front(), config, options);
   REQUIRE(team.robots.size() == eval.samples.size() + 1);
@@ -173,7 +173,7 @@ TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, posit
   for (const dataset::Sample& s : eval.samples) {
     const cli::DemoRobot* r = team.Find(s.neighbour);
     REQUIRE(r != nullptr);
-    CHECK(FormatMac(r->mac) == s.mac);
+    CHECK(csi::FormatMac(r->mac) == s.mac);
     REQUIRE(r->position_m);
     CHECK(*r->position_m == s.neighbour_position_m);
   }

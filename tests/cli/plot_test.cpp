@@ -75,8 +75,8 @@ Centroid RedCentroid(const Image& img, const PixelRect& r, int margin) {
 }
 
 // A profile with one Gaussian bump of height 1 exactly on cell (i0, k0) and a lower one elsewhere.
-wsr::AoaProfile BumpProfile(const wsr::AngleGrid& grid, int i0, int k0, int i1, int k1) {
-  wsr::AoaProfile p;
+wsr::aoa::AoaProfile BumpProfile(const wsr::aoa::AngleGrid& grid, int i0, int k0, int i1, int k1) {
+  wsr::aoa::AoaProfile p;
   p.grid = grid;
   p.values.resize(grid.Cells());
   for (int k = 0; k < grid.n_polar; ++k) {
@@ -96,7 +96,7 @@ TEST_CASE("profile-png draws the estimate's marker on the reported maximum of a 
   const std::string dir = wsr::test::MakeTempDir("wsr_plot3d");
   // Full sphere, 1° cells: the maximum on azimuth −180 + 220 = 40°, polar 60° (elevation 30°).
   wsr::cli::ProfileFigure f;
-  f.profile = BumpProfile(wsr::FullSphereGrid(360, 180), 220, 60, 60, 100);
+  f.profile = BumpProfile(wsr::aoa::FullSphereGrid(360, 180), 220, 60, 60, 100);
   f.method = "spatial";
   f.neighbour = "tx9";
   f.peaks = {{40.0, 30.0, 60.0, 1.0}, {-120.0, -10.0, 100.0, 0.6}};
@@ -126,18 +126,18 @@ TEST_CASE("profile-png draws the estimate's marker on the reported maximum of a 
 
 TEST_CASE("planar-free-scale peaks are drawn on the row of their maximum and on the azimuth profile") {
   // The steered window θ 65°…115° in 1° rows; the maximum on azimuth −75° (index 105), row 10 (θ 75°).
-  wsr::AngleGrid grid{360, 50, -180.0, 180.0, 65.0, 115.0, false};
-  wsr::BearingEstimate est;
+  wsr::aoa::AngleGrid grid{360, 50, -180.0, 180.0, 65.0, 115.0, false};
+  wsr::pipeline::BearingEstimate est;
   est.profile = BumpProfile(grid, 105, 10, 300, 40);
   // As the estimator reports planar-free-scale peaks: from the azimuth profile, θ = 90°.
-  wsr::ProfilePeak peak;
+  wsr::aoa::ProfilePeak peak;
   peak.azimuth_index = 105;
   peak.azimuth_deg = -75.0;
   peak.polar_deg = 90.0;
   peak.magnitude = 1.0;
   est.top_peaks = {peak};
-  wsr::BearingConfig config;
-  config.method = wsr::SteeringMethod::kPlanarFreeScale;
+  wsr::pipeline::BearingConfig config;
+  config.method = wsr::pipeline::SteeringMethod::kPlanarFreeScale;
   const wsr::cli::ProfileFigure f = wsr::cli::MakeProfileFigure(est, config);
   REQUIRE(f.peaks.size() == 1);
   CHECK(f.peaks[0].map_polar_deg == Approx(75.0));
@@ -261,7 +261,7 @@ TEST_CASE("without any font the plot is still written") {
   std::ofstream(dir + "/fonts.conf") << "<?xml version=\"1.0\"?>\n<!DOCTYPE fontconfig SYSTEM \"fonts.dtd\">\n"
                                      << "<fontconfig><cachedir>" << dir << "/cache</cachedir></fontconfig>\n";
   wsr::cli::ProfileFigure f;
-  f.profile = BumpProfile(wsr::AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, false}, 100, 0, 250, 0);
+  f.profile = BumpProfile(wsr::aoa::AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, false}, 100, 0, 250, 0);
   f.method = "planar";
   f.peaks = {{-80.0, 0.0, 90.0, 1.0}};
   WriteJson(dir + "/p.json", wsr::cli::ProfileFigureToJson(f));
@@ -278,7 +278,7 @@ TEST_CASE("without any font the plot is still written") {
 TEST_CASE("profile-png names the file and the field of a broken profile and exits 2") {
   const std::string dir = wsr::test::MakeTempDir("wsr_plotbad");
   wsr::cli::ProfileFigure f;
-  f.profile = BumpProfile(wsr::AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, false}, 100, 0, 250, 0);
+  f.profile = BumpProfile(wsr::aoa::AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, false}, 100, 0, 250, 0);
   f.method = "planar";
   f.peaks = {{-80.0, 0.0, 90.0, 1.0}};
   nlohmann::json j = wsr::cli::ProfileFigureToJson(f);

@@ -135,7 +135,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   const pid_t engine = Spawn({bin + "aoa-engine/wsr-aoa-engine", "--config", config_path}, dir + "/aoa-engine.log");
 
   // 1. Poses: every row of the file, exactly (the stamps round-trip bit for bit).
-  const auto expected = wsr::ReadTrajectoryFile(traj_path, wsr::TrajectoryFormat::kGeneric);
+  const auto expected = wsr::trajectory::ReadTrajectoryFile(traj_path, wsr::trajectory::TrajectoryFormat::kGeneric);
   std::vector<geometry_msgs_msg_dds__PoseStamped_> got;
   std::vector<std::string> frame_ids;
   const auto start = std::chrono::steady_clock::now();
@@ -184,19 +184,19 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
     // 50 still poses, 300 along a 0.3 m-radius semicircle, 50 still at the end.
     const int k = std::min(std::max(i - 50, 0), 300);
     const double a = wsr::kPi * k / 300.0;
-    wsr::PoseSample s;
+    wsr::trajectory::PoseSample s;
     s.t_s = t0 + 0.02 * i;
     s.position_m = Eigen::Vector3d(0.3 * (1 - std::cos(a)), 0.3 * std::sin(a), 0.2);
     w.trajectory.push_back(s);
     if (i % 2 == 0) {
-      wsr::PairedPacket p;
+      wsr::pipeline::PairedPacket p;
       p.t_s = s.t_s + 0.005;
       const Eigen::Vector3d d = s.position_m - Eigen::Vector3d(0, 0, 0.2);
       for (auto& c : p.product) c = std::polar(1.0, kappa * d.dot(u));
       w.packets.push_back(p);
     }
   }
-  wsr::PositionPackets(w.trajectory, &w.packets);  // as the pairing-service ships them
+  wsr::pipeline::PositionPackets(w.trajectory, &w.packets);  // as the pairing-service ships them
   w.window_start_s = w.trajectory.front().t_s;
   w.window_end_s = w.trajectory.back().t_s;
   w.last_packet_received_ns = wsr::WallClockNs();

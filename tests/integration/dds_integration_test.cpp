@@ -77,7 +77,7 @@ std::map<std::string, wsr::dataset::Sample> Offline(const std::string& dataset_r
   const std::string root = dataset_root.empty() ? wsr::test::DatasetDir() : dataset_root;
   const auto runs = wsr::dataset::FindRuns(root);
   wsr::dataset::EvalOptions options;
-  options.displacement = wsr::TrajectoryFormat::kT265;
+  options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
   const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);
   std::map<std::string, wsr::dataset::Sample> out;
   for (const auto& s : result.samples) out[s.neighbour] = s;
@@ -97,7 +97,7 @@ const json* Find(const json& demo, const std::string& neighbour) {
 void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s, double variance_tolerance = 1e-9) {
   INFO("neighbour " << s.neighbour << ": " << b.dump());
   REQUIRE(b["status"] == "OK");
-  REQUIRE(s.status == wsr::BearingStatus::kOk);
+  REQUIRE(s.status == wsr::pipeline::BearingStatus::kOk);
   // Same samples → same numbers: the grid cell is identical, the variance equal to rounding.
   CHECK(std::abs(b["azimuth_deg"].get<double>() - s.estimated_azimuth_deg) < 1e-9);
   CHECK(std::abs(b["profile_variance"].get<double>() - s.profile_variance) < variance_tolerance);
@@ -157,7 +157,7 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   const auto runs = wsr::dataset::FindRuns(work + "/sim");
   REQUIRE(runs.size() == 1);
   wsr::dataset::EvalOptions options;
-  options.displacement = wsr::TrajectoryFormat::kT265;
+  options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
   const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(work + "/sim"), options);
   REQUIRE(result.samples.size() == 3);
   REQUIRE(demo["bearings"].size() == 3);

@@ -40,17 +40,17 @@ sim::Scenario Load(const std::string& name) {
 
 // 'mode' empty = the pipeline's default (BearingConfig{}.subcarriers).
 Stats Evaluate(sim::Scenario s, int seeds, sim::PoseSensor sensor, bool spatial,
-               std::optional<SubcarrierMode> mode = std::nullopt) {
+               std::optional<pipeline::SubcarrierMode> mode = std::nullopt) {
   Stats st;
   for (int seed = 1; seed <= seeds; ++seed) {
     s.seed = static_cast<uint64_t>(seed) * 7919u;
     const auto run = simtest::RunScenario(s);
-    BearingConfig cfg = simtest::ConfigFor(s, spatial);
+    pipeline::BearingConfig cfg = simtest::ConfigFor(s, spatial);
     if (mode) cfg.subcarriers = *mode;
     const auto links = simtest::EvaluateRun(s, run, sensor, cfg);
     for (std::size_t k = 0; k < links.size(); ++k) {
       const auto& l = links[k];
-      if (l.status != BearingStatus::kOk) {
+      if (l.status != pipeline::BearingStatus::kOk) {
         ++st.failed;
         continue;
       }
@@ -115,10 +115,10 @@ int main(int argc, char** argv) {
   std::printf(
       "Seeds per row: %d (3 links each). Displacement from motion capture unless stated. Default BearingConfig\n"
       "(subcarrier mode %d = SubcarrierMode::%s) unless stated.\n\n",
-      seeds, static_cast<int>(BearingConfig{}.subcarriers),
-      BearingConfig{}.subcarriers == SubcarrierMode::kCentre            ? "kCentre"
-      : BearingConfig{}.subcarriers == SubcarrierMode::kAllSlopeRemoved ? "kAllSlopeRemoved"
-                                                                        : "other");
+      seeds, static_cast<int>(pipeline::BearingConfig{}.subcarriers),
+      pipeline::BearingConfig{}.subcarriers == pipeline::SubcarrierMode::kCentre            ? "kCentre"
+      : pipeline::BearingConfig{}.subcarriers == pipeline::SubcarrierMode::kAllSlopeRemoved ? "kAllSlopeRemoved"
+                                                                                            : "other");
 
   std::printf("### Scenarios\n\n");
   Header("scenario", true);
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
     sim::Scenario s = Load("default");
     s.radio.snr_db = snr;
     Row(std::to_string(static_cast<int>(snr)),
-        Evaluate(s, seeds, sim::PoseSensor::kMocap, false, SubcarrierMode::kCentre), false);
+        Evaluate(s, seeds, sim::PoseSensor::kMocap, false, pipeline::SubcarrierMode::kCentre), false);
   }
 
   std::printf("\n### Frame loss (LOS default, 20 dB)\n\n");

@@ -38,7 +38,7 @@ TEST_CASE("LOS 1 m arc at 20 dB SNR: mean azimuth error below 2 degrees") {
     for (std::size_t k = 0; k < links.size(); ++k) {
       simtest::LinkResult l = links[k];
       INFO(l.name << " seed " << seed << ": " << l.detail);
-      REQUIRE(l.status == BearingStatus::kOk);
+      REQUIRE(l.status == pipeline::BearingStatus::kOk);
       l.true_azimuth_deg = run.truth.links[k].azimuth_from_centroid_deg;
       l.azimuth_error_deg = WrapDeg180(l.true_azimuth_deg - l.est_azimuth_deg);
       std::printf("seed %llu %s: true %.2f est %.2f err %.2f (pairs %zu used %zu var %.3f)\n",
@@ -73,7 +73,7 @@ TEST_CASE("LOS far links: mean azimuth error from the start pose below 2 degrees
     s.seed = seed;
     const auto run = simtest::RunScenario(s);
     for (const auto& l : simtest::EvaluateRun(s, run, sim::PoseSensor::kMocap, simtest::ConfigFor(s, false))) {
-      REQUIRE(l.status == BearingStatus::kOk);
+      REQUIRE(l.status == pipeline::BearingStatus::kOk);
       sum_abs += std::abs(l.azimuth_error_deg);
       ++n;
     }
@@ -94,7 +94,7 @@ TEST_CASE("3D drone helix: azimuth and elevation of ground neighbours") {
     const auto run = simtest::RunScenario(s);
     const auto links = simtest::EvaluateRun(s, run, sim::PoseSensor::kMocap, simtest::ConfigFor(s, true));
     for (std::size_t k = 0; k < links.size(); ++k) {
-      REQUIRE(links[k].status == BearingStatus::kOk);
+      REQUIRE(links[k].status == pipeline::BearingStatus::kOk);
       const auto& t = run.truth.links[k];
       CHECK(t.polar_from_centroid_deg > 95.0);  // below the drone
       const double e_az = WrapDeg180(t.azimuth_from_centroid_deg - links[k].est_azimuth_deg);

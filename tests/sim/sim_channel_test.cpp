@@ -32,19 +32,19 @@ TEST_CASE("forward x reverse phase is exp(-j 4 pi f d / c) of the geometry, the 
   const sim::StepOutput out = team.RunToEnd();
   const std::size_t rq = team.requester();
   const std::size_t nb = team.neighbours()[0];
-  const auto fwd = FilterByMac(simtest::RecordsOf(out, rq), s.robots[nb].mac);
-  const auto rev = FilterByMac(simtest::RecordsOf(out, nb), s.robots[rq].mac);
-  const PairingResult pairs = PairByPacketId(fwd, rev);
+  const auto fwd = channel::FilterByMac(simtest::RecordsOf(out, rq), s.robots[nb].mac);
+  const auto rev = channel::FilterByMac(simtest::RecordsOf(out, nb), s.robots[rq].mac);
+  const channel::PairingResult pairs = channel::PairByPacketId(fwd, rev);
   REQUIRE(pairs.pairs.size() > 400);
 
   // Sim time of each forward record from its host time (the requester's clock has no offset here).
   double max_product_err = 0.0;
   double sum_cos_forward = 0.0, sum_sin_forward = 0.0;
   int n = 0;
-  for (const PacketPair& p : pairs.pairs) {
+  for (const channel::PacketPair& p : pairs.pairs) {
     const double t = team.SimTimeOfRequesterHostS(fwd[p.forward].HostTimeS());
     const double d = (team.TrueState(rq, t).position_m - team.TrueState(nb, t).position_m).norm();
-    const auto product = ChannelProduct(fwd[p.forward], rev[p.reverse]);
+    const auto product = channel::ChannelProduct(fwd[p.forward], rev[p.reverse]);
     for (int sc = 0; sc < kNumSubcarriers; ++sc) {
       const double f = ChannelCentreHz(s.radio.channel) + SubcarrierOffsetHz(sc);
       const double expected = -4.0 * kPi * f * d / kSpeedOfLightMps;
@@ -71,17 +71,18 @@ TEST_CASE("the detection-delay slope cancels at the band centre of the product")
   const sim::StepOutput out = team.RunToEnd();
   const std::size_t rq = team.requester();
   const std::size_t nb = team.neighbours()[1];
-  const auto fwd = FilterByMac(simtest::RecordsOf(out, rq), s.robots[nb].mac);
-  const auto rev = FilterByMac(simtest::RecordsOf(out, nb), s.robots[rq].mac);
-  const PairingResult pairs = PairByPacketId(fwd, rev);
+  const auto fwd = channel::FilterByMac(simtest::RecordsOf(out, rq), s.robots[nb].mac);
+  const auto rev = channel::FilterByMac(simtest::RecordsOf(out, nb), s.robots[rq].mac);
+  const channel::PairingResult pairs = channel::PairByPacketId(fwd, rev);
   REQUIRE(pairs.pairs.size() > 400);
   double max_err = 0.0, max_raw_slope_err = 0.0;
-  for (const PacketPair& p : pairs.pairs) {
+  for (const channel::PacketPair& p : pairs.pairs) {
     const double t = team.SimTimeOfRequesterHostS(fwd[p.forward].HostTimeS());
     const double d = (team.TrueState(rq, t).position_m - team.TrueState(nb, t).position_m).norm();
-    const auto product = ChannelProduct(fwd[p.forward], rev[p.reverse]);
+    const auto product = channel::ChannelProduct(fwd[p.forward], rev[p.reverse]);
     const double expected = -4.0 * kPi * ChannelCentreHz(s.radio.channel) * d / kSpeedOfLightMps;
-    max_err = std::max(max_err, std::abs(WrapRad(std::arg(CentreValue(product, CentreValueRule::kFix)) - expected)));
+    max_err = std::max(
+        max_err, std::abs(WrapRad(std::arg(channel::CentreValue(product, channel::CentreValueRule::kFix)) - expected)));
     const double f0 = ChannelCentreHz(s.radio.channel) + SubcarrierOffsetHz(0);
     max_raw_slope_err =
         std::max(max_raw_slope_err, std::abs(WrapRad(std::arg(product[0]) + 4.0 * kPi * f0 * d / kSpeedOfLightMps)));
@@ -178,7 +179,7 @@ TEST_CASE("rssi and agc encode the received power: TotalRssDbm = tx power + path
             .norm();
     // Free space, one path: |H|² = (λ/4πd)² on every subcarrier.
     const double expected_dbm = s.radio.tx_power_dbm + 20.0 * std::log10(lambda / (4.0 * kPi * d));
-    CHECK(std::abs(TotalRssDbm(r.record) - expected_dbm) <= 0.5 + 1e-9);  // rssi is whole dB
+    CHECK(std::abs(csi::TotalRssDbm(r.record) - expected_dbm) <= 0.5 + 1e-9);  // rssi is whole dB
     CHECK(r.record.rssi_b_db == s.radio.noise_chain_rssi_db);
     ++n;
   }

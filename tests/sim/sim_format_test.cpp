@@ -38,18 +38,18 @@ TEST_CASE("simulated .dat logs parse with the core reader and re-encode byte-exa
   const sim::Scenario s = ShortTeam();
   const auto run = simtest::RunScenario(s);
   for (std::size_t robot = 0; robot < s.robots.size(); ++robot) {
-    const std::vector<CsiRecord> logged = simtest::RecordsOf(run.out, robot);
+    const std::vector<csi::CsiRecord> logged = simtest::RecordsOf(run.out, robot);
     REQUIRE(logged.size() > 300);
     INFO("robot " << s.robots[robot].name);
 
     SECTION("complete log") {
       const std::vector<uint8_t> bytes = sim::EncodeLog(logged, false);
-      const DatReadResult parsed = ParseDat(bytes.data(), bytes.size());
+      const csi::DatReadResult parsed = csi::ParseDat(bytes.data(), bytes.size());
       CHECK(parsed.issues.empty());
       REQUIRE(parsed.records.size() == logged.size());
       CHECK(parsed.stats.wsr_records == logged.size());
       for (std::size_t i = 0; i < logged.size(); ++i) {
-        const std::vector<uint8_t> again = EncodeDatRecord(parsed.records[i]);
+        const std::vector<uint8_t> again = csi::EncodeDatRecord(parsed.records[i]);
         REQUIRE(parsed.spans[i].size == again.size());
         REQUIRE(std::equal(again.begin(), again.end(),
                            bytes.begin() + static_cast<std::ptrdiff_t>(parsed.spans[i].offset)));
@@ -62,13 +62,13 @@ TEST_CASE("simulated .dat logs parse with the core reader and re-encode byte-exa
     SECTION("torn at a 4 KiB boundary like log_to_file") {
       const std::vector<uint8_t> bytes = sim::EncodeLog(logged, true);
       CHECK(bytes.size() % 4096 == 0);
-      const DatReadResult parsed = ParseDat(bytes.data(), bytes.size());
+      const csi::DatReadResult parsed = csi::ParseDat(bytes.data(), bytes.size());
       CHECK(parsed.stats.torn_tail == 1);
       CHECK(parsed.stats.bad_record == 0);
       // Only whole records before the cut survive, unchanged.
       CHECK(parsed.records.size() == bytes.size() / 233);
       for (std::size_t i = 0; i < parsed.records.size(); ++i) {
-        CHECK(EncodeDatRecord(parsed.records[i]) == EncodeDatRecord(logged[i]));
+        CHECK(csi::EncodeDatRecord(parsed.records[i]) == csi::EncodeDatRecord(logged[i]));
       }
     }
   }
@@ -80,12 +80,12 @@ TEST_CASE("round-robin protocol: ids, MACs and unsynchronised clocks as in the d
   const sim::StepOutput out = team.RunToEnd();
   const std::size_t rq = team.requester();
   const auto& nbs = team.neighbours();
-  const std::vector<CsiRecord> rx_log = simtest::RecordsOf(out, rq);
+  const std::vector<csi::CsiRecord> rx_log = simtest::RecordsOf(out, rq);
 
-  std::set<MacAddress> nb_macs;
+  std::set<csi::MacAddress> nb_macs;
   for (std::size_t nb : nbs) nb_macs.insert(s.robots[nb].mac);
   uint32_t prev = 0;
-  for (const CsiRecord& r : rx_log) {
+  for (const csi::CsiRecord& r : rx_log) {
     CHECK(nb_macs.count(r.mac) == 1);  // the requester logs replies, stamped with the replier's MAC
     CHECK(r.packet_id > prev);         // one global counter, increasing
     prev = r.packet_id;
@@ -93,10 +93,10 @@ TEST_CASE("round-robin protocol: ids, MACs and unsynchronised clocks as in the d
     CHECK(r.ntx == 1);
   }
   for (std::size_t k = 0; k < nbs.size(); ++k) {
-    const std::vector<CsiRecord> log = simtest::RecordsOf(out, nbs[k]);
+    const std::vector<csi::CsiRecord> log = simtest::RecordsOf(out, nbs[k]);
     REQUIRE(!log.empty());
     uint32_t last = 0;
-    for (const CsiRecord& r : log) {
+    for (const csi::CsiRecord& r : log) {
       CHECK(r.mac == s.robots[rq].mac);  // a neighbour logs the requests, with the requester's MAC
       CHECK(r.packet_id >= 2);
       CHECK((r.packet_id - s.radio.first_packet_id) % nbs.size() == k);  // round-robin slot k
@@ -105,10 +105,10 @@ TEST_CASE("round-robin protocol: ids, MACs and unsynchronised clocks as in the d
     }
     // The same packet on both clocks: neighbour time − requester time = its clock offset minus the
     // turnaround and airtime (≤ 0.22 ms), far from the truth without an offset.
-    const auto fwd = FilterByMac(rx_log, s.robots[nbs[k]].mac);
-    const PairingResult pairs = PairByPacketId(fwd, log);
+    const auto fwd = channel::FilterByMac(rx_log, s.robots[nbs[k]].mac);
+    const channel::PairingResult pairs = channel::PairByPacketId(fwd, log);
     REQUIRE(!pairs.pairs.empty());
-    for (const PacketPair& p : pairs.pairs) {
+    for (const channel::PacketPair& p : pairs.pairs) {
       const double dt = log[p.reverse].HostTimeS() - fwd[p.forward].HostTimeS();
       const double offset = s.robots[nbs[k]].clock_offset_s;
       CHECK(dt <= offset - 50e-6 + 1e-6);
@@ -141,10 +141,11 @@ TEST_CASE("WriteDataset writes the published layout that the dataset reader find
   CHECK(fs::path(r.rx_csi_path).filename() == "csi_rx_2021-06-28_002512.dat");
   REQUIRE(r.neighbours.size() == 3);
   CHECK(fs::path(r.neighbours[0].csi_path).filename() == "csi_tx2_2021-06-28_002512.dat");
-  CHECK(r.trajectories.count(TrajectoryFormat::kMocap) == 1);
-  CHECK(r.trajectories.count(TrajectoryFormat::kT265) == 1);
-  CHECK(r.trajectories.count(TrajectoryFormat::kOdom) == 1);
-  CHECK(fs::path(r.trajectories.at(TrajectoryFormat::kMocap)).filename() == "rx_trajectory_2021-06-28_002512_.csv");
+  CHECK(r.trajectories.count(trajectory::TrajectoryFormat::kMocap) == 1);
+  CHECK(r.trajectories.count(trajectory::TrajectoryFormat::kT265) == 1);
+  CHECK(r.trajectories.count(trajectory::TrajectoryFormat::kOdom) == 1);
+  CHECK(fs::path(r.trajectories.at(trajectory::TrajectoryFormat::kMocap)).filename() ==
+        "rx_trajectory_2021-06-28_002512_.csv");
   REQUIRE(!r.groundtruth_path.empty());
 
   const dataset::GroundTruth gt = dataset::ReadGroundTruth(r.groundtruth_path);
@@ -159,14 +160,16 @@ TEST_CASE("WriteDataset writes the published layout that the dataset reader find
     REQUIRE(cfg.neighbour_macs.count(rb.name) == 1);
     CHECK(cfg.neighbour_macs.at(rb.name) == rb.mac);
   }
-  CHECK((cfg.antenna_offset_m.at(TrajectoryFormat::kOdom) - s.sensors.odom.antenna_offset_m).norm() < 1e-12);
+  CHECK((cfg.antenna_offset_m.at(trajectory::TrajectoryFormat::kOdom) - s.sensors.odom.antenna_offset_m).norm() <
+        1e-12);
 
   // Trajectory files: parse with the core reader, rates as configured, every line ends with ','.
-  const std::pair<TrajectoryFormat, double> rates[] = {
-      {TrajectoryFormat::kMocap, 44.0}, {TrajectoryFormat::kT265, 100.0}, {TrajectoryFormat::kOdom, 13.0}};
+  const std::pair<trajectory::TrajectoryFormat, double> rates[] = {{trajectory::TrajectoryFormat::kMocap, 44.0},
+                                                                   {trajectory::TrajectoryFormat::kT265, 100.0},
+                                                                   {trajectory::TrajectoryFormat::kOdom, 13.0}};
   for (const auto& [format, rate] : rates) {
     const std::string path = r.trajectories.at(format);
-    const auto poses = ReadTrajectoryFile(path, format);
+    const auto poses = trajectory::ReadTrajectoryFile(path, format);
     REQUIRE(poses.size() > 10);
     const double measured = (poses.size() - 1) / (poses.back().t_s - poses.front().t_s);
     CHECK(measured == Approx(rate).epsilon(0.05));
@@ -177,7 +180,7 @@ TEST_CASE("WriteDataset writes the published layout that the dataset reader find
     }
   }
   // The .dat logs in the folder are the ones the reader parses, torn like the dataset's.
-  const DatReadResult rx = ReadDatFile(r.rx_csi_path);
+  const csi::DatReadResult rx = csi::ReadDatFile(r.rx_csi_path);
   CHECK(rx.stats.torn_tail == 1);
   CHECK(fs::file_size(r.rx_csi_path) % 4096 == 0);
   CHECK(rx.records.size() + 20 >=
@@ -189,7 +192,7 @@ TEST_CASE("WriteDataset writes the published layout that the dataset reader find
   sim::WriteDataset(other, root);
   CHECK(dataset::FindRuns(root).size() == 2);
   sim::Scenario conflict = s;
-  conflict.robots[1].mac = *ParseMac("02:00:00:00:00:01");
+  conflict.robots[1].mac = *csi::ParseMac("02:00:00:00:00:01");
   CHECK_THROWS_AS(sim::WriteDataset(conflict, root), InputError);
   fs::remove_all(root);
 }

@@ -25,7 +25,7 @@ std::vector<std::vector<uint8_t>> Drain(csi_capture::SimulatedCsiSource& source)
   while (!source.AtEnd()) {
     auto m = source.Next(std::chrono::milliseconds(100));
     if (!m) continue;
-    REQUIRE(m->code == kBfeeCode);
+    REQUIRE(m->code == csi::kBfeeCode);
     bodies.push_back(m->body);
   }
   return bodies;
@@ -44,7 +44,7 @@ TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it"
     const bool requester = robot.role == sim::Role::kRequester;
     const std::string dat =
         truth.location_dir + "/csi_" + (requester ? std::string("rx") : robot.name) + "_" + truth.run_name + ".dat";
-    const DatReadResult file = ReadDatFile(dat);
+    const csi::DatReadResult file = csi::ReadDatFile(dat);
     REQUIRE(!file.records.empty());
 
     csi_capture::SimulatedSourceConfig c;
@@ -61,7 +61,7 @@ TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it"
     for (std::size_t i = file.records.size(); i < bodies.size(); ++i) missing_bytes += bodies[i].size() + 3;
     CHECK(missing_bytes < 4096 + bodies.back().size() + 3);
     for (std::size_t i = 0; i < file.records.size(); ++i) {
-      REQUIRE(bodies[i] == EncodeRecordBody(file.records[i]));
+      REQUIRE(bodies[i] == csi::EncodeRecordBody(file.records[i]));
       ++compared;
     }
     CHECK(source.stats().messages == bodies.size());

@@ -33,7 +33,7 @@ TEST_CASE("Step() in small slices reproduces the offline run record for record")
   REQUIRE(records.size() == offline.out.records.size());
   for (std::size_t i = 0; i < records.size(); ++i) {
     CHECK(records[i].robot == offline.out.records[i].robot);
-    REQUIRE(EncodeDatRecord(records[i].record) == EncodeDatRecord(offline.out.records[i].record));
+    REQUIRE(csi::EncodeDatRecord(records[i].record) == csi::EncodeDatRecord(offline.out.records[i].record));
   }
   REQUIRE(poses.size() == offline.out.poses.size());
   for (std::size_t i = 0; i < poses.size(); ++i) {
@@ -72,7 +72,7 @@ TEST_CASE("a team moved mid-run continues exactly where it was") {
   a.poses.insert(a.poses.end(), b.poses.begin(), b.poses.end());
   REQUIRE(a.records.size() == offline.out.records.size());
   for (std::size_t i = 0; i < a.records.size(); ++i) {
-    REQUIRE(EncodeDatRecord(a.records[i].record) == EncodeDatRecord(offline.out.records[i].record));
+    REQUIRE(csi::EncodeDatRecord(a.records[i].record) == csi::EncodeDatRecord(offline.out.records[i].record));
   }
   REQUIRE(a.poses.size() == offline.out.poses.size());
   for (std::size_t i = 0; i < a.poses.size(); ++i) {

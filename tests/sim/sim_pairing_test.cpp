@@ -25,10 +25,10 @@ std::vector<LinkCount> CountPairs(const sim::Scenario& s) {
   for (std::size_t k = 0; k < nbs.size(); ++k) {
     // Round robin: request i goes to neighbour i mod N.
     counts[k].requests = static_cast<std::size_t>(requests / nbs.size() + (k < requests % nbs.size() ? 1 : 0));
-    const auto fwd = FilterByMac(simtest::RecordsOf(out, rq), s.robots[nbs[k]].mac);
-    const auto rev = FilterByMac(simtest::RecordsOf(out, nbs[k]), s.robots[rq].mac);
+    const auto fwd = channel::FilterByMac(simtest::RecordsOf(out, rq), s.robots[nbs[k]].mac);
+    const auto rev = channel::FilterByMac(simtest::RecordsOf(out, nbs[k]), s.robots[rq].mac);
     counts[k].reverse_records = rev.size();
-    counts[k].pairs = PairByPacketId(fwd, rev).pairs.size();
+    counts[k].pairs = channel::PairByPacketId(fwd, rev).pairs.size();
   }
   return counts;
 }
@@ -77,16 +77,16 @@ TEST_CASE("overheard frames (HEAD driver) do not disturb pairing by id") {
   for (std::size_t k = 0; k < n; ++k) {
     const auto log = simtest::RecordsOf(out, nbs[k]);
     std::size_t other_slots = 0, other_macs = 0;
-    for (const CsiRecord& r : log) {
+    for (const csi::CsiRecord& r : log) {
       if (r.mac == s.robots[rq].mac && (r.packet_id - s.radio.first_packet_id) % n != k) ++other_slots;
       if (r.mac != s.robots[rq].mac) ++other_macs;
     }
     CHECK(other_slots > 100);  // requests meant for the others
     CHECK(other_macs > 100);   // the other neighbours' replies
-    const auto fwd = FilterByMac(simtest::RecordsOf(out, rq), s.robots[nbs[k]].mac);
-    const auto rev = FilterByMac(log, s.robots[rq].mac);
-    const PairingResult pr = PairByPacketId(fwd, rev);
+    const auto fwd = channel::FilterByMac(simtest::RecordsOf(out, rq), s.robots[nbs[k]].mac);
+    const auto rev = channel::FilterByMac(log, s.robots[rq].mac);
+    const channel::PairingResult pr = channel::PairByPacketId(fwd, rev);
     CHECK(pr.pairs.size() == fwd.size());  // every reply finds its request, no false pairs
-    for (const PacketPair& p : pr.pairs) CHECK((p.packet_id - s.radio.first_packet_id) % n == k);
+    for (const channel::PacketPair& p : pr.pairs) CHECK((p.packet_id - s.radio.first_packet_id) % n == k);
   }
 }

@@ -69,7 +69,7 @@ TEST_CASE("the shipped scenarios load, and default.yaml is the built-in default 
   const auto a = simtest::RunScenario(from_yaml), b = simtest::RunScenario(built_in);
   REQUIRE(a.out.records.size() == b.out.records.size());
   for (std::size_t i = 0; i < a.out.records.size(); ++i) {
-    REQUIRE(EncodeDatRecord(a.out.records[i].record) == EncodeDatRecord(b.out.records[i].record));
+    REQUIRE(csi::EncodeDatRecord(a.out.records[i].record) == csi::EncodeDatRecord(b.out.records[i].record));
   }
   REQUIRE(a.out.poses.size() == b.out.poses.size());
   for (std::size_t i = 0; i < a.out.poses.size(); ++i) {

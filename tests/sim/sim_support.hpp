@@ -17,7 +17,7 @@ namespace wsr::simtest {
 
 struct LinkResult {
   std::string name;
-  BearingStatus status = BearingStatus::kOk;
+  pipeline::BearingStatus status = pipeline::BearingStatus::kOk;
   std::string detail;
   double true_azimuth_deg = 0.0;  // from the requester's antenna at the start of its motion
   double true_polar_deg = 90.0;
@@ -43,38 +43,39 @@ inline RunOutput RunScenario(const sim::Scenario& scenario) {
   return r;
 }
 
-inline std::vector<CsiRecord> RecordsOf(const sim::StepOutput& out, std::size_t robot) {
-  std::vector<CsiRecord> v;
+inline std::vector<csi::CsiRecord> RecordsOf(const sim::StepOutput& out, std::size_t robot) {
+  std::vector<csi::CsiRecord> v;
   for (const sim::LoggedRecord& r : out.records) {
     if (r.robot == robot) v.push_back(r.record);
   }
   return v;
 }
 
-inline std::vector<PoseSample> PosesOf(const sim::StepOutput& out, sim::PoseSensor sensor) {
-  std::vector<PoseSample> v;
+inline std::vector<trajectory::PoseSample> PosesOf(const sim::StepOutput& out, sim::PoseSensor sensor) {
+  std::vector<trajectory::PoseSample> v;
   for (const sim::PoseOutput& p : out.poses) {
     if (p.sensor == sensor) v.push_back(p.sample);
   }
   return v;
 }
 
-inline BearingConfig ConfigFor(const sim::Scenario& s, bool spatial) {
-  BearingConfig c;
+inline pipeline::BearingConfig ConfigFor(const sim::Scenario& s, bool spatial) {
+  pipeline::BearingConfig c;
   c.channel = s.radio.channel;
-  c.method = spatial ? SteeringMethod::kSpatial : SteeringMethod::kPlanarFreeScale;
+  c.method = spatial ? pipeline::SteeringMethod::kSpatial : pipeline::SteeringMethod::kPlanarFreeScale;
   return c;
 }
 
 // Bearings of every link of a finished run, with displacement from 'sensor'.
 inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutput& run, sim::PoseSensor sensor,
-                                           const BearingConfig& config) {
+                                           const pipeline::BearingConfig& config) {
   const sim::PoseSensorSpec& spec = sensor == sim::PoseSensor::kMocap  ? s.sensors.mocap
                                     : sensor == sim::PoseSensor::kT265 ? s.sensors.t265
                                                                        : s.sensors.odom;
-  const std::vector<PoseSample> traj = ApplyAntennaOffset(PosesOf(run.out, sensor), spec.antenna_offset_m);
+  const std::vector<trajectory::PoseSample> traj =
+      trajectory::ApplyAntennaOffset(PosesOf(run.out, sensor), spec.antenna_offset_m);
   const std::size_t rq = s.RequesterIndex();
-  const std::vector<CsiRecord> rx_log = RecordsOf(run.out, rq);
+  const std::vector<csi::CsiRecord> rx_log = RecordsOf(run.out, rq);
   std::vector<LinkResult> results;
   const auto nbs = s.NeighbourIndices();
   for (std::size_t k = 0; k < nbs.size(); ++k) {
@@ -84,15 +85,15 @@ inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutp
     lr.name = s.robots[nb].name;
     lr.true_azimuth_deg = truth.azimuth_from_start_deg;
     lr.true_polar_deg = truth.polar_from_start_deg;
-    const auto forward = FilterByMac(rx_log, s.robots[nb].mac);
-    const auto reverse = FilterByMac(RecordsOf(run.out, nb), s.robots[rq].mac);
-    const LinkAperture ap = BuildLinkAperture(forward, reverse, traj, config);
+    const auto forward = channel::FilterByMac(rx_log, s.robots[nb].mac);
+    const auto reverse = channel::FilterByMac(RecordsOf(run.out, nb), s.robots[rq].mac);
+    const pipeline::LinkAperture ap = pipeline::BuildLinkAperture(forward, reverse, traj, config);
     lr.pairs = ap.pairs;
     lr.packets_used = ap.packets_used;
     lr.status = ap.status;
     lr.detail = ap.detail;
-    if (ap.status == BearingStatus::kOk) {
-      const BearingEstimate est = EstimateBearing(ap, config);
+    if (ap.status == pipeline::BearingStatus::kOk) {
+      const pipeline::BearingEstimate est = pipeline::EstimateBearing(ap, config);
       lr.status = est.status;
       lr.detail = est.detail;
       lr.est_azimuth_deg = est.azimuth_deg;

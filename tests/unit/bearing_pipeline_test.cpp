@@ -19,15 +19,15 @@ const char* kLosRun = "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi
 const char* kLosStamp = "2021-06-27_202550";
 const char* kNlosRun = "/Dataset/2D-Displacement_raw_data/NLOS_Set_A/0627_2D-multi-link_NLOS_A_L1/";
 const char* kNlosStamp = "2021-06-28_193409";
-const wsr::MacAddress kSarMac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
-const wsr::MacAddress kTxMac[3] = {{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A},   // tx2
-                                   {0x00, 0x21, 0x6A, 0x30, 0xD2, 0x3C},   // tx3
-                                   {0x00, 0x21, 0x6A, 0xB2, 0x6E, 0xFA}};  // tx4
+const wsr::csi::MacAddress kSarMac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
+const wsr::csi::MacAddress kTxMac[3] = {{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A},   // tx2
+                                        {0x00, 0x21, 0x6A, 0x30, 0xD2, 0x3C},   // tx3
+                                        {0x00, 0x21, 0x6A, 0xB2, 0x6E, 0xFA}};  // tx4
 
 struct Anchor {
   const char* run;
   const char* stamp;
-  wsr::TrajectoryFormat format;
+  wsr::trajectory::TrajectoryFormat format;
   int tx;  // 2..4
   int channel;
   int n_polar_ref;
@@ -37,20 +37,22 @@ struct Anchor {
   int packets_used;
 };
 
-wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::LinkAperture* aperture_out) {
+wsr::pipeline::BearingEstimate RunCompat(const std::string& root, const Anchor& a,
+                                         wsr::pipeline::LinkAperture* aperture_out) {
   const std::string dir = root + a.run;
-  const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + a.stamp + ".dat");
-  const auto tx = wsr::ReadDatFile(dir + "csi_tx" + std::to_string(a.tx) + "_" + a.stamp + ".dat");
-  const char* prefix = a.format == wsr::TrajectoryFormat::kMocap  ? "rx_trajectory_"
-                       : a.format == wsr::TrajectoryFormat::kT265 ? "t265_rx_trajectory_"
-                                                                  : "odom_rx_trajectory_";
-  auto poses = wsr::ReadTrajectoryFile(dir + prefix + a.stamp + "_.csv", a.format);
+  const auto rx = wsr::csi::ReadDatFile(dir + "csi_rx_" + a.stamp + ".dat");
+  const auto tx = wsr::csi::ReadDatFile(dir + "csi_tx" + std::to_string(a.tx) + "_" + a.stamp + ".dat");
+  const char* prefix = a.format == wsr::trajectory::TrajectoryFormat::kMocap  ? "rx_trajectory_"
+                       : a.format == wsr::trajectory::TrajectoryFormat::kT265 ? "t265_rx_trajectory_"
+                                                                              : "odom_rx_trajectory_";
+  auto poses = wsr::trajectory::ReadTrajectoryFile(dir + prefix + a.stamp + "_.csv", a.format);
   // Antenna offsets of the shipped config_3D_SAR.json.
-  const Eigen::Vector3d offset = a.format == wsr::TrajectoryFormat::kMocap  ? Eigen::Vector3d(0, 0, 0)
-                                 : a.format == wsr::TrajectoryFormat::kT265 ? Eigen::Vector3d(0, 0, 0.06)
-                                                                            : Eigen::Vector3d(0, 0.16, 0.14);
-  poses = wsr::ApplyAntennaOffset(poses, offset);
-  wsr::BearingConfig config;
+  const Eigen::Vector3d offset = a.format == wsr::trajectory::TrajectoryFormat::kMocap ? Eigen::Vector3d(0, 0, 0)
+                                 : a.format == wsr::trajectory::TrajectoryFormat::kT265
+                                     ? Eigen::Vector3d(0, 0, 0.06)
+                                     : Eigen::Vector3d(0, 0.16, 0.14);
+  poses = wsr::trajectory::ApplyAntennaOffset(poses, offset);
+  wsr::pipeline::BearingConfig config;
   config.compat = true;
   config.channel = a.channel;
   config.grid.n_polar = a.n_polar_ref;
@@ -58,11 +60,11 @@ wsr::BearingEstimate RunCompat(const std::string& root, const Anchor& a, wsr::Li
   config.max_packets = 2500;
   config.peaks.max_count = 5;
   config.peaks.min_separation_deg = 4;
-  const auto forward = wsr::FilterByMac(rx.records, kTxMac[a.tx - 2]);
-  const auto reverse = wsr::FilterByMac(tx.records, kSarMac);
-  const wsr::LinkAperture aperture = wsr::BuildLinkAperture(forward, reverse, poses, config);
+  const auto forward = wsr::channel::FilterByMac(rx.records, kTxMac[a.tx - 2]);
+  const auto reverse = wsr::channel::FilterByMac(tx.records, kSarMac);
+  const wsr::pipeline::LinkAperture aperture = wsr::pipeline::BuildLinkAperture(forward, reverse, poses, config);
   if (aperture_out) *aperture_out = aperture;
-  return wsr::EstimateBearing(aperture, config);
+  return wsr::pipeline::EstimateBearing(aperture, config);
 }
 
 }  // namespace
@@ -71,9 +73,9 @@ TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104
   const std::string root = wsr::test::RequireDataset();
   // The LOS table of docs/reference-algorithm.md §13: AOA_max, variance, pairs, packets used, top-5.
   const Anchor anchors[] = {
-      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 3, 104, 90, -36.6016713, 0.4905, 1546, 874},
-      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 2, 104, 90, 132.8690808, 0.6034, 1544, 873},
-      {kLosRun, kLosStamp, wsr::TrajectoryFormat::kMocap, 4, 104, 90, -167.9665738, 0.6403, 1544, 872},
+      {kLosRun, kLosStamp, wsr::trajectory::TrajectoryFormat::kMocap, 3, 104, 90, -36.6016713, 0.4905, 1546, 874},
+      {kLosRun, kLosStamp, wsr::trajectory::TrajectoryFormat::kMocap, 2, 104, 90, 132.8690808, 0.6034, 1544, 873},
+      {kLosRun, kLosStamp, wsr::trajectory::TrajectoryFormat::kMocap, 4, 104, 90, -167.9665738, 0.6403, 1544, 872},
   };
   const std::vector<std::vector<double>> top5 = {{-36.60, -27.58, -53.65, -15.54, -4.51},
                                                  {132.87, 109.81, 123.84, 146.91, 155.93},
@@ -81,9 +83,9 @@ TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104
   for (std::size_t n = 0; n < 3; ++n) {
     const Anchor& a = anchors[n];
     INFO("tx" << a.tx);
-    wsr::LinkAperture aperture;
-    const wsr::BearingEstimate est = RunCompat(root, a, &aperture);
-    REQUIRE(est.status == wsr::BearingStatus::kOk);
+    wsr::pipeline::LinkAperture aperture;
+    const wsr::pipeline::BearingEstimate est = RunCompat(root, a, &aperture);
+    REQUIRE(est.status == wsr::pipeline::BearingStatus::kOk);
     CHECK(aperture.pairs == static_cast<std::size_t>(a.pairs));
     CHECK(aperture.packets_used == static_cast<std::size_t>(a.packets_used));
     CHECK(est.azimuth_deg == Approx(a.aoa_max_deg).margin(1e-6));
@@ -95,7 +97,7 @@ TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104
 
 TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both channels") {
   const std::string root = wsr::test::RequireDataset();
-  using F = wsr::TrajectoryFormat;
+  using F = wsr::trajectory::TrajectoryFormat;
   // The further AOA_max values of docs/reference-algorithm.md §13, channel 104; then channel 108 / θ 180.
   const Anchor anchors[] = {
       {kLosRun, kLosStamp, F::kT265, 2, 104, 90, 125.850, -1, -1, -1},
@@ -118,9 +120,9 @@ TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both c
       {kNlosRun, kNlosStamp, F::kMocap, 2, 108, 180, 54.652, -1, -1, -1},
   };
   for (const Anchor& a : anchors) {
-    INFO(a.stamp << " " << wsr::ToString(a.format) << " tx" << a.tx << " channel " << a.channel);
-    const wsr::BearingEstimate est = RunCompat(root, a, nullptr);
-    REQUIRE(est.status == wsr::BearingStatus::kOk);
+    INFO(a.stamp << " " << wsr::trajectory::ToString(a.format) << " tx" << a.tx << " channel " << a.channel);
+    const wsr::pipeline::BearingEstimate est = RunCompat(root, a, nullptr);
+    REQUIRE(est.status == wsr::pipeline::BearingStatus::kOk);
     CHECK(est.azimuth_deg == Approx(a.aoa_max_deg).margin(1.5e-3));  // anchors are given to 1e-3°
   }
 }
@@ -128,21 +130,23 @@ TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both c
 TEST_CASE("A neighbour with no pairs is reported as such, never with another link's data") {
   const std::string root = wsr::test::RequireDataset();
   const std::string dir = root + kLosRun;
-  const auto rx = wsr::ReadDatFile(dir + "csi_rx_" + std::string(kLosStamp) + ".dat");
-  const auto poses =
-      wsr::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv", wsr::TrajectoryFormat::kMocap);
-  wsr::BearingConfig config;
-  const wsr::MacAddress unknown{1, 2, 3, 4, 5, 6};
-  const auto est = wsr::EstimateBearing(
-      wsr::BuildLinkAperture(wsr::FilterByMac(rx.records, unknown), rx.records, poses, config), config);
-  CHECK(est.status == wsr::BearingStatus::kNoForwardPackets);
+  const auto rx = wsr::csi::ReadDatFile(dir + "csi_rx_" + std::string(kLosStamp) + ".dat");
+  const auto poses = wsr::trajectory::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv",
+                                                         wsr::trajectory::TrajectoryFormat::kMocap);
+  wsr::pipeline::BearingConfig config;
+  const wsr::csi::MacAddress unknown{1, 2, 3, 4, 5, 6};
+  const auto est = wsr::pipeline::EstimateBearing(
+      wsr::pipeline::BuildLinkAperture(wsr::channel::FilterByMac(rx.records, unknown), rx.records, poses, config),
+      config);
+  CHECK(est.status == wsr::pipeline::BearingStatus::kNoForwardPackets);
   CHECK(est.profile.values.empty());
   // Records on both sides but no common id (reverse taken from the wrong robot's file ids shifted).
-  auto forward = wsr::FilterByMac(rx.records, kTxMac[1]);
+  auto forward = wsr::channel::FilterByMac(rx.records, kTxMac[1]);
   auto reverse = forward;
   for (auto& r : reverse) r.packet_id += 10'000'000;
-  const auto est2 = wsr::EstimateBearing(wsr::BuildLinkAperture(forward, reverse, poses, config), config);
-  CHECK(est2.status == wsr::BearingStatus::kNoPairs);
+  const auto est2 =
+      wsr::pipeline::EstimateBearing(wsr::pipeline::BuildLinkAperture(forward, reverse, poses, config), config);
+  CHECK(est2.status == wsr::pipeline::BearingStatus::kNoPairs);
 }
 
 TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular aperture") {
@@ -151,23 +155,23 @@ TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular
   const double az_true_deg = 40.0;
   const double kappa = wsr::TwoWayWavenumberRadPerM(wsr::ChannelCentreHz(108));
   const Eigen::Vector3d u(std::cos(wsr::DegToRad(az_true_deg)), std::sin(wsr::DegToRad(az_true_deg)), 0);
-  std::vector<wsr::PoseSample> traj;
+  std::vector<wsr::trajectory::PoseSample> traj;
   for (int i = 0; i <= 400; ++i) {
     const double t = i * 0.02;
-    wsr::PoseSample p;
+    wsr::trajectory::PoseSample p;
     p.t_s = 100.0 + t;
     const double a = wsr::kPi * std::clamp((t - 0.5) / 7.0, 0.0, 1.0);  // still, semicircle, still
     p.position_m = Eigen::Vector3d(0.3 * std::cos(a) - 0.3, 0.3 * std::sin(a), 0);
     traj.push_back(p);
   }
-  std::vector<wsr::PairedPacket> packets;
+  std::vector<wsr::pipeline::PairedPacket> packets;
   std::mt19937 rng(7);
   std::normal_distribution<double> noise(0.0, 0.05);
   for (int n = 0; n < 300; ++n) {
-    wsr::PairedPacket pk;
+    wsr::pipeline::PairedPacket pk;
     pk.t_s = 100.0 + 0.6 + n * 0.0225;
     std::size_t hint = 0;
-    const Eigen::Vector3d pos = *wsr::InterpolatePosition(traj, pk.t_s, &hint) - traj.front().position_m;
+    const Eigen::Vector3d pos = *wsr::trajectory::InterpolatePosition(traj, pk.t_s, &hint) - traj.front().position_m;
     const double delay_slope = 0.05 * noise(rng);
     for (int s = 0; s < 30; ++s) {
       const double f = wsr::ChannelCentreHz(108) + wsr::SubcarrierOffsetHz(s);
@@ -176,17 +180,17 @@ TEST_CASE("Default mode finds a simulated plane wave's azimuth on a semicircular
     }
     packets.push_back(pk);
   }
-  wsr::PositionPackets(traj, &packets);  // what the pairing-service ships with each pair
+  wsr::pipeline::PositionPackets(traj, &packets);  // what the pairing-service ships with each pair
   (void)kappa;
-  for (auto method : {wsr::SteeringMethod::kPlanar, wsr::SteeringMethod::kPlanarFreeScale}) {
-    for (auto sub : {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved}) {
-      wsr::BearingConfig config;
+  for (auto method : {wsr::pipeline::SteeringMethod::kPlanar, wsr::pipeline::SteeringMethod::kPlanarFreeScale}) {
+    for (auto sub : {wsr::pipeline::SubcarrierMode::kCentre, wsr::pipeline::SubcarrierMode::kAllSlopeRemoved}) {
+      wsr::pipeline::BearingConfig config;
       config.method = method;
       config.subcarriers = sub;
-      const auto aperture = wsr::BuildApertureFromPairs(packets, traj, config);
-      REQUIRE(aperture.status == wsr::BearingStatus::kOk);
-      const auto est = wsr::EstimateBearing(aperture, config);
-      INFO(wsr::ToString(method));
+      const auto aperture = wsr::pipeline::BuildApertureFromPairs(packets, traj, config);
+      REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
+      const auto est = wsr::pipeline::EstimateBearing(aperture, config);
+      INFO(wsr::pipeline::ToString(method));
       CHECK(std::abs(wsr::WrapDeg180(est.azimuth_deg - az_true_deg)) <= 1.0);
       CHECK(est.profile_variance < 0.5);
       CHECK_FALSE(est.rejected);
@@ -198,21 +202,21 @@ TEST_CASE("Stock-format logs without ids pair by timestamp, all three subcarrier
   // The same plane wave as above, as stock records on synchronized clocks (300 µs apart).
   const double az_true_deg = -120.0;
   const Eigen::Vector3d u(std::cos(wsr::DegToRad(az_true_deg)), std::sin(wsr::DegToRad(az_true_deg)), 0);
-  std::vector<wsr::PoseSample> traj;
+  std::vector<wsr::trajectory::PoseSample> traj;
   for (int i = 0; i <= 400; ++i) {
-    wsr::PoseSample p;
+    wsr::trajectory::PoseSample p;
     p.t_s = 100.0 + i * 0.02;
     const double a = wsr::kPi * std::clamp((i * 0.02 - 0.5) / 7.0, 0.0, 1.0);
     p.position_m = Eigen::Vector3d(0.3 * std::cos(a) - 0.3, 0.3 * std::sin(a), 0);
     traj.push_back(p);
   }
-  std::vector<wsr::CsiRecord> forward, reverse;
+  std::vector<wsr::csi::CsiRecord> forward, reverse;
   for (int n = 0; n < 300; ++n) {
     const double t = 100.6 + n * 0.0225;
     std::size_t hint = 0;
-    const Eigen::Vector3d pos = *wsr::InterpolatePosition(traj, t, &hint) - traj.front().position_m;
-    wsr::CsiRecord f, r;
-    f.format = r.format = wsr::RecordFormat::kStock;
+    const Eigen::Vector3d pos = *wsr::trajectory::InterpolatePosition(traj, t, &hint) - traj.front().position_m;
+    wsr::csi::CsiRecord f, r;
+    f.format = r.format = wsr::csi::RecordFormat::kStock;
     f.nrx = r.nrx = 1;
     f.ntx = r.ntx = 1;
     f.iq.resize(60);
@@ -236,14 +240,14 @@ TEST_CASE("Stock-format logs without ids pair by timestamp, all three subcarrier
     forward.push_back(f);
     reverse.push_back(r);
   }
-  for (auto mode :
-       {wsr::SubcarrierMode::kCentre, wsr::SubcarrierMode::kAllSlopeRemoved, wsr::SubcarrierMode::kAllTrueFrequency}) {
-    wsr::BearingConfig config;
+  for (auto mode : {wsr::pipeline::SubcarrierMode::kCentre, wsr::pipeline::SubcarrierMode::kAllSlopeRemoved,
+                    wsr::pipeline::SubcarrierMode::kAllTrueFrequency}) {
+    wsr::pipeline::BearingConfig config;
     config.subcarriers = mode;
-    const auto aperture = wsr::BuildLinkAperture(forward, reverse, traj, config);
-    REQUIRE(aperture.status == wsr::BearingStatus::kOk);
+    const auto aperture = wsr::pipeline::BuildLinkAperture(forward, reverse, traj, config);
+    REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
     CHECK(aperture.pairs == 300);
-    const auto est = wsr::EstimateBearing(aperture, config);
+    const auto est = wsr::pipeline::EstimateBearing(aperture, config);
     CHECK(std::abs(wsr::WrapDeg180(est.azimuth_deg - az_true_deg)) <= 1.0);
   }
 }
@@ -252,10 +256,10 @@ namespace {
 
 // Still at x = −0.005 m until 100.1 s, then from x = 0.01 m at 100.2 s (the motion start: 15 mm from
 // the first pose) on at 0.2 m/s until 101.2 s, then still.
-std::vector<wsr::PoseSample> StepTrajectory() {
-  std::vector<wsr::PoseSample> traj;
+std::vector<wsr::trajectory::PoseSample> StepTrajectory() {
+  std::vector<wsr::trajectory::PoseSample> traj;
   for (int i = 0; i <= 14; ++i) {
-    wsr::PoseSample p;
+    wsr::trajectory::PoseSample p;
     p.t_s = 100.0 + 0.1 * i;
     const double x_m = i < 2 ? -0.005 : 0.01 + 0.02 * std::min(i - 2, 10);
     p.position_m = Eigen::Vector3d(x_m, 0.0, 0.2);
@@ -264,10 +268,10 @@ std::vector<wsr::PoseSample> StepTrajectory() {
   return traj;
 }
 
-std::vector<wsr::PairedPacket> PacketsAt(const std::vector<double>& times_s) {
-  std::vector<wsr::PairedPacket> packets;
+std::vector<wsr::pipeline::PairedPacket> PacketsAt(const std::vector<double>& times_s) {
+  std::vector<wsr::pipeline::PairedPacket> packets;
   for (double t : times_s) {
-    wsr::PairedPacket p;
+    wsr::pipeline::PairedPacket p;
     p.t_s = t;
     p.product.fill({1.0, 0.0});
     packets.push_back(p);
@@ -280,7 +284,7 @@ std::vector<wsr::PairedPacket> PacketsAt(const std::vector<double>& times_s) {
 TEST_CASE("PositionPackets interpolates each pair over the trajectory, NaN outside it, in any order") {
   const auto traj = StepTrajectory();
   auto packets = PacketsAt({100.45, 99.0, 100.25, 101.3, 102.0});
-  wsr::PositionPackets(traj, &packets);
+  wsr::pipeline::PositionPackets(traj, &packets);
   // Between 100.4 s (x 0.05) and 100.5 s (x 0.07); between 100.2 s and 100.3 s; after the motion.
   CHECK(packets[0].position_m.x() == Approx(0.06));
   CHECK(packets[2].position_m.x() == Approx(0.02));
@@ -293,13 +297,13 @@ TEST_CASE("PositionPackets interpolates each pair over the trajectory, NaN outsi
 TEST_CASE("The aperture takes each pair's displacement from the position it carries") {
   const auto traj = StepTrajectory();
   auto packets = PacketsAt({100.25, 100.35, 100.45, 100.55, 100.65});
-  wsr::PositionPackets(traj, &packets);
+  wsr::pipeline::PositionPackets(traj, &packets);
   packets[1].position_m.y() += 0.25;  // a position the trajectory alone would not give
   packets[3].position_m.fill(std::numeric_limits<double>::quiet_NaN());
-  wsr::BearingConfig config;
+  wsr::pipeline::BearingConfig config;
   config.min_packets = 1;
-  const wsr::LinkAperture a = wsr::BuildApertureFromPairs(packets, traj, config);
-  REQUIRE(a.status == wsr::BearingStatus::kOk);
+  const wsr::pipeline::LinkAperture a = wsr::pipeline::BuildApertureFromPairs(packets, traj, config);
+  REQUIRE(a.status == wsr::pipeline::BearingStatus::kOk);
   CHECK(a.start_position_m == traj[2].position_m);
   CHECK(a.packets_used == 5);
   // The pair without a position is skipped; the others are their position minus the start.
@@ -312,14 +316,14 @@ TEST_CASE("The aperture takes each pair's displacement from the position it carr
 TEST_CASE("A pair at the motion start's pose time is at the start position exactly") {
   const auto traj = StepTrajectory();
   auto packets = PacketsAt({100.2, 100.3});
-  wsr::PositionPackets(traj, &packets);
+  wsr::pipeline::PositionPackets(traj, &packets);
   // Interpolated from the pose before, the start comes out as −0.005 + (0.01 − (−0.005)), which is
   // not 0.01 in binary floating point; the aperture must still see a displacement of exactly 0 there,
   // as when it interpolated over the motion window alone.
   REQUIRE(packets[0].position_m.x() != 0.01);
-  wsr::BearingConfig config;
+  wsr::pipeline::BearingConfig config;
   config.min_packets = 1;
-  const wsr::LinkAperture a = wsr::BuildApertureFromPairs(packets, traj, config);
+  const wsr::pipeline::LinkAperture a = wsr::pipeline::BuildApertureFromPairs(packets, traj, config);
   REQUIRE(a.data.displacement_m.size() == 2);
   CHECK(a.data.displacement_m[0] == Eigen::Vector3d::Zero());
   CHECK(a.data.displacement_m[1].x() == Approx(0.02));

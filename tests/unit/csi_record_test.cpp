@@ -21,32 +21,32 @@ std::vector<uint8_t> ReadAll(const std::string& path) {
 
 TEST_CASE("Payload size follows ceil(30*(16*streams+3)/8)") {
   // The table in docs/capture.md, "The .dat framing".
-  CHECK(wsr::CsiPayloadBytes(1) == 72);
-  CHECK(wsr::CsiPayloadBytes(2) == 132);
-  CHECK(wsr::CsiPayloadBytes(3) == 192);
-  CHECK(wsr::CsiPayloadBytes(4) == 252);
-  CHECK(wsr::CsiPayloadBytes(6) == 372);
-  CHECK(wsr::CsiPayloadBytes(9) == 552);
+  CHECK(wsr::csi::CsiPayloadBytes(1) == 72);
+  CHECK(wsr::csi::CsiPayloadBytes(2) == 132);
+  CHECK(wsr::csi::CsiPayloadBytes(3) == 192);
+  CHECK(wsr::csi::CsiPayloadBytes(4) == 252);
+  CHECK(wsr::csi::CsiPayloadBytes(6) == 372);
+  CHECK(wsr::csi::CsiPayloadBytes(9) == 552);
 }
 
 TEST_CASE("MAC addresses format padded and parse the reference's unpadded form") {
-  const wsr::MacAddress mac{0x00, 0x21, 0x6A, 0x05, 0x89, 0xD2};
-  CHECK(wsr::FormatMac(mac) == "00:21:6A:05:89:D2");
-  CHECK(wsr::ParseMac("00:21:6a:05:89:d2") == mac);
-  CHECK(wsr::ParseMac("0:21:6A:5:89:D2") == mac);  // reference's MacToString of the same bytes
-  CHECK_FALSE(wsr::ParseMac("00:21:6A:05:89").has_value());
-  CHECK_FALSE(wsr::ParseMac("00:21:6A:05:89:D2:11").has_value());
-  CHECK_FALSE(wsr::ParseMac("00:21:6A:05:89:XZ").has_value());
-  CHECK_FALSE(wsr::ParseMac("100:21:6A:05:89:D2").has_value());
+  const wsr::csi::MacAddress mac{0x00, 0x21, 0x6A, 0x05, 0x89, 0xD2};
+  CHECK(wsr::csi::FormatMac(mac) == "00:21:6A:05:89:D2");
+  CHECK(wsr::csi::ParseMac("00:21:6a:05:89:d2") == mac);
+  CHECK(wsr::csi::ParseMac("0:21:6A:5:89:D2") == mac);  // reference's MacToString of the same bytes
+  CHECK_FALSE(wsr::csi::ParseMac("00:21:6A:05:89").has_value());
+  CHECK_FALSE(wsr::csi::ParseMac("00:21:6A:05:89:D2:11").has_value());
+  CHECK_FALSE(wsr::csi::ParseMac("00:21:6A:05:89:XZ").has_value());
+  CHECK_FALSE(wsr::csi::ParseMac("100:21:6A:05:89:D2").has_value());
 }
 
 TEST_CASE("Stock sample record 0 decodes to the CSI tool's golden values") {
   const std::string dir = wsr::test::RequireCsitool();
   const auto bytes = ReadAll(dir + "/log.all_csi.6.7.6");
-  const wsr::DatReadResult log = wsr::ParseDat(bytes.data(), bytes.size());
+  const wsr::csi::DatReadResult log = wsr::csi::ParseDat(bytes.data(), bytes.size());
   REQUIRE(log.records.size() > 20);
-  const wsr::CsiRecord& r = log.records[0];
-  CHECK(r.format == wsr::RecordFormat::kStock);
+  const wsr::csi::CsiRecord& r = log.records[0];
+  CHECK(r.format == wsr::csi::RecordFormat::kStock);
   CHECK(r.timestamp_low_us == 4);
   CHECK(r.bfee_count == 72);
   CHECK(r.nrx == 3);
@@ -69,7 +69,7 @@ TEST_CASE("Stock sample record 0 decodes to the CSI tool's golden values") {
   CHECK(r.AtAntenna(0, 2, 0) == std::complex<double>(-5, 14));
   CHECK(r.AtAntenna(0, 0, 0) == std::complex<double>(11, -3));
 
-  const wsr::ScaledCsi scaled = wsr::ScaleCsi(r);
+  const wsr::csi::ScaledCsi scaled = wsr::csi::ScaleCsi(r);
   CHECK(scaled.total_rss_dbm == Approx(-39.078).margin(1e-3));
   CHECK(scaled.scale == Approx(7.6233e-08).epsilon(1e-4));
   CHECK(scaled.factor == Approx(0.57656).epsilon(1e-4));
@@ -87,11 +87,11 @@ TEST_CASE("Stock sample record 0 decodes to the CSI tool's golden values") {
 
 TEST_CASE("WSR-format record 0 of the LOS sample decodes to the documented header") {
   const std::string dir = wsr::test::RequireDataset();
-  const wsr::DatReadResult log = wsr::ReadDatFile(
+  const wsr::csi::DatReadResult log = wsr::csi::ReadDatFile(
       dir + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_rx_2021-06-27_202550.dat");
   REQUIRE(!log.records.empty());
-  const wsr::CsiRecord& r = log.records[0];
-  CHECK(r.format == wsr::RecordFormat::kWsr);
+  const wsr::csi::CsiRecord& r = log.records[0];
+  CHECK(r.format == wsr::csi::RecordFormat::kWsr);
   CHECK(r.timestamp_low_us == 2673955569u);
   CHECK(r.bfee_count == 42958);
   CHECK(r.rssi_a_db == 39);
@@ -103,12 +103,12 @@ TEST_CASE("WSR-format record 0 of the LOS sample decodes to the documented heade
   CHECK(r.rate_flags == 0x0101);
   CHECK(r.host_time_sec == 1624839918u);
   CHECK(r.host_time_usec == 625254u);
-  CHECK(wsr::FormatMac(r.mac) == "00:21:6A:30:D2:3C");
+  CHECK(wsr::csi::FormatMac(r.mac) == "00:21:6A:30:D2:3C");
   CHECK(r.packet_id == 1);
   CHECK(r.Raw(0, 0, 0) == std::complex<double>(12, 12));
   CHECK(r.Raw(0, 1, 0) == std::complex<double>(0, -1));
   CHECK(r.Raw(0, 2, 0) == std::complex<double>(-1, 0));
-  CHECK(wsr::TotalRssDbm(r) == Approx(-53.984).margin(1e-3));
+  CHECK(wsr::csi::TotalRssDbm(r) == Approx(-53.984).margin(1e-3));
   // Every dataset file ends with exactly one torn record.
   CHECK(log.stats.torn_tail == 1);
   CHECK(log.stats.bad_record == 0);
@@ -138,12 +138,12 @@ TEST_CASE("Encode(Decode(record)) reproduces the bytes of every shipped log") {
   for (const std::string& f : files) {
     INFO(f);
     const auto bytes = ReadAll(f);
-    const wsr::DatReadResult log = wsr::ParseDat(bytes.data(), bytes.size());
+    const wsr::csi::DatReadResult log = wsr::csi::ParseDat(bytes.data(), bytes.size());
     REQUIRE(log.records.size() == log.spans.size());
     REQUIRE(!log.records.empty());
     for (std::size_t i = 0; i < log.records.size(); ++i) {
-      const std::vector<uint8_t> enc = wsr::EncodeDatRecord(log.records[i]);
-      const wsr::DatRecordRef span = log.spans[i];
+      const std::vector<uint8_t> enc = wsr::csi::EncodeDatRecord(log.records[i]);
+      const wsr::csi::DatRecordRef span = log.spans[i];
       REQUIRE(enc.size() == span.size);
       REQUIRE(std::equal(enc.begin(), enc.end(), bytes.begin() + static_cast<std::ptrdiff_t>(span.offset)));
     }

@@ -18,7 +18,7 @@ dataset::Sample SampleFrom(const Eigen::Vector3d& start, const Eigen::Vector3d& 
   dataset::Sample s;
   s.set = "S";
   s.run = "r";
-  s.status = BearingStatus::kOk;
+  s.status = pipeline::BearingStatus::kOk;
   s.rejected = false;
   s.profile_variance = 0.2;
   s.rx_start_position_m = start;
@@ -41,20 +41,21 @@ TEST_CASE("Rays from the aperture centroid localize the start pose") {
   for (const auto& s : samples) ptrs.push_back(&s);
 
   const auto from_centroid =
-      dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kApertureCentroid);
+      dataset::LocalizeFromSamples(ptrs, localization::LocalizationOptions{}, dataset::RayOrigin::kApertureCentroid);
   REQUIRE(from_centroid.ok);
   CHECK((from_centroid.rx_est_m - start.head<2>()).norm() < 1e-9);
   CHECK(from_centroid.error_m < 1e-9);
 
   // The published rule casts them from the start: the exact bearings then meet at the centroid.
-  const auto from_start = dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOrigin::kStartPose);
+  const auto from_start =
+      dataset::LocalizeFromSamples(ptrs, localization::LocalizationOptions{}, dataset::RayOrigin::kStartPose);
   REQUIRE(from_start.ok);
   CHECK((from_start.rx_est_m - (start + centroid).head<2>()).norm() < 1e-9);
 }
 
 TEST_CASE("The aperture centroid is the mean displacement of the packets used") {
-  LinkAperture a;
-  CHECK(ApertureCentroidM(a).norm() == 0.0);  // no packets: no offset, never NaN
+  pipeline::LinkAperture a;
+  CHECK(pipeline::ApertureCentroidM(a).norm() == 0.0);  // no packets: no offset, never NaN
   // A semicircle of radius r starting at the origin heading +x, turning left: centroid (0, r) + the
   // mean of (r sin t, −r cos t) over t ∈ [0, π] = (2r/π, 0) → (2r/π, r).
   const double r = 0.32;
@@ -63,7 +64,7 @@ TEST_CASE("The aperture centroid is the mean displacement of the packets used") 
     const double t = M_PI * i / (n - 1);
     a.data.displacement_m.emplace_back(r * std::sin(t), r - r * std::cos(t), 0.0);
   }
-  const Eigen::Vector3d c = ApertureCentroidM(a);
+  const Eigen::Vector3d c = pipeline::ApertureCentroidM(a);
   CHECK(c.x() == Approx(2 * r / M_PI).epsilon(1e-4));
   CHECK(c.y() == Approx(r).epsilon(1e-4));
   CHECK(c.z() == 0.0);

@@ -46,11 +46,11 @@ std::vector<Eigen::Vector3d> RandomAperture(int n, unsigned seed, double size_m,
   return d;
 }
 
-SubcarrierChannel PlaneWave(const std::vector<Eigen::Vector3d>& d, double kappa, const Eigen::Vector3d& u,
-                            double amplitude = 1.0, double noise = 0.0, unsigned seed = 1) {
+aoa::SubcarrierChannel PlaneWave(const std::vector<Eigen::Vector3d>& d, double kappa, const Eigen::Vector3d& u,
+                                 double amplitude = 1.0, double noise = 0.0, unsigned seed = 1) {
   std::mt19937 rng(seed);
   std::normal_distribution<double> n01(0.0, 1.0);
-  SubcarrierChannel ch;
+  aoa::SubcarrierChannel ch;
   ch.wavenumber_rad_per_m = kappa;
   for (const Eigen::Vector3d& p : d) {
     ch.values.push_back(std::polar(amplitude, kappa * p.dot(u)) + noise * std::complex<double>(n01(rng), n01(rng)));
@@ -58,7 +58,7 @@ SubcarrierChannel PlaneWave(const std::vector<Eigen::Vector3d>& d, double kappa,
   return ch;
 }
 
-double MaxAbsDiffRel(const AoaProfile& a, const AoaProfile& ref) {
+double MaxAbsDiffRel(const aoa::AoaProfile& a, const aoa::AoaProfile& ref) {
   REQUIRE(a.values.size() == ref.values.size());
   const double scale = *std::max_element(ref.values.begin(), ref.values.end());
   double m = 0.0;
@@ -70,26 +70,26 @@ std::vector<int> Threads() { return {1, 2}; }
 
 // Every kernel and thread count against the direct sum: 1e-5 of the maximum, the same maximum
 // cell, the same top peaks, the same grid and raw maximum.
-void CheckAgainstDirect(const ApertureData& data, const AngleGrid& grid, ProfileOptions options,
+void CheckAgainstDirect(const aoa::ApertureData& data, const aoa::AngleGrid& grid, aoa::ProfileOptions options,
                         double tolerance = 1e-5) {
-  REQUIRE(FastEngineSupports(data, grid, options));
-  const AoaProfile ref = ComputeProfileDirect(data, grid, options);
-  const ProfilePeak ref_max = FindMaximum(ref);
-  const std::vector<ProfilePeak> ref_peaks = FindTopPeaks(ref, PeakOptions{});
-  for (const std::string& isa : AvailableFastIsas()) {
+  REQUIRE(aoa::FastEngineSupports(data, grid, options));
+  const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+  const aoa::ProfilePeak ref_max = aoa::FindMaximum(ref);
+  const std::vector<aoa::ProfilePeak> ref_peaks = aoa::FindTopPeaks(ref, aoa::PeakOptions{});
+  for (const std::string& isa : aoa::AvailableFastIsas()) {
     for (int threads : Threads()) {
       options.threads = threads;
       INFO("isa " << isa << ", threads " << threads);
-      const AoaProfile fast = ComputeProfileFast(data, grid, options, isa);
+      const aoa::AoaProfile fast = aoa::ComputeProfileFast(data, grid, options, isa);
       REQUIRE(fast.grid.n_azimuth == ref.grid.n_azimuth);
       REQUIRE(fast.grid.n_polar == ref.grid.n_polar);
       CHECK(fast.grid.PolarDeg(0) == ref.grid.PolarDeg(0));
       CHECK(MaxAbsDiffRel(fast, ref) <= tolerance);
       CHECK(fast.raw_max == Approx(ref.raw_max).epsilon(1e-5).margin(1e-300));
-      const ProfilePeak fast_max = FindMaximum(fast);
+      const aoa::ProfilePeak fast_max = aoa::FindMaximum(fast);
       CHECK(fast_max.azimuth_index == ref_max.azimuth_index);
       CHECK(fast_max.polar_index == ref_max.polar_index);
-      const std::vector<ProfilePeak> fast_peaks = FindTopPeaks(fast, PeakOptions{});
+      const std::vector<aoa::ProfilePeak> fast_peaks = aoa::FindTopPeaks(fast, aoa::PeakOptions{});
       REQUIRE(fast_peaks.size() == ref_peaks.size());
       for (std::size_t p = 0; p < ref_peaks.size(); ++p) {
         CHECK(fast_peaks[p].azimuth_index == ref_peaks[p].azimuth_index);
@@ -100,29 +100,30 @@ void CheckAgainstDirect(const ApertureData& data, const AngleGrid& grid, Profile
 }
 
 TEST_CASE("fast engine: the portable kernel is always available, auto is one of the list") {
-  const std::vector<std::string> isas = AvailableFastIsas();
+  const std::vector<std::string> isas = aoa::AvailableFastIsas();
   REQUIRE(!isas.empty());
   CHECK(isas.front() == "portable");
-  CHECK(std::find(isas.begin(), isas.end(), ActiveFastIsa()) != isas.end());
+  CHECK(std::find(isas.begin(), isas.end(), aoa::ActiveFastIsa()) != isas.end());
   // CI forces a kernel with WSR_AOA_ISA; when it names one this CPU runs, auto must use it.
   const char* env = std::getenv("WSR_AOA_ISA");
   if (env != nullptr && std::find(isas.begin(), isas.end(), std::string(env)) != isas.end()) {
-    CHECK(ActiveFastIsa() == env);
+    CHECK(aoa::ActiveFastIsa() == env);
   }
-  ApertureData data;
-  CHECK_THROWS_AS(ComputeProfileFast(data, FullSphereGrid(8, 4), ProfileOptions{}, "sse9"), std::invalid_argument);
+  aoa::ApertureData data;
+  CHECK_THROWS_AS(aoa::ComputeProfileFast(data, aoa::FullSphereGrid(8, 4), aoa::ProfileOptions{}, "sse9"),
+                  std::invalid_argument);
 }
 
 TEST_CASE("fast engine: helix, full sphere 360x180, both z signs, peak at the simulated direction") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(220);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(40.0, 70.0)));
   for (double z_sign : {1.0, -1.0}) {
     INFO("z_sign " << z_sign);
-    ProfileOptions options;
+    aoa::ProfileOptions options;
     options.z_sign = z_sign;
-    CheckAgainstDirect(data, FullSphereGrid(), options);
-    const ProfilePeak top = FindMaximum(ComputeProfileFast(data, FullSphereGrid(), options));
+    CheckAgainstDirect(data, aoa::FullSphereGrid(), options);
+    const aoa::ProfilePeak top = aoa::FindMaximum(aoa::ComputeProfileFast(data, aoa::FullSphereGrid(), options));
     CHECK(top.azimuth_deg == Approx(40.0).margin(1e-9));
     // s_z = −1 mirrors the elevation (the reference's quirk, docs/reference-algorithm.md §6).
     CHECK(top.polar_deg == Approx(z_sign > 0 ? 70.0 : 110.0).margin(1e-9));
@@ -134,100 +135,101 @@ TEST_CASE("fast engine: random 3D apertures and directions, noisy channels") {
     INFO("seed " << seed);
     std::mt19937 rng(seed * 7919u);
     std::uniform_real_distribution<double> az(-180.0, 180.0), pol(5.0, 175.0);
-    ApertureData data;
+    aoa::ApertureData data;
     data.displacement_m = RandomAperture(150 + 37 * static_cast<int>(seed), seed, 0.6, false);
     data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(az(rng), pol(rng)), 0.01, 0.003, seed));
-    CheckAgainstDirect(data, FullSphereGrid(120, 60), ProfileOptions{});
+    CheckAgainstDirect(data, aoa::FullSphereGrid(120, 60), aoa::ProfileOptions{});
   }
 }
 
 TEST_CASE("fast engine: planar dimension (2D) on a planar aperture, peak at the azimuth") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(300, 0.3, 0.0);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(-125.0, 90.0)));
-  ProfileOptions options;
-  options.dimension = ProfileDimension::kPlanar;
-  CheckAgainstDirect(data, FullSphereGrid(), options);
-  const AoaProfile fast = ComputeProfileFast(data, FullSphereGrid(), options);
+  aoa::ProfileOptions options;
+  options.dimension = aoa::ProfileDimension::kPlanar;
+  CheckAgainstDirect(data, aoa::FullSphereGrid(), options);
+  const aoa::AoaProfile fast = aoa::ComputeProfileFast(data, aoa::FullSphereGrid(), options);
   CHECK(fast.grid.n_polar == 1);
-  CHECK(FindMaximum(fast).azimuth_deg == Approx(-125.0).margin(1e-9));
+  CHECK(aoa::FindMaximum(fast).azimuth_deg == Approx(-125.0).margin(1e-9));
   // 2D of a 3D aperture too (the z term is dropped by definition).
   data.displacement_m = RandomAperture(200, 11, 0.5, false);
   data.channels[0] = PlaneWave(data.displacement_m, kKappa, Direction(33.0, 80.0));
-  CheckAgainstDirect(data, FullSphereGrid(720, 360), options);
+  CheckAgainstDirect(data, aoa::FullSphereGrid(720, 360), options);
 }
 
 TEST_CASE("fast engine: the reference's inclusive (compat) grid, no azimuth partners") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(200);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(-36.6, 111.0)));
-  AngleGrid compat{360, 180, -180.0, 180.0, 0.0, 180.0, true};
-  ProfileOptions options;
+  aoa::AngleGrid compat{360, 180, -180.0, 180.0, 0.0, 180.0, true};
+  aoa::ProfileOptions options;
   options.z_sign = -1.0;
   CheckAgainstDirect(data, compat, options);
-  options.dimension = ProfileDimension::kPlanar;
+  options.dimension = aoa::ProfileDimension::kPlanar;
   CheckAgainstDirect(data, compat, options);
   // 360×90 over 0..90 (the reference's other 3D grid): no polar mirrors inside the grid.
-  CheckAgainstDirect(data, AngleGrid{360, 90, -180.0, 180.0, 0.0, 90.0, true}, ProfileOptions{});
+  CheckAgainstDirect(data, aoa::AngleGrid{360, 90, -180.0, 180.0, 0.0, 90.0, true}, aoa::ProfileOptions{});
 }
 
 TEST_CASE("fast engine: several channels combined by sum and by product") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(160);
   const Eigen::Vector3d u = Direction(75.0, 60.0);
   for (int s = 0; s < 5; ++s) {
     const double f = 5.54e9 + SubcarrierOffsetHz(s * 6);
     data.channels.push_back(PlaneWave(data.displacement_m, TwoWayWavenumberRadPerM(f), u, 1.0 + 0.3 * s, 0.05, s + 1));
   }
-  for (ChannelCombine combine : {ChannelCombine::kSum, ChannelCombine::kProduct}) {
-    ProfileOptions options;
+  for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+    aoa::ProfileOptions options;
     options.combine = combine;
-    CheckAgainstDirect(data, FullSphereGrid(90, 45), options);
-    options.dimension = ProfileDimension::kPlanar;
-    CheckAgainstDirect(data, FullSphereGrid(), options);
+    CheckAgainstDirect(data, aoa::FullSphereGrid(90, 45), options);
+    options.dimension = aoa::ProfileDimension::kPlanar;
+    CheckAgainstDirect(data, aoa::FullSphereGrid(), options);
   }
 }
 
 TEST_CASE("fast engine: odd and partial grids fall back to the general path per row/column") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = RandomAperture(97, 5, 0.4, false);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(10.0, 100.0)));
-  CheckAgainstDirect(data, FullSphereGrid(37, 19), ProfileOptions{});  // odd: no azimuth partners
-  CheckAgainstDirect(data, FullSphereGrid(7, 3), ProfileOptions{});
-  CheckAgainstDirect(data, FullSphereGrid(1, 1), ProfileOptions{});
-  CheckAgainstDirect(data, AngleGrid{50, 30, -90.0, 90.0, 20.0, 170.0, false}, ProfileOptions{});
-  CheckAgainstDirect(data, AngleGrid{64, 33, -180.0, 180.0, 0.0, 180.0, true}, ProfileOptions{});
+  CheckAgainstDirect(data, aoa::FullSphereGrid(37, 19), aoa::ProfileOptions{});  // odd: no azimuth partners
+  CheckAgainstDirect(data, aoa::FullSphereGrid(7, 3), aoa::ProfileOptions{});
+  CheckAgainstDirect(data, aoa::FullSphereGrid(1, 1), aoa::ProfileOptions{});
+  CheckAgainstDirect(data, aoa::AngleGrid{50, 30, -90.0, 90.0, 20.0, 170.0, false}, aoa::ProfileOptions{});
+  CheckAgainstDirect(data, aoa::AngleGrid{64, 33, -180.0, 180.0, 0.0, 180.0, true}, aoa::ProfileOptions{});
 }
 
 TEST_CASE("fast engine: tiny apertures and unnormalized profiles") {
   for (int n : {1, 2, 3, 17}) {
     INFO(n << " packets");
-    ApertureData data;
+    aoa::ApertureData data;
     data.displacement_m = RandomAperture(n, 100 + n, 0.5, false);
     data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(-60.0, 45.0), 3.0, 0.5, n));
-    ProfileOptions options;
+    aoa::ProfileOptions options;
     options.normalize_max = false;
     // A single packet gives a flat profile: ties everywhere, so compare values only.
     if (n == 1) {
-      const AoaProfile ref = ComputeProfileDirect(data, FullSphereGrid(24, 12), options);
-      for (const std::string& isa : AvailableFastIsas()) {
-        CHECK(MaxAbsDiffRel(ComputeProfileFast(data, FullSphereGrid(24, 12), options, isa), ref) <= 1e-5);
+      const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(24, 12), options);
+      for (const std::string& isa : aoa::AvailableFastIsas()) {
+        CHECK(MaxAbsDiffRel(aoa::ComputeProfileFast(data, aoa::FullSphereGrid(24, 12), options, isa), ref) <= 1e-5);
       }
     } else {
-      CheckAgainstDirect(data, FullSphereGrid(24, 12), options);
+      CheckAgainstDirect(data, aoa::FullSphereGrid(24, 12), options);
     }
   }
 }
 
 TEST_CASE("fast engine: no packets or no channels give the direct sum's all-zero profile") {
-  ApertureData data;
-  data.channels.push_back(SubcarrierChannel{kKappa, {}});
+  aoa::ApertureData data;
+  data.channels.push_back(aoa::SubcarrierChannel{kKappa, {}});
   for (int channels : {1, 0}) {
     if (channels == 0) data.channels.clear();
-    REQUIRE(FastEngineSupports(data, FullSphereGrid(12, 6), ProfileOptions{}));
-    const AoaProfile ref = ComputeProfileDirect(data, FullSphereGrid(12, 6), ProfileOptions{});
-    for (const std::string& isa : AvailableFastIsas()) {
-      const AoaProfile fast = ComputeProfileFast(data, FullSphereGrid(12, 6), ProfileOptions{}, isa);
+    REQUIRE(aoa::FastEngineSupports(data, aoa::FullSphereGrid(12, 6), aoa::ProfileOptions{}));
+    const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(12, 6), aoa::ProfileOptions{});
+    for (const std::string& isa : aoa::AvailableFastIsas()) {
+      const aoa::AoaProfile fast =
+          aoa::ComputeProfileFast(data, aoa::FullSphereGrid(12, 6), aoa::ProfileOptions{}, isa);
       REQUIRE(fast.values.size() == ref.values.size());
       CHECK(fast.raw_max == 0.0);
       CHECK(std::all_of(fast.values.begin(), fast.values.end(), [](double v) { return v == 0.0; }));
@@ -236,57 +238,59 @@ TEST_CASE("fast engine: no packets or no channels give the direct sum's all-zero
 }
 
 TEST_CASE("fast engine: requests it cannot do exactly go to the direct sum") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(50);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(0.0, 90.0)));
-  CHECK(FastEngineSupports(data, FullSphereGrid(36, 18), ProfileOptions{}));
-  ApertureData mismatched = data;
+  CHECK(aoa::FastEngineSupports(data, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{}));
+  aoa::ApertureData mismatched = data;
   mismatched.channels[0].values.pop_back();
-  CHECK_FALSE(FastEngineSupports(mismatched, FullSphereGrid(36, 18), ProfileOptions{}));
-  ApertureData non_finite = data;
+  CHECK_FALSE(aoa::FastEngineSupports(mismatched, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{}));
+  aoa::ApertureData non_finite = data;
   non_finite.channels[0].values[3] = {std::nan(""), 0.0};
-  CHECK_FALSE(FastEngineSupports(non_finite, FullSphereGrid(36, 18), ProfileOptions{}));
+  CHECK_FALSE(aoa::FastEngineSupports(non_finite, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{}));
   // A 20 m aperture: phases beyond the float range limit.
-  ApertureData long_aperture = data;
+  aoa::ApertureData long_aperture = data;
   long_aperture.displacement_m.back() = Eigen::Vector3d(20.0, 0.0, 0.0);
-  CHECK_FALSE(FastEngineSupports(long_aperture, FullSphereGrid(36, 18), ProfileOptions{}));
-  const AoaProfile via_dispatch = ComputeProfile(long_aperture, FullSphereGrid(36, 18), ProfileOptions{});
-  const AoaProfile direct = ComputeProfileDirect(long_aperture, FullSphereGrid(36, 18), ProfileOptions{});
+  CHECK_FALSE(aoa::FastEngineSupports(long_aperture, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{}));
+  const aoa::AoaProfile via_dispatch =
+      aoa::ComputeProfile(long_aperture, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{});
+  const aoa::AoaProfile direct =
+      aoa::ComputeProfileDirect(long_aperture, aoa::FullSphereGrid(36, 18), aoa::ProfileOptions{});
   CHECK(via_dispatch.values == direct.values);
-  CHECK_FALSE(FastEngineSupports(data, FullSphereGrid(0, 18), ProfileOptions{}));
+  CHECK_FALSE(aoa::FastEngineSupports(data, aoa::FullSphereGrid(0, 18), aoa::ProfileOptions{}));
 }
 
 TEST_CASE("fast engine: ComputeProfile dispatches to it and matches the direct sum") {
-  ApertureData data;
+  aoa::ApertureData data;
   data.displacement_m = Helix(120);
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(150.0, 30.0)));
-  const AoaProfile a = ComputeProfile(data, FullSphereGrid(60, 30), ProfileOptions{});
-  const AoaProfile b = ComputeProfileDirect(data, FullSphereGrid(60, 30), ProfileOptions{});
+  const aoa::AoaProfile a = aoa::ComputeProfile(data, aoa::FullSphereGrid(60, 30), aoa::ProfileOptions{});
+  const aoa::AoaProfile b = aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(60, 30), aoa::ProfileOptions{});
   CHECK(MaxAbsDiffRel(a, b) <= 1e-5);
   CHECK(MaxAbsDiffRel(a, b) > 0.0);  // float engine: not bit-identical, so this really was the fast path
 }
 
 TEST_CASE("incremental: equals the direct sum on the packets so far, for any block size") {
   const std::vector<Eigen::Vector3d> d = Helix(300);
-  std::vector<SubcarrierChannel> channels;
+  std::vector<aoa::SubcarrierChannel> channels;
   for (int s = 0; s < 3; ++s) {
     channels.push_back(PlaneWave(d, TwoWayWavenumberRadPerM(5.54e9 + SubcarrierOffsetHz(s * 10)),
                                  Direction(-100.0, 120.0), 1e-3 * (s + 1), 2e-4, s + 3));
   }
-  const AngleGrid grid = FullSphereGrid(72, 36);
-  for (ChannelCombine combine : {ChannelCombine::kSum, ChannelCombine::kProduct}) {
+  const aoa::AngleGrid grid = aoa::FullSphereGrid(72, 36);
+  for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
     for (int block : {1, 16, 64, 1000}) {
-      for (const std::string& isa : AvailableFastIsas()) {
+      for (const std::string& isa : aoa::AvailableFastIsas()) {
         INFO("block " << block << ", isa " << isa);
-        ProfileOptions options;
+        aoa::ProfileOptions options;
         options.combine = combine;
         options.threads = 2;
         std::vector<double> kappas;
-        for (const SubcarrierChannel& c : channels) kappas.push_back(c.wavenumber_rad_per_m);
-        IncrementalBartlett inc(grid, options, kappas, block, isa);
-        ApertureData data;
-        for (const SubcarrierChannel& c : channels)
-          data.channels.push_back(SubcarrierChannel{c.wavenumber_rad_per_m, {}});
+        for (const aoa::SubcarrierChannel& c : channels) kappas.push_back(c.wavenumber_rad_per_m);
+        aoa::IncrementalBartlett inc(grid, options, kappas, block, isa);
+        aoa::ApertureData data;
+        for (const aoa::SubcarrierChannel& c : channels)
+          data.channels.push_back(aoa::SubcarrierChannel{c.wavenumber_rad_per_m, {}});
         for (int t = 0; t < 300; ++t) {
           std::vector<std::complex<double>> values;
           for (std::size_t c = 0; c < channels.size(); ++c) {
@@ -296,13 +300,13 @@ TEST_CASE("incremental: equals the direct sum on the packets so far, for any blo
           data.displacement_m.push_back(d[t]);
           inc.AddPacket(d[t], values);
           if (t == 150 || t == 299) {  // a profile mid-way, then more packets
-            const AoaProfile ref = ComputeProfileDirect(data, grid, options);
-            const AoaProfile got = inc.Finish();
+            const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+            const aoa::AoaProfile got = inc.Finish();
             CHECK(inc.packet_count() == static_cast<std::size_t>(t + 1));
             CHECK(MaxAbsDiffRel(got, ref) <= 1e-5);
             CHECK(got.raw_max == Approx(ref.raw_max).epsilon(1e-5));
-            CHECK(FindMaximum(got).azimuth_index == FindMaximum(ref).azimuth_index);
-            CHECK(FindMaximum(got).polar_index == FindMaximum(ref).polar_index);
+            CHECK(aoa::FindMaximum(got).azimuth_index == aoa::FindMaximum(ref).azimuth_index);
+            CHECK(aoa::FindMaximum(got).polar_index == aoa::FindMaximum(ref).polar_index);
           }
         }
       }
@@ -312,23 +316,23 @@ TEST_CASE("incremental: equals the direct sum on the packets so far, for any blo
 
 TEST_CASE("incremental: planar, reset, wrong value count, long-aperture fallback") {
   const std::vector<Eigen::Vector3d> d = Helix(90, 0.3, 0.0);
-  const SubcarrierChannel ch = PlaneWave(d, kKappa, Direction(20.0, 90.0));
-  ProfileOptions options;
-  options.dimension = ProfileDimension::kPlanar;
-  IncrementalBartlett inc(FullSphereGrid(), options, {kKappa}, 32);
+  const aoa::SubcarrierChannel ch = PlaneWave(d, kKappa, Direction(20.0, 90.0));
+  aoa::ProfileOptions options;
+  options.dimension = aoa::ProfileDimension::kPlanar;
+  aoa::IncrementalBartlett inc(aoa::FullSphereGrid(), options, {kKappa}, 32);
   CHECK(inc.Finish().raw_max == 0.0);  // nothing yet
   for (int t = 0; t < 90; ++t) inc.AddPacket(d[t], ch.values[t]);
-  ApertureData data{d, {ch}};
-  CHECK(MaxAbsDiffRel(inc.Finish(), ComputeProfileDirect(data, FullSphereGrid(), options)) <= 1e-5);
-  CHECK(FindMaximum(inc.Finish()).azimuth_deg == Approx(20.0).margin(1e-9));
+  aoa::ApertureData data{d, {ch}};
+  CHECK(MaxAbsDiffRel(inc.Finish(), aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(), options)) <= 1e-5);
+  CHECK(aoa::FindMaximum(inc.Finish()).azimuth_deg == Approx(20.0).margin(1e-9));
   CHECK_THROWS_AS(inc.AddPacket(d[0], std::vector<std::complex<double>>{1.0, 2.0}), std::invalid_argument);
   inc.Reset();
   CHECK(inc.packet_count() == 0);
   // Past the fast range: the incremental builder answers with the direct sum.
-  ApertureData far = data;
+  aoa::ApertureData far = data;
   far.displacement_m[45] = Eigen::Vector3d(0.0, 30.0, 0.0);
   for (int t = 0; t < 90; ++t) inc.AddPacket(far.displacement_m[t], ch.values[t]);
-  CHECK(inc.Finish().values == ComputeProfileDirect(far, FullSphereGrid(), options).values);
+  CHECK(inc.Finish().values == aoa::ComputeProfileDirect(far, aoa::FullSphereGrid(), options).values);
 }
 
 }  // namespace

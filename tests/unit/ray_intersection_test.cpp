@@ -9,7 +9,8 @@
 
 namespace {
 
-wsr::BearingRay RayTo(const Eigen::Vector2d& robot, const Eigen::Vector2d& neighbour, double error_deg = 0.0) {
+wsr::localization::BearingRay RayTo(const Eigen::Vector2d& robot, const Eigen::Vector2d& neighbour,
+                                    double error_deg = 0.0) {
   const Eigen::Vector2d d = neighbour - robot;
   return {neighbour, std::atan2(d.y(), d.x()) + wsr::DegToRad(error_deg), 1.0};
 }
@@ -18,9 +19,9 @@ wsr::BearingRay RayTo(const Eigen::Vector2d& robot, const Eigen::Vector2d& neigh
 
 TEST_CASE("Exact bearings from three neighbours intersect at the robot") {
   const Eigen::Vector2d robot(0.5, -0.4);
-  const std::vector<wsr::BearingRay> rays = {RayTo(robot, {-2.42, 2.65}), RayTo(robot, {2.53, -2.65}),
-                                             RayTo(robot, {-3.73, -1.49})};
-  const auto r = wsr::IntersectRays(rays);
+  const std::vector<wsr::localization::BearingRay> rays = {RayTo(robot, {-2.42, 2.65}), RayTo(robot, {2.53, -2.65}),
+                                                           RayTo(robot, {-3.73, -1.49})};
+  const auto r = wsr::localization::IntersectRays(rays);
   REQUIRE(r.ok);
   CHECK(r.rays_used == 3);
   CHECK((r.position_m - robot).norm() < 1e-9);
@@ -29,14 +30,15 @@ TEST_CASE("Exact bearings from three neighbours intersect at the robot") {
 
 TEST_CASE("A bearing pointing away from its neighbour is not used") {
   const Eigen::Vector2d robot(0, 0);
-  std::vector<wsr::BearingRay> rays = {RayTo(robot, {3, 0}), RayTo(robot, {0, 3}), RayTo(robot, {-3, -3})};
+  std::vector<wsr::localization::BearingRay> rays = {RayTo(robot, {3, 0}), RayTo(robot, {0, 3}),
+                                                     RayTo(robot, {-3, -3})};
   // A fourth neighbour whose bearing is reversed: its line passes through the robot, but the ray
   // (from the neighbour backwards) points away from it. With 3 consistent rays, it must be dropped.
-  wsr::BearingRay flipped = RayTo(robot, {3, 3});
+  wsr::localization::BearingRay flipped = RayTo(robot, {3, 3});
   flipped.azimuth_rad += wsr::kPi;
   flipped.neighbour_position_m = Eigen::Vector2d(3, 3) + 2.0 * Eigen::Vector2d(1, 1).normalized();
   rays.push_back(flipped);
-  const auto r = wsr::IntersectRays(rays);
+  const auto r = wsr::localization::IntersectRays(rays);
   REQUIRE(r.ok);
   CHECK(r.rays_used == 3);
   CHECK(r.position_m.norm() < 1e-9);
@@ -44,15 +46,15 @@ TEST_CASE("A bearing pointing away from its neighbour is not used") {
 
 TEST_CASE("Fewer than two usable rays, parallel rays and NaN bearings give a clear failure") {
   const Eigen::Vector2d robot(0, 0);
-  auto one = wsr::IntersectRays({RayTo(robot, {3, 0})});
+  auto one = wsr::localization::IntersectRays({RayTo(robot, {3, 0})});
   CHECK_FALSE(one.ok);
   CHECK(one.status.find("fewer than 2") != std::string::npos);
-  auto parallel = wsr::IntersectRays({RayTo(robot, {3, 0}), RayTo(robot, {6, 0.001})});
+  auto parallel = wsr::localization::IntersectRays({RayTo(robot, {3, 0}), RayTo(robot, {6, 0.001})});
   CHECK_FALSE(parallel.ok);
   CHECK(parallel.status.find("parallel") != std::string::npos);
-  wsr::BearingRay nan_ray = RayTo(robot, {0, 3});
+  wsr::localization::BearingRay nan_ray = RayTo(robot, {0, 3});
   nan_ray.azimuth_rad = std::nan("");
-  auto with_nan = wsr::IntersectRays({RayTo(robot, {3, 0}), nan_ray});
+  auto with_nan = wsr::localization::IntersectRays({RayTo(robot, {3, 0}), nan_ray});
   CHECK_FALSE(with_nan.ok);
 }
 
@@ -70,9 +72,9 @@ TEST_CASE("Noisy bearings: error scales with range times angle error and the cov
   const int trials = 2000;
   int ok = 0;
   for (int t = 0; t < trials; ++t) {
-    std::vector<wsr::BearingRay> rays;
+    std::vector<wsr::localization::BearingRay> rays;
     for (const auto& n : neighbours) rays.push_back(RayTo(robot, n, noise_deg(rng)));
-    const auto r = wsr::IntersectRays(rays);
+    const auto r = wsr::localization::IntersectRays(rays);
     if (!r.ok) continue;
     ++ok;
     const Eigen::Vector2d e = r.position_m - robot;
@@ -89,10 +91,11 @@ TEST_CASE("Noisy bearings: error scales with range times angle error and the cov
 
 TEST_CASE("Weights pull the solution toward the trusted rays") {
   const Eigen::Vector2d robot(0, 0);
-  std::vector<wsr::BearingRay> rays = {RayTo(robot, {3, 0}), RayTo(robot, {0, 3}), RayTo(robot, {-3, -3}, 10.0)};
-  const auto even = wsr::IntersectRays(rays);
+  std::vector<wsr::localization::BearingRay> rays = {RayTo(robot, {3, 0}), RayTo(robot, {0, 3}),
+                                                     RayTo(robot, {-3, -3}, 10.0)};
+  const auto even = wsr::localization::IntersectRays(rays);
   rays[2].weight = 0.01;
-  const auto weighted = wsr::IntersectRays(rays);
+  const auto weighted = wsr::localization::IntersectRays(rays);
   REQUIRE(even.ok);
   REQUIRE(weighted.ok);
   CHECK(weighted.position_m.norm() < even.position_m.norm());

@@ -9,10 +9,10 @@ using namespace wsr;
 
 namespace {
 
-MacAddress Mac(const char* text) { return *ParseMac(text); }
+csi::MacAddress Mac(const char* text) { return *csi::ParseMac(text); }
 
-std::vector<CsiRecord> Log(const MacAddress& from, int n) {
-  std::vector<CsiRecord> log(n);
+std::vector<csi::CsiRecord> Log(const csi::MacAddress& from, int n) {
+  std::vector<csi::CsiRecord> log(n);
   for (auto& r : log) r.mac = from;
   return log;
 }
@@ -20,9 +20,9 @@ std::vector<CsiRecord> Log(const MacAddress& from, int n) {
 }  // namespace
 
 TEST_CASE("Given MACs win, the moving robot's MAC is the one its neighbours hear most, positions follow names") {
-  const MacAddress rx = Mac("00:21:6A:53:89:D2"), other = Mac("00:21:6A:00:00:01");
-  std::vector<CsiRecord> tx2_log = Log(rx, 30), tx3_log = Log(rx, 20);
-  const std::vector<CsiRecord> stray = Log(other, 40);  // one busy stranger, heard by tx2 only
+  const csi::MacAddress rx = Mac("00:21:6A:53:89:D2"), other = Mac("00:21:6A:00:00:01");
+  std::vector<csi::CsiRecord> tx2_log = Log(rx, 30), tx3_log = Log(rx, 20);
+  const std::vector<csi::CsiRecord> stray = Log(other, 40);  // one busy stranger, heard by tx2 only
   tx2_log.insert(tx2_log.end(), stray.begin(), stray.end());
   dataset::TeamInputs in;
   in.neighbour_logs = {{"tx2", &tx2_log}, {"tx3", &tx3_log}};
@@ -45,9 +45,9 @@ TEST_CASE("Given MACs win, the moving robot's MAC is the one its neighbours hear
 TEST_CASE("The truth origin is the truth trajectory's first pose past the motion threshold") {
   // 10 poses at rest, then 1 cm steps along x: the first pose more than 6 mm from the start is the
   // 11th, at x = 1.01 m.
-  std::vector<PoseSample> truth;
+  std::vector<trajectory::PoseSample> truth;
   for (int i = 0; i < 40; ++i) {
-    PoseSample p;
+    trajectory::PoseSample p;
     p.t_s = 0.1 * i;
     p.position_m = {1.0 + 0.01 * std::max(0, i - 9), 2.0, 0.3};
     truth.push_back(p);
@@ -62,7 +62,7 @@ TEST_CASE("The truth origin is the truth trajectory's first pose past the motion
   CHECK(team.truth_motion.begin == 10);
   CHECK(dataset::StartOfMotion(truth, 0.006) == *team.truth_origin_m);
   // A robot that never moves: its first pose.
-  const std::vector<PoseSample> still(5, truth.front());
+  const std::vector<trajectory::PoseSample> still(5, truth.front());
   in.truth_trajectory = &still;
   CHECK(*dataset::ResolveTeam(in).truth_origin_m == still.front().position_m);
 }

@@ -55,7 +55,7 @@ void AddBearingFlags(CLI::App* cmd, BearingFlags& f) {
 }
 
 OfflineSettings MakeOfflineConfig(const BearingFlags& f) {
-  const BearingConfig base = f.compat ? CompatBearingConfig() : BearingConfig{};
+  const pipeline::BearingConfig base = f.compat ? pipeline::CompatBearingConfig() : pipeline::BearingConfig{};
   config::OfflineConfig file;
   file.bearing = base;
   if (!f.config_path.empty()) file = config::LoadOfflineConfigFile(f.config_path, base);

@@ -27,7 +27,7 @@ void AddBearingFlags(CLI::App* cmd, BearingFlags& flags);
 std::string FlagOf(const std::string& key);
 
 struct OfflineSettings {
-  BearingConfig bearing;
+  pipeline::BearingConfig bearing;
   std::optional<Eigen::Vector3d> antenna_offset_m;  // overrides the dataset/default offset
   bool channel_given = false;                       // --channel (else the data's channel wins)
 };

@@ -45,22 +45,23 @@ std::pair<std::string, std::string> SplitAt(const std::string& s, char sep, cons
 // The moving robot in the ground truth's frame (motion capture): --truth-trajectory, else the run's
 // rx_trajectory_<run>_.csv beside --rx-csi (the published layout) unless the displacement is mocap
 // itself. Empty: none (the displacement then stands for it).
-std::vector<PoseSample> ReadTruthTrajectory(const AoaArgs& a, TrajectoryFormat displacement) {
+std::vector<trajectory::PoseSample> ReadTruthTrajectory(const AoaArgs& a, trajectory::TrajectoryFormat displacement) {
   std::string path = a.truth_trajectory;
-  if (path.empty() && displacement != TrajectoryFormat::kMocap) {
+  if (path.empty() && displacement != trajectory::TrajectoryFormat::kMocap) {
     const auto run = dataset::RunFilesOf(a.rx_csi);
-    if (run && run->trajectories.count(TrajectoryFormat::kMocap)) path = run->trajectories.at(TrajectoryFormat::kMocap);
+    if (run && run->trajectories.count(trajectory::TrajectoryFormat::kMocap))
+      path = run->trajectories.at(trajectory::TrajectoryFormat::kMocap);
   }
   if (path.empty()) return {};
-  return ApplyAntennaOffset(ReadTrajectoryFile(path, TrajectoryFormat::kMocap),
-                            dataset::DefaultAntennaOffset(TrajectoryFormat::kMocap));
+  return trajectory::ApplyAntennaOffset(trajectory::ReadTrajectoryFile(path, trajectory::TrajectoryFormat::kMocap),
+                                        dataset::DefaultAntennaOffset(trajectory::TrajectoryFormat::kMocap));
 }
 
 void RunAoa(const AoaArgs& a) {
   const OfflineSettings offline = MakeOfflineConfig(a.bearing);
-  BearingConfig config = offline.bearing;
+  pipeline::BearingConfig config = offline.bearing;
   const auto [fmt_name, traj_path] = SplitAt(a.trajectory, ':', "--trajectory");
-  const auto format = ParseTrajectoryFormat(fmt_name);
+  const auto format = trajectory::ParseTrajectoryFormat(fmt_name);
   if (!format) throw InputError("--trajectory: unknown format '" + fmt_name + "' (mocap, t265, odom, generic)");
 
   std::map<std::string, Eigen::Vector3d> positions;
@@ -79,37 +80,38 @@ void RunAoa(const AoaArgs& a) {
     positions[name] = Eigen::Vector3d(x, y, z);
   }
 
-  const DatReadResult rx = ReadDatFile(a.rx_csi);
-  for (const DatIssue& issue : rx.issues) {
-    if (issue.kind != DatIssueKind::kTornTail)
+  const csi::DatReadResult rx = csi::ReadDatFile(a.rx_csi);
+  for (const csi::DatIssue& issue : rx.issues) {
+    if (issue.kind != csi::DatIssueKind::kTornTail)
       std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), issue.message.c_str());
   }
   const Eigen::Vector3d offset = offline.antenna_offset_m.value_or(dataset::DefaultAntennaOffset(*format));
-  TrajectoryReport report;
-  const std::vector<PoseSample> poses = ApplyAntennaOffset(ReadTrajectoryFile(traj_path, *format, &report), offset);
+  trajectory::TrajectoryReport report;
+  const std::vector<trajectory::PoseSample> poses =
+      trajectory::ApplyAntennaOffset(trajectory::ReadTrajectoryFile(traj_path, *format, &report), offset);
   if (report.rows_out_of_order) {
     std::fprintf(stderr, "wsr aoa: %s: %zu rows out of time order (first at line %zu); sorted by time\n",
                  traj_path.c_str(), report.rows_out_of_order, report.first_out_of_order_line);
   }
-  const std::vector<PoseSample> truth = ReadTruthTrajectory(a, *format);
+  const std::vector<trajectory::PoseSample> truth = ReadTruthTrajectory(a, *format);
 
-  std::vector<std::pair<std::string, DatReadResult>> tx;
+  std::vector<std::pair<std::string, csi::DatReadResult>> tx;
   for (const std::string& t : a.tx_csi) {
     const auto [name, path] = SplitAt(t, '=', "--tx-csi");
-    tx.emplace_back(name, ReadDatFile(path));
+    tx.emplace_back(name, csi::ReadDatFile(path));
   }
   if (tx.empty()) throw InputError("--tx-csi: at least one NAME=FILE is needed");
   dataset::TeamInputs inputs;
   inputs.rx_log = &rx.records;
   for (const auto& [name, log] : tx) inputs.neighbour_logs.emplace_back(name, &log.records);
   if (!a.rx_mac.empty()) {
-    const auto m = ParseMac(a.rx_mac);
+    const auto m = csi::ParseMac(a.rx_mac);
     if (!m) throw InputError("--rx-mac: not a MAC address: '" + a.rx_mac + "'");
     inputs.rx_mac = *m;
   }
   for (const std::string& t : a.tx_mac) {
     const auto [name, mac] = SplitAt(t, '=', "--tx-mac");
-    const auto m = ParseMac(mac);
+    const auto m = csi::ParseMac(mac);
     if (!m) throw InputError("--tx-mac " + name + ": not a MAC address: '" + mac + "'");
     inputs.neighbour_macs[name] = *m;
   }
@@ -133,29 +135,29 @@ void RunAoa(const AoaArgs& a) {
     s.run = fs::path(a.rx_csi).stem().string();
     s.rx_start_position_m = truth_start;
     s.estimated_start_position_m = start;
-    const std::optional<MacAddress>& mac = member.mac;
+    const std::optional<csi::MacAddress>& mac = member.mac;
     if (!mac) {
-      s.status = BearingStatus::kNoPairs;
+      s.status = pipeline::BearingStatus::kNoPairs;
       s.detail = "cannot identify " + name + "'s MAC (no records pair by id); give --tx-mac " + name + "=MAC";
       std::fprintf(stderr, "wsr aoa: %s: %s\n", name.c_str(), s.detail.c_str());
       samples.push_back(SampleToJson(s));
       continue;
     }
-    s.mac = FormatMac(*mac);
+    s.mac = csi::FormatMac(*mac);
     const auto t0 = std::chrono::steady_clock::now();
-    const LinkAperture ap =
-        BuildLinkAperture(FilterByMac(rx.records, *mac), FilterByMac(log.records, team.rx_mac), poses, config);
-    const BearingEstimate est = EstimateBearing(ap, config);
+    const pipeline::LinkAperture ap = pipeline::BuildLinkAperture(
+        channel::FilterByMac(rx.records, *mac), channel::FilterByMac(log.records, team.rx_mac), poses, config);
+    const pipeline::BearingEstimate est = pipeline::EstimateBearing(ap, config);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const bool has_truth = member.position_m.has_value();
     if (has_truth) {
       s.neighbour_position_m = *member.position_m;
-      const TrueBearing tb = BearingBetween(truth_start, s.neighbour_position_m);
+      const pipeline::TrueBearing tb = pipeline::BearingBetween(truth_start, s.neighbour_position_m);
       s.groundtruth_azimuth_deg = tb.azimuth_deg;
       s.groundtruth_polar_deg = tb.polar_deg;
     }
     dataset::RecordEstimate(ap, est, /*keep_profile=*/false, s);
-    if (est.status == BearingStatus::kOk && (!a.profile_out.empty() || !a.png_dir.empty())) {
+    if (est.status == pipeline::BearingStatus::kOk && (!a.profile_out.empty() || !a.png_dir.empty())) {
       ProfileFigure figure = MakeProfileFigure(est, config);
       figure.run = s.run;
       figure.neighbour = name;
@@ -171,7 +173,7 @@ void RunAoa(const AoaArgs& a) {
         if (!out) throw InputError(path + ": write failed");
       }
       if (!a.png_dir.empty()) DrawProfilePng(figure, "", a.png_dir + "/" + name + "_profile.png");
-    } else if (est.status != BearingStatus::kOk) {
+    } else if (est.status != pipeline::BearingStatus::kOk) {
       std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
     }
     nlohmann::json j = SampleToJson(s);
@@ -188,7 +190,7 @@ void RunAoa(const AoaArgs& a) {
     std::vector<const dataset::Sample*> ptrs;
     for (const auto& s : kept) ptrs.push_back(&s);
     const dataset::RunLocalization loc =
-        dataset::LocalizeFromSamples(ptrs, LocalizationOptions{}, dataset::RayOriginFor(config));
+        dataset::LocalizeFromSamples(ptrs, localization::LocalizationOptions{}, dataset::RayOriginFor(config));
     nlohmann::json l = LocalizationToJson(loc);
     // rx_true is the truth origin: the start in the truth trajectory (else the displacement's own).
     out["localizations"] = nlohmann::json::array({l});

@@ -110,7 +110,7 @@ void RunDemo(DemoArgs a) {
   const Say say(a.json);
   a.dataset = Absolute(a.dataset);
   a.scenario = Absolute(a.scenario);
-  const auto displacement = ParseTrajectoryFormat(a.displacement);
+  const auto displacement = trajectory::ParseTrajectoryFormat(a.displacement);
   if (!displacement) throw InputError("--displacement: unknown format '" + a.displacement + "'");
 
   DemoPlan plan;

@@ -35,8 +35,8 @@ struct EvalArgs {
 };
 
 void Run(const EvalArgs& args) {
-  const auto displacement = ParseTrajectoryFormat(args.displacement);
-  if (!displacement || *displacement == TrajectoryFormat::kGeneric) {
+  const auto displacement = trajectory::ParseTrajectoryFormat(args.displacement);
+  if (!displacement || *displacement == trajectory::TrajectoryFormat::kGeneric) {
     throw InputError("--displacement must be mocap, t265 or odom, got '" + args.displacement + "'");
   }
   const OfflineSettings offline = MakeOfflineConfig(args.bearing);

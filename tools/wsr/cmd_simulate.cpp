@@ -53,7 +53,7 @@ void RunSimulate(const SimulateArgs& a) {
   for (const sim::LinkTruth& l : truth.links) {
     std::printf(
         "  %s %s: forward %zu, reverse %zu records; true azimuth %.2f deg, polar %.2f deg (from motion start)\n",
-        l.name.c_str(), FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records, l.azimuth_from_start_deg,
+        l.name.c_str(), csi::FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records, l.azimuth_from_start_deg,
         l.polar_from_start_deg);
   }
 }

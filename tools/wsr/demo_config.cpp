@@ -15,13 +15,13 @@ void Vec(YAML::Emitter& o, const Eigen::Vector3d& v) {
 void RobotSection(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& robot) {
   o << YAML::Key << "robot" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "name" << YAML::Value << robot.name;
-  o << YAML::Key << "mac" << YAML::Value << YAML::DoubleQuoted << FormatMac(robot.mac);
+  o << YAML::Key << "mac" << YAML::Value << YAML::DoubleQuoted << csi::FormatMac(robot.mac);
   o << YAML::Key << "neighbours" << YAML::Value << YAML::BeginSeq;
   for (const DemoRobot& nb : team.robots) {
     if (nb.name == robot.name) continue;
     o << YAML::BeginMap;
     o << YAML::Key << "name" << YAML::Value << nb.name;
-    o << YAML::Key << "mac" << YAML::Value << YAML::DoubleQuoted << FormatMac(nb.mac);
+    o << YAML::Key << "mac" << YAML::Value << YAML::DoubleQuoted << csi::FormatMac(nb.mac);
     if (nb.position_m) {
       o << YAML::Key << "position_m" << YAML::Value;
       Vec(o, *nb.position_m);

@@ -32,7 +32,7 @@ json BearingJson(const DemoTeam& team, const std::string& robot, const std::stri
   j["accepted"] = b.accepted;
   const DemoRobot* nb = team.Find(neighbour);
   if (nb && nb->position_m) {
-    const TrueBearing truth = BearingBetween(team.truth_origin_m, *nb->position_m);
+    const pipeline::TrueBearing truth = pipeline::BearingBetween(team.truth_origin_m, *nb->position_m);
     j["groundtruth_azimuth_deg"] = truth.azimuth_deg;
     if (team.spatial) {
       const double truth_elevation_deg = 90.0 - truth.polar_deg;

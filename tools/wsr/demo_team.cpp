@@ -9,9 +9,9 @@
 namespace wsr::cli {
 namespace {
 
-double FirstHostTime(const std::vector<CsiRecord>& records) {
-  for (const CsiRecord& r : records) {
-    if (r.format == RecordFormat::kWsr) return r.HostTimeS();
+double FirstHostTime(const std::vector<csi::CsiRecord>& records) {
+  for (const csi::CsiRecord& r : records) {
+    if (r.format == csi::RecordFormat::kWsr) return r.HostTimeS();
   }
   return 0.0;
 }
@@ -41,13 +41,13 @@ const dataset::RunFiles& SelectRun(const std::vector<dataset::RunFiles>& runs, c
 }
 
 DemoTeam ResolveDemoTeam(const dataset::RunFiles& run, const dataset::DatasetConfig& config,
-                         TrajectoryFormat displacement) {
+                         trajectory::TrajectoryFormat displacement) {
   const auto traj_it = run.trajectories.find(displacement);
   if (traj_it == run.trajectories.end()) {
     throw InputError("run " + run.run + " has no '" + ToString(displacement) + "' trajectory");
   }
   // The motion threshold the engines use (their default), so that the truth is `wsr eval`'s.
-  const dataset::RunTeam rt = dataset::ReadRunTeam(run, config, BearingConfig{}.motion_threshold_m);
+  const dataset::RunTeam rt = dataset::ReadRunTeam(run, config, pipeline::BearingConfig{}.motion_threshold_m);
 
   DemoTeam team;
   team.location = run.location;
@@ -80,7 +80,7 @@ DemoTeam ResolveDemoTeam(const dataset::RunFiles& run, const dataset::DatasetCon
     team.robots.push_back(r);
   }
 
-  const MotionSegment& seg = rt.team.truth_motion;
+  const trajectory::MotionSegment& seg = rt.team.truth_motion;
   double z_min = 1e9, z_max = -1e9;
   for (std::size_t i = seg.empty() ? 0 : seg.begin; i < (seg.empty() ? rt.mocap.size() : seg.end); ++i) {
     z_min = std::min(z_min, rt.mocap[i].position_m.z());
@@ -88,7 +88,7 @@ DemoTeam ResolveDemoTeam(const dataset::RunFiles& run, const dataset::DatasetCon
   }
   team.spatial = z_max - z_min > 0.10;
 
-  const std::vector<PoseSample> traj = ReadTrajectoryFile(team.trajectory_path, displacement);
+  const std::vector<trajectory::PoseSample> traj = trajectory::ReadTrajectoryFile(team.trajectory_path, displacement);
   const double csi_first_s = rx.csi_first_s;
   team.rx_reference_time_s = std::min(traj.front().t_s, csi_first_s > 0 ? csi_first_s : traj.front().t_s);
   team.lead_s = csi_first_s > 0 ? csi_first_s - team.rx_reference_time_s : 0.0;

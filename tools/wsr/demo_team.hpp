@@ -17,7 +17,7 @@ namespace wsr::cli {
 
 struct DemoRobot {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   std::string csi_path;                       // its .dat log (replayed by its csi-capture)
   std::optional<Eigen::Vector3d> position_m;  // static robots: ground truth
   bool moving = false;
@@ -29,7 +29,7 @@ struct DemoTeam {
   std::vector<DemoRobot> robots;      // the moving robot first, then the neighbours by name
   std::vector<std::string> left_out;  // one line per neighbour left out, and why
   int channel = 108;                  // from the run's ground truth
-  TrajectoryFormat displacement = TrajectoryFormat::kT265;
+  trajectory::TrajectoryFormat displacement = trajectory::TrajectoryFormat::kT265;
   std::string trajectory_path;                // the moving robot's displacement trajectory
   Eigen::Vector3d antenna_offset_m{0, 0, 0};  // of the displacement (the dataset config's)
   Eigen::Vector3d truth_origin_m{0, 0, 0};    // the moving robot at the start of its motion (mocap)
@@ -55,6 +55,6 @@ const dataset::RunFiles& SelectRun(const std::vector<dataset::RunFiles>& runs, c
 // `wsr eval` does). Throws InputError when the run lacks the displacement, the motion-capture
 // trajectory or the ground truth. A neighbour whose MAC cannot be told is left out.
 DemoTeam ResolveDemoTeam(const dataset::RunFiles& run, const dataset::DatasetConfig& config,
-                         TrajectoryFormat displacement);
+                         trajectory::TrajectoryFormat displacement);
 
 }  // namespace wsr::cli

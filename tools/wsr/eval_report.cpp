@@ -58,7 +58,7 @@ void PrintEvalSummary(const EvalReport& report) {
     double ms = 0;
     std::size_t valid = 0;
     for (const auto* s : g.samples) {
-      if (s->status != BearingStatus::kOk) continue;
+      if (s->status != pipeline::BearingStatus::kOk) continue;
       ++valid;
       a.push_back(std::abs(s->azimuth_error_deg));
       if (!s->rejected) k.push_back(std::abs(s->azimuth_error_deg));
@@ -103,13 +103,13 @@ PublishedErrors PrintPublishedComparison(const EvalReport& report, const std::st
   if (ref_path.empty() && fs::is_regular_file(report.dataset + "/reference_results_dev.json", ec)) {
     ref_path = report.dataset + "/reference_results_dev.json";
   }
-  if (!ref_path.empty() && (report.displacement_format == TrajectoryFormat::kT265 ||
-                            report.displacement_format == TrajectoryFormat::kMocap)) {
+  if (!ref_path.empty() && (report.displacement_format == trajectory::TrajectoryFormat::kT265 ||
+                            report.displacement_format == trajectory::TrajectoryFormat::kMocap)) {
     std::ifstream in(ref_path);
     if (!in) throw InputError(ref_path + ": cannot open reference results");
     const nlohmann::json ref = nlohmann::json::parse(in, nullptr, false);
     if (ref.is_discarded() || !ref.is_array()) throw InputError(ref_path + ": not a JSON array of samples");
-    const std::string suffix = report.displacement_format == TrajectoryFormat::kT265 ? "t265" : "gt";
+    const std::string suffix = report.displacement_format == trajectory::TrajectoryFormat::kT265 ? "t265" : "gt";
     std::map<std::string, const nlohmann::json*> by_key;
     for (const auto& r : ref) {
       by_key[r.value("set", "") + "/" + r.value("location_dir", "") + "/" + r.value("run_timestamp", "") + "/" +
@@ -120,7 +120,7 @@ PublishedErrors PrintPublishedComparison(const EvalReport& report, const std::st
       std::vector<double> ra, rk, oa, ok;
       std::size_t matched = 0;
       for (const dataset::Sample* s : report.samples) {
-        if (s->nlos != nlos || s->status != BearingStatus::kOk) continue;
+        if (s->nlos != nlos || s->status != pipeline::BearingStatus::kOk) continue;
         const auto it = by_key.find(s->set + "/" + s->location + "/" + s->run + "/" + s->neighbour);
         if (it == by_key.end()) continue;
         const nlohmann::json& r = *it->second;
@@ -172,7 +172,7 @@ void DrawEvalCdf(const EvalReport& report, const PublishedErrors& pub, const std
   for (const bool nlos : {false, true}) {
     std::vector<double> all_err, kept_err;
     for (const auto* s : report.samples) {
-      if (s->nlos != nlos || s->status != BearingStatus::kOk) continue;
+      if (s->nlos != nlos || s->status != pipeline::BearingStatus::kOk) continue;
       all_err.push_back(std::abs(s->azimuth_error_deg));
       if (!s->rejected) kept_err.push_back(std::abs(s->azimuth_error_deg));
     }

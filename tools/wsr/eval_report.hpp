@@ -18,8 +18,8 @@ struct EvalReport {
   std::size_t skipped_runs;
   std::string dataset;       // --dataset
   std::string displacement;  // --displacement as given
-  TrajectoryFormat displacement_format;
-  const BearingConfig& bearing;
+  trajectory::TrajectoryFormat displacement_format;
+  const pipeline::BearingConfig& bearing;
 };
 
 void PrintEvalSummary(const EvalReport& report);

@@ -125,7 +125,7 @@ double OnAzimuthAxis(const ProfileLayout& l, double az_deg) {
   return az_deg;
 }
 
-double ProfileMax(const AoaProfile& p) {
+double ProfileMax(const aoa::AoaProfile& p) {
   double m = 0.0;
   for (double v : p.values) m = std::max(m, v);
   return m > 0.0 ? m : 1.0;
@@ -182,9 +182,9 @@ int PeakTableRows(const ProfileFigure& f) {
 }
 
 // Each pixel takes the colour of the nearest grid cell, so cells are centred on their angles.
-void DrawHeatMap(Canvas& c, const ProfileLayout& l, const AoaProfile& p, double scale) {
+void DrawHeatMap(Canvas& c, const ProfileLayout& l, const aoa::AoaProfile& p, double scale) {
   const int w = static_cast<int>(std::lround(l.map.w)), h = static_cast<int>(std::lround(l.map.h));
-  const AngleGrid& g = p.grid;
+  const aoa::AngleGrid& g = p.grid;
   std::vector<int> column(w);
   for (int x = 0; x < w; ++x) {
     const double az = l.azimuth_min_deg + (x + 0.5) / w * (l.azimuth_max_deg - l.azimuth_min_deg);
@@ -238,7 +238,7 @@ std::string DefaultTitle(const ProfileFigure& f) {
 }
 
 std::string Subtitle(const ProfileFigure& f) {
-  const AngleGrid& g = f.profile.grid;
+  const aoa::AngleGrid& g = f.profile.grid;
   const std::string sep = kSubtitleSep;
   std::string s = (f.method.empty() ? std::string("profile") : f.method) + ", " + std::to_string(g.n_azimuth) +
                   (g.n_polar > 1 ? " \u00d7 " + std::to_string(g.n_polar) + " cells" : " azimuth cells");
@@ -265,17 +265,19 @@ std::vector<std::string> SubtitleLines(const ProfileFigure& f) {
 
 }  // namespace
 
-std::string MethodName(const BearingConfig& config) { return config.compat ? "compat" : ToString(config.method); }
+std::string MethodName(const pipeline::BearingConfig& config) {
+  return config.compat ? "compat" : ToString(config.method);
+}
 
-ProfileFigure MakeProfileFigure(const BearingEstimate& est, const BearingConfig& config) {
+ProfileFigure MakeProfileFigure(const pipeline::BearingEstimate& est, const pipeline::BearingConfig& config) {
   ProfileFigure f;
   f.profile = est.profile;
   f.method = MethodName(config);
   f.profile_variance = est.profile_variance;
   f.rejected = est.rejected;
-  const AngleGrid& g = est.profile.grid;
-  const bool peaks_on_marginal = !config.compat && config.method != SteeringMethod::kSpatial && g.n_polar > 1;
-  for (const ProfilePeak& p : est.top_peaks) {
+  const aoa::AngleGrid& g = est.profile.grid;
+  const bool peaks_on_marginal = !config.compat && config.method != pipeline::SteeringMethod::kSpatial && g.n_polar > 1;
+  for (const aoa::ProfilePeak& p : est.top_peaks) {
     ReportedPeak r;
     r.azimuth_deg = p.azimuth_deg;
     r.elevation_deg = 90.0 - p.polar_deg;
@@ -295,7 +297,7 @@ ProfileFigure MakeProfileFigure(const BearingEstimate& est, const BearingConfig&
 }
 
 ProfileLayout LayoutProfile(const ProfileFigure& f) {
-  const AngleGrid& g = f.profile.grid;
+  const aoa::AngleGrid& g = f.profile.grid;
   ProfileLayout l;
   l.has_map = g.n_polar > 1;
   l.has_marginal = !l.has_map || f.method == "planar_free_scale";
@@ -325,8 +327,8 @@ ProfileLayout LayoutProfile(const ProfileFigure& f) {
 }
 
 void DrawProfilePng(const ProfileFigure& f, const std::string& title, const std::string& path) {
-  const AoaProfile& p = f.profile;
-  const AngleGrid& g = p.grid;
+  const aoa::AoaProfile& p = f.profile;
+  const aoa::AngleGrid& g = p.grid;
   if (g.n_azimuth < 1 || g.n_polar < 1 || p.values.size() != static_cast<std::size_t>(g.Cells())) {
     throw InputError(path + ": the profile to draw has no cells or the wrong number of values");
   }

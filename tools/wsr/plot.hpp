@@ -24,7 +24,7 @@ struct ReportedPeak {
 
 // Everything a profile plot shows; 'wsr aoa --profile-out' writes it (results_json.hpp).
 struct ProfileFigure {
-  AoaProfile profile;
+  aoa::AoaProfile profile;
   std::string method;  // "planar-free-scale", "planar", "spatial" or "compat"
   std::string run, neighbour, displacement;
   std::vector<ReportedPeak> peaks;  // the reported top-N, in order: peaks[0] is the estimate (the maximum)
@@ -37,10 +37,10 @@ struct ProfileFigure {
 // The profile and reported peaks of an estimate made with 'config' (run, neighbour, displacement and
 // truth are left for the caller). For planar-free-scale the peaks come from the azimuth profile (the
 // maximum over the steered elevations); map_polar_deg is the row where that maximum lies.
-ProfileFigure MakeProfileFigure(const BearingEstimate& estimate, const BearingConfig& config);
+ProfileFigure MakeProfileFigure(const pipeline::BearingEstimate& estimate, const pipeline::BearingConfig& config);
 
 // "planar-free-scale" etc., or "compat", as in the profile file.
-std::string MethodName(const BearingConfig& config);
+std::string MethodName(const pipeline::BearingConfig& config);
 
 // Where a profile plot puts things. Both panels share the azimuth axis: azimuth_min_deg at the left
 // edge, azimuth_max_deg at the right edge (linear). The map shows polar_min_deg at its top edge and

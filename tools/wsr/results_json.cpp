@@ -10,7 +10,7 @@ namespace wsr::cli {
 
 nlohmann::json SampleToJson(const dataset::Sample& s) {
   nlohmann::json peaks = nlohmann::json::array();
-  for (const ProfilePeak& p : s.top_peaks) {
+  for (const aoa::ProfilePeak& p : s.top_peaks) {
     peaks.push_back(
         {{"azimuth_deg", p.azimuth_deg}, {"elevation_deg", 90.0 - p.polar_deg}, {"magnitude", p.magnitude}});
   }
@@ -34,7 +34,7 @@ nlohmann::json SampleToJson(const dataset::Sample& s) {
                       {"packets_paired", s.packets_paired},
                       {"packets_used", s.packets_used},
                       {"compute_ms", s.compute_ms}};
-  if (s.status == BearingStatus::kOk) {
+  if (s.status == pipeline::BearingStatus::kOk) {
     j["estimated_azimuth_deg"] = s.estimated_azimuth_deg;
     j["estimated_elevation_deg"] = s.estimated_elevation_deg;
     j["azimuth_error_deg"] = s.azimuth_error_deg;
@@ -61,15 +61,15 @@ nlohmann::json LocalizationToJson(const dataset::RunLocalization& l) {
   return j;
 }
 
-nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& config,
+nlohmann::json RunToWsrJson(const dataset::RunResult& run, const pipeline::BearingConfig& config,
                             const std::string& displacement) {
   nlohmann::json out = nlohmann::json::object();
   int key = 1;
   for (const dataset::Sample& s : run.samples) {
-    if (s.status != BearingStatus::kOk) continue;
+    if (s.status != pipeline::BearingStatus::kOk) continue;
     nlohmann::json peaks = nlohmann::json::object();
     for (std::size_t p = 0; p < s.top_peaks.size(); ++p) {
-      const ProfilePeak& pk = s.top_peaks[p];
+      const aoa::ProfilePeak& pk = s.top_peaks[p];
       const double az_err = WrapDeg180(s.groundtruth_azimuth_deg - pk.azimuth_deg);
       const double el_err = WrapDeg180(s.groundtruth_polar_deg - pk.polar_deg);
       peaks[std::to_string(p + 1)] = {{"estimated_azimuth", pk.azimuth_deg},
@@ -113,8 +113,8 @@ nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& 
 }
 
 nlohmann::json ProfileFigureToJson(const ProfileFigure& f) {
-  const AoaProfile& p = f.profile;
-  const AngleGrid& g = p.grid;
+  const aoa::AoaProfile& p = f.profile;
+  const aoa::AngleGrid& g = p.grid;
   nlohmann::json az = nlohmann::json::array(), pol = nlohmann::json::array(), rows = nlohmann::json::array();
   for (int i = 0; i < g.n_azimuth; ++i) az.push_back(g.AzimuthDeg(i));
   for (int k = 0; k < g.n_polar; ++k) {
@@ -194,7 +194,7 @@ ProfileFigure ProfileFromJsonUnchecked(const nlohmann::json& j, const std::strin
     throw InputError(path + ": inconsistent profile sizes (" + std::to_string(az.size()) + " azimuths, " +
                      std::to_string(pol.size()) + " polar angles, " + std::to_string(values.size()) + " rows)");
   }
-  AngleGrid& g = f.profile.grid;
+  aoa::AngleGrid& g = f.profile.grid;
   if (j.contains("grid")) {
     const auto& jg = j["grid"];
     const std::string where = path + ": grid";

@@ -11,7 +11,7 @@ namespace wsr::cli {
 nlohmann::json SampleToJson(const dataset::Sample& s);
 nlohmann::json LocalizationToJson(const dataset::RunLocalization& l);
 // The published toolbox's per-neighbour object (a_INFO_Transmitting_robot, ...), keyed "1".."N".
-nlohmann::json RunToWsrJson(const dataset::RunResult& run, const BearingConfig& config,
+nlohmann::json RunToWsrJson(const dataset::RunResult& run, const pipeline::BearingConfig& config,
                             const std::string& displacement);
 // The profile file of 'wsr aoa --profile-out', read by 'wsr profile-png' (format in kProfileFileFormat).
 nlohmann::json ProfileFigureToJson(const ProfileFigure& figure);

@@ -34,21 +34,21 @@ const char* ToString(BearingCode code) {
   return "UNKNOWN";
 }
 
-BearingCode FromCore(BearingStatus status) {
+BearingCode FromCore(pipeline::BearingStatus status) {
   switch (status) {
-    case BearingStatus::kOk:
+    case pipeline::BearingStatus::kOk:
       return BearingCode::kOk;
-    case BearingStatus::kNoForwardPackets:
+    case pipeline::BearingStatus::kNoForwardPackets:
       return BearingCode::kNoForwardPackets;
-    case BearingStatus::kNoReversePackets:
+    case pipeline::BearingStatus::kNoReversePackets:
       return BearingCode::kNoReversePackets;
-    case BearingStatus::kNoPairs:
+    case pipeline::BearingStatus::kNoPairs:
       return BearingCode::kNoPairs;
-    case BearingStatus::kTooFewPackets:
+    case pipeline::BearingStatus::kTooFewPackets:
       return BearingCode::kTooFewPackets;
-    case BearingStatus::kNoMotion:
+    case pipeline::BearingStatus::kNoMotion:
       return BearingCode::kNoMotion;
-    case BearingStatus::kTrajectoryGap:
+    case pipeline::BearingStatus::kTrajectoryGap:
       return BearingCode::kTrajectoryGap;
   }
   return BearingCode::kInternalError;

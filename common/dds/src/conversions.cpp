@@ -77,20 +77,20 @@ builtin_interfaces::msg::Time WallClockNow() { return TimeFromNs(WallClockNs());
 
 std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
                                                 uint32_t frame_seq, SourceKind source, std::string* error) {
-  if (message.code != kBfeeCode) {
+  if (message.code != csi::kBfeeCode) {
     if (error) *error = "connector code " + std::to_string(message.code) + " is not a CSI record (0xBB)";
     return std::nullopt;
   }
-  const DecodeResult decoded = DecodeRecordBody(message.body.data(), message.body.size());
+  const csi::DecodeResult decoded = csi::DecodeRecordBody(message.body.data(), message.body.size());
   if (!decoded.record) {
     if (error)
       *error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " + decoded.detail;
     return std::nullopt;
   }
-  const CsiRecord& r = *decoded.record;
+  const csi::CsiRecord& r = *decoded.record;
   wsr::msg::CsiFrame f;
   builtin_interfaces::msg::Time host;
-  if (r.format == RecordFormat::kWsr) {
+  if (r.format == csi::RecordFormat::kWsr) {
     host.sec(static_cast<int32_t>(r.host_time_sec));
     host.nanosec(r.host_time_usec * 1000u);
   } else {
@@ -101,8 +101,8 @@ std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage&
   f.robot(robot);
   f.frame_seq(frame_seq);
   f.source_kind(static_cast<uint8_t>(source));
-  f.format(r.format == RecordFormat::kWsr ? 1 : 0);
-  f.peer_mac(r.format == RecordFormat::kWsr ? FormatMac(r.mac) : std::string());
+  f.format(r.format == csi::RecordFormat::kWsr ? 1 : 0);
+  f.peer_mac(r.format == csi::RecordFormat::kWsr ? csi::FormatMac(r.mac) : std::string());
   f.packet_id(r.packet_id);
   f.host_time(host);
   f.host_monotonic_ns(message.host_monotonic_ns);
@@ -132,12 +132,12 @@ CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
     out.error = "payload: empty";
     return out;
   }
-  const DecodeResult decoded = DecodeRecordBody(payload.data(), payload.size());
+  const csi::DecodeResult decoded = csi::DecodeRecordBody(payload.data(), payload.size());
   if (!decoded.record) {
     out.error = std::string("payload: ") + (decoded.error ? ToString(*decoded.error) : "?") + " " + decoded.detail;
     return out;
   }
-  const CsiRecord& r = *decoded.record;
+  const csi::CsiRecord& r = *decoded.record;
   if (r.packet_id != frame.packet_id()) {
     out.error = "packet_id " + std::to_string(frame.packet_id()) + " != payload's " + std::to_string(r.packet_id);
     return out;
@@ -147,8 +147,8 @@ CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
                 std::to_string(r.nrx) + "/" + std::to_string(r.ntx);
     return out;
   }
-  if (r.format == RecordFormat::kWsr && Upper(frame.peer_mac()) != FormatMac(r.mac)) {
-    out.error = "peer_mac '" + frame.peer_mac() + "' != payload's " + FormatMac(r.mac);
+  if (r.format == csi::RecordFormat::kWsr && Upper(frame.peer_mac()) != csi::FormatMac(r.mac)) {
+    out.error = "peer_mac '" + frame.peer_mac() + "' != payload's " + csi::FormatMac(r.mac);
     return out;
   }
   out.record = r;
@@ -157,7 +157,7 @@ CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
 
 // ---- poses -------------------------------------------------------------------------------------
 
-geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::string& frame_id) {
+geometry_msgs::msg::PoseStamped ToPoseMsg(const trajectory::PoseSample& pose, const std::string& frame_id) {
   geometry_msgs::msg::PoseStamped msg;
   msg.header().stamp(ToTimeMsg(pose.t_s));
   msg.header().frame_id(frame_id);
@@ -173,8 +173,8 @@ geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::str
 }
 
 namespace {
-std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp, const geometry_msgs::msg::Pose& pose,
-                                   std::string* error) {
+std::optional<trajectory::PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp,
+                                               const geometry_msgs::msg::Pose& pose, std::string* error) {
   const auto& p = pose.position();
   const auto& o = pose.orientation();
   if (!Finite3(p.x(), p.y(), p.z())) {
@@ -185,7 +185,7 @@ std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp, c
     if (error) *error = "stamp.nanosec " + std::to_string(stamp.nanosec()) + " >= 1e9";
     return std::nullopt;
   }
-  PoseSample s;
+  trajectory::PoseSample s;
   s.t_s = FromTimeMsg(stamp);
   s.position_m = Eigen::Vector3d(p.x(), p.y(), p.z());
   const double norm = std::sqrt(o.x() * o.x() + o.y() * o.y() + o.z() * o.z() + o.w() * o.w());
@@ -204,11 +204,11 @@ std::optional<PoseSample> PoseFrom(const builtin_interfaces::msg::Time& stamp, c
 }
 }  // namespace
 
-std::optional<PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error) {
+std::optional<trajectory::PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error) {
   return PoseFrom(msg.header().stamp(), msg.pose(), error);
 }
 
-std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error) {
+std::optional<trajectory::PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error) {
   return PoseFrom(msg.header().stamp(), msg.pose().pose(), error);
 }
 
@@ -259,7 +259,7 @@ wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
   t.reserve(d.packets.size());
   prod.reserve(d.packets.size() * 60);
   pos.reserve(d.packets.size() * 3);
-  for (const PairedPacket& p : d.packets) {
+  for (const pipeline::PairedPacket& p : d.packets) {
     t.push_back(p.t_s);
     for (const auto& c : p.product) {
       prod.push_back(c.real());
@@ -317,7 +317,7 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow&
   d.restarts = m.restarts();
   d.trajectory.resize(np);
   for (std::size_t i = 0; i < np; ++i) {
-    PoseSample& s = d.trajectory[i];
+    trajectory::PoseSample& s = d.trajectory[i];
     s.t_s = m.pose_time_s()[i];
     s.position_m =
         Eigen::Vector3d(m.pose_position_m()[3 * i], m.pose_position_m()[3 * i + 1], m.pose_position_m()[3 * i + 2]);
@@ -330,7 +330,7 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow&
   }
   d.packets.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    PairedPacket& p = d.packets[i];
+    pipeline::PairedPacket& p = d.packets[i];
     p.t_s = m.packet_time_s()[i];
     if (!std::isfinite(p.t_s)) return fail("packet_time_s[" + std::to_string(i) + "] is not finite");
     for (std::size_t s = 0; s < 30; ++s) {
@@ -373,12 +373,13 @@ wsr::msg::Bearing BearingHeader(const BearingContext& c) {
 }
 }  // namespace
 
-wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstimate& estimate,
-                               const LinkAperture& aperture, double compute_time_ms) {
+wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
+                               const pipeline::LinkAperture& aperture, double compute_time_ms) {
   wsr::msg::Bearing b = BearingHeader(context);
-  const BearingStatus core_status = aperture.status != BearingStatus::kOk ? aperture.status : estimate.status;
+  const pipeline::BearingStatus core_status =
+      aperture.status != pipeline::BearingStatus::kOk ? aperture.status : estimate.status;
   b.status(static_cast<int32_t>(FromCore(core_status)));
-  if (core_status != BearingStatus::kOk) {
+  if (core_status != pipeline::BearingStatus::kOk) {
     b.status_message(!aperture.detail.empty() ? aperture.detail : estimate.detail);
     b.accepted(false);
     b.profile_variance(1.0);
@@ -402,7 +403,7 @@ wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstim
   b.start_position().x(aperture.start_position_m.x());
   b.start_position().y(aperture.start_position_m.y());
   b.start_position().z(aperture.start_position_m.z());
-  const Eigen::Vector3d centroid_m = ApertureCentroidM(aperture);
+  const Eigen::Vector3d centroid_m = pipeline::ApertureCentroidM(aperture);
   b.aperture_centroid().x(centroid_m.x());
   b.aperture_centroid().y(centroid_m.y());
   b.aperture_centroid().z(centroid_m.z());
@@ -418,7 +419,7 @@ wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode co
   return b;
 }
 
-wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const AoaProfile& profile) {
+wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const aoa::AoaProfile& profile) {
   wsr::msg::AoaProfile m;
   m.header().stamp(WallClockNow());
   m.header().frame_id(c.frame_id);
@@ -438,7 +439,8 @@ wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const AoaProfile& 
   return m;
 }
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id, const LocalizationResult& r,
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
+                                         const localization::LocalizationResult& r,
                                          const std::vector<std::string>& neighbours_used) {
   wsr::msg::Localization m;
   m.header().stamp(WallClockNow());
@@ -456,7 +458,7 @@ wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t wind
   return m;
 }
 
-geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& r,
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const localization::LocalizationResult& r,
                                                                 const std::string& frame_id) {
   geometry_msgs::msg::PoseWithCovarianceStamped m;
   m.header().stamp(WallClockNow());

@@ -6,7 +6,7 @@
 #include "wsr/aoa/fast_bartlett.hpp"
 #include "wsr/core/angles.hpp"
 
-namespace wsr {
+namespace wsr::aoa {
 namespace {
 
 // Combines per-channel profiles and normalizes; shared by every engine.
@@ -80,4 +80,4 @@ AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const
   return ComputeProfileDirect(data, grid, options);
 }
 
-}  // namespace wsr
+}  // namespace wsr::aoa

@@ -13,11 +13,11 @@
 #include "fast_bartlett_kernel.hpp"
 #include "wsr/core/angles.hpp"
 
-namespace wsr {
+namespace wsr::aoa {
 namespace {
 
-using fast_aoa::KernelTable;
-using fast_aoa::kPacketPad;
+using kernels::KernelTable;
+using kernels::kPacketPad;
 
 // Two grid angles are the same direction when they agree to this many degrees (the direct sum's
 // trigonometry then differs by < 1e-11).
@@ -58,9 +58,9 @@ bool CpuHasAvx512() {
 // Null when 'name' is not compiled in or this CPU cannot run it. The CPU is checked before the
 // ISA-specific file is entered at all.
 const KernelTable* KernelsByName(const std::string& name) {
-  if (name == "portable") return fast_aoa::PortableKernels();
-  if (name == "avx2") return CpuHasAvx2() ? fast_aoa::Avx2Kernels() : nullptr;
-  if (name == "avx512") return CpuHasAvx512() ? fast_aoa::Avx512Kernels() : nullptr;
+  if (name == "portable") return kernels::PortableKernels();
+  if (name == "avx2") return CpuHasAvx2() ? kernels::Avx2Kernels() : nullptr;
+  if (name == "avx512") return CpuHasAvx512() ? kernels::Avx512Kernels() : nullptr;
   return nullptr;
 }
 
@@ -68,7 +68,7 @@ const KernelTable* BestKernels() {
   for (const char* name : {"avx512", "avx2"}) {
     if (const KernelTable* k = KernelsByName(name)) return k;
   }
-  return fast_aoa::PortableKernels();
+  return kernels::PortableKernels();
 }
 
 // "auto": WSR_AOA_ISA when it names a kernel runnable here, else the fastest one.
@@ -231,7 +231,7 @@ struct Workspace {
   }
 };
 
-// Adds the complex sums of 'row' for channel c of 'packets' to 'sums' (fast_aoa::RowArgs layout).
+// Adds the complex sums of 'row' for channel c of 'packets' to 'sums' (kernels::RowArgs layout).
 void AccumulateRow(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
                    int c, Workspace& ws, float* sums) {
   const bool mirror = row.mirror >= 0;
@@ -240,7 +240,7 @@ void AccumulateRow(const Plan& plan, const PackedPackets& packets, const KernelT
     std::copy_n(packets.Ptr(packets.h_re, c), n_pad, ws.g_re.data());
     std::copy_n(packets.Ptr(packets.h_im, c), n_pad, ws.g_im.data());
   } else {
-    fast_aoa::ZFactorArgs z;
+    kernels::ZFactorArgs z;
     z.n_packets_padded = n_pad;
     z.z_turns = packets.Ptr(packets.z, c);
     z.c = static_cast<float>(plan.z_sign * row.cos_theta);
@@ -257,7 +257,7 @@ void AccumulateRow(const Plan& plan, const PackedPackets& packets, const KernelT
     ws.coef_a[j] = static_cast<float>(row.sin_theta * plan.cos_phi[j]);
     ws.coef_b[j] = static_cast<float>(row.sin_theta * plan.sin_phi[j]);
   }
-  fast_aoa::RowArgs a;
+  kernels::RowArgs a;
   a.n_packets = packets.n;
   a.x_turns = packets.Ptr(packets.x, c);
   a.y_turns = packets.Ptr(packets.y, c);
@@ -589,4 +589,4 @@ AoaProfile IncrementalBartlett::Finish() {
   return profile;
 }
 
-}  // namespace wsr
+}  // namespace wsr::aoa

@@ -4,16 +4,16 @@
 #define WSR_FAST_AOA_LANES 8
 #include "fast_bartlett_kernel_impl.hpp"
 
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 namespace {
 constexpr KernelTable kAvx2Table{"avx2", &Row, &ZFactor};
 }  // namespace
 const KernelTable* Avx2Kernels() { return &kAvx2Table; }
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels
 
 #else
 #include "fast_bartlett_kernel.hpp"
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 const KernelTable* Avx2Kernels() { return nullptr; }
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels
 #endif

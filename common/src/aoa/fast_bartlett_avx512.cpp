@@ -4,16 +4,16 @@
 #define WSR_FAST_AOA_LANES 16
 #include "fast_bartlett_kernel_impl.hpp"
 
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 namespace {
 constexpr KernelTable kAvx512Table{"avx512", &Row, &ZFactor};
 }  // namespace
 const KernelTable* Avx512Kernels() { return &kAvx512Table; }
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels
 
 #else
 #include "fast_bartlett_kernel.hpp"
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 const KernelTable* Avx512Kernels() { return nullptr; }
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels
 #endif

@@ -5,7 +5,7 @@
 // no standard-library templates, which would otherwise be instantiated with AVX-512 code in one
 // object and could be picked by the linker for code that runs on any x86-64.
 
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 
 // Packet and azimuth-job arrays are zero-padded to a multiple of this (the widest vector).
 constexpr int kPacketPad = 16;
@@ -55,4 +55,4 @@ const KernelTable* PortableKernels();
 const KernelTable* Avx2Kernels();
 const KernelTable* Avx512Kernels();
 
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels

@@ -13,7 +13,7 @@
 
 #include "fast_bartlett_kernel.hpp"
 
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 namespace {
 
 #ifndef WSR_FAST_AOA_UNROLL
@@ -136,4 +136,4 @@ void ZFactor(const ZFactorArgs& p) {
 }
 
 }  // namespace
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels

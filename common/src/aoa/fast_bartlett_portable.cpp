@@ -4,11 +4,11 @@
 #define WSR_FAST_AOA_UNROLL 3  // measured ~5% faster than 2 with SSE2
 #include "fast_bartlett_kernel_impl.hpp"
 
-namespace wsr::fast_aoa {
+namespace wsr::aoa::kernels {
 namespace {
 constexpr KernelTable kPortableTable{"portable", &Row, &ZFactor};
 }  // namespace
 
 const KernelTable* PortableKernels() { return &kPortableTable; }
 
-}  // namespace wsr::fast_aoa
+}  // namespace wsr::aoa::kernels

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numeric>
 
-namespace wsr {
+namespace wsr::aoa {
 namespace {
 
 ProfilePeak MakePeak(const AoaProfile& p, int i, int k) {
@@ -142,4 +142,4 @@ double ProfileVariance(const AoaProfile& profile, VarianceDomain domain) {
   return uniform > 0.0 ? moment / uniform : 1.0;
 }
 
-}  // namespace wsr
+}  // namespace wsr::aoa

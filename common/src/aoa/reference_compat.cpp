@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <numeric>
 
-namespace wsr::compat {
+namespace wsr::aoa::compat {
 
 int MaximumRow(const std::vector<double>& v) {
   int best = 0;
@@ -90,4 +90,4 @@ double ProfileVariance(const std::vector<double>& v, int n_polar_ref) {
   return den > 0.0 ? num / den : 1.0;
 }
 
-}  // namespace wsr::compat
+}  // namespace wsr::aoa::compat

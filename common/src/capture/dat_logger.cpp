@@ -46,7 +46,7 @@ std::string FormatSidecarLine(const SidecarEntry& e) {
   j["mono_ns"] = e.monotonic_ns;
   j["real_ns"] = e.realtime_ns;
   if (e.frame_length) j["frame_len"] = *e.frame_length;
-  if (e.mac) j["mac"] = FormatMac(*e.mac);
+  if (e.mac) j["mac"] = csi::FormatMac(*e.mac);
   if (e.packet_id) j["id"] = *e.packet_id;
   if (e.neighbour) j["neighbour"] = *e.neighbour;
   if (e.latency_us) j["latency_us"] = *e.latency_us;
@@ -76,7 +76,7 @@ void RotatingDatLogger::Open(int64_t now_ns) {
     ++part_;
   }
   const std::string name = DatPartName(prefix_, part_, policy_.rotates());
-  writer_ = std::make_unique<DatWriter>(directory_ + "/" + name);
+  writer_ = std::make_unique<csi::DatWriter>(directory_ + "/" + name);
   files_.push_back(name);
   opened_ns_ = now_ns;
   synced_ns_ = now_ns;

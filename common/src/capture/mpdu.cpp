@@ -18,8 +18,8 @@ std::array<uint32_t, 256> MakeCrcTable() {
   return table;
 }
 
-MacAddress MacAt(const uint8_t* p) {
-  MacAddress m;
+csi::MacAddress MacAt(const uint8_t* p) {
+  csi::MacAddress m;
   std::copy(p, p + 6, m.begin());
   return m;
 }
@@ -46,7 +46,7 @@ bool FcsValid(const uint8_t* frame, std::size_t size) {
   return crc == got;
 }
 
-std::vector<uint8_t> BuildRequestMpdu(const MacAddress& requester, uint32_t packet_id, std::size_t length) {
+std::vector<uint8_t> BuildRequestMpdu(const csi::MacAddress& requester, uint32_t packet_id, std::size_t length) {
   if (length < kMinRequestLength) {
     throw std::invalid_argument("request length " + std::to_string(length) + " is below the minimum " +
                                 std::to_string(kMinRequestLength));
@@ -75,7 +75,7 @@ std::vector<uint8_t> BuildRequestMpdu(const MacAddress& requester, uint32_t pack
   return f;
 }
 
-std::vector<uint8_t> BuildReplyMpdu(const uint8_t* request, std::size_t size, const MacAddress& responder) {
+std::vector<uint8_t> BuildReplyMpdu(const uint8_t* request, std::size_t size, const csi::MacAddress& responder) {
   std::vector<uint8_t> r(request, request + size);
   if (r.size() >= kAddr3Offset + 6) std::copy(responder.begin(), responder.end(), r.begin() + kAddr3Offset);
   r.push_back(0x00);  // the driver's extra byte

@@ -55,7 +55,7 @@ std::optional<uint32_t> RoundRobinScheduler::TakePersistRequest() {
 }
 
 GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, uint32_t own_length,
-                                    const MacAddress& own_mac) {
+                                    const csi::MacAddress& own_mac) {
   GuardrailReport rep;
   auto check_length = [&rep](const std::string& who, uint32_t len) {
     if (len % 2 == 0) {
@@ -70,7 +70,7 @@ GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, ui
   if (neighbours.empty()) rep.errors.push_back("neighbour table is empty");
   std::map<uint32_t, std::string> by_length;
   std::set<std::string> names;
-  std::map<MacAddress, std::string> macs;
+  std::map<csi::MacAddress, std::string> macs;
   for (const Neighbour& n : neighbours) {
     const std::string who = "neighbour '" + n.name + "'";
     if (n.name.empty()) rep.errors.push_back("a neighbour has an empty name");
@@ -82,9 +82,10 @@ GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, ui
                            it->second + "'");
     }
     if (n.mac == kMagicMac) rep.errors.push_back(who + ": MAC is the CSI tool's magic MAC");
-    if (n.mac == own_mac) rep.errors.push_back(who + ": MAC equals my own MAC " + FormatMac(own_mac));
+    if (n.mac == own_mac) rep.errors.push_back(who + ": MAC equals my own MAC " + csi::FormatMac(own_mac));
     auto [mit, mfresh] = macs.emplace(n.mac, n.name);
-    if (!mfresh) rep.errors.push_back(who + ": MAC " + FormatMac(n.mac) + " already used by '" + mit->second + "'");
+    if (!mfresh)
+      rep.errors.push_back(who + ": MAC " + csi::FormatMac(n.mac) + " already used by '" + mit->second + "'");
   }
   if (own_length != 0) {
     check_length("own ack_len", own_length);

@@ -13,27 +13,27 @@ void PutLe32(std::vector<uint8_t>* out, uint32_t v) {
 
 // 0 = invalid, else the header size (20 or 38) implied by the body size and its 'len' field.
 std::size_t HeaderSize(const std::vector<uint8_t>& body) {
-  if (body.size() < kStockHeaderBytes) return 0;
+  if (body.size() < csi::kStockHeaderBytes) return 0;
   const int nrx = body[8], ntx = body[9];
   const std::size_t len = body[16] | (body[17] << 8);
-  if (nrx < 1 || nrx > 3 || ntx < 1 || ntx > 3 || len != CsiPayloadBytes(nrx * ntx)) return 0;
-  if (body.size() == kStockHeaderBytes + len) return kStockHeaderBytes;
-  if (body.size() == kWsrHeaderBytes + len) return kWsrHeaderBytes;
+  if (nrx < 1 || nrx > 3 || ntx < 1 || ntx > 3 || len != csi::CsiPayloadBytes(nrx * ntx)) return 0;
+  if (body.size() == csi::kStockHeaderBytes + len) return csi::kStockHeaderBytes;
+  if (body.size() == csi::kWsrHeaderBytes + len) return csi::kWsrHeaderBytes;
   return 0;
 }
 
 }  // namespace
 
-std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns, const MacAddress& mac,
-                                     uint32_t packet_id) {
-  std::vector<uint8_t> out(stock_body.begin(), stock_body.begin() + kStockHeaderBytes);
+std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns,
+                                     const csi::MacAddress& mac, uint32_t packet_id) {
+  std::vector<uint8_t> out(stock_body.begin(), stock_body.begin() + csi::kStockHeaderBytes);
   const int64_t sec = realtime_ns / 1'000'000'000;
   const int64_t usec = (realtime_ns % 1'000'000'000) / 1000;
   PutLe32(&out, static_cast<uint32_t>(sec));
   PutLe32(&out, static_cast<uint32_t>(usec));
   out.insert(out.end(), mac.begin(), mac.end());
   PutLe32(&out, packet_id);
-  out.insert(out.end(), stock_body.begin() + kStockHeaderBytes, stock_body.end());
+  out.insert(out.end(), stock_body.begin() + csi::kStockHeaderBytes, stock_body.end());
   return out;
 }
 
@@ -63,9 +63,9 @@ std::optional<ConnectorMessage> StockModePairer::Feed(const ConnectorMessage& ms
     return std::nullopt;
   }
   ConnectorMessage out = msg;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   uint32_t id = 0;
-  if (header == kWsrHeaderBytes) {
+  if (header == csi::kWsrHeaderBytes) {
     ++stats_.csi_already_wsr;
     std::copy(msg.body.begin() + 28, msg.body.begin() + 34, mac.begin());
     id = msg.body[34] | (msg.body[35] << 8) | (msg.body[36] << 16) | (static_cast<uint32_t>(msg.body[37]) << 24);

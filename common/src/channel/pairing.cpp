@@ -7,7 +7,7 @@
 #include "wsr/core/angles.hpp"
 #include "wsr/core/constants.hpp"
 
-namespace wsr {
+namespace wsr::channel {
 namespace {
 
 // An id that falls back by more than this starts a new epoch (a restarted requester); smaller
@@ -18,7 +18,8 @@ struct Epoch {
   std::vector<std::size_t> order;  // record indices sorted by id, duplicates removed
 };
 
-std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_t* duplicates, std::size_t* restarts) {
+std::vector<Epoch> SplitEpochs(const std::vector<csi::CsiRecord>& records, std::size_t* duplicates,
+                               std::size_t* restarts) {
   std::vector<Epoch> epochs;
   if (records.empty()) return epochs;
   epochs.emplace_back();
@@ -51,7 +52,7 @@ std::vector<Epoch> SplitEpochs(const std::vector<CsiRecord>& records, std::size_
 }
 
 template <typename Emit>
-std::size_t MergeEpochs(const std::vector<CsiRecord>& fwd, const Epoch& fe, const std::vector<CsiRecord>& rev,
+std::size_t MergeEpochs(const std::vector<csi::CsiRecord>& fwd, const Epoch& fe, const std::vector<csi::CsiRecord>& rev,
                         const Epoch& re, Emit emit) {
   std::size_t k = 0, l = 0, n = 0;
   while (k < re.order.size() && l < fe.order.size()) {
@@ -109,15 +110,15 @@ std::vector<double> TrueSubcarrierAxis() {
 
 }  // namespace
 
-std::vector<CsiRecord> FilterByMac(const std::vector<CsiRecord>& records, const MacAddress& mac) {
-  std::vector<CsiRecord> out;
-  for (const CsiRecord& r : records) {
+std::vector<csi::CsiRecord> FilterByMac(const std::vector<csi::CsiRecord>& records, const csi::MacAddress& mac) {
+  std::vector<csi::CsiRecord> out;
+  for (const csi::CsiRecord& r : records) {
     if (r.mac == mac) out.push_back(r);
   }
   return out;
 }
 
-PairingResult PairByPacketId(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse) {
+PairingResult PairByPacketId(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse) {
   PairingResult result;
   result.stats.forward_in = forward.size();
   result.stats.reverse_in = reverse.size();
@@ -148,7 +149,7 @@ PairingResult PairByPacketId(const std::vector<CsiRecord>& forward, const std::v
   return result;
 }
 
-PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+PairingResult PairByTimestamp(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse,
                               double offset_s, double threshold_s) {
   PairingResult result;
   result.stats.forward_in = forward.size();
@@ -177,7 +178,7 @@ PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward, const std::
 namespace {
 
 // Reported chain that carries physical antenna 'antenna' (permutation applied when valid).
-int ChainOf(const CsiRecord& r, int antenna) {
+int ChainOf(const csi::CsiRecord& r, int antenna) {
   if (r.nrx > 1 && r.PermutationValid()) {
     const auto perm = r.Permutation();
     for (int c = 0; c < r.nrx; ++c) {
@@ -189,7 +190,8 @@ int ChainOf(const CsiRecord& r, int antenna) {
 
 }  // namespace
 
-std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse, int antenna) {
+std::array<std::complex<double>, 30> ChannelProduct(const csi::CsiRecord& forward, const csi::CsiRecord& reverse,
+                                                    int antenna) {
   std::array<std::complex<double>, 30> p{};
   const int cf = ChainOf(forward, antenna), cr = ChainOf(reverse, antenna);
   for (int s = 0; s < 30; ++s) p[s] = forward.Raw(s, cf, 0) * reverse.Raw(s, cr, 0);
@@ -223,4 +225,4 @@ std::array<std::complex<double>, 30> RemoveDelaySlope(const std::array<std::comp
   return out;
 }
 
-}  // namespace wsr
+}  // namespace wsr::channel

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <cstring>
 
-namespace wsr {
+namespace wsr::csi {
 namespace {
 
 uint16_t ReadLe16(const uint8_t* p) { return static_cast<uint16_t>(p[0] | (p[1] << 8)); }
@@ -270,4 +270,4 @@ ScaledCsi ScaleCsi(const CsiRecord& r) {
   return out;
 }
 
-}  // namespace wsr
+}  // namespace wsr::csi

@@ -10,7 +10,7 @@
 
 #include "wsr/core/error.hpp"
 
-namespace wsr {
+namespace wsr::csi {
 namespace {
 
 bool IsBfeeLength(std::size_t l) {
@@ -211,4 +211,4 @@ void DatWriter::Flush() {
   if (fd_ >= 0) ::fdatasync(fd_);
 }
 
-}  // namespace wsr
+}  // namespace wsr::csi

@@ -58,10 +58,10 @@ std::optional<RunFiles> RunFilesOf(const std::string& rx_csi_path) {
   }
   std::sort(run.neighbours.begin(), run.neighbours.end(),
             [](const NeighbourFiles& a, const NeighbourFiles& b) { return a.name < b.name; });
-  const std::pair<TrajectoryFormat, std::string> traj[] = {
-      {TrajectoryFormat::kMocap, "rx_trajectory_" + run.run + "_.csv"},
-      {TrajectoryFormat::kT265, "t265_rx_trajectory_" + run.run + "_.csv"},
-      {TrajectoryFormat::kOdom, "odom_rx_trajectory_" + run.run + "_.csv"}};
+  const std::pair<trajectory::TrajectoryFormat, std::string> traj[] = {
+      {trajectory::TrajectoryFormat::kMocap, "rx_trajectory_" + run.run + "_.csv"},
+      {trajectory::TrajectoryFormat::kT265, "t265_rx_trajectory_" + run.run + "_.csv"},
+      {trajectory::TrajectoryFormat::kOdom, "odom_rx_trajectory_" + run.run + "_.csv"}};
   for (const auto& [fmt, fname] : traj) {
     if (fs::is_regular_file(dir / fname, ec)) run.trajectories[fmt] = (dir / fname).string();
   }
@@ -108,11 +108,11 @@ GroundTruth ReadGroundTruth(const std::string& path) {
   return gt;
 }
 
-Eigen::Vector3d DefaultAntennaOffset(TrajectoryFormat format) {
+Eigen::Vector3d DefaultAntennaOffset(trajectory::TrajectoryFormat format) {
   switch (format) {
-    case TrajectoryFormat::kT265:
+    case trajectory::TrajectoryFormat::kT265:
       return {0.0, 0.0, 0.06};
-    case TrajectoryFormat::kOdom:
+    case trajectory::TrajectoryFormat::kOdom:
       return {-0.15, -0.07, 0.06};
     default:
       return {0.0, 0.0, 0.0};
@@ -121,8 +121,8 @@ Eigen::Vector3d DefaultAntennaOffset(TrajectoryFormat format) {
 
 DatasetConfig ReadDatasetConfig(const std::string& root) {
   DatasetConfig cfg;
-  for (auto f :
-       {TrajectoryFormat::kMocap, TrajectoryFormat::kT265, TrajectoryFormat::kOdom, TrajectoryFormat::kGeneric}) {
+  for (auto f : {trajectory::TrajectoryFormat::kMocap, trajectory::TrajectoryFormat::kT265,
+                 trajectory::TrajectoryFormat::kOdom, trajectory::TrajectoryFormat::kGeneric}) {
     cfg.antenna_offset_m[f] = DefaultAntennaOffset(f);
   }
   const std::string path = root + "/config_files/dataset.json";
@@ -132,7 +132,7 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
   if (j.contains("input_RX_channel_csi_fn")) {
     const auto& v = j["input_RX_channel_csi_fn"].value("value", nlohmann::json::object());
     if (v.contains("mac_id") && v["mac_id"].is_string()) {
-      const auto mac = ParseMac(v["mac_id"].get<std::string>());
+      const auto mac = csi::ParseMac(v["mac_id"].get<std::string>());
       if (!mac) throw InputError(path + ": input_RX_channel_csi_fn.value.mac_id is not a MAC address");
       cfg.rx_mac = mac;
     }
@@ -142,16 +142,17 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
     const nlohmann::json tx_value = j["input_TX_channel_csi_fn"].value("value", nlohmann::json::object());
     for (const auto& [name, entry] : tx_value.items()) {
       if (!entry.contains("mac_id") || !entry["mac_id"].is_string()) continue;
-      const auto mac = ParseMac(entry["mac_id"].get<std::string>());
+      const auto mac = csi::ParseMac(entry["mac_id"].get<std::string>());
       if (!mac) throw InputError(path + ": input_TX_channel_csi_fn.value." + name + ".mac_id is not a MAC address");
       cfg.neighbour_macs[name] = *mac;
     }
   }
   if (j.contains("antenna_position_offset")) {
     const auto& o = j["antenna_position_offset"];
-    const std::pair<const char*, TrajectoryFormat> keys[] = {{"mocap_offset", TrajectoryFormat::kMocap},
-                                                             {"t265_offset", TrajectoryFormat::kT265},
-                                                             {"odom_offset", TrajectoryFormat::kOdom}};
+    const std::pair<const char*, trajectory::TrajectoryFormat> keys[] = {
+        {"mocap_offset", trajectory::TrajectoryFormat::kMocap},
+        {"t265_offset", trajectory::TrajectoryFormat::kT265},
+        {"odom_offset", trajectory::TrajectoryFormat::kOdom}};
     for (const auto& [key, fmt] : keys) {
       if (!o.contains(key)) continue;
       const auto& a = o[key];
@@ -164,12 +165,12 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
   return cfg;
 }
 
-MacAddress InferRxMac(const std::vector<std::vector<CsiRecord>>& neighbour_logs) {
-  std::map<MacAddress, std::size_t> counts;
+csi::MacAddress InferRxMac(const std::vector<std::vector<csi::CsiRecord>>& neighbour_logs) {
+  std::map<csi::MacAddress, std::size_t> counts;
   for (const auto& log : neighbour_logs) {
-    for (const CsiRecord& r : log) ++counts[r.mac];
+    for (const csi::CsiRecord& r : log) ++counts[r.mac];
   }
-  MacAddress best{};
+  csi::MacAddress best{};
   std::size_t best_count = 0;
   for (const auto& [mac, n] : counts) {
     if (n > best_count) {
@@ -180,27 +181,28 @@ MacAddress InferRxMac(const std::vector<std::vector<CsiRecord>>& neighbour_logs)
   return best;
 }
 
-std::optional<MacAddress> InferNeighbourMac(const std::vector<CsiRecord>& rx_log,
-                                            const std::vector<CsiRecord>& neighbour_log, const MacAddress& rx_mac) {
-  const std::vector<CsiRecord> reverse = FilterByMac(neighbour_log, rx_mac);
-  std::map<MacAddress, std::size_t> candidates;
-  for (const CsiRecord& r : rx_log) {
+std::optional<csi::MacAddress> InferNeighbourMac(const std::vector<csi::CsiRecord>& rx_log,
+                                                 const std::vector<csi::CsiRecord>& neighbour_log,
+                                                 const csi::MacAddress& rx_mac) {
+  const std::vector<csi::CsiRecord> reverse = channel::FilterByMac(neighbour_log, rx_mac);
+  std::map<csi::MacAddress, std::size_t> candidates;
+  for (const csi::CsiRecord& r : rx_log) {
     if (r.mac != rx_mac) ++candidates[r.mac];
   }
-  std::optional<MacAddress> best;
+  std::optional<csi::MacAddress> best;
   double best_score = -2.0;
   for (const auto& [mac, n] : candidates) {
     if (n < 10) continue;
-    const std::vector<CsiRecord> forward = FilterByMac(rx_log, mac);
-    const PairingResult pairing = PairByPacketId(forward, reverse);
+    const std::vector<csi::CsiRecord> forward = channel::FilterByMac(rx_log, mac);
+    const channel::PairingResult pairing = channel::PairByPacketId(forward, reverse);
     if (pairing.pairs.empty()) continue;
     // Mean Pearson correlation over subcarriers of |F| and |R| (reciprocal channel), on up to 300 pairs.
     const std::size_t step = std::max<std::size_t>(1, pairing.pairs.size() / 300);
     double score = 0.0;
     int used = 0;
     for (std::size_t p = 0; p < pairing.pairs.size(); p += step) {
-      const CsiRecord& f = forward[pairing.pairs[p].forward];
-      const CsiRecord& r = reverse[pairing.pairs[p].reverse];
+      const csi::CsiRecord& f = forward[pairing.pairs[p].forward];
+      const csi::CsiRecord& r = reverse[pairing.pairs[p].reverse];
       double mf = 0, mr = 0, sff = 0, srr = 0, sfr = 0;
       double a[30], b[30];
       for (int s = 0; s < 30; ++s) {

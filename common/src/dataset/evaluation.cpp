@@ -12,15 +12,16 @@
 
 namespace wsr::dataset {
 
-void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bool keep_profile, Sample& s) {
+void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::BearingEstimate& est, bool keep_profile,
+                    Sample& s) {
   s.status = est.status;
   s.detail = est.detail;
   s.packets_forward = aperture.packets_forward;
   s.packets_reverse = aperture.packets_reverse;
   s.packets_paired = aperture.pairs;
   s.packets_used = aperture.packets_used;
-  s.aperture_centroid_m = ApertureCentroidM(aperture);
-  if (est.status != BearingStatus::kOk) return;
+  s.aperture_centroid_m = pipeline::ApertureCentroidM(aperture);
+  if (est.status != pipeline::BearingStatus::kOk) return;
   s.estimated_azimuth_deg = est.azimuth_deg;
   s.estimated_elevation_deg = est.elevation_deg();
   s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
@@ -41,12 +42,12 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   // The logs, the ground truth and who is who; the truth is the bearing from the mocap start pose
   // (the released convention).
   const RunTeam rt = ReadRunTeam(run, config, options.bearing.motion_threshold_m);
-  TrajectoryReport traj_report;
-  const std::vector<PoseSample> poses =
-      ApplyAntennaOffset(ReadTrajectoryFile(traj_it->second, options.displacement, &traj_report),
-                         AntennaOffsetOf(config, options.displacement));
-  const std::string& mocap_path = run.trajectories.at(TrajectoryFormat::kMocap);
-  auto report_order = [&](const std::string& path, const TrajectoryReport& rep) {
+  trajectory::TrajectoryReport traj_report;
+  const std::vector<trajectory::PoseSample> poses = trajectory::ApplyAntennaOffset(
+      trajectory::ReadTrajectoryFile(traj_it->second, options.displacement, &traj_report),
+      AntennaOffsetOf(config, options.displacement));
+  const std::string& mocap_path = run.trajectories.at(trajectory::TrajectoryFormat::kMocap);
+  auto report_order = [&](const std::string& path, const trajectory::TrajectoryReport& rep) {
     if (rep.rows_out_of_order == 0) return;
     result.problems.push_back(path + ": " + std::to_string(rep.rows_out_of_order) + " of " + std::to_string(rep.rows) +
                               " rows out of time order (first at line " + std::to_string(rep.first_out_of_order_line) +
@@ -57,9 +58,9 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   const Eigen::Vector3d rx_start = *rt.team.truth_origin_m;
   const Eigen::Vector3d est_start = StartOfMotion(poses, options.bearing.motion_threshold_m);
   const GroundTruth& gt = rt.groundtruth;
-  const std::vector<CsiRecord>& rx_records = rt.rx.records;
+  const std::vector<csi::CsiRecord>& rx_records = rt.rx.records;
 
-  BearingConfig bearing = options.bearing;
+  pipeline::BearingConfig bearing = options.bearing;
   if (options.channel_from_groundtruth) bearing.channel = gt.channel;
 
   for (std::size_t n = 0; n < run.neighbours.size(); ++n) {
@@ -79,33 +80,34 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
       continue;
     }
     s.neighbour_position_m = *member.position_m;
-    const std::optional<MacAddress>& mac = member.mac;
+    const std::optional<csi::MacAddress>& mac = member.mac;
     if (!mac) {
-      s.status = BearingStatus::kNoPairs;
+      s.status = pipeline::BearingStatus::kNoPairs;
       s.detail = "cannot identify " + nf.name + "'s MAC: no records pair with " + nf.csi_path;
       result.problems.push_back(nf.name + ": " + s.detail);
       result.samples.push_back(s);
       continue;
     }
-    s.mac = FormatMac(*mac);
-    const TrueBearing truth = BearingBetween(rx_start, s.neighbour_position_m);
+    s.mac = csi::FormatMac(*mac);
+    const pipeline::TrueBearing truth = pipeline::BearingBetween(rx_start, s.neighbour_position_m);
     s.groundtruth_azimuth_deg = truth.azimuth_deg;
     s.groundtruth_polar_deg = truth.polar_deg;
 
     const auto t_begin = std::chrono::steady_clock::now();
-    const LinkAperture aperture = BuildLinkAperture(
-        FilterByMac(rx_records, *mac), FilterByMac(rt.neighbours[n].records, rt.team.rx_mac), poses, bearing);
-    const BearingEstimate est = EstimateBearing(aperture, bearing);
+    const pipeline::LinkAperture aperture =
+        pipeline::BuildLinkAperture(channel::FilterByMac(rx_records, *mac),
+                                    channel::FilterByMac(rt.neighbours[n].records, rt.team.rx_mac), poses, bearing);
+    const pipeline::BearingEstimate est = pipeline::EstimateBearing(aperture, bearing);
     s.compute_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_begin).count();
     RecordEstimate(aperture, est, options.keep_profiles, s);
-    if (est.status != BearingStatus::kOk) {
+    if (est.status != pipeline::BearingStatus::kOk) {
       result.problems.push_back(nf.name + ": " + ToString(est.status) + ": " + est.detail);
     }
     result.samples.push_back(std::move(s));
   }
   std::vector<const Sample*> ptrs;
   for (const Sample& s : result.samples) ptrs.push_back(&s);
-  result.localization = LocalizeFromSamples(ptrs, LocalizationOptions{}, RayOriginFor(options.bearing));
+  result.localization = LocalizeFromSamples(ptrs, localization::LocalizationOptions{}, RayOriginFor(options.bearing));
   result.localization.set = run.set;
   result.localization.location = run.location;
   result.localization.run = run.run;
@@ -113,10 +115,10 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
   return result;
 }
 
-RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options,
-                                    RayOrigin origin) {
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
+                                    const localization::LocalizationOptions& options, RayOrigin origin) {
   RunLocalization loc;
-  std::vector<BearingRay> rays;
+  std::vector<localization::BearingRay> rays;
   Eigen::Vector2d truth(0, 0);
   std::set<std::string> runs;
   int n_truth = 0;
@@ -126,15 +128,15 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, c
       truth += s->rx_start_position_m.head<2>();
       ++n_truth;
     }
-    if (s->status != BearingStatus::kOk || s->rejected) continue;
-    BearingRay ray{s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
-                   RayWeight(s->profile_variance)};
+    if (s->status != pipeline::BearingStatus::kOk || s->rejected) continue;
+    localization::BearingRay ray{s->neighbour_position_m.head<2>(), DegToRad(s->estimated_azimuth_deg),
+                                 localization::RayWeight(s->profile_variance)};
     // The truth refers to the start pose; the bearing was measured from the aperture centroid.
     if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
     rays.push_back(ray);
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;
-  const LocalizationResult r = IntersectRays(rays, options);
+  const localization::LocalizationResult r = localization::IntersectRays(rays, options);
   loc.ok = r.ok;
   loc.status = r.ok ? "ok" : r.status;
   loc.rays_used = r.rays_used;
@@ -172,10 +174,10 @@ std::vector<RunLocalization> ProtocolLocalizations(const std::vector<RunResult>&
         for (const Sample& s : list[i]->samples) samples.push_back(&s);
       }
       int kept = 0;
-      for (const Sample* s : samples) kept += s->status == BearingStatus::kOk && !s->rejected;
+      for (const Sample* s : samples) kept += s->status == pipeline::BearingStatus::kOk && !s->rejected;
       RunLocalization loc;
       if (kept > min_rays_exclusive) {
-        loc = LocalizeFromSamples(samples, LocalizationOptions{}, origin);
+        loc = LocalizeFromSamples(samples, localization::LocalizationOptions{}, origin);
       } else {
         loc.status = "only " + std::to_string(kept) + " kept rays (the protocol needs more than " +
                      std::to_string(min_rays_exclusive) + ")";

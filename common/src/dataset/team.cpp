@@ -11,8 +11,8 @@ const TeamNeighbour* Team::Find(const std::string& name) const {
   return nullptr;
 }
 
-Eigen::Vector3d StartOfMotion(const std::vector<PoseSample>& poses, double motion_threshold_m) {
-  const MotionSegment seg = DetectMotionSegment(poses, motion_threshold_m);
+Eigen::Vector3d StartOfMotion(const std::vector<trajectory::PoseSample>& poses, double motion_threshold_m) {
+  const trajectory::MotionSegment seg = trajectory::DetectMotionSegment(poses, motion_threshold_m);
   return poses[seg.empty() ? 0 : seg.begin].position_m;
 }
 
@@ -21,7 +21,7 @@ Team ResolveTeam(const TeamInputs& in) {
   if (in.rx_mac) {
     team.rx_mac = *in.rx_mac;
   } else {
-    std::vector<std::vector<CsiRecord>> logs;
+    std::vector<std::vector<csi::CsiRecord>> logs;
     for (const auto& [name, log] : in.neighbour_logs) logs.push_back(*log);
     team.rx_mac = InferRxMac(logs);
   }
@@ -39,19 +39,19 @@ Team ResolveTeam(const TeamInputs& in) {
     team.neighbours.push_back(std::move(n));
   }
   if (in.truth_trajectory && !in.truth_trajectory->empty()) {
-    team.truth_motion = DetectMotionSegment(*in.truth_trajectory, in.motion_threshold_m);
+    team.truth_motion = trajectory::DetectMotionSegment(*in.truth_trajectory, in.motion_threshold_m);
     team.truth_origin_m = (*in.truth_trajectory)[team.truth_motion.empty() ? 0 : team.truth_motion.begin].position_m;
   }
   return team;
 }
 
-Eigen::Vector3d AntennaOffsetOf(const DatasetConfig& config, TrajectoryFormat format) {
+Eigen::Vector3d AntennaOffsetOf(const DatasetConfig& config, trajectory::TrajectoryFormat format) {
   const auto it = config.antenna_offset_m.find(format);
   return it != config.antenna_offset_m.end() ? it->second : DefaultAntennaOffset(format);
 }
 
 RunTeam ReadRunTeam(const RunFiles& run, const DatasetConfig& config, double motion_threshold_m) {
-  const auto mocap_it = run.trajectories.find(TrajectoryFormat::kMocap);
+  const auto mocap_it = run.trajectories.find(trajectory::TrajectoryFormat::kMocap);
   if (mocap_it == run.trajectories.end()) {
     throw InputError(run.dir + ": run " + run.run + " has no motion-capture trajectory (rx_trajectory_" + run.run +
                      "_.csv) for the ground truth");
@@ -59,10 +59,11 @@ RunTeam ReadRunTeam(const RunFiles& run, const DatasetConfig& config, double mot
   if (run.groundtruth_path.empty()) throw InputError(run.dir + ": missing groundtruth_positions.json");
   RunTeam out;
   out.groundtruth = ReadGroundTruth(run.groundtruth_path);
-  out.rx = ReadDatFile(run.rx_csi_path);
-  for (const NeighbourFiles& n : run.neighbours) out.neighbours.push_back(ReadDatFile(n.csi_path));
-  out.mocap = ApplyAntennaOffset(ReadTrajectoryFile(mocap_it->second, TrajectoryFormat::kMocap, &out.mocap_report),
-                                 AntennaOffsetOf(config, TrajectoryFormat::kMocap));
+  out.rx = csi::ReadDatFile(run.rx_csi_path);
+  for (const NeighbourFiles& n : run.neighbours) out.neighbours.push_back(csi::ReadDatFile(n.csi_path));
+  out.mocap = trajectory::ApplyAntennaOffset(
+      trajectory::ReadTrajectoryFile(mocap_it->second, trajectory::TrajectoryFormat::kMocap, &out.mocap_report),
+      AntennaOffsetOf(config, trajectory::TrajectoryFormat::kMocap));
 
   TeamInputs in;
   in.rx_log = &out.rx.records;

@@ -7,7 +7,7 @@
 
 #include "wsr/core/angles.hpp"
 
-namespace wsr {
+namespace wsr::localization {
 namespace {
 
 // The robot sits at p_j − s·b_j (s > 0) for each neighbour j with bearing b_j from robot to j.
@@ -123,4 +123,4 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
   }
 }
 
-}  // namespace wsr
+}  // namespace wsr::localization

@@ -10,7 +10,7 @@ namespace wsr::pairing {
 
 namespace {
 constexpr double kNsPerS = 1e9;
-// A reverse id this far below the last released one is a restarted counter (as wsr::PairByPacketId's
+// A reverse id this far below the last released one is a restarted counter (as wsr::channel::PairByPacketId's
 // epochs), not a late frame.
 constexpr uint32_t kRestartDrop = 1000;
 int64_t Ns(double s) { return static_cast<int64_t>(s * kNsPerS); }
@@ -23,7 +23,7 @@ bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshol
 WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot)
     : options_(options), robot_(std::move(robot)) {}
 
-void WindowAssembler::AddOwnFrame(const CsiRecord& record, int64_t now_ns) {
+void WindowAssembler::AddOwnFrame(const csi::CsiRecord& record, int64_t now_ns) {
   own_frames_.push_back({record, now_ns});
   if (own_frames_.size() > static_cast<std::size_t>(options_.max_frames_per_stream)) {
     own_frames_.pop_front();
@@ -33,10 +33,10 @@ void WindowAssembler::AddOwnFrame(const CsiRecord& record, int64_t now_ns) {
   ++stats_.own_frames;
 }
 
-void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const CsiRecord& record, int64_t now_ns) {
+void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const csi::CsiRecord& record, int64_t now_ns) {
   last_neighbour_rx_ns_[neighbour] = now_ns;
   // Only the neighbour's records of my transmissions are reverse frames of my links.
-  if (record.format != RecordFormat::kWsr || record.mac != robot_.mac) {
+  if (record.format != csi::RecordFormat::kWsr || record.mac != robot_.mac) {
     ++stats_.foreign_frames;
     return;
   }
@@ -55,7 +55,7 @@ void WindowAssembler::AddNeighbourFrame(const std::string& neighbour, const CsiR
   ++stats_.neighbour_frames;
 }
 
-void WindowAssembler::AddPose(const PoseSample& pose, int64_t now_ns) {
+void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns) {
   if (!poses_.empty() && pose.t_s < poses_.back().t_s) {
     ++stats_.overflow;  // out of order: the trajectory must stay sorted (counted with the drops)
     return;
@@ -141,7 +141,7 @@ void WindowAssembler::Close(int64_t now_ns) {
   // One pass over the window's own frames, moved (not copied) into their link (copied as well into
   // any further neighbour configured with the same MAC).
   for (Timed& f : own_frames_) {
-    if (f.record.format != RecordFormat::kWsr) continue;
+    if (f.record.format != csi::RecordFormat::kWsr) continue;
     ClosedLink* target = nullptr;
     for (std::size_t i = 0; i < robot_.neighbours.size(); ++i) {
       if (f.record.mac != robot_.neighbours[i].mac) continue;
@@ -202,7 +202,7 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   }
   // Every buffered reverse frame takes part in the pairing (as the offline pipeline pairs whole logs);
   // those up to this window's last forward id are used up, so they are moved, the rest copied.
-  std::vector<CsiRecord> reverse;
+  std::vector<csi::CsiRecord> reverse;
   std::vector<int64_t> reverse_rx;
   uint32_t max_reverse_id = 0;
   auto& buffer = reverse_[link.neighbour];
@@ -221,21 +221,21 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   d.packets_reverse = static_cast<uint32_t>(reverse.size());
   d.last_packet_received_ns = link.last_forward_rx_ns;
 
-  const PairingResult pr = PairByPacketId(link.forward, reverse);
+  const channel::PairingResult pr = channel::PairByPacketId(link.forward, reverse);
   d.duplicate_forward = static_cast<uint32_t>(pr.stats.duplicate_forward);
   d.duplicate_reverse = static_cast<uint32_t>(pr.stats.duplicate_reverse);
   d.restarts = static_cast<uint32_t>(pr.stats.restarts);
   d.packets.reserve(pr.pairs.size());
-  for (const PacketPair& p : pr.pairs) {
-    PairedPacket packet;
+  for (const channel::PacketPair& p : pr.pairs) {
+    pipeline::PairedPacket packet;
     packet.t_s = p.t_s;
-    packet.product = ChannelProduct(link.forward[p.forward], reverse[p.reverse]);
+    packet.product = channel::ChannelProduct(link.forward[p.forward], reverse[p.reverse]);
     d.packets.push_back(packet);
     d.last_packet_received_ns = std::max(d.last_packet_received_ns, reverse_rx[p.reverse]);
   }
   // Each pair's antenna position travels with it: the engine takes it from here instead of
   // interpolating again.
-  PositionPackets(w.poses, &d.packets);
+  pipeline::PositionPackets(w.poses, &d.packets);
 
   // A neighbour whose stream went silent before covering the window is reported as such, instead of
   // whatever the remaining packets would give.

@@ -8,13 +8,13 @@
 #include "wsr/core/angles.hpp"
 #include "wsr/core/constants.hpp"
 
-namespace wsr {
+namespace wsr::pipeline {
 namespace {
 
 // The reference steers its interpolated column with f_c + (15.5 − 30)·20 MHz/30 (docs/reference-algorithm.md §6).
 constexpr double kCompatFrequencyShiftHz = (15.5 - 30.0) * 20e6 / 30.0;
 
-AngleGrid CompatGrid() { return AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, true}; }
+aoa::AngleGrid CompatGrid() { return aoa::AngleGrid{360, 1, -180.0, 180.0, 90.0, 90.0, true}; }
 
 std::string Fmt(double v) {
   char buf[32];
@@ -80,8 +80,8 @@ const char* ToString(BearingStatus s) {
   return "unknown";
 }
 
-LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
-                               const std::vector<PoseSample>& trajectory, const BearingConfig& config) {
+LinkAperture BuildLinkAperture(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse,
+                               const std::vector<trajectory::PoseSample>& trajectory, const BearingConfig& config) {
   LinkAperture out;
   out.packets_forward = forward.size();
   out.packets_reverse = reverse.size();
@@ -96,11 +96,12 @@ LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std:
     return out;
   }
   // Stock-format records carry no packet id: fall back to timestamps (needs synchronized clocks).
-  auto has_ids = [](const std::vector<CsiRecord>& v) {
-    return std::any_of(v.begin(), v.end(), [](const CsiRecord& r) { return r.format == RecordFormat::kWsr; });
+  auto has_ids = [](const std::vector<csi::CsiRecord>& v) {
+    return std::any_of(v.begin(), v.end(), [](const csi::CsiRecord& r) { return r.format == csi::RecordFormat::kWsr; });
   };
   const bool by_id = has_ids(forward) && has_ids(reverse);
-  const PairingResult pairing = by_id ? PairByPacketId(forward, reverse) : PairByTimestamp(forward, reverse);
+  const channel::PairingResult pairing =
+      by_id ? channel::PairByPacketId(forward, reverse) : channel::PairByTimestamp(forward, reverse);
   if (pairing.pairs.empty()) {
     out.pairing = pairing.stats;
     out.status = BearingStatus::kNoPairs;
@@ -110,15 +111,15 @@ LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std:
   }
   std::vector<PairedPacket> packets;
   packets.reserve(pairing.pairs.size());
-  for (const PacketPair& pair : pairing.pairs) {
+  for (const channel::PacketPair& pair : pairing.pairs) {
     PairedPacket packet;
     packet.t_s = pair.t_s;
-    packet.product = ChannelProduct(forward[pair.forward], reverse[pair.reverse]);
+    packet.product = channel::ChannelProduct(forward[pair.forward], reverse[pair.reverse]);
     packets.push_back(packet);
   }
-  std::vector<PoseSample> sorted = trajectory;
+  std::vector<trajectory::PoseSample> sorted = trajectory;
   std::stable_sort(sorted.begin(), sorted.end(),
-                   [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+                   [](const trajectory::PoseSample& a, const trajectory::PoseSample& b) { return a.t_s < b.t_s; });
   PositionPackets(sorted, &packets);
   LinkAperture built = BuildApertureFromPairs(packets, sorted, config);
   built.packets_forward = forward.size();
@@ -127,7 +128,7 @@ LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std:
   return built;
 }
 
-void PositionPackets(const std::vector<PoseSample>& trajectory, std::vector<PairedPacket>* packets) {
+void PositionPackets(const std::vector<trajectory::PoseSample>& trajectory, std::vector<PairedPacket>* packets) {
   // The hint follows time-ordered packets; it restarts when time goes back, so every position is the
   // one a search from the trajectory's start finds.
   std::size_t hint = 0;
@@ -135,13 +136,14 @@ void PositionPackets(const std::vector<PoseSample>& trajectory, std::vector<Pair
   for (PairedPacket& p : *packets) {
     if (p.t_s < last_t_s) hint = 0;
     last_t_s = p.t_s;
-    const std::optional<Eigen::Vector3d> pos = InterpolatePosition(trajectory, p.t_s, &hint);
+    const std::optional<Eigen::Vector3d> pos = trajectory::InterpolatePosition(trajectory, p.t_s, &hint);
     p.position_m = pos ? *pos : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   }
 }
 
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
-                                    const std::vector<PoseSample>& trajectory_in, const BearingConfig& config) {
+                                    const std::vector<trajectory::PoseSample>& trajectory_in,
+                                    const BearingConfig& config) {
   LinkAperture out;
   out.pairs = packets_in.size();
   if (packets_in.empty()) {
@@ -149,21 +151,21 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
     out.detail = "no paired packets";
     return out;
   }
-  std::vector<PoseSample> trajectory = trajectory_in;
+  std::vector<trajectory::PoseSample> trajectory = trajectory_in;
   std::stable_sort(trajectory.begin(), trajectory.end(),
-                   [](const PoseSample& a, const PoseSample& b) { return a.t_s < b.t_s; });
+                   [](const trajectory::PoseSample& a, const trajectory::PoseSample& b) { return a.t_s < b.t_s; });
   std::vector<PairedPacket> packets = packets_in;
   std::stable_sort(packets.begin(), packets.end(),
                    [](const PairedPacket& a, const PairedPacket& b) { return a.t_s < b.t_s; });
 
-  const MotionSegment seg = DetectMotionSegment(trajectory, config.motion_threshold_m);
+  const trajectory::MotionSegment seg = trajectory::DetectMotionSegment(trajectory, config.motion_threshold_m);
   if (seg.empty()) {
     out.status = BearingStatus::kNoMotion;
     out.detail = "the trajectory never moves more than " + Fmt(config.motion_threshold_m) + " m";
     return out;
   }
-  const std::vector<PoseSample> moving(trajectory.begin() + static_cast<std::ptrdiff_t>(seg.begin),
-                                       trajectory.begin() + static_cast<std::ptrdiff_t>(seg.end));
+  const std::vector<trajectory::PoseSample> moving(trajectory.begin() + static_cast<std::ptrdiff_t>(seg.begin),
+                                                   trajectory.begin() + static_cast<std::ptrdiff_t>(seg.end));
   out.start_position_m = moving.front().position_m;
   const double t0 = moving.front().t_s, t1 = moving.back().t_s;
 
@@ -212,7 +214,7 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
   const double fc = ChannelCentreHz(config.channel);
   const SubcarrierMode mode = config.compat ? SubcarrierMode::kCentre : config.subcarriers;
   const bool all_subcarriers = mode != SubcarrierMode::kCentre;
-  out.data.channels.assign(all_subcarriers ? 30 : 1, SubcarrierChannel{});
+  out.data.channels.assign(all_subcarriers ? 30 : 1, aoa::SubcarrierChannel{});
   const double kappa = TwoWayWavenumberRadPerM(config.compat ? fc + kCompatFrequencyShiftHz : fc);
   for (int s = 0; s < static_cast<int>(out.data.channels.size()); ++s) {
     // After the slope is removed every subcarrier carries the carrier phase; raw products keep their own.
@@ -231,13 +233,13 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
     out.data.displacement_m.push_back(displacement_m);
     out.packet_times_s.push_back(p.t_s);
     if (mode == SubcarrierMode::kAllSlopeRemoved) {
-      const auto flat = RemoveDelaySlope(p.product);
+      const auto flat = channel::RemoveDelaySlope(p.product);
       for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(flat[s]);
     } else if (mode == SubcarrierMode::kAllTrueFrequency) {
       for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(p.product[s]);
     } else {
-      out.data.channels[0].values.push_back(
-          CentreValue(p.product, config.compat ? CentreValueRule::kCompat : CentreValueRule::kFix));
+      out.data.channels[0].values.push_back(channel::CentreValue(
+          p.product, config.compat ? channel::CentreValueRule::kCompat : channel::CentreValueRule::kFix));
     }
   }
   return out;
@@ -249,19 +251,19 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
   est.detail = aperture.detail;
   if (aperture.status != BearingStatus::kOk) return est;
 
-  ProfileOptions options;
+  aoa::ProfileOptions options;
   options.threads = std::max(1, config.threads);
   options.normalize_max = true;
 
   if (config.compat) {
     // The reference's 2D mode: inclusive grid, planar steering, its peak and variance rules.
-    options.dimension = ProfileDimension::kPlanar;
-    est.profile = ComputeProfile(aperture.data, CompatGrid(), options);
+    options.dimension = aoa::ProfileDimension::kPlanar;
+    est.profile = aoa::ComputeProfile(aperture.data, CompatGrid(), options);
     const std::vector<double>& v = est.profile.values;
     const int radius = std::max(1, static_cast<int>(std::lround(config.peaks.min_separation_deg)));
-    const std::vector<int> rows = compat::TopPeakRows(v, config.peaks.max_count, radius);
+    const std::vector<int> rows = aoa::compat::TopPeakRows(v, config.peaks.max_count, radius);
     for (int r : rows) {
-      ProfilePeak p;
+      aoa::ProfilePeak p;
       p.azimuth_index = r;
       p.azimuth_deg = est.profile.grid.AzimuthDeg(r);
       p.magnitude = v[r];
@@ -269,18 +271,18 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
     }
     est.azimuth_deg = est.top_peaks.front().azimuth_deg;
     est.polar_deg = 90.0;
-    est.peaks_above_threshold = compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
-    est.profile_variance = compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
-    est.rejected = RejectByVariance(est.profile_variance, config.variance_threshold);
+    est.peaks_above_threshold = aoa::compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
+    est.profile_variance = aoa::compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
+    est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
     return est;
   }
 
-  AngleGrid grid = config.grid;
-  AoaProfile azimuth_profile;
+  aoa::AngleGrid grid = config.grid;
+  aoa::AoaProfile azimuth_profile;
   switch (config.method) {
     case SteeringMethod::kPlanar:
-      options.dimension = ProfileDimension::kPlanar;
-      est.profile = ComputeProfile(aperture.data, grid, options);
+      options.dimension = aoa::ProfileDimension::kPlanar;
+      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
       azimuth_profile = est.profile;
       break;
     case SteeringMethod::kPlanarFreeScale: {
@@ -289,8 +291,8 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
       grid.polar_min_deg = config.planar_polar_min_deg;
       grid.polar_max_deg = config.planar_polar_max_deg;
       grid.n_polar = std::max(1, static_cast<int>(std::lround((grid.polar_max_deg - grid.polar_min_deg) / step)));
-      options.dimension = ProfileDimension::kSpatial;
-      est.profile = ComputeProfile(aperture.data, grid, options);
+      options.dimension = aoa::ProfileDimension::kSpatial;
+      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
       azimuth_profile.grid = grid;
       azimuth_profile.grid.n_polar = 1;
       azimuth_profile.grid.polar_min_deg = azimuth_profile.grid.polar_max_deg = 90.0;
@@ -303,36 +305,37 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
       break;
     }
     case SteeringMethod::kSpatial:
-      options.dimension = ProfileDimension::kSpatial;
-      est.profile = ComputeProfile(aperture.data, grid, options);
+      options.dimension = aoa::ProfileDimension::kSpatial;
+      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
       break;
   }
 
   if (config.method == SteeringMethod::kSpatial) {
-    est.top_peaks = FindTopPeaks(est.profile, config.peaks);
-    est.profile_variance = ProfileVariance(est.profile, VarianceDomain::kFull);
+    est.top_peaks = aoa::FindTopPeaks(est.profile, config.peaks);
+    est.profile_variance = aoa::ProfileVariance(est.profile, aoa::VarianceDomain::kFull);
   } else {
-    est.top_peaks = FindTopPeaks(azimuth_profile, config.peaks);
-    if (config.variance_domain == VarianceDomain::kSphere) {
+    est.top_peaks = aoa::FindTopPeaks(azimuth_profile, config.peaks);
+    if (config.variance_domain == aoa::VarianceDomain::kSphere) {
       // The spread of the whole-sphere profile, as the published revision measured it (θ 0..180°).
-      ProfileOptions sphere = options;
-      sphere.dimension = ProfileDimension::kSpatial;
-      const AoaProfile full = ComputeProfile(aperture.data, FullSphereGrid(config.grid.n_azimuth, 180), sphere);
-      est.profile_variance = ProfileVariance(full, VarianceDomain::kFull);
-    } else if (config.variance_domain == VarianceDomain::kFull) {
-      est.profile_variance = ProfileVariance(est.profile, VarianceDomain::kFull);
+      aoa::ProfileOptions sphere = options;
+      sphere.dimension = aoa::ProfileDimension::kSpatial;
+      const aoa::AoaProfile full =
+          aoa::ComputeProfile(aperture.data, aoa::FullSphereGrid(config.grid.n_azimuth, 180), sphere);
+      est.profile_variance = aoa::ProfileVariance(full, aoa::VarianceDomain::kFull);
+    } else if (config.variance_domain == aoa::VarianceDomain::kFull) {
+      est.profile_variance = aoa::ProfileVariance(est.profile, aoa::VarianceDomain::kFull);
     } else {
-      est.profile_variance = ProfileVariance(azimuth_profile, VarianceDomain::kAzimuth);
+      est.profile_variance = aoa::ProfileVariance(azimuth_profile, aoa::VarianceDomain::kAzimuth);
     }
   }
   if (est.top_peaks.empty()) {
-    const AoaProfile& p = config.method == SteeringMethod::kSpatial ? est.profile : azimuth_profile;
-    est.top_peaks.push_back(FindMaximum(p));
+    const aoa::AoaProfile& p = config.method == SteeringMethod::kSpatial ? est.profile : azimuth_profile;
+    est.top_peaks.push_back(aoa::FindMaximum(p));
   }
   est.azimuth_deg = est.top_peaks.front().azimuth_deg;
   est.polar_deg = config.method == SteeringMethod::kSpatial ? est.top_peaks.front().polar_deg : 90.0;
   est.peaks_above_threshold = static_cast<int>(est.top_peaks.size());
-  est.rejected = RejectByVariance(est.profile_variance, config.variance_threshold);
+  est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
   return est;
 }
 
@@ -352,4 +355,4 @@ Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture) {
              : Eigen::Vector3d(sum / static_cast<double>(aperture.data.displacement_m.size()));
 }
 
-}  // namespace wsr
+}  // namespace wsr::pipeline

@@ -29,8 +29,8 @@ SubcarrierResponse CsiSynthesizer::Impaired(const SubcarrierResponse& h, const F
   return out;
 }
 
-CsiRecord CsiSynthesizer::Synthesize(const SubcarrierResponse& h, const FrameImpairments& imp,
-                                     const double chain_phase_rad[3], Rng& rng) const {
+csi::CsiRecord CsiSynthesizer::Synthesize(const SubcarrierResponse& h, const FrameImpairments& imp,
+                                          const double chain_phase_rad[3], Rng& rng) const {
   const int nrx = radio_.receive_chains;
   const int nsig = std::min(radio_.signal_chains, nrx);
   const SubcarrierResponse clean = Impaired(h, imp);
@@ -57,8 +57,8 @@ CsiRecord CsiSynthesizer::Synthesize(const SubcarrierResponse& h, const FrameImp
   // AGC: the NIC scales every frame so that the I/Q land in the same int8 range whatever the power.
   const double gain = radio_.iq_rms_target / std::sqrt(std::max(rx_power, 1e-300));
 
-  CsiRecord r;
-  r.format = RecordFormat::kWsr;
+  csi::CsiRecord r;
+  r.format = csi::RecordFormat::kWsr;
   r.nrx = static_cast<uint8_t>(nrx);
   r.ntx = 1;
   r.noise_dbm = -127;

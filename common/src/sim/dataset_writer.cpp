@@ -26,11 +26,11 @@ std::string RunNameFromEpoch(double epoch_s) {
   return buf;
 }
 
-std::vector<uint8_t> EncodeLog(const std::vector<CsiRecord>& records, bool torn_tail) {
+std::vector<uint8_t> EncodeLog(const std::vector<csi::CsiRecord>& records, bool torn_tail) {
   std::vector<uint8_t> bytes;
   std::vector<std::size_t> boundaries{0};
-  for (const CsiRecord& r : records) {
-    const std::vector<uint8_t> framed = EncodeDatRecord(r);
+  for (const csi::CsiRecord& r : records) {
+    const std::vector<uint8_t> framed = csi::EncodeDatRecord(r);
     bytes.insert(bytes.end(), framed.begin(), framed.end());
     boundaries.push_back(bytes.size());
   }
@@ -192,7 +192,7 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
 
   // CSI logs, one per robot, in reception order.
   const std::size_t rq = team.requester();
-  std::vector<std::vector<CsiRecord>> logs(scenario.robots.size());
+  std::vector<std::vector<csi::CsiRecord>> logs(scenario.robots.size());
   for (LoggedRecord& r : all.records) logs[r.robot].push_back(std::move(r.record));
   auto log_name = [&](std::size_t i) {
     return (i == rq ? std::string("csi_rx_") : "csi_" + scenario.robots[i].name + "_") + run + ".dat";
@@ -205,16 +205,16 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
   }
 
   // Trajectories of the moving robot.
-  std::map<PoseSensor, std::vector<PoseSample>> poses;
+  std::map<PoseSensor, std::vector<trajectory::PoseSample>> poses;
   for (const PoseOutput& p : all.poses) poses[p.sensor].push_back(p.sample);
-  const std::pair<PoseSensor, std::pair<const char*, TrajectoryFormat>> csvs[] = {
-      {PoseSensor::kMocap, {"rx_trajectory_", TrajectoryFormat::kMocap}},
-      {PoseSensor::kT265, {"t265_rx_trajectory_", TrajectoryFormat::kT265}},
-      {PoseSensor::kOdom, {"odom_rx_trajectory_", TrajectoryFormat::kOdom}}};
+  const std::pair<PoseSensor, std::pair<const char*, trajectory::TrajectoryFormat>> csvs[] = {
+      {PoseSensor::kMocap, {"rx_trajectory_", trajectory::TrajectoryFormat::kMocap}},
+      {PoseSensor::kT265, {"t265_rx_trajectory_", trajectory::TrajectoryFormat::kT265}},
+      {PoseSensor::kOdom, {"odom_rx_trajectory_", trajectory::TrajectoryFormat::kOdom}}};
   for (const auto& [sensor, file] : csvs) {
     if (!poses.count(sensor)) continue;
     const fs::path p = loc / (std::string(file.first) + run + "_.csv");
-    WriteText(p, FormatTrajectoryCsv(poses[sensor], file.second));
+    WriteText(p, trajectory::FormatTrajectoryCsv(poses[sensor], file.second));
     truth.files.push_back(p.string());
   }
 
@@ -242,12 +242,12 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
       throw InputError(cfg_path.string() + ": not valid JSON (" + e.what() + "); remove it or choose another --out");
     }
   }
-  auto check_mac = [&](const ordered_json& entry, const std::string& who, const MacAddress& mac) {
+  auto check_mac = [&](const ordered_json& entry, const std::string& who, const csi::MacAddress& mac) {
     if (!entry.contains("mac_id")) return;
-    const auto old = ParseMac(entry["mac_id"].get<std::string>());
+    const auto old = csi::ParseMac(entry["mac_id"].get<std::string>());
     if (!old || *old != mac) {
       throw InputError(cfg_path.string() + ": " + who + " has MAC " + entry["mac_id"].get<std::string>() +
-                       " but scenario '" + scenario.name + "' gives " + FormatMac(mac) +
+                       " but scenario '" + scenario.name + "' gives " + csi::FormatMac(mac) +
                        "; use another --out or the same MACs");
     }
   };
@@ -255,14 +255,14 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
       fs::path("Dataset") / "2D-Displacement_raw_data" / scenario.output.set_name / scenario.output.location_name;
   ordered_json& rx_entry = cfg["input_RX_channel_csi_fn"]["value"];
   check_mac(rx_entry, "input_RX_channel_csi_fn", scenario.robots[rq].mac);
-  rx_entry["mac_id"] = FormatMac(scenario.robots[rq].mac);
+  rx_entry["mac_id"] = csi::FormatMac(scenario.robots[rq].mac);
   rx_entry["mac_id_val"] = "00:16:EA:12:34:56";
   rx_entry["csi_fn"] = (rel / log_name(rq)).string();
   for (std::size_t nb : team.neighbours()) {
     const std::string& name = scenario.robots[nb].name;
     ordered_json& e = cfg["input_TX_channel_csi_fn"]["value"][name];
     check_mac(e, "input_TX_channel_csi_fn." + name, scenario.robots[nb].mac);
-    e["mac_id"] = FormatMac(scenario.robots[nb].mac);
+    e["mac_id"] = csi::FormatMac(scenario.robots[nb].mac);
     e["mac_id_val"] = "00:16:EA:12:34:56";
     e["csi_fn"] = (rel / log_name(nb)).string();
   }
@@ -290,7 +290,7 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
   st["snr_db"] = scenario.radio.snr_db;
   st["loss_probability"] = scenario.radio.loss_probability;
   for (const LinkTruth& l : truth.links) {
-    st["links"][l.name] = ordered_json{{"mac", FormatMac(l.mac)},
+    st["links"][l.name] = ordered_json{{"mac", csi::FormatMac(l.mac)},
                                        {"position_m", Vec(l.position_m)},
                                        {"forward_records", l.forward_records},
                                        {"reverse_records", l.reverse_records},

@@ -98,7 +98,7 @@ Scenario DefaultScenario() {
     RobotSpec r;
     r.name = name;
     r.role = role;
-    r.mac = *ParseMac(mac);
+    r.mac = *csi::ParseMac(mac);
     r.clock_offset_s = clock_offset_s;
     r.trajectory.start_m = start_m;
     return r;
@@ -224,7 +224,7 @@ void ValidateScenario(const Scenario& s) {
     Fail(ScenarioErrorCode::kOutOfRange, "output.location", "must be a non-empty folder name");
 
   std::set<std::string> names;
-  std::set<MacAddress> macs;
+  std::set<csi::MacAddress> macs;
   for (std::size_t i = 0; i < s.robots.size(); ++i) {
     const RobotSpec& rb = s.robots[i];
     const std::string f = "robots[" + std::to_string(i) + "]";
@@ -232,7 +232,7 @@ void ValidateScenario(const Scenario& s) {
     if (!names.insert(rb.name).second)
       Fail(ScenarioErrorCode::kDuplicateName, f + ".name", "'" + rb.name + "' used twice");
     if (!macs.insert(rb.mac).second)
-      Fail(ScenarioErrorCode::kDuplicateMac, f + ".mac", FormatMac(rb.mac) + " used twice");
+      Fail(ScenarioErrorCode::kDuplicateMac, f + ".mac", csi::FormatMac(rb.mac) + " used twice");
     if (rb.role == Role::kNeighbour) {
       const bool ok = rb.name.size() > 2 && rb.name.compare(0, 2, "tx") == 0 &&
                       std::all_of(rb.name.begin() + 2, rb.name.end(),

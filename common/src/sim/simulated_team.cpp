@@ -101,7 +101,7 @@ LoggedRecord SimulatedTeam::MakeRecord(std::size_t tx, std::size_t rx, FrameKind
   out.sim_time_s = t_rx_s;
   out.record = synth_.Synthesize(channel_.Response(p_tx, p_rx), imp, chain_phase_rad_[rx].data(), noise_rng_);
 
-  CsiRecord& r = out.record;
+  csi::CsiRecord& r = out.record;
   const double host = HostTimeS(rx, t_rx_s);
   double sec = std::floor(host);
   long usec = std::lround((host - sec) * 1e6);

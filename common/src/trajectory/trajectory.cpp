@@ -12,7 +12,7 @@
 
 #include "wsr/core/error.hpp"
 
-namespace wsr {
+namespace wsr::trajectory {
 namespace {
 
 std::size_t ColumnCount(TrajectoryFormat format) {
@@ -223,4 +223,4 @@ std::optional<Eigen::Vector3d> InterpolatePosition(const std::vector<PoseSample>
   return a.position_m + w * (b.position_m - a.position_m);
 }
 
-}  // namespace wsr
+}  // namespace wsr::trajectory

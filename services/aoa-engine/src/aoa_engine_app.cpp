@@ -84,11 +84,11 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   Computed c;
   // Each pair carries the antenna position the pairing-service interpolated for it; the trajectory
   // gives the motion window and its start.
-  c.aperture = BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
+  c.aperture = pipeline::BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
   // The pairing-service's counts are the link's; the aperture only sees the pairs.
   c.aperture.packets_forward = w.data.packets_forward;
   c.aperture.packets_reverse = w.data.packets_reverse;
-  c.estimate = EstimateBearing(c.aperture, config_.bearing);
+  c.estimate = pipeline::EstimateBearing(c.aperture, config_.bearing);
   c.compute_ms = static_cast<double>(MonotonicNs() - begin_ns) * 1e-6;
   // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
   // the channel samples (30 subcarriers per packet).
@@ -122,7 +122,7 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
   } else {
     const Computed& r = Compute(w);
     Publish(dds::ToBearingMsg(c, r.estimate, r.aperture, r.compute_ms));
-    if (p.request.want_profile && r.estimate.status == BearingStatus::kOk) {
+    if (p.request.want_profile && r.estimate.status == pipeline::BearingStatus::kOk) {
       if (profiles_->Write(dds::ToAoaProfileMsg(c, r.estimate.profile))) ++status_->counters().published;
     }
   }

@@ -10,7 +10,7 @@
 namespace wsr::aoa_engine {
 
 struct AoaEngineConfig {
-  BearingConfig bearing;            // aoa_engine.bearing (the core's defaults, as `wsr aoa`)
+  pipeline::BearingConfig bearing;  // aoa_engine.bearing (the core's defaults, as `wsr aoa`)
   bool auto_publish = true;         // a bearing (request_id 0) per link after every motion window
   double default_timeout_s = 30.0;  // for requests with timeout_s = 0
   int max_pending_requests = 256;

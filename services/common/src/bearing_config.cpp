@@ -11,20 +11,21 @@ std::vector<std::pair<std::string, E>> Choices(std::initializer_list<E> values) 
 }
 }  // namespace
 
-const std::vector<std::pair<std::string, SteeringMethod>>& SteeringMethodChoices() {
-  static const auto choices =
-      Choices({SteeringMethod::kPlanarFreeScale, SteeringMethod::kPlanar, SteeringMethod::kSpatial});
+const std::vector<std::pair<std::string, pipeline::SteeringMethod>>& SteeringMethodChoices() {
+  static const auto choices = Choices({pipeline::SteeringMethod::kPlanarFreeScale, pipeline::SteeringMethod::kPlanar,
+                                       pipeline::SteeringMethod::kSpatial});
   return choices;
 }
 
-const std::vector<std::pair<std::string, SubcarrierMode>>& SubcarrierModeChoices() {
-  static const auto choices =
-      Choices({SubcarrierMode::kCentre, SubcarrierMode::kAllSlopeRemoved, SubcarrierMode::kAllTrueFrequency});
+const std::vector<std::pair<std::string, pipeline::SubcarrierMode>>& SubcarrierModeChoices() {
+  static const auto choices = Choices({pipeline::SubcarrierMode::kCentre, pipeline::SubcarrierMode::kAllSlopeRemoved,
+                                       pipeline::SubcarrierMode::kAllTrueFrequency});
   return choices;
 }
 
-const std::vector<std::pair<std::string, VarianceDomain>>& VarianceDomainChoices() {
-  static const auto choices = Choices({VarianceDomain::kAzimuth, VarianceDomain::kFull, VarianceDomain::kSphere});
+const std::vector<std::pair<std::string, aoa::VarianceDomain>>& VarianceDomainChoices() {
+  static const auto choices =
+      Choices({aoa::VarianceDomain::kAzimuth, aoa::VarianceDomain::kFull, aoa::VarianceDomain::kSphere});
   return choices;
 }
 
@@ -49,10 +50,10 @@ const std::vector<std::string>& BearingKeys() {
   return keys;
 }
 
-BearingConfig LoadBearingConfig(const Node& s, const BearingConfig& base) {
-  BearingConfig b = base;
+pipeline::BearingConfig LoadBearingConfig(const Node& s, const pipeline::BearingConfig& base) {
+  pipeline::BearingConfig b = base;
   const bool compat = s.Bool("compat", base.compat);
-  if (compat && !base.compat) b = CompatBearingConfig();
+  if (compat && !base.compat) b = pipeline::CompatBearingConfig();
   b.compat = compat;
   b.channel = s.Int("channel", b.channel, kMinChannel, kMaxChannel);
   b.method = s.Enum("method", SteeringMethodChoices(), b.method);

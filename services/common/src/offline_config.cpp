@@ -5,7 +5,7 @@
 
 namespace wsr::config {
 
-OfflineConfig LoadOfflineConfigFile(const std::string& path, const BearingConfig& base) {
+OfflineConfig LoadOfflineConfigFile(const std::string& path, const pipeline::BearingConfig& base) {
   const Node root = Node::LoadFile(path);
   OfflineConfig c;
   c.bearing = LoadBearingConfig(root.Child("bearing"), base);

@@ -27,9 +27,9 @@ const NeighbourConfig* RobotConfig::FindNeighbour(const std::string& n) const {
   return nullptr;
 }
 
-MacAddress ReadMac(const Node& node, const std::string& key) {
+csi::MacAddress ReadMac(const Node& node, const std::string& key) {
   const std::string text = node.String(key);
-  const auto mac = ParseMac(text);
+  const auto mac = csi::ParseMac(text);
   if (!mac) node.Fail(key, "'" + text + "' is not a MAC address (six hex bytes: 00:21:6A:53:89:D2)");
   return *mac;
 }

@@ -167,7 +167,7 @@ sim::RobotSpec LoadRobot(const Node& n) {
     Fail(ScenarioErrorCode::kUnknownRole, n, "role", "'" + n.String("role") + "' is not one of: requester, neighbour");
   }
   const std::string mac = n.String("mac");
-  const auto parsed = ParseMac(mac);
+  const auto parsed = csi::ParseMac(mac);
   if (!parsed) Fail(ScenarioErrorCode::kBadMac, n, "mac", "'" + mac + "' is not six hex bytes (00:21:6A:53:89:D2)");
   r.mac = *parsed;
   Get(n, "clock_offset_s", &r.clock_offset_s);

@@ -91,7 +91,7 @@ void CsiCaptureApp::PumpToken(int64_t now) {
 void CsiCaptureApp::Publish(ConnectorMessage&& message) {
   auto& counters = status_->counters();
   ++counters.received;
-  if (message.code != kBfeeCode) {
+  if (message.code != csi::kBfeeCode) {
     ++non_csi_;  // 0xC1 etc.: the netlink connector delivers them too; not CSI
     return;
   }

@@ -92,8 +92,8 @@ LoopbackSettings LoadLoopback(const config::Node& section, const config::RobotCo
     ar.nic_clock_offset_us = static_cast<uint32_t>(r.Double("nic_clock_offset_us", 0.0, 0.0, 4294967295.0));
     if (ar.name == robot.name) {
       if (chosen && ar.mac != robot.mac) {
-        r.Fail("mac", "robot '" + ar.name + "' has MAC " + FormatMac(ar.mac) + " on the air but " +
-                          FormatMac(robot.mac) + " in robot.mac");
+        r.Fail("mac", "robot '" + ar.name + "' has MAC " + csi::FormatMac(ar.mac) + " on the air but " +
+                          csi::FormatMac(robot.mac) + " in robot.mac");
       }
       a.self = a.robots.size();
       found = true;

@@ -56,25 +56,26 @@ void LocalizerApp::HandleBearing(const wsr::msg::Bearing& msg) {
 }
 
 void LocalizerApp::Solve(uint32_t window_id) {
-  std::vector<BearingRay> rays;
+  std::vector<localization::BearingRay> rays;
   std::vector<std::string> used;
   for (const auto& [nb, ray] : windows_[window_id]) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
     // The bearing was measured from the aperture centroid; the solution is the window's start pose.
-    rays.push_back({pos->second.head<2>(), DegToRad(ray.azimuth_deg), RayWeight(ray.variance), ray.centroid_m});
+    rays.push_back(
+        {pos->second.head<2>(), DegToRad(ray.azimuth_deg), localization::RayWeight(ray.variance), ray.centroid_m});
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {
     wsr::msg::Localization m;
-    LocalizationResult r;
+    localization::LocalizationResult r;
     r.status = std::to_string(rays.size()) + " usable bearing(s) in window " + std::to_string(window_id) + ", " +
                std::to_string(config_.options.min_rays) + " needed";
     m = dds::ToLocalizationMsg(context_.robot.name, window_id, r, used);
     if (localization_->Write(m)) ++status_->counters().published;
     return;
   }
-  const LocalizationResult r = IntersectRays(rays, config_.options);
+  const localization::LocalizationResult r = localization::IntersectRays(rays, config_.options);
   if (localization_->Write(dds::ToLocalizationMsg(context_.robot.name, window_id, r, used))) {
     ++status_->counters().published;
   }

@@ -13,7 +13,7 @@ struct LocalizerConfig {
   bool positions_from_pose_topics = false;  // else robot.neighbours[].position_m
   double variance_threshold = 0.9;          // reject bearings with profile variance >= this
   double azimuth_offset_deg = 0.0;          // trajectory frame → world frame rotation
-  LocalizationOptions options;
+  localization::LocalizationOptions options;
   int windows_kept = 8;
   double status_period_s = 1.0;
   std::string frame_id = "world";

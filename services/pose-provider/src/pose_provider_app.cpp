@@ -33,7 +33,7 @@ void PoseProviderApp::Heartbeat(dds::ServiceState state, const std::string& deta
   context_.notifier->Tick();
 }
 
-bool PoseProviderApp::Publish(const PoseSample& pose) {
+bool PoseProviderApp::Publish(const trajectory::PoseSample& pose) {
   if (writer_->Write(dds::ToPoseMsg(pose, config_.frame_id))) {
     ++status_->counters().published;
     return true;
@@ -55,7 +55,7 @@ int PoseProviderApp::Run() {
   context_.notifier->Ready("publishing " + dds::PoseTopic(context_.robot.name));
   const std::string detail = source_->Describe();
   while (!stop_ && !source_->AtEnd()) {
-    if (const std::optional<PoseSample> pose = source_->Next(kPoll)) Publish(*pose);
+    if (const std::optional<trajectory::PoseSample> pose = source_->Next(kPoll)) Publish(*pose);
     Heartbeat(source_->Waiting() ? dds::ServiceState::kStarting : dds::ServiceState::kRunning, detail);
   }
   if (!stop_) {

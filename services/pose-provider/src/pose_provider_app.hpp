@@ -25,7 +25,7 @@ class PoseProviderApp : public service::ServiceApp {
 
  private:
   void Heartbeat(dds::ServiceState state, const std::string& detail);
-  bool Publish(const PoseSample& pose);
+  bool Publish(const trajectory::PoseSample& pose);
 
   service::ServiceContext context_;
   PoseProviderConfig config_;

@@ -26,10 +26,10 @@ TrajectoryFileConfig LoadTrajectoryFile(const config::Node& t) {
   TrajectoryFileConfig c;
   c.path = t.Path("file");
   c.format = t.Enum("format",
-                    {{"mocap", TrajectoryFormat::kMocap},
-                     {"t265", TrajectoryFormat::kT265},
-                     {"odom", TrajectoryFormat::kOdom},
-                     {"generic", TrajectoryFormat::kGeneric}},
+                    {{"mocap", trajectory::TrajectoryFormat::kMocap},
+                     {"t265", trajectory::TrajectoryFormat::kT265},
+                     {"odom", trajectory::TrajectoryFormat::kOdom},
+                     {"generic", trajectory::TrajectoryFormat::kGeneric}},
                     c.format);
   c.speed_factor = t.Double("speed_factor", c.speed_factor, 0.0, 1000.0);
   c.reference_time_s = t.Double("reference_time_s", c.reference_time_s, 0.0, 1e10);

@@ -28,7 +28,7 @@ const char* ToString(PoseSourceKind kind);
 // trajectory_file: a recorded trajectory replayed at its recorded pace.
 struct TrajectoryFileConfig {
   std::string path;
-  TrajectoryFormat format = TrajectoryFormat::kMocap;
+  trajectory::TrajectoryFormat format = trajectory::TrajectoryFormat::kMocap;
   double speed_factor = 1.0;      // 1 = recorded pace, 0 = as fast as possible
   double reference_time_s = 0.0;  // recorded time due at the start instant; 0 = the first pose's
   int64_t start_at_unix_ms = 0;   // wall-clock start instant; 0 = when the source starts

@@ -83,13 +83,13 @@ Result Load(const Team& t, const std::set<std::string>& killed) {
       r.summary[n] = json::parse(in);
     }
     r.dat_bytes[n] = ReadAll(t.dir + "/csi_" + n + ".dat");
-    r.dat[n] = wsr::ParseDat(r.dat_bytes[n].data(), r.dat_bytes[n].size());
+    r.dat[n] = wsr::csi::ParseDat(r.dat_bytes[n].data(), r.dat_bytes[n].size());
   }
   return r;
 }
 
-wsr::MacAddress Mac(const Result& r, const std::string& name) {
-  return *wsr::ParseMac(r.config.at(name)["robot"]["mac"].as<std::string>());
+wsr::csi::MacAddress Mac(const Result& r, const std::string& name) {
+  return *wsr::csi::ParseMac(r.config.at(name)["robot"]["mac"].as<std::string>());
 }
 
 std::vector<Sent> SentRequests(const std::string& dir, const std::string& requester) {
@@ -122,12 +122,13 @@ void CheckIds(const Result& r, const std::string& req, const std::vector<Sent>& 
     to[s.id] = s.neighbour;
   }
   for (const std::string& n : neighbours) {
-    for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
+    for (const auto& rec : wsr::channel::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
       const auto it = to.find(rec.packet_id);
       REQUIRE(it != to.end());
       CHECK(it->second == n);  // a forward record carries an id sent to that neighbour only
     }
-    for (const auto& rec : wsr::FilterByMac(r.dat.at(n).records, Mac(r, req))) CHECK(to.count(rec.packet_id) == 1);
+    for (const auto& rec : wsr::channel::FilterByMac(r.dat.at(n).records, Mac(r, req)))
+      CHECK(to.count(rec.packet_id) == 1);
   }
 }
 
@@ -138,7 +139,7 @@ void CheckDatByteExact(const Result& r, const std::string& n) {
   CHECK(parsed.issues.empty());  // one write per record: no torn tail after SIGTERM or SIGKILL
   std::vector<uint8_t> again;
   for (const auto& rec : parsed.records) {
-    const auto framed = wsr::EncodeDatRecord(rec);
+    const auto framed = wsr::csi::EncodeDatRecord(rec);
     again.insert(again.end(), framed.begin(), framed.end());
   }
   CHECK(again == bytes);
@@ -147,12 +148,12 @@ void CheckDatByteExact(const Result& r, const std::string& n) {
 
 double PairRate(const Result& r, const std::string& req, const std::string& n, std::size_t sent,
                 std::pair<uint32_t, uint32_t> ids) {
-  std::vector<wsr::CsiRecord> forward;
-  for (const auto& rec : wsr::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
+  std::vector<wsr::csi::CsiRecord> forward;
+  for (const auto& rec : wsr::channel::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
     if (rec.packet_id >= ids.first && rec.packet_id <= ids.second) forward.push_back(rec);
   }
-  const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, req));
-  const auto p = wsr::PairByPacketId(forward, reverse);
+  const auto reverse = wsr::channel::FilterByMac(r.dat.at(n).records, Mac(r, req));
+  const auto p = wsr::channel::PairByPacketId(forward, reverse);
   const double rate = sent ? static_cast<double>(p.pairs.size()) / static_cast<double>(sent) : 0.0;
   std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n",
               req.c_str(), n.c_str(), sent, forward.size(), reverse.size(), p.pairs.size(), 100.0 * rate);
@@ -170,24 +171,24 @@ void CheckBearings(const Result& r, double tolerance_deg) {
   motion.radius_m = a["radius_m"].as<double>();
   motion.sweep_deg = a["sweep_deg"].as<double>();
   motion.speed_mps = a["speed_mps"].as<double>();
-  std::vector<wsr::PoseSample> trajectory;
+  std::vector<wsr::trajectory::PoseSample> trajectory;
   for (double t = 0.0; t <= 15.0; t += 0.01) {
-    wsr::PoseSample p;
+    wsr::trajectory::PoseSample p;
     p.t_s = 1e-9 * static_cast<double>(r.t0_ns) + t;
     p.position_m = motion.PositionAt(t);
     trajectory.push_back(p);
   }
-  wsr::BearingConfig cfg;
+  wsr::pipeline::BearingConfig cfg;
   cfg.max_packets = 800;
   for (const char* n : {"B", "C", "D"}) {
-    const auto forward = wsr::FilterByMac(r.dat.at("A").records, Mac(r, n));
-    const auto reverse = wsr::FilterByMac(r.dat.at(n).records, Mac(r, "A"));
-    const auto aperture = wsr::BuildLinkAperture(forward, reverse, trajectory, cfg);
-    INFO("link A-" << n << ": " << wsr::ToString(aperture.status) << " " << aperture.detail);
-    REQUIRE(aperture.status == wsr::BearingStatus::kOk);
-    const auto est = wsr::EstimateBearing(aperture, cfg);
+    const auto forward = wsr::channel::FilterByMac(r.dat.at("A").records, Mac(r, n));
+    const auto reverse = wsr::channel::FilterByMac(r.dat.at(n).records, Mac(r, "A"));
+    const auto aperture = wsr::pipeline::BuildLinkAperture(forward, reverse, trajectory, cfg);
+    INFO("link A-" << n << ": " << wsr::pipeline::ToString(aperture.status) << " " << aperture.detail);
+    REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
+    const auto est = wsr::pipeline::EstimateBearing(aperture, cfg);
     // Ground truth: the plane wave's direction, from A's start to the neighbour's position.
-    const auto truth = wsr::BearingBetween(Start(r, "A"), Start(r, n));
+    const auto truth = wsr::pipeline::BearingBetween(Start(r, "A"), Start(r, n));
     const double err = std::abs(wsr::WrapDeg180(est.azimuth_deg - truth.azimuth_deg));
     std::printf("  bearing A->%s: estimated %.2f deg, true %.2f deg, |error| %.2f deg (%zu packets)\n", n,
                 est.azimuth_deg, truth.azimuth_deg, err, aperture.packets_used);

@@ -42,13 +42,13 @@ struct Result {
   int64_t t0_ns = 0;
   std::map<std::string, nlohmann::json> summary;
   std::map<std::string, std::vector<uint8_t>> dat_bytes;
-  std::map<std::string, wsr::DatReadResult> dat;
+  std::map<std::string, wsr::csi::DatReadResult> dat;
   std::map<std::string, YAML::Node> config;
 };
 // Reads every robot's .dat and, unless it was killed, its summary.
 Result Load(const Team& team, const std::set<std::string>& killed = {});
 
-wsr::MacAddress Mac(const Result& r, const std::string& name);
+wsr::csi::MacAddress Mac(const Result& r, const std::string& name);
 std::vector<uint8_t> ReadAll(const std::string& path);
 
 struct Sent {

@@ -147,7 +147,7 @@ TEST_CASE("protocol: stock kernel, user-space responders, 0xC1 pairing") {
   loopback_team::CheckIds(r, "A", sent, {"B", "C", "D"});
   for (const std::string& n : kNames) loopback_team::CheckDatByteExact(r, n);
   // The stock 0xBB records were extended with MAC and id from their 0xC1: WSR records on disk.
-  for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::RecordFormat::kWsr);
+  for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::csi::RecordFormat::kWsr);
   const auto& per = r.summary.at("A")["requests"]["per_neighbour"];
   for (const char* n : {"B", "C", "D"}) {
     INFO("link A-" << n);
@@ -189,8 +189,9 @@ TEST_CASE("protocol: loss, duplication, jitter, foreign frames, SIGTERM of a res
   CHECK(loopback_team::PairRate(r, "A", "B", per["B"].get<std::size_t>()) > 0.74);
   CHECK(loopback_team::PairRate(r, "A", "C", per["C"].get<std::size_t>()) > 0.74);
   // D answered until its kill at half time.
-  const auto d_pairs = wsr::PairByPacketId(wsr::FilterByMac(r.dat.at("A").records, loopback_team::Mac(r, "D")),
-                                           wsr::FilterByMac(r.dat.at("D").records, loopback_team::Mac(r, "A")));
+  const auto d_pairs =
+      wsr::channel::PairByPacketId(wsr::channel::FilterByMac(r.dat.at("A").records, loopback_team::Mac(r, "D")),
+                                   wsr::channel::FilterByMac(r.dat.at("D").records, loopback_team::Mac(r, "A")));
   CHECK(d_pairs.pairs.size() > 100);
   // After the kill A's requests to D hit a closed port: counted, not silently lost.
   CHECK(r.summary.at("A")["air"]["unreachable"].get<uint64_t>() > 0);
@@ -201,7 +202,7 @@ TEST_CASE("protocol: loss, duplication, jitter, foreign frames, SIGTERM of a res
     CHECK(air["frames_duplicated"].get<uint64_t>() > 0);
   }
   // Foreign frames with a good FCS are logged (the driver labels them) but never pair.
-  const auto foreign = wsr::FilterByMac(r.dat.at("B").records, *wsr::ParseMac("02:46:4f:52:45:49"));
+  const auto foreign = wsr::channel::FilterByMac(r.dat.at("B").records, *wsr::csi::ParseMac("02:46:4f:52:45:49"));
   CHECK(!foreign.empty());
   // Bad-FCS frames produce a CSI labelled with the previous frame, dropped as a (MAC, id) repeat.
   CHECK(r.summary.at("B")["pairer"]["csi_repeat"].get<uint64_t>() > 0);

@@ -423,7 +423,7 @@ TEST_CASE("csi-capture service: stock kernel, user-space responders, 0xC1 pairin
   loopback_team::CheckIds(r, "A", sent, {"B", "C", "D"});
   for (const std::string& n : kNames) CheckByteExact(r, n, true);
   // The stock 0xBB records were extended with MAC and id from their 0xC1: WSR records on disk.
-  for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::RecordFormat::kWsr);
+  for (const auto& rec : r.dat.at("B").records) CHECK(rec.format == wsr::csi::RecordFormat::kWsr);
   const auto& per = r.summary.at("A")["requests"]["per_neighbour"];
   for (const char* n : {"B", "C", "D"}) {
     INFO("link A-" << n);
@@ -654,7 +654,7 @@ TEST_CASE("csi-capture service on a robot: netlink source, requests injected on 
     if (f.size() > radiotap.size() && std::equal(radiotap.begin(), radiotap.end(), f.begin())) ours.push_back(f);
   }
   REQUIRE(ours.size() == sent.size());  // every request injected, nothing else with our header
-  const auto own = *wsr::ParseMac("00:16:ea:00:00:0a");
+  const auto own = *wsr::csi::ParseMac("00:16:ea:00:00:0a");
   std::size_t bad = 0;
   for (std::size_t i = 0; i < ours.size(); ++i) {
     const std::vector<uint8_t> mpdu(ours[i].begin() + static_cast<long>(radiotap.size()), ours[i].end());

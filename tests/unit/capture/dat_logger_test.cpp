@@ -15,14 +15,14 @@ std::string TempDir() {
   return std::string(::mkdtemp(tmpl));
 }
 std::vector<uint8_t> Body(uint16_t bfee) {
-  wsr::CsiRecord r;
-  r.format = wsr::RecordFormat::kWsr;
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kWsr;
   r.bfee_count = bfee;
   r.nrx = 1;
   r.ntx = 1;
   r.packet_id = bfee;
   r.iq.assign(60, static_cast<int8_t>(bfee));
-  return wsr::EncodeRecordBody(r);
+  return wsr::csi::EncodeRecordBody(r);
 }
 }  // namespace
 
@@ -62,11 +62,11 @@ TEST_CASE("rotating logger: parts hold whole records that read back exactly, sid
   }
   std::vector<uint8_t> all;
   for (int part = 0; part < 4; ++part) {
-    const auto r = wsr::ReadDatFile(dir + "/" + DatPartName("csi_t", part, true));
+    const auto r = wsr::csi::ReadDatFile(dir + "/" + DatPartName("csi_t", part, true));
     CHECK(r.issues.empty());
     CHECK(r.records.size() == (part < 3 ? 3u : 1u));
     for (const auto& record : r.records) {
-      CHECK(wsr::EncodeRecordBody(record) == bodies[record.bfee_count]);
+      CHECK(wsr::csi::EncodeRecordBody(record) == bodies[record.bfee_count]);
     }
   }
   std::ifstream side(dir + "/csi_t.jsonl");

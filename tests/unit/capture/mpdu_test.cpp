@@ -14,8 +14,8 @@ std::vector<uint8_t> Hex(const std::string& s) {
     out.push_back(static_cast<uint8_t>(std::stoi(s.substr(i, 2), nullptr, 16)));
   return out;
 }
-const wsr::MacAddress kRequester{0x00, 0x21, 0x6a, 0x30, 0xd2, 0x3c};
-const wsr::MacAddress kResponder{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
+const wsr::csi::MacAddress kRequester{0x00, 0x21, 0x6a, 0x30, 0xd2, 0x3c};
+const wsr::csi::MacAddress kResponder{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
 }  // namespace
 
 TEST_CASE("CRC-32: the standard check value") {

@@ -37,7 +37,7 @@ std::vector<uint8_t> ReadBytes(const std::string& path) {
 // Bodies (after the code byte) of the first 'n' records of a real log, exactly as on disk.
 std::vector<std::vector<uint8_t>> RealBodies(const std::string& path, std::size_t n) {
   const auto bytes = ReadBytes(path);
-  const auto parsed = wsr::ParseDat(bytes.data(), bytes.size());
+  const auto parsed = wsr::csi::ParseDat(bytes.data(), bytes.size());
   std::vector<std::vector<uint8_t>> out;
   for (std::size_t i = 0; i < parsed.spans.size() && out.size() < n; ++i) {
     const auto& s = parsed.spans[i];
@@ -198,8 +198,8 @@ TEST_CASE("netlink source: stock-kernel mode pairs 0xC1 + stock 0xBB from the CS
   NetlinkSourceConfig cfg;
   cfg.injected_fd = kernel.fds[1];
   auto source = MakeStockPairingSource(std::make_unique<NetlinkConnectorSource>(cfg), false);
-  const wsr::MacAddress requester{0x00, 0x21, 0x6a, 0x30, 0xd2, 0x3c};
-  const wsr::MacAddress responder{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
+  const wsr::csi::MacAddress requester{0x00, 0x21, 0x6a, 0x30, 0xd2, 0x3c};
+  const wsr::csi::MacAddress responder{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
   std::thread writer([&] {
     for (std::size_t i = 0; i < bodies.size(); ++i) {
       const auto req = BuildRequestMpdu(requester, static_cast<uint32_t>(100 + i), 57);
@@ -212,18 +212,18 @@ TEST_CASE("netlink source: stock-kernel mode pairs 0xC1 + stock 0xBB from the CS
   while (n < bodies.size()) {
     auto m = source->Next(2000ms);
     if (!m) break;
-    const auto d = wsr::DecodeRecordBody(m->body.data(), m->body.size());
+    const auto d = wsr::csi::DecodeRecordBody(m->body.data(), m->body.size());
     REQUIRE(d.record);
-    CHECK(d.record->format == wsr::RecordFormat::kWsr);
+    CHECK(d.record->format == wsr::csi::RecordFormat::kWsr);
     CHECK(d.record->mac == responder);
     CHECK(d.record->packet_id == 100 + n);
     // The stock fields and CSI survive: re-encoding as stock gives the kernel's body back.
     auto stock = *d.record;
-    stock.format = wsr::RecordFormat::kStock;
+    stock.format = wsr::csi::RecordFormat::kStock;
     stock.host_time_sec = stock.host_time_usec = 0;
     stock.mac = {};
     stock.packet_id = 0;
-    CHECK(wsr::EncodeRecordBody(stock) == bodies[n]);
+    CHECK(wsr::csi::EncodeRecordBody(stock) == bodies[n]);
     ++n;
   }
   writer.join();

@@ -28,8 +28,8 @@ std::string TempDir() {
   char tmpl[] = "/tmp/wsr_cap_radio_XXXXXX";
   return std::string(::mkdtemp(tmpl));
 }
-const wsr::MacAddress kA{0x00, 0x16, 0xea, 0x00, 0x00, 0x0a};
-const wsr::MacAddress kB{0x00, 0x16, 0xea, 0x00, 0x00, 0x0b};
+const wsr::csi::MacAddress kA{0x00, 0x16, 0xea, 0x00, 0x00, 0x0a};
+const wsr::csi::MacAddress kB{0x00, 0x16, 0xea, 0x00, 0x00, 0x0b};
 }  // namespace
 
 TEST_CASE("packet-id state: absent = 2, stored values survive, malformed files are refused") {
@@ -121,13 +121,13 @@ TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to
   CHECK(at_b[0].code == kCodeRxMpdu);
   CHECK(at_b[0].body == request);
   REQUIRE(at_b[1].code == kCodeCsi);
-  const auto rec = wsr::DecodeRecordBody(at_b[1].body.data(), at_b[1].body.size());
+  const auto rec = wsr::csi::DecodeRecordBody(at_b[1].body.data(), at_b[1].body.size());
   REQUIRE(rec.record);
-  CHECK(rec.record->format == wsr::RecordFormat::kWsr);
+  CHECK(rec.record->format == wsr::csi::RecordFormat::kWsr);
   CHECK(rec.record->mac == kA);
   CHECK(rec.record->packet_id == 4242);
   CHECK(rec.record->nrx == 3);
-  CHECK(wsr::DecodeRecordBody(at_b[3].body.data(), at_b[3].body.size()).record->packet_id == 4243);
+  CHECK(wsr::csi::DecodeRecordBody(at_b[3].body.data(), at_b[3].body.size()).record->packet_id == 4243);
 
   // B's kernel replied once (to 4242 only), L + 5 bytes, addr3 = B, same id.
   std::vector<ConnectorMessage> at_a;
@@ -138,7 +138,7 @@ TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to
   }
   REQUIRE(at_a.size() == 2);
   CHECK(at_a[0].body == BuildReplyMpdu(request.data(), request.size(), kB));
-  const auto fwd = wsr::DecodeRecordBody(at_a[1].body.data(), at_a[1].body.size());
+  const auto fwd = wsr::csi::DecodeRecordBody(at_a[1].body.data(), at_a[1].body.size());
   CHECK(fwd.record->mac == kB);
   CHECK(fwd.record->packet_id == 4242);
   CHECK(b.air_stats().kernel_replies == 1);

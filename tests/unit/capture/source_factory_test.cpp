@@ -40,14 +40,14 @@ LoopbackSettings TwoRobotAir() {
 
 TEST_CASE("source factory: a .dat replay is no radio and delivers the file's record") {
   // One WSR record framed as log_to_file writes it: [BE16 L][0xBB][body].
-  wsr::CsiRecord r;
-  r.format = wsr::RecordFormat::kWsr;
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kWsr;
   r.nrx = 1;
   r.ntx = 1;
   r.iq.assign(2 * 30, 3);
   r.host_time_sec = 1624839918;
   r.packet_id = 7;
-  const auto framed = wsr::EncodeDatRecord(r);
+  const auto framed = wsr::csi::EncodeDatRecord(r);
   const std::string path = TempPath("one.dat");
   std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(framed.data()), framed.size());
 
@@ -61,9 +61,9 @@ TEST_CASE("source factory: a .dat replay is no radio and delivers the file's rec
   REQUIRE(made.source);
   const auto m = made.source->Next(100ms);
   REQUIRE(m);
-  CHECK(m->code == wsr::kBfeeCode);
+  CHECK(m->code == wsr::csi::kBfeeCode);
   CHECK(std::vector<uint8_t>(framed.begin() + 3, framed.end()) == m->body);
-  CHECK(m->body == wsr::EncodeRecordBody(r));
+  CHECK(m->body == wsr::csi::EncodeRecordBody(r));
   CHECK(made.source->AtEnd());
 }
 

@@ -7,12 +7,12 @@
 using namespace wsr::capture;
 
 namespace {
-const wsr::MacAddress kPeer{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
-const wsr::MacAddress kOther{0x00, 0x21, 0x6a, 0x53, 0x89, 0xe3};
+const wsr::csi::MacAddress kPeer{0x00, 0x21, 0x6a, 0x53, 0x89, 0xd2};
+const wsr::csi::MacAddress kOther{0x00, 0x21, 0x6a, 0x53, 0x89, 0xe3};
 
-wsr::CsiRecord StockRecord(uint16_t bfee) {
-  wsr::CsiRecord r;
-  r.format = wsr::RecordFormat::kStock;
+wsr::csi::CsiRecord StockRecord(uint16_t bfee) {
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kStock;
   r.timestamp_low_us = 123456 + bfee;
   r.bfee_count = bfee;
   r.nrx = 3;
@@ -28,7 +28,7 @@ wsr::CsiRecord StockRecord(uint16_t bfee) {
 ConnectorMessage Csi(uint16_t bfee, int64_t t_ns) {
   ConnectorMessage m;
   m.code = kCodeCsi;
-  m.body = wsr::EncodeRecordBody(StockRecord(bfee));
+  m.body = wsr::csi::EncodeRecordBody(StockRecord(bfee));
   m.host_realtime_ns = t_ns;
   return m;
 }
@@ -48,9 +48,9 @@ TEST_CASE("stock mode: a 0xBB takes the MAC and id of the preceding good 0xC1") 
   const auto out = p.Feed(Csi(7, t));
   REQUIRE(out);
   REQUIRE(out->body.size() == 38 + 192);
-  const auto d = wsr::DecodeRecordBody(out->body.data(), out->body.size());
+  const auto d = wsr::csi::DecodeRecordBody(out->body.data(), out->body.size());
   REQUIRE(d.record);
-  CHECK(d.record->format == wsr::RecordFormat::kWsr);
+  CHECK(d.record->format == wsr::csi::RecordFormat::kWsr);
   CHECK(d.record->mac == kPeer);
   CHECK(d.record->packet_id == 1000);
   CHECK(d.record->host_time_sec == 1624839918u);
@@ -82,7 +82,7 @@ TEST_CASE("stock mode: bad-FCS MPDUs never label, repeats and orphans are droppe
   p.Feed(Mpdu(BuildRequestMpdu(kPeer, 7, 59)));
   const auto out = p.Feed(Csi(4, 0));
   REQUIRE(out);
-  CHECK(wsr::DecodeRecordBody(out->body.data(), out->body.size()).record->packet_id == 7);
+  CHECK(wsr::csi::DecodeRecordBody(out->body.data(), out->body.size()).record->packet_id == 7);
 
   ConnectorMessage junk;
   junk.code = kCodeCsi;
@@ -94,13 +94,13 @@ TEST_CASE("stock mode: bad-FCS MPDUs never label, repeats and orphans are droppe
 
 TEST_CASE("stock mode: WSR-extended bodies pass unchanged, repeats still dropped") {
   StockModePairer p;
-  wsr::CsiRecord r = StockRecord(9);
-  r.format = wsr::RecordFormat::kWsr;
+  wsr::csi::CsiRecord r = StockRecord(9);
+  r.format = wsr::csi::RecordFormat::kWsr;
   r.mac = kPeer;
   r.packet_id = 42;
   ConnectorMessage m;
   m.code = kCodeCsi;
-  m.body = wsr::EncodeRecordBody(r);
+  m.body = wsr::csi::EncodeRecordBody(r);
   const auto out = p.Feed(m);
   REQUIRE(out);
   CHECK(out->body == m.body);

@@ -30,11 +30,11 @@ std::string ErrorOf(Fn&& convert) {
   return ok ? std::string("(accepted)") : error;
 }
 
-const wsr::MacAddress kMac{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A};
+const wsr::csi::MacAddress kMac{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A};
 
-wsr::CsiRecord WsrRecord() {
-  wsr::CsiRecord r;
-  r.format = wsr::RecordFormat::kWsr;
+wsr::csi::CsiRecord WsrRecord() {
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kWsr;
   r.timestamp_low_us = 123456789;
   r.bfee_count = 4242;
   r.nrx = 3;
@@ -55,10 +55,10 @@ wsr::CsiRecord WsrRecord() {
   return r;
 }
 
-wsr::capture::ConnectorMessage MessageOf(const wsr::CsiRecord& r) {
+wsr::capture::ConnectorMessage MessageOf(const wsr::csi::CsiRecord& r) {
   wsr::capture::ConnectorMessage m;
-  m.code = wsr::kBfeeCode;
-  m.body = wsr::EncodeRecordBody(r);
+  m.code = wsr::csi::kBfeeCode;
+  m.body = wsr::csi::EncodeRecordBody(r);
   m.host_realtime_ns = 1700000000123456789;
   m.host_monotonic_ns = 987654321;
   return m;
@@ -86,7 +86,7 @@ wsr::pairing::LinkWindow Window(std::size_t n = 12) {
   w.duplicate_reverse = 2;
   w.restarts = 3;
   for (int i = 0; i < 6; ++i) {
-    wsr::PoseSample s;
+    wsr::trajectory::PoseSample s;
     s.t_s = 1624839918.1 + 0.02 * i;
     s.position_m = Eigen::Vector3d(0.1 * i, -0.03 * i * i, 0.06);
     w.trajectory.push_back(s);
@@ -94,12 +94,12 @@ wsr::pairing::LinkWindow Window(std::size_t n = 12) {
   w.window_start_s = w.trajectory.front().t_s;
   w.window_end_s = w.trajectory.back().t_s;
   for (std::size_t i = 0; i < n; ++i) {
-    wsr::PairedPacket p;
+    wsr::pipeline::PairedPacket p;
     p.t_s = 1624839918.1003 + 0.01 * static_cast<double>(i);
     for (int s = 0; s < 30; ++s) p.product[s] = {0.5 * s - static_cast<double>(i), 1.0 / (1 + s + i)};
     w.packets.push_back(p);
   }
-  wsr::PositionPackets(w.trajectory, &w.packets);
+  wsr::pipeline::PositionPackets(w.trajectory, &w.packets);
   return w;
 }
 
@@ -187,7 +187,7 @@ TEST_CASE("Integer nanoseconds survive TimeFromNs and TimeToNs exactly, before 1
 // ---- CSI --------------------------------------------------------------------------------------
 
 TEST_CASE("A WSR record survives ToCsiFrameMsg and FromCsiFrameMsg, header fields filled from it") {
-  const wsr::CsiRecord r = WsrRecord();
+  const wsr::csi::CsiRecord r = WsrRecord();
   const wsr::msg::CsiFrame f = Frame();
   CHECK(f.robot() == "rx");
   CHECK(f.header().frame_id() == "rx");
@@ -212,7 +212,7 @@ TEST_CASE("A WSR record survives ToCsiFrameMsg and FromCsiFrameMsg, header field
   CHECK(f.permutation()[1] == 2);
   CHECK(f.permutation()[2] == 3);
   CHECK(f.rate_flags() == r.rate_flags);
-  CHECK(f.payload() == wsr::EncodeRecordBody(r));
+  CHECK(f.payload() == wsr::csi::EncodeRecordBody(r));
 
   const wd::CsiFrameDecode d = wd::FromCsiFrameMsg(f);
   INFO(d.error);
@@ -230,8 +230,8 @@ TEST_CASE("A WSR record survives ToCsiFrameMsg and FromCsiFrameMsg, header field
 }
 
 TEST_CASE("A stock record's frame is stamped with the reception time and has no peer") {
-  wsr::CsiRecord r = WsrRecord();
-  r.format = wsr::RecordFormat::kStock;
+  wsr::csi::CsiRecord r = WsrRecord();
+  r.format = wsr::csi::RecordFormat::kStock;
   r.host_time_sec = r.host_time_usec = 0;
   r.packet_id = 0;
   r.mac = {};
@@ -286,7 +286,7 @@ TEST_CASE("A CSI frame whose header disagrees with its payload names the field")
 // ---- poses -------------------------------------------------------------------------------------
 
 TEST_CASE("A pose with orientation survives ToPoseMsg and FromPoseMsg, its time bit for bit") {
-  wsr::PoseSample p;
+  wsr::trajectory::PoseSample p;
   p.t_s = 1624839918.663507;
   p.position_m = Eigen::Vector3d(1.25, -0.5, 0.06);
   p.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitZ()));
@@ -311,7 +311,7 @@ TEST_CASE("A pose with orientation survives ToPoseMsg and FromPoseMsg, its time 
 }
 
 TEST_CASE("A pose without orientation goes out as the identity, and a zero quaternion comes in as none") {
-  wsr::PoseSample p;
+  wsr::trajectory::PoseSample p;
   p.t_s = 100.5;
   p.position_m = Eigen::Vector3d(0, 1, 2);
   auto msg = wd::ToPoseMsg(p, "world");
@@ -326,7 +326,7 @@ TEST_CASE("A pose without orientation goes out as the identity, and a zero quate
 
 TEST_CASE("A pose that is not finite, not a rotation or badly stamped names the field") {
   auto bad = [](auto edit) {
-    wsr::PoseSample p;
+    wsr::trajectory::PoseSample p;
     p.t_s = 10.0;
     auto msg = wd::ToPoseMsg(p, "world");
     edit(msg);
@@ -434,8 +434,8 @@ wd::BearingContext Context() {
   return c;
 }
 
-wsr::LinkAperture Aperture() {
-  wsr::LinkAperture a;
+wsr::pipeline::LinkAperture Aperture() {
+  wsr::pipeline::LinkAperture a;
   a.start_position_m = Eigen::Vector3d(0.5, -0.25, 0.06);
   a.data.displacement_m = {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.2, 0.1, 0), Eigen::Vector3d(0.4, 0.5, 0)};
   a.packets_forward = 910;
@@ -444,13 +444,13 @@ wsr::LinkAperture Aperture() {
   return a;
 }
 
-wsr::BearingEstimate Estimate() {
-  wsr::BearingEstimate e;
+wsr::pipeline::BearingEstimate Estimate() {
+  wsr::pipeline::BearingEstimate e;
   e.azimuth_deg = -41.0;
   e.polar_deg = 80.0;
   e.profile_variance = 0.375;
   e.rejected = false;
-  wsr::ProfilePeak p;
+  wsr::aoa::ProfilePeak p;
   p.azimuth_deg = -41.0;
   p.polar_deg = 80.0;
   p.magnitude = 1.0;
@@ -501,8 +501,8 @@ TEST_CASE("A computed bearing survives ToBearingMsg and FromBearingMsg, measured
 }
 
 TEST_CASE("A failed aperture or a failure answer converts as not ok, with its reason") {
-  wsr::LinkAperture a = Aperture();
-  a.status = wsr::BearingStatus::kTooFewPackets;
+  wsr::pipeline::LinkAperture a = Aperture();
+  a.status = wsr::pipeline::BearingStatus::kTooFewPackets;
   a.detail = "3 packets inside the motion window, need 50";
   const wsr::msg::Bearing from_core = wd::ToBearingMsg(Context(), Estimate(), a, 0.1);
   CHECK(from_core.status() == 4);
@@ -561,12 +561,12 @@ TEST_CASE("A bearing with a bad name, an unknown status or numbers out of range 
   CHECK(wd::BearingCodeOf(6) == wd::BearingCode::kTrajectoryGap);
   CHECK_FALSE(wd::BearingCodeOf(7));
   CHECK_FALSE(wd::BearingCodeOf(-1));
-  CHECK(wd::FromCore(wsr::BearingStatus::kNoMotion) == wd::BearingCode::kNoMotion);
+  CHECK(wd::FromCore(wsr::pipeline::BearingStatus::kNoMotion) == wd::BearingCode::kNoMotion);
 }
 
 TEST_CASE("An AOA profile goes out with its grid, values in float") {
-  wsr::AoaProfile p;
-  p.grid = wsr::FullSphereGrid(4, 3);
+  wsr::aoa::AoaProfile p;
+  p.grid = wsr::aoa::FullSphereGrid(4, 3);
   p.values = {0.0, 0.25, 0.5, 1.0, 0.125, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7};
   const auto m = wd::ToAoaProfileMsg(Context(), p);
   CHECK(m.n_azimuth() == 4u);
@@ -581,7 +581,7 @@ TEST_CASE("An AOA profile goes out with its grid, values in float") {
 }
 
 TEST_CASE("A localization goes out with its 2x2 covariance, the pose estimate with the ROS 6x6 layout") {
-  wsr::LocalizationResult r;
+  wsr::localization::LocalizationResult r;
   r.ok = true;
   r.position_m = Eigen::Vector2d(-0.84, -0.29);
   r.covariance_m2 << 0.04, 0.01, 0.01, 0.09;

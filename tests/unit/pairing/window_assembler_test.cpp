@@ -22,9 +22,9 @@ constexpr int64_t kWall0 = 1700000000LL * kNsPerS;  // wall clock at the start o
 constexpr double kRobot0 = 100.0;                   // the robot's host clock at id 0
 constexpr double kPacketPeriodS = 0.01;             // one packet per link every 10 ms
 
-const wsr::MacAddress kRxMac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x01};
-const wsr::MacAddress kTx2Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x02};
-const wsr::MacAddress kTx3Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x03};
+const wsr::csi::MacAddress kRxMac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x01};
+const wsr::csi::MacAddress kTx2Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x02};
+const wsr::csi::MacAddress kTx3Mac{0x00, 0x16, 0xEA, 0x00, 0x00, 0x03};
 
 int64_t WallNs(double s) { return kWall0 + static_cast<int64_t>(std::llround(s * kNsPerS)); }
 double RobotTime(uint32_t id) { return kRobot0 + id * kPacketPeriodS; }
@@ -40,9 +40,9 @@ wsr::pairing::RobotLinks Robot() {
 }
 
 // A one-chain WSR record: transmitter 'mac', packet 'id', host time RobotTime(id), non-zero I/Q.
-wsr::CsiRecord Frame(const wsr::MacAddress& mac, uint32_t id) {
-  wsr::CsiRecord r;
-  r.format = wsr::RecordFormat::kWsr;
+wsr::csi::CsiRecord Frame(const wsr::csi::MacAddress& mac, uint32_t id) {
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kWsr;
   r.nrx = 1;
   r.ntx = 1;
   r.mac = mac;
@@ -54,8 +54,8 @@ wsr::CsiRecord Frame(const wsr::MacAddress& mac, uint32_t id) {
   return r;
 }
 
-wsr::PoseSample Pose(double t_s, double x_m) {
-  wsr::PoseSample p;
+wsr::trajectory::PoseSample Pose(double t_s, double x_m) {
+  wsr::trajectory::PoseSample p;
   p.t_s = t_s;
   p.position_m = Eigen::Vector3d(x_m, 0.0, 0.0);
   return p;
@@ -64,7 +64,7 @@ wsr::PoseSample Pose(double t_s, double x_m) {
 // Feeds one link's forward frame (my log) and, optionally, the neighbour's reverse frame of the same id.
 struct Feeder {
   WindowAssembler* a;
-  void Own(const wsr::MacAddress& from, uint32_t id, int64_t now_ns) {
+  void Own(const wsr::csi::MacAddress& from, uint32_t id, int64_t now_ns) {
     a->CountOwnMessage();
     a->AddOwnFrame(Frame(from, id), now_ns);
   }
@@ -453,6 +453,7 @@ TEST_CASE("A finite replay without motion closes at its end and the engine's ape
   REQUIRE(tx2);
   CHECK(tx2->packets.size() == 100);
   // What the aoa-engine does with it (BuildApertureFromPairs, the same core call).
-  const wsr::LinkAperture ap = wsr::BuildApertureFromPairs(tx2->packets, tx2->trajectory, wsr::BearingConfig{});
-  CHECK(ap.status == wsr::BearingStatus::kNoMotion);
+  const wsr::pipeline::LinkAperture ap =
+      wsr::pipeline::BuildApertureFromPairs(tx2->packets, tx2->trajectory, wsr::pipeline::BearingConfig{});
+  CHECK(ap.status == wsr::pipeline::BearingStatus::kNoMotion);
 }

@@ -41,8 +41,8 @@ wsr::pose_provider::SimulatedPoseConfig SimConfig(const std::string& robot) {
   return c;
 }
 
-std::vector<wsr::PoseSample> Drain(wsr::pose_provider::PoseSource& source) {
-  std::vector<wsr::PoseSample> out;
+std::vector<wsr::trajectory::PoseSample> Drain(wsr::pose_provider::PoseSource& source) {
+  std::vector<wsr::trajectory::PoseSample> out;
   while (!source.AtEnd()) {
     if (auto p = source.Next(50ms)) out.push_back(*p);
   }
@@ -55,7 +55,7 @@ TEST_CASE("A trajectory file is delivered row by row with the antenna offset, th
   const std::string path = WriteMocap(5, "rows");
   wsr::pose_provider::TrajectoryFileConfig c;
   c.path = path;
-  c.format = wsr::TrajectoryFormat::kMocap;
+  c.format = wsr::trajectory::TrajectoryFormat::kMocap;
   c.speed_factor = 0.0;
   wsr::pose_provider::TrajectoryFileSource source(c, Eigen::Vector3d(0, 0, 0.06));
   CHECK(source.kind() == PoseSourceKind::kTrajectoryFile);
@@ -78,7 +78,7 @@ TEST_CASE("A paced trajectory delivers nothing before its start instant or a pos
   const std::string path = WriteMocap(3, "paced");
   wsr::pose_provider::TrajectoryFileConfig c;
   c.path = path;
-  c.format = wsr::TrajectoryFormat::kMocap;
+  c.format = wsr::trajectory::TrajectoryFormat::kMocap;
   c.speed_factor = 1.0;
   c.start_at_unix_ms = wsr::WallClockNs() / 1000000 + 60000;  // a minute from now
   wsr::pose_provider::TrajectoryFileSource later(c, Eigen::Vector3d::Zero());
@@ -132,14 +132,15 @@ TEST_CASE("The simulated requester publishes its T265 log as the offline simulat
   const auto live = Drain(source);
   // The same scenario run to its end in one step, as `wsr simulate` does.
   wsr::sim::SimulatedTeam team(*c.scenario);
-  std::vector<wsr::PoseSample> logged;
+  std::vector<wsr::trajectory::PoseSample> logged;
   for (const auto& p : team.RunToEnd().poses) {
     if (p.sensor == wsr::sim::PoseSensor::kT265) logged.push_back(p.sample);
   }
   REQUIRE(!logged.empty());
   REQUIRE(live.size() == logged.size());
   for (std::size_t i = 0; i < logged.size(); ++i) {
-    const wsr::PoseSample expected = wsr::ApplyAntennaOffset({logged.front(), logged[i]}, offset).back();
+    const wsr::trajectory::PoseSample expected =
+        wsr::trajectory::ApplyAntennaOffset({logged.front(), logged[i]}, offset).back();
     CHECK(live[i].t_s == expected.t_s);
     CHECK(live[i].position_m == expected.position_m);
   }

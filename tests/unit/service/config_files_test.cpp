@@ -89,8 +89,8 @@ TEST_CASE("Every shipped robot config loads with the loader of every service tha
   CHECK(engine.bearing.planar_polar_min_deg == 50.0);
   CHECK(engine.bearing.planar_polar_max_deg == 130.0);
   CHECK(engine.bearing.threads == 2);
-  CHECK(engine.bearing.method == wsr::SteeringMethod::kPlanarFreeScale);
-  CHECK(engine.bearing.subcarriers == wsr::SubcarrierMode::kAllSlopeRemoved);
+  CHECK(engine.bearing.method == wsr::pipeline::SteeringMethod::kPlanarFreeScale);
+  CHECK(engine.bearing.subcarriers == wsr::pipeline::SubcarrierMode::kAllSlopeRemoved);
 }
 
 TEST_CASE("The compose team's config templates load with every service's loader") {
@@ -118,8 +118,8 @@ TEST_CASE("Every shipped scenario loads") {
 
 TEST_CASE("config/offline.yaml loads and equals the core's defaults (it documents them)") {
   const wsr::config::OfflineConfig loaded = wsr::config::LoadOfflineConfigFile(kSource + "/config/offline.yaml");
-  const wsr::BearingConfig& b = loaded.bearing;
-  const wsr::BearingConfig d;
+  const wsr::pipeline::BearingConfig& b = loaded.bearing;
+  const wsr::pipeline::BearingConfig d;
   CHECK(b.compat == d.compat);
   CHECK(b.channel == d.channel);
   CHECK(b.method == d.method);

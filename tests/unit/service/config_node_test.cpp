@@ -113,9 +113,9 @@ TEST_CASE("NaN and infinity are errors, alone and inside vectors") {
 TEST_CASE("Enum values are case-insensitive, and the error lists the choices") {
   const auto& choices = wsr::config::SteeringMethodChoices();
   const Node root = Node::Parse("m1: Planar_Free_Scale\nm2: SPATIAL\nm3: planar-free-scale\n", "t.yaml");
-  CHECK(root.Enum("m1", choices) == wsr::SteeringMethod::kPlanarFreeScale);
-  CHECK(root.Enum("m2", choices) == wsr::SteeringMethod::kSpatial);
-  CHECK(root.Enum("absent", choices, wsr::SteeringMethod::kPlanar) == wsr::SteeringMethod::kPlanar);
+  CHECK(root.Enum("m1", choices) == wsr::pipeline::SteeringMethod::kPlanarFreeScale);
+  CHECK(root.Enum("m2", choices) == wsr::pipeline::SteeringMethod::kSpatial);
+  CHECK(root.Enum("absent", choices, wsr::pipeline::SteeringMethod::kPlanar) == wsr::pipeline::SteeringMethod::kPlanar);
   const ConfigError e = ErrorOf([&] { root.Enum("m3", choices); });
   CHECK(e.kind() == ConfigErrorKind::kInvalidValue);
   CHECK(std::string(e.what()) ==
@@ -163,7 +163,7 @@ TEST_CASE("A missing file, a missing key and a missing section are named") {
 
 TEST_CASE("Command-line values are read like YAML scalars and named by their flag") {
   const Node flags = Node::FromFlags({{"variance_threshold", "0.5"}, {"peaks.max_count", "3"}});
-  const wsr::BearingConfig b = wsr::config::LoadBearingConfig(flags);
+  const wsr::pipeline::BearingConfig b = wsr::config::LoadBearingConfig(flags);
   CHECK(b.variance_threshold == 0.5);
   CHECK(b.peaks.max_count == 3);
   const ConfigError e = ErrorOf([] { wsr::config::LoadBearingConfig(Node::FromFlags({{"peaks.max_count", "0"}})); });

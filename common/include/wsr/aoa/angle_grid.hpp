@@ -4,7 +4,7 @@
 // not both present), θ_k = θ_min + k·(θ_max − θ_min)/nθ, θ the polar angle from +z.
 // The reference toolbox's grid (compat) includes both endpoints: step (max − min)/(n − 1).
 
-namespace wsr {
+namespace wsr::aoa {
 
 struct AngleGrid {
   int n_azimuth = 360;
@@ -35,4 +35,4 @@ inline AngleGrid FullSphereGrid(int n_azimuth = 360, int n_polar = 180) {
   return AngleGrid{n_azimuth, n_polar, -180.0, 180.0, 0.0, 180.0, false};
 }
 
-}  // namespace wsr
+}  // namespace wsr::aoa

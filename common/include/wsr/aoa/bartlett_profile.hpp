@@ -13,7 +13,7 @@
 
 #include "wsr/aoa/angle_grid.hpp"
 
-namespace wsr {
+namespace wsr::aoa {
 
 // One channel value per packet at one wavenumber.
 struct SubcarrierChannel {
@@ -66,4 +66,4 @@ AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
 // the direct sum otherwise. Every caller (CLI, services) uses this.
 AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
-}  // namespace wsr
+}  // namespace wsr::aoa

@@ -22,7 +22,7 @@
 
 #include "wsr/aoa/bartlett_profile.hpp"
 
-namespace wsr {
+namespace wsr::aoa {
 
 // Scales 'profile.values' so that the maximum is 1 (when 'normalize_max') and records raw_max.
 void FinishProfile(AoaProfile& profile, bool normalize_max);
@@ -76,4 +76,4 @@ class IncrementalBartlett {
   std::unique_ptr<State> state_;
 };
 
-}  // namespace wsr
+}  // namespace wsr::aoa

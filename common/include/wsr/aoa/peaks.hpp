@@ -6,7 +6,7 @@
 
 #include "wsr/aoa/bartlett_profile.hpp"
 
-namespace wsr {
+namespace wsr::aoa {
 
 struct ProfilePeak {
   int azimuth_index = 0;
@@ -40,4 +40,4 @@ double ProfileVariance(const AoaProfile& profile, VarianceDomain domain);
 // Outlier decision: reject when variance ≥ τ.
 inline bool RejectByVariance(double variance, double threshold = 0.9) { return variance >= threshold; }
 
-}  // namespace wsr
+}  // namespace wsr::aoa

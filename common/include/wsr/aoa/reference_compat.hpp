@@ -7,7 +7,7 @@
 
 #include "wsr/aoa/bartlett_profile.hpp"
 
-namespace wsr::compat {
+namespace wsr::aoa::compat {
 
 // AOA_max: the reference's descending stable argsort puts the largest flat index first among ties.
 int MaximumRow(const std::vector<double>& row_values);
@@ -23,4 +23,4 @@ int PeaksAboveThreshold(const std::vector<double>& row_values, const std::vector
 // 360-bin wrap, peak at column n_polar_ref − 1.
 double ProfileVariance(const std::vector<double>& row_values, int n_polar_ref);
 
-}  // namespace wsr::compat
+}  // namespace wsr::aoa::compat

@@ -47,7 +47,7 @@ struct SidecarEntry {
   int64_t monotonic_ns = 0;
   int64_t realtime_ns = 0;
   std::optional<uint32_t> frame_length;
-  std::optional<MacAddress> mac;
+  std::optional<csi::MacAddress> mac;
   std::optional<uint32_t> packet_id;
   std::optional<std::string> neighbour;
   std::optional<double> latency_us;
@@ -81,7 +81,7 @@ class RotatingDatLogger {
   std::string directory_;
   std::string prefix_;
   RotationPolicy policy_;
-  std::unique_ptr<DatWriter> writer_;
+  std::unique_ptr<csi::DatWriter> writer_;
   int sidecar_fd_ = -1;
   int64_t opened_ns_ = 0;
   int64_t synced_ns_ = 0;

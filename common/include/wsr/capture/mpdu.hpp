@@ -15,7 +15,7 @@
 namespace wsr::capture {
 
 // The CSI tool's pre-provisioned monitor station; frames to it go out at monitor_tx_rate.
-inline constexpr MacAddress kMagicMac{0x00, 0x16, 0xea, 0x12, 0x34, 0x56};
+inline constexpr csi::MacAddress kMagicMac{0x00, 0x16, 0xea, 0x12, 0x34, 0x56};
 inline constexpr std::size_t kMpduHeaderBytes = 24;
 inline constexpr std::size_t kFcsBytes = 4;
 inline constexpr std::size_t kAddr1Offset = 4;
@@ -36,16 +36,16 @@ bool FcsValid(const uint8_t* frame, std::size_t size);
 
 // Request of total length 'length' (incl. FCS) carrying 'packet_id'. Filler is a 16-bit LFSR seeded
 // from the id, like the reference injector. Throws std::invalid_argument when length < 33.
-std::vector<uint8_t> BuildRequestMpdu(const MacAddress& requester, uint32_t packet_id, std::size_t length);
+std::vector<uint8_t> BuildRequestMpdu(const csi::MacAddress& requester, uint32_t packet_id, std::size_t length);
 
 // Reply to 'request' (as received, incl. its FCS): the same bytes with addr3 = 'responder', one pad
 // byte, and a new FCS; size() == request size + 5.
-std::vector<uint8_t> BuildReplyMpdu(const uint8_t* request, std::size_t size, const MacAddress& responder);
+std::vector<uint8_t> BuildReplyMpdu(const uint8_t* request, std::size_t size, const csi::MacAddress& responder);
 
 struct MpduView {
   std::size_t length = 0;      // incl. FCS
   uint16_t frame_control = 0;  // bytes 0..1 as a little-endian value (0x0008 = data)
-  MacAddress addr1{}, addr2{}, addr3{};
+  csi::MacAddress addr1{}, addr2{}, addr3{};
   uint32_t packet_id = 0;  // bytes 24..27, big-endian (what the driver stamps into the record)
   bool fcs_ok = false;
 };

@@ -13,7 +13,7 @@ namespace wsr::capture {
 
 struct ResponderConfig {
   std::size_t my_length = 0;  // my ack_len (odd, incl. FCS)
-  MacAddress my_mac{};
+  csi::MacAddress my_mac{};
   bool require_magic_addr1 = true;  // false = the kernel's length-only rule
   bool require_magic_addr2 = false;
   bool require_data_fc = false;  // FC == 08 00
@@ -31,7 +31,7 @@ struct ResponderDecision {
 ResponderDecision DecideReply(const ResponderConfig& config, const uint8_t* frame, std::size_t size);
 
 // The responder rule of the WSR kernel itself (length only, good FCS).
-inline ResponderConfig KernelResponderConfig(std::size_t my_length, const MacAddress& my_mac) {
+inline ResponderConfig KernelResponderConfig(std::size_t my_length, const csi::MacAddress& my_mac) {
   ResponderConfig c;
   c.my_length = my_length;
   c.my_mac = my_mac;

@@ -20,12 +20,12 @@ inline constexpr uint32_t kMaxPacketId = 0x7FFFFFFF;
 
 struct Neighbour {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   uint32_t request_length = 0;  // the neighbour's ack_len: odd, unique, >= 33
 };
 
 struct SchedulerConfig {
-  MacAddress own_mac{};
+  csi::MacAddress own_mac{};
   std::vector<Neighbour> neighbours;
   int requests_per_visit = 1;          // N: 1 = WSR's per-packet interleave
   int64_t slot_period_ns = 1'000'000;  // one request per slot
@@ -82,6 +82,6 @@ struct GuardrailReport {
 // below 33, duplicate lengths/names/MACs, the magic MAC, and an own length or MAC a neighbour uses;
 // warns when some L_k equals L_j + 1 (driver-reported reply) or L_j + 5 (reply as seen on air).
 GuardrailReport CheckNeighbourTable(const std::vector<Neighbour>& neighbours, uint32_t own_length,
-                                    const MacAddress& own_mac);
+                                    const csi::MacAddress& own_mac);
 
 }  // namespace wsr::capture

@@ -29,8 +29,8 @@ struct StockPairingStats {
 // What was learnt about the frame a record belongs to (from its 0xC1).
 struct FrameContext {
   std::size_t length = 0;  // MPDU length incl. FCS
-  MacAddress addr1{};
-  MacAddress addr3{};
+  csi::MacAddress addr1{};
+  csi::MacAddress addr3{};
   uint32_t packet_id = 0;
 };
 
@@ -46,7 +46,7 @@ class StockModePairer {
  private:
   std::optional<FrameContext> last_frame_;
   bool have_emitted_ = false;
-  MacAddress last_mac_{};
+  csi::MacAddress last_mac_{};
   uint32_t last_id_ = 0;
   StockPairingStats stats_;
 };
@@ -57,7 +57,7 @@ class StockModePairer {
 const char* ClassifyFrame(const FrameContext& frame, uint32_t my_ack_len, bool i_am_requester);
 
 // Inserts the 18 WSR bytes (tv_sec, tv_usec, MAC, id; little-endian) after the 20-byte stock header.
-std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns, const MacAddress& mac,
-                                     uint32_t packet_id);
+std::vector<uint8_t> ExtendStockBody(const std::vector<uint8_t>& stock_body, int64_t realtime_ns,
+                                     const csi::MacAddress& mac, uint32_t packet_id);
 
 }  // namespace wsr::capture

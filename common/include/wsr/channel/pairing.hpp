@@ -9,7 +9,7 @@
 
 #include "wsr/csi/csi_record.hpp"
 
-namespace wsr {
+namespace wsr::channel {
 
 struct PacketPair {
   uint32_t packet_id = 0;
@@ -35,20 +35,20 @@ struct PairingResult {
 };
 
 // Records whose MAC equals 'mac', in file order.
-std::vector<CsiRecord> FilterByMac(const std::vector<CsiRecord>& records, const MacAddress& mac);
+std::vector<csi::CsiRecord> FilterByMac(const std::vector<csi::CsiRecord>& records, const csi::MacAddress& mac);
 
 // Pairs by packet id. Tolerates unsorted input, duplicates (first copy kept), gaps, and restarts of
 // the id counter: the logs are cut into epochs where the id falls back, and epoch e of the forward
 // log is matched with the reverse epoch that overlaps it in id and order.
-PairingResult PairByPacketId(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse);
+PairingResult PairByPacketId(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse);
 
 // Fallback for logs without ids on synchronized clocks: pairs when
 // |t_forward − t_reverse − offset_s| ≤ threshold_s (two-pointer merge, like the reference).
-PairingResult PairByTimestamp(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
+PairingResult PairByTimestamp(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse,
                               double offset_s = 10e-6, double threshold_s = 600e-6);
 
 // Per-subcarrier product F[s]·R[s] of receive antenna 0 (CFO cancels; propagation phase doubles).
-std::array<std::complex<double>, 30> ChannelProduct(const CsiRecord& forward, const CsiRecord& reverse,
+std::array<std::complex<double>, 30> ChannelProduct(const csi::CsiRecord& forward, const csi::CsiRecord& reverse,
                                                     int antenna = 0);
 
 enum class CentreValueRule {
@@ -63,4 +63,4 @@ std::complex<double> CentreValue(const std::array<std::complex<double>, 30>& pro
 // subcarrier at the centre-frequency phase with its own magnitude.
 std::array<std::complex<double>, 30> RemoveDelaySlope(const std::array<std::complex<double>, 30>& product);
 
-}  // namespace wsr
+}  // namespace wsr::channel

@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-namespace wsr {
+namespace wsr::csi {
 
 inline constexpr uint8_t kBfeeCode = 0xBB;
 inline constexpr std::size_t kStockHeaderBytes = 20;
@@ -105,4 +105,4 @@ struct ScaledCsi {
 double TotalRssDbm(const CsiRecord& record);
 ScaledCsi ScaleCsi(const CsiRecord& record);
 
-}  // namespace wsr
+}  // namespace wsr::csi

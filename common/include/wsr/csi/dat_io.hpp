@@ -10,7 +10,7 @@
 
 #include "wsr/csi/csi_record.hpp"
 
-namespace wsr {
+namespace wsr::csi {
 
 enum class DatIssueKind {
   kTornTail,     // last record shorter than its length field says
@@ -101,4 +101,4 @@ class DatWriter {
   std::size_t bytes_written_ = 0;
 };
 
-}  // namespace wsr
+}  // namespace wsr::csi

@@ -26,9 +26,9 @@ struct RunFiles {
   std::string run;       // "2021-06-27_202550"
   std::string dir;
   std::string rx_csi_path;
-  std::vector<NeighbourFiles> neighbours;                // sorted by name
-  std::map<TrajectoryFormat, std::string> trajectories;  // present files only
-  std::string groundtruth_path;                          // empty when missing
+  std::vector<NeighbourFiles> neighbours;                            // sorted by name
+  std::map<trajectory::TrajectoryFormat, std::string> trajectories;  // present files only
+  std::string groundtruth_path;                                      // empty when missing
   bool nlos() const { return set.find("NLOS") != std::string::npos; }
 };
 
@@ -49,21 +49,22 @@ struct GroundTruth {
 GroundTruth ReadGroundTruth(const std::string& path);
 
 struct DatasetConfig {
-  std::optional<MacAddress> rx_mac;
-  std::map<std::string, MacAddress> neighbour_macs;              // "tx2" → MAC
-  std::map<TrajectoryFormat, Eigen::Vector3d> antenna_offset_m;  // per displacement source
+  std::optional<csi::MacAddress> rx_mac;
+  std::map<std::string, csi::MacAddress> neighbour_macs;                     // "tx2" → MAC
+  std::map<trajectory::TrajectoryFormat, Eigen::Vector3d> antenna_offset_m;  // per displacement source
 };
 // Reads ROOT/config_files/dataset.json when present (missing keys stay empty); the published
 // antenna offsets are the defaults.
 DatasetConfig ReadDatasetConfig(const std::string& root);
-Eigen::Vector3d DefaultAntennaOffset(TrajectoryFormat format);
+Eigen::Vector3d DefaultAntennaOffset(trajectory::TrajectoryFormat format);
 
 // Without a config: the moving robot's MAC is the one most common in the neighbours' logs; each
 // neighbour's MAC is the MAC in the moving robot's log whose records, paired by id with the
 // neighbour's records of the moving robot, have the most reciprocal channel (correlation of
 // subcarrier magnitudes of forward and reverse CSI).
-MacAddress InferRxMac(const std::vector<std::vector<CsiRecord>>& neighbour_logs);
-std::optional<MacAddress> InferNeighbourMac(const std::vector<CsiRecord>& rx_log,
-                                            const std::vector<CsiRecord>& neighbour_log, const MacAddress& rx_mac);
+csi::MacAddress InferRxMac(const std::vector<std::vector<csi::CsiRecord>>& neighbour_logs);
+std::optional<csi::MacAddress> InferNeighbourMac(const std::vector<csi::CsiRecord>& rx_log,
+                                                 const std::vector<csi::CsiRecord>& neighbour_log,
+                                                 const csi::MacAddress& rx_mac);
 
 }  // namespace wsr::dataset

@@ -14,8 +14,8 @@
 namespace wsr::dataset {
 
 struct EvalOptions {
-  TrajectoryFormat displacement = TrajectoryFormat::kT265;
-  BearingConfig bearing;  // channel is taken from each location's groundtruth file
+  trajectory::TrajectoryFormat displacement = trajectory::TrajectoryFormat::kT265;
+  pipeline::BearingConfig bearing;  // channel is taken from each location's groundtruth file
   bool channel_from_groundtruth = true;
   bool keep_profiles = false;  // keep each sample's profile (for PNG / profile output)
 };
@@ -24,7 +24,7 @@ struct Sample {
   std::string set, location, run, neighbour, mac;
   int rx_id = 0;
   bool nlos = false;
-  BearingStatus status = BearingStatus::kOk;
+  pipeline::BearingStatus status = pipeline::BearingStatus::kOk;
   std::string detail;
   double groundtruth_azimuth_deg = 0.0;
   double groundtruth_polar_deg = 90.0;
@@ -34,7 +34,7 @@ struct Sample {
   double profile_variance = 1.0;
   bool rejected = true;
   int peaks_above_threshold = 0;
-  std::vector<ProfilePeak> top_peaks;
+  std::vector<aoa::ProfilePeak> top_peaks;
   std::size_t packets_forward = 0, packets_reverse = 0, packets_paired = 0, packets_used = 0;
   double compute_ms = 0.0;
   Eigen::Vector3d neighbour_position_m{0, 0, 0};
@@ -43,7 +43,7 @@ struct Sample {
   // Mean antenna displacement over the packets used, from the start pose (displacement frame): the
   // point a plane-wave fit measures the bearing from.
   Eigen::Vector3d aperture_centroid_m{0, 0, 0};
-  std::optional<AoaProfile> profile;
+  std::optional<aoa::AoaProfile> profile;
 };
 
 struct RunLocalization {
@@ -66,7 +66,8 @@ struct RunResult {
 
 // Copies an aperture's packet counts and an estimate's results into 's'; the error uses the
 // ground truth already in 's'. 'keep_profile' also stores the profile.
-void RecordEstimate(const LinkAperture& aperture, const BearingEstimate& est, bool keep_profile, Sample& s);
+void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::BearingEstimate& est, bool keep_profile,
+                    Sample& s);
 
 // Evaluates one run. Throws InputError (naming the file) when the run cannot be evaluated at all:
 // unreadable rx log, missing trajectory or ground truth.
@@ -75,14 +76,14 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
 // Where a bearing's ray starts. The published toolbox casts it from the start pose; a plane-wave fit
 // measures from the aperture centroid (ApertureCentroidM), which is ours unless in compat mode.
 enum class RayOrigin { kStartPose, kApertureCentroid };
-inline RayOrigin RayOriginFor(const BearingConfig& bearing) {
+inline RayOrigin RayOriginFor(const pipeline::BearingConfig& bearing) {
   return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kApertureCentroid;
 }
 
 // Localization from a set of samples (rays from accepted, valid bearings); the position estimated is
 // the start pose's either way.
-RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples, const LocalizationOptions& options,
-                                    RayOrigin origin);
+RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
+                                    const localization::LocalizationOptions& options, RayOrigin origin);
 
 // The published protocol: the i-th run of each location (by rx_id), combined across the sets of the
 // same class (LOS A+B, NLOS A+B+C), rays kept when not rejected, a trial needing more than

@@ -20,31 +20,31 @@ namespace wsr::dataset {
 
 // What is known of a run. The logs and the trajectory must outlive the call.
 struct TeamInputs {
-  const std::vector<CsiRecord>* rx_log = nullptr;  // the moving robot's log
+  const std::vector<csi::CsiRecord>* rx_log = nullptr;  // the moving robot's log
   // Each neighbour's name and log, in the order the result keeps.
-  std::vector<std::pair<std::string, const std::vector<CsiRecord>*>> neighbour_logs;
-  std::optional<MacAddress> rx_mac;                              // known (dataset config, flag); else inferred
-  std::map<std::string, MacAddress> neighbour_macs;              // known ones; the others are inferred
+  std::vector<std::pair<std::string, const std::vector<csi::CsiRecord>*>> neighbour_logs;
+  std::optional<csi::MacAddress> rx_mac;                         // known (dataset config, flag); else inferred
+  std::map<std::string, csi::MacAddress> neighbour_macs;         // known ones; the others are inferred
   std::map<std::string, Eigen::Vector3d> neighbour_positions_m;  // ground truth (the truth's frame)
   // The moving robot's antenna in the ground truth's frame (motion capture, antenna offset applied);
   // nullptr or empty when there is none.
-  const std::vector<PoseSample>* truth_trajectory = nullptr;
+  const std::vector<trajectory::PoseSample>* truth_trajectory = nullptr;
   double motion_threshold_m = 0.006;  // the bearing settings' motion_threshold_m (this is their default)
 };
 
 struct TeamNeighbour {
   std::string name;
-  std::optional<MacAddress> mac;              // empty: no MAC of the moving robot's log pairs with its log
+  std::optional<csi::MacAddress> mac;         // empty: no MAC of the moving robot's log pairs with its log
   std::optional<Eigen::Vector3d> position_m;  // empty: no ground truth for it
 };
 
 struct Team {
-  MacAddress rx_mac{};
+  csi::MacAddress rx_mac{};
   std::vector<TeamNeighbour> neighbours;  // in the order of TeamInputs::neighbour_logs
   // The ground truth's origin: the truth trajectory's position at the start of its motion (the start
   // pose when it does not move); empty without a truth trajectory.
   std::optional<Eigen::Vector3d> truth_origin_m;
-  MotionSegment truth_motion;  // the motion segment of the truth trajectory
+  trajectory::MotionSegment truth_motion;  // the motion segment of the truth trajectory
   const TeamNeighbour* Find(const std::string& name) const;
 };
 
@@ -53,16 +53,16 @@ Team ResolveTeam(const TeamInputs& inputs);
 
 // The position at the start of the motion segment of 'poses' (the first pose when it does not move).
 // 'poses' must not be empty.
-Eigen::Vector3d StartOfMotion(const std::vector<PoseSample>& poses, double motion_threshold_m);
+Eigen::Vector3d StartOfMotion(const std::vector<trajectory::PoseSample>& poses, double motion_threshold_m);
 
 // A run of the published layout read for its team: the logs, the ground truth, the motion-capture
 // trajectory (with the dataset config's mocap antenna offset) and the team resolved from them.
 struct RunTeam {
-  DatReadResult rx;
-  std::vector<DatReadResult> neighbours;  // in the order of RunFiles::neighbours
+  csi::DatReadResult rx;
+  std::vector<csi::DatReadResult> neighbours;  // in the order of RunFiles::neighbours
   GroundTruth groundtruth;
-  std::vector<PoseSample> mocap;
-  TrajectoryReport mocap_report;
+  std::vector<trajectory::PoseSample> mocap;
+  trajectory::TrajectoryReport mocap_report;
   Team team;
 };
 // Throws InputError naming the run and the file when its motion-capture trajectory or its
@@ -70,6 +70,6 @@ struct RunTeam {
 RunTeam ReadRunTeam(const RunFiles& run, const DatasetConfig& config, double motion_threshold_m);
 
 // The antenna offset of 'format' in 'config' (its default when the config has none).
-Eigen::Vector3d AntennaOffsetOf(const DatasetConfig& config, TrajectoryFormat format);
+Eigen::Vector3d AntennaOffsetOf(const DatasetConfig& config, trajectory::TrajectoryFormat format);
 
 }  // namespace wsr::dataset

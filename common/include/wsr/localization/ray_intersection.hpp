@@ -8,7 +8,7 @@
 
 #include <Eigen/Core>
 
-namespace wsr {
+namespace wsr::localization {
 
 struct BearingRay {
   Eigen::Vector2d neighbour_position_m{0, 0};  // known position of neighbour j (world frame)
@@ -48,4 +48,4 @@ struct LocalizationOptions {
 
 LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const LocalizationOptions& options = {});
 
-}  // namespace wsr
+}  // namespace wsr::localization

@@ -36,8 +36,8 @@ struct LinkWindow {
   uint32_t restarts = 0;
   // Per pair: forward host time, F·R product and the antenna position at that time (PositionPackets
   // over 'trajectory').
-  std::vector<PairedPacket> packets;
-  std::vector<PoseSample> trajectory;  // the window's antenna positions, sorted by time
+  std::vector<pipeline::PairedPacket> packets;
+  std::vector<trajectory::PoseSample> trajectory;  // the window's antenna positions, sorted by time
 };
 
 }  // namespace wsr::pairing

@@ -1,11 +1,10 @@
 #pragma once
 // The pairing logic of one robot, without DDS: buffers its own CSI (forward frames from each neighbour),
 // each neighbour's CSI of this robot (reverse frames) and its own poses; decides when a motion window is
-// complete; then pairs forward/reverse by packet id (wsr::PairByPacketId), forms F·R products
-// (wsr::ChannelProduct), attaches each pair's interpolated antenna position (wsr::PositionPackets) and
-// hands one LinkWindow per neighbour.
-// Memory is bounded: every buffer has a cap and drops its oldest entries (counted).
-// Time is passed in (wall-clock ns); nothing here reads a clock.
+// complete; then pairs forward/reverse by packet id (wsr::channel::PairByPacketId), forms F·R products
+// (wsr::channel::ChannelProduct), attaches each pair's interpolated antenna position (wsr::pipeline::PositionPackets)
+// and hands one LinkWindow per neighbour. Memory is bounded: every buffer has a cap and drops its oldest entries
+// (counted). Time is passed in (wall-clock ns); nothing here reads a clock.
 //
 // When a window closes (first rule that holds, checked on every Poll):
 //   1. end of stream: this robot's csi-capture and pose-provider both announced FINISHED with their
@@ -59,11 +58,11 @@ struct AssemblerOptions {
 // transmitter MAC in this robot's CSI, this robot's frames in the neighbour's CSI by 'mac'.
 struct NeighbourLink {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
 };
 struct RobotLinks {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   std::vector<NeighbourLink> neighbours;
 };
 
@@ -94,9 +93,9 @@ class WindowAssembler {
   void CountNeighbourMessage(const std::string& neighbour) { ++neighbour_messages_[neighbour]; }
   void CountPoseMessage() { ++pose_messages_; }
 
-  void AddOwnFrame(const CsiRecord& record, int64_t now_ns);
-  void AddNeighbourFrame(const std::string& neighbour, const CsiRecord& record, int64_t now_ns);
-  void AddPose(const PoseSample& pose, int64_t now_ns);
+  void AddOwnFrame(const csi::CsiRecord& record, int64_t now_ns);
+  void AddNeighbourFrame(const std::string& neighbour, const csi::CsiRecord& record, int64_t now_ns);
+  void AddPose(const trajectory::PoseSample& pose, int64_t now_ns);
   void SetOwnCsiEnd(StreamEnd end) { own_csi_end_ = end; }
   void SetPoseEnd(StreamEnd end) { pose_end_ = end; }
   void SetNeighbourEnd(const std::string& neighbour, StreamEnd end) { neighbour_end_[neighbour] = end; }
@@ -121,19 +120,19 @@ class WindowAssembler {
 
  private:
   struct Timed {
-    CsiRecord record;
+    csi::CsiRecord record;
     int64_t rx_ns = 0;
   };
   struct ClosedLink {
     std::string neighbour;
-    std::vector<CsiRecord> forward;
+    std::vector<csi::CsiRecord> forward;
     int64_t last_forward_rx_ns = 0;
     uint32_t max_forward_id = 0;
   };
   struct ClosedWindow {
     uint32_t id = 0;
     int64_t closed_ns = 0;
-    std::vector<PoseSample> poses;
+    std::vector<trajectory::PoseSample> poses;
     std::vector<ClosedLink> links;
   };
 
@@ -146,7 +145,7 @@ class WindowAssembler {
   AssemblerOptions options_;
   RobotLinks robot_;
   std::deque<Timed> own_frames_;
-  std::deque<PoseSample> poses_;
+  std::deque<trajectory::PoseSample> poses_;
   std::deque<int64_t> pose_rx_ns_;  // parallel to poses_
   int64_t last_own_rx_ns_ = 0;
   int64_t last_pose_rx_ns_ = 0;

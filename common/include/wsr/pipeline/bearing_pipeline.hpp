@@ -19,7 +19,7 @@
 #include "wsr/csi/csi_record.hpp"
 #include "wsr/trajectory/trajectory.hpp"
 
-namespace wsr {
+namespace wsr::pipeline {
 
 // How the steering is set up.
 enum class SteeringMethod {
@@ -46,16 +46,16 @@ struct BearingConfig {
   // All 30 subcarriers with each packet's delay slope removed: frequency diversity against multipath
   // (with exact displacement it lowers the NLOS median error on the real data; docs/accuracy.md).
   SubcarrierMode subcarriers = SubcarrierMode::kAllSlopeRemoved;
-  AngleGrid grid = FullSphereGrid(360, 180);
+  aoa::AngleGrid grid = aoa::FullSphereGrid(360, 180);
   // kPlanarFreeScale polar window: sinθ ≥ sin 65° = 0.906 absorbs odometry scale errors up to ~10 %
   // (the T265's is ~4 %) without letting the fit wander further.
   double planar_polar_min_deg = 65.0;
   double planar_polar_max_deg = 115.0;
-  PeakOptions peaks;
+  aoa::PeakOptions peaks;
   double variance_threshold = 0.9;  // τ
   // Where the profile variance is measured for planar methods: the azimuth marginal (the paper's 2D
   // metric) or the whole steered (φ, θ) grid.
-  VarianceDomain variance_domain = VarianceDomain::kAzimuth;
+  aoa::VarianceDomain variance_domain = aoa::VarianceDomain::kAzimuth;
   int min_packets = 50;  // fewer usable pairs → kTooFewPackets
   int max_packets = 0;   // 0 = no cap; else keep this many, evenly spread over the window
   double motion_threshold_m = 0.006;
@@ -82,14 +82,14 @@ const char* ToString(BearingStatus s);
 struct LinkAperture {
   BearingStatus status = BearingStatus::kOk;
   std::string detail;
-  ApertureData data;
+  aoa::ApertureData data;
   std::vector<double> packet_times_s;
   Eigen::Vector3d start_position_m{0, 0, 0};  // antenna position at the start of the motion window
   std::size_t packets_forward = 0;
   std::size_t packets_reverse = 0;
   std::size_t pairs = 0;
   std::size_t packets_used = 0;
-  PairingStats pairing;
+  channel::PairingStats pairing;
 };
 
 // Mean antenna displacement over the packets used, from the start pose (trajectory frame). A
@@ -101,8 +101,8 @@ Eigen::Vector3d ApertureCentroidM(const LinkAperture& aperture);
 // Pairs forward/reverse (records already filtered to this link) by packet id — or by timestamp when
 // either side is a stock-format log without ids (synchronized clocks assumed) — selects the pairs
 // inside the trajectory's motion window, interpolates displacement and forms channel values.
-LinkAperture BuildLinkAperture(const std::vector<CsiRecord>& forward, const std::vector<CsiRecord>& reverse,
-                               const std::vector<PoseSample>& trajectory, const BearingConfig& config);
+LinkAperture BuildLinkAperture(const std::vector<csi::CsiRecord>& forward, const std::vector<csi::CsiRecord>& reverse,
+                               const std::vector<trajectory::PoseSample>& trajectory, const BearingConfig& config);
 
 // One pair's channel value and where the antenna was when it was received.
 struct PairedPacket {
@@ -114,13 +114,13 @@ struct PairedPacket {
 
 // Sets every packet's position_m to InterpolatePosition('trajectory', t_s) ('trajectory' sorted by
 // time): what the pairing-service ships with each pair, and what the offline path does the same way.
-void PositionPackets(const std::vector<PoseSample>& trajectory, std::vector<PairedPacket>* packets);
+void PositionPackets(const std::vector<trajectory::PoseSample>& trajectory, std::vector<PairedPacket>* packets);
 
 // The same from already paired and positioned packets (used by the services, where pairing happens in
 // another process): 'trajectory' gives the motion window and its start position; each packet's
 // displacement is its position_m minus that start (a packet without a position is skipped).
-LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets, const std::vector<PoseSample>& trajectory,
-                                    const BearingConfig& config);
+LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets,
+                                    const std::vector<trajectory::PoseSample>& trajectory, const BearingConfig& config);
 
 struct BearingEstimate {
   BearingStatus status = BearingStatus::kOk;
@@ -130,9 +130,9 @@ struct BearingEstimate {
   double elevation_deg() const { return 90.0 - polar_deg; }
   double profile_variance = 1.0;
   bool rejected = true;
-  std::vector<ProfilePeak> top_peaks;
+  std::vector<aoa::ProfilePeak> top_peaks;
   int peaks_above_threshold = 0;
-  AoaProfile profile;  // the profile the estimate came from
+  aoa::AoaProfile profile;  // the profile the estimate came from
 };
 
 // Profile, peaks and variance of a built aperture.
@@ -145,4 +145,4 @@ struct TrueBearing {
 };
 TrueBearing BearingBetween(const Eigen::Vector3d& from, const Eigen::Vector3d& to);
 
-}  // namespace wsr
+}  // namespace wsr::pipeline

@@ -27,8 +27,8 @@ class CsiSynthesizer {
   // A complete 3×1 (receive_chains × 1) record with CSI, rssi, agc, noise −127, antenna_sel 0x24
   // (perm 1,2,3) and rate 0x101; time, MAC, id, NIC counters are left for the caller.
   // 'chain_phase_rad' is a fixed phase of each signal chain relative to chain A (0 for A).
-  CsiRecord Synthesize(const SubcarrierResponse& h, const FrameImpairments& imp, const double chain_phase_rad[3],
-                       Rng& rng) const;
+  csi::CsiRecord Synthesize(const SubcarrierResponse& h, const FrameImpairments& imp, const double chain_phase_rad[3],
+                            Rng& rng) const;
 
   // The noise-free, unquantised chain-A value the record would carry before AGC (for tests).
   SubcarrierResponse Impaired(const SubcarrierResponse& h, const FrameImpairments& imp) const;

@@ -25,12 +25,12 @@ std::string RunNameFromEpoch(double epoch_s);
 
 // The bytes of one robot's .dat log. With 'torn_tail' the log is cut at the last 4 KiB boundary that
 // falls inside a record, as log_to_file's stdio buffer leaves it when the logger is killed.
-std::vector<uint8_t> EncodeLog(const std::vector<CsiRecord>& records, bool torn_tail);
+std::vector<uint8_t> EncodeLog(const std::vector<csi::CsiRecord>& records, bool torn_tail);
 
 // What the simulator knows about one link.
 struct LinkTruth {
   std::string name;  // tx<N>
-  MacAddress mac{};
+  csi::MacAddress mac{};
   Eigen::Vector3d position_m{0, 0, 0};  // neighbour antenna at the start of the requester's motion
   std::size_t forward_records = 0;      // in the requester's log (replies)
   std::size_t reverse_records = 0;      // in the neighbour's log (requests)

@@ -61,7 +61,7 @@ enum class Role { kRequester, kNeighbour };
 struct RobotSpec {
   std::string name;  // requester: any ("rx"); neighbours: tx2, tx3, ... (file names)
   Role role = Role::kNeighbour;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   double clock_offset_s = 0.0;   // host clock − simulation clock
   double clock_drift_ppm = 0.0;  // host clock rate error
   TrajectorySpec trajectory;

@@ -36,7 +36,7 @@ struct LoggedRecord {
   std::size_t transmitter = 0;  // who sent the frame
   FrameKind kind = FrameKind::kRequest;
   double sim_time_s = 0.0;  // reception time in simulation time
-  CsiRecord record;         // host time on the logging robot's clock
+  csi::CsiRecord record;    // host time on the logging robot's clock
 };
 
 enum class PoseSensor { kMocap, kT265, kOdom };
@@ -45,7 +45,7 @@ const char* ToString(PoseSensor sensor);
 struct PoseOutput {
   PoseSensor sensor = PoseSensor::kMocap;
   double sim_time_s = 0.0;
-  PoseSample sample;  // as logged: requester's host clock, the sensor's own frame
+  trajectory::PoseSample sample;  // as logged: requester's host clock, the sensor's own frame
 };
 
 struct StepOutput {

@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-namespace wsr {
+namespace wsr::trajectory {
 
 struct PoseSample {
   double t_s = 0.0;  // seconds on the logging robot's host clock
@@ -67,4 +67,4 @@ MotionSegment DetectMotionSegment(const std::vector<PoseSample>& poses, double t
 std::optional<Eigen::Vector3d> InterpolatePosition(const std::vector<PoseSample>& poses, double t_s,
                                                    std::size_t* hint = nullptr);
 
-}  // namespace wsr
+}  // namespace wsr::trajectory

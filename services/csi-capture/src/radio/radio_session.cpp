@@ -209,11 +209,11 @@ void RadioSession::Close() {
   if (logger_) logger_->Close();
 }
 
-nlohmann::json RadioSession::Summary(const std::string& robot, const MacAddress& mac, const std::string& source,
+nlohmann::json RadioSession::Summary(const std::string& robot, const csi::MacAddress& mac, const std::string& source,
                                      bool stopped_by_signal) const {
   nlohmann::json s;
   s["name"] = robot;
-  s["mac"] = FormatMac(mac);
+  s["mac"] = csi::FormatMac(mac);
   s["source"] = source;
   s["stopped_by_signal"] = stopped_by_signal;
   s["kernel"] = settings_.stock_kernel ? "stock" : "wsr";

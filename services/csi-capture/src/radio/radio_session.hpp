@@ -107,7 +107,7 @@ class RadioSession {
 
   // The summary file's content: the caller's identity fields, then kernel, records, pairer, requests,
   // responder latency and the source's own counters ("air" on the loopback radio).
-  nlohmann::json Summary(const std::string& robot, const MacAddress& mac, const std::string& source,
+  nlohmann::json Summary(const std::string& robot, const csi::MacAddress& mac, const std::string& source,
                          bool stopped_by_signal) const;
   uint64_t records_logged() const { return logged_; }
   const RequesterRunner* requester() const { return requester_ ? &*requester_ : nullptr; }

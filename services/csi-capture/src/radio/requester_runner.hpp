@@ -19,7 +19,7 @@ namespace wsr::csi_capture {
 struct SentRequest {
   uint32_t packet_id = 0;
   std::string neighbour;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   uint32_t length = 0;
   int64_t monotonic_ns = 0;
   int64_t realtime_ns = 0;

@@ -34,8 +34,8 @@ double PlaneWaveLosChannel::PathLengthM(const AirRobot& tx, const AirRobot& rx, 
   return d0 + u.dot((rx.motion.PositionAt(t_s) - s_rx) - (tx.motion.PositionAt(t_s) - s_tx));
 }
 
-CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
-                                          std::mt19937_64& rng) const {
+csi::CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s,
+                                               double common_phase_rad, std::mt19937_64& rng) const {
   std::normal_distribution<double> normal(0.0, 1.0);
   const double d = PathLengthM(tx, rx, t_s);
   const double fc = ChannelCentreHz(params_.channel);
@@ -43,7 +43,7 @@ CsiRecord PlaneWaveLosChannel::Synthesize(const AirRobot& tx, const AirRobot& rx
   const double noise_sigma = params_.iq_rms / std::sqrt(std::pow(10.0, params_.snr_db / 10.0));
   const int nrx = std::clamp(params_.receive_chains, 1, 3);
 
-  CsiRecord r;
+  csi::CsiRecord r;
   r.nrx = static_cast<uint8_t>(nrx);
   r.ntx = 1;
   r.iq.resize(2 * kNumSubcarriers * nrx);

@@ -30,7 +30,7 @@ struct RobotMotion {
 
 struct AirRobot {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   uint32_t ack_len = 0;  // its kernel's ack_len (0 = never replies)
   uint16_t port = 0;     // its UDP port on 127.0.0.1
   RobotMotion motion;
@@ -52,8 +52,8 @@ class AirChannel {
   // A 0xBB record (Nrx×1) for a frame from 'tx' to 'rx' at scenario time 't_s', with common phase
   // offset 'common_phase_rad' (+φ one direction, −φ the other). Time, MAC, id, NIC counters and
   // the format are left to the caller.
-  virtual CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
-                               std::mt19937_64& rng) const = 0;
+  virtual csi::CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
+                                    std::mt19937_64& rng) const = 0;
   virtual std::string Name() const = 0;
 };
 
@@ -63,8 +63,8 @@ class PlaneWaveLosChannel : public AirChannel {
   // Path length d = |s_rx − s_tx| + u·((p_rx − s_rx) − (p_tx − s_tx)), u = unit(s_rx − s_tx), s = start
   // positions: a plane wave whose direction is the start-to-start bearing.
   double PathLengthM(const AirRobot& tx, const AirRobot& rx, double t_s) const;
-  CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
-                       std::mt19937_64& rng) const override;
+  csi::CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
+                            std::mt19937_64& rng) const override;
   std::string Name() const override { return "plane-wave LOS"; }
 
  private:

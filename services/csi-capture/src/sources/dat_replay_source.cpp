@@ -30,7 +30,7 @@ DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(con
       pos += 2;
       continue;
     }
-    if (len < 2 || len > kMaxRecordLength || pos + 2 + len > data.size()) {
+    if (len < 2 || len > csi::kMaxRecordLength || pos + 2 + len > data.size()) {
       ++stats_.invalid;  // torn tail or garbage length: nothing after it can be framed reliably
       break;
     }
@@ -39,10 +39,10 @@ DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(con
     item.message.body.assign(data.begin() + static_cast<long>(pos + 3),
                              data.begin() + static_cast<long>(pos + 2 + len));
     double t = have_t ? last_t : 0.0;
-    if (item.message.code == kBfeeCode) {
-      const DecodeResult d = DecodeRecordBody(item.message.body.data(), item.message.body.size());
+    if (item.message.code == csi::kBfeeCode) {
+      const csi::DecodeResult d = csi::DecodeRecordBody(item.message.body.data(), item.message.body.size());
       if (d.record) {
-        if (d.record->format == RecordFormat::kWsr) {
+        if (d.record->format == csi::RecordFormat::kWsr) {
           t = d.record->HostTimeS();
         } else if (have_t) {
           t = last_t + static_cast<uint32_t>(d.record->timestamp_low_us - last_nic) * 1e-6;  // u32 wrap

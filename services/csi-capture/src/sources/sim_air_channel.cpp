@@ -7,8 +7,8 @@ namespace wsr::csi_capture {
 SimAirChannel::SimAirChannel(const SimChannelOptions& options)
     : options_(options), model_(options.room, options.walls, options.radio.channel), synth_(options.radio) {}
 
-CsiRecord SimAirChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
-                                    std::mt19937_64& rng) const {
+csi::CsiRecord SimAirChannel::Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
+                                         std::mt19937_64& rng) const {
   const sim::SubcarrierResponse h = model_.Response(tx.motion.PositionAt(t_s), rx.motion.PositionAt(t_s));
   sim::Rng draw(rng(), 0);  // the simulator's portable generator, seeded from this radio's stream
   sim::FrameImpairments imp;

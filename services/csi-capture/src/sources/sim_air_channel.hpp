@@ -21,8 +21,8 @@ struct SimChannelOptions {
 class SimAirChannel : public AirChannel {
  public:
   explicit SimAirChannel(const SimChannelOptions& options);
-  CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
-                       std::mt19937_64& rng) const override;
+  csi::CsiRecord Synthesize(const AirRobot& tx, const AirRobot& rx, double t_s, double common_phase_rad,
+                            std::mt19937_64& rng) const override;
   std::string Name() const override;
 
  private:

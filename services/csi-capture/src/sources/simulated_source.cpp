@@ -44,8 +44,8 @@ void SimulatedCsiSource::Advance(double until_s) {
     for (const sim::LoggedRecord& r : out.records) {
       if (r.robot != self_) continue;
       capture::ConnectorMessage m;
-      m.code = kBfeeCode;
-      m.body = EncodeRecordBody(r.record);
+      m.code = csi::kBfeeCode;
+      m.body = csi::EncodeRecordBody(r.record);
       ready_.push_back(std::move(m));
     }
   }

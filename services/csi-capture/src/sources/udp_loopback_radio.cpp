@@ -40,8 +40,8 @@ namespace {
 
 constexpr uint8_t kAirMagic[4] = {'W', 'S', 'R', 'A'};
 constexpr std::size_t kAirHeaderBytes = 16;  // magic, version, flags, sender u16, send time i64
-const MacAddress kForeignMac{0x02, 0x46, 0x4f, 0x52, 0x45, 0x49};
-const MacAddress kForeignAddr1{0x02, 0x00, 0x5e, 0x00, 0x00, 0x01};
+const csi::MacAddress kForeignMac{0x02, 0x46, 0x4f, 0x52, 0x45, 0x49};
+const csi::MacAddress kForeignAddr1{0x02, 0x00, 0x5e, 0x00, 0x00, 0x01};
 
 uint64_t SplitMix(uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
@@ -271,13 +271,13 @@ void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
   std::uniform_real_distribution<double> u(0.0, 2.0 * kPi);
   const double phi = foreign ? u(rng_) : ExchangePhaseRad(view->packet_id);
   const double phase = (view->length % 2 == 1) ? -phi : phi;
-  CsiRecord r = channel_->Synthesize(config_.robots[e.sender], me, ScenarioTimeS(real), phase, rng_);
+  csi::CsiRecord r = channel_->Synthesize(config_.robots[e.sender], me, ScenarioTimeS(real), phase, rng_);
   r.timestamp_low_us = static_cast<uint32_t>(real / 1000) + me.nic_clock_offset_us;
   r.bfee_count = ++bfee_count_;
   if (config_.stock_kernel) {
-    r.format = RecordFormat::kStock;
+    r.format = csi::RecordFormat::kStock;
   } else {
-    r.format = RecordFormat::kWsr;
+    r.format = csi::RecordFormat::kWsr;
     r.host_time_sec = static_cast<uint32_t>(real / 1'000'000'000);
     r.host_time_usec = static_cast<uint32_t>((real % 1'000'000'000) / 1000);
     r.mac = last_mac_;  // a bad-FCS frame keeps the previous frame's label, as in the driver
@@ -285,7 +285,7 @@ void UdpLoopbackRadio::Receive(const Event& e, int64_t now_ns) {
   }
   ConnectorMessage bb;
   bb.code = kCodeCsi;
-  bb.body = EncodeRecordBody(r);
+  bb.body = csi::EncodeRecordBody(r);
   bb.host_monotonic_ns = now_ns;
   bb.host_realtime_ns = real;
   ready_.push_back(std::move(bb));

@@ -131,7 +131,7 @@ class UdpLoopbackRadio : public capture::CsiSource, public RadioSource, public F
   uint64_t event_order_ = 0;
   std::deque<capture::ConnectorMessage> ready_;
   // Emulated WSR kernel state: addr3 and id of the last good MPDU.
-  MacAddress last_mac_{};
+  csi::MacAddress last_mac_{};
   uint32_t last_id_ = 1;  // the driver's init value
   uint16_t bfee_count_ = 0;
   int64_t next_foreign_ns_ = 0;

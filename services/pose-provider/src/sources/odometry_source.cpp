@@ -15,7 +15,7 @@ std::vector<std::pair<std::string, uint64_t>> OdometrySource::Counters() const {
   return {{"odometry_writers", static_cast<uint64_t>(reader_->MatchedWriters())}};
 }
 
-std::optional<PoseSample> OdometrySource::Next(std::chrono::milliseconds timeout) {
+std::optional<trajectory::PoseSample> OdometrySource::Next(std::chrono::milliseconds timeout) {
   if (ready_.empty()) {
     notifier_.Wait(timeout);
     for (auto& [msg, rx_ns] : reader_->queue().TakeAll()) {
@@ -29,11 +29,11 @@ std::optional<PoseSample> OdometrySource::Next(std::chrono::milliseconds timeout
       }
       if (!first_) first_ = *pose;
       // The offset is measured in the first pose's frame: rotate it by the heading change since then.
-      ready_.push_back(ApplyAntennaOffset({*first_, *pose}, antenna_offset_m_).back());
+      ready_.push_back(trajectory::ApplyAntennaOffset({*first_, *pose}, antenna_offset_m_).back());
     }
   }
   if (ready_.empty()) return std::nullopt;
-  const PoseSample p = ready_.front();
+  const trajectory::PoseSample p = ready_.front();
   ready_.pop_front();
   return p;
 }

@@ -23,7 +23,7 @@ class OdometrySource : public PoseSource {
                  dds::Participant& participant, std::shared_ptr<spdlog::logger> logger);
 
   PoseSourceKind kind() const override { return PoseSourceKind::kOdometryTopic; }
-  std::optional<PoseSample> Next(std::chrono::milliseconds timeout) override;
+  std::optional<trajectory::PoseSample> Next(std::chrono::milliseconds timeout) override;
   PoseSourceStats stats() const override { return stats_; }
   std::vector<std::pair<std::string, uint64_t>> Counters() const override;
   std::string Describe() const override { return "from " + config_.topic; }
@@ -34,8 +34,8 @@ class OdometrySource : public PoseSource {
   std::shared_ptr<spdlog::logger> logger_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Reader<nav_msgs::msg::Odometry>> reader_;
-  std::deque<PoseSample> ready_;
-  std::optional<PoseSample> first_;  // the frame in which the antenna offset is measured
+  std::deque<trajectory::PoseSample> ready_;
+  std::optional<trajectory::PoseSample> first_;  // the frame in which the antenna offset is measured
   PoseSourceStats stats_;
 };
 

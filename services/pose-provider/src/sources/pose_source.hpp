@@ -26,7 +26,7 @@ class PoseSource {
   virtual PoseSourceKind kind() const = 0;
   // Waits up to 'timeout' for the next pose that is due; nullopt on timeout, before a paced source's
   // start instant, and at the end of a finite source.
-  virtual std::optional<PoseSample> Next(std::chrono::milliseconds timeout) = 0;
+  virtual std::optional<trajectory::PoseSample> Next(std::chrono::milliseconds timeout) = 0;
   // True while a paced source waits for its start instant.
   virtual bool Waiting() const { return false; }
   // True once a finite source (file, simulation) has delivered everything.

@@ -28,13 +28,13 @@ void SimulatedPoseSource::Advance(double until_s) {
       if (p.sensor != config_.sensor) continue;
       ++stats_.received;
       if (!first_) first_ = p.sample;
-      ready_.push_back(ApplyAntennaOffset({*first_, p.sample}, antenna_offset_m_).back());
+      ready_.push_back(trajectory::ApplyAntennaOffset({*first_, p.sample}, antenna_offset_m_).back());
     }
   } else {
     // The truth is geometry alone: no need to step the team (and synthesize everyone's CSI).
     const double period_s = 1.0 / config_.truth_rate_hz;
     while (next_truth_s_ <= until_s) {
-      PoseSample p;
+      trajectory::PoseSample p;
       p.t_s = team_.HostTimeS(self_, next_truth_s_);
       p.position_m = team_.TrueState(self_, next_truth_s_).position_m;
       ++stats_.received;
@@ -45,7 +45,7 @@ void SimulatedPoseSource::Advance(double until_s) {
   done_s_ = until_s;
 }
 
-std::optional<PoseSample> SimulatedPoseSource::Next(std::chrono::milliseconds timeout) {
+std::optional<trajectory::PoseSample> SimulatedPoseSource::Next(std::chrono::milliseconds timeout) {
   if (ready_.empty() && done_s_ < team_.EndTimeS()) {
     if (!clock_) {
       const int64_t start_ns = config_.start_at_unix_ms > 0 ? config_.start_at_unix_ms * 1000000 : WallClockNs();
@@ -69,7 +69,7 @@ std::optional<PoseSample> SimulatedPoseSource::Next(std::chrono::milliseconds ti
     if (AtEnd()) std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
     return std::nullopt;
   }
-  const PoseSample p = ready_.front();
+  const trajectory::PoseSample p = ready_.front();
   ready_.pop_front();
   return p;
 }

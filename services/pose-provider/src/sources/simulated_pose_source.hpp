@@ -22,7 +22,7 @@ class SimulatedPoseSource : public PoseSource {
   SimulatedPoseSource(const SimulatedPoseConfig& config, const Eigen::Vector3d& antenna_offset_m);
 
   PoseSourceKind kind() const override { return PoseSourceKind::kSimulated; }
-  std::optional<PoseSample> Next(std::chrono::milliseconds timeout) override;
+  std::optional<trajectory::PoseSample> Next(std::chrono::milliseconds timeout) override;
   bool Waiting() const override { return waiting_; }
   bool AtEnd() const override { return done_s_ >= team_.EndTimeS() && ready_.empty(); }
   PoseSourceStats stats() const override { return stats_; }
@@ -42,8 +42,8 @@ class SimulatedPoseSource : public PoseSource {
   bool waiting_ = false;
   double done_s_ = 0.0;  // simulation time delivered up to
   double next_truth_s_ = 0.0;
-  std::optional<PoseSample> first_;  // the frame in which the antenna offset is measured
-  std::deque<PoseSample> ready_;
+  std::optional<trajectory::PoseSample> first_;  // the frame in which the antenna offset is measured
+  std::deque<trajectory::PoseSample> ready_;
   PoseSourceStats stats_;
 };
 

@@ -11,7 +11,7 @@ namespace wsr::pose_provider {
 StaticPoseSource::StaticPoseSource(StaticPoseConfig config)
     : config_(config), period_ns_(static_cast<int64_t>(std::llround(1e9 / config.rate_hz))) {}
 
-std::optional<PoseSample> StaticPoseSource::Next(std::chrono::milliseconds timeout) {
+std::optional<trajectory::PoseSample> StaticPoseSource::Next(std::chrono::milliseconds timeout) {
   const int64_t now_ns = MonotonicNs();
   if (next_ns_ == 0) next_ns_ = now_ns;
   if (now_ns < next_ns_) {
@@ -22,7 +22,7 @@ std::optional<PoseSample> StaticPoseSource::Next(std::chrono::milliseconds timeo
   }
   // After a stall, resume the rate from now instead of publishing the missed poses in a burst.
   next_ns_ = std::max(next_ns_ + period_ns_, now_ns);
-  PoseSample p;
+  trajectory::PoseSample p;
   p.t_s = static_cast<double>(WallClockNs()) * 1e-9;
   p.position_m = config_.position_m;
   ++stats_.received;

@@ -13,7 +13,7 @@ class StaticPoseSource : public PoseSource {
   explicit StaticPoseSource(StaticPoseConfig config);
 
   PoseSourceKind kind() const override { return PoseSourceKind::kStatic; }
-  std::optional<PoseSample> Next(std::chrono::milliseconds timeout) override;
+  std::optional<trajectory::PoseSample> Next(std::chrono::milliseconds timeout) override;
   PoseSourceStats stats() const override { return stats_; }
   std::string Describe() const override { return "static position"; }
 

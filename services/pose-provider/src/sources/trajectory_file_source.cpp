@@ -10,12 +10,13 @@ namespace wsr::pose_provider {
 
 TrajectoryFileSource::TrajectoryFileSource(TrajectoryFileConfig config, const Eigen::Vector3d& antenna_offset_m)
     : config_(std::move(config)),
-      poses_(ApplyAntennaOffset(ReadTrajectoryFile(config_.path, config_.format), antenna_offset_m)) {
+      poses_(trajectory::ApplyAntennaOffset(trajectory::ReadTrajectoryFile(config_.path, config_.format),
+                                            antenna_offset_m)) {
   if (poses_.empty()) throw InputError(config_.path + ": no poses");
   if (config_.reference_time_s <= 0.0) config_.reference_time_s = poses_.front().t_s;
 }
 
-std::optional<PoseSample> TrajectoryFileSource::Next(std::chrono::milliseconds timeout) {
+std::optional<trajectory::PoseSample> TrajectoryFileSource::Next(std::chrono::milliseconds timeout) {
   if (AtEnd()) {
     std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(20)));
     return std::nullopt;

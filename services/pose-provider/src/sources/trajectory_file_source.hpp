@@ -19,17 +19,17 @@ class TrajectoryFileSource : public PoseSource {
   TrajectoryFileSource(TrajectoryFileConfig config, const Eigen::Vector3d& antenna_offset_m);
 
   PoseSourceKind kind() const override { return PoseSourceKind::kTrajectoryFile; }
-  std::optional<PoseSample> Next(std::chrono::milliseconds timeout) override;
+  std::optional<trajectory::PoseSample> Next(std::chrono::milliseconds timeout) override;
   bool Waiting() const override { return waiting_; }
   bool AtEnd() const override { return next_ >= poses_.size(); }
   PoseSourceStats stats() const override { return stats_; }
   std::string Describe() const override { return "replay " + config_.path; }
 
-  const std::vector<PoseSample>& poses() const { return poses_; }
+  const std::vector<trajectory::PoseSample>& poses() const { return poses_; }
 
  private:
   TrajectoryFileConfig config_;
-  std::vector<PoseSample> poses_;
+  std::vector<trajectory::PoseSample> poses_;
   std::size_t next_ = 0;
   std::optional<service::ReplayClock> clock_;  // anchored at the first Next()
   bool waiting_ = false;

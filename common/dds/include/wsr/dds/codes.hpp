@@ -9,7 +9,7 @@
 
 namespace wsr::dds {
 
-// Bearing.status / LinkWindow.status. 1..6 are wsr::BearingStatus + 0 (the core's failure reasons);
+// Bearing.status / LinkWindow.status. 1..6 are wsr::pipeline::BearingStatus + 0 (the core's failure reasons);
 // 20+ are failures of the distributed system.
 enum class BearingCode : int32_t {
   kOk = 0,
@@ -27,7 +27,7 @@ enum class BearingCode : int32_t {
   kInternalError = 25,
 };
 const char* ToString(BearingCode code);
-BearingCode FromCore(BearingStatus status);
+BearingCode FromCore(pipeline::BearingStatus status);
 // The code with this number; nullopt for a number that is none of the above.
 std::optional<BearingCode> BearingCodeOf(int32_t code);
 

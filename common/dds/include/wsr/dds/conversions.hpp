@@ -44,18 +44,18 @@ std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage&
 struct CsiFrameDecode {
   std::string robot;       // the capturing robot the frame claims (always set)
   uint32_t frame_seq = 0;  // the publisher's counter (always set)
-  std::optional<CsiRecord> record;
+  std::optional<csi::CsiRecord> record;
   std::string error;  // names the field: "payload: kLenMismatch ...", "packet_id 12 != payload 13"
 };
 CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame);
 
 // ---- poses -------------------------------------------------------------------------------------
 // Orientation identity when the sample has none (mocap position-only rows).
-geometry_msgs::msg::PoseStamped ToPoseMsg(const PoseSample& pose, const std::string& frame_id);
+geometry_msgs::msg::PoseStamped ToPoseMsg(const trajectory::PoseSample& pose, const std::string& frame_id);
 // Rejects NaN/Inf positions and a non-unit quaternion (|q| outside [0.9, 1.1]); a zero quaternion
 // is accepted as "no orientation".
-std::optional<PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error);
-std::optional<PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error);
+std::optional<trajectory::PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error);
+std::optional<trajectory::PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error);
 
 // ---- link windows (pairing-service → aoa-engine) ----------------------------------------------
 // LinkWindow.status carries BearingCode 0, 1 (NO_FORWARD_PACKETS) or 24 (NEIGHBOUR_STREAM_STOPPED).
@@ -77,15 +77,16 @@ struct BearingContext {
   int64_t last_packet_received_ns = 0;
   std::string frame_id = "world";
 };
-wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const BearingEstimate& estimate,
-                               const LinkAperture& aperture, double compute_time_ms);
+wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
+                               const pipeline::LinkAperture& aperture, double compute_time_ms);
 // A failure answer (status != 0): no angles, the reason in status_message.
 wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message);
-wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const AoaProfile& profile);
+wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const aoa::AoaProfile& profile);
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id, const LocalizationResult& result,
+wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
+                                         const localization::LocalizationResult& result,
                                          const std::vector<std::string>& neighbours_used);
-geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationResult& result,
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const localization::LocalizationResult& result,
                                                                 const std::string& frame_id);
 
 // ---- requests, bearings, heartbeats as their consumers read them --------------------------------

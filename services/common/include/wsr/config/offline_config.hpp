@@ -12,13 +12,14 @@
 namespace wsr::config {
 
 struct OfflineConfig {
-  BearingConfig bearing;
+  pipeline::BearingConfig bearing;
   // Antenna position relative to the trajectory's origin (robot frame at the start pose); overrides
   // the dataset's per-sensor offsets when given.
   std::optional<Eigen::Vector3d> antenna_offset_m;
 };
 
 // Reads 'path' over 'base' (keys absent keep base's values); throws ConfigError.
-OfflineConfig LoadOfflineConfigFile(const std::string& path, const BearingConfig& base = BearingConfig{});
+OfflineConfig LoadOfflineConfigFile(const std::string& path,
+                                    const pipeline::BearingConfig& base = pipeline::BearingConfig{});
 
 }  // namespace wsr::config

@@ -21,13 +21,13 @@ std::string SectionOf(const std::string& service);
 
 struct NeighbourConfig {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   std::optional<Eigen::Vector3d> position_m;  // known position (world frame), for the localizer
 };
 
 struct RobotConfig {
   std::string name;
-  MacAddress mac{};
+  csi::MacAddress mac{};
   std::vector<NeighbourConfig> neighbours;
   const NeighbourConfig* FindNeighbour(const std::string& name) const;
 };
@@ -43,7 +43,7 @@ RobotConfig LoadRobotConfig(const Node& root);  // section `robot:` (required)
 DdsConfig LoadDdsConfig(const Node& root);      // section `dds:` (optional)
 
 // A MAC address "00:21:6A:53:89:D2" at 'key'.
-MacAddress ReadMac(const Node& section, const std::string& key);
+csi::MacAddress ReadMac(const Node& section, const std::string& key);
 // A robot name ([A-Za-z][A-Za-z0-9_]*, wsr/core/names.hpp) at 'key'.
 std::string ReadRobotName(const Node& section, const std::string& key);
 
