@@ -2,11 +2,12 @@
 // process and prints one JSON line per configuration (docs/performance.md):
 //   {"mode","grid","packets","threads","reps","median_ms","p10_ms","baseline_median_ms","speedup",
 //    "max_abs_diff_rel","argmax_phi_deg","argmax_theta_deg","rss_mb", …extras}
-// Extras: "isa", "cpu_median_ms"/"cpu_p10_ms" (process CPU time), "subcarriers", "combine",
+// Extras: "p99_ms" (the tail a control loop must budget for), "isa", "cpu_median_ms"/"cpu_p10_ms"
+// (process CPU time), "subcarriers", "combine",
 // "same_argmax", "baseline_reps" and, with --incremental,
-// "incremental_median_ms"/"incremental_p10_ms" (last packet → finished profile).
+// "incremental_median_ms"/"incremental_p10_ms"/"incremental_p99_ms" (last packet → finished profile).
 // --grid, --packets and --threads take comma-separated lists (one line per combination).
-// Medians and p10s follow the project's one percentile rule (wsr/core/statistics.hpp).
+// Medians and percentiles follow the project's one percentile rule (wsr/core/statistics.hpp).
 #include "aoa_bench.hpp"
 
 #include <sys/resource.h>
@@ -68,6 +69,8 @@ double ElapsedMs(int64_t from_ns, int64_t to_ns) { return static_cast<double>(to
 
 // The 10th percentile of the timings (the figure to compare: the least disturbed runs).
 double P10(std::vector<double> v) { return Percentile(std::move(v), 0.1); }
+// The 99th percentile (the slow tail: page faults, preemption, frequency changes).
+double P99(std::vector<double> v) { return Percentile(std::move(v), 0.99); }
 
 double PeakRssMb() {
   rusage usage{};
@@ -279,6 +282,7 @@ void RunBench(const BenchArgs& args) {
         line["reps"] = args.reps;
         line["median_ms"] = median;
         line["p10_ms"] = P10(times);
+        line["p99_ms"] = P99(times);
         if (args.no_baseline) {
           line["baseline_median_ms"] = nullptr;
           line["speedup"] = nullptr;
@@ -310,6 +314,7 @@ void RunBench(const BenchArgs& args) {
           line["incremental_block_packets"] = args.block_packets;
           line["incremental_median_ms"] = Median(inc);
           line["incremental_p10_ms"] = P10(inc);
+          line["incremental_p99_ms"] = P99(inc);
           if (!args.no_baseline) line["incremental_max_abs_diff_rel"] = inc_diff;
         }
         line["rss_mb"] = PeakRssMb();
