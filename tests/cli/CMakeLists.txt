@@ -16,3 +16,19 @@ if(WSR_BUILD_DDS)
   target_compile_definitions(cli_dds PRIVATE WSR_CLI_PATH="$<TARGET_FILE:wsr>")
   add_dependencies(cli_dds wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 endif()
+# wsr doctor in a private network namespace (veth as mon0, a fake connector source): the healthy case and
+# each missing piece with its own line (root and unshare; skipped with 77 otherwise).
+if(WSR_BUILD_DDS)
+  set(WSR_DOCTOR_DDS ON)
+else()
+  set(WSR_DOCTOR_DDS OFF)
+endif()
+foreach(case healthy no-interface interface-down no-records no-capability unit-ambient state-unwritable bad-profile
+             bad-config)
+  add_test(NAME cli_doctor_${case}
+           COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/doctor_test.py --wsr $<TARGET_FILE:wsr>
+                   --source-dir ${CMAKE_SOURCE_DIR} --work ${CMAKE_BINARY_DIR}/test-output --dds ${WSR_DOCTOR_DDS}
+                   --case ${case})
+  set_tests_properties(cli_doctor_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+endforeach()
+wsr_add_catch_test(cli_doctor_checks SOURCES doctor_checks_test.cpp LIBS wsr_cli_commands)

@@ -7,6 +7,9 @@ add_library(wsr_cli_commands STATIC
   eval_report.cpp
   cmd_profile_png.cpp
   cmd_simulate.cpp
+  cmd_doctor.cpp
+  doctor_checks.cpp
+  doctor_probes.cpp
   bearing_options.cpp
   results_json.cpp
   plot.cpp
@@ -16,7 +19,11 @@ add_library(wsr_cli_commands STATIC
   demo_config.cpp
   demo_report.cpp
   process_supervisor.cpp)
+# wsr doctor reads a robot config with every service's loader and probes with csi-capture's own
+# netlink and capability code (wsr_capture_os, through the csi-capture config library).
 target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_service_base CLI11::CLI11
+                                       wsr_csi_capture_config wsr_pose_provider_config wsr_pairing_config
+                                       wsr_aoa_engine_config wsr_localizer_config
                                        nlohmann_json::nlohmann_json PkgConfig::CAIRO PRIVATE yaml-cpp)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
@@ -35,6 +42,7 @@ if(WSR_BUILD_DDS)
     cmd_echo.cpp
     cmd_status.cpp
     cmd_demo.cpp
+    doctor_dds.cpp
     demo_run.cpp)
   target_link_libraries(wsr_cli_dds_commands PUBLIC wsr_cli_commands wsr_dds)
   target_compile_definitions(wsr_cli_dds_commands PUBLIC WSR_WITH_DDS=1)

@@ -17,6 +17,9 @@ int main(int argc, char** argv) {
   wsr::cli::RegisterEchoCommand(app);
   wsr::cli::RegisterStatusCommand(app);
   wsr::cli::RegisterDemoCommand(app);
+  wsr::cli::RegisterDoctorCommand(app, wsr::cli::MakeDoctorDdsProbes());
+#else
+  wsr::cli::RegisterDoctorCommand(app, {});
 #endif
   return wsr::cli::RunApp(app, argc, argv);
 }

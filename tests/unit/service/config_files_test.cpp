@@ -74,13 +74,13 @@ std::vector<fs::path> Files(const std::string& dir, const std::string& extension
 
 TEST_CASE("Every shipped robot config loads with the loader of every service that reads it") {
   const auto files = Files(kSource + "/config/robots", ".yaml");
-  REQUIRE(files.size() == 6);
+  REQUIRE(files.size() == 8);
   for (const auto& f : files) {
     INFO(f.string());
     const Node root = Node::LoadFile(f.string());
     const auto loaded = LoadAsServices(root);
     const std::string name = f.stem().string();
-    // rx and tx2 run all five services; the loopback robots only csi-capture.
+    // rx, tx2 and the robot-netlink pair run all five services; the loopback robots only csi-capture.
     CHECK(loaded.size() == (name.rfind("loopback-", 0) == 0 ? 1u : 5u));
   }
   // The settings rx.yaml spells out are the ones the engine gets (a section read at all).
