@@ -8,9 +8,7 @@ using namespace wsr::cli::doctor;
 
 namespace {
 
-bool Has(const CheckResult& r, const std::string& text) {
-  return FormatLine(r).find(text) != std::string::npos;
-}
+bool Has(const CheckResult& r, const std::string& text) { return FormatLine(r).find(text) != std::string::npos; }
 
 }  // namespace
 

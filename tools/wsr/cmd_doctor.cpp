@@ -113,7 +113,8 @@ void RunDoctor(const DoctorArgs& a, const doctor::DdsProbes& dds_probes) {
       report(Skipped("state-file", "no requester: no packet ids to persist"));
     }
   } else {
-    for (const char* name : {"connector", "csi-records", "monitor-interface", "channel", "capabilities", "state-file"}) {
+    for (const char* name :
+         {"connector", "csi-records", "monitor-interface", "channel", "capabilities", "state-file"}) {
       report(Skipped(name, not_netlink));
     }
   }
@@ -162,8 +163,9 @@ void RegisterDoctorCommand(CLI::App& app, doctor::DdsProbes dds_probes) {
   auto* cmd = app.add_subcommand("doctor", "Check this machine against a robot config (one line per check)");
   cmd->add_option("--config", args->config,
                   "Robot config (default $WSR_CONFIG_DIR/$WSR_ROBOT.yaml, as the systemd units use)");
-  cmd->add_option("--unit", args->unit,
-                  "csi-capture unit file whose AmbientCapabilities count (default: the installed wsr-csi-capture.service)");
+  cmd->add_option(
+      "--unit", args->unit,
+      "csi-capture unit file whose AmbientCapabilities count (default: the installed wsr-csi-capture.service)");
   cmd->add_option("--records-s", args->records_s, "Seconds to count CSI records on the connector (default 2)")
       ->check(CLI::Range(0.1, 60.0));
   cmd->add_option("--team-wait-s", args->team_wait_s,

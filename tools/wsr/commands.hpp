@@ -20,7 +20,7 @@ void RegisterRequestCommand(CLI::App& app);  // wsr request
 void RegisterEchoCommand(CLI::App& app);     // wsr echo
 void RegisterStatusCommand(CLI::App& app);   // wsr status
 void RegisterDemoCommand(CLI::App& app);     // wsr demo
-doctor::DdsProbes MakeDoctorDdsProbes();      // doctor_dds.cpp
+doctor::DdsProbes MakeDoctorDdsProbes();     // doctor_dds.cpp
 #endif
 
 }  // namespace wsr::cli

@@ -58,8 +58,9 @@ CheckResult ConnectorVerdict(uint32_t group, const std::optional<std::string>& j
   if (join_error->find("CAP_NET_ADMIN") != std::string::npos) {
     fix = "run as root or with CAP_NET_ADMIN (the csi-capture unit grants it)";
   } else if (join_error->find("does not exist") != std::string::npos) {
-    fix = "csi_capture.netlink.group must be CN_NETLINK_USERS + 0xf of the kernel the CSI driver was built for "
-          "(26 on 4.15)";
+    fix =
+        "csi_capture.netlink.group must be CN_NETLINK_USERS + 0xf of the kernel the CSI driver was built for "
+        "(26 on 4.15)";
   } else {
     fix = "the kernel needs the netlink connector (CONFIG_CONNECTOR) and the CSI tool's driver loaded";
   }
@@ -93,8 +94,7 @@ CheckResult InterfaceVerdict(const InterfaceFacts& f) {
                 "create it: iw phy <phy> interface add " + f.name + " type monitor (docs/robot-setup.md, step 4)");
   }
   if (!f.up) {
-    return Make(Verdict::kFail, "monitor-interface", f.name + " present but down",
-                "ip link set " + f.name + " up");
+    return Make(Verdict::kFail, "monitor-interface", f.name + " present but down", "ip link set " + f.name + " up");
   }
   std::string found = f.name + " present and up";
   if (!f.wireless) return Make(Verdict::kOk, "monitor-interface", found + " (not a wireless interface)");
@@ -114,8 +114,8 @@ uint32_t ChannelFrequencyMhz(uint32_t channel) {
 }
 
 CheckResult ChannelVerdict(const InterfaceFacts& f, uint32_t channel) {
-  const std::string want = "channel " + std::to_string(channel) + " (" + std::to_string(ChannelFrequencyMhz(channel)) +
-                           " MHz)";
+  const std::string want =
+      "channel " + std::to_string(channel) + " (" + std::to_string(ChannelFrequencyMhz(channel)) + " MHz)";
   if (!f.present) return Skipped("channel", "channel unknown: " + f.name + " not found");
   if (!f.wireless) {
     return Skipped("channel", "channel unknown: " + f.name + " is not a wireless interface (" +
@@ -169,9 +169,9 @@ CheckResult CapabilityVerdict(const CapabilityFacts& f) {
   }
   const std::string missing = Join(f.missing_effective, ", ");
   if (not_granted.empty()) {
-    return Make(Verdict::kOk, "capabilities",
-                missing + " not in this process's effective set, but granted by " + f.unit_path +
-                    " (AmbientCapabilities)");
+    return Make(
+        Verdict::kOk, "capabilities",
+        missing + " not in this process's effective set, but granted by " + f.unit_path + " (AmbientCapabilities)");
   }
   const std::string where = f.unit_path.empty() ? "no csi-capture unit file found"
                                                 : f.unit_path + " does not grant " + Join(not_granted, ", ");
@@ -208,20 +208,21 @@ CheckResult StateFileVerdict(const StateFileFacts& f) {
 
 CheckResult ClockVerdict(const ClockFacts& f) {
   if (f.real0_ns < kClockFloorNs || f.real1_ns < kClockFloorNs) {
-    return Make(Verdict::kFail, "clock", "CLOCK_REALTIME is before 2020 (" + std::to_string(f.real1_ns / 1000000000) + " s)",
+    return Make(Verdict::kFail, "clock",
+                "CLOCK_REALTIME is before 2020 (" + std::to_string(f.real1_ns / 1000000000) + " s)",
                 "set the clock (timedatectl set-ntp true, or date -s); record times and the logs' host times use it");
   }
   const int64_t skew = (f.real1_ns - f.real0_ns) - (f.mono1_ns - f.mono0_ns);
   const std::string gap = Fixed(static_cast<double>(f.mono1_ns - f.mono0_ns) * 1e-6, 0);
   if (skew > kClockJumpToleranceNs || skew < -kClockJumpToleranceNs) {
     return Make(Verdict::kFail, "clock",
-                "CLOCK_REALTIME jumped " + Fixed(static_cast<double>(skew) * 1e-6, 1) + " ms against CLOCK_MONOTONIC in " +
-                    gap + " ms",
+                "CLOCK_REALTIME jumped " + Fixed(static_cast<double>(skew) * 1e-6, 1) +
+                    " ms against CLOCK_MONOTONIC in " + gap + " ms",
                 "let the time sync settle (timedatectl timesync-status) before capturing");
   }
   return Make(Verdict::kOk, "clock",
-              "CLOCK_REALTIME after 2020 and steady (" + std::to_string((skew < 0 ? -skew : skew) / 1000) + " us off over " +
-                  gap + " ms)");
+              "CLOCK_REALTIME after 2020 and steady (" + std::to_string((skew < 0 ? -skew : skew) / 1000) +
+                  " us off over " + gap + " ms)");
 }
 
 CheckResult ProfileVerdict(const std::string& file, const std::string& participant_profile,
@@ -248,8 +249,8 @@ CheckResult DiscoveryVerdict(const std::vector<std::string>& expected, const std
   for (const auto& r : expected) {
     if (std::find(heard.begin(), heard.end(), r) == heard.end()) missing.push_back(r);
   }
-  const std::string found = "heard " + (heard.empty() ? std::string("nobody") : Join(heard, ", ")) + " on rt/wsr/status in " +
-                            Fixed(wait_s, 1) + " s";
+  const std::string found = "heard " + (heard.empty() ? std::string("nobody") : Join(heard, ", ")) +
+                            " on rt/wsr/status in " + Fixed(wait_s, 1) + " s";
   if (!missing.empty()) {
     return Make(Verdict::kFail, "team-discovery", found + "; missing " + Join(missing, ", "),
                 "start wsr.target on those robots; same dds.domain_id and a profile that reaches them");

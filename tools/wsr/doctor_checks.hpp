@@ -47,11 +47,11 @@ CheckResult RecordsVerdict(const RecordFacts& f, bool stock_kernel);
 struct InterfaceFacts {
   std::string name;
   bool present = false;
-  bool up = false;               // IFF_UP
-  bool wireless = false;         // nl80211 knows it
-  std::optional<uint32_t> iftype;  // nl80211 interface type, when known (6 = monitor)
+  bool up = false;                        // IFF_UP
+  bool wireless = false;                  // nl80211 knows it
+  std::optional<uint32_t> iftype;         // nl80211 interface type, when known (6 = monitor)
   std::optional<uint32_t> frequency_mhz;  // nl80211 NL80211_ATTR_WIPHY_FREQ, when known
-  std::string channel_error;     // why nl80211 gave nothing (not wireless, no cfg80211, ...)
+  std::string channel_error;              // why nl80211 gave nothing (not wireless, no cfg80211, ...)
 };
 // monitor-interface: present and up (and, when nl80211 says so, in monitor mode).
 CheckResult InterfaceVerdict(const InterfaceFacts& f);
@@ -76,11 +76,11 @@ std::vector<std::string> ParseAmbientCapabilities(const std::string& unit_text);
 struct StateFileFacts {
   std::string path;
   bool directory_exists = false;
-  bool directory_writable = false;   // the directory (or, when missing, 'creatable_from')
-  std::string creatable_from;        // the nearest existing ancestor when the directory is missing
+  bool directory_writable = false;  // the directory (or, when missing, 'creatable_from')
+  std::string creatable_from;       // the nearest existing ancestor when the directory is missing
   bool file_exists = false;
   std::optional<std::string> file_error;  // the existing file is unreadable or malformed
-  std::optional<uint32_t> next_id;       // what it holds, when it exists and is valid
+  std::optional<uint32_t> next_id;        // what it holds, when it exists and is valid
 };
 CheckResult StateFileVerdict(const StateFileFacts& f);
 

@@ -138,8 +138,8 @@ void ProbeNl80211(const std::string& name, InterfaceFacts* f) {
   std::string error;
   const auto family = s.Request(GENL_ID_CTRL, CTRL_CMD_GETFAMILY, attrs, &error);
   if (!family) {
-    f->channel_error = error == std::strerror(ENOENT) ? "no nl80211 on this kernel: cfg80211 not loaded"
-                                                      : "nl80211 family: " + error;
+    f->channel_error =
+        error == std::strerror(ENOENT) ? "no nl80211 on this kernel: cfg80211 not loaded" : "nl80211 family: " + error;
     return;
   }
   const auto id = FindAttr(*family, CTRL_ATTR_FAMILY_ID);
@@ -225,8 +225,8 @@ std::string FindCsiCaptureUnit(const std::string& given, std::string* text) {
   if (!given.empty()) {
     candidates.push_back(given);
   } else {
-    for (const char* d : {"/etc/systemd/system", "/usr/local/lib/systemd/system", "/usr/lib/systemd/system",
-                          "/lib/systemd/system"}) {
+    for (const char* d :
+         {"/etc/systemd/system", "/usr/local/lib/systemd/system", "/usr/lib/systemd/system", "/lib/systemd/system"}) {
       candidates.push_back(std::string(d) + "/wsr-csi-capture.service");
     }
   }
