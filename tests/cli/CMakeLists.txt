@@ -31,4 +31,14 @@ foreach(case healthy no-interface interface-down no-records no-capability unit-a
                    --case ${case})
   set_tests_properties(cli_doctor_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
 endforeach()
+if(WSR_BUILD_DDS)
+  # The team check: pose-providers in the namespace (loopback DDS), heard by the doctor.
+  foreach(case team team-missing)
+    add_test(NAME cli_doctor_${case}
+             COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/doctor_test.py --wsr $<TARGET_FILE:wsr>
+                     --source-dir ${CMAKE_SOURCE_DIR} --work ${CMAKE_BINARY_DIR}/test-output --dds ON --case ${case}
+                     --pose-provider $<TARGET_FILE:wsr-pose-provider>)
+    set_tests_properties(cli_doctor_${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+  endforeach()
+endif()
 wsr_add_catch_test(cli_doctor_checks SOURCES doctor_checks_test.cpp LIBS wsr_cli_commands)

@@ -12,6 +12,8 @@ multicast to netlink connector group 26, as the CSI tool's driver sends them). O
   state-unwritable   state dir 0500, CAP_DAC_OVERRIDE dropped -> "FAIL state-file", exit 1
   bad-profile        a DDS profile that does not parse -> "FAIL dds-profile" (DDS build; else "skip"), exit 1
   bad-config         an unknown key / a bad flag       -> exit 2, nothing probed
+  team               (DDS build) pose-providers of A and B in the namespace: "ok team-discovery", "ok pose-source"
+  team-missing       (DDS build) only A's: "FAIL team-discovery ... missing B", exit 1
 
 Needs root and unshare(CLONE_NEWNET); exits 77 (skipped) where they are missing. Waits are bounded
 (the doctor counts records for --records-s 1); nothing asserts on timing.
@@ -97,6 +99,11 @@ csi_capture:
       - {{name: B, request_length: 57}}
     token:
       enabled: false
+pose_provider:
+  source: static
+  static:
+    position_m: [0.0, 0.0, 0.0]
+    rate_hz: 20
 """
     path = os.path.join(work, "A.yaml")
     with open(path, "w") as f:
@@ -125,7 +132,18 @@ def inside(args):
                   "--bounding-set=-dac_override,-dac_read_search"]
     cmd = prefix + [args.wsr, "doctor", "--config", args.config, "--records-s", "1", "--unit", args.unit]
     env = {k: v for k, v in os.environ.items() if not k.startswith("WSR_DDS_")}
+    services = []
+    if case in ("team", "team-missing"):
+        # This robot's pose-provider (its poses and status) and, for "team", neighbour B's (its status).
+        robots = [args.config] + ([os.path.join(os.path.dirname(args.config), "B.yaml")] if case == "team" else [])
+        for c in robots:
+            log = open(c + ".log", "w")
+            services.append(subprocess.Popen([args.pose_provider, "--config", c], stdout=log, stderr=log, env=env))
+        cmd += ["--team-wait-s", "10"]
     p = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, timeout=120, env=env)
+    for svc in services:
+        svc.terminate()
+        svc.wait(timeout=30)
     if fake:
         fake.stop.set()
         fake.join()
@@ -152,6 +170,7 @@ def main():
     ap.add_argument("--inside", action="store_true")
     ap.add_argument("--config")
     ap.add_argument("--unit")
+    ap.add_argument("--pose-provider")
     args = ap.parse_args()
     args.source_dir = os.path.abspath(args.source_dir)
     args.wsr = os.path.abspath(args.wsr)
@@ -205,6 +224,13 @@ def main():
     if args.case == "state-unwritable":
         os.chmod(state_dir, 0o500)
     cfg = write_config(work, profile, state_dir)
+    if args.case in ("team", "team-missing"):
+        if not dds or not args.pose_provider:
+            print("doctor test: the team check needs a DDS build")
+            return SKIP
+        with open(os.path.join(work, "B.yaml"), "w") as f:
+            f.write(f"""robot:\n  name: B\n  mac: "00:16:ea:00:00:0b"\ndds:\n  profiles_file: {profile}\n"""
+                    "pose_provider:\n  source: static\n  static:\n    position_m: [1.0, 0.0, 0.0]\n")
     unit = os.path.join(work, "wsr-csi-capture.service")
     with open(unit, "w") as f:
         f.write("[Service]\nUser=wsr\n")
@@ -213,7 +239,8 @@ def main():
 
     p = subprocess.run(["unshare", "-n", sys.executable, os.path.abspath(__file__), "--inside", "--case", args.case,
                         "--wsr", args.wsr, "--source-dir", args.source_dir, "--work", args.work, "--dds", args.dds,
-                        "--config", cfg, "--unit", unit], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                        "--config", cfg, "--unit", unit] + (["--pose-provider", args.pose_provider]
+                                                            if args.pose_provider else []), stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                        timeout=300)
     os.chmod(state_dir, 0o700)
     if p.returncode != 0:
@@ -259,7 +286,13 @@ def main():
         assert r["rc"] == 0, r["rc"]
         assert "0 FAIL" in out
         return 0
+    if c == "team":
+        expect("team-discovery", "ok", "heard A, B")
+        expect("pose-source", "ok", "rt/wsr/A/pose")
+        assert r["rc"] == 0, r["rc"]
+        return 0
     failing = {
+        "team-missing": ("team-discovery", ["missing B"]),
         "no-interface": ("monitor-interface", ["mon0 not found", "iw phy"]),
         "interface-down": ("monitor-interface", ["present but down", "ip link set mon0 up"]),
         "no-records": ("csi-records", ["0 CSI records (0xBB)", "connector_log"]),
