@@ -142,9 +142,11 @@ void RunDemo(DemoArgs a) {
   }
   const bool live = !settings.scenario_file.empty();
   for (const std::string& line : team->left_out) say(line);
+  char speed_text[32];
+  std::snprintf(speed_text, sizeof speed_text, "%g", a.speed);  // "x2", not std::to_string's "x2.000000"
   say("run " + team->location + "/" + team->run + ": " + std::to_string(team->robots.size()) + " robots, " +
       std::to_string(team->robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
-      (live ? ", simulator live at x" : ", replay speed x") + std::to_string(a.speed) +
+      (live ? ", simulator live at x" : ", replay speed x") + speed_text +
       (team->spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
 
   ProcessSupervisor procs;
