@@ -7,6 +7,15 @@ function(wsr_target_defaults target)
   if(WSR_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                               -fno-sanitize-recover=undefined)
+    # UBSan's null and alignment checks instrument every reference binding: in the CLI's and the tests'
+    # nlohmann-json/CLI11/Catch2 templates they make one unit compile 3-4x slower (cmd_eval.cpp 41 s -> 150 s
+    # here) and find nothing ASan would not (a null dereference faults under ASan with its stack). The
+    # pure core, where the byte parsers live, keeps both.
+    get_target_property(_source_dir ${target} SOURCE_DIR)
+    string(FIND "${_source_dir}/" "${PROJECT_SOURCE_DIR}/common/" _in_core)
+    if(NOT _in_core EQUAL 0)
+      target_compile_options(${target} PRIVATE -fno-sanitize=null,alignment)
+    endif()
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()

@@ -11,7 +11,8 @@ BUILD_DIR=build tools/build.sh -DWSR_BUILD_TESTS=ON
 (cd build && ctest --output-on-failure -j"$(nproc)" --timeout 900)
 # Sanitizer build: the pure core, the CLI and their tests (the DDS services are exercised above).
 # -O1 -g1 (line tables for the reports): with ASan, -O2 -g compiles the CLI's templates ~3x slower
-# (cmd_eval.cpp 102 s vs 35 s here) for no extra checking.
+# (cmd_eval.cpp 102 s vs 35 s here) for no extra checking. UBSan's null and alignment checks instrument the
+# pure core only (cmake/WsrTargetDefaults.cmake says why).
 BUILD_DIR=build-asan tools/build.sh -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O1 -g1 -DNDEBUG" \
   -DWSR_SANITIZE=ON -DWSR_BUILD_DDS=OFF -DWSR_BUILD_TESTS=ON
 (cd build-asan && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
