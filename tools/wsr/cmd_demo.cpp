@@ -9,6 +9,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "dds_options.hpp"
@@ -17,6 +18,7 @@
 #include "demo_team.hpp"
 #include "exit_codes.hpp"
 #include "process_supervisor.hpp"
+#include "wsr/config/bearing_config.hpp"
 #include "wsr/config/scenario_loader.hpp"
 #include "wsr/core/clock.hpp"
 #include "wsr/core/error.hpp"
@@ -25,6 +27,13 @@ namespace wsr::cli {
 namespace {
 
 namespace fs = std::filesystem;
+
+// The engine's own spellings of the subcarrier modes (its loader reads the value again).
+std::vector<std::string> SubcarrierModeNames() {
+  std::vector<std::string> names;
+  for (const auto& choice : config::SubcarrierModeChoices()) names.push_back(choice.first);
+  return names;
+}
 
 struct DemoArgs {
   DdsFlags dds;
@@ -199,7 +208,7 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_option("--subcarriers", args->subcarriers,
                   "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
                   "centre (one profile per link, ~1/30 of the compute)")
-      ->check(CLI::IsMember({"all_slope_removed", "centre", "all_true_frequency"}));
+      ->check(CLI::IsMember(SubcarrierModeNames(), CLI::ignore_case));
   cmd->add_flag("--replay-simulated", args->replay_simulated,
                 "Without --dataset: replay the simulated run's files instead of running the simulator live");
   cmd->add_option("--fault-restart-engine-after", args->faults.restart_engine_after_s,
