@@ -27,17 +27,25 @@ double SecondsSince(int64_t start_ns) { return (MonotonicNs() - start_ns) * 1e-9
 
 std::string Requester() { return "wsr-cli-" + std::to_string(::getpid()); }
 
+// The answer through the one Bearing conversion (dds::FromBearingMsg validates it); the status name and the
+// latency come from the wire fields that conversion does not carry.
 DemoAnswer AnswerOf(const wsr::msg::Bearing& b, int64_t rx_ns) {
   DemoAnswer a;
-  a.ok = b.status() == 0;
   a.status_name = dds::ToString(static_cast<dds::BearingCode>(b.status()));
-  a.status_message = b.status_message();
-  a.azimuth_deg = b.azimuth_deg();
-  a.elevation_deg = b.elevation_deg();
-  a.profile_variance = b.profile_variance();
-  a.accepted = b.accepted();
-  a.packets_used = b.packets_used();
   a.latency_ms = (rx_ns - dds::TimeToNs(b.last_packet_received())) * 1e-6;
+  std::string error;
+  const std::optional<localization::LinkBearing> bearing = dds::FromBearingMsg(b, &error);
+  if (!bearing) {
+    a.status_message = "malformed Bearing: " + error;
+    return a;
+  }
+  a.ok = bearing->ok;
+  a.status_message = bearing->status_message;
+  a.azimuth_deg = bearing->azimuth_deg;
+  a.elevation_deg = bearing->elevation_deg;
+  a.profile_variance = bearing->profile_variance;
+  a.accepted = bearing->accepted;
+  a.packets_used = bearing->packets_used;
   return a;
 }
 
