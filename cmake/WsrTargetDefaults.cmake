@@ -19,3 +19,14 @@ function(wsr_target_defaults target)
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
 endfunction()
+
+# wsr_unity_build(<target>): compiles the target's units in combined batches of 6 (WSR_UNITY_BUILD).
+# For the libraries with many units that each include CLI11, Fast DDS or the capture headers: their
+# headers' inline code is optimized once per batch instead of once per unit, which cuts the CLI
+# library from ~118 to ~35 s of CPU (docs/style.md, "Build time"). The units must therefore not share
+# names at namespace scope, anonymous namespaces included.
+function(wsr_unity_build target)
+  if(WSR_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 6)
+  endif()
+endfunction()

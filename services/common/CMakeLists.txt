@@ -15,6 +15,7 @@ add_library(wsr_service_base STATIC
 target_include_directories(wsr_service_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>)
 target_link_libraries(wsr_service_base PUBLIC wsr_base wsr_csi wsr_pipeline wsr_sim PRIVATE yaml-cpp)
 wsr_target_defaults(wsr_service_base)
+wsr_unity_build(wsr_service_base)
 if(NOT WSR_BUILD_DDS)
   return()
 endif()

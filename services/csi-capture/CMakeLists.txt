@@ -23,6 +23,7 @@ add_library(wsr_capture_os STATIC
 target_include_directories(wsr_capture_os PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(wsr_capture_os PUBLIC wsr_service_base wsr_capture wsr_csi wsr_sim nlohmann_json::nlohmann_json)
 wsr_target_defaults(wsr_capture_os)
+wsr_unity_build(wsr_capture_os)
 
 add_library(wsr_csi_capture_config STATIC src/csi_capture_config.cpp)
 target_include_directories(wsr_csi_capture_config PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)

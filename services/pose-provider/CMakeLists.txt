@@ -12,6 +12,7 @@ add_library(wsr_pose_sources STATIC
   src/sources/simulated_pose_source.cpp)
 target_link_libraries(wsr_pose_sources PUBLIC wsr_pose_provider_config wsr_service_base wsr_trajectory wsr_sim)
 wsr_target_defaults(wsr_pose_sources)
+wsr_unity_build(wsr_pose_sources)
 
 if(WSR_BUILD_DDS)
   wsr_add_service(pose-provider wsr-pose-provider

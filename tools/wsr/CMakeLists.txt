@@ -27,6 +27,7 @@ target_link_libraries(wsr_cli_commands PUBLIC wsr_core wsr_dataset wsr_sim wsr_s
                                        nlohmann_json::nlohmann_json PkgConfig::CAIRO PRIVATE yaml-cpp)
 target_include_directories(wsr_cli_commands PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 wsr_target_defaults(wsr_cli_commands)
+wsr_unity_build(wsr_cli_commands)
 
 add_executable(wsr main.cpp)
 target_link_libraries(wsr PRIVATE wsr_cli_commands wsr_aoa_bench)  # wsr bench: bench/aoa_bench.hpp
@@ -46,6 +47,10 @@ if(WSR_BUILD_DDS)
     demo_run.cpp)
   target_link_libraries(wsr_cli_dds_commands PUBLIC wsr_cli_commands wsr_dds)
   target_compile_definitions(wsr_cli_dds_commands PUBLIC WSR_WITH_DDS=1)
+  # wsr demo's default scenario, for a wsr run from this build tree (wherever the build directory is).
+  target_compile_definitions(wsr_cli_dds_commands PRIVATE WSR_SOURCE_TREE_DIR="${PROJECT_SOURCE_DIR}"
+                                                          WSR_BUILD_TREE_DIR="${PROJECT_BINARY_DIR}")
   wsr_target_defaults(wsr_cli_dds_commands)
+  wsr_unity_build(wsr_cli_dds_commands)
   target_link_libraries(wsr PRIVATE wsr_cli_dds_commands)
 endif()

@@ -70,11 +70,17 @@ class Say {
 // path in their config against the config's directory (the work directory), not where `wsr demo` ran.
 std::string Absolute(const std::string& path) { return path.empty() ? path : fs::weakly_canonical(path).string(); }
 
+// The build tree's own source checkout first (a build directory anywhere, not only under the checkout),
+// then an installed copy.
 std::string FindDefaultScenario() {
   const std::string self = SelfDir();
-  for (const std::string& c :
-       {self + "/../../../config/scenarios/default.yaml", self + "/../etc/wsr/scenarios/default.yaml",
-        std::string("/etc/wsr/scenarios/default.yaml")}) {
+  std::vector<std::string> candidates;
+  if (self.rfind(WSR_BUILD_TREE_DIR "/", 0) == 0) {
+    candidates.push_back(std::string(WSR_SOURCE_TREE_DIR) + "/config/scenarios/default.yaml");
+  }
+  candidates.push_back(self + "/../etc/wsr/scenarios/default.yaml");
+  candidates.push_back("/etc/wsr/scenarios/default.yaml");
+  for (const std::string& c : candidates) {
     std::error_code ec;
     if (fs::is_regular_file(c, ec)) return Absolute(c);
   }

@@ -11,5 +11,6 @@ target_link_libraries(wsr_sim PUBLIC wsr_base wsr_csi wsr_trajectory
                               PRIVATE nlohmann_json::nlohmann_json)
 set_target_properties(wsr_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_sim)
+wsr_unity_build(wsr_sim)
 
 # YAML scenario files -> typed Scenario: services/common (wsr_service_base), outside the pure core.

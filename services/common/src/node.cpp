@@ -57,11 +57,6 @@ Position PositionOf(const YAML::Mark& m) { return {m.line, m.column}; }
 
 std::string Join(const std::string& path, const std::string& key) { return path.empty() ? key : path + "." + key; }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 std::string DirOf(const std::string& file) {
   const auto slash = file.find_last_of('/');
   if (slash == std::string::npos) return ".";
@@ -81,7 +76,7 @@ std::string FormatBound(double v) {
 }
 
 bool SpellsNonFinite(const std::string& text) {
-  std::string t = Lower(text);
+  std::string t = AsciiLower(text);
   while (!t.empty() && (t[0] == '+' || t[0] == '-' || t[0] == '.')) t.erase(0, 1);
   return t == "nan" || t == "inf" || t == "infinity";
 }
@@ -407,7 +402,7 @@ bool Node::Bool(const std::string& key, bool fallback) const { return Has(key) ?
 std::string Node::Choice(const std::string& key, const std::vector<std::string>& choices) const {
   const std::string text = impl_->Scalar(key);
   for (const auto& c : choices) {
-    if (Lower(c) == Lower(text)) return c;
+    if (AsciiLower(c) == AsciiLower(text)) return c;
   }
   std::string list;
   for (const auto& c : choices) list += (list.empty() ? "" : ", ") + c;
@@ -465,5 +460,10 @@ std::string Node::Where() const { return impl_->Location(impl_->position) + impl
 const std::string& Node::path() const { return impl_->path; }
 const std::string& Node::file() const { return impl_->doc->file; }
 const std::string& Node::dir() const { return impl_->doc->dir; }
+
+std::string AsciiLower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
 
 }  // namespace wsr::config

@@ -59,11 +59,6 @@ ScenarioErrorCode CodeOf(ConfigErrorKind kind) {
   return ScenarioErrorCode::kOutOfRange;
 }
 
-std::string Lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return s;
-}
-
 [[noreturn]] void Fail(ScenarioErrorCode code, const Node& n, const std::string& key, const std::string& what) {
   throw ScenarioConfigError(code, n.Where(key) + ": " + what);
 }
@@ -129,7 +124,7 @@ sim::Wall LoadWall(const Node& n) {
 // The keys a segment takes depend on its type: the others are unknown keys at Close().
 sim::MotionSegment LoadSegment(const Node& n) {
   sim::MotionSegment s;
-  const std::string type = Lower(n.String("type"));
+  const std::string type = AsciiLower(n.String("type"));
   if (type == "wait") {
     s.kind = sim::MotionSegment::Kind::kWait;
     s.duration_s = n.Double("duration_s", kLowest, kHighest);
@@ -158,7 +153,7 @@ sim::MotionSegment LoadSegment(const Node& n) {
 sim::RobotSpec LoadRobot(const Node& n) {
   sim::RobotSpec r;
   r.name = n.String("name");
-  const std::string role = Lower(n.String("role"));
+  const std::string role = AsciiLower(n.String("role"));
   if (role == "requester") {
     r.role = sim::Role::kRequester;
   } else if (role == "neighbour" || role == "neighbor") {

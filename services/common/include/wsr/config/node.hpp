@@ -133,4 +133,7 @@ class Node {
   std::shared_ptr<const Impl> impl_;
 };
 
+// ASCII lower case: config spellings (enum names, roles) compare case-insensitively.
+std::string AsciiLower(std::string s);
+
 }  // namespace wsr::config
