@@ -3,7 +3,7 @@
 //   {"mode","grid","packets","threads","reps","median_ms","p10_ms","baseline_median_ms","speedup",
 //    "max_abs_diff_rel","argmax_phi_deg","argmax_theta_deg","rss_mb", …extras}
 // Extras: "p99_ms" (the tail a control loop must budget for), "isa", "cpu_median_ms"/"cpu_p10_ms"
-// (process CPU time), "subcarriers", "combine",
+// (process CPU time), "subcarriers", "combine", "wavenumbers", "polar_deg", "rise_m",
 // "same_argmax", "baseline_reps" and, with --incremental,
 // "incremental_median_ms"/"incremental_p10_ms"/"incremental_p99_ms" (last packet → finished profile).
 // --grid, --packets and --threads take comma-separated lists (one line per combination).
@@ -51,6 +51,9 @@ struct BenchArgs {
   bool incremental = false;
   int block_packets = 64;
   int subcarriers = 1;
+  std::string wavenumbers = "true";
+  double rise_m = 0.3;
+  std::vector<double> polar_deg{0.0, 180.0};
   std::string combine = "sum";
   std::string isa = "auto";
   std::string profile_out;
@@ -88,25 +91,28 @@ aoa::AngleGrid ParseGrid(const std::string& text) {
   return aoa::FullSphereGrid(n_az, n_pol);
 }
 
-// The synthetic aperture: helix of radius 0.3 m, rise 0.3 m, one turn (relative to the first
-// pose), a plane wave from azimuth 40°, polar angle 70°; channel s at the s-th of 'subcarriers'
-// HT20 subcarriers spread over the 30 reported ones around 5.54 GHz.
-aoa::ApertureData SyntheticAperture(int n, int subcarriers) {
+// The synthetic aperture: helix of radius 0.3 m, rise 'rise_m' (0.3 m; 0 is a planar aperture), one
+// turn (relative to the first pose), a plane wave from azimuth 40°, polar angle 70°; channel s at the
+// s-th of 'subcarriers' HT20 subcarriers spread over the 30 reported ones around 5.54 GHz, or with
+// 'shared_wavenumber' every channel at the carrier's κ (as the default profile after the delay slope
+// is removed) with its own constant phase.
+aoa::ApertureData SyntheticAperture(int n, int subcarriers, bool shared_wavenumber, double rise_m) {
   aoa::ApertureData data;
   for (int i = 0; i < n; ++i) {
     const double s = n > 1 ? static_cast<double>(i) / (n - 1) : 0.0;
-    data.displacement_m.emplace_back(0.3 * (std::cos(2 * kPi * s) - 1.0), 0.3 * std::sin(2 * kPi * s), 0.3 * s);
+    data.displacement_m.emplace_back(0.3 * (std::cos(2 * kPi * s) - 1.0), 0.3 * std::sin(2 * kPi * s), rise_m * s);
   }
   const double az = DegToRad(40.0), pol = DegToRad(70.0);
   const Eigen::Vector3d u(std::sin(pol) * std::cos(az), std::sin(pol) * std::sin(az), std::cos(pol));
   for (int c = 0; c < subcarriers; ++c) {
     const int index =
         subcarriers > 1 ? static_cast<int>(std::lround(c * (kNumSubcarriers - 1.0) / (subcarriers - 1))) : -1;
-    const double f = ChannelCentreHz(108) + (index >= 0 ? SubcarrierOffsetHz(index) : 0.0);
+    const double f = ChannelCentreHz(108) + (index >= 0 && !shared_wavenumber ? SubcarrierOffsetHz(index) : 0.0);
+    const double phase_rad = shared_wavenumber ? 0.37 * c : 0.0;
     aoa::SubcarrierChannel ch;
     ch.wavenumber_rad_per_m = TwoWayWavenumberRadPerM(f);
     for (const Eigen::Vector3d& p : data.displacement_m)
-      ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u)));
+      ch.values.push_back(std::polar(1.0, ch.wavenumber_rad_per_m * p.dot(u) + phase_rad));
     data.channels.push_back(std::move(ch));
   }
   return data;
@@ -218,6 +224,10 @@ void RunBench(const BenchArgs& args) {
   if (args.subcarriers < 1 || args.subcarriers > kNumSubcarriers) Fail("--subcarriers must be in 1..30");
   if (!args.input.empty() && args.subcarriers != 1)
     Fail("--input carries one channel value per packet: --subcarriers 1");
+  if (args.wavenumbers != "true" && args.wavenumbers != "shared") Fail("--wavenumbers must be true or shared");
+  if (!std::isfinite(args.rise_m)) Fail("--rise-m must be finite");
+  if (args.polar_deg.size() != 2 || !(args.polar_deg[0] < args.polar_deg[1]))
+    Fail("--polar-deg expects MIN,MAX with MIN < MAX");
   const std::vector<std::string> isas = aoa::AvailableFastIsas();
   if (args.isa != "auto" && std::find(isas.begin(), isas.end(), args.isa) == isas.end()) {
     Fail("--isa " + args.isa + " is not available on this CPU/build");
@@ -232,7 +242,7 @@ void RunBench(const BenchArgs& args) {
   } else {
     for (int n : args.packets) {
       if (n < 1) Fail("--packets must be ≥ 1");
-      apertures.emplace_back(n, SyntheticAperture(n, args.subcarriers));
+      apertures.emplace_back(n, SyntheticAperture(n, args.subcarriers, args.wavenumbers == "shared", args.rise_m));
     }
   }
 
@@ -243,7 +253,9 @@ void RunBench(const BenchArgs& args) {
 
   aoa::AoaProfile last_profile;
   for (const std::string& grid_text : args.grids) {
-    const aoa::AngleGrid grid = ParseGrid(grid_text);
+    aoa::AngleGrid grid = ParseGrid(grid_text);
+    grid.polar_min_deg = args.polar_deg[0];
+    grid.polar_max_deg = args.polar_deg[1];
     for (const auto& [n_packets, data] : apertures) {
       if (!aoa::FastEngineSupports(data, grid, options)) {
         std::fprintf(stderr,
@@ -300,6 +312,9 @@ void RunBench(const BenchArgs& args) {
         line["cpu_p10_ms"] = P10(cpu_times);
         line["subcarriers"] = static_cast<int>(data.channels.size());
         line["combine"] = args.combine;
+        line["wavenumbers"] = args.input.empty() ? args.wavenumbers : "true";
+        line["polar_deg"] = args.polar_deg;
+        line["rise_m"] = args.input.empty() ? nlohmann::ordered_json(args.rise_m) : nlohmann::ordered_json(nullptr);
         line["baseline_reps"] = args.no_baseline ? 0 : args.baseline_reps;
         if (!args.no_baseline) {
           const aoa::ProfilePeak ref_top = aoa::FindMaximum(baseline);
@@ -352,6 +367,14 @@ CLI::App* RegisterBenchCommand(CLI::App& app) {
   cmd->add_flag("--incremental", args->incremental, "also time last packet -> finished profile (IncrementalBartlett)");
   cmd->add_option("--block-packets", args->block_packets, "incremental block size")->capture_default_str();
   cmd->add_option("--subcarriers", args->subcarriers, "synthetic channels per packet (1..30)")->capture_default_str();
+  cmd->add_option("--wavenumbers", args->wavenumbers,
+                  "true (each subcarrier its own) or shared (all at the carrier: the default profile)")
+      ->capture_default_str();
+  cmd->add_option("--rise-m", args->rise_m, "synthetic helix rise, m (0: a planar aperture)")->capture_default_str();
+  cmd->add_option("--polar-deg", args->polar_deg, "polar window MIN,MAX of the grid, deg (default profile: 65,115)")
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
   cmd->add_option("--combine", args->combine, "sum or product of per-subcarrier profiles")->capture_default_str();
   cmd->add_option("--isa", args->isa, "fast kernel: auto|portable|avx2|avx512")->capture_default_str();
   cmd->add_option("--profile-out", args->profile_out,
