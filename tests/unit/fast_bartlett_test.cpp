@@ -85,7 +85,7 @@ void CheckAgainstDirect(const aoa::ApertureData& data, const aoa::AngleGrid& gri
       REQUIRE(fast.grid.n_polar == ref.grid.n_polar);
       CHECK(fast.grid.PolarDeg(0) == ref.grid.PolarDeg(0));
       CHECK(MaxAbsDiffRel(fast, ref) <= tolerance);
-      CHECK(fast.raw_max == Approx(ref.raw_max).epsilon(1e-5).margin(1e-300));
+      CHECK(fast.raw_max == Approx(ref.raw_max).epsilon(tolerance).margin(1e-300));
       const aoa::ProfilePeak fast_max = aoa::FindMaximum(fast);
       CHECK(fast_max.azimuth_index == ref_max.azimuth_index);
       CHECK(fast_max.polar_index == ref_max.polar_index);
@@ -98,6 +98,87 @@ void CheckAgainstDirect(const aoa::ApertureData& data, const aoa::AngleGrid& gri
     }
   }
 }
+
+// Channels sharing one wavenumber per run: runs[i] channels at kappas[i], each its own plane wave
+// amplitude, phase and noise (as after the delay slope is removed: one κ, different values).
+void AddChannelRuns(aoa::ApertureData& data, const std::vector<double>& kappas, const std::vector<int>& runs,
+                    const Eigen::Vector3d& u) {
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    for (int r = 0; r < runs[i]; ++r) {
+      const int s = static_cast<int>(data.channels.size());
+      aoa::SubcarrierChannel ch = PlaneWave(data.displacement_m, kappas[i], u, 1.0 + 0.1 * (s % 7), 0.2, 50 + s);
+      for (std::complex<double>& h : ch.values) h *= std::polar(1.0, 0.37 * s);
+      data.channels.push_back(std::move(ch));
+    }
+  }
+}
+
+// The fast profile of several channels is bitwise the combination, in channel order, of the fast
+// profiles of each channel alone (the single-channel path has no sharing): sharing sin/cos across
+// channels of one wavenumber changes no rounding.
+void CheckEqualsPerChannel(const aoa::ApertureData& data, const aoa::AngleGrid& grid, aoa::ProfileOptions options) {
+  options.normalize_max = false;
+  for (const std::string& isa : aoa::AvailableFastIsas()) {
+    INFO("isa " << isa);
+    std::vector<double> combined;
+    for (std::size_t c = 0; c < data.channels.size(); ++c) {
+      const aoa::AoaProfile one =
+          aoa::ComputeProfileFast(aoa::ApertureData{data.displacement_m, {data.channels[c]}}, grid, options, isa);
+      if (c == 0) {
+        combined = one.values;
+        continue;
+      }
+      for (std::size_t i = 0; i < combined.size(); ++i) {
+        if (options.combine == aoa::ChannelCombine::kSum) {
+          combined[i] += one.values[i];
+        } else {
+          combined[i] *= one.values[i];
+        }
+      }
+    }
+    for (int threads : Threads()) {
+      options.threads = threads;
+      CHECK(aoa::ComputeProfileFast(data, grid, options, isa).values == combined);
+    }
+  }
+}
+
+// The row of 180° − θ_k in the grid, or −1.
+int MirrorRow(const aoa::AngleGrid& g, int k) {
+  for (int m = 0; m < g.n_polar; ++m) {
+    if (m != k && std::abs(g.PolarDeg(m) - (180.0 - g.PolarDeg(k))) < 1e-9) return m;
+  }
+  return -1;
+}
+
+// A planar aperture in 3D: B(θ) = B(180° − θ). The fast engine computes both rows from the same sums
+// (bitwise equal rows) and its maximum is the lower row of the pair; the direct sum breaks the tie by
+// rounding noise, so its maximum may be either row.
+void CheckPlanarSpatial(const aoa::AoaProfile& fast, const aoa::AoaProfile& ref, double tolerance = 1e-5) {
+  const aoa::AngleGrid& g = fast.grid;
+  REQUIRE(fast.values.size() == ref.values.size());
+  CHECK(MaxAbsDiffRel(fast, ref) <= tolerance);
+  for (int k = 0; k < g.n_polar; ++k) {
+    const int m = MirrorRow(g, k);
+    if (m < 0) continue;
+    INFO("rows " << k << ", " << m);
+    CHECK(std::equal(fast.values.begin() + static_cast<long>(k) * g.n_azimuth,
+                     fast.values.begin() + static_cast<long>(k + 1) * g.n_azimuth,
+                     fast.values.begin() + static_cast<long>(m) * g.n_azimuth));
+  }
+  const aoa::ProfilePeak fast_max = aoa::FindMaximum(fast), ref_max = aoa::FindMaximum(ref);
+  CHECK(fast_max.azimuth_index == ref_max.azimuth_index);
+  const int ref_mirror = MirrorRow(g, ref_max.polar_index);
+  CHECK(fast_max.polar_index == (ref_mirror >= 0 ? std::min(ref_max.polar_index, ref_mirror) : ref_max.polar_index));
+}
+
+// A product of n channel powers carries n float32 roundings (1–2.5·10⁻⁶ each): the bound grows with n.
+double Tolerance(aoa::ChannelCombine combine, std::size_t n_channels) {
+  return combine == aoa::ChannelCombine::kProduct ? std::max(1e-5, 4e-6 * static_cast<double>(n_channels)) : 1e-5;
+}
+
+// The default bearing profile's grid: 360/5 azimuths, polar window 65..115° (mirror rows 66..114°).
+aoa::AngleGrid PlanarFreeScaleGrid() { return aoa::AngleGrid{72, 50, -180.0, 180.0, 65.0, 115.0, false}; }
 
 TEST_CASE("fast engine: the portable kernel is always available, auto is one of the list") {
   const std::vector<std::string> isas = aoa::AvailableFastIsas();
@@ -186,6 +267,100 @@ TEST_CASE("fast engine: several channels combined by sum and by product") {
     CheckAgainstDirect(data, aoa::FullSphereGrid(90, 45), options);
     options.dimension = aoa::ProfileDimension::kPlanar;
     CheckAgainstDirect(data, aoa::FullSphereGrid(), options);
+  }
+}
+
+TEST_CASE("fast engine: channels of one wavenumber (1, 3, 5, 30, 31), sum and product, 3D aperture") {
+  const Eigen::Vector3d u = Direction(-50.0, 75.0);
+  for (int n_channels : {1, 3, 5, 30, 31}) {
+    INFO(n_channels << " channels");
+    aoa::ApertureData data;
+    data.displacement_m = RandomAperture(130 + n_channels, 20 + n_channels, 0.5, false);
+    AddChannelRuns(data, {kKappa}, {n_channels}, u);
+    for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+      INFO("combine " << static_cast<int>(combine));
+      aoa::ProfileOptions options;
+      options.combine = combine;
+      const aoa::AngleGrid grid = aoa::FullSphereGrid(48, 24);
+      CheckAgainstDirect(data, grid, options, Tolerance(combine, data.channels.size()));
+      CheckEqualsPerChannel(data, grid, options);
+      CheckEqualsPerChannel(data, PlanarFreeScaleGrid(), options);
+      options.dimension = aoa::ProfileDimension::kPlanar;
+      CheckEqualsPerChannel(data, aoa::FullSphereGrid(90, 1), options);
+    }
+  }
+  // The default profile's shape: 30 channels, planar-free-scale window, against the direct sum.
+  aoa::ApertureData data;
+  data.displacement_m = RandomAperture(160, 7, 0.6, false);
+  for (Eigen::Vector3d& p : data.displacement_m) p.z() *= 0.02;  // a few mm of height, as mocap on a floor robot
+  AddChannelRuns(data, {kKappa}, {30}, u);
+  CheckAgainstDirect(data, PlanarFreeScaleGrid(), aoa::ProfileOptions{});
+}
+
+TEST_CASE("fast engine: runs of equal wavenumbers interleaved with distinct ones") {
+  const double k1 = TwoWayWavenumberRadPerM(5.54e9 + SubcarrierOffsetHz(3));
+  const double k2 = TwoWayWavenumberRadPerM(5.54e9 + SubcarrierOffsetHz(20));
+  const double k3 = TwoWayWavenumberRadPerM(5.54e9 + SubcarrierOffsetHz(29));
+  // κ0 returns after other runs: a new group (only consecutive channels are grouped).
+  const std::vector<double> kappas{kKappa, k1, k2, kKappa, k3, k1};
+  const std::vector<int> runs{3, 1, 4, 2, 7, 1};
+  for (bool planar : {false, true}) {
+    INFO("planar aperture " << planar);
+    aoa::ApertureData data;
+    data.displacement_m = RandomAperture(140, planar ? 3 : 4, 0.5, planar);
+    AddChannelRuns(data, kappas, runs, Direction(120.0, 80.0));
+    for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+      INFO("combine " << static_cast<int>(combine));
+      aoa::ProfileOptions options;
+      options.combine = combine;
+      const aoa::AngleGrid grid = aoa::FullSphereGrid(60, 30);
+      if (planar) {
+        const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+        for (const std::string& isa : aoa::AvailableFastIsas()) {
+          INFO("isa " << isa);
+          CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref,
+                             Tolerance(combine, data.channels.size()));
+        }
+      } else {
+        CheckAgainstDirect(data, grid, options, Tolerance(combine, data.channels.size()));
+      }
+      CheckEqualsPerChannel(data, grid, options);
+      CheckEqualsPerChannel(data, PlanarFreeScaleGrid(), options);
+    }
+  }
+}
+
+TEST_CASE("fast engine: planar aperture in 3D, the mirror rows reuse the row's sums exactly") {
+  for (int n_channels : {1, 5, 30}) {
+    INFO(n_channels << " channels");
+    aoa::ApertureData data;
+    data.displacement_m = Helix(200, 0.3, 0.0);
+    for (Eigen::Vector3d& p : data.displacement_m) p.z() = 0.5;  // any constant height is planar
+    AddChannelRuns(data, {kKappa}, {n_channels}, Direction(40.0, 70.0));
+    for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+      aoa::ProfileOptions options;
+      options.combine = combine;
+      for (const aoa::AngleGrid& grid : {aoa::FullSphereGrid(72, 36), PlanarFreeScaleGrid()}) {
+        const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+        for (const std::string& isa : aoa::AvailableFastIsas()) {
+          for (int threads : Threads()) {
+            INFO("isa " << isa << ", threads " << threads << ", combine " << static_cast<int>(combine));
+            options.threads = threads;
+            const aoa::AoaProfile fast = aoa::ComputeProfileFast(data, grid, options, isa);
+            CheckPlanarSpatial(fast, ref, Tolerance(combine, data.channels.size()));
+            CHECK(aoa::FindMaximum(fast).polar_deg == Approx(70.0).margin(1e-9));
+            // Two more packets of value 0 at heights ±2⁻⁷ m (the same box centre, exactly) make the
+            // aperture non-planar: the mirror rows are then summed on their own, and give the same bits.
+            aoa::ApertureData lifted = data;
+            for (double dz : {0.0078125, -0.0078125}) {
+              lifted.displacement_m.push_back(data.displacement_m[17] + Eigen::Vector3d(0.0, 0.0, dz));
+              for (aoa::SubcarrierChannel& ch : lifted.channels) ch.values.emplace_back(0.0, 0.0);
+            }
+            CHECK(aoa::ComputeProfileFast(lifted, grid, options, isa).values == fast.values);
+          }
+        }
+      }
+    }
   }
 }
 
@@ -307,6 +482,71 @@ TEST_CASE("incremental: equals the direct sum on the packets so far, for any blo
             CHECK(got.raw_max == Approx(ref.raw_max).epsilon(1e-5));
             CHECK(aoa::FindMaximum(got).azimuth_index == aoa::FindMaximum(ref).azimuth_index);
             CHECK(aoa::FindMaximum(got).polar_index == aoa::FindMaximum(ref).polar_index);
+          }
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("incremental: channels of one wavenumber, planar and non-planar blocks") {
+  // 30 channels of one κ and a mixed set; a planar aperture, then one that rises after packet 100
+  // (the mirror planes start being summed mid-way), then one that is planar again after 100.
+  const std::vector<Eigen::Vector3d> flat = Helix(240, 0.3, 0.0);
+  std::vector<Eigen::Vector3d> rising = flat, settling = flat;
+  for (int t = 100; t < 240; ++t) rising[t].z() = 0.002 * (t - 100);
+  for (int t = 0; t < 100; ++t) settling[t].z() = 0.001 * (t % 5);
+  const struct {
+    const char* name;
+    const std::vector<Eigen::Vector3d>* d;
+  } apertures[] = {{"planar", &flat}, {"rising", &rising}, {"settling", &settling}};
+  const double k1 = TwoWayWavenumberRadPerM(5.54e9 + SubcarrierOffsetHz(11));
+  const std::vector<std::pair<std::vector<double>, std::vector<int>>> channel_sets{{{kKappa}, {30}},
+                                                                                   {{kKappa, k1, kKappa}, {2, 1, 3}}};
+  const aoa::AngleGrid grid = aoa::FullSphereGrid(48, 24);
+  for (const auto& aperture : apertures) {
+    for (const auto& [kappas, runs] : channel_sets) {
+      aoa::ApertureData data;
+      data.displacement_m = *aperture.d;
+      AddChannelRuns(data, kappas, runs, Direction(-100.0, 60.0));
+      std::vector<double> channel_kappas;
+      for (const aoa::SubcarrierChannel& ch : data.channels) channel_kappas.push_back(ch.wavenumber_rad_per_m);
+      for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+        for (int block : {16, 64}) {
+          for (const std::string& isa : aoa::AvailableFastIsas()) {
+            INFO(aperture.name << ", " << data.channels.size() << " channels, block " << block << ", isa " << isa
+                               << ", combine " << static_cast<int>(combine));
+            aoa::ProfileOptions options;
+            options.combine = combine;
+            options.threads = 2;
+            aoa::IncrementalBartlett inc(grid, options, channel_kappas, block, isa);
+            aoa::ApertureData so_far;
+            for (const aoa::SubcarrierChannel& ch : data.channels)
+              so_far.channels.push_back(aoa::SubcarrierChannel{ch.wavenumber_rad_per_m, {}});
+            for (int t = 0; t < 240; ++t) {
+              std::vector<std::complex<double>> values;
+              for (std::size_t c = 0; c < data.channels.size(); ++c) {
+                values.push_back(data.channels[c].values[t]);
+                so_far.channels[c].values.push_back(data.channels[c].values[t]);
+              }
+              so_far.displacement_m.push_back(data.displacement_m[t]);
+              inc.AddPacket(data.displacement_m[t], values);
+              if (t == 90 || t == 239) {
+                const aoa::AoaProfile ref = aoa::ComputeProfileDirect(so_far, grid, options);
+                const aoa::AoaProfile got = inc.Finish();
+                const bool planar_so_far =
+                    std::all_of(so_far.displacement_m.begin(), so_far.displacement_m.end(),
+                                [&](const Eigen::Vector3d& p) { return p.z() == so_far.displacement_m[0].z(); });
+                const double tolerance = Tolerance(combine, data.channels.size());
+                if (planar_so_far) {
+                  CheckPlanarSpatial(got, ref, tolerance);
+                } else {
+                  CHECK(MaxAbsDiffRel(got, ref) <= tolerance);
+                  CHECK(aoa::FindMaximum(got).azimuth_index == aoa::FindMaximum(ref).azimuth_index);
+                  CHECK(aoa::FindMaximum(got).polar_index == aoa::FindMaximum(ref).polar_index);
+                }
+              }
+            }
           }
         }
       }

@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <new>
 #include <stdexcept>
 #include <thread>
@@ -175,18 +176,67 @@ Plan BuildPlan(const AngleGrid& input_grid, const ProfileOptions& options) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Packets in kernel form: per channel, phases in turns about an origin, channel values scaled to
-// a maximum modulus of 1 (the scale is restored in double when squaring).
+// Packets in kernel form: phases in turns about an origin, channel values scaled to a maximum
+// modulus of 1 (the scale is restored in double when squaring).
+
+// Consecutive channels [begin, end) whose wavenumbers are bitwise equal: they share one packed
+// geometry (identical x/y/z turns), so one sin/cos of each phase serves all of them (row_multi).
+struct ChannelGroup {
+  int begin = 0;
+  int end = 0;
+  // Every z turn is 0: the z-factor is then the same for every row, g_mirror == g bitwise (its sine
+  // is ±0), and the mirror row's sums equal the row's own, so they are not computed.
+  bool planar = false;
+  int size() const { return end - begin; }
+};
+
+std::vector<ChannelGroup> GroupChannels(const std::vector<double>& kappas) {
+  std::vector<ChannelGroup> groups;
+  for (int c = 0; c < static_cast<int>(kappas.size()); ++c) {
+    if (!groups.empty() && std::memcmp(&kappas[c], &kappas[groups.back().begin], sizeof(double)) == 0) {
+      groups.back().end = c + 1;
+    } else {
+      groups.push_back(ChannelGroup{c, c + 1, false});
+    }
+  }
+  return groups;
+}
 
 struct PackedPackets {
   int n = 0;
   int n_padded = 0;
   int n_channels = 0;
-  FloatBuffer x, y, z, h_re, h_im;  // [channel · n_padded + t]
+  std::vector<ChannelGroup> groups;
+  FloatBuffer x, y, z;              // [group · n_padded + t]
+  FloatBuffer h_re, h_im;           // [channel · n_padded + t]
   std::vector<double> power_scale;  // per channel: (max |h|)²
+  // Spatial mode, planar groups: h_re/h_im already hold g = h·e^{−j2π·0} as the z-factor kernel
+  // computes it (so every row reads the same g without recomputing it).
+  bool planar_groups_weighted = false;
 
-  const float* Ptr(const FloatBuffer& b, int c) const { return b.data() + static_cast<std::size_t>(c) * n_padded; }
+  const float* At(const FloatBuffer& b, int i) const { return b.data() + static_cast<std::size_t>(i) * n_padded; }
+  float* At(FloatBuffer& b, int i) { return b.data() + static_cast<std::size_t>(i) * n_padded; }
 };
+
+// max over t of std::abs(value(t)), bitwise, with std::abs (hypot, the costly part of packing) only
+// where |h|² is within rounding of the largest: |h|² in double is off by < 2⁻⁵¹ relative and hypot
+// by < 1 ulp, so a value whose |h|² is below (1 − 1e-9) of the largest cannot have the largest |h|.
+template <typename ValueFn>
+double MaxAbs(std::size_t begin, std::size_t end, ValueFn value) {
+  double max_norm = 0.0;
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::complex<double> h = value(t);
+    max_norm = std::max(max_norm, h.real() * h.real() + h.imag() * h.imag());  // std::norm may call abs
+  }
+  // Underflow or overflow of |h|²: every value is a candidate.
+  const double floor = std::isnormal(max_norm) && max_norm < 1e300 ? max_norm * (1.0 - 1e-9) : -1.0;
+  double max_abs = 0.0;
+  for (std::size_t t = begin; t < end; ++t) {
+    const std::complex<double> h = value(t);
+    if (h.real() * h.real() + h.imag() * h.imag() >= floor) max_abs = std::max(max_abs, std::abs(h));
+  }
+  return max_abs;
+}
 
 // 'value(c, t)' is channel c's value of packet t.
 template <typename ValueFn>
@@ -196,80 +246,176 @@ PackedPackets Pack(const std::vector<Eigen::Vector3d>& d, std::size_t begin, std
   p.n = static_cast<int>(end - begin);
   p.n_padded = PadCount(end - begin);
   p.n_channels = static_cast<int>(kappas.size());
-  const std::size_t size = static_cast<std::size_t>(p.n_padded) * p.n_channels;
-  for (FloatBuffer* b : {&p.x, &p.y, &p.z, &p.h_re, &p.h_im}) b->assign(size, 0.0f);
+  p.groups = GroupChannels(kappas);
+  const std::size_t geometry_size = static_cast<std::size_t>(p.n_padded) * p.groups.size();
+  for (FloatBuffer* b : {&p.x, &p.y, &p.z}) b->assign(geometry_size, 0.0f);
+  const std::size_t value_size = static_cast<std::size_t>(p.n_padded) * p.n_channels;
+  for (FloatBuffer* b : {&p.h_re, &p.h_im}) b->assign(value_size, 0.0f);
+  for (std::size_t i = 0; i < p.groups.size(); ++i) {
+    const double turns_per_m = kappas[p.groups[i].begin] / (2.0 * kPi);
+    float* x = p.At(p.x, static_cast<int>(i));
+    float* y = p.At(p.y, static_cast<int>(i));
+    float* z = p.At(p.z, static_cast<int>(i));
+    for (std::size_t t = begin; t < end; ++t) {
+      const Eigen::Vector3d r = d[t] - origin;
+      x[t - begin] = static_cast<float>(turns_per_m * r.x());
+      y[t - begin] = static_cast<float>(turns_per_m * r.y());
+      z[t - begin] = static_cast<float>(turns_per_m * r.z());
+    }
+    p.groups[i].planar = std::all_of(z, z + p.n, [](float v) { return v == 0.0f; });
+  }
   p.power_scale.assign(kappas.size(), 0.0);
   for (int c = 0; c < p.n_channels; ++c) {
-    const double turns_per_m = kappas[c] / (2.0 * kPi);
-    double max_abs = 0.0;
-    for (std::size_t t = begin; t < end; ++t) max_abs = std::max(max_abs, std::abs(value(c, t)));
-    if (!normalize) max_abs = 1.0;
+    const double max_abs = normalize ? MaxAbs(begin, end, [&](std::size_t t) { return value(c, t); }) : 1.0;
     const double inv = max_abs > 0.0 ? 1.0 / max_abs : 0.0;
     p.power_scale[c] = max_abs * max_abs;
-    const std::size_t base = static_cast<std::size_t>(c) * p.n_padded;
+    float* h_re = p.At(p.h_re, c);
+    float* h_im = p.At(p.h_im, c);
     for (std::size_t t = begin; t < end; ++t) {
-      const std::size_t o = base + (t - begin);
-      const Eigen::Vector3d r = d[t] - origin;
-      p.x[o] = static_cast<float>(turns_per_m * r.x());
-      p.y[o] = static_cast<float>(turns_per_m * r.y());
-      p.z[o] = static_cast<float>(turns_per_m * r.z());
       const std::complex<double> h = value(c, t) * inv;
-      p.h_re[o] = static_cast<float>(h.real());
-      p.h_im[o] = static_cast<float>(h.imag());
+      h_re[t - begin] = static_cast<float>(h.real());
+      h_im[t - begin] = static_cast<float>(h.imag());
     }
   }
   return p;
 }
 
+// Spatial mode: the planar groups' z-factor, once instead of per row (in place: the kernel reads
+// h before it writes g). With z = 0 its phase is ±0 whatever the row, so this is bitwise the g
+// every row would compute.
+void WeightPlanarGroups(const Plan& plan, const KernelTable& kernels, PackedPackets& packets) {
+  if (plan.planar) return;
+  for (std::size_t i = 0; i < packets.groups.size(); ++i) {
+    const ChannelGroup& group = packets.groups[i];
+    if (!group.planar) continue;
+    for (int c = group.begin; c < group.end; ++c) {
+      kernels::ZFactorArgs z;
+      z.n_packets_padded = packets.n_padded;
+      z.z_turns = packets.At(packets.z, static_cast<int>(i));
+      z.c = 1.0f;
+      z.h_re = z.g_re = packets.At(packets.h_re, c);
+      z.h_im = z.g_im = packets.At(packets.h_im, c);
+      kernels.z_factor(z);
+    }
+  }
+  packets.planar_groups_weighted = true;
+}
+
+// A row's combined powers before they go to the profile (CombineRowPowers).
+std::size_t RowPowersSize(const Plan& plan) { return static_cast<std::size_t>(4) * plan.n_phi(); }
+
 struct Workspace {
-  FloatBuffer g_re, g_im, gm_re, gm_im, coef_a, coef_b, sums;
-  void Reserve(int n_padded, int n_phi) {
-    for (FloatBuffer* b : {&g_re, &g_im, &gm_re, &gm_im}) b->resize(n_padded);
+  // Per channel of the current group: [i · n_padded + t].
+  FloatBuffer g_re, g_im, gm_re, gm_im;
+  FloatBuffer coef_a, coef_b;
+  FloatBuffer sums;                // batch: per channel of the group, 8 planes (4 if planar)
+  FloatBuffer scratch;             // row_multi's accumulators
+  std::vector<double> row_powers;  // batch: CombineRowPowers
+  std::vector<const float*> w_re, w_im;
+  std::vector<float*> w_sums;
+  // The z-factor buffers only for groups that are not planar (fresh pages are expensive).
+  void Reserve(const Plan& plan, const PackedPackets& packets) {
+    int max_group = 1, max_spatial_group = 0;
+    for (const ChannelGroup& g : packets.groups) {
+      max_group = std::max(max_group, g.size());
+      if (!plan.planar && !g.planar) max_spatial_group = std::max(max_spatial_group, g.size());
+    }
+    const std::size_t g_size = static_cast<std::size_t>(packets.n_padded) * max_spatial_group;
+    for (FloatBuffer* b : {&g_re, &g_im, &gm_re, &gm_im}) b->resize(g_size);
+    const int n_phi = plan.n_phi_padded();
     coef_a.assign(n_phi, 0.0f);
     coef_b.assign(n_phi, 0.0f);
-    sums.resize(static_cast<std::size_t>(n_phi) * 8);
+    scratch.resize(static_cast<std::size_t>(2 * max_group) * 4 * kernels::kMaxPassJobs);
+    row_powers.resize(RowPowersSize(plan));
+    w_re.resize(2 * max_group);
+    w_im.resize(2 * max_group);
+    w_sums.resize(2 * max_group);
   }
 };
 
-// Adds the complex sums of 'row' for channel c of 'packets' to 'sums' (kernels::RowArgs layout).
-void AccumulateRow(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
-                   int c, Workspace& ws, float* sums) {
-  const bool mirror = row.mirror >= 0;
-  const int n_pad = packets.n_padded;
-  if (plan.planar) {
-    std::copy_n(packets.Ptr(packets.h_re, c), n_pad, ws.g_re.data());
-    std::copy_n(packets.Ptr(packets.h_im, c), n_pad, ws.g_im.data());
-  } else {
-    kernels::ZFactorArgs z;
-    z.n_packets_padded = n_pad;
-    z.z_turns = packets.Ptr(packets.z, c);
-    z.c = static_cast<float>(plan.z_sign * row.cos_theta);
-    z.h_re = packets.Ptr(packets.h_re, c);
-    z.h_im = packets.Ptr(packets.h_im, c);
-    z.g_re = ws.g_re.data();
-    z.g_im = ws.g_im.data();
-    z.g_mirror_re = mirror ? ws.gm_re.data() : nullptr;
-    z.g_mirror_im = mirror ? ws.gm_im.data() : nullptr;
-    kernels.z_factor(z);
-  }
-  const int n_phi = plan.n_phi();
-  for (int j = 0; j < n_phi; ++j) {
+void SetRowCoefficients(const Plan& plan, const PolarRow& row, Workspace& ws) {
+  for (int j = 0; j < plan.n_phi(); ++j) {
     ws.coef_a[j] = static_cast<float>(row.sin_theta * plan.cos_phi[j]);
     ws.coef_b[j] = static_cast<float>(row.sin_theta * plan.sin_phi[j]);
   }
-  kernels::RowArgs a;
+}
+
+// Adds the complex sums of 'row' for every channel c of group i to sums_for(c) (kernels::RowArgs
+// layout: 4 planes, then the mirror row's 4 when the row has one and 'mirror_planes'; without, the
+// caller reads the row's own planes for the mirror, which a planar group allows).
+// SetRowCoefficients(row) must have run.
+template <typename SumsFn>
+void AccumulateRows(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
+                    int i, bool mirror_planes, Workspace& ws, SumsFn sums_for) {
+  const ChannelGroup& group = packets.groups[i];
+  const bool mirror = row.mirror >= 0 && mirror_planes;
+  // 2D: g = h; a planar group in 3D: g was computed once (WeightPlanarGroups) and g_mirror == g.
+  const bool g_is_h = plan.planar || (group.planar && packets.planar_groups_weighted);
+  const std::size_t plane = plan.n_phi_padded();
+  int n_weights = 0;
+  for (int c = group.begin; c < group.end; ++c) {
+    const std::size_t o = static_cast<std::size_t>(c - group.begin) * packets.n_padded;
+    const float* g_re = packets.At(packets.h_re, c);
+    const float* g_im = packets.At(packets.h_im, c);
+    const float* gm_re = g_re;
+    const float* gm_im = g_im;
+    if (!g_is_h) {
+      kernels::ZFactorArgs z;
+      z.n_packets_padded = packets.n_padded;
+      z.z_turns = packets.At(packets.z, i);
+      z.c = static_cast<float>(plan.z_sign * row.cos_theta);
+      z.h_re = g_re;
+      z.h_im = g_im;
+      z.g_re = ws.g_re.data() + o;
+      z.g_im = ws.g_im.data() + o;
+      z.g_mirror_re = mirror ? ws.gm_re.data() + o : nullptr;
+      z.g_mirror_im = mirror ? ws.gm_im.data() + o : nullptr;
+      kernels.z_factor(z);
+      g_re = z.g_re;
+      g_im = z.g_im;
+      gm_re = z.g_mirror_re;
+      gm_im = z.g_mirror_im;
+    }
+    float* sums = sums_for(c);
+    ws.w_re[n_weights] = g_re;
+    ws.w_im[n_weights] = g_im;
+    ws.w_sums[n_weights++] = sums;
+    if (mirror) {
+      ws.w_re[n_weights] = gm_re;
+      ws.w_im[n_weights] = gm_im;
+      ws.w_sums[n_weights++] = sums + 4 * plane;
+    }
+  }
+  if (group.size() == 1) {
+    // Nothing to share: the fused kernel keeps sin/cos in registers.
+    kernels::RowArgs a;
+    a.n_packets = packets.n;
+    a.x_turns = packets.At(packets.x, i);
+    a.y_turns = packets.At(packets.y, i);
+    a.g_re = ws.w_re[0];
+    a.g_im = ws.w_im[0];
+    a.g_mirror_re = mirror ? ws.w_re[1] : nullptr;
+    a.g_mirror_im = mirror ? ws.w_im[1] : nullptr;
+    a.n_phi_padded = plan.n_phi_padded();
+    a.coef_a = ws.coef_a.data();
+    a.coef_b = ws.coef_b.data();
+    a.sums = ws.w_sums[0];
+    kernels.row(a);
+    return;
+  }
+  kernels::MultiRowArgs a;
   a.n_packets = packets.n;
-  a.x_turns = packets.Ptr(packets.x, c);
-  a.y_turns = packets.Ptr(packets.y, c);
-  a.g_re = ws.g_re.data();
-  a.g_im = ws.g_im.data();
-  a.g_mirror_re = mirror ? ws.gm_re.data() : nullptr;
-  a.g_mirror_im = mirror ? ws.gm_im.data() : nullptr;
+  a.x_turns = packets.At(packets.x, i);
+  a.y_turns = packets.At(packets.y, i);
   a.n_phi_padded = plan.n_phi_padded();
   a.coef_a = ws.coef_a.data();
   a.coef_b = ws.coef_b.data();
-  a.sums = sums;
-  kernels.row(a);
+  a.n_weights = n_weights;
+  a.w_re = ws.w_re.data();
+  a.w_im = ws.w_im.data();
+  a.sums = ws.w_sums.data();
+  a.scratch = ws.scratch.data();
+  kernels.row_multi(a);
 }
 
 enum class CombineMode { kAssign, kSum, kProduct };
@@ -285,41 +431,57 @@ inline void Combine(double& cell, double power) {
   }
 }
 
+// The powers of one row (and its mirror) are combined over the channels in job order, in a row
+// buffer [m · 2 + {0: φ_j, 1: φ_j + 180°}] · n_phi + j (contiguous, so the loop vectorizes), and
+// written to the profile once (ScatterRowPowers). Per cell the operations and their order are those
+// of a direct combination into the profile: the first channel assigns, later ones add or multiply.
 template <CombineMode kMode>
-void WriteRowPowersImpl(const Plan& plan, const PolarRow& row, const float* sums, double power_scale,
-                        std::vector<double>& values) {
-  const int n_az = plan.grid.n_azimuth;
+void CombineRowPowersImpl(const Plan& plan, const PolarRow& row, const float* sums, const float* mirror_sums,
+                          double power_scale, double* row_powers) {
   const std::size_t plane = plan.n_phi_padded();
-  const int* first = plan.phi_first.data();
-  const int* second = plan.phi_second.data();
+  const int n_phi = plan.n_phi();
   for (int m = 0; m < (row.mirror >= 0 ? 2 : 1); ++m) {
-    double* out = values.data() + static_cast<std::size_t>(m == 0 ? row.k : row.mirror) * n_az;
-    const float* c_re = sums + 4 * m * plane;
+    const float* c_re = m == 0 ? sums : mirror_sums;
     const float* c_im = c_re + plane;
     const float* s_re = c_im + plane;
     const float* s_im = s_re + plane;
-    for (int j = 0; j < plan.n_phi(); ++j) {
-      // Σ g e^{−j2πa} = C − jS at φ, Σ g e^{+j2πa} = C + jS at φ + 180°.
+    double* first = row_powers + static_cast<std::size_t>(2 * m) * n_phi;
+    double* second = first + n_phi;
+    for (int j = 0; j < n_phi; ++j) {
+      // Σ g e^{−j2πa} = C − jS at φ, Σ g e^{+j2πa} = C + jS at φ + 180° (unused without a partner).
       const double a = static_cast<double>(c_re[j]) + s_im[j], b = static_cast<double>(c_im[j]) - s_re[j];
-      Combine<kMode>(out[first[j]], (a * a + b * b) * power_scale);
-      if (second[j] >= 0) {
-        const double c = static_cast<double>(c_re[j]) - s_im[j], d = static_cast<double>(c_im[j]) + s_re[j];
-        Combine<kMode>(out[second[j]], (c * c + d * d) * power_scale);
-      }
+      const double c = static_cast<double>(c_re[j]) - s_im[j], d = static_cast<double>(c_im[j]) + s_re[j];
+      Combine<kMode>(first[j], (a * a + b * b) * power_scale);
+      Combine<kMode>(second[j], (c * c + d * d) * power_scale);
     }
   }
 }
 
-// Squares the complex sums of 'row' (layout of AccumulateRow) into the profile cells: the first
-// channel assigns, later ones add or multiply.
-void WriteRowPowers(const Plan& plan, const PolarRow& row, const float* sums, double power_scale,
-                    ChannelCombine combine, bool first, std::vector<double>& values) {
+// Squares the complex sums of 'row' (layout of AccumulateRows) into the row buffer. 'mirror_own'
+// (a planar aperture) reads the row's own planes for its mirror row.
+void CombineRowPowers(const Plan& plan, const PolarRow& row, const float* sums, bool mirror_own, double power_scale,
+                      ChannelCombine combine, bool first, double* row_powers) {
+  const float* mirror_sums = mirror_own ? sums : sums + 4 * static_cast<std::size_t>(plan.n_phi_padded());
   if (first) {
-    WriteRowPowersImpl<CombineMode::kAssign>(plan, row, sums, power_scale, values);
+    CombineRowPowersImpl<CombineMode::kAssign>(plan, row, sums, mirror_sums, power_scale, row_powers);
   } else if (combine == ChannelCombine::kSum) {
-    WriteRowPowersImpl<CombineMode::kSum>(plan, row, sums, power_scale, values);
+    CombineRowPowersImpl<CombineMode::kSum>(plan, row, sums, mirror_sums, power_scale, row_powers);
   } else {
-    WriteRowPowersImpl<CombineMode::kProduct>(plan, row, sums, power_scale, values);
+    CombineRowPowersImpl<CombineMode::kProduct>(plan, row, sums, mirror_sums, power_scale, row_powers);
+  }
+}
+
+void ScatterRowPowers(const Plan& plan, const PolarRow& row, const double* row_powers, std::vector<double>& values) {
+  const int n_az = plan.grid.n_azimuth;
+  const int n_phi = plan.n_phi();
+  for (int m = 0; m < (row.mirror >= 0 ? 2 : 1); ++m) {
+    double* out = values.data() + static_cast<std::size_t>(m == 0 ? row.k : row.mirror) * n_az;
+    const double* first = row_powers + static_cast<std::size_t>(2 * m) * n_phi;
+    const double* second = first + n_phi;
+    for (int j = 0; j < n_phi; ++j) {
+      out[plan.phi_first[j]] = first[j];
+      if (plan.phi_second[j] >= 0) out[plan.phi_second[j]] = second[j];
+    }
   }
 }
 
@@ -437,21 +599,39 @@ AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, c
   }
   std::vector<double> kappas;
   for (const SubcarrierChannel& ch : data.channels) kappas.push_back(ch.wavenumber_rad_per_m);
-  const PackedPackets packets =
+  PackedPackets packets =
       Pack(data.displacement_m, 0, data.displacement_m.size(), kappas, BoxCentre(data.displacement_m), true,
            [&data](int c, std::size_t t) { return data.channels[c].values[t]; });
 
+  WeightPlanarGroups(plan, kernels, packets);
+  // Per group: 4 planes per channel, 8 unless planar (the mirror row's own sums).
+  const std::size_t plane = plan.n_phi_padded();
+  const auto channel_stride = [&](const ChannelGroup& g) { return (g.planar ? 4 : 8) * plane; };
+  std::size_t sums_size = 0;
+  for (const ChannelGroup& g : packets.groups) sums_size = std::max(sums_size, channel_stride(g) * g.size());
   const int workers = WorkerCount(options, plan, packets.n);
   std::vector<Workspace> spaces(static_cast<std::size_t>(workers));
-  for (Workspace& ws : spaces) ws.Reserve(packets.n_padded, plan.n_phi_padded());
+  for (Workspace& ws : spaces) {
+    ws.Reserve(plan, packets);
+    ws.sums.resize(sums_size);
+  }
   ParallelFor(static_cast<int>(plan.rows.size()), workers, [&](int r, int worker) {
     Workspace& ws = spaces[worker];
     const PolarRow& row = plan.rows[r];
-    for (int c = 0; c < packets.n_channels; ++c) {
-      std::fill(ws.sums.begin(), ws.sums.end(), 0.0f);
-      AccumulateRow(plan, packets, kernels, row, c, ws, ws.sums.data());
-      WriteRowPowers(plan, row, ws.sums.data(), packets.power_scale[c], options.combine, c == 0, profile.values);
+    SetRowCoefficients(plan, row, ws);
+    for (int i = 0; i < static_cast<int>(packets.groups.size()); ++i) {
+      const ChannelGroup& group = packets.groups[i];
+      const std::size_t stride = channel_stride(group);
+      float* sums = ws.sums.data();
+      std::fill_n(sums, stride * group.size(), 0.0f);
+      AccumulateRows(plan, packets, kernels, row, i, !group.planar, ws,
+                     [&](int c) { return sums + (c - group.begin) * stride; });
+      for (int c = group.begin; c < group.end; ++c) {
+        CombineRowPowers(plan, row, sums + (c - group.begin) * stride, group.planar, packets.power_scale[c],
+                         options.combine, c == 0, ws.row_powers.data());
+      }
     }
+    ScatterRowPowers(plan, row, ws.row_powers.data(), profile.values);
   });
   FinishProfile(profile, options.normalize_max);
   return profile;
@@ -481,6 +661,9 @@ struct IncrementalBartlett::State {
   // Per channel: the scale of the channel values in 'sums' (fixed by the first block with a
   // non-zero value so that all blocks add up in the same units).
   std::vector<double> value_scale;
+  // Per channel: every block so far was planar (z as the first packet's), so the mirror planes of
+  // 'sums' are not kept (they would equal the row's own planes bitwise).
+  std::vector<char> mirror_own;
   std::vector<Workspace> spaces;
 
   std::size_t RowSumsOffset(int c, int r) const {
@@ -494,23 +677,39 @@ struct IncrementalBartlett::State {
     processed = end;
     for (int c = 0; c < static_cast<int>(kappas.size()); ++c) {
       if (value_scale[c] > 0.0) continue;
-      double max_abs = 0.0;
-      for (std::size_t t = begin; t < end; ++t) max_abs = std::max(max_abs, std::abs(packets.channels[c].values[t]));
+      const double max_abs = MaxAbs(begin, end, [&](std::size_t t) { return packets.channels[c].values[t]; });
       // Later packets may be stronger; float has range to spare.
       if (max_abs > 0.0) value_scale[c] = max_abs;
     }
     // Every block in the units of value_scale, so that the float sums of all blocks add up.
-    const PackedPackets block = Pack(packets.displacement_m, begin, end, kappas, packets.displacement_m.front(), false,
-                                     [this](int c, std::size_t t) {
-                                       const std::complex<double> h = packets.channels[c].values[t];
-                                       return value_scale[c] > 0.0 ? h / value_scale[c] : h;
-                                     });
+    PackedPackets block = Pack(packets.displacement_m, begin, end, kappas, packets.displacement_m.front(), false,
+                               [this](int c, std::size_t t) {
+                                 const std::complex<double> h = packets.channels[c].values[t];
+                                 return value_scale[c] > 0.0 ? h / value_scale[c] : h;
+                               });
+    WeightPlanarGroups(plan, *kernels, block);
+    const std::size_t plane = plan.n_phi_padded();
+    for (const ChannelGroup& group : block.groups) {
+      if (!mirror_own[group.begin] || group.planar) continue;
+      // The first block that is not planar: from now on the mirror planes are summed on their own.
+      for (int c = group.begin; c < group.end; ++c) {
+        mirror_own[c] = 0;
+        for (int r = 0; r < static_cast<int>(plan.rows.size()); ++r) {
+          float* own = sums.data() + RowSumsOffset(c, r);
+          if (plan.rows[r].mirror >= 0) std::copy_n(own, 4 * plane, own + 4 * plane);
+        }
+      }
+    }
     const int workers = WorkerCount(options, plan, block.n);
     if (spaces.size() < static_cast<std::size_t>(workers)) spaces.resize(workers);
-    for (Workspace& ws : spaces) ws.Reserve(block.n_padded, plan.n_phi_padded());
+    for (Workspace& ws : spaces) ws.Reserve(plan, block);
     ParallelFor(static_cast<int>(plan.rows.size()), workers, [&](int r, int worker) {
-      for (int c = 0; c < block.n_channels; ++c) {
-        AccumulateRow(plan, block, *kernels, plan.rows[r], c, spaces[worker], sums.data() + RowSumsOffset(c, r));
+      Workspace& ws = spaces[worker];
+      SetRowCoefficients(plan, plan.rows[r], ws);
+      for (int i = 0; i < static_cast<int>(block.groups.size()); ++i) {
+        // A planar block still sums its mirror planes once an earlier block was not planar.
+        AccumulateRows(plan, block, *kernels, plan.rows[r], i, !mirror_own[block.groups[i].begin], ws,
+                       [&](int c) { return sums.data() + RowSumsOffset(c, r); });
       }
     });
   }
@@ -541,6 +740,7 @@ void IncrementalBartlett::Reset() {
   s.processed = 0;
   s.fallback = !s.grid_ok;
   s.value_scale.assign(s.kappas.size(), 0.0);
+  s.mirror_own.assign(s.kappas.size(), 1);
   s.sums.clear();
   if (s.grid_ok) s.sums.assign(s.RowSumsOffset(static_cast<int>(s.kappas.size()), 0), 0.0f);
 }
@@ -579,11 +779,14 @@ AoaProfile IncrementalBartlett::Finish() {
   profile.grid = s.plan.grid;
   profile.values.assign(static_cast<std::size_t>(s.plan.grid.Cells()), 0.0);
   const int n_channels = static_cast<int>(s.kappas.size());
+  std::vector<double> row_powers(RowPowersSize(s.plan));
   for (int r = 0; r < static_cast<int>(s.plan.rows.size()); ++r) {
+    const PolarRow& row = s.plan.rows[r];
     for (int c = 0; c < n_channels; ++c) {
-      WriteRowPowers(s.plan, s.plan.rows[r], s.sums.data() + s.RowSumsOffset(c, r), s.value_scale[c] * s.value_scale[c],
-                     s.options.combine, c == 0, profile.values);
+      CombineRowPowers(s.plan, row, s.sums.data() + s.RowSumsOffset(c, r), s.mirror_own[c] != 0,
+                       s.value_scale[c] * s.value_scale[c], s.options.combine, c == 0, row_powers.data());
     }
+    if (n_channels > 0) ScatterRowPowers(s.plan, row, row_powers.data(), profile.values);
   }
   FinishProfile(profile, s.options.normalize_max);
   return profile;

@@ -31,7 +31,8 @@ struct RowArgs {
   float* sums = nullptr;
 };
 
-// g_t = h_t·e^{−j2π z_t c}, and the mirror h_t·e^{+j2π z_t c} (when g_mirror_re is not null).
+// g_t = h_t·e^{−j2π z_t c}, and the mirror h_t·e^{+j2π z_t c} (when g_mirror_re is not null). g may
+// be h itself (each h_t is read before g_t is written).
 struct ZFactorArgs {
   int n_packets_padded = 0;
   const float* z_turns = nullptr;  // κ·z_t/2π
@@ -44,9 +45,32 @@ struct ZFactorArgs {
   float* g_mirror_im = nullptr;
 };
 
+// The most azimuth jobs (lanes × blocks) one pass of row_multi takes: sizes MultiRowArgs::scratch.
+constexpr int kMaxPassJobs = 64;
+
+// One polar row for several weight sets that share the phases a_t(j): the channels of one
+// wavenumber (bitwise equal, so identical x/y turns) and, as further sets, their mirror rows. The
+// sin/cos of each phase is computed once for all of them; each set gets exactly the sums (and the
+// rounding) that 'row' would give it.
+struct MultiRowArgs {
+  int n_packets = 0;
+  const float* x_turns = nullptr;
+  const float* y_turns = nullptr;
+  int n_phi_padded = 0;
+  const float* coef_a = nullptr;
+  const float* coef_b = nullptr;
+  int n_weights = 0;
+  const float* const* w_re = nullptr;  // [n_weights] → n_packets floats: g (or g_mirror) of one channel
+  const float* const* w_im = nullptr;
+  // [n_weights] → 4 accumulated (+=) planes of n_phi_padded floats: C.re, C.im, S.re, S.im.
+  float* const* sums = nullptr;
+  float* scratch = nullptr;  // n_weights · 4 · kMaxPassJobs floats, kernel workspace
+};
+
 struct KernelTable {
   const char* name;
   void (*row)(const RowArgs& args);
+  void (*row_multi)(const MultiRowArgs& args);
   void (*z_factor)(const ZFactorArgs& args);
 };
 

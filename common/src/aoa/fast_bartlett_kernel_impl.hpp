@@ -19,6 +19,17 @@ namespace {
 #ifndef WSR_FAST_AOA_UNROLL
 #define WSR_FAST_AOA_UNROLL 2
 #endif
+// row_multi: lane blocks per pass, weight sets whose accumulators stay in registers together, and
+// packets per chunk of stored sin/cos (per ISA file; the register file sets the first two).
+#ifndef WSR_FAST_AOA_MULTI_BLOCKS
+#define WSR_FAST_AOA_MULTI_BLOCKS 1
+#endif
+#ifndef WSR_FAST_AOA_MULTI_WEIGHTS
+#define WSR_FAST_AOA_MULTI_WEIGHTS 3
+#endif
+#ifndef WSR_FAST_AOA_MULTI_CHUNK
+#define WSR_FAST_AOA_MULTI_CHUNK 64
+#endif
 
 constexpr int kLanes = WSR_FAST_AOA_LANES;
 typedef float Vf __attribute__((vector_size(sizeof(float) * WSR_FAST_AOA_LANES)));
@@ -116,6 +127,114 @@ void Row(const RowArgs& p) {
   } else {
     RowImpl<false>(p);
   }
+}
+
+// row_multi. Per pass of kBlocks lane blocks: the packets go in chunks; the sin/cos of a chunk is
+// written once to a small buffer (L1), then every weight set sweeps it, kWeights sets at a time
+// with their accumulators in registers (per packet: 2·kBlocks loads, 2·kWeights broadcasts,
+// 4·kBlocks·kWeights FMAs). Each accumulator sees the same operations in the same order as in
+// RowBlocks (from 0, then added to the planes), so the sums are bitwise those of 'row'.
+constexpr int kMultiBlocks = WSR_FAST_AOA_MULTI_BLOCKS;
+constexpr int kMultiWeights = WSR_FAST_AOA_MULTI_WEIGHTS;
+constexpr int kChunkPackets = WSR_FAST_AOA_MULTI_CHUNK;
+static_assert(kMultiBlocks * kLanes <= kMaxPassJobs, "MultiRowArgs::scratch holds kMaxPassJobs per plane");
+
+// trig: per packet t of the chunk, kJobs cosines then kJobs sines. acc_mem: per weight set, 4 planes
+// of kJobs accumulators (the running sums of this pass).
+template <int kBlocks, int kWeights>
+inline void SweepChunk(const float* trig, int n_t, const float* const* w_re, const float* const* w_im, int t0,
+                       float* acc_mem) {
+  constexpr int kJobs = kBlocks * kLanes;
+  Vf acc[kWeights][kBlocks][4];
+  const float* re[kWeights];
+  const float* im[kWeights];
+  for (int w = 0; w < kWeights; ++w) {
+    re[w] = w_re[w] + t0;
+    im[w] = w_im[w] + t0;
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int q = 0; q < 4; ++q) acc[w][b][q] = Load(acc_mem + (w * 4 + q) * kJobs + b * kLanes);
+    }
+  }
+  for (int t = 0; t < n_t; ++t) {
+    const float* row = trig + t * 2 * kJobs;
+    Vf cs[kBlocks], sn[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) {
+      cs[b] = Load(row + b * kLanes);
+      sn[b] = Load(row + kJobs + b * kLanes);
+    }
+    for (int w = 0; w < kWeights; ++w) {
+      const float g_re = re[w][t], g_im = im[w][t];
+      for (int b = 0; b < kBlocks; ++b) {
+        acc[w][b][0] += g_re * cs[b];
+        acc[w][b][1] += g_im * cs[b];
+        acc[w][b][2] += g_re * sn[b];
+        acc[w][b][3] += g_im * sn[b];
+      }
+    }
+  }
+  for (int w = 0; w < kWeights; ++w) {
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int q = 0; q < 4; ++q) Store(acc_mem + (w * 4 + q) * kJobs + b * kLanes, acc[w][b][q]);
+    }
+  }
+}
+
+// The last n_rest (< kWeights) weight sets of a chunk.
+template <int kBlocks, int kWeights>
+inline void SweepRest(int n_rest, const float* trig, int n_t, const float* const* w_re, const float* const* w_im,
+                      int t0, float* acc_mem) {
+  if constexpr (kWeights > 0) {
+    if (n_rest == kWeights) {
+      SweepChunk<kBlocks, kWeights>(trig, n_t, w_re, w_im, t0, acc_mem);
+    } else {
+      SweepRest<kBlocks, kWeights - 1>(n_rest, trig, n_t, w_re, w_im, t0, acc_mem);
+    }
+  }
+}
+
+template <int kBlocks>
+void MultiPass(const MultiRowArgs& p, int j) {
+  constexpr int kJobs = kBlocks * kLanes;
+  Vf coef_a[kBlocks], coef_b[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    coef_a[b] = 2.0f * Load(p.coef_a + j + b * kLanes);  // exact: a power of two
+    coef_b[b] = 2.0f * Load(p.coef_b + j + b * kLanes);
+  }
+  float* const acc = p.scratch;
+  for (int i = 0; i < p.n_weights * 4 * kJobs; ++i) acc[i] = 0.0f;
+  alignas(64) float trig[kChunkPackets * 2 * kJobs];
+  for (int t0 = 0; t0 < p.n_packets; t0 += kChunkPackets) {
+    const int n_t = p.n_packets - t0 < kChunkPackets ? p.n_packets - t0 : kChunkPackets;
+    for (int t = 0; t < n_t; ++t) {
+      const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t];
+      for (int b = 0; b < kBlocks; ++b) {
+        Vf sn, cs;
+        SinCosHalfTurns(x * coef_a[b] + y * coef_b[b], sn, cs);  // as in RowBlocks
+        Store(trig + t * 2 * kJobs + b * kLanes, cs);
+        Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
+      }
+    }
+    int w = 0;
+    for (; w + kMultiWeights <= p.n_weights; w += kMultiWeights) {
+      SweepChunk<kBlocks, kMultiWeights>(trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
+    }
+    SweepRest<kBlocks, kMultiWeights - 1>(p.n_weights - w, trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
+  }
+  const long plane = p.n_phi_padded;
+  for (int w = 0; w < p.n_weights; ++w) {
+    for (int q = 0; q < 4; ++q) {
+      for (int b = 0; b < kBlocks; ++b) {
+        float* out = p.sums[w] + q * plane + j + b * kLanes;
+        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
+      }
+    }
+  }
+}
+
+void RowMulti(const MultiRowArgs& p) {
+  int j = 0;
+  for (; j + kMultiBlocks * kLanes <= p.n_phi_padded; j += kMultiBlocks * kLanes) MultiPass<kMultiBlocks>(p, j);
+  for (; j < p.n_phi_padded; j += kLanes) MultiPass<1>(p, j);
 }
 
 void ZFactor(const ZFactorArgs& p) {
