@@ -364,6 +364,45 @@ TEST_CASE("fast engine: planar aperture in 3D, the mirror rows reuse the row's s
   }
 }
 
+TEST_CASE("fast engine: heights at rounding-noise level are planar, a nanometre is not") {
+  aoa::ApertureData data;
+  data.displacement_m = Helix(180, 0.3, 0.0);
+  AddChannelRuns(data, {kKappa}, {6}, Direction(-20.0, 100.0));
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const aoa::AngleGrid grid = PlanarFreeScaleGrid();
+  const auto rows_mirrored = [&grid](const aoa::AoaProfile& p) {
+    for (int k = 0; k < grid.n_polar; ++k) {
+      const int m = MirrorRow(grid, k);
+      if (m < 0) continue;
+      for (int i = 0; i < grid.n_azimuth; ++i) {
+        if (p.values[static_cast<std::size_t>(k) * grid.n_azimuth + i] !=
+            p.values[static_cast<std::size_t>(m) * grid.n_azimuth + i]) {
+          return false;
+        }
+      }
+    }
+    return true;
+  };
+  // ~1e-17 m: what rotating a 6 cm antenna offset about z leaves in a floor robot's heights.
+  aoa::ApertureData noisy = data;
+  for (Eigen::Vector3d& p : noisy.displacement_m) p.z() = 1e-17 * u(rng);
+  // 1 nm: a real (if tiny) height, summed with its own mirror rows.
+  aoa::ApertureData lifted = data;
+  for (Eigen::Vector3d& p : lifted.displacement_m) p.z() = 1e-9 * u(rng);
+  for (const std::string& isa : aoa::AvailableFastIsas()) {
+    INFO("isa " << isa);
+    const aoa::AoaProfile flat = aoa::ComputeProfileFast(data, grid, aoa::ProfileOptions{}, isa);
+    const aoa::AoaProfile near_flat = aoa::ComputeProfileFast(noisy, grid, aoa::ProfileOptions{}, isa);
+    CHECK(rows_mirrored(near_flat));
+    CHECK(near_flat.values == flat.values);
+    CheckPlanarSpatial(near_flat, aoa::ComputeProfileDirect(noisy, grid, aoa::ProfileOptions{}));
+    const aoa::AoaProfile raised = aoa::ComputeProfileFast(lifted, grid, aoa::ProfileOptions{}, isa);
+    CHECK_FALSE(rows_mirrored(raised));
+    CHECK(MaxAbsDiffRel(raised, flat) <= 1e-5);
+  }
+}
+
 TEST_CASE("fast engine: odd and partial grids fall back to the general path per row/column") {
   aoa::ApertureData data;
   data.displacement_m = RandomAperture(97, 5, 0.4, false);

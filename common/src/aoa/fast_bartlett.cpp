@@ -179,13 +179,20 @@ Plan BuildPlan(const AngleGrid& input_grid, const ProfileOptions& options) {
 // Packets in kernel form: phases in turns about an origin, channel values scaled to a maximum
 // modulus of 1 (the scale is restored in double when squaring).
 
+// A group is planar when every |z| turn is at most this. Rotating a constant antenna offset about z
+// leaves ~1e-16 turns of rounding in the heights of a floor robot's trajectory (wsr eval with odom);
+// a real height difference of 1 nm is 4e-8 turns. Treating such z as 0 changes each g_t by less
+// than 2π·1e-12 relative, far below float32 resolution (6e-8): g is in practice the same float.
+constexpr float kPlanarMaxZTurns = 1e-12f;
+
 // Consecutive channels [begin, end) whose wavenumbers are bitwise equal: they share one packed
 // geometry (identical x/y/z turns), so one sin/cos of each phase serves all of them (row_multi).
 struct ChannelGroup {
   int begin = 0;
   int end = 0;
-  // Every z turn is 0: the z-factor is then the same for every row, g_mirror == g bitwise (its sine
-  // is ±0), and the mirror row's sums equal the row's own, so they are not computed.
+  // Every z turn is 0 (or rounding noise, set to 0): the z-factor is then the same for every row,
+  // g_mirror == g bitwise (its sine is ±0), and the mirror row's sums equal the row's own, so they
+  // are not computed.
   bool planar = false;
   int size() const { return end - begin; }
 };
@@ -262,7 +269,9 @@ PackedPackets Pack(const std::vector<Eigen::Vector3d>& d, std::size_t begin, std
       y[t - begin] = static_cast<float>(turns_per_m * r.y());
       z[t - begin] = static_cast<float>(turns_per_m * r.z());
     }
-    p.groups[i].planar = std::all_of(z, z + p.n, [](float v) { return v == 0.0f; });
+    // Heights at rounding-noise level are a planar aperture: set to 0, so that g_mirror == g exactly.
+    p.groups[i].planar = std::all_of(z, z + p.n, [](float v) { return std::abs(v) <= kPlanarMaxZTurns; });
+    if (p.groups[i].planar) std::fill_n(z, p.n, 0.0f);
   }
   p.power_scale.assign(kappas.size(), 0.0);
   for (int c = 0; c < p.n_channels; ++c) {
