@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 
@@ -22,6 +23,7 @@
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
+#include "wsr/dds/status.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace {
@@ -267,9 +269,11 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   // The heartbeats must show the drops (each service publishes counters once per second).
   uint64_t pairing_dropped = 0, engine_dropped = 0;
   std::map<std::string, uint64_t> neighbour_pairing_dropped;
+  std::map<std::string, std::set<std::string>> loss_counters;  // service -> the loss counters it published
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20) &&
          (pairing_dropped < kBadFrames || engine_dropped < kBadRequests || neighbour_pairing_dropped.size() < 3 ||
+          loss_counters.size() < 3 ||
           std::any_of(neighbour_pairing_dropped.begin(), neighbour_pairing_dropped.end(),
                       [&](const auto& kv) { return kv.second < kBadFrames; }))) {
     notifier.Wait(std::chrono::milliseconds(100));
@@ -281,9 +285,19 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
       if (s.robot() != "rx" && s.service() == "pairing-service") {
         neighbour_pairing_dropped[s.robot()] = std::max(neighbour_pairing_dropped[s.robot()], s.dropped());
       }
+      // Every service that reads a topic says what its queues dropped (StatusReporter::Watch).
+      if (s.service() == "pairing-service" || s.service() == "aoa-engine" || s.service() == "localizer") {
+        for (const auto& c : s.counters()) {
+          if (c.name() == "queue_overflow" || c.name() == "samples_lost") loss_counters[s.service()].insert(c.name());
+        }
+      }
     }
   }
   demo.join();
+  for (const char* service : {"pairing-service", "aoa-engine", "localizer"}) {
+    INFO(service);
+    CHECK(loss_counters[service] == std::set<std::string>{"queue_overflow", "samples_lost"});
+  }
   REQUIRE(demo_rc == 0);
   CHECK(pairing_dropped == kBadFrames);
   CHECK(engine_dropped == kBadRequests);
@@ -400,4 +414,56 @@ TEST_CASE("A config error names the file and the key and exits with 2") {
   CHECK(out.find(path) != std::string::npos);
   CHECK(out.find("pairing_service.idle_close_s") != std::string::npos);
   std::remove(path.c_str());
+}
+
+TEST_CASE("Samples a full reader queue drops are counted in the status, in total and per topic") {
+  // A reader whose service is busy: its bounded queue (capacity 4) keeps the newest 4 of 20 requests
+  // and drops 16, oldest first. The writer waits for the reader's acks after each sample, so all 20
+  // reached the reader's listener and only the queue can have dropped any.
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = TestDomain();
+  o.name = "wsr/test/losses";
+  wsr::dds::Participant participant(o);
+  auto requests_in = participant.CreateReader<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest, 4, nullptr);
+  auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  wsr::dds::Notifier notifier;
+  auto status_in = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+      wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 100, &notifier);
+  wsr::dds::StatusReporter reporter(participant, "losses-robot", "test-service");
+  reporter.Watch(*requests_in);
+  REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
+  constexpr int kSent = 20;
+  for (int i = 0; i < kSent; ++i) {
+    wsr::msg::BearingRequest r;
+    r.request_id(static_cast<uint32_t>(i + 1));
+    r.requester("losses");
+    r.robot("losses-robot");
+    REQUIRE(requests->Write(r));
+    REQUIRE(requests->WaitForAcks(std::chrono::seconds(10)));
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (requests_in->queue_overflow() < kSent - 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  CHECK(requests_in->queue_overflow() == kSent - 4);
+  const auto kept = requests_in->queue().TakeAll();
+  REQUIRE(kept.size() == 4);
+  CHECK(kept.front().first.request_id() == kSent - 3);  // the newest four survive
+
+  std::map<std::string, uint64_t> counters;
+  while (counters.count("queue_overflow") == 0 &&
+         std::chrono::steady_clock::now() < deadline + std::chrono::seconds(10)) {
+    reporter.PublishNow(wsr::dds::ServiceState::kRunning, "test");
+    notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [s, rx_ns] : status_in->queue().TakeAll()) {
+      (void)rx_ns;
+      if (s.robot() != "losses-robot") continue;
+      for (const auto& c : s.counters()) counters[c.name()] = c.value();
+    }
+  }
+  CHECK(counters["queue_overflow"] == kSent - 4);
+  CHECK(counters[std::string("queue_overflow:") + wsr::dds::kBearingRequestTopic] == kSent - 4);
+  CHECK(counters["samples_lost"] == 0);
 }

@@ -18,6 +18,11 @@ void StatusReporter::SetCounter(const std::string& name, uint64_t value) {
   extra_[name] = value;
 }
 
+void StatusReporter::Watch(const ReaderLosses& reader) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  watched_.push_back(&reader);
+}
+
 void StatusReporter::Tick(ServiceState state, const std::string& detail, std::chrono::milliseconds period) {
   const int64_t since_ns = MonotonicNs() - last_ns_;
   if (!have_last_ || state != last_state_ || since_ns >= std::chrono::nanoseconds(period).count()) {
@@ -43,6 +48,17 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
   s.errors(counters_.errors.load());
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (!watched_.empty()) {
+      uint64_t overflow = 0, lost = 0;
+      for (const ReaderLosses* r : watched_) {
+        const uint64_t o = r->queue_overflow();
+        overflow += o;
+        lost += r->samples_lost();
+        if (o > 0) extra_["queue_overflow:" + r->topic()] = o;
+      }
+      extra_["queue_overflow"] = overflow;
+      extra_["samples_lost"] = lost;
+    }
     for (const auto& [name, value] : extra_) {
       wsr::msg::Counter c;
       c.name(name);

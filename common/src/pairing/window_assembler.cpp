@@ -20,8 +20,14 @@ bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshol
 }
 }  // namespace
 
-WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot)
-    : options_(options), robot_(std::move(robot)) {}
+uint32_t FirstWindowIdAt(int64_t now_ns) {
+  constexpr int64_t kEpoch2020S = 1577836800;
+  const int64_t s = now_ns / 1000000000 - kEpoch2020S;
+  return s < 1 ? 1u : s > UINT32_MAX / 2 ? UINT32_MAX / 2 : static_cast<uint32_t>(s);
+}
+
+WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot, uint32_t first_window_id)
+    : options_(options), robot_(std::move(robot)), next_window_id_(first_window_id) {}
 
 void WindowAssembler::AddOwnFrame(const csi::CsiRecord& record, int64_t now_ns) {
   own_frames_.push_back({record, now_ns});

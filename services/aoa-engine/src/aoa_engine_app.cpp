@@ -23,6 +23,8 @@ AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow, 64, &notifier_);
   requests_in_ = participant_->CreateReader<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
       dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest, 1024, &notifier_);
+  status_->Watch(*windows_in_);
+  status_->Watch(*requests_in_);
 }
 
 void AoaEngineApp::Publish(const wsr::msg::Bearing& b) {
@@ -63,8 +65,18 @@ void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
     return;
   }
   auto& list = windows_[data->neighbour];
-  for (const Window& w : list) {
-    if (w.data.window_id == data->window_id) return;  // a re-delivery (late-joiner history)
+  for (auto it = list.begin(); it != list.end(); ++it) {
+    if (it->data.window_id != data->window_id) continue;
+    if (it->data.window_start_s == data->window_start_s && it->data.packets.size() == data->packets.size()) {
+      return;  // a re-delivery (late-joiner history)
+    }
+    // The same id for another window (a pairing-service whose clock went back): the newer one wins,
+    // never silently dropped.
+    ++window_id_reused_;
+    context_.logger->warn("window {} for {} arrived again with another start ({} s, was {} s): replaced",
+                          data->window_id, data->neighbour, data->window_start_s, it->data.window_start_s);
+    list.erase(it);
+    break;
   }
   list.push_back({std::move(*data), std::nullopt});
   while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
@@ -248,6 +260,7 @@ int AoaEngineApp::Run() {
     status_->SetCounter("expired_requests", expired_);
     status_->SetCounter("bearings_computed", computed_);
     status_->SetCounter("requests_for_other_robots", other_robot_);
+    status_->SetCounter("window_id_reused", window_id_reused_);
     status_->SetCounter("last_compute_us", static_cast<uint64_t>(last_compute_ms_ * 1000));
     status_->Tick(dds::ServiceState::kRunning, std::to_string(pending_.size()) + " pending", period);
     context_.notifier->Tick();

@@ -76,7 +76,7 @@ class AoaEngineApp : public service::ServiceApp {
   std::set<std::pair<std::string, uint32_t>> seen_requests_;
   std::deque<std::pair<std::string, uint32_t>> seen_order_;
   std::atomic<bool> stop_{false};
-  uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0;
+  uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0, window_id_reused_ = 0;
   double last_compute_ms_ = 0.0;
   uint64_t logged_ = 0;
 };

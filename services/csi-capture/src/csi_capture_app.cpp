@@ -55,6 +55,7 @@ void CsiCaptureApp::SetupRadio() {
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken);
     token_reader_ = participant_->CreateReader<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken, 1024, nullptr);
+    status_->Watch(*token_reader_);
     radio_->SetTransmitAllowed(false);
     context_.logger->info("requester token on {} (channel {}): lease {} ms, turn {} s", dds::kRequesterTokenTopic,
                           config_.radio.channel, config_.radio.requester.token_config.lease_ns / 1'000'000,

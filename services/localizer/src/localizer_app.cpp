@@ -17,11 +17,13 @@ LocalizerApp::LocalizerApp(const service::ServiceContext& context)
       dds::PoseEstimateTopic(context.robot.name), dds::TopicKind::kPoseEstimate);
   bearings_ = participant_->CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
       dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier_);
+  status_->Watch(*bearings_);
   for (const auto& nb : context.robot.neighbours) {
     if (config_.positions_from_pose_topics) {
       neighbour_poses_[nb.name] =
           participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
               dds::PoseTopic(nb.name), dds::TopicKind::kPose, 16, &notifier_);
+      status_->Watch(*neighbour_poses_[nb.name]);
     } else if (nb.position_m) {
       positions_m_[nb.name] = *nb.position_m;
     }

@@ -11,7 +11,7 @@ namespace wsr::pairing_service {
 PairingApp::PairingApp(const service::ServiceContext& context)
     : context_(context),
       config_(LoadPairingConfig(context.root.Child("pairing_service"))),
-      assembler_(config_.assembler, LinksOf(context.robot)) {
+      assembler_(config_.assembler, LinksOf(context.robot), pairing::FirstWindowIdAt(WallClockNs())) {
   const std::size_t cap = static_cast<std::size_t>(config_.assembler.max_frames_per_stream);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
@@ -28,6 +28,10 @@ PairingApp::PairingApp(const service::ServiceContext& context)
       &notifier_);
   statuses_ = participant_->CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
+  status_->Watch(*own_csi_);
+  for (const auto& [name, reader] : neighbour_csi_) status_->Watch(*reader);
+  status_->Watch(*poses_);
+  status_->Watch(*statuses_);
 }
 
 void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns) {
@@ -141,7 +145,6 @@ int PairingApp::Run() {
     status_->SetCounter("pre_motion_trimmed", st.pre_motion_trimmed);
     status_->SetCounter("windows", st.windows);
     status_->SetCounter("pending_links", assembler_.pending_links());
-    status_->SetCounter("queue_overflow", own_csi_->queue().overflow() + poses_->queue().overflow());
     status_->Tick(dds::ServiceState::kRunning, assembler_.window_open() ? "window open" : "idle", period);
     context_.notifier->Tick();
   }

@@ -457,3 +457,34 @@ TEST_CASE("A finite replay without motion closes at its end and the engine's ape
       wsr::pipeline::BuildApertureFromPairs(tx2->packets, tx2->trajectory, wsr::pipeline::BearingConfig{});
   CHECK(ap.status == wsr::pipeline::BearingStatus::kNoMotion);
 }
+
+TEST_CASE("A restarted pairing-service numbers its windows above every id its previous run used") {
+  // Ids are whole seconds since 2020-01-01 at the service's start, then +1 per window; a window takes
+  // at least seconds of motion, so a run that started at S and closed k windows before a restart at
+  // S + d (d ≥ k seconds later) used ids S..S+k-1 < S + d.
+  const int64_t start_ns = WallNs(0.0);  // 2023-11-14T22:13:20Z
+  const uint32_t first = wsr::pairing::FirstWindowIdAt(start_ns);
+  CHECK(first == 1700000000u - 1577836800u);
+  CHECK(wsr::pairing::FirstWindowIdAt(start_ns + 3 * kNsPerS) == first + 3);
+  CHECK(wsr::pairing::FirstWindowIdAt(0) == 1u);  // a clock before 2020 still gives a valid id
+
+  // Both runs see the same one-window replay; the second starts 10 s later.
+  std::vector<uint32_t> ids;
+  for (const int64_t run_start_ns : {start_ns, start_ns + 10 * kNsPerS}) {
+    WindowAssembler a(ReplayConfig(), Robot(), wsr::pairing::FirstWindowIdAt(run_start_ns));
+    Feeder f{&a};
+    for (uint32_t id = 1; id <= 60; ++id) {
+      const int64_t now = run_start_ns + static_cast<int64_t>(id) * 10000000;
+      f.Own(kTx2Mac, id, now);
+      f.Reverse("tx2", id, now);
+      f.PoseAt(RobotTime(id), 0.001 * id, now);
+    }
+    const auto out = a.Poll(run_start_ns + 2 * kNsPerS);  // idle close
+    const auto* w = Find(out, "tx2");
+    REQUIRE(w);
+    ids.push_back(w->window_id);
+  }
+  REQUIRE(ids.size() == 2);
+  CHECK(ids[0] == first);
+  CHECK(ids[1] == first + 10);  // not 1 again: the engine and the localizer see a new window
+}

@@ -84,9 +84,17 @@ struct AssemblerStats {
   uint64_t links_published = 0;
 };
 
+// The first window id of a pairing-service started at wall-clock 'now_ns': whole seconds since
+// 2020-01-01T00:00:00Z (at least 1). A window takes seconds of motion, so a restarted service starts
+// above every id its previous run used and the aoa-engine and localizer, which key windows by id, never
+// mistake a new window for an old one (uint32 lasts until 2156). A clock set back can still repeat
+// ids; the aoa-engine tells such a window from a re-delivery by its start time.
+uint32_t FirstWindowIdAt(int64_t now_ns);
+
 class WindowAssembler {
  public:
-  WindowAssembler(AssemblerOptions options, RobotLinks robot);
+  // Window ids count up from 'first_window_id' (FirstWindowIdAt for a service; 1 in tests).
+  WindowAssembler(AssemblerOptions options, RobotLinks robot, uint32_t first_window_id = 1);
 
   // Valid frames/poses received per stream, compared with the source's end-of-stream total.
   void CountOwnMessage() { ++own_messages_; }

@@ -3,6 +3,7 @@
 // Readers never do work in the DDS thread: the listener takes samples and pushes them into a bounded
 // SampleQueue that the service's worker thread drains (style rule 5).
 
+#include <atomic>
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
@@ -168,11 +169,21 @@ class Writer {
   eprosima::fastdds::dds::DataWriter* writer_;
 };
 
+// What a reader lost before the service saw it, for the status counters (StatusReporter::Watch).
+class ReaderLosses {
+ public:
+  virtual ~ReaderLosses() = default;
+  virtual const std::string& topic() const = 0;
+  virtual uint64_t queue_overflow() const = 0;  // dropped by the bounded queue, oldest first
+  virtual uint64_t samples_lost() const = 0;    // reported lost by Fast DDS (gaps, undecodable samples)
+};
+
 // A typed DataReader whose listener moves every valid sample into a SampleQueue.
 template <typename T>
-class Reader : public eprosima::fastdds::dds::DataReaderListener {
+class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderLosses {
  public:
-  Reader(std::size_t capacity, Notifier* notifier) : queue_(capacity, notifier) {}
+  Reader(std::string topic, std::size_t capacity, Notifier* notifier)
+      : topic_(std::move(topic)), queue_(capacity, notifier) {}
   ~Reader() override {
     if (reader_) subscriber_->delete_datareader(reader_);
   }
@@ -191,7 +202,10 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
   // Samples the middleware itself found unusable (deserialization failures are dropped inside Fast DDS
   // and reported as lost).
-  uint64_t lost() const { return lost_; }
+  uint64_t lost() const { return lost_.load(); }
+  const std::string& topic() const override { return topic_; }
+  uint64_t queue_overflow() const override { return queue_.overflow(); }
+  uint64_t samples_lost() const override { return lost_.load(); }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
@@ -203,14 +217,15 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener {
   }
   void on_sample_lost(eprosima::fastdds::dds::DataReader*,
                       const eprosima::fastdds::dds::SampleLostStatus& status) override {
-    lost_ = status.total_count;
+    lost_ = static_cast<uint64_t>(status.total_count);
   }
 
  private:
+  const std::string topic_;
   SampleQueue<T> queue_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
-  uint64_t lost_ = 0;
+  std::atomic<uint64_t> lost_{0};  // written by Fast DDS's listener thread
 };
 
 class Participant {
@@ -233,7 +248,7 @@ class Participant {
   std::unique_ptr<Reader<T>> CreateReader(const std::string& topic, TopicKind kind, std::size_t capacity,
                                           Notifier* notifier) {
     auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-    auto reader = std::make_unique<Reader<T>>(capacity, notifier);
+    auto reader = std::make_unique<Reader<T>>(topic, capacity, notifier);
     eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
     auto* dr = subscriber_->create_datareader(topic_ptr, ReaderQos(kind), reader.get(), mask);

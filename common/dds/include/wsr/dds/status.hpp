@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/codes.hpp"
@@ -31,6 +32,11 @@ class StatusReporter {
   ServiceCounters& counters() { return counters_; }
   // Sets a named service-specific counter (shown by `wsr status`).
   void SetCounter(const std::string& name, uint64_t value);
+  // Publishes what 'reader' lost with every status: "queue_overflow" and "samples_lost" summed over the
+  // watched readers, and "queue_overflow:<topic>" per reader once it lost any. The reader must outlive
+  // the reporter's last publish (the services declare readers after the reporter and publish their
+  // final status from Run()).
+  void Watch(const ReaderLosses& reader);
   // Publishes now when the state changed, or when 'period' passed since the last heartbeat.
   void Tick(ServiceState state, const std::string& detail, std::chrono::milliseconds period);
   void PublishNow(ServiceState state, const std::string& detail);
@@ -42,6 +48,7 @@ class StatusReporter {
   ServiceCounters counters_;
   std::mutex mutex_;
   std::map<std::string, uint64_t> extra_;
+  std::vector<const ReaderLosses*> watched_;
   int64_t start_ns_ = MonotonicNs();
   int64_t last_ns_ = 0;
   bool have_last_ = false;
