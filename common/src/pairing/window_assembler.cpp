@@ -72,8 +72,17 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
     still_anchor_m_ = pose.position_m;
     still_since_ns_ = now_ns;
   }
-  if (!poses_.empty() && Departs(pose.position_m, poses_.front().position_m, options_.motion_threshold_m))
+  const bool settle = options_.settle_s > 0.0;
+  if (settle && !seen_still_ && SecondsBetween(now_ns, still_since_ns_) >= options_.settle_s) {
+    // Still long enough: the next motion starts from here. What came before the robot stopped belongs to
+    // a motion whose start this assembler never saw.
+    seen_still_ = true;
+    DropBefore(still_since_ns_);
+  }
+  if ((!settle || seen_still_) && !poses_.empty() &&
+      Departs(pose.position_m, poses_.front().position_m, options_.motion_threshold_m)) {
     moved_ = true;
+  }
   poses_.push_back(pose);
   pose_rx_ns_.push_back(now_ns);
   if (poses_.size() > static_cast<std::size_t>(options_.max_poses)) {
@@ -83,6 +92,18 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
   }
   last_pose_rx_ns_ = now_ns;
   ++stats_.poses;
+}
+
+void WindowAssembler::DropBefore(int64_t rx_ns) {
+  while (!own_frames_.empty() && own_frames_.front().rx_ns < rx_ns) {
+    own_frames_.pop_front();
+    ++stats_.partial_motion_discarded;
+  }
+  while (!poses_.empty() && pose_rx_ns_.front() < rx_ns) {
+    poses_.pop_front();
+    pose_rx_ns_.pop_front();
+    ++stats_.partial_motion_discarded;
+  }
 }
 
 void WindowAssembler::TrimPreMotion(int64_t now_ns) {
@@ -124,7 +145,8 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
     close_reason_ = "settled";
     return true;
   }
-  if (options_.idle_close_s > 0.0) {
+  // Settle mode: before the robot was seen still there is no window to close, only data being trimmed.
+  if (options_.idle_close_s > 0.0 && (options_.settle_s <= 0.0 || seen_still_)) {
     const int64_t last = std::max(last_own_rx_ns_, last_pose_rx_ns_);
     if (SecondsBetween(now_ns, last) >= options_.idle_close_s) {
       close_reason_ = "idle";
@@ -164,6 +186,8 @@ void WindowAssembler::Close(int64_t now_ns) {
   poses_.clear();
   pose_rx_ns_.clear();
   moved_ = false;
+  // After a silence the robot's state is unknown: the next window again waits until it is seen still.
+  if (options_.settle_s > 0.0 && close_reason_ == "idle") seen_still_ = false;
   ++stats_.windows;
   closed_.push_back(std::move(w));
 }

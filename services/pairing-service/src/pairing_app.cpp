@@ -143,6 +143,7 @@ int PairingApp::Run() {
     status_->SetCounter("buffer_overflow", st.overflow);
     status_->SetCounter("stale_reverse_frames", st.stale_reverse);
     status_->SetCounter("pre_motion_trimmed", st.pre_motion_trimmed);
+    status_->SetCounter("partial_motion_discarded", st.partial_motion_discarded);
     status_->SetCounter("windows", st.windows);
     status_->SetCounter("pending_links", assembler_.pending_links());
     status_->Tick(dds::ServiceState::kRunning, assembler_.window_open() ? "window open" : "idle", period);

@@ -3,6 +3,7 @@
 // follows from the frames, poses and clock values the test constructs.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -232,9 +233,10 @@ TEST_CASE("A live robot's window closes settle_s after it stops, not while it mo
   c.motion_threshold_m = 0.006;
   WindowAssembler a(c, Robot());
   Feeder f{&a};
-  // Poses at 100 Hz (one per packet id). 1 mm per pose for 1 s: every step is below the 6 mm
-  // threshold, the motion as a whole is 0.1 m. Then the robot stands still at x = 0.1 m.
-  const uint32_t moving = 100, total = 200;
+  // Poses at 100 Hz (one per packet id). Still for 0.4 s (a window opens only after settle_s of
+  // stillness), then 1 mm per pose for 1 s: every step is below the 6 mm threshold, the motion as a whole
+  // is 0.1 m. Then the robot stands still at x = 0.1 m.
+  const uint32_t still = 40, moving = 100, total = 240;
   std::optional<double> closed_at_s;
   std::vector<LinkWindow> out;
   for (uint32_t id = 1; id <= total && !closed_at_s; ++id) {
@@ -242,17 +244,18 @@ TEST_CASE("A live robot's window closes settle_s after it stops, not while it mo
     const int64_t now = WallNs(t);
     f.Own(kTx2Mac, id, now);
     f.Reverse("tx2", id, now);
-    f.PoseAt(RobotTime(id), 0.001 * std::min(id, moving), now);
+    f.PoseAt(RobotTime(id), 0.001 * std::clamp<int>(static_cast<int>(id) - static_cast<int>(still), 0, moving), now);
     out = a.Poll(now);
     if (a.stats().windows > 0) closed_at_s = t;
   }
   REQUIRE(closed_at_s.has_value());
   CHECK(a.last_close_reason() == "settled");
+  CHECK(a.stats().partial_motion_discarded == 0);  // the motion started after the robot was seen still
   // The still anchor moves on the last pose more than 6 mm from the previous anchor; at 1 mm per pose
-  // that is within 7 poses (70 ms) of the stop at t = 1.0 s. The window closes on the first Poll at
-  // least settle_s after that: t ∈ [1.0 − 0.07 + 0.3, 1.0 + 0.3 + one pose period].
-  CHECK(*closed_at_s >= 1.0 - 0.07 + 0.3 - 1e-9);
-  CHECK(*closed_at_s <= 1.0 + 0.3 + kPacketPeriodS + 1e-9);
+  // that is within 7 poses (70 ms) of the stop at t = 1.4 s. The window closes on the first Poll at
+  // least settle_s after that: t ∈ [1.4 − 0.07 + 0.3, 1.4 + 0.3 + one pose period].
+  CHECK(*closed_at_s >= 1.4 - 0.07 + 0.3 - 1e-9);
+  CHECK(*closed_at_s <= 1.4 + 0.3 + kPacketPeriodS + 1e-9);
   const auto* tx2 = Find(out, "tx2");
   REQUIRE(tx2);
   const uint32_t last_id = static_cast<uint32_t>(std::lround(*closed_at_s / kPacketPeriodS));
@@ -487,4 +490,44 @@ TEST_CASE("A restarted pairing-service numbers its windows above every id its pr
   REQUIRE(ids.size() == 2);
   CHECK(ids[0] == first);
   CHECK(ids[1] == first + 10);  // not 1 again: the engine and the localizer see a new window
+}
+
+TEST_CASE("A live robot already moving when the service starts gives no window until it was seen still") {
+  // A pairing-service (re)started mid-motion never saw that motion's start: publishing the tail as an
+  // OK window would give a bearing from a fraction of the aperture. Moving from the first pose for 1 s
+  // (1 mm per pose), still for 0.5 s, a second 1 s motion back, then still: one window, the second motion's.
+  AssemblerOptions c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 10.0;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  auto x_at = [](uint32_t id) {  // id 1..100 moving out, 101..150 still, 151..250 back, then still
+    if (id <= 100) return 0.001 * id;
+    if (id <= 150) return 0.1;
+    if (id <= 250) return 0.1 - 0.001 * (id - 150);
+    return 0.0;
+  };
+  std::vector<LinkWindow> windows;
+  for (uint32_t id = 1; id <= 320; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), x_at(id), now);
+    for (auto& w : a.Poll(now)) {
+      if (w.neighbour == "tx2") windows.push_back(w);
+    }
+  }
+  REQUIRE(windows.size() == 1);
+  CHECK(a.stats().windows == 1);
+  const LinkWindow& w = windows.front();
+  // The window starts where the robot stood still (x = 0.1 m, from about id 100), never inside the
+  // first motion, and holds the whole second motion (ids 151..250).
+  REQUIRE_FALSE(w.trajectory.empty());
+  CHECK(w.trajectory.front().position_m.x() == Approx(0.1).margin(0.0065));
+  CHECK(w.trajectory.back().position_m.x() == Approx(0.0).margin(1e-12));
+  std::set<uint32_t> ids;
+  for (const auto& p : w.packets) ids.insert(IdOf(p.t_s));
+  CHECK(*ids.begin() >= 94);  // the anchor of the still period is at most 6 poses before id 100
+  for (uint32_t id = 151; id <= 250; ++id) CHECK(ids.count(id) == 1);
+  CHECK(a.stats().partial_motion_discarded > 0);
 }

@@ -13,6 +13,9 @@
 //      more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
 //      position for settle_s;
 //   3. idle (idle_close_s > 0): own CSI and poses both silent for idle_close_s.
+// In settle mode a window opens only once the robot has been seen still for settle_s: a service started
+// (or restarted) while the robot moves never saw that motion's start, so the rest of that motion is
+// discarded (counted as partial_motion_discarded) instead of becoming a short window published as OK.
 // A robot that never moves closes no window under rules 2 and 3 while its pose source keeps publishing;
 // with settle_s > 0 its buffers then keep only the last pre_motion_keep_s of still data. Requests to it
 // are answered NO_WINDOW by the aoa-engine at their deadline (a finite replay without motion closes by
@@ -80,6 +83,9 @@ struct AssemblerStats {
   uint64_t overflow = 0;            // dropped by a buffer cap (or out-of-order poses)
   uint64_t stale_reverse = 0;       // reverse frames for an already released window (dropped)
   uint64_t pre_motion_trimmed = 0;  // settle mode: still frames/poses before any motion, dropped
+  // Settle mode: frames/poses of a motion already under way when this assembler started (or after an
+  // idle close), dropped until the robot was seen still.
+  uint64_t partial_motion_discarded = 0;
   uint64_t windows = 0;
   uint64_t links_published = 0;
 };
@@ -149,6 +155,7 @@ class WindowAssembler {
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
   LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
   void TrimPreMotion(int64_t now_ns);
+  void DropBefore(int64_t rx_ns);
 
   AssemblerOptions options_;
   RobotLinks robot_;
@@ -161,6 +168,7 @@ class WindowAssembler {
   Eigen::Vector3d still_anchor_m_{0, 0, 0};
   int64_t still_since_ns_ = 0;
   bool moved_ = false;
+  bool seen_still_ = false;  // settle mode: the robot was still for settle_s since start (or the last idle close)
   std::map<std::string, std::deque<Timed>> reverse_;     // per neighbour: its frames of me
   std::map<std::string, uint32_t> released_through_id_;  // per neighbour: last forward id of a released window
   std::map<std::string, int64_t> last_neighbour_rx_ns_;
