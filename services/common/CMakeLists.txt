@@ -16,6 +16,9 @@ target_include_directories(wsr_service_base PUBLIC $<BUILD_INTERFACE:${CMAKE_CUR
 target_link_libraries(wsr_service_base PUBLIC wsr_base wsr_csi wsr_pipeline wsr_sim PRIVATE yaml-cpp)
 wsr_target_defaults(wsr_service_base)
 wsr_unity_build(wsr_service_base)
+# Node::Impl (external linkage) holds node.cpp's file-local types: fine in its own unit, a
+# -Wsubobject-linkage warning once included into a combined one.
+set_source_files_properties(src/node.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 if(NOT WSR_BUILD_DDS)
   return()
 endif()

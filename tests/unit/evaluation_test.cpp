@@ -2,9 +2,15 @@
 // rays from there must give back the start pose, whatever the geometry.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 
 #include "wsr/core/angles.hpp"
+#include "wsr/core/error.hpp"
+#include "wsr/dataset/dataset_layout.hpp"
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 
@@ -68,4 +74,31 @@ TEST_CASE("The aperture centroid is the mean displacement of the packets used") 
   CHECK(c.x() == Approx(2 * r / M_PI).epsilon(1e-4));
   CHECK(c.y() == Approx(r).epsilon(1e-4));
   CHECK(c.z() == 0.0);
+}
+
+TEST_CASE("A ground-truth file whose channel is not a 5 GHz channel number is an error naming file and key") {
+  // ChannelCentreHz is 5000 + 5·c MHz for c in kMinChannel..kMaxChannel only: channel 0 would steer at
+  // 5.000 GHz "ok", 100000 at 505 GHz (phases far beyond the fast engine: a 30 s direct sum per link).
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("wsr-gt-channel-" + std::to_string(::getpid()) + ".json")).string();
+  auto write = [&](const std::string& channel) {
+    std::ofstream(path) << R"({"channel": {"value": )" << channel
+                        << R"(}, "true_rx_position": {"value": 1}, "true_tx_positions": {"value": {"tx2": )"
+                        << R"({"position": {"x": 1.0, "y": 2.0, "z": 0.5}}}}})";
+  };
+  write("108");
+  CHECK(dataset::ReadGroundTruth(path).channel == 108);
+  for (const std::string bad : {"0", "100000", "108.5", "-36"}) {
+    INFO(bad);
+    write(bad);
+    try {
+      dataset::ReadGroundTruth(path);
+      FAIL("accepted channel " << bad);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK(what.find(path) != std::string::npos);
+      CHECK(what.find("channel.value") != std::string::npos);
+    }
+  }
+  std::filesystem::remove(path);
 }

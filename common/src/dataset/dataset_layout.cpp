@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wsr/channel/pairing.hpp"
+#include "wsr/core/constants.hpp"
 #include "wsr/core/error.hpp"
 
 namespace fs = std::filesystem;
@@ -92,7 +93,13 @@ GroundTruth ReadGroundTruth(const std::string& path) {
   const nlohmann::json j = ReadJson(path);
   GroundTruth gt;
   try {
-    gt.channel = static_cast<int>(Number(j.at("channel").at("value"), path, "channel.value"));
+    const double channel = Number(j.at("channel").at("value"), path, "channel.value");
+    if (channel != std::floor(channel) || channel < kMinChannel || channel > kMaxChannel) {
+      throw InputError(path + ": key 'channel.value' is " + j.at("channel").at("value").dump() +
+                       ", not a 5 GHz channel number " + std::to_string(kMinChannel) + ".." +
+                       std::to_string(kMaxChannel));
+    }
+    gt.channel = static_cast<int>(channel);
     gt.rx_id = static_cast<int>(Number(j.at("true_rx_position").at("value"), path, "true_rx_position.value"));
     for (const auto& [name, entry] : j.at("true_tx_positions").at("value").items()) {
       const auto& p = entry.at("position");

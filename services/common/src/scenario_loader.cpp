@@ -7,6 +7,8 @@
 #include <limits>
 #include <vector>
 
+#include "wsr/core/constants.hpp"
+
 namespace wsr::config {
 
 namespace {
@@ -76,7 +78,7 @@ void Get(const Node& n, const char* key, uint64_t* out) {
 }
 
 void LoadRadio(const Node& n, sim::RadioSpec* r) {
-  Get(n, "channel", &r->channel);
+  r->channel = n.Int("channel", r->channel, kMinChannel, kMaxChannel);
   Get(n, "tx_power_dbm", &r->tx_power_dbm);
   Get(n, "snr_db", &r->snr_db);
   Get(n, "request_period_ms", &r->request_period_ms);

@@ -10,7 +10,9 @@ inline constexpr double kSpeedOfLightMps = 3e8;  // the value the published tool
 inline constexpr int kNumSubcarriers = 30;       // Intel 5300 reports 30 grouped subcarriers
 inline constexpr double kSubcarrierSpacingHz = 312.5e3;
 
-// Centre frequency of a 5 GHz channel: 5000 + 5·channel MHz (channel 108 -> 5.54 GHz).
+// Centre frequency of a 5 GHz channel: 5000 + 5·channel MHz (channel 108 -> 5.54 GHz), for the channel
+// numbers that formula covers (kMinChannel..kMaxChannel); every reader of a channel checks that range.
+inline constexpr int kMinChannel = 1, kMaxChannel = 196;
 constexpr double ChannelCentreHz(int channel) { return (5000.0 + 5.0 * channel) * 1e6; }
 
 // Two-way wavenumber κ = 4πf/c: forward × reverse doubles the propagation phase.

@@ -9,12 +9,13 @@
 #include <vector>
 
 #include "wsr/config/node.hpp"
+#include "wsr/core/constants.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 
 namespace wsr::config {
 
 // Ranges shared by every reader of the keys.
-inline constexpr int kMinChannel = 1, kMaxChannel = 196;
+// Channels: wsr::kMinChannel..kMaxChannel (wsr/core/constants.hpp), the radio's range.
 inline constexpr int kMinAzimuthBins = 8, kMaxAzimuthBins = 7200;
 inline constexpr int kMinPolarBins = 1, kMaxPolarBins = 3600;
 // A motion threshold beyond 1 m would never see a ~1 m aperture move.
