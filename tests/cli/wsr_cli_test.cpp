@@ -186,6 +186,47 @@ TEST_CASE("wsr eval reports and skips a broken run and completes the rest") {
   fs::remove_all(tmp);
 }
 
+TEST_CASE("wsr eval and wsr aoa report what a neighbour's damaged log lost, naming the file") {
+  const std::string root = wsr::test::RequireDataset();
+  const std::string tmp = wsr::test::MakeTempDir("wsr_badlog");
+  const fs::path dst = fs::path(tmp) / "Dataset" / "2D" / "LOS_Set_A" / "L1";
+  fs::create_directories(dst);
+  fs::path tx2;
+  for (const auto& e : fs::directory_iterator(root + kL1)) {
+    const std::string name = e.path().filename().string();
+    if (name.rfind("csi_tx2_", 0) == 0) {
+      tx2 = dst / name;
+      fs::copy_file(e.path(), tx2);
+    } else {
+      fs::create_symlink(e.path(), dst / name);
+    }
+  }
+  REQUIRE(!tx2.empty());
+  // Record 100's length field becomes 0xFFF0 (no record is that long): the reader reports it and resyncs.
+  {
+    std::fstream f(tx2, std::ios::in | std::ios::out | std::ios::binary);
+    std::size_t offset = 0;
+    for (int i = 0; i < 100; ++i) {
+      unsigned char len[2];
+      f.seekg(static_cast<std::streamoff>(offset));
+      REQUIRE(f.read(reinterpret_cast<char*>(len), 2));
+      offset += 2 + (static_cast<std::size_t>(len[0]) << 8 | len[1]);
+    }
+    f.seekp(static_cast<std::streamoff>(offset));
+    const char bad[2] = {static_cast<char>(0xFF), static_cast<char>(0xF0)};
+    f.write(bad, 2);
+  }
+  const auto r = RunCommand(kWsr + " eval --dataset " + tmp + " --displacement t265 --out " + tmp + "/out");
+  CHECK(r.exit_code == 0);
+  INFO(r.err);
+  CHECK(r.err.find(tx2.string() + ": 1 problem skipped (1 bad length)") != std::string::npos);
+  const auto res = ReadJson(tmp + "/out/results.json");
+  REQUIRE(res["problems"].size() == 1);
+  CHECK(res["problems"][0]["problem"].get<std::string>().find(tx2.string()) != std::string::npos);
+  CHECK(res["samples"].size() == 3);  // the link still gives its bearing from the other records
+  fs::remove_all(tmp);
+}
+
 TEST_CASE("Bad arguments and missing files give one clear line and a non-zero exit") {
   const auto missing = RunCommand(kWsr +
                                   " aoa --rx-csi /nonexistent/rx.dat --tx-csi tx2=/nonexistent/tx.dat"

@@ -81,10 +81,7 @@ void RunAoa(const AoaArgs& a) {
   }
 
   const csi::DatReadResult rx = csi::ReadDatFile(a.rx_csi);
-  for (const csi::DatIssue& issue : rx.issues) {
-    if (issue.kind != csi::DatIssueKind::kTornTail)
-      std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), issue.message.c_str());
-  }
+  if (auto d = csi::DescribeIssues(rx)) std::fprintf(stderr, "wsr aoa: %s: %s\n", a.rx_csi.c_str(), d->c_str());
   const Eigen::Vector3d offset = offline.antenna_offset_m.value_or(dataset::DefaultAntennaOffset(*format));
   trajectory::TrajectoryReport report;
   const std::vector<trajectory::PoseSample> poses =
@@ -99,6 +96,9 @@ void RunAoa(const AoaArgs& a) {
   for (const std::string& t : a.tx_csi) {
     const auto [name, path] = SplitAt(t, '=', "--tx-csi");
     tx.emplace_back(name, csi::ReadDatFile(path));
+    if (auto d = csi::DescribeIssues(tx.back().second)) {
+      std::fprintf(stderr, "wsr aoa: %s: %s\n", path.c_str(), d->c_str());
+    }
   }
   if (tx.empty()) throw InputError("--tx-csi: at least one NAME=FILE is needed");
   dataset::TeamInputs inputs;

@@ -74,10 +74,13 @@ void Run(const EvalArgs& args) {
 
   std::vector<dataset::RunResult> done;
   nlohmann::json skipped = nlohmann::json::array();
+  nlohmann::json problems = nlohmann::json::array();  // what reading a run's files skipped or repaired
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (results[i]) {
       for (const std::string& p : results[i]->problems) {
         std::fprintf(stderr, "wsr eval: %s/%s %s\n", runs[i].location.c_str(), runs[i].run.c_str(), p.c_str());
+        problems.push_back(
+            {{"set", runs[i].set}, {"location", runs[i].location}, {"run", runs[i].run}, {"problem", p}});
       }
       done.push_back(std::move(*results[i]));
     } else {
@@ -104,6 +107,7 @@ void Run(const EvalArgs& args) {
                                        {"localizations", locs},
                                        {"protocol_localizations", protocol},
                                        {"skipped_runs", skipped},
+                                       {"problems", problems},
                                        {"displacement", args.displacement},
                                        {"compat", offline.bearing.compat},
                                        {"method", ToString(offline.bearing.method)},

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <map>
 
 #include "wsr/core/error.hpp"
 
@@ -209,6 +210,25 @@ void DatWriter::WriteRaw(const uint8_t* data, std::size_t size) {
 
 void DatWriter::Flush() {
   if (fd_ >= 0) ::fdatasync(fd_);
+}
+
+std::optional<std::string> DescribeIssues(const DatReadResult& result) {
+  std::map<std::string, std::size_t> per_kind;
+  const DatIssue* first = nullptr;
+  std::size_t n = 0;
+  for (const DatIssue& issue : result.issues) {
+    if (issue.kind == DatIssueKind::kTornTail) continue;
+    ++per_kind[ToString(issue.kind)];
+    if (!first) first = &issue;
+    ++n;
+  }
+  if (n == 0) return std::nullopt;
+  std::string kinds;
+  for (const auto& [kind, count] : per_kind) {
+    kinds += (kinds.empty() ? "" : ", ") + std::to_string(count) + " " + kind;
+  }
+  return std::to_string(n) + (n == 1 ? " problem" : " problems") + " skipped (" + kinds + "); first at byte " +
+         std::to_string(first->offset) + ": " + first->message;
 }
 
 }  // namespace wsr::csi

@@ -54,6 +54,12 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
                               "); sorted by time");
   };
   report_order(traj_it->second, traj_report);
+  // What reading the logs skipped, the neighbours' as well as this robot's.
+  if (auto d = csi::DescribeIssues(rt.rx)) result.problems.push_back(run.rx_csi_path + ": " + *d);
+  for (std::size_t i = 0; i < run.neighbours.size() && i < rt.neighbours.size(); ++i) {
+    if (auto d = csi::DescribeIssues(rt.neighbours[i]))
+      result.problems.push_back(run.neighbours[i].csi_path + ": " + *d);
+  }
   if (mocap_path != traj_it->second) report_order(mocap_path, rt.mocap_report);
   const Eigen::Vector3d rx_start = *rt.team.truth_origin_m;
   const Eigen::Vector3d est_start = StartOfMotion(poses, options.bearing.motion_threshold_m);

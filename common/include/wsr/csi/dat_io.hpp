@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,10 @@ inline constexpr std::size_t kMaxRecordLength = 4096;
 DatReadResult ParseDat(const uint8_t* data, std::size_t size);
 // Throws InputError naming the file when it cannot be opened or read.
 DatReadResult ReadDatFile(const std::string& path);
+// One line on what reading a log skipped, for the user: "3 problems skipped (1 bad length, 2 bad record);
+// first at byte 23300: ...". Torn tails are left out (a capture stopped mid-write leaves one; the record
+// is simply incomplete). nullopt when there is nothing to say.
+std::optional<std::string> DescribeIssues(const DatReadResult& result);
 
 // Incremental reader for replay/streaming: feed bytes as they arrive, pull complete records.
 class DatStreamParser {
