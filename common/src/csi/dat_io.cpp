@@ -181,6 +181,11 @@ DatReadResult ReadDatFile(const std::string& path) {
 DatWriter::DatWriter(const std::string& path, bool append) : path_(path) {
   fd_ = ::open(path.c_str(), O_WRONLY | O_CREAT | O_CLOEXEC | (append ? O_APPEND : O_TRUNC), 0644);
   if (fd_ < 0) throw InputError(path + ": cannot create CSI log: " + std::strerror(errno));
+  if (append) {
+    const off_t end = ::lseek(fd_, 0, SEEK_END);
+    if (end < 0) throw InputError(path + ": cannot seek: " + std::strerror(errno));
+    bytes_written_ = static_cast<std::size_t>(end);
+  }
 }
 
 DatWriter::~DatWriter() {

@@ -12,10 +12,12 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <functional>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -253,6 +255,80 @@ TEST_CASE("protocol: packet ids continue across a requester restart") {
   }
   CHECK(first[0] == 2);
   CHECK(first[1] > last[0]);
+}
+
+TEST_CASE("protocol: a restarted robot appends to its .dat, a SIGKILL in between, the first run's records kept") {
+  // A and B, three runs over the same logs: clean, SIGKILL once B's log has grown, clean.
+  Team team = loopback_team::WriteConfigs("protocol-append", 0.0, BasePort() + 12, [](Team& t) {
+    t.config["A"]["csi_capture"]["requester"]["token"]["enabled"] = false;
+    t.config["A"]["csi_capture"]["requester"]["start_delay_s"] = 0.05;
+    for (const char* n : {"A", "B"}) t.config[n]["csi_capture"]["loopback_radio"]["t0_unix_ms"] = 0;
+  });
+  const auto dat = [&](const std::string& n) { return loopback_team::ReadAll(team.dir + "/csi_" + n + ".dat"); };
+  const auto sidecar_lines = [&](const std::string& n) {
+    const auto text = loopback_team::ReadAll(team.dir + "/csi_" + n + ".jsonl");
+    return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+  };
+  std::map<std::string, std::vector<uint8_t>> first;
+  std::size_t first_lines_b = 0;
+  for (int run = 0; run < 3; ++run) {
+    const std::string tag = std::to_string(run);
+    std::map<std::string, pid_t> pid;
+    for (const char* n : {"A", "B"}) {
+      pid[n] =
+          Spawn(loopback_team::ConfigPath(team, n), run == 1 ? 30.0 : 1.5, team.dir + "/stderr_" + n + tag + ".txt");
+    }
+    if (run == 1) {
+      // Kill both while B is logging: poll for 200 more lines in B's sidecar (30 s deadline).
+      const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+      while (sidecar_lines("B") < first_lines_b + 200 && std::chrono::steady_clock::now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+      for (const char* n : {"A", "B"}) ::kill(pid[n], SIGKILL);
+    }
+    for (const char* n : {"A", "B"}) {
+      int status = 0;
+      ::waitpid(pid[n], &status, 0);
+      const auto err = loopback_team::ReadAll(team.dir + "/stderr_" + n + tag + ".txt");
+      INFO("run " << run << ", robot " << n << " stderr: " << std::string(err.begin(), err.end()));
+      if (run == 1) {
+        REQUIRE(WIFSIGNALED(status));
+      } else {
+        REQUIRE(WIFEXITED(status));
+        REQUIRE(WEXITSTATUS(status) == 0);
+      }
+      if (run == 0) first[n] = dat(n);
+    }
+    if (run == 0) first_lines_b = sidecar_lines("B");
+  }
+  for (const char* n : {"A", "B"}) {
+    INFO("log of " << n);
+    const std::vector<uint8_t> bytes = dat(n);
+    REQUIRE(first[n].size() > 0);
+    REQUIRE(bytes.size() > first[n].size());
+    CHECK(std::equal(first[n].begin(), first[n].end(), bytes.begin()));  // run 0's records, untouched
+    const auto parsed = wsr::csi::ParseDat(bytes.data(), bytes.size());
+    CHECK(parsed.issues.empty());
+    // Every record line of the sidecar names a record of the .dat, in order (offsets continue). The
+    // kill may fall between a record's write and its sidecar line: at most that one has no line.
+    std::set<std::size_t> offsets;
+    for (const auto& span : parsed.spans) offsets.insert(span.offset);
+    std::ifstream in(team.dir + "/csi_" + std::string(n) + ".jsonl");
+    std::string line;
+    std::size_t k = 0;
+    std::size_t last = 0;
+    while (std::getline(in, line)) {
+      const auto j = nlohmann::json::parse(line);
+      if (j.value("event", "") != "record") continue;
+      const std::size_t offset = j["offset"].get<std::size_t>();
+      CHECK(offsets.count(offset) == 1);
+      CHECK((k == 0 || offset > last));
+      last = offset;
+      ++k;
+    }
+    CHECK(k + 1 >= parsed.spans.size());
+    CHECK(k <= parsed.spans.size());
+  }
 }
 
 TEST_CASE("protocol: wsr-radio-node refuses the token and sources that are no radio, exit code 2") {

@@ -58,10 +58,36 @@ struct SidecarEntry {
 };
 std::string FormatSidecarLine(const SidecarEntry& entry);  // one JSON object, no newline
 
+// Where a logger restarted over an existing .dat part resumes (docs/capture.md "Restart"). The part is
+// walked by its framing alone ([BE16 L][code][L-1 bytes], any code, 1 <= L <= kMaxRecordLength):
+// complete records are kept; a last record cut short, or a tail of zero bytes (a power loss), is torn
+// and cut off; any other length field means the file is not a log this logger can continue (valid =
+// false, 'problem' says what and where) and it is set aside, never written into.
+struct DatResumePoint {
+  bool valid = true;
+  std::size_t keep_bytes = 0;               // the complete records' bytes, from offset 0
+  std::vector<std::size_t> record_offsets;  // offset of each complete record, increasing
+  std::size_t torn_bytes = 0;               // bytes after keep_bytes (cut off when valid)
+  std::string problem;                      // when !valid: "length field L at offset O ..."
+};
+DatResumePoint ScanDatForResume(const uint8_t* data, std::size_t size);
+
+// What the constructor found and did, for the service to report.
+struct LoggerResume {
+  std::string part;                       // the part appended to ("" = none existed: a new log)
+  std::size_t kept_records = 0;           // its complete records, kept
+  std::size_t torn_bytes_cut = 0;         // a torn last record cut off
+  std::size_t sidecar_lines_dropped = 0;  // sidecar lines for records beyond the kept ones (or torn)
+  std::vector<std::string> set_aside;     // "<old> -> <new>" for each file renamed aside, with why
+};
+
 class RotatingDatLogger {
  public:
   // Creates 'directory' files named from 'prefix'; a sidecar "<prefix>.jsonl" when 'sidecar'.
-  // Throws InputError naming the file when one cannot be created.
+  // An existing log is continued, never truncated: its last part (see DatResumePoint) is appended to,
+  // and the sidecar's lines for that part beyond its kept records are dropped, so every offset in the
+  // sidecar is a record of the .dat. A part or sidecar that is not a log is renamed to "<name>.<n>"
+  // (the first free n >= 1) and a new one started. Throws InputError naming the file on an I/O error.
   RotatingDatLogger(std::string directory, std::string prefix, RotationPolicy policy, bool sidecar);
   ~RotatingDatLogger();
 
@@ -75,9 +101,13 @@ class RotatingDatLogger {
 
   const std::vector<std::string>& files() const { return files_; }
   uint64_t records() const { return records_; }
+  const LoggerResume& resume() const { return resume_; }
+  // Paths (directory included) of the files renamed aside at start.
+  const std::vector<std::string>& set_aside() const { return set_aside_paths_; }
 
  private:
   void Open(int64_t now_ns);
+  void Resume(bool sidecar);
   std::string directory_;
   std::string prefix_;
   RotationPolicy policy_;
@@ -88,6 +118,9 @@ class RotatingDatLogger {
   int part_ = 0;
   uint64_t records_ = 0;
   std::vector<std::string> files_;
+  bool resume_open_ = false;  // the first Open() appends to part_ (an existing part)
+  LoggerResume resume_;
+  std::vector<std::string> set_aside_paths_;
 };
 
 }  // namespace wsr::capture

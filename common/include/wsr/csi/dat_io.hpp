@@ -83,7 +83,8 @@ class DatStreamParser {
 // Writes records in .dat framing; Flush() after each record keeps a killed logger from tearing one.
 class DatWriter {
  public:
-  // Throws InputError naming the file when it cannot be created.
+  // Throws InputError naming the file when it cannot be created. With 'append' the file's existing
+  // bytes are kept and bytes_written() starts at its size (the offset of the next record).
   explicit DatWriter(const std::string& path, bool append = false);
   ~DatWriter();
   DatWriter(const DatWriter&) = delete;

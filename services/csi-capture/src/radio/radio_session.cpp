@@ -103,6 +103,15 @@ RadioSession::RadioSession(RadioSettings settings, RadioSource& radio)
   if (settings_.logger.enabled) {
     logger_ = std::make_unique<capture::RotatingDatLogger>(settings_.logger.directory, settings_.logger.prefix,
                                                            settings_.logger.rotation, settings_.logger.sidecar);
+    const capture::LoggerResume& r = logger_->resume();
+    for (const std::string& aside : r.set_aside) notes_.push_back({true, "logger: set aside " + aside});
+    if (!r.part.empty()) {
+      notes_.push_back({r.torn_bytes_cut > 0 || r.sidecar_lines_dropped > 0,
+                        "logger: appending to " + settings_.logger.directory + "/" + r.part + " (" +
+                            std::to_string(r.kept_records) + " records kept, a torn last record of " +
+                            std::to_string(r.torn_bytes_cut) + " bytes cut, " +
+                            std::to_string(r.sidecar_lines_dropped) + " sidecar lines dropped)"});
+    }
   }
 }
 
