@@ -87,6 +87,7 @@ void DatStreamParser::Finish() {
 
 std::vector<CsiRecord> DatStreamParser::TakeRecords() { return std::move(records_); }
 std::vector<DatRecordRef> DatStreamParser::TakeSpans() { return std::move(spans_); }
+std::vector<DatRecordRef> DatStreamParser::TakeFrames() { return std::move(frames_); }
 std::vector<DatIssue> DatStreamParser::TakeIssues() { return std::move(issues_); }
 
 void DatStreamParser::Parse() {
@@ -131,6 +132,7 @@ void DatStreamParser::Parse() {
       issues_.push_back(
           {offset, DatIssueKind::kUnknownCode,
            "record code " + Hex(code) + " at offset " + std::to_string(offset) + " is not CSI (0xbb); skipped"});
+      frames_.push_back({offset, 2 + l});
       pos += 2 + l;
       continue;
     }
@@ -152,6 +154,7 @@ void DatStreamParser::Parse() {
     }
     records_.push_back(std::move(*decoded.record));
     spans_.push_back({offset, 2 + l});
+    frames_.push_back({offset, 2 + l});
     pos += 2 + l;
   }
   buffer_.erase(buffer_.begin(), buffer_.begin() + static_cast<std::ptrdiff_t>(pos));
@@ -165,6 +168,7 @@ DatReadResult ParseDat(const uint8_t* data, std::size_t size) {
   DatReadResult out;
   out.stats = parser.stats();
   out.spans = parser.TakeSpans();
+  out.frames = parser.TakeFrames();
   out.records = parser.TakeRecords();
   out.issues = parser.TakeIssues();
   return out;

@@ -230,6 +230,7 @@ void CsiCaptureApp::SetSourceCounters() {
   status_->SetCounter("source_messages", st.messages);
   status_->SetCounter("source_overruns", st.overruns);
   status_->SetCounter("source_invalid", st.invalid);
+  status_->SetCounter("source_skipped_bytes", st.skipped_bytes);
   status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
 }
 

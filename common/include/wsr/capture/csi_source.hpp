@@ -21,9 +21,10 @@ struct ConnectorMessage {
 
 struct SourceStats {
   uint64_t messages = 0;
-  uint64_t overruns = 0;   // socket buffer overruns (ENOBUFS) or dropped by the source
-  uint64_t invalid = 0;    // malformed datagrams/records, skipped
-  uint64_t bfee_gaps = 0;  // messages missing according to bfee_count (u16 wrap)
+  uint64_t overruns = 0;       // socket buffer overruns (ENOBUFS) or dropped by the source
+  uint64_t invalid = 0;        // malformed datagrams/records, skipped
+  uint64_t skipped_bytes = 0;  // replay: bytes of the file in no delivered record (resyncs, torn tail, padding)
+  uint64_t bfee_gaps = 0;      // messages missing according to bfee_count (u16 wrap)
 };
 
 class CsiSource {

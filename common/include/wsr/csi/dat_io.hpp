@@ -45,7 +45,8 @@ struct DatRecordRef {
 
 struct DatReadResult {
   std::vector<CsiRecord> records;
-  std::vector<DatRecordRef> spans;  // one per record, for byte-exact round trips
+  std::vector<DatRecordRef> spans;   // one per record, for byte-exact round trips
+  std::vector<DatRecordRef> frames;  // every message the walk kept, any code (records + unknown codes)
   std::vector<DatIssue> issues;
   DatStats stats;
 };
@@ -67,6 +68,9 @@ class DatStreamParser {
   // Moves out the records and issues parsed so far.
   std::vector<CsiRecord> TakeRecords();
   std::vector<DatRecordRef> TakeSpans();  // on-disk span of each record taken, same order
+  // On-disk span of every message kept by the framing walk, in order: the CSI records and the
+  // records of other codes (skipped as kUnknownCode); what a replay of the file delivers.
+  std::vector<DatRecordRef> TakeFrames();
   std::vector<DatIssue> TakeIssues();
   const DatStats& stats() const { return stats_; }
 
@@ -76,6 +80,7 @@ class DatStreamParser {
   std::size_t consumed_offset_ = 0;  // absolute offset of buffer_[0]
   std::vector<CsiRecord> records_;
   std::vector<DatRecordRef> spans_;
+  std::vector<DatRecordRef> frames_;
   std::vector<DatIssue> issues_;
   DatStats stats_;
 };

@@ -18,26 +18,22 @@ DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(con
   std::ifstream in(config_.path, std::ios::binary);
   if (!in) throw InputError(config_.path + ": cannot open .dat file for replay");
   const std::vector<uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // The same framing walk as ParseDat, keeping every record's code and body.
-  std::size_t pos = 0;
+  // The offline reader's walk (csi::ParseDat), so a replay delivers what a reader of the file sees:
+  // a bad length or an undecodable CSI record is skipped by resyncing at the next plausible record,
+  // a torn tail dropped; every kept message (any code) is replayed. docs/capture.md "Replay (dat_replay)".
+  const csi::DatReadResult parsed = csi::ParseDat(data.data(), data.size());
+  stats_.invalid = parsed.stats.bad_length + parsed.stats.bad_record + parsed.stats.torn_tail;
+  stats_.skipped_bytes = data.size();
   double last_t = 0.0;
   bool have_t = false;
   double shift = 0.0;  // accumulated gap shortening
   uint32_t last_nic = 0;
-  while (pos + 2 <= data.size()) {
-    const std::size_t len = (static_cast<std::size_t>(data[pos]) << 8) | data[pos + 1];
-    if (len == 0) {  // zero padding
-      pos += 2;
-      continue;
-    }
-    if (len < 2 || len > csi::kMaxRecordLength || pos + 2 + len > data.size()) {
-      ++stats_.invalid;  // torn tail or garbage length: nothing after it can be framed reliably
-      break;
-    }
+  for (const csi::DatRecordRef& frame : parsed.frames) {
+    stats_.skipped_bytes -= frame.size;
     Item item;
-    item.message.code = data[pos + 2];
-    item.message.body.assign(data.begin() + static_cast<long>(pos + 3),
-                             data.begin() + static_cast<long>(pos + 2 + len));
+    item.message.code = data[frame.offset + 2];
+    item.message.body.assign(data.begin() + static_cast<long>(frame.offset + 3),
+                             data.begin() + static_cast<long>(frame.offset + frame.size));
     double t = have_t ? last_t : 0.0;
     if (item.message.code == csi::kBfeeCode) {
       const csi::DecodeResult d = csi::DecodeRecordBody(item.message.body.data(), item.message.body.size());
@@ -61,7 +57,6 @@ DatReplaySource::DatReplaySource(DatReplayConfig config) : config_(std::move(con
     last_t = t;
     have_t = true;
     messages_.push_back(std::move(item));
-    pos += 2 + len;
   }
   // A record before the first timed one carries t = 0; give it the first real time.
   for (auto& m : messages_) {

@@ -2,7 +2,9 @@
 // A .dat log replayed as if the netlink connector delivered it (source: dat_replay): every framed
 // record (any code) becomes one ConnectorMessage, paced by the records' host time (WSR records) or NIC
 // clock (stock records) scaled by a speed factor (wsr::service::ReplayClock), or as fast as possible.
-// Torn tails and zero padding are skipped and counted as 'invalid', exactly as a reader of the file would.
+// Damaged input is handled exactly as the offline reader (csi::ParseDat) does: a bad length field or an
+// undecodable CSI record is skipped by resyncing at the next plausible record, a torn tail dropped; each
+// lost record counts in 'invalid', and 'skipped_bytes' is every byte of the file not replayed.
 
 #include <chrono>
 #include <cstdint>
