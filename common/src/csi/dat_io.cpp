@@ -62,6 +62,17 @@ void DatStreamParser::Feed(const uint8_t* data, std::size_t size) {
 
 void DatStreamParser::Finish() {
   Parse();
+  if (skip_.active) {
+    // The scan stopped either at a plausible header whose body never came (it lands there: the rest
+    // is a torn tail) or at the last 1-2 bytes, too few to hold a header (skipped with the rest).
+    const bool candidate = buffer_.size() >= 3 && IsBfeeLength(ReadBe16(buffer_.data())) && buffer_[2] == kBfeeCode;
+    if (!candidate) {
+      consumed_offset_ += buffer_.size();
+      buffer_.clear();
+    }
+    EndSkip(consumed_offset_);
+  }
+  if (padding_.active) EndPadding();
   bool all_zero = !buffer_.empty();
   for (uint8_t b : buffer_) all_zero = all_zero && b == 0;
   if (all_zero) {  // an odd trailing zero byte is padding, not a record
@@ -85,6 +96,36 @@ void DatStreamParser::Finish() {
   }
 }
 
+void DatStreamParser::EndSkip(std::size_t end_offset) {
+  issues_.push_back({skip_.offset, skip_.kind,
+                     skip_.what + "; skipped " + std::to_string(end_offset - skip_.offset) + " bytes" + skip_.tail});
+  skip_ = PendingSkip{};
+}
+
+void DatStreamParser::EndPadding() {
+  stats_.zero_padding_bytes += padding_.bytes;
+  issues_.push_back(
+      {padding_.offset, DatIssueKind::kZeroPadding,
+       std::to_string(padding_.bytes) + " bytes of zero padding at offset " + std::to_string(padding_.offset)});
+  padding_ = PendingPadding{};
+}
+
+std::size_t DatStreamParser::Resync(std::size_t from, bool& found) {
+  const uint8_t* d = buffer_.data();
+  const std::size_t n = buffer_.size();
+  found = false;
+  std::size_t p = from;
+  for (; p + 3 <= n; ++p) {
+    if (PlausibleRecordAt(d + p, n - p)) {
+      found = true;
+      return p;
+    }
+    // A plausible header whose body is not all here yet: wait for more bytes before deciding.
+    if (IsBfeeLength(ReadBe16(d + p)) && d[p + 2] == kBfeeCode && n - p < 2 + ReadBe16(d + p)) return p;
+  }
+  return p;  // the first position not yet examined (fewer than 3 bytes from it): wait for more
+}
+
 std::vector<CsiRecord> DatStreamParser::TakeRecords() { return std::move(records_); }
 std::vector<DatRecordRef> DatStreamParser::TakeSpans() { return std::move(spans_); }
 std::vector<DatRecordRef> DatStreamParser::TakeFrames() { return std::move(frames_); }
@@ -94,35 +135,32 @@ void DatStreamParser::Parse() {
   std::size_t pos = 0;
   const uint8_t* d = buffer_.data();
   const std::size_t n = buffer_.size();
-  // Scans forward from 'from' for the next plausible record; returns n when none is complete yet.
-  auto resync = [&](std::size_t from) {
-    for (std::size_t p = from; p + 3 <= n; ++p) {
-      if (PlausibleRecordAt(d + p, n - p)) return p;
-      // A plausible header whose body is not all here yet: wait for more bytes.
-      if (IsBfeeLength(ReadBe16(d + p)) && d[p + 2] == kBfeeCode && n - p < 2 + ReadBe16(d + p)) return p;
+  while (true) {
+    if (skip_.active) {
+      bool found = false;
+      pos = Resync(pos, found);
+      if (!found) break;  // wait: the landing place depends on bytes not seen yet
+      EndSkip(consumed_offset_ + pos);
     }
-    return n;
-  };
-  while (pos + 2 <= n) {
+    if (pos + 2 > n) break;
     const std::size_t offset = consumed_offset_ + pos;
     const std::size_t l = ReadBe16(d + pos);
     if (l == 0) {
-      // Zero padding: skip zero length fields two bytes at a time, as the CSI tool's readers do.
-      std::size_t end = pos;
-      while (end + 2 <= n && d[end] == 0 && d[end + 1] == 0) end += 2;
-      stats_.zero_padding_bytes += end - pos;
-      issues_.push_back({offset, DatIssueKind::kZeroPadding,
-                         std::to_string(end - pos) + " bytes of zero padding at offset " + std::to_string(offset)});
-      pos = end;
+      // Zero padding: skip zero length fields two bytes at a time, as the CSI tool's readers do; the
+      // run is reported once it ends (it may go on in the next Feed).
+      if (!padding_.active) padding_ = {true, offset, 0};
+      padding_.bytes += 2;
+      pos += 2;
       continue;
     }
+    if (padding_.active) EndPadding();
     if (l < 2 || l > kMaxRecordLength) {
       ++stats_.bad_length;
-      const std::size_t next = resync(pos + 1);
-      issues_.push_back({offset, DatIssueKind::kBadLength,
-                         "length field " + std::to_string(l) + " (" + Hex(l) + ") at offset " + std::to_string(offset) +
-                             " is impossible; skipped " + std::to_string(next - pos) + " bytes to the next record"});
-      pos = next;
+      skip_ = {true, offset, DatIssueKind::kBadLength,
+               "length field " + std::to_string(l) + " (" + Hex(l) + ") at offset " + std::to_string(offset) +
+                   " is impossible",
+               " to the next record"};
+      ++pos;
       continue;
     }
     if (pos + 2 + l > n) break;  // incomplete: wait for more (or Finish() reports a torn tail)
@@ -139,11 +177,11 @@ void DatStreamParser::Parse() {
     DecodeResult decoded = DecodeRecordBody(d + pos + 3, l - 1);
     if (!decoded.record) {
       ++stats_.bad_record;
-      const std::size_t next = resync(pos + 1);
-      issues_.push_back({offset, DatIssueKind::kBadRecord,
-                         "CSI record at offset " + std::to_string(offset) + ": " + ToString(*decoded.error) + " (" +
-                             decoded.detail + "); skipped " + std::to_string(next - pos) + " bytes"});
-      pos = next;
+      skip_ = {true, offset, DatIssueKind::kBadRecord,
+               "CSI record at offset " + std::to_string(offset) + ": " + ToString(*decoded.error) + " (" +
+                   decoded.detail + ")",
+               ""};
+      ++pos;
       continue;
     }
     ++stats_.records_ok;

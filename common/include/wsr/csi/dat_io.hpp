@@ -59,6 +59,8 @@ DatReadResult ParseDat(const uint8_t* data, std::size_t size);
 DatReadResult ReadDatFile(const std::string& path);
 
 // Incremental reader for replay/streaming: feed bytes as they arrive, pull complete records.
+// The result is a function of the bytes alone, however they are split into Feed() calls: a decision
+// that needs bytes not yet seen (the end of a zero-padding run, where a resync lands) waits for them.
 class DatStreamParser {
  public:
   // Appends bytes; parses every complete record now available.
@@ -76,6 +78,23 @@ class DatStreamParser {
 
  private:
   void Parse();
+  // A resync in progress: scanning from buffer_[0] for the next plausible record after the damage.
+  // Returns the buffer position where scanning stopped; 'found' when a plausible record starts there.
+  std::size_t Resync(std::size_t from, bool& found);
+  void EndSkip(std::size_t end_offset);  // the resync landed at 'end_offset': report the skip
+  void EndPadding();                     // a zero-padding run ended: report it
+  struct PendingSkip {
+    bool active = false;
+    std::size_t offset = 0;  // the damaged record's offset (where the skip starts)
+    DatIssueKind kind = DatIssueKind::kBadLength;
+    std::string what;  // the issue's message up to "; skipped N bytes"
+    std::string tail;  // what follows the byte count
+  } skip_;
+  struct PendingPadding {
+    bool active = false;
+    std::size_t offset = 0;
+    std::size_t bytes = 0;
+  } padding_;
   std::vector<uint8_t> buffer_;
   std::size_t consumed_offset_ = 0;  // absolute offset of buffer_[0]
   std::vector<CsiRecord> records_;
