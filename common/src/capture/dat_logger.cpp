@@ -244,6 +244,9 @@ void RotatingDatLogger::Open(int64_t now_ns) {
     writer_->Flush();
     ++part_;
   }
+  // A new part never replaces a file: with rotation, skip part numbers already taken (e.g. a later
+  // part kept after an earlier one was moved away).
+  while (!append && policy_.rotates() && Exists(directory_ + "/" + DatPartName(prefix_, part_, true))) ++part_;
   const std::string name = DatPartName(prefix_, part_, policy_.rotates());
   writer_ = std::make_unique<csi::DatWriter>(directory_ + "/" + name, append);
   files_.push_back(name);

@@ -196,6 +196,24 @@ TEST_CASE("logger restart with rotation continues in the last part and keeps eve
             {DatPartName("csi_p", 0, true), DatPartName("csi_p", 1, true), DatPartName("csi_p", 2, true)}) == 8);
 }
 
+TEST_CASE("logger restart with rotation never writes over a later part when an earlier one was moved away") {
+  const std::string dir = TempDir();
+  const std::size_t rec = 2 + 1 + Body(0).size();
+  {
+    RotatingDatLogger log(dir, "csi_m", RotationPolicy{3 * rec, 0}, false);
+    WriteRecords(log, 0, 6);  // parts 0 and 1
+  }
+  const std::vector<uint8_t> part1 = ReadBytes(dir + "/" + DatPartName("csi_m", 1, true));
+  REQUIRE(::unlink((dir + "/" + DatPartName("csi_m", 0, true)).c_str()) == 0);  // uploaded and removed
+  {
+    RotatingDatLogger log(dir, "csi_m", RotationPolicy{3 * rec, 0}, false);
+    WriteRecords(log, 6, 12);
+  }
+  CHECK(ReadBytes(dir + "/" + DatPartName("csi_m", 1, true)) == part1);
+  CHECK(wsr::csi::ReadDatFile(dir + "/" + DatPartName("csi_m", 0, true)).records.size() == 3);
+  CHECK(wsr::csi::ReadDatFile(dir + "/" + DatPartName("csi_m", 2, true)).records.size() == 3);
+}
+
 TEST_CASE("logger restart over a file that is not a .dat log sets it aside, never overwrites it") {
   const std::string dir = TempDir();
   const std::vector<uint8_t> garbage = {'h', 'e', 'l', 'l', 'o', ' ', 'w', 'o', 'r', 'l', 'd', '\n'};
