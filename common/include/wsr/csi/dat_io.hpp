@@ -46,7 +46,8 @@ struct DatRecordRef {
 
 struct DatReadResult {
   std::vector<CsiRecord> records;
-  std::vector<DatRecordRef> spans;  // one per record, for byte-exact round trips
+  std::vector<DatRecordRef> spans;   // one per record, for byte-exact round trips
+  std::vector<DatRecordRef> frames;  // every message the walk kept, any code (records + unknown codes)
   std::vector<DatIssue> issues;
   DatStats stats;
 };
@@ -63,6 +64,8 @@ DatReadResult ReadDatFile(const std::string& path);
 std::optional<std::string> DescribeIssues(const DatReadResult& result);
 
 // Incremental reader for replay/streaming: feed bytes as they arrive, pull complete records.
+// The result is a function of the bytes alone, however they are split into Feed() calls: a decision
+// that needs bytes not yet seen (the end of a zero-padding run, where a resync lands) waits for them.
 class DatStreamParser {
  public:
   // Appends bytes; parses every complete record now available.
@@ -72,15 +75,36 @@ class DatStreamParser {
   // Moves out the records and issues parsed so far.
   std::vector<CsiRecord> TakeRecords();
   std::vector<DatRecordRef> TakeSpans();  // on-disk span of each record taken, same order
+  // On-disk span of every message kept by the framing walk, in order: the CSI records and the
+  // records of other codes (skipped as kUnknownCode); what a replay of the file delivers.
+  std::vector<DatRecordRef> TakeFrames();
   std::vector<DatIssue> TakeIssues();
   const DatStats& stats() const { return stats_; }
 
  private:
   void Parse();
+  // A resync in progress: scanning from buffer_[0] for the next plausible record after the damage.
+  // Returns the buffer position where scanning stopped; 'found' when a plausible record starts there.
+  std::size_t Resync(std::size_t from, bool& found);
+  void EndSkip(std::size_t end_offset);  // the resync landed at 'end_offset': report the skip
+  void EndPadding();                     // a zero-padding run ended: report it
+  struct PendingSkip {
+    bool active = false;
+    std::size_t offset = 0;  // the damaged record's offset (where the skip starts)
+    DatIssueKind kind = DatIssueKind::kBadLength;
+    std::string what;  // the issue's message up to "; skipped N bytes"
+    std::string tail;  // what follows the byte count
+  } skip_;
+  struct PendingPadding {
+    bool active = false;
+    std::size_t offset = 0;
+    std::size_t bytes = 0;
+  } padding_;
   std::vector<uint8_t> buffer_;
   std::size_t consumed_offset_ = 0;  // absolute offset of buffer_[0]
   std::vector<CsiRecord> records_;
   std::vector<DatRecordRef> spans_;
+  std::vector<DatRecordRef> frames_;
   std::vector<DatIssue> issues_;
   DatStats stats_;
 };
@@ -88,7 +112,8 @@ class DatStreamParser {
 // Writes records in .dat framing; Flush() after each record keeps a killed logger from tearing one.
 class DatWriter {
  public:
-  // Throws InputError naming the file when it cannot be created.
+  // Throws InputError naming the file when it cannot be created. With 'append' the file's existing
+  // bytes are kept and bytes_written() starts at its size (the offset of the next record).
   explicit DatWriter(const std::string& path, bool append = false);
   ~DatWriter();
   DatWriter(const DatWriter&) = delete;
