@@ -320,7 +320,7 @@ TEST_CASE("protocol: a restarted robot appends to its .dat, a SIGKILL in between
     while (std::getline(in, line)) {
       const auto j = nlohmann::json::parse(line);
       if (j.value("event", "") != "record") continue;
-      const std::size_t offset = j["offset"].get<std::size_t>();
+      const std::size_t offset = j.at("offset").get<std::size_t>();
       CHECK(offsets.count(offset) == 1);
       CHECK((k == 0 || offset > last));
       last = offset;

@@ -214,7 +214,7 @@ int64_t LastRequestNs(const std::string& dir, const std::string& requester) {
         tail.substr(start == std::string::npos ? 0 : start + 1, end - (start == std::string::npos ? 0 : start + 1));
     if (line.find("\"request_sent\"") != std::string::npos) {
       const auto j = json::parse(line, nullptr, false);
-      if (!j.is_discarded()) return j["real_ns"].get<int64_t>();
+      if (!j.is_discarded()) return j.at("real_ns").get<int64_t>();
     }
     if (start == std::string::npos) break;
     end = start;

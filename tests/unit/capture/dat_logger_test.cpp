@@ -75,16 +75,16 @@ TEST_CASE("rotating logger: parts hold whole records that read back exactly, sid
   while (std::getline(side, line)) {
     const auto j = nlohmann::json::parse(line);
     if (n < 10) {
-      CHECK(j["event"] == "record");
-      CHECK(j["role"] == "reply");
-      CHECK(j["frame_len"] == 62);
-      CHECK(j["id"] == n);
-      CHECK(j["mono_ns"] == 1000 + n);
-      CHECK(j["file"] == DatPartName("csi_t", n / 3, true));
-      CHECK(j["offset"] == (n % 3) * rec);
+      CHECK(j.at("event") == "record");
+      CHECK(j.at("role") == "reply");
+      CHECK(j.at("frame_len") == 62);
+      CHECK(j.at("id") == n);
+      CHECK(j.at("mono_ns") == 1000 + n);
+      CHECK(j.at("file") == DatPartName("csi_t", n / 3, true));
+      CHECK(j.at("offset") == (n % 3) * rec);
     } else {
-      CHECK(j["event"] == "overrun");
-      CHECK(j["overruns"] == 3);
+      CHECK(j.at("event") == "overrun");
+      CHECK(j.at("overruns") == 3);
     }
     ++n;
   }
@@ -129,12 +129,13 @@ std::size_t CheckLogAndSidecar(const std::string& dir, const std::string& prefix
   std::size_t k = 0;
   while (std::getline(side, line)) {
     INFO("sidecar line " << k << ": " << line);
+    // .value()/.at(): operator[] of a const json on a missing key is undefined (a line may have no event).
     const auto j = nlohmann::json::parse(line);
-    if (j["event"] != "record") continue;
+    if (j.value("event", "") != "record") continue;
     REQUIRE(k < spans.size());
-    CHECK(j["id"] == k);
-    CHECK(j["file"] == spans[k].first);
-    CHECK(j["offset"] == spans[k].second);
+    CHECK(j.at("id") == k);
+    CHECK(j.at("file") == spans[k].first);
+    CHECK(j.at("offset") == spans[k].second);
     ++k;
   }
   CHECK(k == n);
