@@ -23,7 +23,7 @@ bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshol
 uint32_t FirstWindowIdAt(int64_t now_ns) {
   constexpr int64_t kEpoch2020S = 1577836800;
   const int64_t s = now_ns / 1000000000 - kEpoch2020S;
-  return s < 1 ? 1u : s > UINT32_MAX / 2 ? UINT32_MAX / 2 : static_cast<uint32_t>(s);
+  return static_cast<uint32_t>(std::clamp<int64_t>(s, 1, UINT32_MAX));
 }
 
 WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot, uint32_t first_window_id)
