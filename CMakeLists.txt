@@ -31,6 +31,15 @@ if(WSR_BUILD_DDS)
   find_package(fastrtps 2.9 REQUIRED)
   find_package(spdlog REQUIRED)
   pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
+  # The wire types come from the ROS 2 interface package (idl/wsr_msgs) through ROS 2's own IDL tools,
+  # which Debian ships for its python3 only.
+  find_program(WSR_ROSIDL_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+  execute_process(COMMAND ${WSR_ROSIDL_PYTHON} -c "import rosidl_adapter, rosidl_parser"
+                  RESULT_VARIABLE rosidl_missing OUTPUT_QUIET ERROR_QUIET)
+  if(rosidl_missing)
+    message(FATAL_ERROR "${WSR_ROSIDL_PYTHON} cannot import rosidl_adapter: install python3-rosidl "
+                        "(tools/install-deps.sh)")
+  endif()
 endif()
 if(WSR_BUILD_TESTS)
   find_package(Catch2 2 REQUIRED)

@@ -69,7 +69,7 @@ csi_capture:
 
 pose_provider:
   source: odometry_topic            # the robot's own odometry (ROS 2 nav_msgs/Odometry over DDS)
-  frame_id: world
+  frame_id: odom                    # frame of the published poses (odometry_topic keeps the Odometry's own)
   antenna_offset_m: [0.0, 0.0, 0.25]  # CHANGE: antenna position in the odometry's body frame, m (measure it:
                                     # docs/robot-setup.md "The antenna offset")
   wait_for_readers: 1

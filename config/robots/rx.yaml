@@ -54,7 +54,7 @@ csi_capture:
 
 pose_provider:
   source: trajectory_file           # trajectory_file | odometry_topic | static | simulated
-  frame_id: world                   # header.frame_id of the published poses
+  frame_id: odom                    # frame of the published poses (odometry_topic keeps the Odometry's own)
   antenna_offset_m: [0.0, 0.0, 0.06]  # antenna position in the pose source's body frame (T265: 6 cm up)
   wait_for_readers: 1               # own pairing-service
   wait_for_readers_timeout_s: 10
@@ -114,7 +114,7 @@ aoa_engine:
   default_timeout_s: 30             # deadline of requests that give timeout_s 0
   max_pending_requests: 256
   windows_per_neighbour: 4          # windows kept per link for LATEST / time-window requests
-  frame_id: world
+  frame_id: odom                    # frame of the bearings when the poses name none (they do: it is kept)
   status_period_s: 1.0
 
 localizer:
@@ -125,5 +125,5 @@ localizer:
   min_angle_spread_deg: 5           # reject nearly parallel ray sets
   max_behind_m: 0.0
   windows_kept: 8
-  frame_id: world
+  frame_id: map                     # frame of the neighbours' positions and of the published position
   status_period_s: 1.0

@@ -13,7 +13,7 @@ wsr_add_catch_test(dds_integration_test
 add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 
 # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten from
-# ours at build time (idl/cyclone_rewrite.cmake).
+# the ROS 2 interface packages by idl/gen_idl.py --flavour cyclone.
 idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)
 # idlc_generate's own target depends on the rewritten IDL, a file generated in idl/: order it after
 # the target that writes it (a file dependency alone does not cross directories; a fresh build failed).
@@ -22,4 +22,9 @@ add_dependencies(wsr_cyclone_types_generate wsr_cyclone_idl)
 wsr_add_catch_test(cyclone_interop_test
   SOURCES cyclone_interop_test.cpp
   LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
-add_dependencies(cyclone_interop_test wsr-pose-provider)
+add_dependencies(cyclone_interop_test wsr-pose-provider wsr-aoa-engine)
+
+# Serialization only, no participants: our Fast DDS bytes against Cyclone's reading of ROS 2's definitions.
+wsr_add_catch_test(ros2_wire_identity_test
+  SOURCES ros2_wire_identity_test.cpp
+  LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)

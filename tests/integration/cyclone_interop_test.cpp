@@ -9,9 +9,11 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -58,14 +60,22 @@ struct CycloneReader {
   dds_entity_t reader = 0;
 };
 
-CycloneReader MakeCycloneReader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const char* name,
-                                bool transient_local) {
-  CycloneReader r;
-  // Every QoS explicit: the two implementations' defaults differ (docs/dds.md, pitfall 15).
+// ROS 2's default QoS profile (rmw_qos_profile_default: what rclcpp::QoS(10), `ros2 topic pub` and `ros2
+// topic echo` use against our RELIABLE writers): RELIABLE, VOLATILE, KEEP_LAST 10.
+dds_qos_t* Ros2DefaultQos() {
   dds_qos_t* qos = dds_create_qos();
   dds_qset_reliability(qos, DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-  dds_qset_durability(qos, transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 256);
+  dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, 10);
+  return qos;
+}
+
+CycloneReader MakeCycloneReader(dds_entity_t participant, const dds_topic_descriptor_t* desc, const char* name,
+                                int depth) {
+  CycloneReader r;
+  // Every QoS explicit: the two implementations' defaults differ (docs/dds.md, pitfall 15).
+  dds_qos_t* qos = Ros2DefaultQos();
+  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, depth);
   r.topic = dds_create_topic(participant, desc, name, nullptr, nullptr);
   REQUIRE(r.topic > 0);
   r.reader = dds_create_reader(participant, r.topic, qos, nullptr);
@@ -126,8 +136,11 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   const dds_entity_t cyclone = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
   REQUIRE(cyclone > 0);
   const CycloneReader poses =
-      MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("cyc").c_str(), false);
-  const CycloneReader bearings = MakeCycloneReader(cyclone, &wsr_msg_dds__Bearing__desc, wsr::dds::kBearingTopic, true);
+      // Depth 256: a trajectory file at speed_factor 0 arrives as one burst of 40 poses.
+      MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("cyc").c_str(), 256);
+  // A ROS 2 subscriber with default QoS, as `ros2 topic echo /wsr/bearing` would be.
+  const CycloneReader bearings =
+      MakeCycloneReader(cyclone, &wsr_msgs_msg_dds__Bearing__desc, wsr::dds::kBearingTopic, 10);
 
   const std::string bin = std::string(WSR_BINARY_DIR) + "/services/";
   const pid_t provider =
@@ -152,7 +165,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
     const auto& p = got[i];
     const double t = static_cast<double>(p.header.stamp.sec) + static_cast<double>(p.header.stamp.nanosec) * 1e-9;
     CHECK(t == expected[i].t_s);
-    CHECK(frame_ids[i] == "world");
+    CHECK(frame_ids[i] == "odom");  // REP-105: the pose-provider's default frame for a trajectory file
     CHECK(p.pose.position.x == expected[i].position_m.x());
     CHECK(p.pose.position.y == expected[i].position_m.y());
     CHECK(p.pose.position.z == expected[i].position_m.z());
@@ -168,9 +181,9 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   o.name = "wsr/test/cyclone";
   wsr::dds::Participant fast(o);
   wsr::dds::Notifier notifier;
-  auto fast_bearings = fast.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+  auto fast_bearings = fast.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 64, &notifier);
-  auto windows = fast.CreateWriter<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
+  auto windows = fast.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       wsr::dds::LinkWindowTopic("cyc"), wsr::dds::TopicKind::kLinkWindow);
   REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(20)));
   wsr::pairing::LinkWindow w;
@@ -203,7 +216,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   w.packets_forward = w.packets_reverse = static_cast<uint32_t>(w.packets.size());
   REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
 
-  std::optional<wsr::msg::Bearing> fb;
+  std::optional<wsr_msgs::msg::Bearing> fb;
   const auto t_wait = std::chrono::steady_clock::now();
   while (!fb && std::chrono::steady_clock::now() - t_wait < std::chrono::seconds(20)) {
     notifier.Wait(std::chrono::milliseconds(50));
@@ -215,12 +228,12 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   INFO("status " << fb->status() << " " << fb->status_message());
   REQUIRE(fb->status() == 0);
   // The physics: a plane wave from 30° peaks at 30° (1° grid).
-  CHECK(std::abs(fb->azimuth_deg() - 30.0) <= 1.0);
+  CHECK(std::abs(fb->azimuth_rad() * 180.0 / wsr::kPi - 30.0) <= 1.0);
 
   bool compared = false;
   const auto t_cyc = std::chrono::steady_clock::now();
   while (!compared && std::chrono::steady_clock::now() - t_cyc < std::chrono::seconds(20)) {
-    TakeAll<wsr_msg_dds__Bearing_>(bearings.reader, [&](const wsr_msg_dds__Bearing_& c) {
+    TakeAll<wsr_msgs_msg_dds__Bearing_>(bearings.reader, [&](const wsr_msgs_msg_dds__Bearing_& c) {
       if (std::string(c.robot) != "cyc" || c.window_id != 7) return;
       compared = true;
       CHECK(c.header.stamp.sec == fb->header().stamp().sec());
@@ -237,14 +250,14 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
       CHECK(c.last_packet_received.nanosec == fb->last_packet_received().nanosec());
       CHECK(c.status == fb->status());
       CHECK(std::string(c.status_message) == fb->status_message());
-      CHECK(c.azimuth_deg == fb->azimuth_deg());
-      CHECK(c.elevation_deg == fb->elevation_deg());
+      CHECK(c.azimuth_rad == fb->azimuth_rad());
+      CHECK(c.elevation_rad == fb->elevation_rad());
       CHECK(c.profile_variance == fb->profile_variance());
       CHECK(c.accepted == fb->accepted());
       REQUIRE(c.top_peaks._length == fb->top_peaks().size());
       for (uint32_t i = 0; i < c.top_peaks._length; ++i) {
-        CHECK(c.top_peaks._buffer[i].azimuth_deg == fb->top_peaks()[i].azimuth_deg());
-        CHECK(c.top_peaks._buffer[i].elevation_deg == fb->top_peaks()[i].elevation_deg());
+        CHECK(c.top_peaks._buffer[i].azimuth_rad == fb->top_peaks()[i].azimuth_rad());
+        CHECK(c.top_peaks._buffer[i].elevation_rad == fb->top_peaks()[i].elevation_rad());
         CHECK(c.top_peaks._buffer[i].magnitude == fb->top_peaks()[i].magnitude());
       }
       CHECK(c.packets_forward == fb->packets_forward());
@@ -262,6 +275,64 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   CHECK(compared);
+
+  // 3. A request the ROS 2 way: a default-QoS publisher (RELIABLE, VOLATILE: it never matched the
+  // engine's TRANSIENT_LOCAL reader before its VOLATILE companion) with a current stamp gets its answer;
+  // with a zero stamp (what `ros2 topic pub` sends unless told) a BAD_REQUEST answer, not silence.
+  dds_qos_t* wqos = Ros2DefaultQos();
+  const dds_entity_t request_topic = dds_create_topic(cyclone, &wsr_msgs_msg_dds__BearingRequest__desc,
+                                                      wsr::dds::kBearingRequestTopic, nullptr, nullptr);
+  REQUIRE(request_topic > 0);
+  const dds_entity_t requests = dds_create_writer(cyclone, request_topic, wqos, nullptr);
+  REQUIRE(requests > 0);
+  dds_delete_qos(wqos);
+  dds_publication_matched_status_t matched{};
+  const auto t_match = std::chrono::steady_clock::now();
+  while (matched.current_count == 0 && std::chrono::steady_clock::now() - t_match < std::chrono::seconds(20)) {
+    dds_get_publication_matched_status(requests, &matched);
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  REQUIRE(matched.current_count >= 1);  // the engine's reader matched a VOLATILE writer
+  auto ask = [&](uint32_t request_id, bool stamped) {
+    wsr_msgs_msg_dds__BearingRequest_ r{};
+    const int64_t now_ns = wsr::WallClockNs();
+    if (stamped) {
+      r.header.stamp.sec = static_cast<int32_t>(now_ns / 1000000000);
+      r.header.stamp.nanosec = static_cast<uint32_t>(now_ns % 1000000000);
+    }
+    r.header.frame_id = const_cast<char*>("");
+    r.request_id = request_id;
+    r.requester = const_cast<char*>("ros2-node");
+    r.robot = const_cast<char*>("cyc");
+    r.neighbour = const_cast<char*>("nb");
+    r.mode = wsr_msgs_msg_dds__BearingRequest_Constants_MODE_LATEST;
+    r.timeout_s = 10.0;
+    const auto sent = std::chrono::steady_clock::now();
+    REQUIRE(dds_write(requests, &r) == DDS_RETCODE_OK);
+    std::optional<wsr_msgs_msg_dds__Bearing_> answer;
+    std::string message;
+    while (!answer && std::chrono::steady_clock::now() - sent < std::chrono::seconds(20)) {
+      TakeAll<wsr_msgs_msg_dds__Bearing_>(bearings.reader, [&](const wsr_msgs_msg_dds__Bearing_& c) {
+        if (c.request_id != request_id || std::string(c.requester) != "ros2-node") return;
+        answer = c;
+        message = c.status_message;
+      });
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - sent).count();
+    std::printf("ROS 2 default-QoS request %u (%s): answered in %.1f ms\n", request_id,
+                stamped ? "current stamp" : "zero stamp", ms);
+    REQUIRE(answer);
+    return std::make_pair(*answer, message);
+  };
+  const auto [good, good_message] = ask(501, true);
+  INFO(good_message);
+  CHECK(good.status == wsr_msgs_msg_dds__Bearing_Constants_STATUS_OK);
+  CHECK(good.window_id == 7u);
+  CHECK(std::abs(good.azimuth_rad * 180.0 / wsr::kPi - 30.0) <= 1.0);
+  const auto [zero, zero_message] = ask(502, false);
+  CHECK(zero.status == wsr_msgs_msg_dds__Bearing_Constants_STATUS_BAD_REQUEST);
+  CHECK_THAT(zero_message, Catch::StartsWith("header.stamp is zero"));
 
   CHECK(StopProcess(provider) == 0);
   CHECK(StopProcess(engine) == 0);

@@ -237,11 +237,11 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   o.name = "wsr/test/burst";
   wsr::dds::Participant participant(o);
   wsr::dds::Notifier notifier;
-  auto status = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+  auto status = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
       wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 100000, &notifier);
-  auto csi = participant.CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(wsr::dds::CsiTopic("rx"),
-                                                                                        wsr::dds::TopicKind::kCsi);
-  auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+  auto csi = participant.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi);
+  auto requests = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
   REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
@@ -249,7 +249,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   constexpr int kBadFrames = 200;
   constexpr int kBadRequests = 50;
   for (int i = 0; i < kBadFrames; ++i) {
-    wsr::msg::CsiFrame f;
+    wsr_msgs::msg::CsiFrame f;
     f.robot("rx");
     f.frame_seq(static_cast<uint32_t>(i));
     f.packet_id(static_cast<uint32_t>(i));
@@ -257,7 +257,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     csi->Write(f);
   }
   for (int i = 0; i < kBadRequests; ++i) {
-    wsr::msg::BearingRequest r;
+    wsr_msgs::msg::BearingRequest r;
     r.header().stamp(wsr::dds::WallClockNow());
     r.request_id(static_cast<uint32_t>(1000 + i));
     r.requester("burst");
@@ -340,24 +340,24 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   o.profiles_file = std::string(WSR_SOURCE_DIR) + "/deploy/dds/loopback.xml";
   wsr::dds::Participant a(o), b(o);
   wsr::dds::Notifier notifier;
-  auto reader = b.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+  auto reader = b.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 10, &notifier);
-  auto writer = a.CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
-                                                                               wsr::dds::TopicKind::kBearing);
+  auto writer = a.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
+                                                                                         wsr::dds::TopicKind::kBearing);
   REQUIRE(writer->WaitForReaders(1, std::chrono::seconds(10)));
-  wsr::msg::Bearing sent;
+  wsr_msgs::msg::Bearing sent;
   sent.request_id(42);
   sent.robot("rx");
   sent.neighbour("tx2");
-  sent.azimuth_deg(-57.25);
+  sent.azimuth_rad(-0.99920);
   sent.profile_variance(0.614);
   sent.accepted(true);
-  wsr::msg::BearingPeak peak;
-  peak.azimuth_deg(-57.25);
+  wsr_msgs::msg::BearingPeak peak;
+  peak.azimuth_rad(-0.99920);
   peak.magnitude(1.0);
   sent.top_peaks().push_back(peak);
   REQUIRE(writer->Write(sent));
-  std::optional<wsr::msg::Bearing> got;
+  std::optional<wsr_msgs::msg::Bearing> got;
   for (int i = 0; i < 100 && !got; ++i) {
     notifier.Wait(std::chrono::milliseconds(50));
     for (auto& [m, rx] : reader->queue().TakeAll()) got = m;
@@ -424,19 +424,19 @@ TEST_CASE("Samples a full reader queue drops are counted in the status, in total
   o.domain_id = TestDomain();
   o.name = "wsr/test/losses";
   wsr::dds::Participant participant(o);
-  auto requests_in = participant.CreateReader<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+  auto requests_in = participant.CreateReader<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest, 4, nullptr);
-  auto requests = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+  auto requests = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   wsr::dds::Notifier notifier;
-  auto status_in = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+  auto status_in = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
       wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 100, &notifier);
   wsr::dds::StatusReporter reporter(participant, "losses-robot", "test-service");
   reporter.Watch(*requests_in);
   REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
   constexpr int kSent = 20;
   for (int i = 0; i < kSent; ++i) {
-    wsr::msg::BearingRequest r;
+    wsr_msgs::msg::BearingRequest r;
     r.request_id(static_cast<uint32_t>(i + 1));
     r.requester("losses");
     r.robot("losses-robot");

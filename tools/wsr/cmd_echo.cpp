@@ -47,24 +47,24 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 void RunEcho(const EchoArgs& a) {
   const std::string& t = a.topic;
   if (t == dds::kBearingTopic) {
-    Echo<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(a, dds::TopicKind::kBearing);
+    Echo<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(a, dds::TopicKind::kBearing);
   } else if (t == dds::kBearingRequestTopic) {
-    Echo<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(a, dds::TopicKind::kBearingRequest);
+    Echo<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(a, dds::TopicKind::kBearingRequest);
   } else if (t == dds::kStatusTopic) {
-    Echo<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(a, dds::TopicKind::kStatus);
+    Echo<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(a, dds::TopicKind::kStatus);
   } else if (t == dds::kLocalizationTopic) {
-    Echo<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(a, dds::TopicKind::kLocalization);
+    Echo<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(a, dds::TopicKind::kLocalization);
   } else if (t == dds::kAoaProfileTopic) {
-    Echo<wsr::msg::AoaProfile, wsr::msg::AoaProfilePubSubType>(a, dds::TopicKind::kAoaProfile);
+    Echo<wsr_msgs::msg::AoaProfile, wsr_msgs::msg::AoaProfilePubSubType>(a, dds::TopicKind::kAoaProfile);
   } else if (EndsWith(t, "/csi")) {
-    Echo<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(a, dds::TopicKind::kCsi);
+    Echo<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(a, dds::TopicKind::kCsi);
   } else if (EndsWith(t, "/pose")) {
     Echo<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(a, dds::TopicKind::kPose);
   } else if (EndsWith(t, "/pose_estimate")) {
     Echo<geometry_msgs::msg::PoseWithCovarianceStamped, geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>(
         a, dds::TopicKind::kPoseEstimate);
   } else if (EndsWith(t, "/link_window")) {
-    Echo<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(a, dds::TopicKind::kLinkWindow);
+    Echo<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(a, dds::TopicKind::kLinkWindow);
   } else {
     throw InputError("unknown topic '" + t +
                      "' (rt/wsr/bearing, rt/wsr/bearing_request, rt/wsr/status, rt/wsr/localization, "

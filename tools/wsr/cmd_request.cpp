@@ -12,6 +12,7 @@
 #include "dds_json.hpp"
 #include "dds_options.hpp"
 #include "exit_codes.hpp"
+#include "wsr/core/angles.hpp"
 #include "wsr/core/clock.hpp"
 #include "wsr/core/error.hpp"
 #include "wsr/dds/codes.hpp"
@@ -27,15 +28,15 @@ struct RequestArgs {
   bool json = false;
 };
 
-void PrintAnswer(const wsr::msg::Bearing& b, int64_t rx_ns, bool json) {
+void PrintAnswer(const wsr_msgs::msg::Bearing& b, int64_t rx_ns, bool json) {
   if (json) {
     nlohmann::json j = MessageJson(b);
     if (b.last_packet_received().sec() > 0) j["latency_ms"] = (rx_ns - dds::TimeToNs(b.last_packet_received())) * 1e-6;
     std::printf("%s\n", j.dump().c_str());
   } else if (b.status() == 0) {
     std::printf("%s -> %s: azimuth %.2f deg, elevation %.2f deg, variance %.3f (%s), %u packets used, window %u\n",
-                b.robot().c_str(), b.neighbour().c_str(), b.azimuth_deg(), b.elevation_deg(), b.profile_variance(),
-                b.accepted() ? "accepted" : "rejected", b.packets_used(), b.window_id());
+                b.robot().c_str(), b.neighbour().c_str(), RadToDeg(b.azimuth_rad()), RadToDeg(b.elevation_rad()),
+                b.profile_variance(), b.accepted() ? "accepted" : "rejected", b.packets_used(), b.window_id());
   } else {
     std::printf("%s -> %s: %s: %s\n", b.robot().c_str(), b.neighbour().c_str(),
                 dds::ToString(static_cast<dds::BearingCode>(b.status())), b.status_message().c_str());
@@ -47,15 +48,15 @@ void RunRequest(const RequestArgs& a) {
   if (!dds::IsValidRobotName(a.robot)) throw InputError("--robot '" + a.robot + "' is not a robot name");
   dds::Participant participant(ParticipantOptionsOf(a.dds, "wsr/cli/request"));
   dds::Notifier notifier;
-  auto answers = participant.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier);
-  auto writer = participant.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+  auto writer = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest);
   const int64_t deadline_ns = MonotonicNs() + static_cast<int64_t>(a.timeout_s * 1e9);
   // The request is TRANSIENT_LOCAL, so an engine that matches later still receives it; waiting for a
   // match first only makes "no engine" diagnosable.
   writer->WaitForReaders(1, std::chrono::milliseconds(static_cast<int>(std::min(a.timeout_s, 5.0) * 1000)));
-  wsr::msg::BearingRequest r;
+  wsr_msgs::msg::BearingRequest r;
   r.header().stamp(dds::WallClockNow());
   r.request_id(static_cast<uint32_t>(MonotonicNs() & 0x7fffffff));
   r.requester("wsr-cli-" + std::to_string(::getpid()));

@@ -23,7 +23,7 @@ struct StatusArgs {
   bool json = false;
 };
 
-void PrintRow(const wsr::msg::ServiceStatus& s) {
+void PrintRow(const wsr_msgs::msg::ServiceStatus& s) {
   std::printf("%-8s %-16s %7u %-9s %9llu %9llu %7llu %8llu %6llu  %s\n", s.robot().c_str(), s.service().c_str(),
               s.pid(), dds::ToString(static_cast<dds::ServiceState>(s.state())),
               static_cast<unsigned long long>(s.received()), static_cast<unsigned long long>(s.published()),
@@ -35,10 +35,10 @@ void RunStatus(const StatusArgs& a) {
   const dds::ParticipantOptions options = ParticipantOptionsOf(a.dds, "wsr/cli/status");
   dds::Participant participant(options);
   dds::Notifier notifier;
-  auto reader = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+  auto reader = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 10000, &notifier);
   // The latest status of each (robot, service, pid).
-  std::map<std::tuple<std::string, std::string, uint32_t>, wsr::msg::ServiceStatus> latest;
+  std::map<std::tuple<std::string, std::string, uint32_t>, wsr_msgs::msg::ServiceStatus> latest;
   const int64_t start_ns = MonotonicNs();
   while ((MonotonicNs() - start_ns) * 1e-9 < a.listen_s) {
     notifier.Wait(std::chrono::milliseconds(50));

@@ -1,6 +1,10 @@
 #include "dds_json.hpp"
 
+#include <cmath>
+
+#include "wsr/core/angles.hpp"
 #include "wsr/dds/codes.hpp"
+#include "wsr/dds/conversions.hpp"
 
 namespace wsr::cli {
 
@@ -10,15 +14,22 @@ namespace {
 
 json Xyz(const geometry_msgs::msg::Point& p) { return {p.x(), p.y(), p.z()}; }
 
+// NaN (a range not resolved) is null in JSON.
+json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
 }  // namespace
 
-json MessageJson(const wsr::msg::Bearing& b) {
+json MessageJson(const wsr_msgs::msg::Bearing& b) {
   json peaks = json::array();
   for (const auto& p : b.top_peaks()) {
-    peaks.push_back(
-        {{"azimuth_deg", p.azimuth_deg()}, {"elevation_deg", p.elevation_deg()}, {"magnitude", p.magnitude()}});
+    peaks.push_back({{"azimuth_deg", RadToDeg(p.azimuth_rad())},
+                     {"elevation_deg", RadToDeg(p.elevation_rad())},
+                     {"magnitude", p.magnitude()}});
   }
+  // Degrees for people (the wire is radians, REP-103).
   return {{"request_id", b.request_id()},
+          {"frame_id", b.header().frame_id()},
+          {"stamp_s", dds::FromTimeMsg(b.header().stamp())},
           {"requester", b.requester()},
           {"robot", b.robot()},
           {"neighbour", b.neighbour()},
@@ -26,8 +37,11 @@ json MessageJson(const wsr::msg::Bearing& b) {
           {"status", b.status()},
           {"status_name", dds::ToString(static_cast<dds::BearingCode>(b.status()))},
           {"status_message", b.status_message()},
-          {"azimuth_deg", b.azimuth_deg()},
-          {"elevation_deg", b.elevation_deg()},
+          {"azimuth_deg", RadToDeg(b.azimuth_rad())},
+          {"elevation_deg", RadToDeg(b.elevation_rad())},
+          {"origin", b.origin()},
+          {"range_m", NumberOrNull(b.range_m())},
+          {"range_sigma_m", NumberOrNull(b.range_sigma_m())},
           {"profile_variance", b.profile_variance()},
           {"accepted", b.accepted()},
           {"top_peaks", peaks},
@@ -39,12 +53,12 @@ json MessageJson(const wsr::msg::Bearing& b) {
           {"aperture_centroid_m", Xyz(b.aperture_centroid())}};
 }
 
-json MessageJson(const wsr::msg::BearingRequest& r) {
+json MessageJson(const wsr_msgs::msg::BearingRequest& r) {
   return {{"request_id", r.request_id()}, {"requester", r.requester()}, {"robot", r.robot()},
           {"neighbour", r.neighbour()},   {"mode", r.mode()},           {"timeout_s", r.timeout_s()}};
 }
 
-json MessageJson(const wsr::msg::ServiceStatus& s) {
+json MessageJson(const wsr_msgs::msg::ServiceStatus& s) {
   json counters = json::object();
   for (const auto& k : s.counters()) counters[k.name()] = k.value();
   return {{"robot", s.robot()},
@@ -57,16 +71,17 @@ json MessageJson(const wsr::msg::ServiceStatus& s) {
           {"dropped", s.dropped()},
           {"rejected", s.rejected()},
           {"errors", s.errors()},
+          {"wire_version", s.wire_version()},
           {"counters", counters}};
 }
 
-json StatusJson(const wsr::msg::ServiceStatus& s) {
+json StatusJson(const wsr_msgs::msg::ServiceStatus& s) {
   json j = MessageJson(s);
   j["uptime_s"] = s.uptime_s();
   return j;
 }
 
-json MessageJson(const wsr::msg::Localization& l) {
+json MessageJson(const wsr_msgs::msg::Localization& l) {
   return {{"robot", l.robot()},
           {"window_id", l.window_id()},
           {"ok", l.ok()},
@@ -76,12 +91,12 @@ json MessageJson(const wsr::msg::Localization& l) {
           {"neighbours", l.neighbours_used()}};
 }
 
-json MessageJson(const wsr::msg::AoaProfile& p) {
+json MessageJson(const wsr_msgs::msg::AoaProfile& p) {
   return {{"robot", p.robot()},         {"neighbour", p.neighbour()}, {"request_id", p.request_id()},
           {"n_azimuth", p.n_azimuth()}, {"n_polar", p.n_polar()},     {"values", p.values().size()}};
 }
 
-json MessageJson(const wsr::msg::CsiFrame& f) {
+json MessageJson(const wsr_msgs::msg::CsiFrame& f) {
   return {{"robot", f.robot()},
           {"frame_seq", f.frame_seq()},
           {"peer_mac", f.peer_mac()},
@@ -93,7 +108,7 @@ json MessageJson(const wsr::msg::CsiFrame& f) {
           {"payload_bytes", f.payload().size()}};
 }
 
-json MessageJson(const wsr::msg::LinkWindow& w) {
+json MessageJson(const wsr_msgs::msg::LinkWindow& w) {
   return {{"robot", w.robot()},
           {"neighbour", w.neighbour()},
           {"window_id", w.window_id()},

@@ -7,17 +7,17 @@
 
 namespace wsr::cli {
 
-nlohmann::json MessageJson(const wsr::msg::Bearing& b);
-nlohmann::json MessageJson(const wsr::msg::BearingRequest& r);
-nlohmann::json MessageJson(const wsr::msg::ServiceStatus& s);  // without uptime_s (see StatusJson)
-nlohmann::json MessageJson(const wsr::msg::Localization& l);
-nlohmann::json MessageJson(const wsr::msg::AoaProfile& p);  // the grid's size, not its values
-nlohmann::json MessageJson(const wsr::msg::CsiFrame& f);    // the payload's size, not its bytes
-nlohmann::json MessageJson(const wsr::msg::LinkWindow& w);  // counts, not the arrays
+nlohmann::json MessageJson(const wsr_msgs::msg::Bearing& b);
+nlohmann::json MessageJson(const wsr_msgs::msg::BearingRequest& r);
+nlohmann::json MessageJson(const wsr_msgs::msg::ServiceStatus& s);  // without uptime_s (see StatusJson)
+nlohmann::json MessageJson(const wsr_msgs::msg::Localization& l);
+nlohmann::json MessageJson(const wsr_msgs::msg::AoaProfile& p);  // the grid's size, not its values
+nlohmann::json MessageJson(const wsr_msgs::msg::CsiFrame& f);    // the payload's size, not its bytes
+nlohmann::json MessageJson(const wsr_msgs::msg::LinkWindow& w);  // counts, not the arrays
 nlohmann::json MessageJson(const geometry_msgs::msg::PoseStamped& p);
 nlohmann::json MessageJson(const geometry_msgs::msg::PoseWithCovarianceStamped& p);
 
 // A service's status as `wsr status --json` lists it (MessageJson and its uptime).
-nlohmann::json StatusJson(const wsr::msg::ServiceStatus& s);
+nlohmann::json StatusJson(const wsr_msgs::msg::ServiceStatus& s);
 
 }  // namespace wsr::cli

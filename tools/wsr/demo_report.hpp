@@ -14,7 +14,7 @@
 
 namespace wsr::cli {
 
-// One answer to the demo's bearing requests (the fields of a wsr::msg::Bearing the report uses).
+// One answer to the demo's bearing requests (the fields of a wsr_msgs::msg::Bearing the report uses).
 struct DemoAnswer {
   bool ok = false;          // status OK
   std::string status_name;  // "OK", "NO_WINDOW", ...

@@ -29,7 +29,7 @@ std::string Requester() { return "wsr-cli-" + std::to_string(::getpid()); }
 
 // The answer through the one Bearing conversion (dds::FromBearingMsg validates it); the status name and the
 // latency come from the wire fields that conversion does not carry.
-DemoAnswer AnswerOf(const wsr::msg::Bearing& b, int64_t rx_ns) {
+DemoAnswer AnswerOf(const wsr_msgs::msg::Bearing& b, int64_t rx_ns) {
   DemoAnswer a;
   a.status_name = dds::ToString(static_cast<dds::BearingCode>(b.status()));
   a.latency_ms = (rx_ns - dds::TimeToNs(b.last_packet_received())) * 1e-6;
@@ -49,7 +49,7 @@ DemoAnswer AnswerOf(const wsr::msg::Bearing& b, int64_t rx_ns) {
   return a;
 }
 
-DemoLocalization LocalizationOf(const wsr::msg::Localization& l) {
+DemoLocalization LocalizationOf(const wsr_msgs::msg::Localization& l) {
   return {l.ok(), l.status_message(), static_cast<int>(l.rays_used()), l.x_m(), l.y_m()};
 }
 
@@ -62,13 +62,13 @@ class DemoTeamRun {
         procs_(procs),
         say_(say),
         participant_(plan.participant),
-        statuses_(participant_.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+        statuses_(participant_.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
             dds::kStatusTopic, dds::TopicKind::kStatus, 100000, &notifier_)),
-        bearings_(participant_.CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+        bearings_(participant_.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
             dds::kBearingTopic, dds::TopicKind::kBearing, 10000, &notifier_)),
-        localizations_(participant_.CreateReader<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(
+        localizations_(participant_.CreateReader<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(
             dds::kLocalizationTopic, dds::TopicKind::kLocalization, 10000, &notifier_)),
-        requests_(participant_.CreateWriter<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+        requests_(participant_.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
             dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest)) {}
 
   DemoOutcome Run() {
@@ -138,7 +138,7 @@ class DemoTeamRun {
     uint32_t next_id = 1;
     for (const DemoRobot& r : team_.robots) {
       if (!r.moving) continue;
-      wsr::msg::BearingRequest q;
+      wsr_msgs::msg::BearingRequest q;
       q.header().stamp(dds::WallClockNow());
       q.request_id(next_id);
       q.requester(Requester());
@@ -209,10 +209,10 @@ class DemoTeamRun {
   const std::function<void(const std::string&)>& say_;
   dds::Participant participant_;
   dds::Notifier notifier_;
-  std::unique_ptr<dds::Reader<wsr::msg::ServiceStatus>> statuses_;
-  std::unique_ptr<dds::Reader<wsr::msg::Bearing>> bearings_;
-  std::unique_ptr<dds::Reader<wsr::msg::Localization>> localizations_;
-  std::unique_ptr<dds::Writer<wsr::msg::BearingRequest>> requests_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::ServiceStatus>> statuses_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::Bearing>> bearings_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::Localization>> localizations_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::BearingRequest>> requests_;
   std::set<uint32_t> request_ids_;
   DemoOutcome outcome_;
   bool engine_restarted_ = false, csi_stopped_ = false;

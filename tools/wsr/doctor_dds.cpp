@@ -40,7 +40,7 @@ doctor::TeamFacts Listen(const config::DdsConfig& dds, const std::string& domain
   o.max_initial_peers_range = dds.max_initial_peers_range;
   dds::Participant participant(o);
   dds::Notifier notifier;
-  auto status = participant.CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+  auto status = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 10000, &notifier);
   doctor::TeamFacts t;
   t.pose_topic = dds::PoseTopic(robot);

@@ -4,6 +4,8 @@
 #include <cstring>
 #include <limits>
 
+#include "wsr/core/angles.hpp"
+#include "wsr/core/constants.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
 
@@ -75,8 +77,8 @@ builtin_interfaces::msg::Time WallClockNow() { return TimeFromNs(WallClockNs());
 
 // ---- CSI ---------------------------------------------------------------------------------------
 
-std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
-                                                uint32_t frame_seq, SourceKind source, std::string* error) {
+std::optional<wsr_msgs::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
+                                                     uint32_t frame_seq, SourceKind source, std::string* error) {
   if (message.code != csi::kBfeeCode) {
     if (error) *error = "connector code " + std::to_string(message.code) + " is not a CSI record (0xBB)";
     return std::nullopt;
@@ -88,7 +90,7 @@ std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage&
     return std::nullopt;
   }
   const csi::CsiRecord& r = *decoded.record;
-  wsr::msg::CsiFrame f;
+  wsr_msgs::msg::CsiFrame f;
   builtin_interfaces::msg::Time host;
   if (r.format == csi::RecordFormat::kWsr) {
     host.sec(static_cast<int32_t>(r.host_time_sec));
@@ -123,7 +125,7 @@ std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage&
   return f;
 }
 
-CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame) {
+CsiFrameDecode FromCsiFrameMsg(const wsr_msgs::msg::CsiFrame& frame) {
   CsiFrameDecode out;
   out.robot = frame.robot();
   out.frame_seq = frame.frame_seq();
@@ -236,10 +238,9 @@ std::optional<pairing::LinkStatus> LinkStatusOf(int32_t code) {
 }
 }  // namespace
 
-wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
-  wsr::msg::LinkWindow m;
-  m.header().stamp(WallClockNow());
-  m.header().frame_id(d.robot);
+wsr_msgs::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
+  wsr_msgs::msg::LinkWindow m;
+  m.header().stamp(ToTimeMsg(d.window_end_s));  // frame_id: the caller's (its poses' frame)
   m.robot(d.robot);
   m.neighbour(d.neighbour);
   m.window_id(d.window_id);
@@ -278,7 +279,7 @@ wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
   return m;
 }
 
-std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow& m, std::string* error) {
+std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWindow& m, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
     return std::optional<pairing::LinkWindow>();
@@ -357,10 +358,20 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow&
 // ---- results -----------------------------------------------------------------------------------
 
 namespace {
-wsr::msg::Bearing BearingHeader(const BearingContext& c) {
-  wsr::msg::Bearing b;
+double MeanOrZero(const std::vector<double>& values) {
+  double sum = 0.0;
+  for (double v : values) sum += v;
+  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
+}
+
+wsr_msgs::msg::Bearing BearingHeader(const BearingContext& c) {
+  wsr_msgs::msg::Bearing b;
+  // A failure's stamp is when the engine decided it; ToBearingMsg stamps a measurement with its time.
   b.header().stamp(WallClockNow());
   b.header().frame_id(c.frame_id);
+  b.origin(wsr_msgs::msg::Bearing_Constants::ORIGIN_APERTURE_CENTROID);
+  b.range_m(std::numeric_limits<double>::quiet_NaN());
+  b.range_sigma_m(std::numeric_limits<double>::quiet_NaN());
   b.request_id(c.request_id);
   b.requester(c.requester);
   b.robot(c.robot);
@@ -373,9 +384,9 @@ wsr::msg::Bearing BearingHeader(const BearingContext& c) {
 }
 }  // namespace
 
-wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
-                               const pipeline::LinkAperture& aperture, double compute_time_ms) {
-  wsr::msg::Bearing b = BearingHeader(context);
+wsr_msgs::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
+                                    const pipeline::LinkAperture& aperture, double compute_time_ms) {
+  wsr_msgs::msg::Bearing b = BearingHeader(context);
   const pipeline::BearingStatus core_status =
       aperture.status != pipeline::BearingStatus::kOk ? aperture.status : estimate.status;
   b.status(static_cast<int32_t>(FromCore(core_status)));
@@ -384,14 +395,14 @@ wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::Be
     b.accepted(false);
     b.profile_variance(1.0);
   } else {
-    b.azimuth_deg(estimate.azimuth_deg);
-    b.elevation_deg(estimate.elevation_deg());
+    b.azimuth_rad(DegToRad(WrapDeg180(estimate.azimuth_deg)));
+    b.elevation_rad(DegToRad(estimate.elevation_deg()));
     b.profile_variance(estimate.profile_variance);
     b.accepted(!estimate.rejected);
     for (const auto& p : estimate.top_peaks) {
-      wsr::msg::BearingPeak peak;
-      peak.azimuth_deg(p.azimuth_deg);
-      peak.elevation_deg(90.0 - p.polar_deg);
+      wsr_msgs::msg::BearingPeak peak;
+      peak.azimuth_rad(DegToRad(WrapDeg180(p.azimuth_deg)));
+      peak.elevation_rad(DegToRad(90.0 - p.polar_deg));
       peak.magnitude(p.magnitude);
       b.top_peaks().push_back(peak);
     }
@@ -404,14 +415,19 @@ wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::Be
   b.start_position().y(aperture.start_position_m.y());
   b.start_position().z(aperture.start_position_m.z());
   const Eigen::Vector3d centroid_m = pipeline::ApertureCentroidM(aperture);
+  if (core_status == pipeline::BearingStatus::kOk) {
+    // The plane-wave bearing is measured from the aperture centroid: its instant is the mean time of the
+    // packets used (the stamp a fusion filter looks the robot's pose up at).
+    b.header().stamp(ToTimeMsg(MeanOrZero(aperture.packet_times_s)));
+  }
   b.aperture_centroid().x(centroid_m.x());
   b.aperture_centroid().y(centroid_m.y());
   b.aperture_centroid().z(centroid_m.z());
   return b;
 }
 
-wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message) {
-  wsr::msg::Bearing b = BearingHeader(context);
+wsr_msgs::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message) {
+  wsr_msgs::msg::Bearing b = BearingHeader(context);
   b.status(static_cast<int32_t>(code));
   b.status_message(message);
   b.accepted(false);
@@ -419,8 +435,8 @@ wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode co
   return b;
 }
 
-wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const aoa::AoaProfile& profile) {
-  wsr::msg::AoaProfile m;
+wsr_msgs::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const aoa::AoaProfile& profile) {
+  wsr_msgs::msg::AoaProfile m;
   m.header().stamp(WallClockNow());
   m.header().frame_id(c.frame_id);
   m.request_id(c.request_id);
@@ -429,22 +445,23 @@ wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& c, const aoa::AoaProf
   m.window_id(c.window_id);
   m.n_azimuth(static_cast<uint32_t>(profile.grid.n_azimuth));
   m.n_polar(static_cast<uint32_t>(profile.grid.n_polar));
-  m.azimuth_min_deg(profile.grid.azimuth_min_deg);
-  m.azimuth_max_deg(profile.grid.azimuth_max_deg);
-  m.polar_min_deg(profile.grid.polar_min_deg);
-  m.polar_max_deg(profile.grid.polar_max_deg);
+  m.azimuth_min_rad(DegToRad(profile.grid.azimuth_min_deg));
+  m.azimuth_max_rad(DegToRad(profile.grid.azimuth_max_deg));
+  m.polar_min_rad(DegToRad(profile.grid.polar_min_deg));
+  m.polar_max_rad(DegToRad(profile.grid.polar_max_deg));
   m.inclusive_endpoints(profile.grid.inclusive_endpoints);
   m.values().reserve(profile.values.size());
   for (double v : profile.values) m.values().push_back(static_cast<float>(v));
   return m;
 }
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
-                                         const localization::LocalizationResult& r,
-                                         const std::vector<std::string>& neighbours_used) {
-  wsr::msg::Localization m;
-  m.header().stamp(WallClockNow());
-  m.header().frame_id("world");
+wsr_msgs::msg::Localization ToLocalizationMsg(const LocalizationContext& c, const localization::LocalizationResult& r,
+                                              const std::vector<std::string>& neighbours_used) {
+  wsr_msgs::msg::Localization m;
+  m.header().stamp(ToTimeMsg(c.stamp_s));
+  m.header().frame_id(c.frame_id);
+  const std::string& robot = c.robot;
+  const uint32_t window_id = c.window_id;
   m.robot(robot);
   m.window_id(window_id);
   m.ok(r.ok);
@@ -458,11 +475,11 @@ wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t wind
   return m;
 }
 
-geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const localization::LocalizationResult& r,
-                                                                const std::string& frame_id) {
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationContext& c,
+                                                                const localization::LocalizationResult& r) {
   geometry_msgs::msg::PoseWithCovarianceStamped m;
-  m.header().stamp(WallClockNow());
-  m.header().frame_id(frame_id);
+  m.header().stamp(ToTimeMsg(c.stamp_s));
+  m.header().frame_id(c.frame_id);
   m.pose().pose().position().x(r.position_m.x());
   m.pose().pose().position().y(r.position_m.y());
   m.pose().pose().orientation().w(1.0);
@@ -479,7 +496,7 @@ geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const localizati
 
 // ---- requests, bearings, heartbeats ------------------------------------------------------------
 
-std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingRequest& r, std::string* error) {
+std::optional<BearingRequestData> FromBearingRequestMsg(const wsr_msgs::msg::BearingRequest& r, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
     return std::optional<BearingRequestData>();
@@ -496,6 +513,10 @@ std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingR
     return fail("timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]");
   }
   if (r.header().stamp().nanosec() >= 1000000000u) return fail("header.stamp.nanosec >= 1e9");
+  // The deadline is stamp + timeout: a request without a stamp would be expired on arrival.
+  if (r.header().stamp().sec() == 0 && r.header().stamp().nanosec() == 0) {
+    return fail("header.stamp is zero: set it to the current time (the deadline is stamp + timeout_s)");
+  }
   BearingRequestData d;
   d.request_id = r.request_id();
   d.requester = r.requester();
@@ -513,7 +534,7 @@ std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingR
   return d;
 }
 
-std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing& b, std::string* error) {
+std::optional<localization::LinkBearing> FromBearingMsg(const wsr_msgs::msg::Bearing& b, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
     return std::optional<localization::LinkBearing>();
@@ -524,6 +545,7 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing&
   out.robot = b.robot();
   out.neighbour = b.neighbour();
   out.window_id = b.window_id();
+  out.window_start_s = FromTimeMsg(b.window_start());
   out.ok = b.status() == static_cast<int32_t>(BearingCode::kOk);
   out.packets_used = b.packets_used();
   if (!out.ok) {
@@ -533,11 +555,14 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing&
     return out;
   }
   if (!IsValidRobotName(b.neighbour())) return fail("neighbour '" + b.neighbour() + "' is not a valid robot name");
-  if (!std::isfinite(b.azimuth_deg()) || b.azimuth_deg() < -360.0 || b.azimuth_deg() > 360.0) {
-    return fail("azimuth_deg " + std::to_string(b.azimuth_deg()) + " is out of range");
+  // Angles on the wire are radians (REP-103): azimuth in (-pi, pi], elevation in [-pi/2, pi/2]; a
+  // little slack for rounding, none for a sender that still writes degrees.
+  constexpr double kSlackRad = 1e-9;
+  if (!std::isfinite(b.azimuth_rad()) || std::abs(b.azimuth_rad()) > kPi + kSlackRad) {
+    return fail("azimuth_rad " + std::to_string(b.azimuth_rad()) + " is outside [-pi, pi]");
   }
-  if (!std::isfinite(b.elevation_deg()) || b.elevation_deg() < -90.0 || b.elevation_deg() > 90.0) {
-    return fail("elevation_deg " + std::to_string(b.elevation_deg()) + " is outside [-90, 90]");
+  if (!std::isfinite(b.elevation_rad()) || std::abs(b.elevation_rad()) > 0.5 * kPi + kSlackRad) {
+    return fail("elevation_rad " + std::to_string(b.elevation_rad()) + " is outside [-pi/2, pi/2]");
   }
   if (!std::isfinite(b.profile_variance()) || b.profile_variance() < 0.0 || b.profile_variance() > 10.0) {
     return fail("profile_variance " + std::to_string(b.profile_variance()) + " is out of range");
@@ -546,8 +571,8 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing&
   const auto& c = b.aperture_centroid();
   if (!Finite3(s.x(), s.y(), s.z())) return fail("start_position is not finite");
   if (!Finite3(c.x(), c.y(), c.z())) return fail("aperture_centroid is not finite");
-  out.azimuth_deg = b.azimuth_deg();
-  out.elevation_deg = b.elevation_deg();
+  out.azimuth_deg = RadToDeg(b.azimuth_rad());
+  out.elevation_deg = RadToDeg(b.elevation_rad());
   out.profile_variance = b.profile_variance();
   out.accepted = b.accepted();
   out.start_position_m = Eigen::Vector3d(s.x(), s.y(), s.z());
@@ -555,7 +580,7 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing&
   return out;
 }
 
-std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceStatus& m, std::string* error) {
+std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr_msgs::msg::ServiceStatus& m, std::string* error) {
   auto fail = [&](const std::string& why) {
     if (error) *error = why;
     return std::optional<ServiceStatusData>();
@@ -575,8 +600,8 @@ std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceSta
 
 // ---- requester token ---------------------------------------------------------------------------
 
-wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& m, int64_t stamp_wall_ns) {
-  wsr::msg::RequesterToken out;
+wsr_msgs::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& m, int64_t stamp_wall_ns) {
+  wsr_msgs::msg::RequesterToken out;
   out.header().stamp(TimeFromNs(stamp_wall_ns));
   out.header().frame_id(m.sender);
   out.channel(static_cast<uint16_t>(m.channel));
@@ -592,7 +617,7 @@ wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& m, int64_t stam
   return out;
 }
 
-std::optional<capture::TokenMessage> FromTokenMsg(const wsr::msg::RequesterToken& in, std::string* error) {
+std::optional<capture::TokenMessage> FromTokenMsg(const wsr_msgs::msg::RequesterToken& in, std::string* error) {
   if (in.sender().empty()) {
     *error = "sender is empty";
     return std::nullopt;

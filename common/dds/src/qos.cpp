@@ -38,6 +38,8 @@ Choice ChoiceFor(TopicKind kind) {
       return {true, true, 4, false};
     case TopicKind::kRequesterToken:
       return {true, true, 4, false};
+    case TopicKind::kMarkers:
+      return {true, true, 1, false};
   }
   return {true, false, 10, false};
 }
@@ -83,6 +85,8 @@ const char* ProfileName(TopicKind kind) {
       return "wsr.status";
     case TopicKind::kRequesterToken:
       return "wsr.requester_token";
+    case TopicKind::kMarkers:
+      return "wsr.markers";
   }
   return "wsr.unknown";
 }

@@ -8,8 +8,8 @@
 namespace wsr::dds {
 
 StatusReporter::StatusReporter(Participant& participant, std::string robot, std::string service)
-    : writer_(participant.CreateWriter<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(kStatusTopic,
-                                                                                                   TopicKind::kStatus)),
+    : writer_(participant.CreateWriter<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
+          kStatusTopic, TopicKind::kStatus)),
       robot_(std::move(robot)),
       service_(std::move(service)) {}
 
@@ -31,7 +31,7 @@ void StatusReporter::Tick(ServiceState state, const std::string& detail, std::ch
 }
 
 void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
-  wsr::msg::ServiceStatus s;
+  wsr_msgs::msg::ServiceStatus s;
   s.header().stamp(WallClockNow());
   s.header().frame_id(robot_);
   s.robot(robot_);
@@ -46,6 +46,7 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
   s.dropped(counters_.dropped.load());
   s.rejected(counters_.rejected.load());
   s.errors(counters_.errors.load());
+  s.wire_version(wsr_msgs::msg::ServiceStatus_Constants::WIRE_VERSION);
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!watched_.empty()) {
@@ -60,7 +61,7 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
       extra_["samples_lost"] = lost;
     }
     for (const auto& [name, value] : extra_) {
-      wsr::msg::Counter c;
+      wsr_msgs::msg::Counter c;
       c.name(name);
       c.value(value);
       s.counters().push_back(c);

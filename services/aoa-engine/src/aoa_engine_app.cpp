@@ -15,19 +15,19 @@ AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
     : context_(context), config_(LoadAoaEngineConfig(context.root.Child("aoa_engine"))) {
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
-  bearings_ = participant_->CreateWriter<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(dds::kBearingTopic,
-                                                                                         dds::TopicKind::kBearing);
-  profiles_ = participant_->CreateWriter<wsr::msg::AoaProfile, wsr::msg::AoaProfilePubSubType>(
+  bearings_ = participant_->CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      dds::kBearingTopic, dds::TopicKind::kBearing);
+  profiles_ = participant_->CreateWriter<wsr_msgs::msg::AoaProfile, wsr_msgs::msg::AoaProfilePubSubType>(
       dds::kAoaProfileTopic, dds::TopicKind::kAoaProfile);
-  windows_in_ = participant_->CreateReader<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
+  windows_in_ = participant_->CreateReader<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow, 64, &notifier_);
-  requests_in_ = participant_->CreateReader<wsr::msg::BearingRequest, wsr::msg::BearingRequestPubSubType>(
+  requests_in_ = participant_->CreateReader<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest, 1024, &notifier_);
   status_->Watch(*windows_in_);
   status_->Watch(*requests_in_);
 }
 
-void AoaEngineApp::Publish(const wsr::msg::Bearing& b) {
+void AoaEngineApp::Publish(const wsr_msgs::msg::Bearing& b) {
   if (bearings_->Write(b)) {
     ++status_->counters().published;
   } else {
@@ -47,7 +47,7 @@ void AoaEngineApp::Fail(uint32_t request_id, const std::string& requester, const
   ++answered_;
 }
 
-void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
+void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   ++status_->counters().received;
   std::string error;
   auto data = dds::FromLinkWindowMsg(msg, &error);
@@ -78,7 +78,10 @@ void AoaEngineApp::HandleWindow(wsr::msg::LinkWindow&& msg) {
     list.erase(it);
     break;
   }
-  list.push_back({std::move(*data), std::nullopt});
+  // A frame name from the wire is kept if it is one (ROS names are short); else the configured frame.
+  const std::string& frame = msg.header().frame_id();
+  const bool frame_ok = !frame.empty() && frame.size() <= 256;
+  list.push_back({std::move(*data), frame_ok ? frame : config_.frame_id, std::nullopt});
   while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
   Window& w = list.back();
   context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.data.packets.size());
@@ -124,10 +127,10 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
   c.window_start_s = w.data.window_start_s;
   c.window_end_s = w.data.window_end_s;
   c.last_packet_received_ns = w.data.last_packet_received_ns;
-  c.frame_id = config_.frame_id;
+  c.frame_id = w.frame_id;
   if (w.data.status != pairing::LinkStatus::kOk) {
     // The window itself is unusable (e.g. the neighbour's stream stopped): say so, compute nothing.
-    wsr::msg::Bearing b = dds::ToBearingFailure(c, dds::ToBearingCode(w.data.status), w.data.status_message);
+    wsr_msgs::msg::Bearing b = dds::ToBearingFailure(c, dds::ToBearingCode(w.data.status), w.data.status_message);
     b.packets_forward(w.data.packets_forward);
     b.packets_reverse(w.data.packets_reverse);
     Publish(b);
@@ -141,7 +144,7 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
   if (p.request.request_id != 0) ++answered_;
 }
 
-void AoaEngineApp::HandleRequest(const wsr::msg::BearingRequest& msg) {
+void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
   ++status_->counters().received;
   std::string invalid;
   const std::optional<dds::BearingRequestData> request = dds::FromBearingRequestMsg(msg, &invalid);

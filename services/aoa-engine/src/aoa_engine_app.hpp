@@ -43,6 +43,7 @@ class AoaEngineApp : public service::ServiceApp {
   };
   struct Window {
     pairing::LinkWindow data;
+    std::string frame_id;  // the poses' frame the window came in (the bearing's frame)
     std::optional<Computed> computed;
   };
   struct Pending {
@@ -51,15 +52,15 @@ class AoaEngineApp : public service::ServiceApp {
     int64_t deadline_ns = 0;
   };
 
-  void HandleWindow(wsr::msg::LinkWindow&& msg);
-  void HandleRequest(const wsr::msg::BearingRequest& msg);
+  void HandleWindow(wsr_msgs::msg::LinkWindow&& msg);
+  void HandleRequest(const wsr_msgs::msg::BearingRequest& msg);
   // The window a request is satisfied by, or nullptr (still pending).
   Window* Match(const Pending& pending);
   const Computed& Compute(Window& window);
   void Answer(const Pending& pending, Window& window);
   void Fail(uint32_t request_id, const std::string& requester, const std::string& neighbour, dds::BearingCode code,
             const std::string& message);
-  void Publish(const wsr::msg::Bearing& bearing);
+  void Publish(const wsr_msgs::msg::Bearing& bearing);
   void ServicePending(int64_t now_ns);
 
   service::ServiceContext context_;
@@ -67,10 +68,10 @@ class AoaEngineApp : public service::ServiceApp {
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
-  std::unique_ptr<dds::Writer<wsr::msg::Bearing>> bearings_;
-  std::unique_ptr<dds::Writer<wsr::msg::AoaProfile>> profiles_;
-  std::unique_ptr<dds::Reader<wsr::msg::LinkWindow>> windows_in_;
-  std::unique_ptr<dds::Reader<wsr::msg::BearingRequest>> requests_in_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::Bearing>> bearings_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::AoaProfile>> profiles_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::LinkWindow>> windows_in_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::BearingRequest>> requests_in_;
   std::map<std::string, std::deque<Window>> windows_;
   std::vector<Pending> pending_;
   std::set<std::pair<std::string, uint32_t>> seen_requests_;

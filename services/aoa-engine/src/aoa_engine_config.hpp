@@ -16,7 +16,7 @@ struct AoaEngineConfig {
   int max_pending_requests = 256;
   int windows_per_neighbour = 4;
   double status_period_s = 1.0;
-  std::string frame_id = "world";  // the trajectory frame the azimuths are in
+  std::string frame_id = "odom";  // the trajectory frame the azimuths are in, when the poses name none
 };
 
 // Reads and closes the section.

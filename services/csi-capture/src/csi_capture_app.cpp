@@ -35,7 +35,7 @@ CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
   kind_ = WireKind(made_.kind);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
-  writer_ = participant_->CreateWriter<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+  writer_ = participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
   context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
   if (made_.radio && config_.RunsRadio()) SetupRadio();
@@ -51,9 +51,9 @@ void CsiCaptureApp::SetupRadio() {
   }
   if (config_.radio.requester.enabled && config_.radio.requester.token) {
     token_.emplace(config_.radio.requester.token_config, MonotonicNs());
-    token_writer_ = participant_->CreateWriter<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
+    token_writer_ = participant_->CreateWriter<wsr_msgs::msg::RequesterToken, wsr_msgs::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken);
-    token_reader_ = participant_->CreateReader<wsr::msg::RequesterToken, wsr::msg::RequesterTokenPubSubType>(
+    token_reader_ = participant_->CreateReader<wsr_msgs::msg::RequesterToken, wsr_msgs::msg::RequesterTokenPubSubType>(
         dds::kRequesterTokenTopic, dds::TopicKind::kRequesterToken, 1024, nullptr);
     status_->Watch(*token_reader_);
     radio_->SetTransmitAllowed(false);

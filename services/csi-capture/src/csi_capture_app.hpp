@@ -47,12 +47,12 @@ class CsiCaptureApp : public service::ServiceApp {
   // Declaration order = destruction order reversed: endpoints go before the participant.
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
-  std::unique_ptr<dds::Writer<wsr::msg::CsiFrame>> writer_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer_;
   // Radio side (null when not configured).
   std::unique_ptr<RadioSession> radio_;
   std::optional<capture::ChannelTokenArbiter> token_;
-  std::unique_ptr<dds::Writer<wsr::msg::RequesterToken>> token_writer_;
-  std::unique_ptr<dds::Reader<wsr::msg::RequesterToken>> token_reader_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::RequesterToken>> token_writer_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::RequesterToken>> token_reader_;
   uint64_t token_published_ = 0;
   uint64_t token_write_errors_ = 0;
   uint64_t token_dropped_ = 0;

@@ -6,16 +6,23 @@
 
 namespace wsr::localizer {
 
+namespace {
+constexpr std::size_t kMaxDrawnPeaks = 8;
+}  // namespace
+
 LocalizerApp::LocalizerApp(const service::ServiceContext& context)
     : context_(context), config_(LoadLocalizerConfig(context.root.Child("localizer"), context.robot)) {
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
-  localization_ = participant_->CreateWriter<wsr::msg::Localization, wsr::msg::LocalizationPubSubType>(
+  localization_ = participant_->CreateWriter<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(
       dds::kLocalizationTopic, dds::TopicKind::kLocalization);
   pose_estimate_ = participant_->CreateWriter<geometry_msgs::msg::PoseWithCovarianceStamped,
                                               geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>(
       dds::PoseEstimateTopic(context.robot.name), dds::TopicKind::kPoseEstimate);
-  bearings_ = participant_->CreateReader<wsr::msg::Bearing, wsr::msg::BearingPubSubType>(
+  markers_ =
+      participant_->CreateWriter<visualization_msgs::msg::MarkerArray, visualization_msgs::msg::MarkerArrayPubSubType>(
+          dds::MarkersTopic(context.robot.name), dds::TopicKind::kMarkers);
+  bearings_ = participant_->CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier_);
   status_->Watch(*bearings_);
   for (const auto& nb : context.robot.neighbours) {
@@ -30,7 +37,7 @@ LocalizerApp::LocalizerApp(const service::ServiceContext& context)
   }
 }
 
-void LocalizerApp::HandleBearing(const wsr::msg::Bearing& msg) {
+void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
   std::string invalid;
   const std::optional<localization::LinkBearing> b = dds::FromBearingMsg(msg, &invalid);
   if (!b) {
@@ -46,20 +53,65 @@ void LocalizerApp::HandleBearing(const wsr::msg::Bearing& msg) {
     ++status_->counters().rejected;
     return;
   }
-  if (!b->ok || !b->accepted || b->profile_variance >= config_.variance_threshold) {
+  const bool usable = b->ok && b->accepted && b->profile_variance < config_.variance_threshold;
+  window_start_s_[b->window_id] = b->window_start_s;
+  if (b->ok) {
+    dds::MarkerBearing& d = drawn_[b->window_id][b->neighbour];
+    d.neighbour = b->neighbour;
+    d.frame_id = msg.header().frame_id();
+    d.origin_m = b->start_position_m + b->aperture_centroid_m;
+    d.azimuth_rad = msg.azimuth_rad();
+    d.elevation_rad = msg.elevation_rad();
+    d.profile_variance = b->profile_variance;
+    d.accepted = usable;
+    d.peak_azimuth_rad.clear();
+    d.peak_magnitude.clear();
+    // Peak 0 is the bearing itself; a few more are what a person can tell apart on screen.
+    for (std::size_t k = 1; k < msg.top_peaks().size() && k <= kMaxDrawnPeaks; ++k) {
+      d.peak_azimuth_rad.push_back(msg.top_peaks()[k].azimuth_rad());
+      d.peak_magnitude.push_back(msg.top_peaks()[k].magnitude());
+    }
+  }
+  if (!usable) {
     ++status_->counters().rejected;  // failed or an outlier by the variance threshold
+    Prune();
+    if (b->ok) Draw(b->window_id, nullptr);
     return;
   }
   auto& window = windows_[b->window_id];
   window[b->neighbour] =
       Ray{b->azimuth_deg + config_.azimuth_offset_deg, b->profile_variance, b->aperture_centroid_m.head<2>()};
-  while (windows_.size() > static_cast<std::size_t>(config_.windows_kept)) windows_.erase(windows_.begin());
+  Prune();
   Solve(b->window_id);
+}
+
+void LocalizerApp::Prune() {
+  // Bounded by window count whatever the senders do: the oldest window ids go first.
+  const auto keep = static_cast<std::size_t>(config_.windows_kept);
+  while (windows_.size() > keep) windows_.erase(windows_.begin());
+  while (drawn_.size() > keep) drawn_.erase(drawn_.begin());
+  while (window_start_s_.size() > keep) window_start_s_.erase(window_start_s_.begin());
+}
+
+void LocalizerApp::Draw(uint32_t window_id, const localization::LocalizationResult* fix) {
+  dds::MarkerScene scene;
+  scene.robot = context_.robot.name;
+  scene.stamp_s = window_start_s_[window_id];
+  for (const auto& [nb, d] : drawn_[window_id]) scene.bearings.push_back(d);
+  if (fix && fix->ok) {
+    scene.localized = true;
+    scene.map_frame_id = config_.frame_id;
+    scene.position_m = fix->position_m;
+    scene.covariance_m2 = fix->covariance_m2;
+  }
+  if (markers_->Write(dds::ToMarkerArrayMsg(scene))) ++status_->counters().published;
 }
 
 void LocalizerApp::Solve(uint32_t window_id) {
   std::vector<localization::BearingRay> rays;
   std::vector<std::string> used;
+  // The rays are solved for the window's start pose: that is the estimate's instant.
+  const dds::LocalizationContext where{context_.robot.name, window_id, config_.frame_id, window_start_s_[window_id]};
   for (const auto& [nb, ray] : windows_[window_id]) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
@@ -69,27 +121,29 @@ void LocalizerApp::Solve(uint32_t window_id) {
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {
-    wsr::msg::Localization m;
+    wsr_msgs::msg::Localization m;
     localization::LocalizationResult r;
     r.status = std::to_string(rays.size()) + " usable bearing(s) in window " + std::to_string(window_id) + ", " +
                std::to_string(config_.options.min_rays) + " needed";
-    m = dds::ToLocalizationMsg(context_.robot.name, window_id, r, used);
+    m = dds::ToLocalizationMsg(where, r, used);
     if (localization_->Write(m)) ++status_->counters().published;
+    Draw(window_id, nullptr);
     return;
   }
   const localization::LocalizationResult r = localization::IntersectRays(rays, config_.options);
-  if (localization_->Write(dds::ToLocalizationMsg(context_.robot.name, window_id, r, used))) {
+  if (localization_->Write(dds::ToLocalizationMsg(where, r, used))) {
     ++status_->counters().published;
   }
   if (r.ok) {
     ++solved_;
-    if (pose_estimate_->Write(dds::ToPoseEstimateMsg(r, config_.frame_id))) ++status_->counters().published;
+    if (pose_estimate_->Write(dds::ToPoseEstimateMsg(where, r))) ++status_->counters().published;
     context_.logger->info("window {}: position ({:.3f}, {:.3f}) m from {} rays, rms {:.3f} m", window_id,
                           r.position_m.x(), r.position_m.y(), r.rays_used, r.rms_residual_m);
   } else {
     ++failed_;
     context_.logger->info("window {}: no position: {}", window_id, r.status);
   }
+  Draw(window_id, &r);
 }
 
 int LocalizerApp::Run() {

@@ -16,7 +16,7 @@ struct LocalizerConfig {
   localization::LocalizationOptions options;
   int windows_kept = 8;
   double status_period_s = 1.0;
-  std::string frame_id = "world";
+  std::string frame_id = "map";  // the neighbours' positions' frame (REP-105)
 };
 
 // Reads and closes the section; 'robot' for the check that config positions exist.

@@ -15,18 +15,18 @@ PairingApp::PairingApp(const service::ServiceContext& context)
   const std::size_t cap = static_cast<std::size_t>(config_.assembler.max_frames_per_stream);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
-  writer_ = participant_->CreateWriter<wsr::msg::LinkWindow, wsr::msg::LinkWindowPubSubType>(
+  writer_ = participant_->CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow);
-  own_csi_ = participant_->CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+  own_csi_ = participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi, cap, &notifier_);
   for (const auto& nb : context.robot.neighbours) {
-    neighbour_csi_[nb.name] = participant_->CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+    neighbour_csi_[nb.name] = participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
         dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
   }
   poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
       dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.assembler.max_poses),
       &notifier_);
-  statuses_ = participant_->CreateReader<wsr::msg::ServiceStatus, wsr::msg::ServiceStatusPubSubType>(
+  statuses_ = participant_->CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
       dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
   status_->Watch(*own_csi_);
   for (const auto& [name, reader] : neighbour_csi_) status_->Watch(*reader);
@@ -34,7 +34,7 @@ PairingApp::PairingApp(const service::ServiceContext& context)
   status_->Watch(*statuses_);
 }
 
-void PairingApp::HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns) {
+void PairingApp::HandleFrame(const std::string& stream_robot, const wsr_msgs::msg::CsiFrame& frame, int64_t rx_ns) {
   auto& counters = status_->counters();
   ++counters.received;
   const bool own = stream_robot == context_.robot.name;
@@ -79,6 +79,7 @@ void PairingApp::Drain() {
       continue;
     }
     assembler_.CountPoseMessage();
+    pose_frame_id_ = msg.header().frame_id();  // the windows' (and so the bearings') frame
     assembler_.AddPose(*pose, rx_ns);
   }
   for (auto& [msg, rx_ns] : statuses_->queue().TakeAll()) {
@@ -121,7 +122,9 @@ int PairingApp::Run() {
       if (ready.empty()) break;
       const pairing::LinkWindow& w = ready.front();
       const double built_ms = (WallClockNs() - poll_ns) * 1e-6;
-      if (writer_->Write(dds::ToLinkWindowMsg(w))) {
+      wsr_msgs::msg::LinkWindow m = dds::ToLinkWindowMsg(w);
+      m.header().frame_id(pose_frame_id_);
+      if (writer_->Write(m)) {
         ++status_->counters().published;
       } else {
         ++status_->counters().errors;

@@ -27,7 +27,7 @@ class PairingApp : public service::ServiceApp {
 
  private:
   void Drain();
-  void HandleFrame(const std::string& stream_robot, const wsr::msg::CsiFrame& frame, int64_t rx_ns);
+  void HandleFrame(const std::string& stream_robot, const wsr_msgs::msg::CsiFrame& frame, int64_t rx_ns);
 
   service::ServiceContext context_;
   PairingConfig config_;
@@ -35,13 +35,14 @@ class PairingApp : public service::ServiceApp {
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
-  std::unique_ptr<dds::Writer<wsr::msg::LinkWindow>> writer_;
-  std::unique_ptr<dds::Reader<wsr::msg::CsiFrame>> own_csi_;
-  std::map<std::string, std::unique_ptr<dds::Reader<wsr::msg::CsiFrame>>> neighbour_csi_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::LinkWindow>> writer_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::CsiFrame>> own_csi_;
+  std::map<std::string, std::unique_ptr<dds::Reader<wsr_msgs::msg::CsiFrame>>> neighbour_csi_;
   std::unique_ptr<dds::Reader<geometry_msgs::msg::PoseStamped>> poses_;
-  std::unique_ptr<dds::Reader<wsr::msg::ServiceStatus>> statuses_;
+  std::unique_ptr<dds::Reader<wsr_msgs::msg::ServiceStatus>> statuses_;
   std::atomic<bool> stop_{false};
   uint64_t logged_drops_ = 0;
+  std::string pose_frame_id_;  // header.frame_id of this robot's poses, carried by its windows
 };
 
 }  // namespace wsr::pairing_service

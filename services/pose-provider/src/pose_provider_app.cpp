@@ -34,7 +34,8 @@ void PoseProviderApp::Heartbeat(dds::ServiceState state, const std::string& deta
 }
 
 bool PoseProviderApp::Publish(const trajectory::PoseSample& pose) {
-  if (writer_->Write(dds::ToPoseMsg(pose, config_.frame_id))) {
+  const std::string source_frame = source_->FrameId();
+  if (writer_->Write(dds::ToPoseMsg(pose, source_frame.empty() ? config_.frame_id : source_frame))) {
     ++status_->counters().published;
     return true;
   }

@@ -91,7 +91,7 @@ void LoadKind(const config::Node& s, PoseSourceKind kind, PoseProviderConfig& c)
 PoseProviderConfig LoadPoseProviderConfig(const config::Node& s, const config::RobotConfig& robot) {
   PoseProviderConfig c;
   c.source = s.Enum("source", PoseSourceChoices(), PoseSourceKind::kTrajectoryFile);
-  c.frame_id = s.String("frame_id", "world");
+  c.frame_id = s.String("frame_id", c.frame_id);
   const bool offset_given = s.Has("antenna_offset_m");
   c.antenna_offset_m = s.Vector3("antenna_offset_m", Eigen::Vector3d::Zero());
   c.wait_for_readers = s.Int("wait_for_readers", 0, 0, 1000);

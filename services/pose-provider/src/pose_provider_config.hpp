@@ -58,7 +58,7 @@ struct SimulatedPoseConfig {
 
 struct PoseProviderConfig {
   PoseSourceKind source = PoseSourceKind::kTrajectoryFile;
-  std::string frame_id = "world";
+  std::string frame_id = "odom";              // REP-105; an Odometry input keeps its own header.frame_id
   Eigen::Vector3d antenna_offset_m{0, 0, 0};  // simulated without one: the scenario's sensor offset
   TrajectoryFileConfig trajectory_file;
   OdometryTopicConfig odometry_topic;

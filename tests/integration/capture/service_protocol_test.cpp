@@ -105,8 +105,8 @@ pid_t Spawn(const std::string& config, const std::string& log) {
 // The test's own DDS participant: one reader per robot's CSI topic.
 struct CsiTap {
   wsr::dds::Participant participant;
-  std::map<std::string, std::unique_ptr<wsr::dds::Reader<wsr::msg::CsiFrame>>> readers;
-  std::map<std::string, std::vector<wsr::msg::CsiFrame>> frames;
+  std::map<std::string, std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::CsiFrame>>> readers;
+  std::map<std::string, std::vector<wsr_msgs::msg::CsiFrame>> frames;
   static wsr::dds::ParticipantOptions Options() {
     wsr::dds::ParticipantOptions o;
     o.domain_id = Domain();
@@ -116,7 +116,7 @@ struct CsiTap {
   }
   CsiTap() : participant(Options()) {
     for (const std::string& n : kNames) {
-      readers[n] = participant.CreateReader<wsr::msg::CsiFrame, wsr::msg::CsiFramePubSubType>(
+      readers[n] = participant.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
           wsr::dds::CsiTopic(n), wsr::dds::TopicKind::kCsi, 1 << 20, nullptr);
     }
   }
@@ -129,7 +129,7 @@ struct CsiTap {
 
 // What the team left, and the CSI frames the test received over DDS.
 struct Result : loopback_team::Result {
-  std::map<std::string, std::vector<wsr::msg::CsiFrame>> frames;
+  std::map<std::string, std::vector<wsr_msgs::msg::CsiFrame>> frames;
 };
 
 // Runs the team until t0 + run_s, then SIGTERM; 'during' may act meanwhile (returns robots it killed).

@@ -1,3 +1,4 @@
 # The DDS adaptor's conversions between core values and the IDL types, the requester token's among
 # them (links Fast DDS for the generated types; no participant is created).
-wsr_add_catch_test(unit_dds_conversions SOURCES conversions_test.cpp token_conversions_test.cpp LIBS wsr_dds)
+wsr_add_catch_test(unit_dds_conversions SOURCES conversions_test.cpp markers_test.cpp token_conversions_test.cpp
+                   LIBS wsr_dds)

@@ -10,6 +10,7 @@
 #include <random>
 #include <string>
 
+#include "wsr/core/constants.hpp"
 #include "wsr/dds/codes.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
@@ -64,7 +65,7 @@ wsr::capture::ConnectorMessage MessageOf(const wsr::csi::CsiRecord& r) {
   return m;
 }
 
-wsr::msg::CsiFrame Frame() {
+wsr_msgs::msg::CsiFrame Frame() {
   std::string error;
   const auto f = wd::ToCsiFrameMsg(MessageOf(WsrRecord()), "rx", 17, wd::SourceKind::kDatReplay, &error);
   REQUIRE(f);
@@ -132,7 +133,7 @@ void CheckSameWindow(const wsr::pairing::LinkWindow& a, const wsr::pairing::Link
   }
 }
 
-std::string LinkWindowError(const wsr::msg::LinkWindow& m) {
+std::string LinkWindowError(const wsr_msgs::msg::LinkWindow& m) {
   return ErrorOf([&](std::string* e) { return wd::FromLinkWindowMsg(m, e); });
 }
 
@@ -188,7 +189,7 @@ TEST_CASE("Integer nanoseconds survive TimeFromNs and TimeToNs exactly, before 1
 
 TEST_CASE("A WSR record survives ToCsiFrameMsg and FromCsiFrameMsg, header fields filled from it") {
   const wsr::csi::CsiRecord r = WsrRecord();
-  const wsr::msg::CsiFrame f = Frame();
+  const wsr_msgs::msg::CsiFrame f = Frame();
   CHECK(f.robot() == "rx");
   CHECK(f.header().frame_id() == "rx");
   CHECK(f.frame_seq() == 17u);
@@ -349,7 +350,7 @@ TEST_CASE("A link window survives ToLinkWindowMsg and FromLinkWindowMsg field fo
   REQUIRE(w.packets.back().t_s > w.trajectory.back().t_s);
   REQUIRE(std::isnan(w.packets.back().position_m.x()));
   REQUIRE(w.packets.front().position_m.allFinite());
-  const wsr::msg::LinkWindow m = wd::ToLinkWindowMsg(w);
+  const wsr_msgs::msg::LinkWindow m = wd::ToLinkWindowMsg(w);
   CHECK(m.status() == 24);
   CHECK(m.product().size() == 60 * w.packets.size());
   CHECK(m.packet_position_m().size() == 3 * w.packets.size());
@@ -376,7 +377,7 @@ TEST_CASE("Link window statuses are the Bearing codes 0, 1 and 24") {
 }
 
 TEST_CASE("A link window with wrong sizes, non-finite values or an unknown status names the field") {
-  const wsr::msg::LinkWindow good = wd::ToLinkWindowMsg(Window());
+  const wsr_msgs::msg::LinkWindow good = wd::ToLinkWindowMsg(Window());
   auto m = good;
   m.product().pop_back();
   CHECK(LinkWindowError(m) == "product has 719 values, expected 60 x 12");
@@ -441,6 +442,7 @@ wsr::pipeline::LinkAperture Aperture() {
   a.packets_forward = 910;
   a.packets_reverse = 905;
   a.packets_used = 3;
+  a.packet_times_s = {1624839920.0, 1624839921.0, 1624839925.0};
   return a;
 }
 
@@ -462,24 +464,32 @@ wsr::pipeline::BearingEstimate Estimate() {
   return e;
 }
 
-std::string BearingError(const wsr::msg::Bearing& b) {
+std::string BearingError(const wsr_msgs::msg::Bearing& b) {
   return ErrorOf([&](std::string* e) { return wd::FromBearingMsg(b, e); });
 }
 
 }  // namespace
 
 TEST_CASE("A computed bearing survives ToBearingMsg and FromBearingMsg, measured from the aperture centroid") {
-  const wsr::msg::Bearing msg = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 12.5);
+  const wsr_msgs::msg::Bearing msg = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 12.5);
   CHECK(msg.status() == 0);
   CHECK(msg.request_id() == 31u);
   CHECK(msg.requester() == "base");
   CHECK(msg.header().frame_id() == "world");
+  // Stamped at the measurement: the mean time of the packets used (the centroid's instant), not when sent.
+  CHECK(wd::FromTimeMsg(msg.header().stamp()) == Approx(1624839922.0).margin(1e-6));
+  CHECK(msg.origin() == wsr_msgs::msg::Bearing_Constants::ORIGIN_APERTURE_CENTROID);
+  CHECK(std::isnan(msg.range_m()));
+  // REP-103: radians on the wire; -41 deg and 10 deg elevation (polar 80).
+  CHECK(msg.azimuth_rad() == Approx(-41.0 * wsr::kPi / 180.0));
+  CHECK(msg.elevation_rad() == Approx(10.0 * wsr::kPi / 180.0));
   CHECK(SameBits(wd::FromTimeMsg(msg.window_start()), 1624839918.66));
   CHECK(wd::TimeToNs(msg.last_packet_received()) == 1700000002000000001);
   CHECK(msg.compute_time_ms() == 12.5);
   CHECK(msg.packets_forward() == 910u);
   REQUIRE(msg.top_peaks().size() == 2);
-  CHECK(msg.top_peaks()[1].elevation_deg() == Approx(-5.0));  // 90 − polar
+  CHECK(msg.top_peaks()[1].elevation_rad() == Approx(-5.0 * wsr::kPi / 180.0));  // 90° − polar 95°
+  CHECK(msg.top_peaks()[1].azimuth_rad() == Approx(133.0 * wsr::kPi / 180.0));
   std::string error;
   const auto b = wd::FromBearingMsg(msg, &error);
   INFO(error);
@@ -488,7 +498,8 @@ TEST_CASE("A computed bearing survives ToBearingMsg and FromBearingMsg, measured
   CHECK(b->robot == "rx");
   CHECK(b->neighbour == "tx3");
   CHECK(b->window_id == 4u);
-  CHECK(b->azimuth_deg == -41.0);
+  CHECK(b->azimuth_deg == Approx(-41.0));
+  CHECK(b->window_start_s == Approx(1624839918.66));
   CHECK(b->elevation_deg == Approx(10.0));
   CHECK(b->profile_variance == 0.375);
   CHECK(b->accepted);
@@ -504,9 +515,9 @@ TEST_CASE("A failed aperture or a failure answer converts as not ok, with its re
   wsr::pipeline::LinkAperture a = Aperture();
   a.status = wsr::pipeline::BearingStatus::kTooFewPackets;
   a.detail = "3 packets inside the motion window, need 50";
-  const wsr::msg::Bearing from_core = wd::ToBearingMsg(Context(), Estimate(), a, 0.1);
+  const wsr_msgs::msg::Bearing from_core = wd::ToBearingMsg(Context(), Estimate(), a, 0.1);
   CHECK(from_core.status() == 4);
-  CHECK(from_core.azimuth_deg() == 0.0);
+  CHECK(from_core.azimuth_rad() == 0.0);
   CHECK(from_core.top_peaks().empty());
   std::string error;
   const auto b = wd::FromBearingMsg(from_core, &error);
@@ -518,7 +529,7 @@ TEST_CASE("A failed aperture or a failure answer converts as not ok, with its re
   // An answer to a malformed request for every neighbour echoes its empty neighbour.
   wd::BearingContext c = Context();
   c.neighbour = "";
-  const wsr::msg::Bearing failure = wd::ToBearingFailure(c, wd::BearingCode::kBadRequest, "mode 7 is unknown");
+  const wsr_msgs::msg::Bearing failure = wd::ToBearingFailure(c, wd::BearingCode::kBadRequest, "mode 7 is unknown");
   CHECK(failure.status() == 23);
   const auto f = wd::FromBearingMsg(failure, &error);
   REQUIRE(f);
@@ -528,7 +539,7 @@ TEST_CASE("A failed aperture or a failure answer converts as not ok, with its re
 }
 
 TEST_CASE("A bearing with a bad name, an unknown status or numbers out of range names the field") {
-  const wsr::msg::Bearing good = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 1.0);
+  const wsr_msgs::msg::Bearing good = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 1.0);
   auto b = good;
   b.robot("r x");
   CHECK(BearingError(b) == "robot 'r x' is not a valid robot name");
@@ -539,14 +550,17 @@ TEST_CASE("A bearing with a bad name, an unknown status or numbers out of range 
   b.status(99);
   CHECK(BearingError(b) == "status 99 is unknown");
   b = good;
-  b.azimuth_deg(kNaN);
-  CHECK_THAT(BearingError(b), Catch::StartsWith("azimuth_deg"));
+  b.azimuth_rad(kNaN);
+  CHECK_THAT(BearingError(b), Catch::StartsWith("azimuth_rad"));
   b = good;
-  b.azimuth_deg(400.0);
-  CHECK_THAT(BearingError(b), Catch::StartsWith("azimuth_deg 400"));
+  b.azimuth_rad(-41.0);  // a sender still writing degrees
+  CHECK_THAT(BearingError(b), Catch::StartsWith("azimuth_rad -41"));
   b = good;
-  b.elevation_deg(91.0);
-  CHECK_THAT(BearingError(b), Catch::StartsWith("elevation_deg 91"));
+  b.elevation_rad(1.6);  // just over pi/2
+  CHECK_THAT(BearingError(b), Catch::StartsWith("elevation_rad 1.6"));
+  b = good;
+  b.azimuth_rad(wsr::kPi);  // the boundary itself is an azimuth
+  CHECK(BearingError(b) == "(accepted)");
   b = good;
   b.profile_variance(-0.5);
   CHECK_THAT(BearingError(b), Catch::StartsWith("profile_variance -0.5"));
@@ -571,8 +585,8 @@ TEST_CASE("An AOA profile goes out with its grid, values in float") {
   const auto m = wd::ToAoaProfileMsg(Context(), p);
   CHECK(m.n_azimuth() == 4u);
   CHECK(m.n_polar() == 3u);
-  CHECK(m.azimuth_min_deg() == p.grid.azimuth_min_deg);
-  CHECK(m.polar_max_deg() == p.grid.polar_max_deg);
+  CHECK(m.azimuth_min_rad() == Approx(p.grid.azimuth_min_deg * wsr::kPi / 180.0));
+  CHECK(m.polar_max_rad() == Approx(p.grid.polar_max_deg * wsr::kPi / 180.0));
   CHECK(m.inclusive_endpoints() == p.grid.inclusive_endpoints);
   REQUIRE(m.values().size() == 12);
   CHECK(m.values()[3] == 1.0f);
@@ -587,8 +601,11 @@ TEST_CASE("A localization goes out with its 2x2 covariance, the pose estimate wi
   r.covariance_m2 << 0.04, 0.01, 0.01, 0.09;
   r.rays_used = 3;
   r.rms_residual_m = 0.12;
-  const auto m = wd::ToLocalizationMsg("rx", 4, r, {"tx2", "tx3", "tx4"});
+  const wd::LocalizationContext where{"rx", 4, "map", 1624839918.66};
+  const auto m = wd::ToLocalizationMsg(where, r, {"tx2", "tx3", "tx4"});
   CHECK(m.ok());
+  CHECK(m.header().frame_id() == "map");
+  CHECK(wd::FromTimeMsg(m.header().stamp()) == 1624839918.66);  // the window's start, not the send time
   CHECK(m.x_m() == -0.84);
   CHECK(m.y_m() == -0.29);
   CHECK(m.covariance_m2()[0] == 0.04);
@@ -596,7 +613,9 @@ TEST_CASE("A localization goes out with its 2x2 covariance, the pose estimate wi
   CHECK(m.covariance_m2()[3] == 0.09);
   CHECK(m.rays_used() == 3);
   CHECK(m.neighbours_used().size() == 3);
-  const auto e = wd::ToPoseEstimateMsg(r, "world");
+  const auto e = wd::ToPoseEstimateMsg(where, r);
+  CHECK(e.header().frame_id() == "map");
+  CHECK(wd::FromTimeMsg(e.header().stamp()) == 1624839918.66);
   CHECK(e.pose().pose().position().x() == -0.84);
   CHECK(e.pose().pose().orientation().w() == 1.0);
   CHECK(e.pose().covariance()[0] == 0.04);  // xx
@@ -610,8 +629,8 @@ TEST_CASE("A localization goes out with its 2x2 covariance, the pose estimate wi
 // ---- requests, heartbeats, domain ids ------------------------------------------------------------
 
 namespace {
-wsr::msg::BearingRequest Request() {
-  wsr::msg::BearingRequest r;
+wsr_msgs::msg::BearingRequest Request() {
+  wsr_msgs::msg::BearingRequest r;
   r.header().stamp(wd::TimeFromNs(1700000003000000000));
   r.request_id(77);
   r.requester("wsr-cli-42");
@@ -624,7 +643,7 @@ wsr::msg::BearingRequest Request() {
   r.timeout_s(5.0);
   return r;
 }
-std::string RequestError(const wsr::msg::BearingRequest& r) {
+std::string RequestError(const wsr_msgs::msg::BearingRequest& r) {
   return ErrorOf([&](std::string* e) { return wd::FromBearingRequestMsg(r, e); });
 }
 }  // namespace
@@ -674,13 +693,17 @@ TEST_CASE("A malformed bearing request names the field") {
   r = Request();
   r.header().stamp().nanosec(1000000000u);
   CHECK(RequestError(r) == "header.stamp.nanosec >= 1e9");
+  // What `ros2 topic pub` sends unless told otherwise: no stamp. It must be refused by name, not expire.
+  r = Request();
+  r.header().stamp(builtin_interfaces::msg::Time());
+  CHECK_THAT(RequestError(r), Catch::StartsWith("header.stamp is zero"));
   r = Request();
   r.window_end(wd::ToTimeMsg(1624839900.0));
   CHECK(RequestError(r) == "window_end is before window_start");
 }
 
 TEST_CASE("A status heartbeat converts to its values, a malformed one names the field") {
-  wsr::msg::ServiceStatus s;
+  wsr_msgs::msg::ServiceStatus s;
   s.robot("tx2");
   s.service("csi-capture");
   s.state(static_cast<uint8_t>(wd::ServiceState::kFinished));

@@ -30,7 +30,7 @@ TokenMessage Sample() {
 
 TEST_CASE("token conversions: every field survives the wire, the lease in whole microseconds") {
   const int64_t stamp_ns = 1'624'839'918'625'254'000;
-  const wsr::msg::RequesterToken msg = wsr::dds::ToTokenMsg(Sample(), stamp_ns);
+  const wsr_msgs::msg::RequesterToken msg = wsr::dds::ToTokenMsg(Sample(), stamp_ns);
   CHECK(msg.header().frame_id() == "D");
   CHECK(wsr::dds::TimeToNs(msg.header().stamp()) == stamp_ns);
   CHECK(msg.channel() == 108);
@@ -69,12 +69,12 @@ TEST_CASE("token conversions: a free token has no holder, and the lease is held 
 
 TEST_CASE("token conversions: samples no requester could have sent are refused, naming the field") {
   std::string error;
-  wsr::msg::RequesterToken no_sender = wsr::dds::ToTokenMsg(Sample(), 0);
+  wsr_msgs::msg::RequesterToken no_sender = wsr::dds::ToTokenMsg(Sample(), 0);
   no_sender.sender("");
   CHECK_FALSE(wsr::dds::FromTokenMsg(no_sender, &error));
   CHECK(error == "sender is empty");
 
-  wsr::msg::RequesterToken bad_origin = wsr::dds::ToTokenMsg(Sample(), 0);
+  wsr_msgs::msg::RequesterToken bad_origin = wsr::dds::ToTokenMsg(Sample(), 0);
   bad_origin.origin(3);
   CHECK_FALSE(wsr::dds::FromTokenMsg(bad_origin, &error));
   CHECK(error == "origin 3 is not 0, 1 or 2");

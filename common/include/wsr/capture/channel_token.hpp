@@ -36,7 +36,7 @@ namespace wsr::capture {
 enum class TokenOrigin : uint8_t { kFree = 0, kClaim = 1, kHandover = 2 };
 const char* ToString(TokenOrigin origin);
 
-// One sample of the token topic (the IDL type wsr::msg::RequesterToken carries the same fields).
+// One sample of the token topic (the IDL type wsr_msgs::msg::RequesterToken carries the same fields).
 struct TokenMessage {
   uint32_t channel = 0;
   std::string sender;         // the requester that published this sample

@@ -1,6 +1,6 @@
 #pragma once
 // A bearing as its consumers receive it: one moving robot's bearing to one neighbour over one motion
-// window, with where it was measured from (on the wire: wsr::msg::Bearing, dds::FromBearingMsg).
+// window, with where it was measured from (on the wire: wsr_msgs::msg::Bearing, dds::FromBearingMsg).
 
 #include <cstdint>
 #include <string>
@@ -13,10 +13,11 @@ struct LinkBearing {
   std::string robot;      // the moving robot that measured
   std::string neighbour;  // the robot the bearing points to
   uint32_t window_id = 0;
-  bool ok = false;             // a bearing was computed; else 'status_message' says why and no angle is set
-  std::string status_message;  // empty when ok
-  double azimuth_deg = 0.0;    // CCW from +x of the trajectory frame
-  double elevation_deg = 0.0;  // 90° − polar angle
+  double window_start_s = 0.0;  // robot clock: the instant the localization from this window refers to
+  bool ok = false;              // a bearing was computed; else 'status_message' says why and no angle is set
+  std::string status_message;   // empty when ok
+  double azimuth_deg = 0.0;     // CCW from +x of the trajectory frame
+  double elevation_deg = 0.0;   // 90° − polar angle
   double profile_variance = 1.0;
   bool accepted = false;  // variance below the engine's threshold
   uint32_t packets_used = 0;

@@ -1,6 +1,6 @@
 #pragma once
 // One link's paired packets over one motion window of the moving robot, with the window's trajectory:
-// what the pairing-service hands the aoa-engine (on the wire: wsr::msg::LinkWindow, converted in
+// what the pairing-service hands the aoa-engine (on the wire: wsr_msgs::msg::LinkWindow, converted in
 // common/dds conversions).
 
 #include <cstdint>

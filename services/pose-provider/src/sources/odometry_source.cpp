@@ -12,7 +12,7 @@ OdometrySource::OdometrySource(const OdometryTopicConfig& config, const Eigen::V
 }
 
 std::vector<std::pair<std::string, uint64_t>> OdometrySource::Counters() const {
-  return {{"odometry_writers", static_cast<uint64_t>(reader_->MatchedWriters())}};
+  return {{"odometry_writers", static_cast<uint64_t>(reader_->MatchedWriters())}, {"frame_changed", frame_changed_}};
 }
 
 std::optional<trajectory::PoseSample> OdometrySource::Next(std::chrono::milliseconds timeout) {
@@ -25,6 +25,16 @@ std::optional<trajectory::PoseSample> OdometrySource::Next(std::chrono::millisec
       const auto pose = dds::FromOdometryMsg(msg, &error);
       if (!pose) {
         if (stats_.dropped++ < 20) logger_->warn("dropped odometry sample: {}", error);
+        continue;
+      }
+      if (!frame_id_) frame_id_ = msg.header().frame_id();
+      if (msg.header().frame_id() != *frame_id_) {
+        // One stream, one frame: a sample in another frame cannot join this trajectory.
+        if (frame_changed_++ < 20) {
+          logger_->warn("dropped odometry sample in frame '{}': the stream is in '{}'", msg.header().frame_id(),
+                        *frame_id_);
+        }
+        ++stats_.dropped;
         continue;
       }
       if (!first_) first_ = *pose;

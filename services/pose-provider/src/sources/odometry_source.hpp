@@ -27,6 +27,7 @@ class OdometrySource : public PoseSource {
   PoseSourceStats stats() const override { return stats_; }
   std::vector<std::pair<std::string, uint64_t>> Counters() const override;
   std::string Describe() const override { return "from " + config_.topic; }
+  std::string FrameId() const override { return frame_id_.value_or(std::string()); }
 
  private:
   OdometryTopicConfig config_;
@@ -36,6 +37,8 @@ class OdometrySource : public PoseSource {
   std::unique_ptr<dds::Reader<nav_msgs::msg::Odometry>> reader_;
   std::deque<trajectory::PoseSample> ready_;
   std::optional<trajectory::PoseSample> first_;  // the frame in which the antenna offset is measured
+  std::optional<std::string> frame_id_;          // the first sample's header.frame_id: the stream's frame
+  uint64_t frame_changed_ = 0;
   PoseSourceStats stats_;
 };
 

@@ -35,6 +35,9 @@ class PoseSource {
   // Source-specific counters for the heartbeat.
   virtual std::vector<std::pair<std::string, uint64_t>> Counters() const { return {}; }
   virtual std::string Describe() const = 0;  // for logs and the heartbeat: "replay FILE", ...
+  // The frame the poses are in when the input names one (an Odometry's header.frame_id): published as
+  // is, never overwritten. Empty: the configured pose_provider.frame_id.
+  virtual std::string FrameId() const { return {}; }
 };
 
 }  // namespace wsr::pose_provider

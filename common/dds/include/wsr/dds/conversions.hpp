@@ -1,5 +1,5 @@
 #pragma once
-// Conversions between core types (wsr::) and the IDL types (wsr::msg::, geometry_msgs::msg:: ...).
+// Conversions between core types (wsr::) and the IDL types (wsr_msgs::msg::, geometry_msgs::msg:: ...).
 // The only place where the two meet: services hand core values in and get core values out, and never
 // read a wire field themselves. FromX functions validate and return an error string naming the field
 // instead of throwing: the services log, count and drop such samples.
@@ -38,8 +38,8 @@ builtin_interfaces::msg::Time WallClockNow();
 // ---- CSI ---------------------------------------------------------------------------------------
 // A 0xBB connector message into a CsiFrame: the body is decoded once so that the header fields are
 // filled in; nullopt (and 'error') when the body does not decode.
-std::optional<wsr::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
-                                                uint32_t frame_seq, SourceKind source, std::string* error);
+std::optional<wsr_msgs::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
+                                                     uint32_t frame_seq, SourceKind source, std::string* error);
 // Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx).
 struct CsiFrameDecode {
   std::string robot;       // the capturing robot the frame claims (always set)
@@ -47,7 +47,7 @@ struct CsiFrameDecode {
   std::optional<csi::CsiRecord> record;
   std::string error;  // names the field: "payload: kLenMismatch ...", "packet_id 12 != payload 13"
 };
-CsiFrameDecode FromCsiFrameMsg(const wsr::msg::CsiFrame& frame);
+CsiFrameDecode FromCsiFrameMsg(const wsr_msgs::msg::CsiFrame& frame);
 
 // ---- poses -------------------------------------------------------------------------------------
 // Orientation identity when the sample has none (mocap position-only rows).
@@ -60,10 +60,10 @@ std::optional<trajectory::PoseSample> FromOdometryMsg(const nav_msgs::msg::Odome
 // ---- link windows (pairing-service → aoa-engine) ----------------------------------------------
 // LinkWindow.status carries BearingCode 0, 1 (NO_FORWARD_PACKETS) or 24 (NEIGHBOUR_STREAM_STOPPED).
 BearingCode ToBearingCode(pairing::LinkStatus status);
-wsr::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& window);
+wsr_msgs::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& window);
 // Rejects sequences of the wrong size, non-finite times, products and poses, poses out of time order,
 // a pair inside the trajectory's span without a finite position, and an unknown status.
-std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr::msg::LinkWindow& msg, std::string* error);
+std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWindow& msg, std::string* error);
 
 // ---- results -----------------------------------------------------------------------------------
 struct BearingContext {
@@ -75,19 +75,27 @@ struct BearingContext {
   double window_start_s = 0.0;
   double window_end_s = 0.0;
   int64_t last_packet_received_ns = 0;
-  std::string frame_id = "world";
+  std::string frame_id = "odom";  // the trajectory's frame (REP-105)
 };
-wsr::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
-                               const pipeline::LinkAperture& aperture, double compute_time_ms);
+wsr_msgs::msg::Bearing ToBearingMsg(const BearingContext& context, const pipeline::BearingEstimate& estimate,
+                                    const pipeline::LinkAperture& aperture, double compute_time_ms);
 // A failure answer (status != 0): no angles, the reason in status_message.
-wsr::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message);
-wsr::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const aoa::AoaProfile& profile);
+wsr_msgs::msg::Bearing ToBearingFailure(const BearingContext& context, BearingCode code, const std::string& message);
+wsr_msgs::msg::AoaProfile ToAoaProfileMsg(const BearingContext& context, const aoa::AoaProfile& profile);
 
-wsr::msg::Localization ToLocalizationMsg(const std::string& robot, uint32_t window_id,
-                                         const localization::LocalizationResult& result,
-                                         const std::vector<std::string>& neighbours_used);
-geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const localization::LocalizationResult& result,
-                                                                const std::string& frame_id);
+// Which robot and window a localization is for, in which frame (the neighbours' positions' frame, REP-105
+// `map` by default) and at which instant (the window's start: the pose the rays are solved for).
+struct LocalizationContext {
+  std::string robot;
+  uint32_t window_id = 0;
+  std::string frame_id = "map";
+  double stamp_s = 0.0;  // robot clock
+};
+wsr_msgs::msg::Localization ToLocalizationMsg(const LocalizationContext& context,
+                                              const localization::LocalizationResult& result,
+                                              const std::vector<std::string>& neighbours_used);
+geometry_msgs::msg::PoseWithCovarianceStamped ToPoseEstimateMsg(const LocalizationContext& context,
+                                                                const localization::LocalizationResult& result);
 
 // ---- requests, bearings, heartbeats as their consumers read them --------------------------------
 struct BearingRequestData {
@@ -104,12 +112,12 @@ struct BearingRequestData {
 };
 // Rejects an empty or invalid robot name, an invalid neighbour name, an unknown mode, timeout_s outside
 // [0, 3600], a stamp with nanosec >= 1e9 and (mode kTimeWindow) window_end before window_start.
-std::optional<BearingRequestData> FromBearingRequestMsg(const wsr::msg::BearingRequest& msg, std::string* error);
+std::optional<BearingRequestData> FromBearingRequestMsg(const wsr_msgs::msg::BearingRequest& msg, std::string* error);
 
 // Rejects an invalid robot name, an unknown status code and, for a computed bearing, an invalid
 // neighbour name and angles, variance and positions that are not finite or out of range. A failure
 // answer converts with ok = false and its neighbour as sent (the request's, possibly "").
-std::optional<localization::LinkBearing> FromBearingMsg(const wsr::msg::Bearing& msg, std::string* error);
+std::optional<localization::LinkBearing> FromBearingMsg(const wsr_msgs::msg::Bearing& msg, std::string* error);
 
 struct ServiceStatusData {
   std::string robot;
@@ -118,15 +126,15 @@ struct ServiceStatusData {
   uint64_t published = 0;  // samples written so far; final once the state is kFinished
 };
 // Rejects an invalid robot name, an empty service name and an unknown state.
-std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr::msg::ServiceStatus& msg, std::string* error);
+std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr_msgs::msg::ServiceStatus& msg, std::string* error);
 
 // ---- requester token (csi-capture ↔ csi-capture) ----------------------------------------------
 // One arbiter sample on rt/wsr/requester_token. The header is stamped with 'stamp_wall_ns' (the
 // sender's wall clock, information only) and names the sender; the lease travels in whole µs, held
 // to the u32 field's 0 .. 4295 s (leases are at most a minute).
-wsr::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& message, int64_t stamp_wall_ns);
+wsr_msgs::msg::RequesterToken ToTokenMsg(const capture::TokenMessage& message, int64_t stamp_wall_ns);
 // nullopt (and 'error' set) for a sample no requester could have sent: an empty sender, an origin
 // other than FREE, CLAIM or HANDOVER.
-std::optional<capture::TokenMessage> FromTokenMsg(const wsr::msg::RequesterToken& msg, std::string* error);
+std::optional<capture::TokenMessage> FromTokenMsg(const wsr_msgs::msg::RequesterToken& msg, std::string* error);
 
 }  // namespace wsr::dds

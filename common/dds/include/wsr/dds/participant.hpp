@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -179,25 +180,36 @@ class ReaderLosses {
 };
 
 // A typed DataReader whose listener moves every valid sample into a SampleQueue.
+//
+// A TRANSIENT_LOCAL reader matches only TRANSIENT_LOCAL writers, so a ROS 2 publisher with default QoS
+// (VOLATILE) would never reach it. Such a reader therefore gets a VOLATILE companion on the same topic
+// that matches every writer: samples of writers the history reader also matched are skipped there (the
+// history reader has them), so each writer's samples reach the queue once, late joiners still get the
+// history, and any RELIABLE writer is heard.
 template <typename T>
 class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderLosses {
  public:
   Reader(std::string topic, std::size_t capacity, Notifier* notifier)
       : topic_(std::move(topic)), queue_(capacity, notifier) {}
   ~Reader() override {
+    if (live_) subscriber_->delete_datareader(live_);
     if (reader_) subscriber_->delete_datareader(reader_);
   }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
-  void Attach(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader) {
+  // 'live' (may be null): the VOLATILE companion of a TRANSIENT_LOCAL 'reader'.
+  void Attach(eprosima::fastdds::dds::Subscriber* subscriber, eprosima::fastdds::dds::DataReader* reader,
+              eprosima::fastdds::dds::DataReader* live = nullptr) {
     subscriber_ = subscriber;
     reader_ = reader;
+    live_ = live;
   }
   SampleQueue<T>& queue() { return queue_; }
+  // Every matched writer: the companion matches all of them, the history reader only the durable ones.
   int MatchedWriters() const {
     eprosima::fastdds::dds::SubscriptionMatchedStatus status;
-    reader_->get_subscription_matched_status(status);
+    (live_ ? live_ : reader_)->get_subscription_matched_status(status);
     return status.current_count;
   }
   // Samples the middleware itself found unusable (deserialization failures are dropped inside Fast DDS
@@ -210,10 +222,20 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
+    const bool from_live = reader == live_;
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-      if (info.valid_data) queue_.Push(std::move(sample), WallClockNs());
+      if (info.valid_data && !(from_live && HistoryReaderHas(info.publication_handle))) {
+        queue_.Push(std::move(sample), WallClockNs());
+      }
       sample = T();
     }
+  }
+  void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
+                               const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
+    if (reader != reader_ || !live_) return;
+    std::lock_guard<std::mutex> lock(durable_writers_mutex_);
+    if (status.current_count_change > 0) durable_writers_.insert(status.last_publication_handle);
+    if (status.current_count_change < 0) durable_writers_.erase(status.last_publication_handle);
   }
   void on_sample_lost(eprosima::fastdds::dds::DataReader*,
                       const eprosima::fastdds::dds::SampleLostStatus& status) override {
@@ -224,8 +246,16 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   const std::string topic_;
   SampleQueue<T> queue_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  bool HistoryReaderHas(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
+    std::lock_guard<std::mutex> lock(durable_writers_mutex_);
+    return durable_writers_.count(writer) > 0;
+  }
+
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
+  eprosima::fastdds::dds::DataReader* live_ = nullptr;
   std::atomic<uint64_t> lost_{0};  // written by Fast DDS's listener thread
+  std::mutex durable_writers_mutex_;
+  std::set<eprosima::fastrtps::rtps::InstanceHandle_t> durable_writers_;  // matched by the history reader
 };
 
 class Participant {
@@ -251,9 +281,21 @@ class Participant {
     auto reader = std::make_unique<Reader<T>>(topic, capacity, notifier);
     eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
-    auto* dr = subscriber_->create_datareader(topic_ptr, ReaderQos(kind), reader.get(), mask);
+    eprosima::fastdds::dds::DataReaderQos qos = ReaderQos(kind);
+    const bool durable = qos.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+    if (durable) mask << eprosima::fastdds::dds::StatusMask::subscription_matched();
+    auto* dr = subscriber_->create_datareader(topic_ptr, qos, reader.get(), mask);
     if (!dr) throw std::runtime_error("cannot create a DataReader on " + topic);
-    reader->Attach(subscriber_, dr);
+    eprosima::fastdds::dds::DataReader* live = nullptr;
+    if (durable) {
+      qos.durability().kind = eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+      live = subscriber_->create_datareader(topic_ptr, qos, reader.get(), mask);
+      if (!live) {
+        subscriber_->delete_datareader(dr);
+        throw std::runtime_error("cannot create the VOLATILE companion DataReader on " + topic);
+      }
+    }
+    reader->Attach(subscriber_, dr, live);
     return reader;
   }
 

@@ -22,6 +22,7 @@ enum class TopicKind {
   kPoseEstimate,    // latest result matters (ROS PoseWithCovarianceStamped)
   kStatus,          // heartbeats
   kRequesterToken,  // csi-capture channel token: late joiners must learn the holder
+  kMarkers,         // RViz MarkerArray: the latest picture matters (a late RViz gets it)
 };
 const char* ProfileName(TopicKind kind);  // "wsr.csi", ...
 

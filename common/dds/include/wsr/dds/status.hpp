@@ -42,7 +42,7 @@ class StatusReporter {
   void PublishNow(ServiceState state, const std::string& detail);
 
  private:
-  std::unique_ptr<Writer<wsr::msg::ServiceStatus>> writer_;
+  std::unique_ptr<Writer<wsr_msgs::msg::ServiceStatus>> writer_;
   std::string robot_;
   std::string service_;
   ServiceCounters counters_;

@@ -20,6 +20,7 @@ inline std::string CsiTopic(const std::string& robot) { return "rt/wsr/" + robot
 inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose"; }
 inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
 inline std::string PoseEstimateTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose_estimate"; }
+inline std::string MarkersTopic(const std::string& robot) { return "rt/wsr/" + robot + "/markers"; }
 
 // The naming rule lives in the core (wsr/core/names.hpp): the config loaders need it without DDS.
 using ::wsr::IsValidRobotName;

@@ -1,0 +1,3 @@
+# A named service counter (ServiceStatus.counters).
+string name
+uint64 value
