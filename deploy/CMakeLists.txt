@@ -30,3 +30,6 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/systemd/robot.env DESTINATION ${CMAKE_
 install(DIRECTORY dds/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/dds FILES_MATCHING PATTERN "*.xml")
 install(DIRECTORY compose/ DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/compose USE_SOURCE_PERMISSIONS)
 install(FILES ${CMAKE_SOURCE_DIR}/docs/deploy.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The RViz view (docs/ros2.md) and the ROS 2 interface package, for colcon on an installed robot.
+install(FILES rviz/wsr.rviz DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/rviz)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/idl/wsr_msgs DESTINATION ${CMAKE_INSTALL_DATADIR}/wsr/ros2)

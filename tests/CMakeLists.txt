@@ -5,6 +5,7 @@
 #   sim/         the simulator end to end
 #   integration/ real processes and real Fast DDS participants over loopback
 #   system/      systemd units, compose files, network-namespace multi-host tests (root only)
+#   ros2/        the ROS 2 interface package built with ROS 2's own tools
 
 
 add_library(wsr_test_support INTERFACE)
@@ -32,4 +33,5 @@ add_subdirectory(sim)
 add_subdirectory(integration)
 if(WSR_BUILD_DDS)
   add_subdirectory(system)
+  add_subdirectory(ros2)
 endif()

@@ -33,6 +33,7 @@ csi_capture:
   wait_for_readers_timeout_s: 10    # then start anyway
   exit_at_end: false                # stay up (state FINISHED) after a finite source is done
   status_period_s: 1.0              # heartbeat period on rt/wsr/status
+  frame_id: base_link               # header.frame_id of the CSI frames (the robot's body, REP-105)
   dat_replay:
     file: ../../../shared/data/wsr-dataset-dev/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_rx_2021-06-27_202550.dat
     speed_factor: 1.0               # 1 = recorded pace, 2 = twice as fast, 0 = as fast as possible

@@ -5,7 +5,7 @@
   <version>2.0.0</version>
   <description>Messages of wsr, the WiFi relative-bearing sensor: CSI frames, bearing requests and answers,
     AOA profiles, localization and service status. Wire-identical to what the wsr services publish.</description>
-  <maintainer email="wsr@localhost">wsr maintainers</maintainer>
+  <maintainer email="maintainers@example.org">wsr maintainers</maintainer>
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>ament_cmake</buildtool_depend>

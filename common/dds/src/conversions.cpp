@@ -78,7 +78,8 @@ builtin_interfaces::msg::Time WallClockNow() { return TimeFromNs(WallClockNs());
 // ---- CSI ---------------------------------------------------------------------------------------
 
 std::optional<wsr_msgs::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
-                                                     uint32_t frame_seq, SourceKind source, std::string* error) {
+                                                     const std::string& frame_id, uint32_t frame_seq, SourceKind source,
+                                                     std::string* error) {
   if (message.code != csi::kBfeeCode) {
     if (error) *error = "connector code " + std::to_string(message.code) + " is not a CSI record (0xBB)";
     return std::nullopt;
@@ -99,7 +100,7 @@ std::optional<wsr_msgs::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMes
     host = TimeFromNs(message.host_realtime_ns);
   }
   f.header().stamp(host);
-  f.header().frame_id(robot);
+  f.header().frame_id(frame_id);
   f.robot(robot);
   f.frame_seq(frame_seq);
   f.source_kind(static_cast<uint8_t>(source));

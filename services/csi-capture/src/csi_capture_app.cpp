@@ -97,7 +97,7 @@ void CsiCaptureApp::Publish(ConnectorMessage&& message) {
     return;
   }
   std::string error;
-  auto frame = dds::ToCsiFrameMsg(message, context_.robot.name, frame_seq_, kind_, &error);
+  auto frame = dds::ToCsiFrameMsg(message, context_.robot.name, config_.frame_id, frame_seq_, kind_, &error);
   if (!frame) {
     ++counters.dropped;
     if (logged_drops_++ < 20) context_.logger->warn("dropped record {}: {}", counters.received.load(), error);

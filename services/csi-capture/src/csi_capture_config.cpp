@@ -250,6 +250,7 @@ CsiCaptureConfig LoadCsiCaptureConfig(const config::Node& s, const config::Robot
   c.wait_for_readers_timeout_s = s.Double("wait_for_readers_timeout_s", 10.0, 0.0, 3600.0);
   c.exit_at_end = s.Bool("exit_at_end", false);
   c.status_period_s = s.Double("status_period_s", 1.0, 0.05, 60.0);
+  c.frame_id = s.String("frame_id", c.frame_id);
 
   // Every source section present is read; the chosen one must be there (netlink has defaults).
   if (src.kind == CsiSourceKind::kDatReplay || s.Has("dat_replay"))

@@ -26,8 +26,9 @@ struct CsiCaptureConfig {
   double wait_for_readers_timeout_s = 10.0;
   bool exit_at_end = false;  // exit when a finite source is done (else stay up, FINISHED)
   double status_period_s = 1.0;
-  SourceConfig source;  // source.kind: the one that runs (csi_capture.source)
-  RadioSettings radio;  // used with netlink and loopback_radio
+  std::string frame_id = "base_link";  // header.frame_id of the CSI frames: the capturing robot's body (REP-105)
+  SourceConfig source;                 // source.kind: the one that runs (csi_capture.source)
+  RadioSettings radio;                 // used with netlink and loopback_radio
   // The radio loop runs for the loopback air always, for netlink when the radio is configured.
   bool RunsRadio() const {
     return source.kind == CsiSourceKind::kLoopbackRadio || (source.kind == CsiSourceKind::kNetlink && radio.Active());

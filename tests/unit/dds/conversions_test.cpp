@@ -67,7 +67,8 @@ wsr::capture::ConnectorMessage MessageOf(const wsr::csi::CsiRecord& r) {
 
 wsr_msgs::msg::CsiFrame Frame() {
   std::string error;
-  const auto f = wd::ToCsiFrameMsg(MessageOf(WsrRecord()), "rx", 17, wd::SourceKind::kDatReplay, &error);
+  const auto f =
+      wd::ToCsiFrameMsg(MessageOf(WsrRecord()), "rx", "rx/base_link", 17, wd::SourceKind::kDatReplay, &error);
   REQUIRE(f);
   return *f;
 }
@@ -191,7 +192,7 @@ TEST_CASE("A WSR record survives ToCsiFrameMsg and FromCsiFrameMsg, header field
   const wsr::csi::CsiRecord r = WsrRecord();
   const wsr_msgs::msg::CsiFrame f = Frame();
   CHECK(f.robot() == "rx");
-  CHECK(f.header().frame_id() == "rx");
+  CHECK(f.header().frame_id() == "rx/base_link");  // the configured frame, as given
   CHECK(f.frame_seq() == 17u);
   CHECK(f.source_kind() == static_cast<uint8_t>(wd::SourceKind::kDatReplay));
   CHECK(f.format() == 1);
@@ -237,7 +238,7 @@ TEST_CASE("A stock record's frame is stamped with the reception time and has no 
   r.packet_id = 0;
   r.mac = {};
   std::string error;
-  const auto f = wd::ToCsiFrameMsg(MessageOf(r), "rx", 0, wd::SourceKind::kNetlink, &error);
+  const auto f = wd::ToCsiFrameMsg(MessageOf(r), "rx", "base_link", 0, wd::SourceKind::kNetlink, &error);
   INFO(error);
   REQUIRE(f);
   CHECK(f->format() == 0);
@@ -249,12 +250,14 @@ TEST_CASE("A stock record's frame is stamped with the reception time and has no 
 TEST_CASE("A connector message that is not a CSI record, or does not decode, gives no frame") {
   auto m = MessageOf(WsrRecord());
   m.code = 0xC1;
-  CHECK_THAT(ErrorOf([&](std::string* e) { return wd::ToCsiFrameMsg(m, "rx", 0, wd::SourceKind::kNetlink, e); }),
-             Catch::Contains("connector code 193"));
+  CHECK_THAT(
+      ErrorOf([&](std::string* e) { return wd::ToCsiFrameMsg(m, "rx", "base_link", 0, wd::SourceKind::kNetlink, e); }),
+      Catch::Contains("connector code 193"));
   m = MessageOf(WsrRecord());
   m.body.resize(m.body.size() / 2);
-  CHECK_THAT(ErrorOf([&](std::string* e) { return wd::ToCsiFrameMsg(m, "rx", 0, wd::SourceKind::kNetlink, e); }),
-             Catch::StartsWith("payload: "));
+  CHECK_THAT(
+      ErrorOf([&](std::string* e) { return wd::ToCsiFrameMsg(m, "rx", "base_link", 0, wd::SourceKind::kNetlink, e); }),
+      Catch::StartsWith("payload: "));
 }
 
 TEST_CASE("A CSI frame whose header disagrees with its payload names the field") {

@@ -39,7 +39,8 @@ builtin_interfaces::msg::Time WallClockNow();
 // A 0xBB connector message into a CsiFrame: the body is decoded once so that the header fields are
 // filled in; nullopt (and 'error') when the body does not decode.
 std::optional<wsr_msgs::msg::CsiFrame> ToCsiFrameMsg(const capture::ConnectorMessage& message, const std::string& robot,
-                                                     uint32_t frame_seq, SourceKind source, std::string* error);
+                                                     const std::string& frame_id, uint32_t frame_seq, SourceKind source,
+                                                     std::string* error);
 // Decodes the payload and checks it against the header fields (packet id, MAC, Nrx/Ntx).
 struct CsiFrameDecode {
   std::string robot;       // the capturing robot the frame claims (always set)
