@@ -366,6 +366,56 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   CHECK(*got == sent);
 }
 
+TEST_CASE("A TRANSIENT_LOCAL reader hears a VOLATILE writer, gets a durable writer's history, each sample once") {
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = TestDomain();
+  o.name = "wsr/test/companion";
+  wsr::dds::Participant a(o), b(o);
+  // A topic of this test's own: no other process's bearings (tests run in parallel on 100 domains).
+  const std::string topic = "rt/wsr/test_companion_" + std::to_string(::getpid());
+  auto durable =
+      a.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(topic, wsr::dds::TopicKind::kBearing);
+  auto send = [](wsr::dds::Writer<wsr_msgs::msg::Bearing>& w, uint32_t id) {
+    wsr_msgs::msg::Bearing m;
+    m.request_id(id);
+    REQUIRE(w.Write(m));
+  };
+  for (uint32_t id = 1; id <= 3; ++id) send(*durable, id);  // before any reader: history only
+
+  wsr::dds::Notifier notifier;
+  auto reader = b.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      topic, wsr::dds::TopicKind::kBearing, 64, &notifier);
+  std::vector<uint32_t> got;
+  auto collect_until = [&](std::size_t n, std::chrono::milliseconds limit) {
+    const auto end = std::chrono::steady_clock::now() + limit;
+    while (got.size() < n && std::chrono::steady_clock::now() < end) {
+      notifier.Wait(std::chrono::milliseconds(20));
+      for (auto& [m, rx] : reader->queue().TakeAll()) got.push_back(m.request_id());
+    }
+  };
+  collect_until(3, std::chrono::seconds(20));
+  REQUIRE(got == std::vector<uint32_t>{1, 2, 3});  // the history, through the history reader
+
+  // Matched by both readers of the pair now: still delivered once.
+  REQUIRE(durable->WaitForReaders(2, std::chrono::seconds(20)));
+  send(*durable, 4);
+  collect_until(4, std::chrono::seconds(20));
+
+  // ROS 2's default publisher is VOLATILE: only the companion matches it (the history reader
+  // requests more durability than it offers).
+  auto volatile_writer =
+      a.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(topic, wsr::dds::TopicKind::kAoaProfile);
+  REQUIRE(volatile_writer->WaitForReaders(1, std::chrono::seconds(20)));
+  send(*volatile_writer, 5);
+  send(*volatile_writer, 6);
+  collect_until(6, std::chrono::seconds(20));
+  // Anything duplicated would arrive with the original; give it a second to show.
+  collect_until(7, std::chrono::seconds(1));
+  CHECK(got == std::vector<uint32_t>{1, 2, 3, 4, 5, 6});
+  CHECK(reader->MatchedWriters() == 2);  // both writers, counted once each
+  CHECK(volatile_writer->MatchedReaders() == 1);
+}
+
 TEST_CASE("Every service starts from the shipped robot configs and stops within 1 s of SIGTERM") {
   wsr::test::RequireDataset();  // the shipped configs replay the dev run
   for (const std::string robot : {"rx", "tx2"}) {

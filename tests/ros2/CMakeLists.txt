@@ -3,4 +3,5 @@
 add_test(NAME ros2_package_build
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/package_build_test.sh ${CMAKE_SOURCE_DIR}
                  ${CMAKE_CURRENT_BINARY_DIR}/package_build)
-set_tests_properties(ros2_package_build PROPERTIES TIMEOUT 900)
+# COST: ctest starts it first; it takes ~1.5 min and would otherwise run alone at the end.
+set_tests_properties(ros2_package_build PROPERTIES TIMEOUT 900 COST 10000)

@@ -222,7 +222,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
     eprosima::fastdds::dds::SampleInfo info;
-    const bool from_live = reader == live_;
+    // Told apart by durability, not by pointer: callbacks start inside create_datareader, before Attach.
+    const bool from_live = IsVolatile(reader);
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (info.valid_data && !(from_live && HistoryReaderHas(info.publication_handle))) {
         queue_.Push(std::move(sample), WallClockNs());
@@ -232,7 +233,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   }
   void on_subscription_matched(eprosima::fastdds::dds::DataReader* reader,
                                const eprosima::fastdds::dds::SubscriptionMatchedStatus& status) override {
-    if (reader != reader_ || !live_) return;
+    if (IsVolatile(reader)) return;  // only the history reader's matches count
     std::lock_guard<std::mutex> lock(durable_writers_mutex_);
     if (status.current_count_change > 0) durable_writers_.insert(status.last_publication_handle);
     if (status.current_count_change < 0) durable_writers_.erase(status.last_publication_handle);
@@ -246,6 +247,9 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   const std::string topic_;
   SampleQueue<T> queue_;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
+  static bool IsVolatile(eprosima::fastdds::dds::DataReader* reader) {
+    return reader->get_qos().durability().kind == eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
+  }
   bool HistoryReaderHas(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(durable_writers_mutex_);
     return durable_writers_.count(writer) > 0;
