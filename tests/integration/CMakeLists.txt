@@ -22,7 +22,7 @@ add_dependencies(wsr_cyclone_types_generate wsr_cyclone_idl)
 wsr_add_catch_test(cyclone_interop_test
   SOURCES cyclone_interop_test.cpp
   LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
-add_dependencies(cyclone_interop_test wsr-pose-provider wsr-aoa-engine)
+add_dependencies(cyclone_interop_test wsr-pose-provider wsr-aoa-engine wsr-localizer)
 
 # Serialization only, no participants: our Fast DDS bytes against Cyclone's reading of ROS 2's definitions.
 wsr_add_catch_test(ros2_wire_identity_test
