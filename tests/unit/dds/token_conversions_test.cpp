@@ -1,7 +1,7 @@
 // Requester-token conversions (wsr/dds/conversions.hpp): every field of the arbiter's sample reaches
 // the IDL type and back, the lease travels in whole µs held to the u32 field, and samples no requester
 // could have sent are refused with the field named. Expected values follow from the IDL's field
-// definitions (idl/wsr_interfaces.idl, RequesterToken).
+// definitions (idl/wsr_msgs/msg/RequesterToken.msg).
 #include <catch2/catch.hpp>
 
 #include <cstdint>

@@ -1,5 +1,6 @@
 #pragma once
-// Numeric codes carried in the IDL types (idl/wsr_interfaces.idl lists the same values next to the fields).
+// Numeric codes carried in the wire types, as enums. The messages' constants (idl/wsr_msgs/msg/*.msg) are the
+// source; codes.cpp checks every value against them at compile time.
 
 #include <cstdint>
 #include <optional>
