@@ -83,7 +83,7 @@ def quiet_stdout():
 
 
 def translate(package_dir, msg_path, tmp):
-    """One .msg -> (type name 'pkg/Name', its dependencies, IDL body without includes)."""
+    """One .msg -> (type name 'pkg/Name', its dependencies, IDL body without includes, rosidl_parser Message)."""
     package = package_dir.name
     rel = msg_path.relative_to(package_dir)
     out_dir = pathlib.Path(tmp) / package / 'msg'
@@ -104,7 +104,7 @@ def translate(package_dir, msg_path, tmp):
     body = re.sub(r'^(//|#include).*\n', '', text, flags=re.M)
     body = strip_annotations(body)
     body = re.sub(r'\n\s*\n+', '\n', body)
-    return f'{package}/{msg_path.stem}', [f'{p}/{n}' for p, n in deps], body
+    return f'{package}/{msg_path.stem}', [f'{p}/{n}' for p, n in deps], body, messages[0]
 
 
 def cyclone_names(body):
@@ -129,7 +129,7 @@ def main():
             if not msgs:
                 raise SystemExit(f"gen_idl.py: {package_dir}: no msg/*.msg")
             for msg in msgs:
-                name, deps, body = translate(package_dir, msg, tmp)
+                name, deps, body, _ = translate(package_dir, msg, tmp)
                 types[name] = (deps, body, msg)
     ordered, state = [], {}
 
