@@ -339,3 +339,90 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   dds_delete(cyclone);
   REQUIRE(std::system(("rm -rf " + dir).c_str()) == 0);
 }
+
+namespace {
+
+// The USER_DATA of every endpoint matched by a Cyclone reader (publications) or writer (subscriptions).
+std::vector<std::string> MatchedUserData(dds_entity_t entity, bool publications, std::size_t want) {
+  std::vector<std::string> out;
+  const auto start = std::chrono::steady_clock::now();
+  dds_instance_handle_t handles[8];
+  int32_t n = 0;
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20)) {
+    n = publications ? dds_get_matched_publications(entity, handles, 8)
+                     : dds_get_matched_subscriptions(entity, handles, 8);
+    if (n >= 0 && static_cast<std::size_t>(n) >= want) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  for (int32_t i = 0; i < n && i < 8; ++i) {
+    dds_builtintopic_endpoint_t* ep = publications ? dds_get_matched_publication_data(entity, handles[i])
+                                                   : dds_get_matched_subscription_data(entity, handles[i]);
+    REQUIRE(ep != nullptr);
+    void* value = nullptr;
+    size_t size = 0;
+    std::string user_data;
+    if (dds_qget_userdata(ep->qos, &value, &size) && value != nullptr) {
+      user_data.assign(static_cast<const char*>(value), size);  // exactly 'size' bytes: no NUL on the wire
+      dds_free(value);
+    }
+    out.push_back(user_data);
+    dds_builtintopic_free_endpoint(ep);
+  }
+  return out;
+}
+
+}  // namespace
+
+// ROS 2 (Iron and later) reads the type hash from "typehash=RIHS01_<hex>;" in an endpoint's USER_DATA.
+// The expected values are the ones ROS 2's own generator publishes in its generated code (Jazzy), not
+// our computation.
+TEST_CASE("Cyclone DDS reads the ROS 2 type hash in the USER_DATA of Fast DDS writers and readers") {
+  const int domain = TestDomain();  // each test case runs in its own process
+  const std::string uri =
+      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+      "</Domain></CycloneDDS>";
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  const dds_entity_t cyclone = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  REQUIRE(cyclone > 0);
+
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = "wsr/test/typehash";
+  wsr::dds::Participant fast(o);
+  wsr::dds::Notifier notifier;
+  // A writer, and a TRANSIENT_LOCAL reader (history reader + its VOLATILE companion).
+  auto poses = fast.CreateWriter<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+      wsr::dds::PoseTopic("th"), wsr::dds::TopicKind::kPose);
+  auto markers =
+      fast.CreateReader<visualization_msgs::msg::MarkerArray, visualization_msgs::msg::MarkerArrayPubSubType>(
+          wsr::dds::MarkersTopic("th"), wsr::dds::TopicKind::kMarkers, 4, &notifier);
+
+  const CycloneReader pose_reader =
+      MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("th").c_str(), 10);
+  const auto writer_data = MatchedUserData(pose_reader.reader, true, 1);
+  REQUIRE(writer_data.size() == 1);
+  CHECK(writer_data[0] == "typehash=RIHS01_10f3786d7d40fd2b54367835614bff85d4ad3b5dab62bf8bca0cc232d73b4cd8;");
+
+  // TRANSIENT_LOCAL: both of our readers match it.
+  dds_qos_t* wqos = Ros2DefaultQos();
+  dds_qset_durability(wqos, DDS_DURABILITY_TRANSIENT_LOCAL);
+  const dds_entity_t marker_topic = dds_create_topic(cyclone, &visualization_msgs_msg_dds__MarkerArray__desc,
+                                                     wsr::dds::MarkersTopic("th").c_str(), nullptr, nullptr);
+  REQUIRE(marker_topic > 0);
+  const dds_entity_t marker_writer = dds_create_writer(cyclone, marker_topic, wqos, nullptr);
+  REQUIRE(marker_writer > 0);
+  dds_delete_qos(wqos);
+  const auto reader_data = MatchedUserData(marker_writer, false, 2);
+  REQUIRE(reader_data.size() == 2);
+  for (const auto& d : reader_data) {
+    CHECK(d == "typehash=RIHS01_86cb8800b6fb05b5eff1abd7a56f62a5641d3ae9a1c29e78e67e704f1d067dcf;");
+  }
+
+  // Our own types carry theirs too (computed by idl/type_hash.py, checked against ROS 2 by type_hash_test.py).
+  CHECK_THAT(wsr::dds::TypeHashUserData("wsr_msgs::msg::dds_::Bearing_"),
+             Catch::Matches("typehash=RIHS01_[0-9a-f]{64};"));
+  CHECK(wsr::dds::TypeHashUserData("not::a::dds_::Type_").empty());
+  dds_delete(cyclone);
+}

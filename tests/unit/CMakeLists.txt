@@ -14,6 +14,10 @@ add_subdirectory(pairing)
 wsr_add_catch_test(unit_pose_sources SOURCES pose_provider/pose_sources_test.cpp LIBS wsr_pose_sources)
 if(WSR_BUILD_DDS)
   add_subdirectory(dds)
+  # idl/type_hash.py against the type hashes ROS 2 publishes for its standard messages.
+  add_test(NAME unit_type_hash_published
+           COMMAND ${WSR_ROSIDL_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/idl/type_hash_test.py
+                   ${CMAKE_SOURCE_DIR}/idl/type_hash.py ${WSR_ROS2_PACKAGES})
   # The service shell's logging: Fast DDS's log through our logger, the journal choice.
   wsr_add_catch_test(unit_service_log SOURCES service/log_setup_test.cpp LIBS wsr_service)
 endif()

@@ -1,5 +1,9 @@
 #include "wsr/dds/qos.hpp"
 
+#include <vector>
+
+#include "wsr_idl/type_hashes.hpp"
+
 namespace wsr::dds {
 namespace {
 
@@ -59,6 +63,11 @@ void ApplyCommon(Qos& qos, const Choice& c) {
   qos.resource_limits().allocated_samples = c.depth < 64 ? c.depth : 64;
 }
 
+void SetUserDataIfEmpty(eprosima::fastdds::dds::UserDataQosPolicy& user_data, const std::string& value) {
+  if (!user_data.empty() || value.empty()) return;
+  user_data.setValue(std::vector<eprosima::fastrtps::rtps::octet>(value.begin(), value.end()));
+}
+
 }  // namespace
 
 const char* ProfileName(TopicKind kind) {
@@ -107,6 +116,21 @@ DataReaderQos DefaultReaderQos(TopicKind kind) {
   DataReaderQos qos;
   ApplyCommon(qos, ChoiceFor(kind));
   return qos;
+}
+
+std::string TypeHashUserData(const std::string& dds_type_name) {
+  for (const auto& entry : wsr_idl::kTypeHashes) {
+    if (dds_type_name == entry.dds_type_name) return std::string("typehash=") + entry.rihs01 + ";";
+  }
+  return "";
+}
+
+void SetTypeHashUserData(DataWriterQos& qos, const std::string& dds_type_name) {
+  SetUserDataIfEmpty(qos.user_data(), TypeHashUserData(dds_type_name));
+}
+
+void SetTypeHashUserData(DataReaderQos& qos, const std::string& dds_type_name) {
+  SetUserDataIfEmpty(qos.user_data(), TypeHashUserData(dds_type_name));
 }
 
 }  // namespace wsr::dds

@@ -270,7 +270,9 @@ class Participant {
   template <typename T, typename PubSub>
   std::unique_ptr<Writer<T>> CreateWriter(const std::string& topic, TopicKind kind) {
     auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
-    auto* writer = publisher_->create_datawriter(topic_ptr, WriterQos(kind));
+    eprosima::fastdds::dds::DataWriterQos qos = WriterQos(kind);
+    SetTypeHashUserData(qos, topic_ptr->get_type_name());
+    auto* writer = publisher_->create_datawriter(topic_ptr, qos);
     if (!writer) throw std::runtime_error("cannot create a DataWriter on " + topic);
     return std::make_unique<Writer<T>>(publisher_, writer);
   }
@@ -282,6 +284,7 @@ class Participant {
     eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
     eprosima::fastdds::dds::DataReaderQos qos = ReaderQos(kind);
+    SetTypeHashUserData(qos, topic_ptr->get_type_name());  // the VOLATILE companion below copies it
     const bool durable = qos.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
     if (durable) mask << eprosima::fastdds::dds::StatusMask::subscription_matched();
     auto* dr = subscriber_->create_datareader(topic_ptr, qos, reader.get(), mask);

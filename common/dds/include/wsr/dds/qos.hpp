@@ -29,4 +29,12 @@ const char* ProfileName(TopicKind kind);  // "wsr.csi", ...
 eprosima::fastdds::dds::DataWriterQos DefaultWriterQos(TopicKind kind);
 eprosima::fastdds::dds::DataReaderQos DefaultReaderQos(TopicKind kind);
 
+// What a ROS 2 (Iron and later) endpoint announces in its USER_DATA: "typehash=RIHS01_<64 hex>;", the
+// ROS 2 type hash of the registered DDS type ("wsr_msgs::msg::dds_::Bearing_"), no terminating NUL;
+// "" for a type that is not one of idl/'s messages. ROS 2 warns about endpoints without it.
+std::string TypeHashUserData(const std::string& dds_type_name);
+// Puts TypeHashUserData into the QoS, unless it already carries user data (an XML profile's).
+void SetTypeHashUserData(eprosima::fastdds::dds::DataWriterQos& qos, const std::string& dds_type_name);
+void SetTypeHashUserData(eprosima::fastdds::dds::DataReaderQos& qos, const std::string& dds_type_name);
+
 }  // namespace wsr::dds
