@@ -16,7 +16,9 @@ if WSR_DISCOVERY=discovery-server COMPOSE_PROFILES=discovery-server docker-compo
 services=$(docker-compose -f team.yml config --services)
 for r in rx tx2 tx3 tx4; do
   for s in csi-capture pose-provider pairing-service aoa-engine localizer; do
-    echo "$services" | grep -qx "$r-$s" || { echo "FAIL: no service $r-$s"; fail=1; }
+    # A here-string, not `echo | grep -q`: under pipefail, grep -q exiting at its first match can kill
+    # the echo with SIGPIPE and fail the pipeline although the service is there.
+    grep -qx "$r-$s" <<<"$services" || { echo "FAIL: no service $r-$s in: $(tr '\n' ' ' <<<"$services")"; fail=1; }
   done
   [ -f "team/$r.yaml.in" ] || { echo "FAIL: no team/$r.yaml.in"; fail=1; }
 done
