@@ -29,7 +29,12 @@ const std::vector<std::pair<std::string, std::string>>& FlagHelp() {
       {"peaks.max_count", "top-N peaks reported (default 5)"},
       {"peaks.min_relative_magnitude", "a peak must reach this fraction of the maximum (default 0.4)"},
       {"peaks.min_separation_deg", "peaks closer than this are one, deg (default 4)"},
-      {"threads", "worker threads for each profile (default 1)"}};
+      {"threads", "worker threads for each profile (default 1)"},
+      {"origin",
+       "bearing from: aperture_centroid (default, plane wave), start_pose or end_pose (near field, with range)"},
+      {"near_field.range_min_m", "near-field range grid, nearest range, m (default 1)"},
+      {"near_field.range_max_m", "near-field range grid, farthest finite range, m (default 30)"},
+      {"near_field.range_bins", "near-field range grid, log-spaced ranges besides infinity (default 24)"}};
   return help;
 }
 

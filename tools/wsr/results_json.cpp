@@ -39,6 +39,24 @@ nlohmann::json SampleToJson(const dataset::Sample& s) {
     j["estimated_elevation_deg"] = s.estimated_elevation_deg;
     j["azimuth_error_deg"] = s.azimuth_error_deg;
     j["profile_variance"] = s.profile_variance;
+    j["origin"] = ToString(s.origin);
+    j["origin_offset_m"] = {s.bearing_origin_m.x(), s.bearing_origin_m.y(), s.bearing_origin_m.z()};
+    j["aperture_centroid_m"] = {s.aperture_centroid_m.x(), s.aperture_centroid_m.y(), s.aperture_centroid_m.z()};
+    j["plane_azimuth_deg"] = s.plane_azimuth_deg;
+    j["groundtruth_range_m"] = s.groundtruth_range_m;
+    // Finite values only (JSON has no NaN/∞): null when not estimated or unbounded.
+    const auto finite = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+    j["estimated_range_m"] = finite(s.estimated_range_m);
+    j["range_sigma_m"] = finite(s.range_sigma_m);
+    j["range_resolved"] = s.range_resolved;
+    j["range_error_m"] = finite(s.range_error_m);
+    if (s.near_field) {
+      // The near-field ridge: per inverse range (1/m, nearest first, 0 = plane wave), the best
+      // normalized power and its azimuth from the origin.
+      j["range_ridge"] = {{"inverse_range_per_m", s.near_field->ridge_inverse_range_per_m},
+                          {"power", s.near_field->ridge_power},
+                          {"azimuth_deg", s.near_field->ridge_azimuth_deg}};
+    }
   } else {
     j["detail"] = s.detail;
   }

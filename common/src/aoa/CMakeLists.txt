@@ -10,6 +10,7 @@ add_library(wsr_aoa STATIC
   peaks.cpp
   reference_compat.cpp
   fast_bartlett.cpp
+  near_field.cpp
   fast_bartlett_portable.cpp
   fast_bartlett_avx2.cpp
   fast_bartlett_avx512.cpp)

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "fast_bartlett_kernel.hpp"
+#include "wsr/aoa/near_field.hpp"
 #include "wsr/core/angles.hpp"
 
 namespace wsr::aoa {
@@ -799,6 +800,124 @@ AoaProfile IncrementalBartlett::Finish() {
   }
   FinishProfile(profile, s.options.normalize_max);
   return profile;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Near-field powers (near_field.hpp): the cells are the kernel's jobs, the channels of one
+// wavenumber its weight sets.
+
+std::vector<double> NearFieldPowers(const ApertureData& data, const Eigen::Vector3d& origin_m,
+                                    const std::vector<NearFieldCell>& cells, const ProfileOptions& options,
+                                    const std::string& isa) {
+  const KernelTable& kernels = *ResolveKernels(isa);
+  const std::size_t n = data.displacement_m.size();
+  bool usable = !FastEngineDisabled() && origin_m.allFinite() && n <= (1u << 28);
+  double max_kappa = 0.0;
+  for (const SubcarrierChannel& ch : data.channels) {
+    usable = usable && ch.values.size() == n && std::isfinite(ch.wavenumber_rad_per_m) && ch.wavenumber_rad_per_m > 0.0;
+    for (const std::complex<double>& h : ch.values)
+      usable = usable && std::isfinite(h.real()) && std::isfinite(h.imag());
+    max_kappa = std::max(max_kappa, std::abs(ch.wavenumber_rad_per_m));
+  }
+  for (const Eigen::Vector3d& p : data.displacement_m) usable = usable && p.allFinite();
+  for (const NearFieldCell& c : cells) {
+    usable = usable && std::isfinite(c.azimuth_deg) && std::isfinite(c.polar_deg) &&
+             std::isfinite(c.inverse_range_per_m) && c.inverse_range_per_m >= 0.0;
+  }
+  // |a_t| = |R − |RU − X_t|| ≤ |X_t| (triangle inequality): the plane-wave bound keeps float's accuracy.
+  usable = usable && MaxPhaseTurns(data.displacement_m, origin_m, max_kappa) <= kFastMaxApertureTurns;
+  if (!usable) return NearFieldPowersDirect(data, origin_m, cells, options);
+
+  std::vector<double> powers(cells.size(), 0.0);
+  if (data.channels.empty() || cells.empty() || n == 0) return powers;
+  std::vector<double> kappas;
+  for (const SubcarrierChannel& ch : data.channels) kappas.push_back(ch.wavenumber_rad_per_m);
+  const PackedPackets packets = Pack(data.displacement_m, 0, n, kappas, origin_m, true,
+                                     [&data](int c, std::size_t t) { return data.channels[c].values[t]; });
+  const bool planar = options.dimension == ProfileDimension::kPlanar;
+  const int n_jobs = static_cast<int>(cells.size());
+  const int n_jobs_padded = PadCount(cells.size());
+  // Unit directions per job (padding: U = 0, s = 0).
+  FloatBuffer ux(n_jobs_padded, 0.0f), uy(n_jobs_padded, 0.0f), uz(n_jobs_padded, 0.0f);
+  for (int j = 0; j < n_jobs; ++j) {
+    const double phi = DegToRad(cells[j].azimuth_deg), theta = DegToRad(cells[j].polar_deg);
+    const double sin_t = planar ? 1.0 : std::sin(theta), cos_t = planar ? 0.0 : std::cos(theta);
+    ux[j] = static_cast<float>(sin_t * std::cos(phi));
+    uy[j] = static_cast<float>(sin_t * std::sin(phi));
+    uz[j] = static_cast<float>(options.z_sign * cos_t);
+  }
+  bool first_channel = true;
+  for (int g = 0; g < static_cast<int>(packets.groups.size()); ++g) {
+    const ChannelGroup& group = packets.groups[g];
+    const double turns_per_m = kappas[group.begin] / (2.0 * kPi);
+    const float* x = packets.At(packets.x, g);
+    const float* y = packets.At(packets.y, g);
+    const float* z = packets.At(packets.z, g);
+    FloatBuffer norm2(packets.n_padded, 0.0f), s(n_jobs_padded, 0.0f);
+    for (int t = 0; t < packets.n; ++t) norm2[t] = x[t] * x[t] + y[t] * y[t] + z[t] * z[t];
+    for (int j = 0; j < n_jobs; ++j) {
+      s[j] = static_cast<float>(cells[j].inverse_range_per_m / turns_per_m);
+    }
+    const std::size_t plane = n_jobs_padded;
+    FloatBuffer sums(plane * 4 * group.size(), 0.0f);
+    // Threads over blocks of jobs (each block a multiple of the padding).
+    const int block = std::max(kPacketPad, PadCount((cells.size() + 3) / 4));
+    const int n_blocks = (n_jobs_padded + block - 1) / block;
+    const double work = static_cast<double>(n_jobs_padded) * packets.n * group.size();
+    const int workers = work < 2e6 ? 1 : std::max(1, std::min(options.threads, n_blocks));
+    ParallelFor(n_blocks, workers, [&](int b, int) {
+      const int j0 = b * block;
+      const int nj = std::min(block, n_jobs_padded - j0);
+      std::vector<const float*> w_re, w_im;
+      std::vector<float*> w_sums;
+      std::vector<FloatBuffer> local(static_cast<std::size_t>(group.size()), FloatBuffer(4 * nj, 0.0f));
+      for (int c = group.begin; c < group.end; ++c) {
+        w_re.push_back(packets.At(packets.h_re, c));
+        w_im.push_back(packets.At(packets.h_im, c));
+        w_sums.push_back(local[c - group.begin].data());
+      }
+      FloatBuffer scratch(static_cast<std::size_t>(group.size()) * 4 * kernels::kMaxPassJobs);
+      kernels::NearFieldArgs a;
+      a.n_packets = packets.n;
+      a.x_turns = x;
+      a.y_turns = y;
+      a.z_turns = z;
+      a.norm2_turns = norm2.data();
+      a.n_jobs_padded = nj;
+      a.ux = ux.data() + j0;
+      a.uy = uy.data() + j0;
+      a.uz = uz.data() + j0;
+      a.inverse_range = s.data() + j0;
+      a.n_weights = group.size();
+      a.w_re = w_re.data();
+      a.w_im = w_im.data();
+      a.sums = w_sums.data();
+      a.scratch = scratch.data();
+      kernels.near_field(a);
+      for (int c = 0; c < group.size(); ++c) {
+        for (int q = 0; q < 4; ++q) {
+          std::copy_n(local[c].data() + q * nj, nj, sums.data() + c * 4 * plane + q * plane + j0);
+        }
+      }
+    });
+    for (int c = group.begin; c < group.end; ++c) {
+      const float* cs = sums.data() + (c - group.begin) * 4 * plane;
+      for (int j = 0; j < n_jobs; ++j) {
+        const double re = static_cast<double>(cs[j]) + cs[3 * plane + j];
+        const double im = static_cast<double>(cs[plane + j]) - cs[2 * plane + j];
+        const double p = (re * re + im * im) * packets.power_scale[c];
+        if (first_channel) {
+          powers[j] = p;
+        } else if (options.combine == ChannelCombine::kSum) {
+          powers[j] += p;
+        } else {
+          powers[j] *= p;
+        }
+      }
+      first_channel = false;
+    }
+  }
+  return powers;
 }
 
 }  // namespace wsr::aoa

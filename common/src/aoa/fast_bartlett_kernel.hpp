@@ -67,11 +67,36 @@ struct MultiRowArgs {
   float* scratch = nullptr;  // n_weights · 4 · kMaxPassJobs floats, kernel workspace
 };
 
+// Spherical-wave (near-field) steering at arbitrary cells (the jobs), several weight sets sharing
+// each sin/cos as in row_multi. Cell j is the point R_j·U_j from the packets' origin (U_j a unit
+// vector, R_j in turns, s_j = 1/R_j, 0 for the plane wave); the phase of packet t (turns) is
+//   a_t(j) = R_j − |R_j U_j − X_t| = (2 U_j·X_t − s_j |X_t|²) / (√(1 − 2 s_j U_j·X_t + s_j² |X_t|²) + 1)
+// (the cancellation-free form; s_j = 0 gives the plane wave's U_j·X_t), and the sums are those of
+// row_multi: C = Σ g_t cos 2πa_t, S = Σ g_t sin 2πa_t, so that Σ g_t e^{−j2πa_t} = C − jS.
+struct NearFieldArgs {
+  int n_packets = 0;
+  const float* x_turns = nullptr;  // κ·(d_t − origin)/2π, per axis
+  const float* y_turns = nullptr;
+  const float* z_turns = nullptr;
+  const float* norm2_turns = nullptr;  // |X_t|²
+  int n_jobs_padded = 0;               // multiple of kPacketPad; padded jobs have U = 0, s = 0
+  const float* ux = nullptr;
+  const float* uy = nullptr;
+  const float* uz = nullptr;
+  const float* inverse_range = nullptr;  // s_j, 1/turns
+  int n_weights = 0;
+  const float* const* w_re = nullptr;  // [n_weights] → n_packets floats (h of one channel)
+  const float* const* w_im = nullptr;
+  float* const* sums = nullptr;  // [n_weights] → 4 accumulated (+=) planes of n_jobs_padded floats
+  float* scratch = nullptr;      // n_weights · 4 · kMaxPassJobs floats
+};
+
 struct KernelTable {
   const char* name;
   void (*row)(const RowArgs& args);
   void (*row_multi)(const MultiRowArgs& args);
   void (*z_factor)(const ZFactorArgs& args);
+  void (*near_field)(const NearFieldArgs& args);
 };
 
 // Each returns its table, or null when that kernel was not compiled into this build.

@@ -1,7 +1,7 @@
 // The fast Bartlett kernels, written once over GCC/Clang vector extensions and instantiated by
 // each per-ISA file with its own WSR_FAST_AOA_LANES and target flags. Everything here has internal
 // linkage (anonymous namespace) so that objects compiled for different ISAs never share a symbol.
-// Deliberately includes no headers but the plain kernel interface.
+// Includes only the plain kernel interface and the vector intrinsics (for the square root).
 //
 // sin/cos of a phase in half-turns h: r = h − round(h) ∈ [−½, ½] is exact in float, πr ∈ [−π/2, π/2]
 // takes short polynomials (sin πr = r·P(r²), cos πr = Q(r²), near-minimax fits with |error| < 4e-9
@@ -12,6 +12,12 @@
 #endif
 
 #include "fast_bartlett_kernel.hpp"
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#elif defined(__ARM_NEON)
+#include <arm_neon.h>
+#endif
 
 namespace wsr::aoa::kernels {
 namespace {
@@ -235,6 +241,75 @@ void RowMulti(const MultiRowArgs& p) {
   int j = 0;
   for (; j + kMultiBlocks * kLanes <= p.n_phi_padded; j += kMultiBlocks * kLanes) MultiPass<kMultiBlocks>(p, j);
   for (; j < p.n_phi_padded; j += kLanes) MultiPass<1>(p, j);
+}
+
+// IEEE square root per lane (the vector extensions have none).
+inline Vf Sqrt(Vf v) {
+#if WSR_FAST_AOA_LANES == 16 && defined(__AVX512F__)
+  return (Vf)_mm512_mask_sqrt_ps((__m512)v, (__mmask16)0xFFFF, (__m512)v);  // no undefined source (GCC 12 warns)
+#elif WSR_FAST_AOA_LANES == 8 && defined(__AVX__)
+  return (Vf)_mm256_sqrt_ps((__m256)v);
+#elif WSR_FAST_AOA_LANES == 4 && defined(__SSE2__)
+  return (Vf)_mm_sqrt_ps((__m128)v);
+#elif WSR_FAST_AOA_LANES == 4 && defined(__ARM_NEON) && defined(__aarch64__)
+  return (Vf)vsqrtq_f32((float32x4_t)v);
+#else
+  for (int l = 0; l < kLanes; ++l) v[l] = __builtin_sqrtf(v[l]);
+  return v;
+#endif
+}
+
+// near_field: MultiPass with the spherical-wave phase of each job (NearFieldArgs).
+template <int kBlocks>
+void NearFieldPass(const NearFieldArgs& p, int j) {
+  constexpr int kJobs = kBlocks * kLanes;
+  Vf ux[kBlocks], uy[kBlocks], uz[kBlocks], s[kBlocks], s2[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    ux[b] = Load(p.ux + j + b * kLanes);
+    uy[b] = Load(p.uy + j + b * kLanes);
+    uz[b] = Load(p.uz + j + b * kLanes);
+    s[b] = Load(p.inverse_range + j + b * kLanes);
+    s2[b] = s[b] * s[b];
+  }
+  float* const acc = p.scratch;
+  for (int i = 0; i < p.n_weights * 4 * kJobs; ++i) acc[i] = 0.0f;
+  alignas(64) float trig[kChunkPackets * 2 * kJobs];
+  for (int t0 = 0; t0 < p.n_packets; t0 += kChunkPackets) {
+    const int n_t = p.n_packets - t0 < kChunkPackets ? p.n_packets - t0 : kChunkPackets;
+    for (int t = 0; t < n_t; ++t) {
+      const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t], z = p.z_turns[t0 + t];
+      const float xx = p.norm2_turns[t0 + t];
+      for (int b = 0; b < kBlocks; ++b) {
+        const Vf dot = x * ux[b] + y * uy[b] + z * uz[b];
+        const Vf den = Sqrt(1.0f - 2.0f * s[b] * dot + s2[b] * xx) + 1.0f;
+        const Vf half_turns = 2.0f * (2.0f * dot - s[b] * xx) / den;
+        Vf sn, cs;
+        SinCosHalfTurns(half_turns, sn, cs);
+        Store(trig + t * 2 * kJobs + b * kLanes, cs);
+        Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
+      }
+    }
+    int w = 0;
+    for (; w + kMultiWeights <= p.n_weights; w += kMultiWeights) {
+      SweepChunk<kBlocks, kMultiWeights>(trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
+    }
+    SweepRest<kBlocks, kMultiWeights - 1>(p.n_weights - w, trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
+  }
+  const long plane = p.n_jobs_padded;
+  for (int w = 0; w < p.n_weights; ++w) {
+    for (int q = 0; q < 4; ++q) {
+      for (int b = 0; b < kBlocks; ++b) {
+        float* out = p.sums[w] + q * plane + j + b * kLanes;
+        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
+      }
+    }
+  }
+}
+
+void NearField(const NearFieldArgs& p) {
+  int j = 0;
+  for (; j + kMultiBlocks * kLanes <= p.n_jobs_padded; j += kMultiBlocks * kLanes) NearFieldPass<kMultiBlocks>(p, j);
+  for (; j < p.n_jobs_padded; j += kLanes) NearFieldPass<1>(p, j);
 }
 
 void ZFactor(const ZFactorArgs& p) {

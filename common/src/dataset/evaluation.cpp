@@ -29,6 +29,14 @@ void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::Bear
   s.rejected = est.rejected;
   s.top_peaks = est.top_peaks;
   s.peaks_above_threshold = est.peaks_above_threshold;
+  s.origin = est.origin;
+  s.bearing_origin_m = est.origin_m;
+  s.plane_azimuth_deg = est.plane_azimuth_deg;
+  s.estimated_range_m = est.estimated_range_m;
+  s.range_sigma_m = est.range_sigma_m;
+  s.range_resolved = est.range_resolved;
+  s.range_error_m = s.estimated_range_m - s.groundtruth_range_m;
+  if (est.near_field.valid) s.near_field = est.near_field;
   if (keep_profile) s.profile = est.profile;
 }
 
@@ -98,6 +106,7 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
     const pipeline::TrueBearing truth = pipeline::BearingBetween(rx_start, s.neighbour_position_m);
     s.groundtruth_azimuth_deg = truth.azimuth_deg;
     s.groundtruth_polar_deg = truth.polar_deg;
+    s.groundtruth_range_m = (s.neighbour_position_m - rx_start).norm();
 
     const auto t_begin = std::chrono::steady_clock::now();
     const pipeline::LinkAperture aperture =
@@ -139,6 +148,7 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
                                  localization::RayWeight(s->profile_variance)};
     // The truth refers to the start pose; the bearing was measured from the aperture centroid.
     if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
+    if (origin == RayOrigin::kEstimateOrigin) ray.origin_offset_m = s->bearing_origin_m.head<2>();
     rays.push_back(ray);
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;

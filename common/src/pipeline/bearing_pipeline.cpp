@@ -36,6 +36,18 @@ const char* ToString(SteeringMethod m) {
   return "unknown";
 }
 
+const char* ToString(BearingOrigin o) {
+  switch (o) {
+    case BearingOrigin::kStartPose:
+      return "start_pose";
+    case BearingOrigin::kEndPose:
+      return "end_pose";
+    case BearingOrigin::kApertureCentroid:
+      return "aperture_centroid";
+  }
+  return "unknown";
+}
+
 const char* ToString(SubcarrierMode m) {
   switch (m) {
     case SubcarrierMode::kCentre:
@@ -245,6 +257,55 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
   return out;
 }
 
+namespace {
+
+// The near-field search around the plane-wave peak: bearing and range from the configured origin.
+void RefineNearField(const LinkAperture& aperture, const BearingConfig& config, const aoa::ProfileOptions& plane,
+                     BearingEstimate& est) {
+  aoa::ProfileOptions options = plane;
+  aoa::NearFieldSearch search = config.near_field;
+  // The plane-wave peak's polar angle: the free-scale window's best row at the peak azimuth.
+  double plane_polar_deg = 90.0;
+  const aoa::ProfilePeak& peak = est.top_peaks.front();
+  switch (config.method) {
+    case SteeringMethod::kPlanar:
+      options.dimension = aoa::ProfileDimension::kPlanar;
+      break;
+    case SteeringMethod::kPlanarFreeScale: {
+      options.dimension = aoa::ProfileDimension::kSpatial;
+      int best_k = 0;
+      for (int k = 0; k < est.profile.grid.n_polar; ++k) {
+        if (est.profile.At(peak.azimuth_index, k) > est.profile.At(peak.azimuth_index, best_k)) best_k = k;
+      }
+      plane_polar_deg = est.profile.grid.PolarDeg(best_k);
+      search.polar_min_deg = config.planar_polar_min_deg;
+      search.polar_max_deg = config.planar_polar_max_deg;
+      break;
+    }
+    case SteeringMethod::kSpatial:
+      options.dimension = aoa::ProfileDimension::kSpatial;
+      plane_polar_deg = peak.polar_deg;
+      search.polar_min_deg = 0.0;
+      search.polar_max_deg = 180.0;
+      break;
+  }
+  const Eigen::Vector3d origin_m = config.origin == BearingOrigin::kEndPose && !aperture.data.displacement_m.empty()
+                                       ? aperture.data.displacement_m.back()
+                                       : Eigen::Vector3d(Eigen::Vector3d::Zero());
+  est.near_field = aoa::FitNearField(aperture.data, origin_m, ApertureCentroidM(aperture), est.azimuth_deg,
+                                     plane_polar_deg, search, options);
+  if (!est.near_field.valid) return;
+  est.origin = config.origin;
+  est.origin_m = origin_m;
+  est.azimuth_deg = est.near_field.azimuth_deg;
+  if (config.method == SteeringMethod::kSpatial) est.polar_deg = est.near_field.polar_deg;
+  est.estimated_range_m = est.near_field.range_m;
+  est.range_sigma_m = est.near_field.range_sigma_m;
+  est.range_resolved = est.near_field.range_resolved;
+}
+
+}  // namespace
+
 BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config) {
   BearingEstimate est;
   est.status = aperture.status;
@@ -274,6 +335,8 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
     est.peaks_above_threshold = aoa::compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
     est.profile_variance = aoa::compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
     est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
+    est.plane_azimuth_deg = est.azimuth_deg;
+    est.origin_m = ApertureCentroidM(aperture);  // a plane wave's, whatever the reference calls it
     return est;
   }
 
@@ -336,6 +399,10 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
   est.polar_deg = config.method == SteeringMethod::kSpatial ? est.top_peaks.front().polar_deg : 90.0;
   est.peaks_above_threshold = static_cast<int>(est.top_peaks.size());
   est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
+  est.plane_azimuth_deg = est.azimuth_deg;
+  est.origin = BearingOrigin::kApertureCentroid;
+  est.origin_m = ApertureCentroidM(aperture);
+  if (config.origin != BearingOrigin::kApertureCentroid) RefineNearField(aperture, config, options, est);
   return est;
 }
 

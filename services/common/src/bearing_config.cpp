@@ -29,6 +29,12 @@ const std::vector<std::pair<std::string, aoa::VarianceDomain>>& VarianceDomainCh
   return choices;
 }
 
+const std::vector<std::pair<std::string, pipeline::BearingOrigin>>& BearingOriginChoices() {
+  static const auto choices = Choices({pipeline::BearingOrigin::kStartPose, pipeline::BearingOrigin::kEndPose,
+                                       pipeline::BearingOrigin::kApertureCentroid});
+  return choices;
+}
+
 const std::vector<std::string>& BearingKeys() {
   static const std::vector<std::string> keys{"compat",
                                              "channel",
@@ -46,7 +52,11 @@ const std::vector<std::string>& BearingKeys() {
                                              "peaks.max_count",
                                              "peaks.min_relative_magnitude",
                                              "peaks.min_separation_deg",
-                                             "threads"};
+                                             "threads",
+                                             "origin",
+                                             "near_field.range_min_m",
+                                             "near_field.range_max_m",
+                                             "near_field.range_bins"};
   return keys;
 }
 
@@ -76,6 +86,15 @@ pipeline::BearingConfig LoadBearingConfig(const Node& s, const pipeline::Bearing
     b.peaks.min_separation_deg = p->Double("min_separation_deg", b.peaks.min_separation_deg, 0.0, 180.0);
   }
   b.threads = s.Int("threads", b.threads, 1, 256);
+  b.origin = s.Enum("origin", BearingOriginChoices(), b.origin);
+  if (const auto n = s.OptionalChild("near_field")) {
+    b.near_field.range_min_m = n->Double("range_min_m", b.near_field.range_min_m, 0.1, 1000.0);
+    b.near_field.range_max_m = n->Double("range_max_m", b.near_field.range_max_m, 0.1, 1000.0);
+    b.near_field.range_bins = n->Int("range_bins", b.near_field.range_bins, 2, 1000);
+    if (b.near_field.range_max_m <= b.near_field.range_min_m) {
+      n->Fail("range_max_m", "must be above near_field.range_min_m", ConfigErrorKind::kOutOfRange);
+    }
+  }
   s.Close();
   return b;
 }

@@ -2,6 +2,7 @@
 // Offline evaluation on the published dataset layout: bearings for every (run, neighbour) against
 // the motion-capture ground truth, and localization per run and by the published protocol.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,7 +44,21 @@ struct Sample {
   // Mean antenna displacement over the packets used, from the start pose (displacement frame): the
   // point a plane-wave fit measures the bearing from.
   Eigen::Vector3d aperture_centroid_m{0, 0, 0};
+  // The point the estimate refers to (BearingEstimate::origin_m, from the start pose, displacement
+  // frame) and which one it is.
+  pipeline::BearingOrigin origin = pipeline::BearingOrigin::kApertureCentroid;
+  Eigen::Vector3d bearing_origin_m{0, 0, 0};
+  double plane_azimuth_deg = 0.0;  // the plane-wave bearing (from the aperture centroid)
+  // Range from the origin (m), its 1σ (m) and whether the data resolve it (NaN / false without a
+  // near-field search); the ground-truth distance from the mocap start pose and the error
+  // (estimate − truth).
+  double estimated_range_m = std::numeric_limits<double>::quiet_NaN();
+  double range_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  bool range_resolved = false;
+  double groundtruth_range_m = 0.0;
+  double range_error_m = std::numeric_limits<double>::quiet_NaN();
   std::optional<aoa::AoaProfile> profile;
+  std::optional<aoa::NearFieldEstimate> near_field;  // the near-field search (ridge), when run
 };
 
 struct RunLocalization {
@@ -75,9 +90,11 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
 
 // Where a bearing's ray starts. The published toolbox casts it from the start pose; a plane-wave fit
 // measures from the aperture centroid (ApertureCentroidM), which is ours unless in compat mode.
-enum class RayOrigin { kStartPose, kApertureCentroid };
+// kEstimateOrigin: from each sample's bearing_origin_m (the centroid, start or end pose the estimate
+// refers to).
+enum class RayOrigin { kStartPose, kApertureCentroid, kEstimateOrigin };
 inline RayOrigin RayOriginFor(const pipeline::BearingConfig& bearing) {
-  return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kApertureCentroid;
+  return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kEstimateOrigin;
 }
 
 // Localization from a set of samples (rays from accepted, valid bearings); the position estimated is

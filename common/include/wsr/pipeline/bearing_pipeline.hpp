@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include "wsr/aoa/bartlett_profile.hpp"
+#include "wsr/aoa/near_field.hpp"
 #include "wsr/aoa/peaks.hpp"
 #include "wsr/channel/pairing.hpp"
 #include "wsr/csi/csi_record.hpp"
@@ -39,6 +40,20 @@ enum class SubcarrierMode {
 };
 const char* ToString(SubcarrierMode m);  // "centre", "all_slope_removed", "all_true_frequency"
 
+// The point the reported bearing (and range) is measured from.
+enum class BearingOrigin {
+  // The antenna at the start of the motion window (the dataset's ground truth and the published
+  // metric): near-field steering from there, with a range estimate.
+  kStartPose,
+  kEndPose,  // the antenna at the last packet used (where the robot is when the bearing is out)
+  // The plane-wave fit's own origin, the aperture centroid (ApertureCentroidM): no range. The
+  // default: on the real data the start-pose bearings are better in LOS but worse in NLOS
+  // (docs/accuracy.md, "Near-field bearings").
+  kApertureCentroid,
+};
+// Config vocabulary: "start_pose", "end_pose", "aperture_centroid".
+const char* ToString(BearingOrigin o);
+
 struct BearingConfig {
   bool compat = false;  // reproduce the published toolbox (grid, κ, elevation sign, variance, peaks)
   int channel = 108;    // 5 GHz channel number; the steering frequency follows from it
@@ -60,6 +75,10 @@ struct BearingConfig {
   int max_packets = 0;   // 0 = no cap; else keep this many, evenly spread over the window
   double motion_threshold_m = 0.006;
   int threads = 1;
+  // Where the bearing is measured from; start/end pose add the near-field (range) search around the
+  // plane-wave peak. Ignored in compat mode (the plane wave, as the reference).
+  BearingOrigin origin = BearingOrigin::kApertureCentroid;
+  aoa::NearFieldSearch near_field;  // range grid and search windows (polar limits are set per method)
 };
 
 // The published toolbox's settings (its config_files/dataset.json), the starting point of compat
@@ -132,7 +151,17 @@ struct BearingEstimate {
   bool rejected = true;
   std::vector<aoa::ProfilePeak> top_peaks;
   int peaks_above_threshold = 0;
-  aoa::AoaProfile profile;  // the profile the estimate came from
+  aoa::AoaProfile profile;  // the plane-wave profile (top_peaks are its peaks, from the centroid)
+  // The origin the bearing refers to, and that point relative to the start pose (trajectory frame).
+  BearingOrigin origin = BearingOrigin::kApertureCentroid;
+  Eigen::Vector3d origin_m{0, 0, 0};
+  double plane_azimuth_deg = 0.0;  // the plane-wave bearing (from the aperture centroid)
+  // Distance from the origin to the neighbour (m) and its 1σ (m); NaN when not estimated
+  // (aperture_centroid, compat). range_resolved: the data tell the range (near_field.hpp).
+  double estimated_range_m = std::numeric_limits<double>::quiet_NaN();
+  double range_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  bool range_resolved = false;
+  aoa::NearFieldEstimate near_field;  // the search's result and ridge (empty without it)
 };
 
 // Profile, peaks and variance of a built aperture.

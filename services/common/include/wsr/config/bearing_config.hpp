@@ -25,6 +25,7 @@ inline constexpr double kMaxMotionThresholdM = 1.0;
 const std::vector<std::pair<std::string, pipeline::SteeringMethod>>& SteeringMethodChoices();
 const std::vector<std::pair<std::string, pipeline::SubcarrierMode>>& SubcarrierModeChoices();
 const std::vector<std::pair<std::string, aoa::VarianceDomain>>& VarianceDomainChoices();
+const std::vector<std::pair<std::string, pipeline::BearingOrigin>>& BearingOriginChoices();
 
 // The keys of a bearing section, in the order docs/configuration.md lists them (peaks.* nested).
 const std::vector<std::string>& BearingKeys();
