@@ -13,3 +13,7 @@ target_link_libraries(sim_accuracy_table PRIVATE ${WSR_SIM_LIBS} wsr_service_bas
 wsr_target_defaults(sim_accuracy_table)
 # csi-capture's simulated source (in its OS adaptors library).
 wsr_add_catch_test(sim_live_source SOURCES sim_live_source_test.cpp LIBS ${WSR_SIM_LIBS} wsr_capture_os)
+# Not a test: prints the near-field tables of docs/accuracy.md (range by distance and aperture).
+add_executable(sim_near_field_table sim_near_field_table.cpp)
+target_link_libraries(sim_near_field_table PRIVATE ${WSR_SIM_LIBS} wsr_service_base wsr_test_support)
+wsr_target_defaults(sim_near_field_table)

@@ -28,6 +28,11 @@ struct LinkResult {
   std::size_t pairs = 0;
   std::size_t packets_used = 0;
   double profile_variance = 1.0;
+  double true_range_m = 0.0;  // from the requester's antenna at the start of its motion
+  // The near-field estimate (origin start_pose / end_pose), NaN otherwise.
+  double est_range_m = NAN;
+  double range_sigma_m = NAN;
+  bool range_resolved = false;
 };
 
 struct RunOutput {
@@ -85,6 +90,7 @@ inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutp
     lr.name = s.robots[nb].name;
     lr.true_azimuth_deg = truth.azimuth_from_start_deg;
     lr.true_polar_deg = truth.polar_from_start_deg;
+    lr.true_range_m = truth.range_from_start_m;
     const auto forward = channel::FilterByMac(rx_log, s.robots[nb].mac);
     const auto reverse = channel::FilterByMac(RecordsOf(run.out, nb), s.robots[rq].mac);
     const pipeline::LinkAperture ap = pipeline::BuildLinkAperture(forward, reverse, traj, config);
@@ -99,6 +105,9 @@ inline std::vector<LinkResult> EvaluateRun(const sim::Scenario& s, const RunOutp
       lr.est_azimuth_deg = est.azimuth_deg;
       lr.est_polar_deg = est.polar_deg;
       lr.profile_variance = est.profile_variance;
+      lr.est_range_m = est.estimated_range_m;
+      lr.range_sigma_m = est.range_sigma_m;
+      lr.range_resolved = est.range_resolved;
       lr.azimuth_error_deg = WrapDeg180(lr.true_azimuth_deg - est.azimuth_deg);
       lr.polar_error_deg = lr.true_polar_deg - est.polar_deg;
     }

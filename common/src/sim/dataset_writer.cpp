@@ -166,6 +166,8 @@ RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedReco
     };
     bearing(t.rx_start_m, &l.azimuth_from_start_deg, &l.polar_from_start_deg);
     bearing(centroid, &l.azimuth_from_centroid_deg, &l.polar_from_centroid_deg);
+    l.range_from_start_m = (l.position_m - t.rx_start_m).norm();
+    l.range_from_end_m = (l.position_m - team.TrueState(rq, t.motion_end_sim_s).position_m).norm();
     t.links.push_back(l);
   }
   t.stats = team.stats();
@@ -297,7 +299,9 @@ RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, cons
                                        {"azimuth_from_start_deg", l.azimuth_from_start_deg},
                                        {"polar_from_start_deg", l.polar_from_start_deg},
                                        {"azimuth_from_centroid_deg", l.azimuth_from_centroid_deg},
-                                       {"polar_from_centroid_deg", l.polar_from_centroid_deg}};
+                                       {"polar_from_centroid_deg", l.polar_from_centroid_deg},
+                                       {"range_from_start_m", l.range_from_start_m},
+                                       {"range_from_end_m", l.range_from_end_m}};
   }
   WriteText(loc / ("sim_truth_" + run + ".json"), st.dump(2) + "\n");
   truth.files.push_back((loc / ("sim_truth_" + run + ".json")).string());

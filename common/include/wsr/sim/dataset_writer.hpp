@@ -38,6 +38,8 @@ struct LinkTruth {
   double polar_from_start_deg = 90.0;
   double azimuth_from_centroid_deg = 0.0;  // from the mean antenna position during the motion
   double polar_from_centroid_deg = 90.0;
+  double range_from_start_m = 0.0;  // distance from the requester's antenna where its motion starts
+  double range_from_end_m = 0.0;    // ... and where it ends
 };
 
 struct RunTruth {
