@@ -5,6 +5,7 @@ wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp LIBS wsr_trajecto
 wsr_add_catch_test(unit_channel SOURCES pairing_test.cpp LIBS wsr_channel)
 wsr_add_catch_test(unit_aoa SOURCES bartlett_profile_test.cpp peaks_test.cpp LIBS wsr_aoa)
 wsr_add_catch_test(unit_fast_aoa SOURCES fast_bartlett_test.cpp LIBS wsr_aoa)
+wsr_add_catch_test(unit_near_field SOURCES near_field_test.cpp LIBS wsr_aoa)
 wsr_add_catch_test(unit_localization SOURCES ray_intersection_test.cpp ray_weight_test.cpp LIBS wsr_localization)
 wsr_add_catch_test(unit_pipeline SOURCES bearing_pipeline_test.cpp LIBS wsr_pipeline)
 wsr_add_catch_test(unit_evaluation SOURCES evaluation_test.cpp team_test.cpp LIBS wsr_dataset)

@@ -48,8 +48,10 @@ struct NearFieldSearch {
   double azimuth_window_deg = 3.0;
   double azimuth_step_deg = 0.25;
   // Polar search (free aperture scale or 3D): ± this around the plane-wave peak's polar angle, within
-  // [polar_min_deg, polar_max_deg]. A step of 0 keeps the polar angle fixed.
-  double polar_window_deg = 4.0;
+  // [polar_min_deg, polar_max_deg]. A step of 0 keeps the polar angle fixed. Wide on purpose: a
+  // plane wave fitted to a curved wavefront compensates with its scale (sinθ), so the near-field
+  // peak's polar angle can lie 10–15° from the plane wave's (the whole free-scale window is searched).
+  double polar_window_deg = 30.0;
   double polar_step_deg = 2.0;
   double polar_min_deg = 0.0;
   double polar_max_deg = 180.0;
