@@ -38,6 +38,15 @@ bearing:
     min_relative_magnitude: 0.4  # a peak must reach this fraction of the maximum
     min_separation_deg: 4        # peaks closer than this are one peak
   threads: 1                     # worker threads per profile
+  # Where the bearing is measured from: aperture_centroid (the plane-wave fit's own origin, no range),
+  # start_pose (the antenna where the motion starts, as the dataset's ground truth) or end_pose (where
+  # it ends). start_pose / end_pose add a near-field (spherical-wave) search that also estimates the
+  # range to the neighbour, its 1-sigma and whether the data resolve it.
+  origin: aperture_centroid
+  near_field:                    # the near-field range grid (start_pose / end_pose only)
+    range_min_m: 1               # nearest range, m
+    range_max_m: 30              # farthest finite range, m (infinity is always on the grid)
+    range_bins: 24               # log-spaced ranges between them
 # Antenna position relative to the trajectory's origin, metres, in the robot frame at the start pose
 # (overrides the dataset's per-sensor offsets when given; not a bearing setting).
 # antenna_offset_m: [0.0, 0.0, 0.06]

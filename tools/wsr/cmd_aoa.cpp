@@ -155,6 +155,7 @@ void RunAoa(const AoaArgs& a) {
       const pipeline::TrueBearing tb = pipeline::BearingBetween(truth_start, s.neighbour_position_m);
       s.groundtruth_azimuth_deg = tb.azimuth_deg;
       s.groundtruth_polar_deg = tb.polar_deg;
+      s.groundtruth_range_m = (s.neighbour_position_m - truth_start).norm();
     }
     dataset::RecordEstimate(ap, est, /*keep_profile=*/false, s);
     if (est.status == pipeline::BearingStatus::kOk && (!a.profile_out.empty() || !a.png_dir.empty())) {
@@ -181,6 +182,8 @@ void RunAoa(const AoaArgs& a) {
       j["groundtruth_azimuth_deg"] = nullptr;
       j["groundtruth_elevation_deg"] = nullptr;
       j["azimuth_error_deg"] = nullptr;
+      if (j.contains("groundtruth_range_m")) j["groundtruth_range_m"] = nullptr;
+      if (j.contains("range_error_m")) j["range_error_m"] = nullptr;
     }
     samples.push_back(j);
     if (has_truth) kept.push_back(s);

@@ -137,7 +137,27 @@ TEST_CASE("config/offline.yaml loads and equals the core's defaults (it document
   CHECK(b.peaks.min_relative_magnitude == d.peaks.min_relative_magnitude);
   CHECK(b.peaks.min_separation_deg == d.peaks.min_separation_deg);
   CHECK(b.threads == d.threads);
+  CHECK(b.origin == d.origin);
+  CHECK(b.near_field.range_min_m == d.near_field.range_min_m);
+  CHECK(b.near_field.range_max_m == d.near_field.range_max_m);
+  CHECK(b.near_field.range_bins == d.near_field.range_bins);
   CHECK_FALSE(loaded.antenna_offset_m.has_value());  // commented out: the dataset's offsets
+}
+
+TEST_CASE("The bearing origin and the near-field range grid load, and a bad grid names its key") {
+  const auto b = wsr::config::LoadBearingConfig(Node::Parse(
+      "origin: Start_Pose\nnear_field:\n  range_min_m: 2\n  range_max_m: 20\n  range_bins: 12\n", "t.yaml"));
+  CHECK(b.origin == wsr::pipeline::BearingOrigin::kStartPose);
+  CHECK(b.near_field.range_min_m == 2.0);
+  CHECK(b.near_field.range_max_m == 20.0);
+  CHECK(b.near_field.range_bins == 12);
+  CHECK(wsr::config::LoadBearingConfig(Node::Parse("origin: end_pose\n", "t.yaml")).origin ==
+        wsr::pipeline::BearingOrigin::kEndPose);
+  CHECK_THROWS_WITH(wsr::config::LoadBearingConfig(Node::Parse("origin: centre\n", "t.yaml")),
+                    Catch::Contains("origin"));
+  CHECK_THROWS_WITH(
+      wsr::config::LoadBearingConfig(Node::Parse("near_field:\n  range_min_m: 5\n  range_max_m: 4\n", "t.yaml")),
+      Catch::Contains("range_max_m"));
 }
 
 TEST_CASE("compat true starts from the published settings, and keys given still win") {
