@@ -100,3 +100,45 @@ TEST_CASE("Weights pull the solution toward the trusted rays") {
   REQUIRE(weighted.ok);
   CHECK(weighted.position_m.norm() < even.position_m.norm());
 }
+
+TEST_CASE("One neighbour with a bearing and a range gives the position on its own") {
+  const Eigen::Vector2d robot(0.5, -0.4), neighbour(-2.42, 2.65);
+  wsr::localization::BearingRay ray = RayTo(robot, neighbour);
+  // Without its range a single ray is a line, not a point.
+  CHECK_FALSE(wsr::localization::IntersectRays({ray}).ok);
+  ray.range_m = (neighbour - robot).norm();
+  ray.range_sigma_m = 0.5;
+  const auto r = wsr::localization::IntersectRays({ray});
+  REQUIRE(r.ok);
+  CHECK(r.ranges_used == 1);
+  CHECK((r.position_m - robot).norm() < 1e-9);
+  // A range 1 m too long moves the estimate 1 m back along the ray.
+  ray.range_m += 1.0;
+  const auto longer = wsr::localization::IntersectRays({ray});
+  REQUIRE(longer.ok);
+  const Eigen::Vector2d away = (robot - neighbour).normalized();
+  CHECK((longer.position_m - (robot + away)).norm() < 1e-9);
+}
+
+TEST_CASE("Ranges weigh against bearings by their uncertainties") {
+  // Two perpendicular rays fix the point exactly; a third neighbour's range off by 1 m pulls the
+  // solution along its ray by the share of its weight. Its perpendicular 1σ at range ρ is ρ·σ_b
+  // (σ_b = 2°, ρ its range), its range 1σ is s: along its ray the range counts (ρσ_b/s)² times a bearing.
+  const Eigen::Vector2d robot(0.0, 0.0);
+  std::vector<wsr::localization::BearingRay> rays = {RayTo(robot, {4.0, 0.0}), RayTo(robot, {0.0, 4.0})};
+  wsr::localization::BearingRay ranged = RayTo(robot, {4.0, 0.0});
+  ranged.range_m = 5.0;
+  for (double sigma_m : {0.05, 0.5}) {
+    INFO(sigma_m);
+    ranged.range_sigma_m = sigma_m;
+    std::vector<wsr::localization::BearingRay> all = rays;
+    all.push_back(ranged);
+    const auto r = wsr::localization::IntersectRays(all);
+    REQUIRE(r.ok);
+    // Along x: the ray towards (0, 4) has weight 1 (its perpendicular is x), the range w_r; the
+    // solution is the weighted mean of x = 0 and x = −1.
+    const double w_r = std::pow(ranged.range_m * wsr::DegToRad(2.0) / sigma_m, 2);
+    CHECK(r.position_m.x() == Approx(-w_r / (1.0 + w_r)).margin(1e-9));
+    CHECK(r.position_m.y() == Approx(0.0).margin(1e-9));
+  }
+}

@@ -50,6 +50,7 @@ nlohmann::json SampleToJson(const dataset::Sample& s) {
     j["range_sigma_m"] = finite(s.range_sigma_m);
     j["range_resolved"] = s.range_resolved;
     j["range_error_m"] = finite(s.range_error_m);
+    j["single_neighbour_error_m"] = finite(s.single_neighbour_error_m);
     if (s.near_field) {
       // The near-field ridge: per inverse range (1/m, nearest first, 0 = plane wave), the best
       // normalized power and its azimuth from the origin.
@@ -72,6 +73,7 @@ nlohmann::json LocalizationToJson(const dataset::RunLocalization& l) {
                       {"rx_est", nullptr},
                       {"error_m", nullptr},
                       {"rays_used", l.rays_used}};
+  if (l.ranges_used > 0) j["ranges_used"] = l.ranges_used;
   if (l.ok) {
     j["rx_est"] = {l.rx_est_m.x(), l.rx_est_m.y()};
     j["error_m"] = l.error_m;

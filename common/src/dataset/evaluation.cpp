@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -38,6 +39,20 @@ void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::Bear
   s.range_error_m = s.estimated_range_m - s.groundtruth_range_m;
   if (est.near_field.valid) s.near_field = est.near_field;
   if (keep_profile) s.profile = est.profile;
+  const double horizontal_m = HorizontalRangeM(s);
+  if (std::isfinite(horizontal_m)) {
+    const double az = DegToRad(s.estimated_azimuth_deg);
+    const Eigen::Vector2d start = s.neighbour_position_m.head<2>() - s.bearing_origin_m.head<2>() -
+                                  horizontal_m * Eigen::Vector2d(std::cos(az), std::sin(az));
+    s.single_neighbour_error_m = (start - s.rx_start_position_m.head<2>()).norm();
+  }
+}
+
+double HorizontalRangeM(const Sample& s) {
+  if (!s.range_resolved || !s.near_field || !std::isfinite(s.estimated_range_m)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return s.estimated_range_m * std::sin(DegToRad(s.near_field->polar_deg));
 }
 
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options) {
@@ -149,6 +164,11 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
     // The truth refers to the start pose; the bearing was measured from the aperture centroid.
     if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
     if (origin == RayOrigin::kEstimateOrigin) ray.origin_offset_m = s->bearing_origin_m.head<2>();
+    // A resolved range (from the estimate's own origin) constrains the position along the ray too.
+    if (origin == RayOrigin::kEstimateOrigin && std::isfinite(HorizontalRangeM(*s))) {
+      ray.range_m = HorizontalRangeM(*s);
+      ray.range_sigma_m = s->range_sigma_m;
+    }
     rays.push_back(ray);
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;
@@ -156,6 +176,7 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
   loc.ok = r.ok;
   loc.status = r.ok ? "ok" : r.status;
   loc.rays_used = r.rays_used;
+  loc.ranges_used = r.ranges_used;
   if (r.ok) {
     loc.rx_est_m = r.position_m;
     loc.error_m = (r.position_m - loc.rx_true_m).norm();

@@ -18,7 +18,14 @@ struct Solve {
   Eigen::Matrix2d normal = Eigen::Matrix2d::Zero();
 };
 
-Solve SolveRays(const std::vector<BearingRay>& rays, const std::vector<bool>& use) {
+// The weight of ray j's range residual bᵀ(anchor − x) − range beside its perpendicular residual.
+double RangeWeight(const BearingRay& r, const LocalizationOptions& options) {
+  if (!r.HasRange()) return 0.0;
+  const double perp_sigma_m = r.range_m * options.bearing_sigma_rad;
+  return r.weight * (perp_sigma_m * perp_sigma_m) / (r.range_sigma_m * r.range_sigma_m);
+}
+
+Solve SolveRays(const std::vector<BearingRay>& rays, const std::vector<bool>& use, const LocalizationOptions& options) {
   Eigen::Matrix2d a = Eigen::Matrix2d::Zero();
   Eigen::Vector2d rhs(0, 0);
   for (std::size_t j = 0; j < rays.size(); ++j) {
@@ -27,6 +34,12 @@ Solve SolveRays(const std::vector<BearingRay>& rays, const std::vector<bool>& us
     const Eigen::Matrix2d p = Eigen::Matrix2d::Identity() - b * b.transpose();
     a += rays[j].weight * p;
     rhs += rays[j].weight * p * rays[j].AnchorM();
+    // Range: bᵀx = bᵀ·anchor − range (the robot is 'range' before the anchor along the ray).
+    const double wr = RangeWeight(rays[j], options);
+    if (wr > 0.0) {
+      a += wr * b * b.transpose();
+      rhs += wr * b * (b.dot(rays[j].AnchorM()) - rays[j].range_m);
+    }
   }
   Solve s;
   s.normal = a;
@@ -70,18 +83,25 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
     use[j] = std::isfinite(r.azimuth_rad) && r.AnchorM().allFinite() && std::isfinite(r.weight) && r.weight > 0.0;
     usable += use[j];
   }
+  // A range is a second constraint of its ray.
+  const auto ranges_in_use = [&] {
+    int n = 0;
+    for (std::size_t j = 0; j < rays.size(); ++j) n += use[j] && rays[j].HasRange();
+    return n;
+  };
   // Drop rays the solution lies behind (the bearing would point away from the neighbour), the worst
   // first, and solve again.
   while (true) {
-    if (usable < options.min_rays) {
+    const int ranged = ranges_in_use();
+    if (usable + ranged < options.min_rays) {
       out.status = "fewer than " + std::to_string(options.min_rays) + " usable rays (" + std::to_string(usable) + ")";
       return out;
     }
-    if (MaxAngleSpreadDeg(rays, use) < options.min_angle_spread_deg) {
+    if (ranged == 0 && MaxAngleSpreadDeg(rays, use) < options.min_angle_spread_deg) {
       out.status = "rays are nearly parallel (spread < " + std::to_string(options.min_angle_spread_deg) + " deg)";
       return out;
     }
-    const Solve s = SolveRays(rays, use);
+    const Solve s = SolveRays(rays, use, options);
     if (!s.ok) {
       out.status = "ray geometry is degenerate";
       return out;
@@ -104,6 +124,7 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
     out.ok = true;
     out.position_m = s.x;
     out.rays_used = usable;
+    out.ranges_used = ranged;
     double sse = 0.0, wsum = 0.0;
     for (std::size_t j = 0; j < rays.size(); ++j) {
       if (!use[j]) continue;
@@ -112,11 +133,16 @@ LocalizationResult IntersectRays(const std::vector<BearingRay>& rays, const Loca
       const double perp = d.x() * b.y() - d.y() * b.x();
       sse += rays[j].weight * perp * perp;
       wsum += rays[j].weight;
+      const double wr = RangeWeight(rays[j], options);
+      if (wr > 0.0) {
+        const double along = AlongRay(rays[j], s.x) - rays[j].range_m;
+        sse += wr * along * along;
+      }
     }
     out.rms_residual_m = std::sqrt(sse / wsum);
     // Covariance from the weighted normal equations scaled by the residual variance; with exactly
-    // two rays there are no residual degrees of freedom, so a 0.05 m floor per ray stands in.
-    const int dof = usable - 2;
+    // two constraints there are no residual degrees of freedom, so a 0.05 m floor per ray stands in.
+    const int dof = usable + ranged - 2;
     const double sigma2 = dof > 0 ? sse / dof : 0.0025 * wsum / usable;
     out.covariance_m2 = sigma2 * s.normal.inverse();
     return out;

@@ -57,6 +57,9 @@ struct Sample {
   bool range_resolved = false;
   double groundtruth_range_m = 0.0;
   double range_error_m = std::numeric_limits<double>::quiet_NaN();
+  // Resolved range only: the start position from this neighbour alone (its known position minus the
+  // bearing and horizontal range), its distance from the truth (m); NaN otherwise.
+  double single_neighbour_error_m = std::numeric_limits<double>::quiet_NaN();
   std::optional<aoa::AoaProfile> profile;
   std::optional<aoa::NearFieldEstimate> near_field;  // the near-field search (ridge), when run
 };
@@ -69,6 +72,7 @@ struct RunLocalization {
   Eigen::Vector2d rx_est_m{0, 0};
   double error_m = 0.0;
   int rays_used = 0;
+  int ranges_used = 0;  // rays whose resolved range entered the solve
   bool nlos = false;
 };
 
@@ -84,6 +88,10 @@ struct RunResult {
 void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::BearingEstimate& est, bool keep_profile,
                     Sample& s);
 
+// The horizontal range of a sample's resolved near-field estimate (m): its range times the sine of
+// the near-field polar angle (for planar_free_scale partly the aperture scale); NaN without one.
+double HorizontalRangeM(const Sample& s);
+
 // Evaluates one run. Throws InputError (naming the file) when the run cannot be evaluated at all:
 // unreadable rx log, missing trajectory or ground truth.
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options);
@@ -97,8 +105,8 @@ inline RayOrigin RayOriginFor(const pipeline::BearingConfig& bearing) {
   return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kEstimateOrigin;
 }
 
-// Localization from a set of samples (rays from accepted, valid bearings); the position estimated is
-// the start pose's either way.
+// Localization from a set of samples (rays from accepted, valid bearings, with their resolved
+// ranges); the position estimated is the start pose's either way.
 RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
                                     const localization::LocalizationOptions& options, RayOrigin origin);
 
