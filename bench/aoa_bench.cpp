@@ -4,7 +4,8 @@
 //    "max_abs_diff_rel","argmax_phi_deg","argmax_theta_deg","rss_mb", …extras}
 // Extras: "p99_ms" (the tail a control loop must budget for), "isa", "cpu_median_ms"/"cpu_p10_ms"
 // (process CPU time), "subcarriers", "combine", "wavenumbers", "polar_deg", "rise_m",
-// "same_argmax", "baseline_reps" and, with --incremental,
+// "same_argmax", "baseline_reps", with --near-field "near_field_median_ms"/"near_field_p10_ms"/
+// "near_field_range_m" (the range search of --origin start_pose), and, with --incremental,
 // "incremental_median_ms"/"incremental_p10_ms"/"incremental_p99_ms" (last packet → finished profile).
 // --grid, --packets and --threads take comma-separated lists (one line per combination).
 // Medians and percentiles follow the project's one percentile rule (wsr/core/statistics.hpp).
@@ -30,6 +31,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wsr/aoa/fast_bartlett.hpp"
+#include "wsr/aoa/near_field.hpp"
 #include "wsr/aoa/peaks.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/clock.hpp"
@@ -57,6 +59,7 @@ struct BenchArgs {
   std::string combine = "sum";
   std::string isa = "auto";
   std::string profile_out;
+  bool near_field = false;
 };
 
 [[noreturn]] void Fail(const std::string& message) {
@@ -322,6 +325,28 @@ void RunBench(const BenchArgs& args) {
         } else {
           line["same_argmax"] = nullptr;
         }
+        if (args.near_field) {
+          // The near-field search (near_field.hpp) after this profile, from the first pose, around
+          // its maximum, polar limits those of the grid: the cost --origin start_pose adds.
+          aoa::NearFieldSearch search;
+          search.polar_min_deg = args.polar_deg[0];
+          search.polar_max_deg = args.polar_deg[1];
+          Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+          for (const Eigen::Vector3d& p : data.displacement_m) centroid += p;
+          centroid /= static_cast<double>(data.displacement_m.size());
+          std::vector<double> nf_times;
+          aoa::NearFieldEstimate nf;
+          for (int r = 0; r < std::min(args.reps, 20); ++r) {
+            const int64_t t0 = MonotonicNs();
+            nf = aoa::FitNearField(data, Eigen::Vector3d::Zero(), centroid, top.azimuth_deg, top.polar_deg, search,
+                                   options);
+            nf_times.push_back(ElapsedMs(t0, MonotonicNs()));
+          }
+          line["near_field_median_ms"] = Median(nf_times);
+          line["near_field_p10_ms"] = P10(nf_times);
+          line["near_field_range_m"] =
+              std::isfinite(nf.range_m) ? nlohmann::ordered_json(nf.range_m) : nlohmann::ordered_json(nullptr);
+        }
         if (args.incremental) {
           double inc_diff = 0.0;
           const std::vector<double> inc = TimeIncremental(data, grid, options, args, std::min(args.reps, 50),
@@ -377,6 +402,8 @@ CLI::App* RegisterBenchCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--combine", args->combine, "sum or product of per-subcarrier profiles")->capture_default_str();
   cmd->add_option("--isa", args->isa, "fast kernel: auto|portable|avx2|avx512")->capture_default_str();
+  cmd->add_flag("--near-field", args->near_field,
+                "also time the near-field (range) search around each profile's maximum (near_field_median_ms)");
   cmd->add_option("--profile-out", args->profile_out,
                   "write the last fast profile: int32 n_phi, int32 n_theta, n_theta*n_phi float64 (phi fastest)");
   cmd->callback([args] { RunBench(*args); });
