@@ -45,3 +45,25 @@ TEST_CASE("Start-pose bearings from the near field beat the plane wave on the LO
   CHECK(Percentile(resolved_rel, 0.5) <= 0.35);
   CHECK(resolved_in_2_sigma >= static_cast<int>(0.8 * resolved_rel.size()));
 }
+
+TEST_CASE("End-pose bearings from the near field match the truth from the end pose on the LOS dev runs") {
+  const std::string root = test::RequireDataset();
+  const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
+  dataset::EvalOptions options;
+  options.displacement = trajectory::TrajectoryFormat::kMocap;
+  options.bearing.origin = pipeline::BearingOrigin::kEndPose;
+  std::vector<double> near_deg, plane_deg;
+  for (const dataset::RunFiles& run : dataset::FindRuns(root)) {
+    if (run.nlos()) continue;
+    for (const dataset::Sample& s : dataset::EvaluateRun(run, config, options).samples) {
+      if (s.status != pipeline::BearingStatus::kOk) continue;
+      // The origin is the last packet's displacement: a semicircle's end, ~0.6 m from the start.
+      CHECK(s.bearing_origin_m.norm() > 0.4);
+      near_deg.push_back(std::abs(s.azimuth_error_deg));  // against the truth from the end pose
+      plane_deg.push_back(std::abs(WrapDeg180(s.groundtruth_azimuth_deg - s.plane_azimuth_deg)));
+    }
+  }
+  REQUIRE(near_deg.size() >= 30);
+  CHECK(Percentile(near_deg, 0.5) <= 2.5);
+  CHECK(Percentile(near_deg, 0.5) <= Percentile(plane_deg, 0.5) - 1.0);
+}

@@ -25,17 +25,26 @@ void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::Bear
   if (est.status != pipeline::BearingStatus::kOk) return;
   s.estimated_azimuth_deg = est.azimuth_deg;
   s.estimated_elevation_deg = est.elevation_deg();
-  s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
   s.profile_variance = est.profile_variance;
   s.rejected = est.rejected;
   s.top_peaks = est.top_peaks;
   s.peaks_above_threshold = est.peaks_above_threshold;
   s.origin = est.origin;
   s.bearing_origin_m = est.origin_m;
+  if (est.origin == pipeline::BearingOrigin::kEndPose) {
+    // The truth from where the estimate measures: the start plus the end's displacement (the same
+    // frame assumption as the rays').
+    const pipeline::TrueBearing truth =
+        pipeline::BearingBetween(s.rx_start_position_m + s.bearing_origin_m, s.neighbour_position_m);
+    s.groundtruth_azimuth_deg = truth.azimuth_deg;
+    s.groundtruth_polar_deg = truth.polar_deg;
+    s.groundtruth_range_m = (s.neighbour_position_m - s.rx_start_position_m - s.bearing_origin_m).norm();
+  }
   s.plane_azimuth_deg = est.plane_azimuth_deg;
   s.estimated_range_m = est.estimated_range_m;
   s.range_sigma_m = est.range_sigma_m;
   s.range_resolved = est.range_resolved;
+  s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
   s.range_error_m = s.estimated_range_m - s.groundtruth_range_m;
   if (est.near_field.valid) s.near_field = est.near_field;
   if (keep_profile) s.profile = est.profile;

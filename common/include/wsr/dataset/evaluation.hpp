@@ -84,7 +84,8 @@ struct RunResult {
 };
 
 // Copies an aperture's packet counts and an estimate's results into 's'; the error uses the
-// ground truth already in 's'. 'keep_profile' also stores the profile.
+// ground truth already in 's' (from the start pose; for an end_pose estimate it is recomputed from
+// the start plus the estimate's origin offset). 'keep_profile' also stores the profile.
 void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::BearingEstimate& est, bool keep_profile,
                     Sample& s);
 
