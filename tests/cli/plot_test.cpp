@@ -6,7 +6,9 @@
 
 #include <cairo.h>
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
@@ -18,6 +20,8 @@
 #include "results_json.hpp"
 #include "run_command.hpp"
 #include "test_data.hpp"
+#include "wsr/core/angles.hpp"
+#include "wsr/core/constants.hpp"
 
 namespace fs = std::filesystem;
 using wsr::cli::PixelRect;
@@ -316,4 +320,38 @@ TEST_CASE("a profile file from before the peaks were written is drawn, with a no
   const Image img(dir + "/p.png");
   CHECK(img.ok());
   fs::remove_all(dir);
+}
+
+TEST_CASE("The range slice of a spherical wave peaks at the source's bearing and range from the start") {
+  // A 1 m semicircle from the origin and a point source 3 m away at 20°: h_t = e^{−jκ|q − d_t|}.
+  const double kappa = wsr::TwoWayWavenumberRadPerM(wsr::ChannelCentreHz(108));
+  const Eigen::Vector3d q(3.0 * std::cos(wsr::DegToRad(20.0)), 3.0 * std::sin(wsr::DegToRad(20.0)), 0.0);
+  wsr::pipeline::LinkAperture aperture;
+  wsr::aoa::SubcarrierChannel ch;
+  ch.wavenumber_rad_per_m = kappa;
+  for (int t = 0; t < 900; ++t) {
+    const double a = wsr::kPi * t / 899.0;
+    const Eigen::Vector3d d(0.32 * std::sin(a), 0.32 * (1.0 - std::cos(a)), 0.0);
+    aperture.data.displacement_m.push_back(d);
+    ch.values.push_back(std::polar(1.0, -kappa * (q - d).norm()));
+  }
+  aperture.data.channels.push_back(ch);
+  wsr::pipeline::BearingConfig config;
+  config.method = wsr::pipeline::SteeringMethod::kPlanar;
+  config.origin = wsr::pipeline::BearingOrigin::kStartPose;
+  const wsr::pipeline::BearingEstimate est = wsr::pipeline::EstimateBearing(aperture, config);
+  const std::optional<wsr::cli::RangeSliceFigure> slice = wsr::cli::MakeRangeSlice(aperture, est, config);
+  REQUIRE(slice.has_value());
+  const std::size_t best =
+      static_cast<std::size_t>(std::max_element(slice->values.begin(), slice->values.end()) - slice->values.begin());
+  const std::size_t n_az = slice->azimuth_deg.size();
+  CHECK(slice->values[best] == Approx(1.0));
+  // The grid's steps: 0.25° of azimuth, 1/60 m⁻¹ of inverse range (the truth is 1/3 m⁻¹).
+  CHECK(std::abs(slice->azimuth_deg[best % n_az] - 20.0) <= 0.25);
+  CHECK(std::abs(slice->inverse_range_per_m[best / n_az] - 1.0 / 3.0) <= 1.0 / 60.0);
+  const std::string dir = wsr::test::MakeTempDir("wsr_plotrange");
+  wsr::cli::DrawRangeSlicePng(*slice, dir + "/range.png");
+  const Image img(dir + "/range.png");
+  CHECK(img.ok());
+  std::filesystem::remove_all(dir);
 }

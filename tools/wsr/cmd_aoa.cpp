@@ -174,6 +174,17 @@ void RunAoa(const AoaArgs& a) {
         if (!out) throw InputError(path + ": write failed");
       }
       if (!a.png_dir.empty()) DrawProfilePng(figure, "", a.png_dir + "/" + name + "_profile.png");
+      // With a near-field estimate also the bearing x range slice (NAME_range.png).
+      if (!a.png_dir.empty()) {
+        if (std::optional<RangeSliceFigure> slice = MakeRangeSlice(ap, est, config)) {
+          slice->title = name + " " + s.run + " (" + fmt_name + "), origin " + ToString(est.origin);
+          if (has_truth) {
+            slice->truth_azimuth_deg = s.groundtruth_azimuth_deg;
+            slice->truth_range_m = s.groundtruth_range_m;
+          }
+          DrawRangeSlicePng(*slice, a.png_dir + "/" + name + "_range.png");
+        }
+      }
     } else if (est.status != pipeline::BearingStatus::kOk) {
       std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
     }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <utility>
 
+#include "wsr/aoa/near_field.hpp"
 #include "wsr/core/angles.hpp"
 #include "wsr/core/error.hpp"
 
@@ -582,6 +583,95 @@ void DrawErrorCdfPng(const CdfFigure& f, const std::string& path) {
       ly += kCdfLegendRow;
     }
   }
+  c.Write(path);
+}
+
+std::optional<RangeSliceFigure> MakeRangeSlice(const pipeline::LinkAperture& aperture,
+                                               const pipeline::BearingEstimate& est,
+                                               const pipeline::BearingConfig& config) {
+  if (!est.near_field.valid || config.compat) return std::nullopt;
+  RangeSliceFigure f;
+  f.estimate_azimuth_deg = est.near_field.azimuth_deg;
+  f.estimate_range_m = est.near_field.range_m;
+  f.range_resolved = est.near_field.range_resolved;
+  const int n_az = 121, n_s = 61;
+  for (int i = 0; i < n_az; ++i) f.azimuth_deg.push_back(f.estimate_azimuth_deg - 15.0 + 0.25 * i);
+  const double s_max = 1.0 / std::max(1e-3, config.near_field.range_min_m);
+  for (int k = 0; k < n_s; ++k) f.inverse_range_per_m.push_back(s_max * (n_s - 1 - k) / (n_s - 1));
+  std::vector<aoa::NearFieldCell> cells;
+  for (double s : f.inverse_range_per_m) {
+    for (double az : f.azimuth_deg) cells.push_back(aoa::NearFieldCell{WrapDeg180(az), est.near_field.polar_deg, s});
+  }
+  aoa::ProfileOptions options;
+  options.dimension = config.method == pipeline::SteeringMethod::kPlanar ? aoa::ProfileDimension::kPlanar
+                                                                         : aoa::ProfileDimension::kSpatial;
+  options.threads = std::max(1, config.threads);
+  f.values = aoa::NearFieldPowers(aperture.data, est.origin_m, cells, options);
+  const double max = f.values.empty() ? 0.0 : *std::max_element(f.values.begin(), f.values.end());
+  if (max > 0.0) {
+    for (double& v : f.values) v /= max;
+  }
+  return f;
+}
+
+void DrawRangeSlicePng(const RangeSliceFigure& f, const std::string& path) {
+  const int n_az = static_cast<int>(f.azimuth_deg.size()), n_s = static_cast<int>(f.inverse_range_per_m.size());
+  if (n_az < 2 || n_s < 2 || f.values.size() != static_cast<std::size_t>(n_az) * n_s) {
+    throw InputError(path + ": the range slice to draw has no cells or the wrong number of values");
+  }
+  const PixelRect map{80, 70, 484, 366};  // 4 px per azimuth cell, 6 per inverse-range row
+  const PixelRect bar{map.x + map.w + 24, map.y, 16, map.h};
+  Canvas c(static_cast<int>(bar.x + bar.w + 160), static_cast<int>(map.y + map.h + 70));
+  c.Text(f.title, map.x, 28, kTitlePx, HAlign::kLeft, VAlign::kBaseline, kInk, true);
+  char sub[160];
+  std::snprintf(sub, sizeof sub, "near field: bearing %.1f deg, range %s m%s", f.estimate_azimuth_deg,
+                std::isfinite(f.estimate_range_m) ? Number(f.estimate_range_m, 2).c_str() : "inf",
+                f.range_resolved ? "" : " (unresolved)");
+  c.Text(sub, map.x, 50, kSubtitlePx, HAlign::kLeft, VAlign::kBaseline, kMuted);
+  // Rows top to bottom: r = ∞ (s = 0) first; the figure stores nearest first.
+  const int cw = static_cast<int>(map.w / n_az), ch = static_cast<int>(map.h / n_s);
+  std::vector<Rgb> pixels(static_cast<std::size_t>(cw * n_az) * ch * n_s);
+  for (int row = 0; row < n_s; ++row) {
+    const int k = n_s - 1 - row;
+    for (int i = 0; i < n_az; ++i) {
+      const Rgb colour = Viridis(std::clamp(f.values[static_cast<std::size_t>(k) * n_az + i], 0.0, 1.0));
+      for (int py = 0; py < ch; ++py) {
+        for (int px = 0; px < cw; ++px)
+          pixels[static_cast<std::size_t>(row * ch + py) * cw * n_az + i * cw + px] = colour;
+      }
+    }
+  }
+  c.Raster(map.x, map.y, cw * n_az, ch * n_s, pixels);
+  c.Frame(PixelRect{map.x, map.y, static_cast<double>(cw * n_az), static_cast<double>(ch * n_s)}, kInk);
+  const double s_max = f.inverse_range_per_m.front();
+  const Axis x{f.azimuth_deg.front(), f.azimuth_deg.back(), map.x + cw / 2.0, map.x + cw * (n_az - 0.5)};
+  const Axis y{0.0, s_max, map.y + ch / 2.0, map.y + ch * (n_s - 0.5)};
+  for (double t : Ticks(f.azimuth_deg.front(), f.azimuth_deg.back(), 5.0)) {
+    c.Line(x(t), map.y + ch * n_s, x(t), map.y + ch * n_s + 5, kInk, 1.0);
+    c.Text(Number(WrapDeg180(t), 0), x(t), map.y + ch * n_s + 20, kTickPx, HAlign::kCentre, VAlign::kBaseline, kInk);
+  }
+  c.Text("azimuth from the origin (deg)", map.x + map.w / 2, map.y + ch * n_s + 44, kLabelPx, HAlign::kCentre,
+         VAlign::kBaseline, kInk);
+  for (double r : {1.0, 1.5, 2.0, 3.0, 5.0, 10.0, 1e300}) {
+    const double s = r >= 1e300 ? 0.0 : 1.0 / r;
+    if (s > s_max * (1.0 + 1e-9)) continue;
+    c.Line(map.x - 5, y(s), map.x, y(s), kInk, 1.0);
+    c.Text(r >= 1e300 ? "inf" : Number(r, r < 2 ? 1 : 0), map.x - 8, y(s), kTickPx, HAlign::kRight, VAlign::kMiddle,
+           kInk);
+  }
+  c.Text("range (m)", map.x - 52, map.y + map.h / 2, kLabelPx, HAlign::kCentre, VAlign::kMiddle, kInk, false, -kPi / 2);
+  c.ClipTo(map);
+  const double est_s = std::isfinite(f.estimate_range_m) && f.estimate_range_m > 0 ? 1.0 / f.estimate_range_m : 0.0;
+  PlusMarker(c, x(f.estimate_azimuth_deg), y(est_s), 7, kMaxMarker, kWhite);
+  if (f.truth_azimuth_deg && f.truth_range_m && *f.truth_range_m > 0) {
+    const double tx = f.estimate_azimuth_deg + WrapDeg180(*f.truth_azimuth_deg - f.estimate_azimuth_deg);
+    RingMarker(c, x(tx), y(1.0 / *f.truth_range_m), 8, kWhite, kBlack);
+  }
+  c.Unclip();
+  c.ViridisBar(bar);
+  c.Frame(bar, kInk);
+  c.Text("1", bar.x + bar.w + 6, bar.y, kTickPx, HAlign::kLeft, VAlign::kMiddle, kInk);
+  c.Text("0", bar.x + bar.w + 6, bar.y + bar.h, kTickPx, HAlign::kLeft, VAlign::kMiddle, kInk);
   c.Write(path);
 }
 

@@ -62,6 +62,31 @@ ProfileLayout LayoutProfile(const ProfileFigure& figure);
 // InputError naming the file when it cannot be written.
 void DrawProfilePng(const ProfileFigure& figure, const std::string& title, const std::string& path);
 
+// The near-field profile of one link over bearing × range (origin start_pose / end_pose): relative
+// Bartlett power (maximum 1) on a grid of azimuths around the estimate and inverse ranges from the
+// grid's nearest range to r = ∞ (the plane wave, the top row), at the estimate's polar angle.
+struct RangeSliceFigure {
+  std::string title;
+  std::vector<double> azimuth_deg;          // columns, ascending
+  std::vector<double> inverse_range_per_m;  // rows, descending (nearest first, 0 = ∞ last)
+  std::vector<double> values;               // [row · azimuths + column], normalized
+  double estimate_azimuth_deg = 0.0;
+  double estimate_range_m = 0.0;  // ∞ allowed
+  bool range_resolved = false;
+  std::optional<double> truth_azimuth_deg;
+  std::optional<double> truth_range_m;
+};
+
+// Computes the slice for an estimate that ran the near-field search (est.near_field.valid), else
+// nullopt: 121 azimuths over ±15° of the estimate, 61 inverse ranges uniform from the nearest range.
+std::optional<RangeSliceFigure> MakeRangeSlice(const pipeline::LinkAperture& aperture,
+                                               const pipeline::BearingEstimate& estimate,
+                                               const pipeline::BearingConfig& config);
+
+// x: azimuth; y: inverse range (top: r = ∞), labelled in metres. Throws InputError naming the file
+// when it cannot be written.
+void DrawRangeSlicePng(const RangeSliceFigure& figure, const std::string& path);
+
 // Empirical CDFs of |error|, one panel per class of samples.
 struct CdfCurve {
   std::string label;
