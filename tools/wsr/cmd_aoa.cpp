@@ -155,6 +155,7 @@ void RunAoa(const AoaArgs& a) {
       const pipeline::TrueBearing tb = pipeline::BearingBetween(truth_start, s.neighbour_position_m);
       s.groundtruth_azimuth_deg = tb.azimuth_deg;
       s.groundtruth_polar_deg = tb.polar_deg;
+      s.groundtruth_range_m = (s.neighbour_position_m - truth_start).norm();
     }
     dataset::RecordEstimate(ap, est, /*keep_profile=*/false, s);
     if (est.status == pipeline::BearingStatus::kOk && (!a.profile_out.empty() || !a.png_dir.empty())) {
@@ -173,6 +174,17 @@ void RunAoa(const AoaArgs& a) {
         if (!out) throw InputError(path + ": write failed");
       }
       if (!a.png_dir.empty()) DrawProfilePng(figure, "", a.png_dir + "/" + name + "_profile.png");
+      // With a near-field estimate also the bearing x range slice (NAME_range.png).
+      if (!a.png_dir.empty()) {
+        if (std::optional<RangeSliceFigure> slice = MakeRangeSlice(ap, est, config)) {
+          slice->title = name + " " + s.run + " (" + fmt_name + "), origin " + ToString(est.origin);
+          if (has_truth) {
+            slice->truth_azimuth_deg = s.groundtruth_azimuth_deg;
+            slice->truth_range_m = s.groundtruth_range_m;
+          }
+          DrawRangeSlicePng(*slice, a.png_dir + "/" + name + "_range.png");
+        }
+      }
     } else if (est.status != pipeline::BearingStatus::kOk) {
       std::fprintf(stderr, "wsr aoa: %s: %s: %s\n", name.c_str(), ToString(est.status), est.detail.c_str());
     }
@@ -181,6 +193,8 @@ void RunAoa(const AoaArgs& a) {
       j["groundtruth_azimuth_deg"] = nullptr;
       j["groundtruth_elevation_deg"] = nullptr;
       j["azimuth_error_deg"] = nullptr;
+      if (j.contains("groundtruth_range_m")) j["groundtruth_range_m"] = nullptr;
+      if (j.contains("range_error_m")) j["range_error_m"] = nullptr;
     }
     samples.push_back(j);
     if (has_truth) kept.push_back(s);

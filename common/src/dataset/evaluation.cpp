@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -24,12 +25,43 @@ void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::Bear
   if (est.status != pipeline::BearingStatus::kOk) return;
   s.estimated_azimuth_deg = est.azimuth_deg;
   s.estimated_elevation_deg = est.elevation_deg();
-  s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
   s.profile_variance = est.profile_variance;
   s.rejected = est.rejected;
   s.top_peaks = est.top_peaks;
   s.peaks_above_threshold = est.peaks_above_threshold;
+  s.origin = est.origin;
+  s.bearing_origin_m = est.origin_m;
+  if (est.origin == pipeline::BearingOrigin::kEndPose) {
+    // The truth from where the estimate measures: the start plus the end's displacement (the same
+    // frame assumption as the rays').
+    const pipeline::TrueBearing truth =
+        pipeline::BearingBetween(s.rx_start_position_m + s.bearing_origin_m, s.neighbour_position_m);
+    s.groundtruth_azimuth_deg = truth.azimuth_deg;
+    s.groundtruth_polar_deg = truth.polar_deg;
+    s.groundtruth_range_m = (s.neighbour_position_m - s.rx_start_position_m - s.bearing_origin_m).norm();
+  }
+  s.plane_azimuth_deg = est.plane_azimuth_deg;
+  s.estimated_range_m = est.estimated_range_m;
+  s.range_sigma_m = est.range_sigma_m;
+  s.range_resolved = est.range_resolved;
+  s.azimuth_error_deg = WrapDeg180(s.groundtruth_azimuth_deg - est.azimuth_deg);
+  s.range_error_m = s.estimated_range_m - s.groundtruth_range_m;
+  if (est.near_field.valid) s.near_field = est.near_field;
   if (keep_profile) s.profile = est.profile;
+  const double horizontal_m = HorizontalRangeM(s);
+  if (std::isfinite(horizontal_m)) {
+    const double az = DegToRad(s.estimated_azimuth_deg);
+    const Eigen::Vector2d start = s.neighbour_position_m.head<2>() - s.bearing_origin_m.head<2>() -
+                                  horizontal_m * Eigen::Vector2d(std::cos(az), std::sin(az));
+    s.single_neighbour_error_m = (start - s.rx_start_position_m.head<2>()).norm();
+  }
+}
+
+double HorizontalRangeM(const Sample& s) {
+  if (!s.range_resolved || !s.near_field || !std::isfinite(s.estimated_range_m)) {
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  return s.estimated_range_m * std::sin(DegToRad(s.near_field->polar_deg));
 }
 
 RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const EvalOptions& options) {
@@ -98,6 +130,7 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
     const pipeline::TrueBearing truth = pipeline::BearingBetween(rx_start, s.neighbour_position_m);
     s.groundtruth_azimuth_deg = truth.azimuth_deg;
     s.groundtruth_polar_deg = truth.polar_deg;
+    s.groundtruth_range_m = (s.neighbour_position_m - rx_start).norm();
 
     const auto t_begin = std::chrono::steady_clock::now();
     const pipeline::LinkAperture aperture =
@@ -139,6 +172,12 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
                                  localization::RayWeight(s->profile_variance)};
     // The truth refers to the start pose; the bearing was measured from the aperture centroid.
     if (origin == RayOrigin::kApertureCentroid) ray.origin_offset_m = s->aperture_centroid_m.head<2>();
+    if (origin == RayOrigin::kEstimateOrigin) ray.origin_offset_m = s->bearing_origin_m.head<2>();
+    // A resolved range (from the estimate's own origin) constrains the position along the ray too.
+    if (origin == RayOrigin::kEstimateOrigin && std::isfinite(HorizontalRangeM(*s))) {
+      ray.range_m = HorizontalRangeM(*s);
+      ray.range_sigma_m = s->range_sigma_m;
+    }
     rays.push_back(ray);
   }
   if (n_truth > 0) loc.rx_true_m = truth / n_truth;
@@ -146,6 +185,7 @@ RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
   loc.ok = r.ok;
   loc.status = r.ok ? "ok" : r.status;
   loc.rays_used = r.rays_used;
+  loc.ranges_used = r.ranges_used;
   if (r.ok) {
     loc.rx_est_m = r.position_m;
     loc.error_m = (r.position_m - loc.rx_true_m).norm();

@@ -2,6 +2,7 @@
 // Offline evaluation on the published dataset layout: bearings for every (run, neighbour) against
 // the motion-capture ground truth, and localization per run and by the published protocol.
 
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -43,7 +44,24 @@ struct Sample {
   // Mean antenna displacement over the packets used, from the start pose (displacement frame): the
   // point a plane-wave fit measures the bearing from.
   Eigen::Vector3d aperture_centroid_m{0, 0, 0};
+  // The point the estimate refers to (BearingEstimate::origin_m, from the start pose, displacement
+  // frame) and which one it is.
+  pipeline::BearingOrigin origin = pipeline::BearingOrigin::kApertureCentroid;
+  Eigen::Vector3d bearing_origin_m{0, 0, 0};
+  double plane_azimuth_deg = 0.0;  // the plane-wave bearing (from the aperture centroid)
+  // Range from the origin (m), its 1σ (m) and whether the data resolve it (NaN / false without a
+  // near-field search); the ground-truth distance from the mocap start pose and the error
+  // (estimate − truth).
+  double estimated_range_m = std::numeric_limits<double>::quiet_NaN();
+  double range_sigma_m = std::numeric_limits<double>::quiet_NaN();
+  bool range_resolved = false;
+  double groundtruth_range_m = 0.0;
+  double range_error_m = std::numeric_limits<double>::quiet_NaN();
+  // Resolved range only: the start position from this neighbour alone (its known position minus the
+  // bearing and horizontal range), its distance from the truth (m); NaN otherwise.
+  double single_neighbour_error_m = std::numeric_limits<double>::quiet_NaN();
   std::optional<aoa::AoaProfile> profile;
+  std::optional<aoa::NearFieldEstimate> near_field;  // the near-field search (ridge), when run
 };
 
 struct RunLocalization {
@@ -54,6 +72,7 @@ struct RunLocalization {
   Eigen::Vector2d rx_est_m{0, 0};
   double error_m = 0.0;
   int rays_used = 0;
+  int ranges_used = 0;  // rays whose resolved range entered the solve
   bool nlos = false;
 };
 
@@ -65,9 +84,14 @@ struct RunResult {
 };
 
 // Copies an aperture's packet counts and an estimate's results into 's'; the error uses the
-// ground truth already in 's'. 'keep_profile' also stores the profile.
+// ground truth already in 's' (from the start pose; for an end_pose estimate it is recomputed from
+// the start plus the estimate's origin offset). 'keep_profile' also stores the profile.
 void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::BearingEstimate& est, bool keep_profile,
                     Sample& s);
+
+// The horizontal range of a sample's resolved near-field estimate (m): its range times the sine of
+// the near-field polar angle (for planar_free_scale partly the aperture scale); NaN without one.
+double HorizontalRangeM(const Sample& s);
 
 // Evaluates one run. Throws InputError (naming the file) when the run cannot be evaluated at all:
 // unreadable rx log, missing trajectory or ground truth.
@@ -75,13 +99,15 @@ RunResult EvaluateRun(const RunFiles& run, const DatasetConfig& config, const Ev
 
 // Where a bearing's ray starts. The published toolbox casts it from the start pose; a plane-wave fit
 // measures from the aperture centroid (ApertureCentroidM), which is ours unless in compat mode.
-enum class RayOrigin { kStartPose, kApertureCentroid };
+// kEstimateOrigin: from each sample's bearing_origin_m (the centroid, start or end pose the estimate
+// refers to).
+enum class RayOrigin { kStartPose, kApertureCentroid, kEstimateOrigin };
 inline RayOrigin RayOriginFor(const pipeline::BearingConfig& bearing) {
-  return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kApertureCentroid;
+  return bearing.compat ? RayOrigin::kStartPose : RayOrigin::kEstimateOrigin;
 }
 
-// Localization from a set of samples (rays from accepted, valid bearings); the position estimated is
-// the start pose's either way.
+// Localization from a set of samples (rays from accepted, valid bearings, with their resolved
+// ranges); the position estimated is the start pose's either way.
 RunLocalization LocalizeFromSamples(const std::vector<const Sample*>& samples,
                                     const localization::LocalizationOptions& options, RayOrigin origin);
 
