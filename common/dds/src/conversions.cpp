@@ -417,9 +417,39 @@ wsr_msgs::msg::Bearing ToBearingMsg(const BearingContext& context, const pipelin
   b.start_position().z(aperture.start_position_m.z());
   const Eigen::Vector3d centroid_m = pipeline::ApertureCentroidM(aperture);
   if (core_status == pipeline::BearingStatus::kOk) {
-    // The plane-wave bearing is measured from the aperture centroid: its instant is the mean time of the
-    // packets used (the stamp a fusion filter looks the robot's pose up at).
-    b.header().stamp(ToTimeMsg(MeanOrZero(aperture.packet_times_s)));
+    // Stamped at the instant of the point the bearing is measured from (the pose a fusion filter looks
+    // up): the motion's start or end, or for the plane wave's centroid the mean time of the packets used.
+    Eigen::Vector3d origin_m = centroid_m;
+    double stamp_s = MeanOrZero(aperture.packet_times_s);
+    switch (estimate.origin) {
+      case pipeline::BearingOrigin::kApertureCentroid:
+        b.origin(wsr_msgs::msg::Bearing_Constants::ORIGIN_APERTURE_CENTROID);
+        break;
+      case pipeline::BearingOrigin::kStartPose:
+        b.origin(wsr_msgs::msg::Bearing_Constants::ORIGIN_START);
+        origin_m = estimate.origin_m;
+        stamp_s = context.window_start_s;
+        break;
+      case pipeline::BearingOrigin::kEndPose:
+        b.origin(wsr_msgs::msg::Bearing_Constants::ORIGIN_END);
+        origin_m = estimate.origin_m;
+        stamp_s = context.window_end_s;
+        break;
+    }
+    b.header().stamp(ToTimeMsg(stamp_s));
+    const Eigen::Vector3d at_m = aperture.start_position_m + origin_m;
+    b.origin_position().x(at_m.x());
+    b.origin_position().y(at_m.y());
+    b.origin_position().z(at_m.z());
+    if (estimate.origin != pipeline::BearingOrigin::kApertureCentroid && estimate.near_field.valid) {
+      // Spherical-wave steering places the neighbour in 3D: its polar angle is physical (the plane
+      // wave's free scale is not), so the elevation is the near-field fit's.
+      b.elevation_rad(DegToRad(90.0 - estimate.near_field.polar_deg));
+    }
+    if (estimate.range_resolved && std::isfinite(estimate.estimated_range_m) && std::isfinite(estimate.range_sigma_m)) {
+      b.range_m(estimate.estimated_range_m);
+      b.range_sigma_m(estimate.range_sigma_m);
+    }
   }
   b.aperture_centroid().x(centroid_m.x());
   b.aperture_centroid().y(centroid_m.y());
@@ -572,12 +602,29 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr_msgs::msg::Bea
   const auto& c = b.aperture_centroid();
   if (!Finite3(s.x(), s.y(), s.z())) return fail("start_position is not finite");
   if (!Finite3(c.x(), c.y(), c.z())) return fail("aperture_centroid is not finite");
+  const auto& o = b.origin_position();
+  if (!Finite3(o.x(), o.y(), o.z())) return fail("origin_position is not finite");
+  if (b.origin() > wsr_msgs::msg::Bearing_Constants::ORIGIN_END) {
+    return fail("origin " + std::to_string(b.origin()) + " is unknown");
+  }
+  // A range is both values or neither; bounded like every length we accept.
+  const bool has_range = !std::isnan(b.range_m()) || !std::isnan(b.range_sigma_m());
+  if (has_range && (!std::isfinite(b.range_m()) || b.range_m() < 0.0 || b.range_m() > 1e4 ||
+                    !std::isfinite(b.range_sigma_m()) || b.range_sigma_m() <= 0.0 || b.range_sigma_m() > 1e4)) {
+    return fail("range_m " + std::to_string(b.range_m()) + " / range_sigma_m " + std::to_string(b.range_sigma_m()) +
+                " is not a range with its uncertainty (both NaN, or 0..1e4 m and > 0)");
+  }
   out.azimuth_deg = RadToDeg(b.azimuth_rad());
   out.elevation_deg = RadToDeg(b.elevation_rad());
   out.profile_variance = b.profile_variance();
   out.accepted = b.accepted();
   out.start_position_m = Eigen::Vector3d(s.x(), s.y(), s.z());
   out.aperture_centroid_m = Eigen::Vector3d(c.x(), c.y(), c.z());
+  out.origin_position_m = Eigen::Vector3d(o.x(), o.y(), o.z());
+  if (has_range) {
+    out.range_m = b.range_m();
+    out.range_sigma_m = b.range_sigma_m();
+  }
   return out;
 }
 

@@ -45,5 +45,6 @@ float64 compute_time_ms      # engine time for this bearing (profile + peaks)
 geometry_msgs/Point start_position     # antenna position at the motion start (header.frame_id)
 geometry_msgs/Point aperture_centroid  # mean antenna displacement over the packets used, from start_position
 uint8 origin                 # ORIGIN_*: where the bearing is measured from
-float64 range_m              # distance to the neighbour from the origin; NaN = not resolved
+geometry_msgs/Point origin_position  # that point (header.frame_id): azimuth, elevation and range start here
+float64 range_m              # distance from origin_position to the neighbour; NaN = not resolved
 float64 range_sigma_m        # 1-sigma uncertainty of range_m; NaN = not resolved

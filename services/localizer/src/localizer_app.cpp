@@ -59,7 +59,7 @@ void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
     dds::MarkerBearing& d = drawn_[b->window_id][b->neighbour];
     d.neighbour = b->neighbour;
     d.frame_id = msg.header().frame_id();
-    d.origin_m = b->start_position_m + b->aperture_centroid_m;
+    d.origin_m = b->origin_position_m;
     d.azimuth_rad = msg.azimuth_rad();
     d.elevation_rad = msg.elevation_rad();
     d.profile_variance = b->profile_variance;
@@ -79,8 +79,15 @@ void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
     return;
   }
   auto& window = windows_[b->window_id];
-  window[b->neighbour] =
-      Ray{b->azimuth_deg + config_.azimuth_offset_deg, b->profile_variance, b->aperture_centroid_m.head<2>()};
+  Ray ray{b->azimuth_deg + config_.azimuth_offset_deg, b->profile_variance,
+          (b->origin_position_m - b->start_position_m).head<2>()};
+  if (std::isfinite(b->range_m)) {
+    // The rays are 2D: the range's horizontal part (the near-field elevation is physical).
+    const double horizontal = std::cos(DegToRad(b->elevation_deg));
+    ray.range_m = b->range_m * horizontal;
+    ray.range_sigma_m = b->range_sigma_m * horizontal;
+  }
+  window[b->neighbour] = ray;
   Prune();
   Solve(b->window_id);
 }
@@ -115,9 +122,13 @@ void LocalizerApp::Solve(uint32_t window_id) {
   for (const auto& [nb, ray] : windows_[window_id]) {
     const auto pos = positions_m_.find(nb);
     if (pos == positions_m_.end()) continue;  // position not known (yet)
-    // The bearing was measured from the aperture centroid; the solution is the window's start pose.
-    rays.push_back(
-        {pos->second.head<2>(), DegToRad(ray.azimuth_deg), localization::RayWeight(ray.variance), ray.centroid_m});
+    // The bearing was measured from its origin (the aperture centroid by default); the solution is the
+    // window's start pose. A resolved range constrains the position along the ray too.
+    localization::BearingRay r{pos->second.head<2>(), DegToRad(ray.azimuth_deg), localization::RayWeight(ray.variance),
+                               ray.origin_offset_m};
+    r.range_m = ray.range_m;
+    r.range_sigma_m = ray.range_sigma_m;
+    rays.push_back(r);
     used.push_back(nb);
   }
   if (static_cast<int>(rays.size()) < config_.options.min_rays) {

@@ -6,6 +6,8 @@
 // draws the window's bearings (accepted and rejected) and the position on rt/wsr/<robot>/markers for RViz.
 
 #include <atomic>
+#include <cmath>
+#include <limits>
 #include <map>
 #include <memory>
 #include <optional>
@@ -33,7 +35,9 @@ class LocalizerApp : public service::ServiceApp {
   struct Ray {
     double azimuth_deg = 0.0;
     double variance = 1.0;
-    Eigen::Vector2d centroid_m{0, 0};  // aperture centroid − start pose: where the bearing is measured from
+    Eigen::Vector2d origin_offset_m{0, 0};                      // where the bearing is measured from − the start pose
+    double range_m = std::numeric_limits<double>::quiet_NaN();  // horizontal, from that point; NaN: none
+    double range_sigma_m = std::numeric_limits<double>::quiet_NaN();
   };
   void HandleBearing(const wsr_msgs::msg::Bearing& b);
   void Solve(uint32_t window_id);

@@ -514,6 +514,52 @@ TEST_CASE("A computed bearing survives ToBearingMsg and FromBearingMsg, measured
   CHECK(b->aperture_centroid_m.z() == 0.0);
 }
 
+TEST_CASE("A near-field bearing from the start pose carries its origin, range and the start's instant") {
+  wsr::pipeline::BearingEstimate e = Estimate();
+  e.origin = wsr::pipeline::BearingOrigin::kStartPose;
+  e.origin_m = Eigen::Vector3d::Zero();
+  e.near_field.valid = true;
+  e.near_field.polar_deg = 84.0;  // physical: 6 degrees up
+  e.estimated_range_m = 4.2;
+  e.range_sigma_m = 0.6;
+  e.range_resolved = true;
+  const wsr_msgs::msg::Bearing msg = wd::ToBearingMsg(Context(), e, Aperture(), 1.0);
+  CHECK(msg.origin() == wsr_msgs::msg::Bearing_Constants::ORIGIN_START);
+  CHECK(wd::FromTimeMsg(msg.header().stamp()) == Approx(1624839918.66).margin(1e-6));  // the window's start
+  CHECK(msg.origin_position().x() == 0.5);  // the start position itself
+  CHECK(msg.origin_position().y() == -0.25);
+  CHECK(msg.elevation_rad() == Approx(6.0 * wsr::kPi / 180.0));
+  CHECK(msg.range_m() == 4.2);
+  CHECK(msg.range_sigma_m() == 0.6);
+  std::string error;
+  const auto b = wd::FromBearingMsg(msg, &error);
+  INFO(error);
+  REQUIRE(b);
+  CHECK(b->range_m == 4.2);
+  CHECK(b->origin_position_m == Eigen::Vector3d(0.5, -0.25, 0.06));
+
+  // Unresolved: no range on the wire, whatever the search's median was.
+  e.range_resolved = false;
+  const wsr_msgs::msg::Bearing far = wd::ToBearingMsg(Context(), e, Aperture(), 1.0);
+  CHECK(std::isnan(far.range_m()));
+  CHECK(std::isnan(far.range_sigma_m()));
+  // The default (plane wave): measured from start + centroid, at the mean packet time.
+  const wsr_msgs::msg::Bearing plane = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 1.0);
+  CHECK(plane.origin_position().x() == Approx(0.5 + 0.2));
+  CHECK(plane.origin_position().y() == Approx(-0.25 + 0.2));
+
+  // A range without its uncertainty, a negative one, an unknown origin: refused by name.
+  auto bad = msg;
+  bad.range_sigma_m(std::numeric_limits<double>::quiet_NaN());
+  CHECK_THAT(BearingError(bad), Catch::StartsWith("range_m 4.2"));
+  bad = msg;
+  bad.range_m(-1.0);
+  CHECK_THAT(BearingError(bad), Catch::StartsWith("range_m -1"));
+  bad = msg;
+  bad.origin(7);
+  CHECK(BearingError(bad) == "origin 7 is unknown");
+}
+
 TEST_CASE("A failed aperture or a failure answer converts as not ok, with its reason") {
   wsr::pipeline::LinkAperture a = Aperture();
   a.status = wsr::pipeline::BearingStatus::kTooFewPackets;

@@ -3,6 +3,7 @@
 // window, with where it was measured from (on the wire: wsr_msgs::msg::Bearing, dds::FromBearingMsg).
 
 #include <cstdint>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
@@ -22,7 +23,10 @@ struct LinkBearing {
   bool accepted = false;  // variance below the engine's threshold
   uint32_t packets_used = 0;
   Eigen::Vector3d start_position_m{0, 0, 0};     // antenna at the motion start (trajectory frame)
-  Eigen::Vector3d aperture_centroid_m{0, 0, 0};  // from start_position_m: the point the bearing is measured from
+  Eigen::Vector3d aperture_centroid_m{0, 0, 0};  // from start_position_m: the plane-wave fit's phase centre
+  Eigen::Vector3d origin_position_m{0, 0, 0};    // the point azimuth and range are measured from (frame)
+  double range_m = std::numeric_limits<double>::quiet_NaN();  // to the neighbour; NaN: not resolved
+  double range_sigma_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 }  // namespace wsr::localization
