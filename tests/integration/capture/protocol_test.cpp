@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "free_ports.hpp"
+
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -40,7 +42,11 @@ constexpr double kLeadS = 3.0;
 constexpr double kLeadS = 0.4;
 #endif
 
-int BasePort() { return 20000 + static_cast<int>((::getpid() * 37) % 20000) / 8 * 8; }
+// One block per process, found free once (BasePort() + 4, + 6, + 12 are this block's sub-blocks).
+int BasePort() {
+  static const int base = wsr::test::FreeUdpPortBlock(16, 37);
+  return base;
+}
 
 pid_t Spawn(const std::string& config, double duration_s, const std::string& log) {
   std::fflush(stdout);  // else the child's freopen writes this process's buffered output again

@@ -17,6 +17,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "free_ports.hpp"
+
 #include <arpa/inet.h>
 #include <linux/capability.h>
 #include <linux/if_packet.h>
@@ -70,7 +72,10 @@ constexpr int kSlotUs = 2000;                     // requester slot period in th
 
 // Domain and ports unique to this process (ctest runs tests in parallel; other tests use pid % 100 + 1).
 int Domain() { return static_cast<int>((::getpid() * 7) % 97) + 3; }
-int BasePort() { return 30000 + static_cast<int>((::getpid() * 53) % 20000) / 8 * 8; }
+int BasePort() {
+  static const int base = wsr::test::FreeUdpPortBlock(8, 53);
+  return base;
+}
 
 // The shipped configs on this test's DDS domain (loopback-only profile), each service waiting for the
 // test's reader, the requester at 'kSlotUs'.

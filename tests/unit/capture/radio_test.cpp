@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "free_ports.hpp"
+
 #include <unistd.h>
 
 #include <cstdio>
@@ -95,7 +97,7 @@ TEST_CASE("responder runner: replies once per matching frame, latency recorded")
 }
 
 TEST_CASE("loopback radio: the emulated WSR kernel stamps records and replies to its length") {
-  const int port = 30000 + static_cast<int>(::getpid() % 20000) / 4 * 4;
+  const int port = wsr::test::FreeUdpPortBlock(4, 1);
   LoopbackAirConfig cfg;
   cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
                 {"B", kB, 57, static_cast<uint16_t>(port + 1), {}, 0}};
@@ -225,7 +227,7 @@ TEST_CASE("requester runner: guardrails, ids persisted before use, slot token") 
 TEST_CASE("loopback radio: frames sent to a robot whose port nobody has bound are counted, and sending goes on") {
   // Port + 1 is never bound (B's process "not up yet"): the kernel answers ICMP port unreachable,
   // which IP_RECVERR turns into a counter instead of a silent loss. Then B comes up: delivered.
-  const int port = 30000 + static_cast<int>((::getpid() * 3) % 20000) / 4 * 4 + 2;
+  const int port = wsr::test::FreeUdpPortBlock(4, 3);
   LoopbackAirConfig cfg;
   cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
                 {"B", kB, 57, static_cast<uint16_t>(port + 1), {}, 0}};
@@ -256,7 +258,7 @@ TEST_CASE("loopback radio: a backlog drained at once is delivered in arrival ord
   // A receiver that was descheduled finds hundreds of frames in its socket and gives them all the
   // same reception instant; without jitter they must still come out in the order they were sent
   // (the heap of pending deliveries alone would scramble them, and pairing by id with them).
-  const int port = 30000 + static_cast<int>((::getpid() * 5) % 20000) / 4 * 4 + 1;
+  const int port = wsr::test::FreeUdpPortBlock(4, 5);
   LoopbackAirConfig cfg;
   cfg.robots = {{"A", kA, 59, static_cast<uint16_t>(port), {}, 0},
                 {"B", kB, 0, static_cast<uint16_t>(port + 1), {}, 0}};  // B never replies
