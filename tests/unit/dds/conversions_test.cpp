@@ -526,7 +526,7 @@ TEST_CASE("A near-field bearing from the start pose carries its origin, range an
   const wsr_msgs::msg::Bearing msg = wd::ToBearingMsg(Context(), e, Aperture(), 1.0);
   CHECK(msg.origin() == wsr_msgs::msg::Bearing_Constants::ORIGIN_START);
   CHECK(wd::FromTimeMsg(msg.header().stamp()) == Approx(1624839918.66).margin(1e-6));  // the window's start
-  CHECK(msg.origin_position().x() == 0.5);  // the start position itself
+  CHECK(msg.origin_position().x() == 0.5);                                             // the start position itself
   CHECK(msg.origin_position().y() == -0.25);
   CHECK(msg.elevation_rad() == Approx(6.0 * wsr::kPi / 180.0));
   CHECK(msg.range_m() == 4.2);
