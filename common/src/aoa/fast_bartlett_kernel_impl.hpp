@@ -198,6 +198,35 @@ inline void SweepRest(int n_rest, const float* trig, int n_t, const float* const
   }
 }
 
+// The part MultiPass and NearFieldPass share: per chunk of packets, fill_trig(t0, n_t, trig) writes the
+// cos/sin of each job's phase (kJobs cos, then kJobs sin, per packet); every weight sweeps the chunk from
+// registers; the per-job sums are added to sums[w] + q * plane + j at the end.
+template <int kBlocks, typename FillTrig>
+void SweepPackets(int n_packets, int n_weights, const float* const* w_re, const float* const* w_im, float* scratch,
+                  float* const* sums, long plane, int j, FillTrig fill_trig) {
+  constexpr int kJobs = kBlocks * kLanes;
+  float* const acc = scratch;
+  for (int i = 0; i < n_weights * 4 * kJobs; ++i) acc[i] = 0.0f;
+  alignas(64) float trig[kChunkPackets * 2 * kJobs];
+  for (int t0 = 0; t0 < n_packets; t0 += kChunkPackets) {
+    const int n_t = n_packets - t0 < kChunkPackets ? n_packets - t0 : kChunkPackets;
+    fill_trig(t0, n_t, trig);
+    int w = 0;
+    for (; w + kMultiWeights <= n_weights; w += kMultiWeights) {
+      SweepChunk<kBlocks, kMultiWeights>(trig, n_t, w_re + w, w_im + w, t0, acc + w * 4 * kJobs);
+    }
+    SweepRest<kBlocks, kMultiWeights - 1>(n_weights - w, trig, n_t, w_re + w, w_im + w, t0, acc + w * 4 * kJobs);
+  }
+  for (int w = 0; w < n_weights; ++w) {
+    for (int q = 0; q < 4; ++q) {
+      for (int b = 0; b < kBlocks; ++b) {
+        float* out = sums[w] + q * plane + j + b * kLanes;
+        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
+      }
+    }
+  }
+}
+
 template <int kBlocks>
 void MultiPass(const MultiRowArgs& p, int j) {
   constexpr int kJobs = kBlocks * kLanes;
@@ -206,35 +235,18 @@ void MultiPass(const MultiRowArgs& p, int j) {
     coef_a[b] = 2.0f * Load(p.coef_a + j + b * kLanes);  // exact: a power of two
     coef_b[b] = 2.0f * Load(p.coef_b + j + b * kLanes);
   }
-  float* const acc = p.scratch;
-  for (int i = 0; i < p.n_weights * 4 * kJobs; ++i) acc[i] = 0.0f;
-  alignas(64) float trig[kChunkPackets * 2 * kJobs];
-  for (int t0 = 0; t0 < p.n_packets; t0 += kChunkPackets) {
-    const int n_t = p.n_packets - t0 < kChunkPackets ? p.n_packets - t0 : kChunkPackets;
-    for (int t = 0; t < n_t; ++t) {
-      const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t];
-      for (int b = 0; b < kBlocks; ++b) {
-        Vf sn, cs;
-        SinCosHalfTurns(x * coef_a[b] + y * coef_b[b], sn, cs);  // as in RowBlocks
-        Store(trig + t * 2 * kJobs + b * kLanes, cs);
-        Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
-      }
-    }
-    int w = 0;
-    for (; w + kMultiWeights <= p.n_weights; w += kMultiWeights) {
-      SweepChunk<kBlocks, kMultiWeights>(trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
-    }
-    SweepRest<kBlocks, kMultiWeights - 1>(p.n_weights - w, trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
-  }
-  const long plane = p.n_phi_padded;
-  for (int w = 0; w < p.n_weights; ++w) {
-    for (int q = 0; q < 4; ++q) {
-      for (int b = 0; b < kBlocks; ++b) {
-        float* out = p.sums[w] + q * plane + j + b * kLanes;
-        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
-      }
-    }
-  }
+  SweepPackets<kBlocks>(p.n_packets, p.n_weights, p.w_re, p.w_im, p.scratch, p.sums, p.n_phi_padded, j,
+                        [&](int t0, int n_t, float* trig) {
+                          for (int t = 0; t < n_t; ++t) {
+                            const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t];
+                            for (int b = 0; b < kBlocks; ++b) {
+                              Vf sn, cs;
+                              SinCosHalfTurns(x * coef_a[b] + y * coef_b[b], sn, cs);  // as in RowBlocks
+                              Store(trig + t * 2 * kJobs + b * kLanes, cs);
+                              Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
+                            }
+                          }
+                        });
 }
 
 void RowMulti(const MultiRowArgs& p) {
@@ -271,39 +283,22 @@ void NearFieldPass(const NearFieldArgs& p, int j) {
     s[b] = Load(p.inverse_range + j + b * kLanes);
     s2[b] = s[b] * s[b];
   }
-  float* const acc = p.scratch;
-  for (int i = 0; i < p.n_weights * 4 * kJobs; ++i) acc[i] = 0.0f;
-  alignas(64) float trig[kChunkPackets * 2 * kJobs];
-  for (int t0 = 0; t0 < p.n_packets; t0 += kChunkPackets) {
-    const int n_t = p.n_packets - t0 < kChunkPackets ? p.n_packets - t0 : kChunkPackets;
-    for (int t = 0; t < n_t; ++t) {
-      const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t], z = p.z_turns[t0 + t];
-      const float xx = p.norm2_turns[t0 + t];
-      for (int b = 0; b < kBlocks; ++b) {
-        const Vf dot = x * ux[b] + y * uy[b] + z * uz[b];
-        const Vf den = Sqrt(1.0f - 2.0f * s[b] * dot + s2[b] * xx) + 1.0f;
-        const Vf half_turns = 2.0f * (2.0f * dot - s[b] * xx) / den;
-        Vf sn, cs;
-        SinCosHalfTurns(half_turns, sn, cs);
-        Store(trig + t * 2 * kJobs + b * kLanes, cs);
-        Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
-      }
-    }
-    int w = 0;
-    for (; w + kMultiWeights <= p.n_weights; w += kMultiWeights) {
-      SweepChunk<kBlocks, kMultiWeights>(trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
-    }
-    SweepRest<kBlocks, kMultiWeights - 1>(p.n_weights - w, trig, n_t, p.w_re + w, p.w_im + w, t0, acc + w * 4 * kJobs);
-  }
-  const long plane = p.n_jobs_padded;
-  for (int w = 0; w < p.n_weights; ++w) {
-    for (int q = 0; q < 4; ++q) {
-      for (int b = 0; b < kBlocks; ++b) {
-        float* out = p.sums[w] + q * plane + j + b * kLanes;
-        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
-      }
-    }
-  }
+  SweepPackets<kBlocks>(p.n_packets, p.n_weights, p.w_re, p.w_im, p.scratch, p.sums, p.n_jobs_padded, j,
+                        [&](int t0, int n_t, float* trig) {
+                          for (int t = 0; t < n_t; ++t) {
+                            const float x = p.x_turns[t0 + t], y = p.y_turns[t0 + t], z = p.z_turns[t0 + t];
+                            const float xx = p.norm2_turns[t0 + t];
+                            for (int b = 0; b < kBlocks; ++b) {
+                              const Vf dot = x * ux[b] + y * uy[b] + z * uz[b];
+                              const Vf den = Sqrt(1.0f - 2.0f * s[b] * dot + s2[b] * xx) + 1.0f;
+                              const Vf half_turns = 2.0f * (2.0f * dot - s[b] * xx) / den;
+                              Vf sn, cs;
+                              SinCosHalfTurns(half_turns, sn, cs);
+                              Store(trig + t * 2 * kJobs + b * kLanes, cs);
+                              Store(trig + t * 2 * kJobs + kJobs + b * kLanes, sn);
+                            }
+                          }
+                        });
 }
 
 void NearField(const NearFieldArgs& p) {
