@@ -56,6 +56,19 @@ int StopProcess(pid_t pid) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
 }
 
+// A Cyclone DDS participant on loopback only (what docs/ros2.md gives a ROS 2 node on rmw_cyclonedds).
+dds_entity_t LoopbackCycloneParticipant(int domain) {
+  const std::string uri =
+      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
+      "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
+      "</Domain></CycloneDDS>";
+  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
+  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
+  REQUIRE(participant > 0);
+  return participant;
+}
+
 struct CycloneReader {
   dds_entity_t topic = 0;
   dds_entity_t reader = 0;
@@ -128,15 +141,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
       << "localizer:\n  neighbour_positions: config\n";
   }
 
-  // Cyclone DDS on loopback only.
-  const std::string uri =
-      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
-      "</Domain></CycloneDDS>";
-  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-  const dds_entity_t cyclone = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
-  REQUIRE(cyclone > 0);
+  const dds_entity_t cyclone = LoopbackCycloneParticipant(domain);
   const CycloneReader poses =
       // Depth 256: a trajectory file at speed_factor 0 arrives as one burst of 40 poses.
       MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("cyc").c_str(), 256);
@@ -428,14 +433,7 @@ std::vector<std::string> MatchedUserData(dds_entity_t entity, bool publications,
 // our computation.
 TEST_CASE("Cyclone DDS reads the ROS 2 type hash in the USER_DATA of Fast DDS writers and readers") {
   const int domain = TestDomain();  // each test case runs in its own process
-  const std::string uri =
-      "<CycloneDDS><Domain id=\"any\"><General><Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
-      "<AllowMulticast>false</AllowMulticast></General><Discovery><ParticipantIndex>auto</ParticipantIndex>"
-      "<MaxAutoParticipantIndex>40</MaxAutoParticipantIndex><Peers><Peer address=\"127.0.0.1\"/></Peers></Discovery>"
-      "</Domain></CycloneDDS>";
-  ::setenv("CYCLONEDDS_URI", uri.c_str(), 1);
-  const dds_entity_t cyclone = dds_create_participant(static_cast<dds_domainid_t>(domain), nullptr, nullptr);
-  REQUIRE(cyclone > 0);
+  const dds_entity_t cyclone = LoopbackCycloneParticipant(domain);
 
   wsr::dds::ParticipantOptions o;
   o.domain_id = domain;
