@@ -113,6 +113,7 @@ aoa_engine:
     threads: 2                      # profile worker threads
   auto_publish: true                # also publish a bearing per link after every window (request_id 0)
   default_timeout_s: 30             # deadline of requests that give timeout_s 0
+  max_clock_ahead_s: 60             # refuse requests stamped further ahead of our clock (s)
   max_pending_requests: 256
   windows_per_neighbour: 4          # windows kept per link for LATEST / time-window requests
   frame_id: odom                    # frame of the bearings when the poses name none (they do: it is kept)

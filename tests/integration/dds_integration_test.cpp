@@ -243,6 +243,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
       wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi);
   auto requests = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 100000, &notifier);
   // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
   REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
   REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
@@ -266,17 +268,42 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     r.timeout_s(1.0);
     requests->Write(r);
   }
+  // Well-formed requests stamped ten years ahead: each would hold a pending slot for ten years (256 of
+  // them used to lock out every real request). Each must be refused at once, by name.
+  constexpr int kFutureRequests = 300;
+  const int64_t ten_years_ns = int64_t{10} * 365 * 24 * 3600 * 1000000000;
+  for (int i = 0; i < kFutureRequests; ++i) {
+    wsr_msgs::msg::BearingRequest r;
+    r.header().stamp(wsr::dds::TimeFromNs(wsr::WallClockNs() + ten_years_ns));
+    r.request_id(static_cast<uint32_t>(5000 + i));
+    r.requester("future");
+    r.robot("rx");
+    r.neighbour("tx2");
+    r.timeout_s(10.0);
+    requests->Write(r);
+  }
   // The heartbeats must show the drops (each service publishes counters once per second).
   uint64_t pairing_dropped = 0, engine_dropped = 0;
+  int future_answers = 0, future_refused = 0;
   std::map<std::string, uint64_t> neighbour_pairing_dropped;
   std::map<std::string, std::set<std::string>> loss_counters;  // service -> the loss counters it published
   const auto start = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - start < std::chrono::seconds(20) &&
          (pairing_dropped < kBadFrames || engine_dropped < kBadRequests || neighbour_pairing_dropped.size() < 3 ||
-          loss_counters.size() < 3 ||
+          loss_counters.size() < 3 || future_answers < kFutureRequests ||
           std::any_of(neighbour_pairing_dropped.begin(), neighbour_pairing_dropped.end(),
                       [&](const auto& kv) { return kv.second < kBadFrames; }))) {
     notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [b, rx] : answers->queue().TakeAll()) {
+      (void)rx;
+      if (b.requester() == "future") {
+        ++future_answers;
+        if (b.status() == wsr_msgs::msg::Bearing_Constants::STATUS_BAD_REQUEST &&
+            b.status_message().find("s ahead of rx's clock") != std::string::npos) {
+          ++future_refused;
+        }
+      }
+    }
     for (auto& [s, rx] : status->queue().TakeAll()) {
       (void)rx;
       if (s.robot() == "rx" && s.service() == "pairing-service")
@@ -301,6 +328,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   REQUIRE(demo_rc == 0);
   CHECK(pairing_dropped == kBadFrames);
   CHECK(engine_dropped == kBadRequests);
+  CHECK(future_answers == kFutureRequests);
+  CHECK(future_refused == kFutureRequests);
   // rx's neighbours read rx's CSI as reverse frames: they dropped the same burst.
   CHECK(neighbour_pairing_dropped.size() == 3);
   for (const auto& [robot, dropped] : neighbour_pairing_dropped) {

@@ -1,5 +1,6 @@
 #include "aoa_engine_app.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 #include "wsr/core/clock.hpp"
@@ -171,9 +172,18 @@ void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
     seen_requests_.erase(seen_order_.front());
     seen_order_.pop_front();
   }
+  const int64_t now_ns = WallClockNs();
+  if (r.sent_ns > now_ns + static_cast<int64_t>(config_.max_clock_ahead_s * kNsPerS)) {
+    ++status_->counters().rejected;
+    Fail(r.request_id, r.requester, r.neighbour, dds::BearingCode::kBadRequest,
+         "header.stamp is " + std::to_string((r.sent_ns - now_ns) / kNsPerS) + " s ahead of " + context_.robot.name +
+             "'s clock (aoa_engine.max_clock_ahead_s " + std::to_string(config_.max_clock_ahead_s) + ")");
+    return;
+  }
   const double timeout_s = r.timeout_s > 0.0 ? r.timeout_s : config_.default_timeout_s;
-  const int64_t deadline = r.sent_ns + static_cast<int64_t>(timeout_s * kNsPerS);
-  if (deadline < WallClockNs()) {
+  // From the earlier of the stamp and now: a stamp a little ahead never stretches the deadline.
+  const int64_t deadline = std::min(r.sent_ns, now_ns) + static_cast<int64_t>(timeout_s * kNsPerS);
+  if (deadline < now_ns) {
     // Already past its deadline (history replayed to a restarted engine): answered before, or moot.
     ++expired_;
     return;
