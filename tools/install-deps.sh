@@ -9,7 +9,7 @@ fi
 export DEBIAN_FRONTEND=noninteractive
 apt-get update -qq
 apt-get install -y -qq --no-install-recommends \
-  cmake g++ make pkg-config clang-format \
+  cmake g++ make ninja-build pkg-config clang-format \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2 libcli11-dev nlohmann-json3-dev \
   libsystemd-dev libcairo2-dev fonts-dejavu-core \
