@@ -6,6 +6,7 @@
 
 #include "wsr/core/angles.hpp"
 #include "wsr/core/constants.hpp"
+#include "wsr/core/statistics.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
 
@@ -359,12 +360,6 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
 // ---- results -----------------------------------------------------------------------------------
 
 namespace {
-double MeanOrZero(const std::vector<double>& values) {
-  double sum = 0.0;
-  for (double v : values) sum += v;
-  return values.empty() ? 0.0 : sum / static_cast<double>(values.size());
-}
-
 wsr_msgs::msg::Bearing BearingHeader(const BearingContext& c) {
   wsr_msgs::msg::Bearing b;
   // A failure's stamp is when the engine decided it; ToBearingMsg stamps a measurement with its time.
@@ -420,7 +415,8 @@ wsr_msgs::msg::Bearing ToBearingMsg(const BearingContext& context, const pipelin
     // Stamped at the instant of the point the bearing is measured from (the pose a fusion filter looks
     // up): the motion's start or end, or for the plane wave's centroid the mean time of the packets used.
     Eigen::Vector3d origin_m = centroid_m;
-    double stamp_s = MeanOrZero(aperture.packet_times_s);
+    // (An OK aperture has packets; the window's end stands in should one ever come without times.)
+    double stamp_s = aperture.packet_times_s.empty() ? context.window_end_s : Mean(aperture.packet_times_s);
     switch (estimate.origin) {
       case pipeline::BearingOrigin::kApertureCentroid:
         b.origin(wsr_msgs::msg::Bearing_Constants::ORIGIN_APERTURE_CENTROID);
