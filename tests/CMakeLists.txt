@@ -1,6 +1,6 @@
 # Tests, all through ctest (docs/style.md, "Tests"):
 #   unit/        the core's modules, the DDS conversions, the config loaders and the service shell (Catch2)
-#   cli/         the 'wsr' command on real files (dataset when present, else skipped with code 77)
+#   cli/         the 'wsr' command on real files (the dev dataset or the in-repo fixture; whole-subset cases skip with 77)
 #   robustness/  truncated, bit-flipped and random inputs: errors, never crashes
 #   sim/         the simulator end to end
 #   integration/ real processes and real Fast DDS participants over loopback
@@ -13,6 +13,7 @@ target_include_directories(wsr_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(wsr_test_support INTERFACE
   WSR_TEST_DATASET_DIR="${WSR_DEV_DATASET_DIR}"
   WSR_TEST_CSITOOL_DIR="${WSR_CSITOOL_SAMPLES_DIR}"
+  WSR_TEST_FIXTURE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data/wsr-dataset-fixture"
   WSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   WSR_BINARY_DIR="${CMAKE_BINARY_DIR}")
 

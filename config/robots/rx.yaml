@@ -1,5 +1,6 @@
 # wsr services of one robot: the moving ("SAR") robot of the WSR development dataset, run
-# 0627_2D-multi-link_A_L1 / 2021-06-27_202550, replayed from its logs. Every service reads the
+# 0627_2D-multi-link_A_L1 / 2021-06-27_202550, replayed from its logs in the repository's fixture
+# (tests/data/wsr-dataset-fixture). Every service reads the
 # `robot:` and `dds:` sections and its own section; keys carry their units; relative paths are
 # resolved against this file's directory; unknown keys are errors (docs/configuration.md lists every
 # key). Start a service with
@@ -35,7 +36,7 @@ csi_capture:
   status_period_s: 1.0              # heartbeat period on rt/wsr/status
   frame_id: base_link               # header.frame_id of the CSI frames (the robot's body, REP-105)
   dat_replay:
-    file: ../../../shared/data/wsr-dataset-dev/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_rx_2021-06-27_202550.dat
+    file: ../../tests/data/wsr-dataset-fixture/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_rx_2021-06-27_202550.dat
     speed_factor: 1.0               # 1 = recorded pace, 2 = twice as fast, 0 = as fast as possible
     reference_time_s: 1624839912.66065  # recorded time shown at the start instant (0 = first record):
                                     # the trajectory's first time, so CSI and poses stay aligned
@@ -61,7 +62,7 @@ pose_provider:
   wait_for_readers_timeout_s: 10
   status_period_s: 1.0
   trajectory_file:
-    file: ../../../shared/data/wsr-dataset-dev/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/t265_rx_trajectory_2021-06-27_202550_.csv
+    file: ../../tests/data/wsr-dataset-fixture/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/t265_rx_trajectory_2021-06-27_202550_.csv
     format: t265                    # mocap | t265 | odom | generic
     speed_factor: 1.0               # as csi_capture.dat_replay.speed_factor
     reference_time_s: 1624839912.66065  # same instant as the CSI replay's

@@ -22,7 +22,7 @@ csi_capture:
   source: dat_replay
   wait_for_readers: 4
   dat_replay:
-    file: ../../../shared/data/wsr-dataset-dev/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_tx2_2021-06-27_202550.dat
+    file: ../../tests/data/wsr-dataset-fixture/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_tx2_2021-06-27_202550.dat
     speed_factor: 1.0
     reference_time_s: 0             # its own first record (its clock is ~38 s off rx's)
 

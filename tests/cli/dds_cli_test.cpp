@@ -58,7 +58,7 @@ TEST_CASE("No engine answering a request is a runtime failure with exit code 1")
 }
 
 TEST_CASE("wsr demo with a relative --dataset path replays the run and gives the offline bearings") {
-  const std::string root = fs::weakly_canonical(wsr::test::RequireDataset()).string();
+  const std::string root = fs::weakly_canonical(wsr::test::RealRunsDir()).string();
   // As the README spells it: a path relative to where wsr runs. The services read their configs in the
   // work directory, here deeper than the working directory: a relative path resolved there would miss.
   const std::string tmp = wsr::test::MakeTempDir("wsr_demo_rel");

@@ -162,7 +162,7 @@ TEST_CASE("The demo report measures each bearing and the localization from the t
 }
 
 TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, positions and truth origin") {
-  const std::string root = test::RequireDataset();
+  const std::string root = test::RealRunsDir();
   const auto runs = dataset::FindRuns(root);
   const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
   const cli::DemoTeam team = cli::ResolveDemoTeam(runs.front(), config, trajectory::TrajectoryFormat::kT265);

@@ -202,7 +202,7 @@ TEST_CASE("the error CDF's axis reaches the largest error and the curve climbs t
 }
 
 TEST_CASE("wsr aoa writes the reported peaks and the truth into the profile file, and profile-png draws it") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string d = root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/";
   const std::string out = wsr::test::MakeTempDir("wsr_plotaoa");
   const auto r =
@@ -245,7 +245,7 @@ TEST_CASE("wsr aoa writes the reported peaks and the truth into the profile file
 }
 
 TEST_CASE("wsr eval writes an error CDF with a LOS and an NLOS panel") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string out = wsr::test::MakeTempDir("wsr_plotcdf_eval");
   const auto r = RunCommand(kWsr + " eval --dataset " + root + " --displacement t265 --jobs 2 --out " + out);
   INFO(r.err);

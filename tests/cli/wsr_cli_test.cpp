@@ -29,7 +29,7 @@ nlohmann::json ReadJson(const std::string& path) {
 }  // namespace
 
 TEST_CASE("wsr eval on the dev data: schema, every sample, and better than the published toolbox") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RequireDevDataset();
   const std::string out = wsr::test::MakeTempDir("wsr_eval");
   const auto r = RunCommand(kWsr + " eval --dataset " + root + " --displacement t265 --format wsr-json --out " + out);
   INFO(r.err);
@@ -89,7 +89,7 @@ TEST_CASE("wsr eval on the dev data: schema, every sample, and better than the p
 }
 
 TEST_CASE("wsr eval --compat reproduces the reference's AOA_max and packet counts with the dataset's channel 108") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string out = wsr::test::MakeTempDir("wsr_eval_compat");
   const auto r = RunCommand(kWsr + " eval --compat --dataset " + root + " --displacement mocap --out " + out);
   INFO(r.err);
@@ -113,7 +113,7 @@ TEST_CASE("wsr eval --compat reproduces the reference's AOA_max and packet count
 }
 
 TEST_CASE("wsr aoa --compat with the shipped config's settings gives the regression variance") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string dir = root + kL1;
   const std::string cfg = wsr::test::MakeTempDir("wsr_cfg") + "/shipped.yaml";
   std::ofstream(cfg) << "bearing:\n  polar_bins: 90\n  max_packets: 2500\n";
@@ -133,7 +133,7 @@ TEST_CASE("wsr aoa --compat with the shipped config's settings gives the regress
 }
 
 TEST_CASE("wsr aoa: every neighbour of one run, profiles as JSON and PNG, and a localization") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string dir = root + kL1;
   const std::string out = wsr::test::MakeTempDir("wsr_aoa");
   const auto r = RunCommand(kWsr + " aoa --rx-csi " + dir + "csi_rx_2021-06-27_202550.dat --tx-csi tx2=" + dir +
@@ -163,11 +163,11 @@ TEST_CASE("wsr aoa: every neighbour of one run, profiles as JSON and PNG, and a 
 }
 
 TEST_CASE("wsr eval reports and skips a broken run and completes the rest") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string tmp = wsr::test::MakeTempDir("wsr_broken");
   // Two runs linked into a fresh layout; one loses its motion-capture trajectory.
   const std::string good = root + kL1;
-  const std::string bad = root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L3/";
+  const std::string bad = root + "/Dataset/2D-Displacement_raw_data/NLOS_Set_A/0627_2D-multi-link_NLOS_A_L1/";
   for (const auto& [src, name] : {std::pair{good, std::string("L1")}, std::pair{bad, std::string("L3")}}) {
     const fs::path dst = fs::path(tmp) / "Dataset" / "2D" / "LOS_Set_A" / name;
     fs::create_directories(dst);
@@ -187,7 +187,7 @@ TEST_CASE("wsr eval reports and skips a broken run and completes the rest") {
 }
 
 TEST_CASE("wsr eval and wsr aoa report what a neighbour's damaged log lost, naming the file") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string tmp = wsr::test::MakeTempDir("wsr_badlog");
   const fs::path dst = fs::path(tmp) / "Dataset" / "2D" / "LOS_Set_A" / "L1";
   fs::create_directories(dst);
@@ -248,7 +248,7 @@ TEST_CASE("Bad arguments and missing files give one clear line and a non-zero ex
 }
 
 TEST_CASE("wsr aoa on one dev run gives wsr eval's truth and errors for the same estimates") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string tmp = wsr::test::MakeTempDir("wsr_aoa_eval");
   // wsr eval on a layout holding only this run (and the dataset's config).
   const fs::path run_dir = fs::path(tmp) / "Dataset" / "2D" / "LOS_Set_A" / "0627_2D-multi-link_A_L1";

@@ -48,8 +48,8 @@ struct Team {
 };
 
 Team ChooseTeam(const std::string& tag) {
-  if (wsr::test::PathExists(wsr::test::DatasetDir())) {
-    return {"--dataset '" + wsr::test::DatasetDir() + "'", wsr::test::DatasetDir(), 1e-9, ""};
+  if (wsr::test::PathExists(wsr::test::RealRunsDir())) {
+    return {"--dataset '" + wsr::test::RealRunsDir() + "'", wsr::test::RealRunsDir(), 1e-9, ""};
   }
   const std::string work = "/tmp/wsr-it-" + tag + "-" + std::to_string(::getpid());
   // Live poses are exact, the files round them to µm (see RequireEqualToOffline).
@@ -58,7 +58,7 @@ Team ChooseTeam(const std::string& tag) {
 
 // Runs `wsr demo ... --json` and returns the JSON it ends with (stdout), or fails the test.
 json RunDemo(const std::string& extra, int* exit_code = nullptr, const std::string& team_args = "") {
-  const std::string team = team_args.empty() ? "--dataset '" + wsr::test::DatasetDir() + "'" : team_args;
+  const std::string team = team_args.empty() ? "--dataset '" + wsr::test::RealRunsDir() + "'" : team_args;
   const std::string cmd = WsrBinary() + " demo " + team + " --speed 4 --json --domain " + std::to_string(TestDomain()) +
                           " " + extra + " 2>/tmp/wsr-it-" + std::to_string(::getpid()) + ".log";
   FILE* p = ::popen(cmd.c_str(), "r");
@@ -76,7 +76,7 @@ json RunDemo(const std::string& extra, int* exit_code = nullptr, const std::stri
 // The offline results for the demo's run (the first run of the dataset) with the demo's settings:
 // T265 displacement, default BearingConfig, channel from the ground truth.
 std::map<std::string, wsr::dataset::Sample> Offline(const std::string& dataset_root = "") {
-  const std::string root = dataset_root.empty() ? wsr::test::DatasetDir() : dataset_root;
+  const std::string root = dataset_root.empty() ? wsr::test::RealRunsDir() : dataset_root;
   const auto runs = wsr::dataset::FindRuns(root);
   wsr::dataset::EvalOptions options;
   options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
@@ -111,7 +111,6 @@ void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s, double 
 }  // namespace
 
 TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localization") {
-  wsr::test::RequireDataset();
   int rc = 0;
   const json demo = RunDemo("", &rc);
   const auto offline = Offline();
@@ -126,10 +125,10 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   INFO(loc.dump());
   CHECK(loc["ok"].get<bool>());
   // The offline localization of the same rays (wsr eval's); the services must find the same point.
-  const auto runs = wsr::dataset::FindRuns(wsr::test::DatasetDir());
+  const auto runs = wsr::dataset::FindRuns(wsr::test::RealRunsDir());
   wsr::dataset::EvalOptions options;
   const auto result =
-      wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::DatasetDir()), options);
+      wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::RealRunsDir()), options);
   REQUIRE(result.localization.ok);
   CHECK(std::abs(loc["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-6);
   CHECK(std::abs(loc["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-6);
@@ -446,7 +445,6 @@ TEST_CASE("A TRANSIENT_LOCAL reader hears a VOLATILE writer, gets a durable writ
 }
 
 TEST_CASE("Every service starts from the shipped robot configs and stops within 1 s of SIGTERM") {
-  wsr::test::RequireDataset();  // the shipped configs replay the dev run
   for (const std::string robot : {"rx", "tx2"}) {
     const std::string config = std::string(WSR_SOURCE_DIR) + "/config/robots/" + robot + ".yaml";
     for (const std::string svc : {"csi-capture", "pose-provider", "pairing-service", "aoa-engine", "localizer"}) {

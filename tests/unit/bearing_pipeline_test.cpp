@@ -70,7 +70,7 @@ wsr::pipeline::BearingEstimate RunCompat(const std::string& root, const Anchor& 
 }  // namespace
 
 TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104)") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   // The LOS table of docs/reference-algorithm.md §13: AOA_max, variance, pairs, packets used, top-5.
   const Anchor anchors[] = {
       {kLosRun, kLosStamp, wsr::trajectory::TrajectoryFormat::kMocap, 3, 104, 90, -36.6016713, 0.4905, 1546, 874},
@@ -96,7 +96,7 @@ TEST_CASE("Compat mode reproduces the reference's LOS mocap anchors (channel 104
 }
 
 TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both channels") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   using F = wsr::trajectory::TrajectoryFormat;
   // The further AOA_max values of docs/reference-algorithm.md §13, channel 104; then channel 108 / θ 180.
   const Anchor anchors[] = {
@@ -128,7 +128,7 @@ TEST_CASE("Compat mode reproduces the other published AOA_max anchors for both c
 }
 
 TEST_CASE("A neighbour with no pairs is reported as such, never with another link's data") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const std::string dir = root + kLosRun;
   const auto rx = wsr::csi::ReadDatFile(dir + "csi_rx_" + std::string(kLosStamp) + ".dat");
   const auto poses = wsr::trajectory::ReadTrajectoryFile(dir + "rx_trajectory_" + std::string(kLosStamp) + "_.csv",

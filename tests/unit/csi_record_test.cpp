@@ -86,7 +86,7 @@ TEST_CASE("Stock sample record 0 decodes to the CSI tool's golden values") {
 }
 
 TEST_CASE("WSR-format record 0 of the LOS sample decodes to the documented header") {
-  const std::string dir = wsr::test::RequireDataset();
+  const std::string dir = wsr::test::RealRunsDir();
   const wsr::csi::DatReadResult log = wsr::csi::ReadDatFile(
       dir + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/csi_rx_2021-06-27_202550.dat");
   REQUIRE(!log.records.empty());
@@ -121,7 +121,7 @@ TEST_CASE("Encode(Decode(record)) reproduces the bytes of every shipped log") {
     files.push_back(csitool + "/log.all_csi.6.7.6");
     files.push_back(csitool + "/test_count.dat");
   }
-  const std::string dataset = wsr::test::DatasetDir();
+  const std::string dataset = wsr::test::RealRunsDir();
   if (wsr::test::PathExists(dataset + "/reference_results_dev.json")) {
     // Every .dat under the dataset (listed via the reference results' runs is not enough: use find).
     FILE* p = popen(("find '" + dataset + "' -name '*.dat' | sort").c_str(), "r");

@@ -13,7 +13,7 @@
 using namespace wsr;
 
 TEST_CASE("Start-pose bearings from the near field beat the plane wave on the LOS dev runs with mocap") {
-  const std::string root = test::RequireDataset();
+  const std::string root = test::RequireDevDataset();
   const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
   dataset::EvalOptions options;
   options.displacement = trajectory::TrajectoryFormat::kMocap;
@@ -47,7 +47,7 @@ TEST_CASE("Start-pose bearings from the near field beat the plane wave on the LO
 }
 
 TEST_CASE("End-pose bearings from the near field match the truth from the end pose on the LOS dev runs") {
-  const std::string root = test::RequireDataset();
+  const std::string root = test::RequireDevDataset();
   const dataset::DatasetConfig config = dataset::ReadDatasetConfig(root);
   dataset::EvalOptions options;
   options.displacement = trajectory::TrajectoryFormat::kMocap;

@@ -110,7 +110,7 @@ TEST_CASE("Motion segment follows the reference's per-axis 6 mm rule") {
 }
 
 TEST_CASE("The reference's motion segment of the LOS sample is rows 61 to 790") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RealRunsDir();
   const auto poses = wsr::trajectory::ReadTrajectoryFile(
       root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/rx_trajectory_2021-06-27_202550_.csv",
       TrajectoryFormat::kMocap);

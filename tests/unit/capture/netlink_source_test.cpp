@@ -85,7 +85,7 @@ std::vector<uint8_t> Garbage(int k, const std::vector<uint8_t>& body) {
 }  // namespace
 
 TEST_CASE("netlink source: real dataset records through a fake kernel, garbage counted, gaps found") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RequireDevDataset();
   const auto bodies = RealBodies(
       root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_rx_2021-06-27_204108.dat", 600);
   REQUIRE(bodies.size() == 600);
@@ -154,7 +154,7 @@ TEST_CASE("netlink source: real dataset records through a fake kernel, garbage c
 }
 
 TEST_CASE("netlink source: ENOBUFS overruns are counted and reading continues") {
-  const std::string root = wsr::test::RequireDataset();
+  const std::string root = wsr::test::RequireDevDataset();
   const auto bodies = RealBodies(
       root + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L2/csi_tx2_2021-06-27_203220.dat", 200);
   REQUIRE(bodies.size() == 200);
