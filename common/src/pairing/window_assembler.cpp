@@ -79,9 +79,14 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
     seen_still_ = true;
     DropBefore(still_since_ns_);
   }
-  if ((!settle || seen_still_) && !poses_.empty() &&
+  if ((!settle || seen_still_) && !poses_.empty() && !moved_ &&
       Departs(pose.position_m, poses_.front().position_m, options_.motion_threshold_m)) {
     moved_ = true;
+    // Moving now, whatever the still anchor says: with jittering poses the anchor and the window's first
+    // pose differ by up to the threshold, and a stillness dated from before the motion would close the
+    // window as "settled" the moment it starts.
+    still_anchor_m_ = pose.position_m;
+    still_since_ns_ = now_ns;
   }
   poses_.push_back(pose);
   pose_rx_ns_.push_back(now_ns);

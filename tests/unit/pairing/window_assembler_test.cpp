@@ -531,3 +531,46 @@ TEST_CASE("A live robot already moving when the service starts gives no window u
   for (uint32_t id = 151; id <= 250; ++id) CHECK(ids.count(id) == 1);
   CHECK(a.stats().partial_motion_discarded > 0);
 }
+
+TEST_CASE("Moving again after a stop gives one window with the whole motion, even with odometry drift") {
+  AssemblerOptions c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 10.0;
+  c.motion_threshold_m = 0.006;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // 100 Hz poses. Still at x = 0 until 0.4 s; 1 mm per pose to x = 0.1 m (1.4 s); still until 1.7 s (the
+  // first window closes settle_s after the stop); then the pose drifts back 4 mm while the robot stands
+  // (visual odometry does), below the 6 mm threshold, until 4.0 s; then 1 mm per pose for 1 s and still
+  // until 7.0 s. The drift puts the still reference (the first pose after the first window, 0.1 m) and
+  // the oldest pose kept before the motion (~0.0965 m) apart, so the second motion leaves the latter 3 mm
+  // before the former. Both must agree that the robot moves: one window per motion, the second from
+  // before its start to settle_s after its stop.
+  const auto x_at = [](uint32_t id) {
+    if (id <= 40) return 0.0;
+    if (id <= 140) return 0.001 * (id - 40);
+    if (id <= 170) return 0.1;
+    if (id <= 400) return 0.1 - 0.004 * (id - 170) / 230.0;
+    if (id <= 500) return 0.096 + 0.001 * (id - 400);
+    return 0.196;
+  };
+  std::vector<LinkWindow> tx2_windows;
+  for (uint32_t id = 1; id <= 700; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), x_at(id), now);
+    const auto out = a.Poll(now);
+    // Each Poll releases the links whose reverse frames are complete (tx2 at once, the silent tx3 later).
+    if (const auto* tx2 = Find(out, "tx2")) tx2_windows.push_back(*tx2);
+  }
+  CHECK(a.stats().windows == 2);
+  REQUIRE(tx2_windows.size() == 2);
+  const LinkWindow* second = &tx2_windows[1];
+  REQUIRE_FALSE(second->trajectory.empty());
+  // It starts before the motion (pre_motion_keep_s of still data) and ends settle_s after the stop at 5.0 s,
+  // counted from the last anchor move, within 7 poses (70 ms) of the stop at 1 mm per pose.
+  CHECK(second->trajectory.front().t_s <= RobotTime(400));
+  CHECK(second->trajectory.back().t_s >= RobotTime(500) - 0.07 + c.settle_s - 1e-9);
+  CHECK(second->trajectory.back().position_m.x() == Approx(0.196));
+}
