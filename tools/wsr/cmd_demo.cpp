@@ -46,6 +46,7 @@ struct DemoArgs {
   double timeout_s = 120.0;
   bool json = false;
   bool keep = false;
+  bool repeat = false;
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
@@ -130,6 +131,7 @@ void RunDemo(DemoArgs a) {
 
   DemoPlan plan;
   plan.timeout_s = a.timeout_s;
+  plan.repeat = a.repeat;
   plan.faults = a.faults;
   DemoSettings& settings = plan.settings;
   // A domain of the demo's own unless --domain says otherwise.
@@ -137,6 +139,8 @@ void RunDemo(DemoArgs a) {
   settings.profiles_file = Absolute(ChosenProfiles(a.dds));
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
+  // Repeated rounds need one window per motion: each stop of 1 s closes it, as on a live robot.
+  if (a.repeat) settings.settle_s = 1.0;
   plan.participant.name = "wsr/cli/demo";
   plan.participant.domain_id = settings.domain_id;
   plan.participant.profiles_file = settings.profiles_file;
@@ -211,6 +215,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
   cmd->add_flag("--keep", args->keep, "Keep the work directory");
   cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
+  cmd->add_flag("--repeat", args->repeat,
+                "After the first round, request every moving robot's next motion again each time a round is "
+                "answered, until the run ends (soak runs; give a --timeout longer than the run)");
   cmd->add_option("--subcarriers", args->subcarriers,
                   "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
                   "centre (one profile per link, ~1/30 of the compute)")

@@ -105,7 +105,9 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
   o << YAML::Key << "pairing_service" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "idle_close_s" << YAML::Value << 1.0;
   o << YAML::Key << "reverse_wait_s" << YAML::Value << 3.0;
-  o << YAML::Key << "stale_neighbour_s" << YAML::Value << 2.0 << YAML::EndMap;
+  o << YAML::Key << "stale_neighbour_s" << YAML::Value << 2.0;
+  if (s.settle_s > 0) o << YAML::Key << "settle_s" << YAML::Value << s.settle_s;
+  o << YAML::EndMap;
   o << YAML::Key << "aoa_engine" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "auto_publish" << YAML::Value << false;
   o << YAML::Key << "bearing" << YAML::Value << YAML::BeginMap;

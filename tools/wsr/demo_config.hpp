@@ -19,6 +19,9 @@ struct DemoSettings {
   // they replay the team's files.
   std::string scenario_file;
   std::string sim_requester;  // the scenario's name of the moving robot
+  // > 0: the pairing-service closes a window once the robot was still this long (every stop ends a
+  // window, as on a live robot); 0: windows end when the logs go silent (one window per run).
+  double settle_s = 0.0;
 };
 
 // The YAML of 'robot's config. 'start_at_unix_ms' is the common instant the producers start at (0 for

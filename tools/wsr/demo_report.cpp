@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "wsr/core/angles.hpp"
+#include "wsr/core/statistics.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
 
 namespace wsr::cli {
@@ -94,6 +95,18 @@ json DemoReportJson(const DemoTeam& team, const DemoOutcome& outcome) {
   for (const DemoRobot& r : team.robots) {
     if (r.moving) out["localizations"].push_back(LocalizationJson(team, r.name, outcome));
   }
+  const DemoRounds& rep = outcome.repeats;
+  if (rep.rounds > 0) {
+    json j = {{"rounds", rep.rounds},
+              {"requested", rep.requested},
+              {"by_status", rep.by_status},
+              {"pending_at_end", rep.pending_at_end}};
+    if (!rep.latency_ms.empty()) {
+      j["latency_p50_ms"] = Percentile(rep.latency_ms, 0.5);
+      j["latency_p99_ms"] = Percentile(rep.latency_ms, 0.99);
+    }
+    out["repeats"] = j;
+  }
   return out;
 }
 
@@ -117,6 +130,17 @@ void PrintDemoReport(const json& report, const DemoTeam& team) {
     } else {
       std::printf("\nlocalization %s: failed: %s\n", robot.c_str(), l["status"].get<std::string>().c_str());
     }
+  }
+  if (report.contains("repeats")) {
+    const json& r = report["repeats"];
+    std::printf("\nrepeated rounds: %d, %d bearings asked, %d pending at the end; by status:", r["rounds"].get<int>(),
+                r["requested"].get<int>(), r["pending_at_end"].get<int>());
+    for (const auto& [status, n] : r["by_status"].items()) std::printf(" %s %d", status.c_str(), n.get<int>());
+    if (r.contains("latency_p50_ms")) {
+      std::printf("; latency p50 %.1f ms, p99 %.1f ms", r["latency_p50_ms"].get<double>(),
+                  r["latency_p99_ms"].get<double>());
+    }
+    std::printf("\n");
   }
 }
 

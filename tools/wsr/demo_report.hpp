@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -35,14 +36,25 @@ struct DemoLocalization {
   double x_m = 0.0, y_m = 0.0;
 };
 
-struct DemoOutcome {
-  // (robot, neighbour) → its answer; nullopt: none arrived.
-  std::map<std::pair<std::string, std::string>, std::optional<DemoAnswer>> answers;
-  std::map<std::string, DemoLocalization> located;  // robot → its last localization
+// --repeat: every round after the first (each moving robot's next motion again, until the run ends).
+struct DemoRounds {
+  int rounds = 0;                        // rounds requested after the first
+  int requested = 0;                     // bearings those rounds asked for
+  std::map<std::string, int> by_status;  // answers by status name (OK, NO_PAIRS, ...)
+  int pending_at_end = 0;                // asked in the last round, still unanswered when the run ended
+  std::vector<double> latency_ms;        // last packet → answer, every answered bearing
 };
 
-// {"bearings": [...], "localizations": [...]}: per answer the measurement with its truth and error
-// (status "NO_ANSWER" when none came), per moving robot its localization and error.
+struct DemoOutcome {
+  // (robot, neighbour) → its answer in the first round; nullopt: none arrived.
+  std::map<std::pair<std::string, std::string>, std::optional<DemoAnswer>> answers;
+  std::map<std::string, DemoLocalization> located;  // robot → its last localization
+  DemoRounds repeats;
+};
+
+// {"bearings": [...], "localizations": [...]}: per answer of the first round the measurement with its truth
+// and error (status "NO_ANSWER" when none came), per moving robot its localization and error; with --repeat
+// also "repeats": the later rounds' counts by status and latency.
 nlohmann::json DemoReportJson(const DemoTeam& team, const DemoOutcome& outcome);
 // True when some request got no answer.
 bool AnyUnanswered(const DemoOutcome& outcome);

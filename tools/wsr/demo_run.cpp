@@ -79,8 +79,11 @@ class DemoTeamRun {
     }
     WaitForConsumers();
     say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
-    const double timeout_s = std::min(team_.duration_s / std::max(plan_.settings.speed, 0.01) + 30.0, plan_.timeout_s);
-    Request(timeout_s);
+    run_s_ = team_.duration_s / std::max(plan_.settings.speed, 0.01);
+    const double timeout_s = plan_.repeat ? plan_.timeout_s : std::min(run_s_ + 30.0, plan_.timeout_s);
+    // A request waits at most for one motion window of the run (or the whole run without --repeat).
+    request_timeout_s_ = std::min(run_s_ + 30.0, plan_.timeout_s);
+    Request();
 
     // The producers start together, 1.5 s from now.
     const int64_t start_ms = WallClockNs() / 1000000 + 1500;
@@ -133,24 +136,46 @@ class DemoTeamRun {
     }
   }
 
-  // Every moving robot, every neighbour, the next motion window.
-  void Request(double timeout_s) {
-    uint32_t next_id = 1;
+  // Every moving robot, every neighbour, the next motion window: one round.
+  void Request() {
+    round_ids_.clear();
+    round_answers_.clear();
     for (const DemoRobot& r : team_.robots) {
       if (!r.moving) continue;
       wsr_msgs::msg::BearingRequest q;
       q.header().stamp(dds::WallClockNow());
-      q.request_id(next_id);
+      q.request_id(next_id_);
       q.requester(Requester());
       q.robot(r.name);
       q.neighbour("");
       q.mode(static_cast<uint8_t>(dds::RequestMode::kNextMotion));
-      q.timeout_s(timeout_s);
+      q.timeout_s(request_timeout_s_);
       requests_->Write(q);
-      request_ids_.insert(next_id++);
+      round_ids_.insert(next_id_++);
       for (const DemoRobot& nb : team_.robots) {
-        if (nb.name != r.name) outcome_.answers[{r.name, nb.name}] = std::nullopt;
+        if (nb.name != r.name) round_answers_[{r.name, nb.name}] = std::nullopt;
       }
+    }
+    if (round_ == 0) outcome_.answers = round_answers_;
+  }
+
+  bool RoundAnswered() const {
+    return std::all_of(round_answers_.begin(), round_answers_.end(),
+                       [](const auto& kv) { return kv.second.has_value(); });
+  }
+
+  // The answers of a round after the first, counted once the round is complete (or the run ended).
+  void CountRound() {
+    DemoRounds& rep = outcome_.repeats;
+    ++rep.rounds;
+    for (const auto& [key, answer] : round_answers_) {
+      ++rep.requested;
+      if (!answer) {
+        ++rep.pending_at_end;
+        continue;
+      }
+      ++rep.by_status[answer->status_name];
+      rep.latency_ms.push_back(answer->latency_ms);
     }
   }
 
@@ -175,6 +200,7 @@ class DemoTeamRun {
 
   // Until every request is answered and the localizer has used every accepted bearing (or 2 s more),
   // or the timeout.
+  // With --repeat: a new round each time one is answered, until the run has ended.
   void Collect(double timeout_s) {
     std::optional<int64_t> all_answered_ns;
     const int64_t start_ns = MonotonicNs();
@@ -183,9 +209,25 @@ class DemoTeamRun {
       InjectFaults(SecondsSince(start_ns));
       statuses_->queue().TakeAll();
       for (auto& [b, rx_ns] : bearings_->queue().TakeAll()) {
-        if (b.requester() != Requester() || !request_ids_.count(b.request_id())) continue;
-        auto it = outcome_.answers.find({b.robot(), b.neighbour()});
-        if (it != outcome_.answers.end() && !it->second) it->second = AnswerOf(b, rx_ns);
+        if (b.requester() != Requester() || !round_ids_.count(b.request_id())) continue;
+        auto it = round_answers_.find({b.robot(), b.neighbour()});
+        if (it == round_answers_.end() || it->second) continue;
+        it->second = AnswerOf(b, rx_ns);
+        if (round_ == 0) outcome_.answers[it->first] = it->second;
+      }
+      if (plan_.repeat) {
+        const bool run_over = SecondsSince(start_ns) > run_s_ + 5.0;
+        if (round_ > 0 && (RoundAnswered() || run_over)) CountRound();
+        if (run_over) break;
+        if (RoundAnswered()) {
+          ++round_;
+          Request();
+        }
+        for (auto& [l, rx_ns] : localizations_->queue().TakeAll()) {
+          (void)rx_ns;
+          outcome_.located[l.robot()] = LocalizationOf(l);
+        }
+        continue;
       }
       for (auto& [l, rx_ns] : localizations_->queue().TakeAll()) {
         (void)rx_ns;
@@ -213,7 +255,12 @@ class DemoTeamRun {
   std::unique_ptr<dds::Reader<wsr_msgs::msg::Bearing>> bearings_;
   std::unique_ptr<dds::Reader<wsr_msgs::msg::Localization>> localizations_;
   std::unique_ptr<dds::Writer<wsr_msgs::msg::BearingRequest>> requests_;
-  std::set<uint32_t> request_ids_;
+  uint32_t next_id_ = 1;
+  int round_ = 0;
+  std::set<uint32_t> round_ids_;
+  std::map<std::pair<std::string, std::string>, std::optional<DemoAnswer>> round_answers_;
+  double run_s_ = 0.0;              // the run's length in wall-clock s at the chosen speed
+  double request_timeout_s_ = 0.0;  // each request's timeout_s
   DemoOutcome outcome_;
   bool engine_restarted_ = false, csi_stopped_ = false;
 };

@@ -28,6 +28,9 @@ struct DemoPlan {
   DemoSettings settings;
   dds::ParticipantOptions participant;  // the demo's own participant (same domain as the team's)
   double timeout_s = 120.0;             // give up on answers after this long
+  // After the first round, request every moving robot's next motion again each time a round is answered,
+  // until the run ends (soak runs); the later rounds are counted in DemoOutcome::repeats.
+  bool repeat = false;
   DemoFaults faults;
 };
 
