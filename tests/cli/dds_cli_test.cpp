@@ -1,11 +1,15 @@
 // The DDS subcommands of 'wsr' as processes: bad flags are usage errors (exit 2) with one clear line,
-// and `wsr demo` takes a relative --dataset (the README's spelling) and gives the offline bearings.
+// `wsr demo` takes a relative --dataset (the README's spelling) and gives the offline bearings, and
+// `wsr demo --repeat` answers every motion window of a run.
 #include <catch2/catch.hpp>
 
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -89,5 +93,38 @@ TEST_CASE("wsr demo with a relative --dataset path replays the run and gives the
     CHECK((*b)["packets_used"].get<std::size_t>() == s.packets_used);
   }
   CHECK(demo["localizations"][0]["ok"].get<bool>());
+  fs::remove_all(tmp);
+}
+
+TEST_CASE("wsr demo --repeat asks again after each window: a robot that drives twice gets both windows' bearings") {
+  // The default scenario with a second semicircle after a pause: two motion windows. The first round is
+  // answered from the first window; the second round, asked as soon as the first was answered, from the
+  // second. The round asked after that finds only the robot standing until the run ends (NO_MOTION) or
+  // is still pending: nothing else.
+  std::ifstream in(std::string(WSR_SOURCE_DIR) + "/config/scenarios/default.yaml");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string last = "        - {type: wait, duration_s: 0.5}";
+  const auto at = text.find(last);
+  REQUIRE(at != std::string::npos);
+  text.replace(at, last.size(),
+               "        - {type: wait, duration_s: 2.5}\n"
+               "        - {type: arc, radius_m: 0.32, sweep_deg: 180}\n"
+               "        - {type: wait, duration_s: 2.5}");
+  const std::string tmp = wsr::test::MakeTempDir("wsr_demo_repeat");
+  std::ofstream(tmp + "/twice.yaml") << text;
+  const auto r = RunCommand(kWsr + " demo --scenario " + tmp + "/twice.yaml --repeat --work-dir " + tmp +
+                            "/work --json --timeout 300 --domain " + Domain());
+  INFO(r.err);
+  REQUIRE(r.exit_code == 0);
+  const auto demo = nlohmann::json::parse(r.out);
+  REQUIRE(demo["bearings"].size() == 3);
+  for (const auto& b : demo["bearings"]) CHECK(b["status"] == "OK");
+  REQUIRE(demo.contains("repeats"));
+  const auto& rep = demo["repeats"];
+  INFO(rep.dump());
+  CHECK(rep["by_status"].value("OK", 0) == 3);
+  const int no_motion = rep["by_status"].value("NO_MOTION", 0);
+  CHECK(rep["by_status"].size() == (no_motion > 0 ? 2u : 1u));
+  CHECK(rep["requested"].get<int>() == 3 + no_motion + rep["pending_at_end"].get<int>());
   fs::remove_all(tmp);
 }

@@ -68,12 +68,16 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
   }
   // Still = within the threshold of one anchor position. Comparing consecutive poses instead would
   // call a slow robot with a fast pose source (0.1 m/s at 200 Hz: 0.5 mm per pose) still while moving.
+  // How long the robot stood is measured in the poses' own time: a service catching up on a backlog receives
+  // a pause faster than it lasted, and must not see it shorter.
+  latest_pose_t_s_ = pose.t_s;
   if (poses_.empty() || Departs(pose.position_m, still_anchor_m_, options_.motion_threshold_m)) {
     still_anchor_m_ = pose.position_m;
     still_since_ns_ = now_ns;
+    still_since_t_s_ = pose.t_s;
   }
   const bool settle = options_.settle_s > 0.0;
-  if (settle && !seen_still_ && SecondsBetween(now_ns, still_since_ns_) >= options_.settle_s) {
+  if (settle && !seen_still_ && latest_pose_t_s_ - still_since_t_s_ >= options_.settle_s) {
     // Still long enough: the next motion starts from here. What came before the robot stopped belongs to
     // a motion whose start this assembler never saw.
     seen_still_ = true;
@@ -87,6 +91,7 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
     // window as "settled" the moment it starts.
     still_anchor_m_ = pose.position_m;
     still_since_ns_ = now_ns;
+    still_since_t_s_ = pose.t_s;
   }
   poses_.push_back(pose);
   pose_rx_ns_.push_back(now_ns);
@@ -146,7 +151,7 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
     close_reason_ = "end of stream";
     return true;
   }
-  if (options_.settle_s > 0.0 && moved_ && SecondsBetween(now_ns, still_since_ns_) >= options_.settle_s) {
+  if (options_.settle_s > 0.0 && moved_ && latest_pose_t_s_ - still_since_t_s_ >= options_.settle_s) {
     close_reason_ = "settled";
     return true;
   }

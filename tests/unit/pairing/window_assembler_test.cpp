@@ -574,3 +574,31 @@ TEST_CASE("Moving again after a stop gives one window with the whole motion, eve
   CHECK(second->trajectory.back().t_s >= RobotTime(500) - 0.07 + c.settle_s - 1e-9);
   CHECK(second->trajectory.back().position_m.x() == Approx(0.196));
 }
+
+TEST_CASE("A pause delivered as a backlog still ends the window: settle_s is measured in the poses' time") {
+  AssemblerOptions c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 10.0;
+  c.motion_threshold_m = 0.006;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // Pose time: still 0.4 s, 1 mm per pose for 1 s, still 0.5 s, 1 mm per pose for 1 s, still 1 s. Every
+  // message arrives 5x faster than it was recorded (a service catching up): the 0.5 s pause arrives in
+  // 0.1 s. It is longer than settle_s where it happened, so the two motions are two windows.
+  const auto x_at = [](uint32_t id) {
+    if (id <= 40) return 0.0;
+    if (id <= 140) return 0.001 * (id - 40);
+    if (id <= 190) return 0.1;
+    if (id <= 290) return 0.1 + 0.001 * (id - 190);
+    return 0.2;
+  };
+  for (uint32_t id = 1; id <= 390; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS / 5.0);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), x_at(id), now);
+    a.Poll(now);
+  }
+  CHECK(a.stats().windows == 2);
+  CHECK(a.last_close_reason() == "settled");
+}

@@ -11,7 +11,7 @@
 //      published counts and that many messages have arrived (finite replays; no waiting at all);
 //   2. settled (settle_s > 0, live robots): the robot moved (a pose left the window's first position by
 //      more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
-//      position for settle_s;
+//      position for settle_s, in the poses' own time (a backlog delivered late is not a shorter pause);
 //   3. idle (idle_close_s > 0): own CSI and poses both silent for idle_close_s.
 // In settle mode a window opens only once the robot has been seen still for settle_s: a service started
 // (or restarted) while the robot moves never saw that motion's start, so the rest of that motion is
@@ -166,7 +166,9 @@ class WindowAssembler {
   int64_t last_pose_rx_ns_ = 0;
   // Settle detection: the robot is "still" while it stays within the threshold of still_anchor_m_.
   Eigen::Vector3d still_anchor_m_{0, 0, 0};
-  int64_t still_since_ns_ = 0;
+  int64_t still_since_ns_ = 0;   // arrival time of the anchor pose (what came before it is dropped)
+  double still_since_t_s_ = 0.0;  // its own time: settle_s is measured from here to latest_pose_t_s_
+  double latest_pose_t_s_ = 0.0;
   bool moved_ = false;
   bool seen_still_ = false;  // settle mode: the robot was still for settle_s since start (or the last idle close)
   std::map<std::string, std::deque<Timed>> reverse_;     // per neighbour: its frames of me
