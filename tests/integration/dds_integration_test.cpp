@@ -244,9 +244,14 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 100000, &notifier);
+  auto forged = participant.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing);
   // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
   REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
-  REQUIRE(requests->WaitForReaders(1, std::chrono::seconds(30)));
+  // Every engine's request reader: a TRANSIENT_LOCAL history reader and its VOLATILE companion, both matched
+  // by this durable writer, for each of the 4 robots. Writing before rx's engine matched left it only the
+  // last 64 of the burst (the history depth): 0 of 50 bad requests counted, 64 of 300 answered.
+  REQUIRE(requests->WaitForReaders(8, std::chrono::seconds(30)));
   constexpr int kBadFrames = 200;
   constexpr int kBadRequests = 50;
   for (int i = 0; i < kBadFrames; ++i) {
@@ -280,6 +285,28 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
     r.neighbour("tx2");
     r.timeout_s(10.0);
     requests->Write(r);
+  }
+  // Well-formed bearings of rx for windows it never had, ids near 2^32, one per window: as many windows
+  // as the localizer keeps. Evicting by smallest id, it used to drop rx's real window whenever a real
+  // bearing arrived, and solve it again empty: no localization.
+  // Bearings are TRANSIENT_LOCAL (depth 64): a localizer that matches after these writes still gets them.
+  REQUIRE(forged->WaitForReaders(1, std::chrono::seconds(30)));
+  constexpr int kForgedWindows = 8;  // the localizer's windows_kept
+  for (int i = 0; i < kForgedWindows; ++i) {
+    wsr_msgs::msg::Bearing b;
+    b.header().stamp(wsr::dds::WallClockNow());
+    b.header().frame_id("odom");
+    b.robot("rx");
+    b.neighbour("tx2");
+    b.window_id(0xFFFFFFF0u + static_cast<uint32_t>(i));
+    b.status(wsr_msgs::msg::Bearing_Constants::STATUS_OK);
+    b.azimuth_rad(1.0);
+    b.profile_variance(0.1);
+    b.accepted(true);
+    b.packets_used(500);
+    b.range_m(std::nan(""));
+    b.range_sigma_m(std::nan(""));
+    forged->Write(b);
   }
   // The heartbeats must show the drops (each service publishes counters once per second).
   uint64_t pairing_dropped = 0, engine_dropped = 0;
@@ -340,11 +367,18 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   const json result = json::parse(in);
   const auto offline = Offline(team.dataset_root);
   REQUIRE(offline.size() == 3);
+  int accepted = 0;
   for (const auto& [name, s] : offline) {
     const json* b = Find(result, name);
     REQUIRE(b != nullptr);
     RequireEqualToOffline(*b, s, team.variance_tolerance);
+    accepted += (*b)["accepted"].get<bool>();
   }
+  // The localization of the real window, from every accepted real bearing, the forged windows notwithstanding.
+  REQUIRE(result["localizations"].size() == 1);
+  INFO(result["localizations"][0].dump());
+  CHECK(result["localizations"][0]["ok"].get<bool>());
+  CHECK(result["localizations"][0]["rays_used"].get<int>() == accepted);
   std::remove(out_path.c_str());
   std::remove((out_path + ".log").c_str());
   team.Cleanup();
@@ -444,7 +478,7 @@ TEST_CASE("A TRANSIENT_LOCAL reader hears a VOLATILE writer, gets a durable writ
   CHECK(volatile_writer->MatchedReaders() == 1);
 }
 
-TEST_CASE("Every service starts from the shipped robot configs and stops within 1 s of SIGTERM") {
+TEST_CASE("Every service starts from the shipped robot configs and stops within TimeoutStopSec of SIGTERM") {
   for (const std::string robot : {"rx", "tx2"}) {
     const std::string config = std::string(WSR_SOURCE_DIR) + "/config/robots/" + robot + ".yaml";
     for (const std::string svc : {"csi-capture", "pose-provider", "pairing-service", "aoa-engine", "localizer"}) {
@@ -467,7 +501,9 @@ TEST_CASE("Every service starts from the shipped robot configs and stops within 
       const double stop_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       CHECK(WIFEXITED(status));
       CHECK(WEXITSTATUS(status) == 0);
-      CHECK(stop_s < 1.0);
+      // The units' TimeoutStopSec (5 s): past it systemd kills the service. Typically 0.2-0.3 s here; a
+      // bound of 1 s failed at load 44 on 2 cores, and is a figure, not the contract.
+      CHECK(stop_s < 5.0);
       std::remove(("/tmp/wsr-it-svc-" + std::to_string(pid) + ".log").c_str());
     }
   }

@@ -1,5 +1,7 @@
 #include "localizer_app.hpp"
 
+#include <algorithm>
+
 #include "wsr/core/angles.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/topics.hpp"
@@ -54,6 +56,7 @@ void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
     return;
   }
   const bool usable = b->ok && b->accepted && b->profile_variance < config_.variance_threshold;
+  last_heard_[b->window_id] = ++heard_seq_;
   window_start_s_[b->window_id] = b->window_start_s;
   if (b->ok) {
     dds::MarkerBearing& d = drawn_[b->window_id][b->neighbour];
@@ -93,11 +96,18 @@ void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
 }
 
 void LocalizerApp::Prune() {
-  // Bounded by window count whatever the senders do: the oldest window ids go first.
+  // Bounded by window count whatever the senders do: the window heard from longest ago goes first (the
+  // one a bearing just arrived for stays). Evicting by smallest id let forged ids near 2^32 push out the
+  // real window while it was being filled.
   const auto keep = static_cast<std::size_t>(config_.windows_kept);
-  while (windows_.size() > keep) windows_.erase(windows_.begin());
-  while (drawn_.size() > keep) drawn_.erase(drawn_.begin());
-  while (window_start_s_.size() > keep) window_start_s_.erase(window_start_s_.begin());
+  while (last_heard_.size() > keep) {
+    const auto oldest = std::min_element(last_heard_.begin(), last_heard_.end(),
+                                         [](const auto& a, const auto& b) { return a.second < b.second; });
+    windows_.erase(oldest->first);
+    drawn_.erase(oldest->first);
+    window_start_s_.erase(oldest->first);
+    last_heard_.erase(oldest);
+  }
 }
 
 void LocalizerApp::Draw(uint32_t window_id, const localization::LocalizationResult* fix) {

@@ -58,6 +58,10 @@ class LocalizerApp : public service::ServiceApp {
   std::map<uint32_t, std::map<std::string, Ray>> windows_;               // window id → neighbour → accepted bearing
   std::map<uint32_t, double> window_start_s_;                            // window id → its start (robot clock)
   std::map<uint32_t, std::map<std::string, dds::MarkerBearing>> drawn_;  // window id → every bearing, for RViz
+  // window id → when a bearing of it last arrived (a counter): the windows kept are the most recently
+  // heard, never chosen by the id's value, which any sender picks.
+  std::map<uint32_t, uint64_t> last_heard_;
+  uint64_t heard_seq_ = 0;
   std::atomic<bool> stop_{false};
   uint64_t solved_ = 0, failed_ = 0, logged_ = 0;
 };
