@@ -71,5 +71,3 @@ if(WSR_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
 
-install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/wsr
-        FILES_MATCHING PATTERN "*.yaml")

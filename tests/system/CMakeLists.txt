@@ -5,8 +5,7 @@
 set(WSR_SERVICES csi-capture pose-provider pairing-service aoa-engine localizer)
 
 # Units verified against a `cmake --install` of this build into a temporary prefix (needs the whole build).
-add_test(NAME system_units_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh
-         ${CMAKE_BINARY_DIR} ${CMAKE_INSTALL_FULL_BINDIR})
+add_test(NAME system_units_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh ${CMAKE_BINARY_DIR})
 
 foreach(svc ${WSR_SERVICES})
   add_test(NAME system_sd_notify_${svc}

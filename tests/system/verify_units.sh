@@ -4,10 +4,11 @@
 # mistakes, e.g. a bad Type=, and only prints them), and carries the deployment contract:
 # Type=notify + WatchdogSec, Restart=on-failure but not after exit 2 (a config error), the
 # EnvironmentFile, User=wsr, hardening, and capabilities only for csi-capture.
-# Usage: verify_units.sh BUILD_DIR CONFIGURED_BINDIR        (exit 77 = skipped)
+# The units carry the paths of the prefix they were installed to (deploy/install_units.cmake), not the
+# configured one: ExecStart must be the temporary prefix's binary.
+# Usage: verify_units.sh BUILD_DIR        (exit 77 = skipped)
 set -uo pipefail
 build=$1
-configured_bindir=$2
 if ! command -v systemd-analyze >/dev/null; then
   echo "SKIP: systemd-analyze is not installed (apt-get install systemd)"; exit 77
 fi
@@ -24,11 +25,13 @@ for s in $services; do [ -f "$units_dir/wsr-$s.service" ] || bad "wsr-$s.service
 [ -f "$units_dir/wsr.target" ] || bad "wsr.target not installed"
 [ -f "$tmp/prefix/lib/sysusers.d/wsr.conf" ] || bad "lib/sysusers.d/wsr.conf (the wsr user) not installed"
 [ -f "$tmp/prefix/share/wsr/dds/robot.xml" ] || bad "share/wsr/dds/robot.xml not installed"
+[ -f "$tmp/prefix/etc/wsr/robots/rx.yaml" ] || bad "etc/wsr/robots/rx.yaml (the robot configs) not installed"
+grep -qx "WSR_CONFIG_DIR=$tmp/prefix/etc/wsr/robots" "$tmp/prefix/share/wsr/systemd/robot.env" ||
+  bad "share/wsr/systemd/robot.env does not point WSR_CONFIG_DIR at the installed configs"
 [ "$failures" -eq 0 ] || exit 1
 
-# Point ExecStart at the temporary prefix (the units carry the configured install paths).
 mkdir -p "$tmp/units"
-for f in "$units_dir"/wsr*; do sed "s|$configured_bindir/|$tmp/prefix/bin/|g" "$f" > "$tmp/units/$(basename "$f")"; done
+cp "$units_dir"/wsr* "$tmp/units/"
 cd "$tmp/units"
 for u in wsr-*.service wsr.target; do
   out=$(systemd-analyze verify "$u" 2>&1); rc=$?
@@ -52,7 +55,7 @@ for s in $services; do
       StateDirectory=wsr LogsDirectory=wsr ProtectSystem=strict PrivateTmp=yes NoNewPrivileges=yes PartOf=wsr.target WantedBy=wsr.target; do
     need "$u" "$line"
   done
-  grep -q '^EnvironmentFile=/.*/wsr/robot.env$' "$u" || bad "$u has no EnvironmentFile=.../wsr/robot.env"
+  grep -qx "EnvironmentFile=$tmp/prefix/etc/wsr/robot.env" "$u" || bad "$u has no EnvironmentFile=$tmp/prefix/etc/wsr/robot.env"
   grep -q "^ExecStart=$tmp/prefix/bin/wsr-$s " "$u" || bad "$u does not start the installed wsr-$s"
   if [ "$s" = csi-capture ]; then
     need "$u" "AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW"
