@@ -64,6 +64,8 @@ for s in $services; do
     need "$u" "AmbientCapabilities="
     need "$u" "CapabilityBoundingSet="
   fi
+  # Fast DDS lists the interfaces with getifaddrs(), a netlink socket: every service needs AF_NETLINK.
+  grep -q '^RestrictAddressFamilies=.* AF_NETLINK\( \|$\)' "$u" || bad "$u does not allow AF_NETLINK (getifaddrs)"
   grep -c '^AmbientCapabilities=\|^CapabilityBoundingSet=' "$u" | grep -qx 2 || bad "$u sets capabilities more than once"
   score=$(systemd-analyze security --offline=yes "$u" 2>/dev/null | sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\).*/\1/p')
   echo "security $u: exposure $score (systemd-analyze security --offline; 0 = locked down, 10 = unprotected)"
