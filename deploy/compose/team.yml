@@ -4,7 +4,9 @@
 #   WSR_DISCOVERY=discovery-server COMPOSE_PROFILES=discovery-server \
 #     docker compose -f deploy/compose/team.yml up --build        # Fast DDS Discovery Server
 # The `bearings` container prints rx's bearing to every neighbour, then the localization.
-# Validated without an engine by `docker-compose -f deploy/compose/team.yml config -q` (tests/system).
+# Validated without an engine by `docker-compose -f deploy/compose/team.yml config -q` (tests/system), and run
+# on a real engine by tests/system/engine_compose_test.py (ctest -L engine; images by build-image.sh).
+# The network is link-local (169.254.78.0/24): no routable address space is taken.
 
 x-wsr-image: &wsr-image
   image: wsr:latest
@@ -22,6 +24,7 @@ x-wsr-service: &wsr-service
   <<: *wsr-image
   environment: *wsr-env
   init: true                 # signals reach the service; SIGTERM stops it within 1 s
+  restart: "on-failure:5"    # a crashed service comes back (like systemd's Restart=on-failure, 5 starts)
   stop_grace_period: 5s
   user: "65534:65534"        # nobody: the services need no privilege to replay
   networks: [wsr]
@@ -50,11 +53,11 @@ services:
   discovery:
     <<: *wsr-image
     profiles: [discovery-server]
-    command: ["fast-discovery-server", "-i", "0", "-l", "172.28.0.2", "-p", "11811"]
+    command: ["fast-discovery-server", "-i", "0", "-l", "169.254.78.2", "-p", "11811"]
     init: true
     networks:
       wsr:
-        ipv4_address: 172.28.0.2
+        ipv4_address: 169.254.78.2
   # ---- robot rx ----
   rx-pairing-service:
     <<: *wsr-service
@@ -119,17 +122,28 @@ services:
   tx4-pose-provider:
     <<: *wsr-service
     command: ["wsr-pose-provider", "--config", "/team/tx4.yaml"]
-  # Asks rx for its bearing to every neighbour (next motion window) and prints the answers.
+  # Asks rx for its bearing to every neighbour (next motion window) and prints the answers, then the
+  # localizer's updates for that window (one per bearing it receives: 1, 2, then 3 rays). One request
+  # per neighbour, in parallel: `wsr request` without --neighbour cannot know how many answers to
+  # expect and waits out its whole timeout.
   bearings:
     <<: *wsr-service
-    command: ["sh", "-c", "wsr request --robot rx --mode next --timeout 120 && wsr echo rt/wsr/localization --count 1 --timeout 30"]
+    command:
+      - sh
+      - -c
+      - >-
+        pids=; for n in tx2 tx3 tx4; do wsr request --robot rx --neighbour $$n --mode next --timeout 120 & pids="$$pids $$!"; done;
+        rc=0; for p in $$pids; do wait $$p || rc=1; done;
+        [ $$rc = 0 ] && wsr echo rt/wsr/localization --count 3 --timeout 30
     restart: "no"
 
 networks:
   wsr:
     ipam:
       config:
-        - subnet: 172.28.0.0/24
+        - subnet: 169.254.78.0/24
+          gateway: 169.254.78.1
+          ip_range: 169.254.78.128/25   # dynamic addresses; .2 (discovery) stays free for its fixed one
 
 volumes:
   team:

@@ -22,6 +22,16 @@ for r in rx tx2 tx3 tx4; do
   done
   [ -f "team/$r.yaml.in" ] || { echo "FAIL: no team/$r.yaml.in"; fail=1; }
 done
+# Link-local addresses only: the team network is a 169.254.x.0/24 and the Discovery Server sits in it.
+subnet=$(sed -n 's/^ *- subnet: \(.*\)$/\1/p' team.yml)
+if [[ ! $subnet =~ ^169\.254\.([0-9]+)\.0/24$ ]]; then echo "FAIL: team network '$subnet' is not a link-local /24"; fail=1; fi
+prefix=${subnet%0/24}
+grep -q "ipv4_address: ${prefix}2$" team.yml || { echo "FAIL: the discovery service is not at ${prefix}2"; fail=1; }
+grep -q "\"-l\", \"${prefix}2\"" team.yml || { echo "FAIL: fast-discovery-server does not listen on ${prefix}2"; fail=1; }
+grep -q "<address>${prefix}2</address>" dds/discovery-server.xml || { echo "FAIL: dds/discovery-server.xml does not name ${prefix}2"; fail=1; }
+# (an IPv4 address: four dot-separated decimals not inside a longer dotted run such as the GUID prefix)
+if grep -Eq '(^|[^.0-9a-f])([0-9]{1,3}\.){3}[0-9]{1,3}($|[^.0-9a-f])' <(grep -Ev '169\.254\.' team.yml dds/*.xml); then
+  echo "FAIL: an address outside 169.254.0.0/16 in the compose files"; fail=1; fi
 # The profiles the containers use exist and are UDP only (no shared memory across containers).
 for p in multicast discovery-server; do
   [ -f "dds/$p.xml" ] || { echo "FAIL: dds/$p.xml missing"; fail=1; continue; }

@@ -35,6 +35,7 @@ CONSUMERS = ["pairing-service", "aoa-engine", "localizer"]
 PRODUCERS = ["csi-capture", "pose-provider"]
 SUBNET = "169.254.77."
 SERVER_IP = SUBNET + "254"
+COMPOSE_SERVER_IP = "169.254.78.2"  # the discovery service's address in deploy/compose/team.yml
 CUT_ROBOT = "tx3"
 
 
@@ -285,8 +286,10 @@ def main():
         h.build_network()
         mc_profile = os.path.join(args.source_dir, "deploy/compose/dds/multicast.xml")
         ds_profile = os.path.join(workdir, "discovery-server.xml")
-        open(ds_profile, "w").write(open(os.path.join(args.source_dir, "deploy/compose/dds/discovery-server.xml"))
-                                    .read().replace("172.28.0.2", SERVER_IP))
+        ds_text = open(os.path.join(args.source_dir, "deploy/compose/dds/discovery-server.xml")).read()
+        if COMPOSE_SERVER_IP not in ds_text:
+            failures.append(f"deploy/compose/dds/discovery-server.xml does not name the compose server {COMPOSE_SERVER_IP}")
+        open(ds_profile, "w").write(ds_text.replace(COMPOSE_SERVER_IP, SERVER_IP))
         domain0 = os.getpid() % 90 + 1
         variants = [("multicast", mc_profile, False)]
         if have_server:

@@ -29,7 +29,7 @@
                 <metatrafficUnicastLocatorList>
                   <locator>
                     <udpv4>
-                      <address>172.28.0.2</address>
+                      <address>169.254.78.2</address>
                       <port>11811</port>
                     </udpv4>
                   </locator>
