@@ -2,7 +2,10 @@
 #   docker build -f deploy/compose/Dockerfile -t wsr .
 # The RUN steps are the CI's own scripts (tools/install-deps.sh, tools/build.sh), so CI building the
 # project is the lint of this file (tests/system: dockerfile_steps).
-FROM debian:12
+# No registry at hand: deploy/compose/build-image.sh builds the same image from a debootstrap base and
+# a host build instead (Dockerfile.prebuilt); `--build-arg BASE_IMAGE=wsr-base:bookworm` uses that base here.
+ARG BASE_IMAGE=debian:12
+FROM ${BASE_IMAGE}
 COPY . /src
 WORKDIR /src
 RUN tools/install-deps.sh && rm -rf /var/lib/apt/lists/*

@@ -11,7 +11,9 @@ import sys
 src = sys.argv[1]
 text = open(os.path.join(src, "deploy/compose/Dockerfile")).read()
 lines = [l.strip() for l in re.sub(r"\\\n", " ", text).splitlines() if l.strip() and not l.strip().startswith("#")]
-froms = [l for l in lines if l.upper().startswith("FROM ")]
+# `ARG BASE_IMAGE=debian:12` + `FROM ${BASE_IMAGE}`: the base is the ARG's default.
+args = dict(re.match(r"ARG (\w+)=(\S+)", l).groups() for l in lines if re.match(r"ARG \w+=\S+", l))
+froms = [re.sub(r"\$\{(\w+)\}", lambda m: args.get(m.group(1), m.group(0)), l) for l in lines if l.upper().startswith("FROM ")]
 runs = [l[4:].strip() for l in lines if l.upper().startswith("RUN ")]
 fail = []
 if not froms or not all(re.match(r"FROM debian:(12|bookworm)(-slim)?(\s|$)", f) for f in froms):
