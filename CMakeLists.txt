@@ -7,6 +7,7 @@ project(wsr VERSION 0.1.0 LANGUAGES CXX)
 option(WSR_BUILD_TESTS "Build the unit, CLI, robustness and integration tests" ON)
 option(WSR_BUILD_DDS "Build the DDS adaptor, the IDL types and the five services" ON)
 option(WSR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+option(WSR_ENGINE_TESTS "Add the real-engine tests (ctest -L engine: a private dockerd, the compose team, systemd in a container; root, minutes)" OFF)
 option(WSR_UNITY_BUILD "Compile the many-unit CLI, capture and service libraries as a few combined units" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)

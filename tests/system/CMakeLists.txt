@@ -29,5 +29,19 @@ add_test(NAME system_netns_team
                  --wsr $<TARGET_FILE:wsr> --services-dir ${CMAKE_BINARY_DIR}/services --source-dir ${CMAKE_SOURCE_DIR})
 set_tests_properties(system_netns_team PROPERTIES RUN_SERIAL TRUE)
 
+# Real engines (docs/deploy.md, "On a real engine"): a private dockerd, the images built from a
+# debootstrap base and this build's install, the compose team, the units under systemd as PID 1.
+# Minutes each, so only with -DWSR_ENGINE_TESTS=ON (ctest -L engine); they share the image store.
+if(WSR_ENGINE_TESTS)
+  add_test(NAME system_engine_compose COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/engine_compose_test.py
+           --source-dir ${CMAKE_SOURCE_DIR} --build-dir ${CMAKE_BINARY_DIR})
+  add_test(NAME system_engine_systemd COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/engine_systemd_test.py
+           --source-dir ${CMAKE_SOURCE_DIR} --build-dir ${CMAKE_BINARY_DIR})
+endif()
+
 get_property(system_tests DIRECTORY PROPERTY TESTS)
 set_tests_properties(${system_tests} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+if(WSR_ENGINE_TESTS)
+  # A cold run debootstraps the base first (~8 min here).
+  set_tests_properties(system_engine_compose system_engine_systemd PROPERTIES LABELS engine RUN_SERIAL TRUE TIMEOUT 1800)
+endif()
