@@ -27,6 +27,7 @@ import signal
 import sys
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import engine_docker  # noqa: E402
 
@@ -70,8 +71,9 @@ def main():
     failures = []
     engine = engine_docker.PrivateDocker(os.path.abspath(args.build_dir))
     # Seconds from the setup to the common replay start: 20 containers must be up and discovered by
-    # then. Up takes ~20 s on a quiet 2-core machine and 40 s while it builds: 45 s of margin.
-    engine.env.setdefault("WSR_START_LEAD_S", "45")
+    # then. Up takes ~20 s on a quiet 2-core machine, 57-105 s while it builds: 60 s of margin (the
+    # test says so when the team was late; WSR_START_LEAD_S in the environment overrides).
+    engine.env.setdefault("WSR_START_LEAD_S", "60")
     if args.discovery_server:
         engine.env.update(WSR_DISCOVERY="discovery-server", COMPOSE_PROFILES="discovery-server")
     compose = ["docker-compose", "-p", PROJECT, "-f", compose_file]
@@ -114,9 +116,11 @@ def main():
         for n in names:
             nets = inspect(n)["NetworkSettings"]["Networks"]
             ips = [v["IPAddress"] for v in nets.values() if v["IPAddress"]]
-            if n != container("setup") and (not ips or not all(ip.startswith(SUBNET_PREFIX) for ip in ips)):
+            if not inspect(n)["State"]["Running"]:
+                continue  # setup is done (and bearings may be): an exited container has no address
+            if not ips or not all(ip.startswith(SUBNET_PREFIX) for ip in ips):
                 failures.append(f"{n} has addresses {ips}, not only {SUBNET_PREFIX}0/24")
-        print(f"{len(names)} containers, addresses on {SUBNET_PREFIX}0/24 only" if not failures else failures[-1],
+        print(f"{len(names)} containers, the running ones on {SUBNET_PREFIX}0/24 only" if not failures else failures[-1],
               flush=True)
 
         # The bearings container: three answers, then the localization, then it exits.

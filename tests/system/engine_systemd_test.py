@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import engine_docker  # noqa: E402
 
@@ -155,8 +156,9 @@ def main():
             heard = {}
         print("wsr status: " + ", ".join(f"{r}/{s} {st}" for (r, s), st in sorted(heard.items())), flush=True)
         for s in SERVICES:
-            if heard.get(("rx", s)) != "RUNNING":
-                failures.append(f"wsr status does not hear rx's {s} RUNNING: {status.stdout[-300:]}")
+            # FINISHED: the simulated sources are done after 10 s (on a loaded machine status comes later)
+            if heard.get(("rx", s)) not in ("RUNNING", "FINISHED"):
+                failures.append(f"wsr status does not hear rx's {s} (RUNNING or FINISHED): {heard.get(('rx', s))}")
         noif = [json.loads(line).get("MESSAGE") for line in journal("-g", "'getifaddrs|filtered out'")]
         if noif:
             failures.append(f"services lost their interfaces in the sandbox: {noif[:3]}")
@@ -231,14 +233,16 @@ def main():
         sh("rm -r /run/systemd/system/wsr-aoa-engine.service.d && systemctl daemon-reload && "
            "systemctl reset-failed wsr-aoa-engine && systemctl start wsr-aoa-engine")
 
-        # Stop: the target first, then the services (the reverse of the start order).
-        cursor = sh("journalctl --no-pager -n 0 --show-cursor").stdout.strip().split("cursor: ")[-1]
+        # Stop: the target first, then the services (the reverse of the start order). The target is
+        # stopped once in this test: everything from its "Stopped target" line on is this stop.
         t_stop = time.monotonic()
         sh("systemctl stop wsr.target", timeout=60)
         stop_s = time.monotonic() - t_stop
+
         def stop_lines(complete=True):
-            msgs = [json.loads(line).get("MESSAGE", "") for line in journal(f"--after-cursor='{cursor}'", "_PID=1")]
-            lines = [m for m in msgs if m.startswith("Stopped") or m.startswith("Stopping")]
+            msgs = [json.loads(line).get("MESSAGE", "") for line in journal("_PID=1")]
+            starts = [i for i, m in enumerate(msgs) if m.startswith("Stopped target wsr.target")]
+            lines = [m for m in msgs[starts[-1]:] if m.startswith("Stopped") or m.startswith("Stopping")] if starts else []
             return lines if not complete or sum(m.startswith("Stopped wsr-") for m in lines) >= len(SERVICES) else None
 
         order = wait_for(stop_lines, 15, 0.3) or stop_lines(complete=False)
