@@ -114,6 +114,27 @@ TEST_CASE("WSR-format record 0 of the LOS sample decodes to the documented heade
   CHECK(log.stats.bad_record == 0);
 }
 
+TEST_CASE("The unused payload bits are ignored by decoding and written as 0 by encoding") {
+  // Found by fuzz/dat_reader_fuzzer.cpp: a body with those bits set decodes, but does not re-encode to
+  // itself. Payload layout (docs/capture.md): per subcarrier 3 unused bits, then 16 bits per stream.
+  wsr::csi::CsiRecord r;
+  r.format = wsr::csi::RecordFormat::kStock;
+  r.nrx = 3;
+  r.ntx = 1;
+  for (int i = 0; i < 2 * 30 * 3; ++i) r.iq.push_back(static_cast<int8_t>(i * 7 - 90));
+  const std::vector<uint8_t> clean = wsr::csi::EncodeRecordBody(r);
+  std::vector<uint8_t> dirty = clean;
+  const std::size_t payload = wsr::csi::kStockHeaderBytes;
+  dirty[payload] |= 0x07;  // subcarrier 0's 3 unused bits (LSB first)
+  const std::size_t padding_bits = 8 * wsr::csi::CsiPayloadBytes(3) - 30 * (16 * 3 + 3);
+  REQUIRE(padding_bits == 6);
+  dirty.back() |= 0xC0;  // the last byte's 6 padding bits are its high bits: 0xFC; set two of them
+  const wsr::csi::DecodeResult decoded = wsr::csi::DecodeRecordBody(dirty.data(), dirty.size());
+  REQUIRE(decoded.record);
+  CHECK(decoded.record->iq == r.iq);
+  CHECK(wsr::csi::EncodeRecordBody(*decoded.record) == clean);
+}
+
 TEST_CASE("Encode(Decode(record)) reproduces the bytes of every shipped log") {
   std::vector<std::string> files;
   const std::string csitool = wsr::test::CsitoolDir();

@@ -1,7 +1,9 @@
 #pragma once
 // One beamforming-feedback (0xBB) record of the Intel 5300 CSI tool, stock (20-byte header) or
 // WSR-extended (38-byte header: host time, transmitter MAC, packet id). Decoding and encoding are
-// exact inverses: EncodeRecordBody(DecodeRecordBody(b)) == b for every valid body.
+// exact inverses, EncodeRecordBody(DecodeRecordBody(b)) == b, for every valid body whose unused payload
+// bits are 0 (the 3 bits before each subcarrier and the last byte's padding), as in every real log:
+// decoding ignores those bits and encoding writes them as 0.
 
 #include <array>
 #include <complex>
