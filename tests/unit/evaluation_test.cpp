@@ -76,6 +76,31 @@ TEST_CASE("The aperture centroid is the mean displacement of the packets used") 
   CHECK(c.z() == 0.0);
 }
 
+TEST_CASE("A ground-truth file whose location number is not a whole number is an error naming file and key") {
+  // Found by fuzz/ground_truth_json_fuzzer.cpp: 1e300 was cast to int (undefined behaviour).
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("wsr-gt-rx-" + std::to_string(::getpid()) + ".json")).string();
+  auto write = [&](const std::string& rx) {
+    std::ofstream(path) << R"({"channel": {"value": 108}, "true_rx_position": {"value": )" << rx
+                        << R"(}, "true_tx_positions": {"value": {}}})";
+  };
+  write("7");
+  CHECK(dataset::ReadGroundTruth(path).rx_id == 7);
+  for (const std::string bad : {"1e300", "-1", "2.5", "3000000000"}) {
+    INFO(bad);
+    write(bad);
+    try {
+      dataset::ReadGroundTruth(path);
+      FAIL("accepted true_rx_position " << bad);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK(what.find(path) != std::string::npos);
+      CHECK(what.find("true_rx_position.value") != std::string::npos);
+    }
+  }
+  std::filesystem::remove(path);
+}
+
 TEST_CASE("A ground-truth file whose channel is not a 5 GHz channel number is an error naming file and key") {
   // ChannelCentreHz is 5000 + 5·c MHz for c in kMinChannel..kMaxChannel only: channel 0 would steer at
   // 5.000 GHz "ok", 100000 at 505 GHz (phases far beyond the fast engine: a 30 s direct sum per link).

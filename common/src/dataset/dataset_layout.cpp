@@ -4,6 +4,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <regex>
 
 #include <nlohmann/json.hpp>
@@ -100,7 +101,13 @@ GroundTruth ReadGroundTruth(const std::string& path) {
                        std::to_string(kMaxChannel));
     }
     gt.channel = static_cast<int>(channel);
-    gt.rx_id = static_cast<int>(Number(j.at("true_rx_position").at("value"), path, "true_rx_position.value"));
+    // A location number: a whole number that fits an int (a cast of anything else is undefined).
+    const double rx_id = Number(j.at("true_rx_position").at("value"), path, "true_rx_position.value");
+    if (rx_id != std::floor(rx_id) || rx_id < 0 || rx_id > std::numeric_limits<int>::max()) {
+      throw InputError(path + ": key 'true_rx_position.value' is " + j.at("true_rx_position").at("value").dump() +
+                       ", not a location number 0.." + std::to_string(std::numeric_limits<int>::max()));
+    }
+    gt.rx_id = static_cast<int>(rx_id);
     for (const auto& [name, entry] : j.at("true_tx_positions").at("value").items()) {
       const auto& p = entry.at("position");
       gt.neighbour_positions_m[name] =
