@@ -51,6 +51,9 @@ builtin_interfaces::msg::Time ToTimeMsg(double t_s) {
     best -= 1000000000;
     sec += 1.0;
   }
+  // Time's seconds are an int32: beyond them (after 2038, or a trajectory file's 1e300) the zero time, as
+  // for a non-finite one; a cast would be undefined.
+  if (sec < std::numeric_limits<int32_t>::min() || sec > std::numeric_limits<int32_t>::max()) return out;
   out.sec(static_cast<int32_t>(sec));
   out.nanosec(static_cast<uint32_t>(best < 0 ? 0 : best));
   return out;

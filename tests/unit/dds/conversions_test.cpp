@@ -166,8 +166,10 @@ TEST_CASE("A double time survives ToTimeMsg and FromTimeMsg bit for bit") {
     CHECK(SameBits(wd::FromTimeMsg(wd::ToTimeMsg(t)), t));
 }
 
-TEST_CASE("A non-finite time converts to the zero time") {
-  for (const double t : {kNaN, kInf, -kInf}) {
+TEST_CASE("A non-finite time, or one outside the int32 seconds of Time, converts to the zero time") {
+  // 2^31 s and beyond (and below -2^31 s) have no Time; converting them was an undefined cast.
+  for (const double t : {kNaN, kInf, -kInf, 1e300, -1e300, 2147483648.0, -2147483649.0}) {
+    INFO(t);
     const auto msg = wd::ToTimeMsg(t);
     CHECK(msg.sec() == 0);
     CHECK(msg.nanosec() == 0u);

@@ -28,6 +28,7 @@ namespace wsr::dds {
 // Seconds → ROS Time. The nanoseconds are chosen so that FromTimeMsg(ToTimeMsg(t)) == t bit for bit
 // whenever such a value exists (it does for every t with a µs or ns decimal fraction in the dataset),
 // so poses and CSI times survive the wire exactly and the DDS pipeline reproduces the offline numbers.
+// A time that is not finite or outside Time's int32 seconds converts to the zero time.
 builtin_interfaces::msg::Time ToTimeMsg(double t_s);
 double FromTimeMsg(const builtin_interfaces::msg::Time& t);
 // Integer nanoseconds (wall clock) ↔ Time, exact both ways (nanosec in [0, 1e9), also before 1970).
