@@ -32,6 +32,7 @@
 
 #include "wsr/core/clock.hpp"
 #include "wsr/core/names.hpp"
+#include "wsr/dds/checked_type.hpp"
 #include "wsr/dds/qos.hpp"
 
 namespace wsr::dds {
@@ -270,10 +271,11 @@ class Participant {
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
 
-  // PubSub is the fastddsgen PubSubType of T. Throws when the topic or endpoint cannot be created.
+  // PubSub is the fastddsgen PubSubType of T (registered as CheckedPubSubType<PubSub>: a malformed sample
+  // is dropped, never thrown). Throws when the topic or endpoint cannot be created.
   template <typename T, typename PubSub>
   std::unique_ptr<Writer<T>> CreateWriter(const std::string& topic, TopicKind kind) {
-    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new CheckedPubSubType<PubSub>()));
     eprosima::fastdds::dds::DataWriterQos qos = WriterQos(kind);
     SetTypeHashUserData(qos, topic_ptr->get_type_name());
     auto* writer = publisher_->create_datawriter(topic_ptr, qos);
@@ -283,7 +285,7 @@ class Participant {
   template <typename T, typename PubSub>
   std::unique_ptr<Reader<T>> CreateReader(const std::string& topic, TopicKind kind, std::size_t capacity,
                                           Notifier* notifier) {
-    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new PubSub()));
+    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new CheckedPubSubType<PubSub>()));
     auto reader = std::make_unique<Reader<T>>(topic, capacity, notifier);
     eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
