@@ -8,6 +8,17 @@ option(WSR_BUILD_TESTS "Build the unit, CLI, robustness and integration tests" O
 option(WSR_BUILD_DDS "Build the DDS adaptor, the IDL types and the five services" ON)
 option(WSR_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(WSR_UNITY_BUILD "Compile the many-unit CLI, capture and service libraries as a few combined units" ON)
+# libFuzzer harnesses (fuzz/): clang only (GCC has no libFuzzer); on by default in clang sanitizer builds,
+# where they run as ctests (docs/style.md, "Fuzzing").
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang" AND WSR_SANITIZE)
+  set(_wsr_fuzzers_default ON)
+else()
+  set(_wsr_fuzzers_default OFF)
+endif()
+option(WSR_BUILD_FUZZERS "Build the libFuzzer harnesses of fuzz/ (needs clang)" ${_wsr_fuzzers_default})
+if(WSR_BUILD_FUZZERS AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "WSR_BUILD_FUZZERS needs clang (libFuzzer): configure with CXX=clang++")
+endif()
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -69,6 +80,9 @@ add_subdirectory(bench)
 add_subdirectory(deploy)
 if(WSR_BUILD_TESTS)
   add_subdirectory(tests)
+endif()
+if(WSR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()
 
 install(DIRECTORY config/ DESTINATION ${CMAKE_INSTALL_SYSCONFDIR}/wsr

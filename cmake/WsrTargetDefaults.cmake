@@ -18,6 +18,12 @@ function(wsr_target_defaults target)
     endif()
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
+  # The harnesses' coverage feedback comes from the libraries they call: instrument those (static
+  # libraries only; the executables, tests included, do not need it and link no fuzzer runtime).
+  get_target_property(_type ${target} TYPE)
+  if(WSR_BUILD_FUZZERS AND _type STREQUAL "STATIC_LIBRARY")
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # wsr_unity_build(<target>): compiles the target's units in combined batches of 6 (WSR_UNITY_BUILD).
