@@ -4,6 +4,9 @@ function(wsr_target_defaults target)
   target_compile_features(${target} PUBLIC cxx_std_17)
   set_target_properties(${target} PROPERTIES CXX_EXTENSIONS OFF)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic)
+  get_target_property(_source_dir ${target} SOURCE_DIR)
+  string(FIND "${_source_dir}/" "${PROJECT_SOURCE_DIR}/common/" _in_core)
+  string(FIND "${_source_dir}/" "${PROJECT_SOURCE_DIR}/services/" _in_services)
   if(WSR_SANITIZE)
     target_compile_options(${target} PRIVATE -fsanitize=address,undefined -fno-omit-frame-pointer
                                               -fno-sanitize-recover=undefined)
@@ -11,17 +14,16 @@ function(wsr_target_defaults target)
     # nlohmann-json/CLI11/Catch2 templates they make one unit compile 3-4x slower (cmd_eval.cpp 41 s -> 150 s
     # here) and find nothing ASan would not (a null dereference faults under ASan with its stack). The
     # pure core, where the byte parsers live, keeps both.
-    get_target_property(_source_dir ${target} SOURCE_DIR)
-    string(FIND "${_source_dir}/" "${PROJECT_SOURCE_DIR}/common/" _in_core)
     if(NOT _in_core EQUAL 0)
       target_compile_options(${target} PRIVATE -fno-sanitize=null,alignment)
     endif()
     target_link_options(${target} PUBLIC -fsanitize=address,undefined)
   endif()
-  # The harnesses' coverage feedback comes from the libraries they call: instrument those (static
-  # libraries only; the executables, tests included, do not need it and link no fuzzer runtime).
+  # The harnesses' coverage feedback comes from the libraries they call: instrument those, the static
+  # libraries of common/ and services/ (not the CLI's or the benchmarks', which no harness links; the
+  # executables, tests included, need no coverage and link no fuzzer runtime).
   get_target_property(_type ${target} TYPE)
-  if(WSR_BUILD_FUZZERS AND _type STREQUAL "STATIC_LIBRARY")
+  if(WSR_BUILD_FUZZERS AND _type STREQUAL "STATIC_LIBRARY" AND (_in_core EQUAL 0 OR _in_services EQUAL 0))
     target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
   endif()
 endfunction()
