@@ -104,6 +104,10 @@ def main():
     for i, f in enumerate(sorted(glob.glob(os.path.join(a.dataset, "**/groundtruth_positions.json"),
                                            recursive=True))[:3]):
         put(a.out, "ground_truth_json", "groundtruth_%d.json" % i, open(f, "rb").read())
+    put(a.out, "ground_truth_json", "minimal.json",
+        b'{"channel": {"value": 108}, "true_rx_position": {"value": 1}, "true_tx_positions": {"value": '
+        b'{"tx2": {"position": {"x": 1.5, "y": -0.25, "z": 0.1}}}}, "input_TX_channel_csi_fn": {"value": '
+        b'{"tx2": {"mac_id": "00:21:6A:53:89:D2"}}}}')
     for f in glob.glob(os.path.join(a.dataset, "config_files/dataset.json")):
         put(a.out, "ground_truth_json", "dataset.json", open(f, "rb").read())
     return 0
