@@ -11,8 +11,9 @@ target_include_directories(wsr_dds PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOUR
 target_link_libraries(wsr_dds PUBLIC wsr_idl wsr_core wsr_pairing Threads::Threads fastrtps fastcdr)
 wsr_target_defaults(wsr_dds)
 # Sanitizer builds: the one ASan default of processes that contain Fast DDS (the file says which and why).
-# An interface source, so that it is compiled into every executable linking wsr_dds, where the runtime
-# looks for it.
+# An interface source of executables only, so that it is compiled into every executable linking wsr_dds,
+# where the runtime looks for it (in a static library's unity batch it would be linked twice).
 if(WSR_SANITIZE)
-  target_sources(wsr_dds INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/asan_fastdds_options.cpp)
+  target_sources(wsr_dds INTERFACE
+    $<$<STREQUAL:$<TARGET_PROPERTY:TYPE>,EXECUTABLE>:${CMAKE_CURRENT_SOURCE_DIR}/src/asan_fastdds_options.cpp>)
 endif()
