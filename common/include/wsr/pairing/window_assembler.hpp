@@ -166,7 +166,7 @@ class WindowAssembler {
   int64_t last_pose_rx_ns_ = 0;
   // Settle detection: the robot is "still" while it stays within the threshold of still_anchor_m_.
   Eigen::Vector3d still_anchor_m_{0, 0, 0};
-  int64_t still_since_ns_ = 0;   // arrival time of the anchor pose (what came before it is dropped)
+  int64_t still_since_ns_ = 0;    // arrival time of the anchor pose (what came before it is dropped)
   double still_since_t_s_ = 0.0;  // its own time: settle_s is measured from here to latest_pose_t_s_
   double latest_pose_t_s_ = 0.0;
   bool moved_ = false;
