@@ -81,8 +81,8 @@ class DemoTeamRun {
     say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
     run_s_ = team_.duration_s / std::max(plan_.settings.speed, 0.01);
     const double timeout_s = plan_.repeat ? plan_.timeout_s : std::min(run_s_ + 30.0, plan_.timeout_s);
-    // A request waits at most for one motion window of the run (or the whole run without --repeat).
-    request_timeout_s_ = std::min(run_s_ + 30.0, plan_.timeout_s);
+    // A request waits for its window at most the run's length, within the engine's limit.
+    request_timeout_s_ = std::min({run_s_ + 30.0, plan_.timeout_s, dds::kMaxRequestTimeoutS});
     Request();
 
     // The producers start together, 1.5 s from now.

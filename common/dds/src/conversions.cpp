@@ -539,7 +539,7 @@ std::optional<BearingRequestData> FromBearingRequestMsg(const wsr_msgs::msg::Bea
   if (r.mode() > static_cast<uint8_t>(RequestMode::kTimeWindow)) {
     return fail("mode " + std::to_string(r.mode()) + " is unknown");
   }
-  if (!std::isfinite(r.timeout_s()) || r.timeout_s() < 0.0 || r.timeout_s() > 3600.0) {
+  if (!std::isfinite(r.timeout_s()) || r.timeout_s() < 0.0 || r.timeout_s() > kMaxRequestTimeoutS) {
     return fail("timeout_s " + std::to_string(r.timeout_s()) + " is outside [0, 3600]");
   }
   if (r.header().stamp().nanosec() >= 1000000000u) return fail("header.stamp.nanosec >= 1e9");

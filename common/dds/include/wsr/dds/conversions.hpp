@@ -112,8 +112,10 @@ struct BearingRequestData {
   bool want_profile = false;
   double timeout_s = 0.0;  // 0 = the engine's default
 };
+// The longest a request may wait for its answer, s (a bound on how long a pending slot can be held).
+inline constexpr double kMaxRequestTimeoutS = 3600.0;
 // Rejects an empty or invalid robot name, an invalid neighbour name, an unknown mode, timeout_s outside
-// [0, 3600], a stamp with nanosec >= 1e9 and (mode kTimeWindow) window_end before window_start.
+// [0, kMaxRequestTimeoutS], a stamp with nanosec >= 1e9 and (mode kTimeWindow) window_end before window_start.
 std::optional<BearingRequestData> FromBearingRequestMsg(const wsr_msgs::msg::BearingRequest& msg, std::string* error);
 
 // Rejects an invalid robot name, an unknown status code and, for a computed bearing, an invalid
