@@ -42,6 +42,7 @@ if(WSR_BUILD_DDS)
   find_package(fastcdr REQUIRED)
   find_package(fastrtps 2.9 REQUIRED)
   find_package(spdlog REQUIRED)
+  find_package(OpenSSL 3 REQUIRED)  # wsr security (the keystore); Fast DDS's own security plugins use it too
   pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
   # The wire types come from the ROS 2 interface package (idl/wsr_msgs) through ROS 2's own IDL tools,
   # which Debian ships for its python3 only.

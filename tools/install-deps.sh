@@ -14,7 +14,7 @@ apt-get install -y -qq --no-install-recommends \
   clang libclang-rt-14-dev llvm \
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless \
   libeigen3-dev libyaml-cpp-dev libspdlog-dev catch2 libcli11-dev nlohmann-json3-dev \
-  libsystemd-dev libcairo2-dev fonts-dejavu-core \
+  libsystemd-dev libcairo2-dev fonts-dejavu-core libssl-dev \
   cyclonedds-dev cyclonedds-tools python3-rosidl rosidl-cmake rosidl-generator-c-cpp \
   iproute2 python3 systemd docker-compose >/dev/null
 echo "install-deps: done"

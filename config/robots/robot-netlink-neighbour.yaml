@@ -18,6 +18,7 @@ robot:
 dds:
   domain_id: 0                      # CHANGE: the team's domain
   profiles_file: /usr/share/wsr/dds/robot.xml
+  security_enclave: /etc/wsr/security/bravo  # CHANGE: this robot's enclave (docs/security.md); "" = open
 
 csi_capture:
   source: netlink

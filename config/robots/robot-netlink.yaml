@@ -23,6 +23,8 @@ dds:
   profiles_file: /usr/share/wsr/dds/robot.xml  # the installed robot profile: shared memory on this robot,
                                     # UDP multicast discovery on the team network (WSR_DDS_PROFILES_FILE overrides)
   participant_profile: wsr_participant
+  security_enclave: /etc/wsr/security/alpha  # CHANGE: this robot's DDS Security enclave, copied from
+                                    # the team keystore (wsr security add; docs/security.md); "" = open
 
 csi_capture:
   source: netlink                   # the CSI tool's driver, through the netlink connector

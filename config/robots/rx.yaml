@@ -27,6 +27,8 @@ dds:
                                     # loopback-only participant (127.0.0.1, unicast discovery)
   participant_profile: wsr_participant   # participant profile name in profiles_file
   max_initial_peers_range: 32       # built-in participant: participants per host to announce to
+  security_enclave: ""               # DDS Security enclave directory (wsr security add, docs/security.md);
+                                    # "" = an open participant (anyone on the network may read and write)
 
 csi_capture:
   source: dat_replay                # dat_replay | netlink (Intel 5300 + CSI tool driver) | simulated | loopback_radio

@@ -15,6 +15,7 @@
 
 #include "run_command.hpp"
 #include "test_data.hpp"
+#include "test_domain.hpp"
 #include "wsr/dataset/evaluation.hpp"
 
 namespace fs = std::filesystem;
@@ -24,7 +25,7 @@ namespace {
 
 const std::string kWsr = WSR_CLI_PATH;
 
-std::string Domain() { return std::to_string(::getpid() % 100 + 1); }
+std::string Domain() { return std::to_string(wsr::test::ClaimTestDomain()); }
 
 }  // namespace
 

@@ -12,6 +12,13 @@ wsr_add_catch_test(dds_integration_test
 # The tests run `wsr demo` and the services from this build tree.
 add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 
+# DDS Security: the keystore of `wsr security`, a secured domain against an outsider, the grants, and the
+# secured demo team under attack.
+wsr_add_catch_test(security_test
+  SOURCES security_test.cpp
+  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json)
+add_dependencies(security_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
+
 # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten from
 # the ROS 2 interface packages by idl/gen_idl.py --flavour cyclone.
 idlc_generate(TARGET wsr_cyclone_types FILES ${WSR_CYCLONE_IDL} DEFAULT_EXTENSIBILITY final)

@@ -23,6 +23,7 @@
 #include <catch2/catch.hpp>
 
 #include "test_data.hpp"
+#include "test_domain.hpp"
 #include "wsr/core/constants.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
@@ -32,7 +33,7 @@
 
 namespace {
 
-int TestDomain() { return static_cast<int>(::getpid() % 100) + 1; }
+int TestDomain() { return wsr::test::ClaimTestDomain(); }
 
 pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
   const pid_t pid = ::fork();
@@ -145,16 +146,16 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   const CycloneReader poses =
       // Depth 256: a trajectory file at speed_factor 0 arrives as one burst of 40 poses.
       MakeCycloneReader(cyclone, &geometry_msgs_msg_dds__PoseStamped__desc, wsr::dds::PoseTopic("cyc").c_str(), 256);
-  // A ROS 2 subscriber with default QoS, as `ros2 topic echo /wsr/bearing` would be.
+  // A ROS 2 subscriber with default QoS, as `ros2 topic echo /wsr/cyc/bearing` would be.
   const CycloneReader bearings =
-      MakeCycloneReader(cyclone, &wsr_msgs_msg_dds__Bearing__desc, wsr::dds::kBearingTopic, 10);
+      MakeCycloneReader(cyclone, &wsr_msgs_msg_dds__Bearing__desc, wsr::dds::BearingTopic("cyc").c_str(), 10);
 
   const std::string bin = std::string(WSR_BINARY_DIR) + "/services/";
   const pid_t provider =
       Spawn({bin + "pose-provider/wsr-pose-provider", "--config", config_path}, dir + "/pose-provider.log");
   // ROS 2 default-QoS subscribers of the localizer's outputs, up before it publishes.
   const CycloneReader localizations =
-      MakeCycloneReader(cyclone, &wsr_msgs_msg_dds__Localization__desc, wsr::dds::kLocalizationTopic, 10);
+      MakeCycloneReader(cyclone, &wsr_msgs_msg_dds__Localization__desc, wsr::dds::LocalizationTopic("cyc").c_str(), 10);
   const CycloneReader markers = MakeCycloneReader(cyclone, &visualization_msgs_msg_dds__MarkerArray__desc,
                                                   wsr::dds::MarkersTopic("cyc").c_str(), 10);
   const pid_t engine = Spawn({bin + "aoa-engine/wsr-aoa-engine", "--config", config_path}, dir + "/aoa-engine.log");
@@ -195,7 +196,7 @@ TEST_CASE("Cyclone DDS receives poses and bearings from the running services fie
   wsr::dds::Participant fast(o);
   wsr::dds::Notifier notifier;
   auto fast_bearings = fast.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 64, &notifier);
+      wsr::dds::BearingTopic("cyc"), wsr::dds::TopicKind::kBearing, 64, &notifier);
   auto windows = fast.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       wsr::dds::LinkWindowTopic("cyc"), wsr::dds::TopicKind::kLinkWindow);
   REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(20)));

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "test_data.hpp"
+#include "test_domain.hpp"
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
@@ -30,7 +31,7 @@ namespace {
 
 using nlohmann::json;
 
-int TestDomain() { return static_cast<int>(::getpid() % 100) + 1; }
+int TestDomain() { return wsr::test::ClaimTestDomain(); }
 
 std::string WsrBinary() { return std::string(WSR_BINARY_DIR) + "/tools/wsr/wsr"; }
 
@@ -243,9 +244,10 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   auto requests = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 100000, &notifier);
+      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 100000, &notifier);
+  // On an open domain anyone may write rx's bearing topic (docs/security.md: the secured team refuses it).
   auto forged = participant.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing);
+      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing);
   // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
   REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
   // Every engine's request reader: a TRANSIENT_LOCAL history reader and its VOLATILE companion, both matched
@@ -403,8 +405,8 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   wsr::dds::Participant a(o), b(o);
   wsr::dds::Notifier notifier;
   auto reader = b.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 10, &notifier);
-  auto writer = a.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(wsr::dds::kBearingTopic,
+      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 10, &notifier);
+  auto writer = a.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(wsr::dds::BearingTopic("rx"),
                                                                                          wsr::dds::TopicKind::kBearing);
   REQUIRE(writer->WaitForReaders(1, std::chrono::seconds(10)));
   wsr_msgs::msg::Bearing sent;

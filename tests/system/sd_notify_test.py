@@ -20,6 +20,10 @@ import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import test_domain  # noqa: E402
+
 WATCHDOG_USEC = 2_000_000        # systemd sends WatchdogSec in µs (the units: 10 s); pings every 1 s
 RUN_S = 6.0                      # observed this long: ~6 pings expected
 READY_TIMEOUT_S = 15.0           # csi-capture may wait for readers first (set to 0 in the config)
@@ -118,7 +122,7 @@ def main():
         if not m or not os.path.exists(path):
             print(f"SKIP: {name} replays {path or 'a .dat file'}, which is absent (the dataset is not here)")
             return 77
-    domain = os.getpid() % 100 + 1
+    domain = test_domain.claim_test_domain()
     with tempfile.TemporaryDirectory(prefix="wsr-sdnotify-") as workdir:
         cfg = os.path.join(workdir, "robot.yaml")
         adapt_config(config, cfg)

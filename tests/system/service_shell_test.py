@@ -21,6 +21,10 @@ import sys
 import tempfile
 import time
 
+sys.dont_write_bytecode = True  # no __pycache__ in the source tree
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "support"))
+import test_domain  # noqa: E402
+
 # Our stderr line format: "2026-01-01 12:00:00.123 pose-provider[4242] info: message".
 LOG_LINE = re.compile(r"^\d{4}-\d\d-\d\d \d\d:\d\d:\d\d\.\d{3} [a-z-]+\[\d+\] (trace|debug|info|warning|error|critical): ",
                       re.M)
@@ -92,7 +96,7 @@ def main():
         print(f"SKIP: {config} is absent")
         return 77
     name = os.path.basename(binary)
-    domain = str(os.getpid() % 100 + 1)
+    domain = str(test_domain.claim_test_domain())
     with tempfile.TemporaryDirectory(prefix="wsr-shell-") as workdir:
         rc, out, err = run([binary, "--help"])
         check(rc == 0 and f"Usage: {name}" in out and "--config" in out and "--version" in out and err == "",

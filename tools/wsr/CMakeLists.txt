@@ -44,8 +44,11 @@ if(WSR_BUILD_DDS)
     cmd_status.cpp
     cmd_demo.cpp
     doctor_dds.cpp
-    demo_run.cpp)
-  target_link_libraries(wsr_cli_dds_commands PUBLIC wsr_cli_commands wsr_dds)
+    demo_run.cpp
+    cmd_security.cpp
+    security_keystore.cpp)
+  # wsr security: certificates and S/MIME signatures with Debian's OpenSSL (libcrypto).
+  target_link_libraries(wsr_cli_dds_commands PUBLIC wsr_cli_commands wsr_dds PRIVATE OpenSSL::Crypto)
   target_compile_definitions(wsr_cli_dds_commands PUBLIC WSR_WITH_DDS=1)
   # wsr demo's default scenario, for a wsr run from this build tree (wherever the build directory is).
   target_compile_definitions(wsr_cli_dds_commands PRIVATE WSR_SOURCE_TREE_DIR="${PROJECT_SOURCE_DIR}"

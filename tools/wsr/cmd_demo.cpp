@@ -18,6 +18,7 @@
 #include "demo_team.hpp"
 #include "exit_codes.hpp"
 #include "process_supervisor.hpp"
+#include "security_keystore.hpp"
 #include "wsr/config/bearing_config.hpp"
 #include "wsr/config/scenario_loader.hpp"
 #include "wsr/core/clock.hpp"
@@ -47,6 +48,7 @@ struct DemoArgs {
   bool json = false;
   bool keep = false;
   bool repeat = false;
+  bool secure = false;  // a DDS Security keystore of the demo's own, every participant authenticated
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
@@ -137,6 +139,9 @@ void RunDemo(DemoArgs a) {
   // A domain of the demo's own unless --domain says otherwise.
   settings.domain_id = DomainFlag(a.dds).value_or(static_cast<int>(::getpid() % 100) + 1);
   settings.profiles_file = Absolute(ChosenProfiles(a.dds));
+  if (!a.dds.security_enclave.empty()) {
+    throw InputError("--security-enclave: wsr demo issues its team's enclaves itself (use --secure)");
+  }
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
   // Repeated rounds need one window per motion: each stop of 1 s closes it, as on a live robot.
@@ -159,6 +164,15 @@ void RunDemo(DemoArgs a) {
     Simulate(a, settings, say);
     resolve();
   }
+  if (a.secure) {
+    // One keystore for this run: the team's robots, and the demo's own participant as an operator.
+    const std::string keystore = a.work_dir + "/keystore";
+    security::InitKeystore(keystore, {"wsr", {settings.domain_id, settings.domain_id}, 1});
+    for (const DemoRobot& r : team->robots) {
+      settings.security_enclaves[r.name] = security::AddMember(keystore, r.name, {security::Role::kRobot, 1});
+    }
+    plan.participant.security_enclave = security::AddMember(keystore, "demo", {security::Role::kOperator, 1});
+  }
   const bool live = !settings.scenario_file.empty();
   for (const std::string& line : team->left_out) say(line);
   char speed_text[32];
@@ -166,7 +180,8 @@ void RunDemo(DemoArgs a) {
   say("run " + team->location + "/" + team->run + ": " + std::to_string(team->robots.size()) + " robots, " +
       std::to_string(team->robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
       (live ? ", simulator live at x" : ", replay speed x") + speed_text +
-      (team->spatial ? ", 3D aperture (spatial steering)" : "") + ", work dir " + a.work_dir);
+      (team->spatial ? ", 3D aperture (spatial steering)" : "") + (a.secure ? ", DDS Security on" : "") +
+      ", work dir " + a.work_dir);
 
   ProcessSupervisor procs;
   const DemoOutcome outcome = RunDemoTeam(*team, plan, procs, [&say](const std::string& s) { say(s); });
@@ -214,6 +229,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_option("--timeout", args->timeout_s, "Give up after S seconds (default 120)");
   cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
   cmd->add_flag("--keep", args->keep, "Keep the work directory");
+  cmd->add_flag("--secure", args->secure,
+                "DDS Security: a keystore for this run (work dir), every robot and the demo authenticated, "
+                "each robot allowed to publish only its own topics, all data encrypted (docs/security.md)");
   cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
   cmd->add_flag("--repeat", args->repeat,
                 "After the first round, request every moving robot's next motion again each time a round is "

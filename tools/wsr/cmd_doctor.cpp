@@ -122,6 +122,7 @@ void RunDoctor(const DoctorArgs& a, const doctor::DdsProbes& dds_probes) {
 
   if (!dds_probes.load_profile) {
     report(Skipped("dds-profile", "this wsr was built without DDS"));
+    report(Skipped("dds-security", "this wsr was built without DDS"));
     report(Skipped("team-discovery", "this wsr was built without DDS"));
     report(Skipped("pose-source", "this wsr was built without DDS"));
   } else {
@@ -131,12 +132,17 @@ void RunDoctor(const DoctorArgs& a, const doctor::DdsProbes& dds_probes) {
       report(doctor::ProfileVerdict(dds.profiles_file, dds.participant_profile,
                                     dds_probes.load_profile(dds.profiles_file, dds.participant_profile)));
     }
+    const bool profile_failed = results.back().verdict == doctor::Verdict::kFail;
+    report(doctor::SecurityVerdict(dds.security_enclave, dds.profiles_file,
+                                   dds.security_enclave.empty() ? "" : dds_probes.check_enclave(dds.security_enclave)));
+    const bool security_failed = results.back().verdict == doctor::Verdict::kFail;
     if (a.team_wait_s <= 0) {
       report(Skipped("team-discovery", "not asked (--team-wait-s S listens S seconds)"));
       report(Skipped("pose-source", "not asked (--team-wait-s S listens S seconds)"));
-    } else if (results.back().verdict == doctor::Verdict::kFail) {
-      report(Skipped("team-discovery", "the DDS profile does not load"));
-      report(Skipped("pose-source", "the DDS profile does not load"));
+    } else if (profile_failed || security_failed) {
+      const char* why = profile_failed ? "the DDS profile does not load" : "the security enclave does not check";
+      report(Skipped("team-discovery", why));
+      report(Skipped("pose-source", why));
     } else {
       std::vector<std::string> team;
       for (const auto& n : robot.neighbours) team.push_back(n.name);

@@ -46,15 +46,15 @@ bool EndsWith(const std::string& s, const std::string& tail) {
 
 void RunEcho(const EchoArgs& a) {
   const std::string& t = a.topic;
-  if (t == dds::kBearingTopic) {
-    Echo<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(a, dds::TopicKind::kBearing);
-  } else if (t == dds::kBearingRequestTopic) {
+  if (t == dds::kBearingRequestTopic) {
     Echo<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(a, dds::TopicKind::kBearingRequest);
   } else if (t == dds::kStatusTopic) {
     Echo<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(a, dds::TopicKind::kStatus);
-  } else if (t == dds::kLocalizationTopic) {
+  } else if (EndsWith(t, "/bearing")) {
+    Echo<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(a, dds::TopicKind::kBearing);
+  } else if (EndsWith(t, "/localization")) {
     Echo<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(a, dds::TopicKind::kLocalization);
-  } else if (t == dds::kAoaProfileTopic) {
+  } else if (EndsWith(t, "/aoa_profile")) {
     Echo<wsr_msgs::msg::AoaProfile, wsr_msgs::msg::AoaProfilePubSubType>(a, dds::TopicKind::kAoaProfile);
   } else if (EndsWith(t, "/csi")) {
     Echo<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(a, dds::TopicKind::kCsi);
@@ -67,8 +67,8 @@ void RunEcho(const EchoArgs& a) {
     Echo<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(a, dds::TopicKind::kLinkWindow);
   } else {
     throw InputError("unknown topic '" + t +
-                     "' (rt/wsr/bearing, rt/wsr/bearing_request, rt/wsr/status, rt/wsr/localization, "
-                     "rt/wsr/aoa_profile, rt/wsr/<robot>/{csi,pose,pose_estimate,link_window})");
+                     "' (rt/wsr/bearing_request, rt/wsr/status, "
+                     "rt/wsr/<robot>/{bearing,localization,aoa_profile,csi,pose,pose_estimate,link_window})");
   }
 }
 
@@ -77,7 +77,7 @@ void RunEcho(const EchoArgs& a) {
 void RegisterEchoCommand(CLI::App& app) {
   auto args = std::make_shared<EchoArgs>();
   auto* cmd = app.add_subcommand("echo", "Print the samples of a wsr topic as JSON lines");
-  cmd->add_option("topic", args->topic, "DDS topic, e.g. rt/wsr/bearing or rt/wsr/rx/pose")->required();
+  cmd->add_option("topic", args->topic, "DDS topic, e.g. rt/wsr/rx/bearing or rt/wsr/rx/pose")->required();
   cmd->add_option("--count", args->count, "Stop after N samples");
   cmd->add_option("--timeout", args->timeout_s, "Stop after S seconds");
   AddDdsFlags(cmd, args->dds);

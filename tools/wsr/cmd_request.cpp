@@ -49,7 +49,7 @@ void RunRequest(const RequestArgs& a) {
   dds::Participant participant(ParticipantOptionsOf(a.dds, "wsr/cli/request"));
   dds::Notifier notifier;
   auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier);
+      dds::BearingTopic(a.robot), dds::TopicKind::kBearing, 1024, &notifier);
   auto writer = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
       dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest);
   const int64_t deadline_ns = MonotonicNs() + static_cast<int64_t>(a.timeout_s * 1e9);

@@ -16,11 +16,12 @@ void RegisterSimulateCommand(CLI::App& app);    // wsr simulate
 // wsr doctor: 'dds' holds the DDS probes (MakeDoctorDdsProbes in a DDS build, empty otherwise).
 void RegisterDoctorCommand(CLI::App& app, doctor::DdsProbes dds);
 #ifdef WSR_WITH_DDS
-void RegisterRequestCommand(CLI::App& app);  // wsr request
-void RegisterEchoCommand(CLI::App& app);     // wsr echo
-void RegisterStatusCommand(CLI::App& app);   // wsr status
-void RegisterDemoCommand(CLI::App& app);     // wsr demo
-doctor::DdsProbes MakeDoctorDdsProbes();     // doctor_dds.cpp
+void RegisterRequestCommand(CLI::App& app);   // wsr request
+void RegisterEchoCommand(CLI::App& app);      // wsr echo
+void RegisterStatusCommand(CLI::App& app);    // wsr status
+void RegisterDemoCommand(CLI::App& app);      // wsr demo
+void RegisterSecurityCommand(CLI::App& app);  // wsr security (cmd_security.cpp)
+doctor::DdsProbes MakeDoctorDdsProbes();      // doctor_dds.cpp
 #endif
 
 }  // namespace wsr::cli

@@ -12,11 +12,12 @@
 namespace wsr::cli {
 
 struct DdsFlags {
-  std::string domain;         // --domain as given; "" = not given
-  std::string profiles_file;  // --profiles; "" = $WSR_DDS_PROFILES_FILE, else the built-in participant
+  std::string domain;            // --domain as given; "" = not given
+  std::string profiles_file;     // --profiles; "" = $WSR_DDS_PROFILES_FILE, else the built-in participant
+  std::string security_enclave;  // --security-enclave; "" = $WSR_DDS_SECURITY_ENCLAVE, else open
 };
 
-// Adds --domain and --profiles.
+// Adds --domain, --profiles and --security-enclave.
 void AddDdsFlags(CLI::App* cmd, DdsFlags& flags);
 
 // --domain, else $WSR_DDS_DOMAIN (empty counts as unset, as for the services); nullopt when neither
@@ -28,7 +29,14 @@ std::optional<int> DomainFlag(const DdsFlags& flags);
 // --profiles, else $WSR_DDS_PROFILES_FILE (empty counts as unset), else "".
 std::string ChosenProfiles(const DdsFlags& flags);
 
-// The participant: ChosenDomain (else 0) and ChosenProfiles, named 'name'.
+// --security-enclave, else $WSR_DDS_SECURITY_ENCLAVE (empty counts as unset), else "".
+std::string ChosenSecurityEnclave(const DdsFlags& flags);
+
+// Fast DDS's own log lines go to stderr: stdout carries the commands' output (JSON lines, `--json`), which
+// Fast DDS's default consumer (stdout) would interleave with its warnings.
+void RouteFastDdsLogToStderr();
+
+// The participant: ChosenDomain (else 0), ChosenProfiles and ChosenSecurityEnclave, named 'name'.
 dds::ParticipantOptions ParticipantOptionsOf(const DdsFlags& flags, const std::string& name);
 
 }  // namespace wsr::cli

@@ -3,6 +3,7 @@
 // docs/configuration.md): `robot:`, `dds:` and one section per service, written with yaml-cpp's emitter.
 
 #include <cstdint>
+#include <map>
 #include <string>
 
 #include "demo_team.hpp"
@@ -13,8 +14,10 @@ namespace wsr::cli {
 struct DemoSettings {
   int domain_id = 0;
   std::string profiles_file;  // absolute; "" = the built-in loopback participant
-  double speed = 2.0;         // replay (or simulation) speed factor
-  std::string subcarriers;    // the aoa-engine's subcarriers; "" = its default
+  // `wsr demo --secure`: each robot's DDS Security enclave (absolute); a robot not in it is open.
+  std::map<std::string, std::string> security_enclaves;
+  double speed = 2.0;       // replay (or simulation) speed factor
+  std::string subcarriers;  // the aoa-engine's subcarriers; "" = its default
   // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
   // they replay the team's files.
   std::string scenario_file;

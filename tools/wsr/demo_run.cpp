@@ -10,6 +10,7 @@
 #include <set>
 #include <stdexcept>
 #include <thread>
+#include <vector>
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/codes.hpp"
@@ -64,12 +65,18 @@ class DemoTeamRun {
         participant_(plan.participant),
         statuses_(participant_.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
             dds::kStatusTopic, dds::TopicKind::kStatus, 100000, &notifier_)),
-        bearings_(participant_.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-            dds::kBearingTopic, dds::TopicKind::kBearing, 10000, &notifier_)),
-        localizations_(participant_.CreateReader<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(
-            dds::kLocalizationTopic, dds::TopicKind::kLocalization, 10000, &notifier_)),
         requests_(participant_.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
-            dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest)) {}
+            dds::kBearingRequestTopic, dds::TopicKind::kBearingRequest)) {
+    // Bearings and localizations are on each robot's own topics: those of the robots asked.
+    for (const DemoRobot& r : team_.robots) {
+      if (!r.moving) continue;
+      bearings_.push_back(participant_.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+          dds::BearingTopic(r.name), dds::TopicKind::kBearing, 10000, &notifier_));
+      localizations_.push_back(
+          participant_.CreateReader<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(
+              dds::LocalizationTopic(r.name), dds::TopicKind::kLocalization, 10000, &notifier_));
+    }
+  }
 
   DemoOutcome Run() {
     const int64_t t_start_ns = MonotonicNs();
@@ -133,6 +140,15 @@ class DemoTeamRun {
     if (up.size() < expected) {
       throw std::runtime_error("only " + std::to_string(up.size()) + " of " + std::to_string(expected) +
                                " services came up (logs in " + plan_.work_dir + ")");
+    }
+  }
+
+  void TakeLocalizations() {
+    for (auto& reader : localizations_) {
+      for (auto& [l, rx_ns] : reader->queue().TakeAll()) {
+        (void)rx_ns;
+        outcome_.located[l.robot()] = LocalizationOf(l);
+      }
     }
   }
 
@@ -208,12 +224,14 @@ class DemoTeamRun {
       notifier_.Wait(std::chrono::milliseconds(50));
       InjectFaults(SecondsSince(start_ns));
       statuses_->queue().TakeAll();
-      for (auto& [b, rx_ns] : bearings_->queue().TakeAll()) {
-        if (b.requester() != Requester() || !round_ids_.count(b.request_id())) continue;
-        auto it = round_answers_.find({b.robot(), b.neighbour()});
-        if (it == round_answers_.end() || it->second) continue;
-        it->second = AnswerOf(b, rx_ns);
-        if (round_ == 0) outcome_.answers[it->first] = it->second;
+      for (auto& reader : bearings_) {
+        for (auto& [b, rx_ns] : reader->queue().TakeAll()) {
+          if (b.requester() != Requester() || !round_ids_.count(b.request_id())) continue;
+          auto it = round_answers_.find({b.robot(), b.neighbour()});
+          if (it == round_answers_.end() || it->second) continue;
+          it->second = AnswerOf(b, rx_ns);
+          if (round_ == 0) outcome_.answers[it->first] = it->second;
+        }
       }
       if (plan_.repeat) {
         const bool run_over = SecondsSince(start_ns) > run_s_ + 5.0;
@@ -223,16 +241,10 @@ class DemoTeamRun {
           ++round_;
           Request();
         }
-        for (auto& [l, rx_ns] : localizations_->queue().TakeAll()) {
-          (void)rx_ns;
-          outcome_.located[l.robot()] = LocalizationOf(l);
-        }
+        TakeLocalizations();
         continue;
       }
-      for (auto& [l, rx_ns] : localizations_->queue().TakeAll()) {
-        (void)rx_ns;
-        outcome_.located[l.robot()] = LocalizationOf(l);
-      }
+      TakeLocalizations();
       const bool done = std::all_of(outcome_.answers.begin(), outcome_.answers.end(),
                                     [](const auto& kv) { return kv.second.has_value(); });
       if (done && !all_answered_ns) all_answered_ns = MonotonicNs();
@@ -252,8 +264,8 @@ class DemoTeamRun {
   dds::Participant participant_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Reader<wsr_msgs::msg::ServiceStatus>> statuses_;
-  std::unique_ptr<dds::Reader<wsr_msgs::msg::Bearing>> bearings_;
-  std::unique_ptr<dds::Reader<wsr_msgs::msg::Localization>> localizations_;
+  std::vector<std::unique_ptr<dds::Reader<wsr_msgs::msg::Bearing>>> bearings_;            // per moving robot
+  std::vector<std::unique_ptr<dds::Reader<wsr_msgs::msg::Localization>>> localizations_;  // per moving robot
   std::unique_ptr<dds::Writer<wsr_msgs::msg::BearingRequest>> requests_;
   uint32_t next_id_ = 1;
   int round_ = 0;

@@ -225,6 +225,20 @@ CheckResult ClockVerdict(const ClockFacts& f) {
                   " us off over " + gap + " ms)");
 }
 
+CheckResult SecurityVerdict(const std::string& enclave, const std::string& profiles_file, const std::string& problem) {
+  if (enclave.empty()) {
+    return Skipped("dds-security", profiles_file.empty()
+                                       ? "dds.security_enclave is empty: an open participant (loopback only here)"
+                                       : "dds.security_enclave is empty: an open participant, so any host on the "
+                                         "network can read and write this robot's topics (docs/security.md)");
+  }
+  if (!problem.empty()) {
+    return Make(Verdict::kFail, "dds-security", problem,
+                "re-issue the enclave (wsr security add --keystore K --robot NAME) and copy it whole");
+  }
+  return Make(Verdict::kOk, "dds-security", enclave + " checks (certificate, key, governance, permissions)");
+}
+
 CheckResult ProfileVerdict(const std::string& file, const std::string& participant_profile,
                            const std::optional<std::string>& error) {
   if (file.empty()) {

@@ -97,6 +97,10 @@ CheckResult ClockVerdict(const ClockFacts& f);
 CheckResult ProfileVerdict(const std::string& file, const std::string& participant_profile,
                            const std::optional<std::string>& error);
 
+// dds-security: 'enclave' (dds.security_enclave) checked as the services check it at start; 'problem' is
+// that check's answer ("" = good). No enclave: skipped, saying what that leaves open.
+CheckResult SecurityVerdict(const std::string& enclave, const std::string& profiles_file, const std::string& problem);
+
 // team-discovery: the team's robots heard on rt/wsr/status within 'wait_s'.
 CheckResult DiscoveryVerdict(const std::vector<std::string>& expected, const std::vector<std::string>& heard,
                              double wait_s);

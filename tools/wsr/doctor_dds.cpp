@@ -10,6 +10,7 @@
 #include "wsr/core/error.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
+#include "wsr/dds/security.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::cli {
@@ -38,6 +39,7 @@ doctor::TeamFacts Listen(const config::DdsConfig& dds, const std::string& domain
   o.profiles_file = dds.profiles_file;
   o.participant_profile = dds.participant_profile;
   o.max_initial_peers_range = dds.max_initial_peers_range;
+  o.security_enclave = dds.security_enclave;  // the robot's own identity: a secured team hears no one else
   dds::Participant participant(o);
   dds::Notifier notifier;
   auto status = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
@@ -62,6 +64,6 @@ doctor::TeamFacts Listen(const config::DdsConfig& dds, const std::string& domain
 
 }  // namespace
 
-doctor::DdsProbes MakeDoctorDdsProbes() { return doctor::DdsProbes{LoadProfile, Listen}; }
+doctor::DdsProbes MakeDoctorDdsProbes() { return doctor::DdsProbes{LoadProfile, Listen, dds::CheckEnclave}; }
 
 }  // namespace wsr::cli

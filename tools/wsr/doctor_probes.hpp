@@ -58,6 +58,8 @@ struct DdsProbes {
   std::function<TeamFacts(const config::DdsConfig& dds, const std::string& domain, const std::string& robot,
                           double wait_s)>
       listen;
+  // The services' own enclave check (wsr::dds::CheckEnclave): "" when good, else what is wrong.
+  std::function<std::string(const std::string& enclave)> check_enclave;
 };
 
 }  // namespace wsr::cli::doctor

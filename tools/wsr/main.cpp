@@ -1,6 +1,9 @@
 // wsr: WiFi relative-bearing sensor — command line.
 #include "aoa_bench.hpp"
 #include "commands.hpp"
+#ifdef WSR_WITH_DDS
+#include "dds_options.hpp"
+#endif
 #include "exit_codes.hpp"
 
 int main(int argc, char** argv) {
@@ -13,10 +16,12 @@ int main(int argc, char** argv) {
   wsr::bench::RegisterBenchCommand(app);
   wsr::cli::RegisterSimulateCommand(app);
 #ifdef WSR_WITH_DDS
+  wsr::cli::RouteFastDdsLogToStderr();
   wsr::cli::RegisterRequestCommand(app);
   wsr::cli::RegisterEchoCommand(app);
   wsr::cli::RegisterStatusCommand(app);
   wsr::cli::RegisterDemoCommand(app);
+  wsr::cli::RegisterSecurityCommand(app);
   wsr::cli::RegisterDoctorCommand(app, wsr::cli::MakeDoctorDdsProbes());
 #else
   wsr::cli::RegisterDoctorCommand(app, {});

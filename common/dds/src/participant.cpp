@@ -9,6 +9,8 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "wsr/dds/security.hpp"
+
 namespace wsr::dds {
 
 namespace fdds = eprosima::fastdds::dds;
@@ -78,11 +80,22 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
   } else {
     qos = LoopbackParticipantQos(options.name, options.max_initial_peers_range);
   }
+  if (!options.security_enclave.empty()) {
+    // Fast DDS says no more than "initialization error" for a bad enclave: name the problem here.
+    const std::string problem = CheckEnclave(options.security_enclave);
+    if (!problem.empty()) throw ProfilesError(problem);
+    ApplySecurity(options.security_enclave, qos);
+  }
   // The default StatusMask would let on_data_on_readers swallow data (docs/dds.md, pitfall 2): no
   // participant listener at all.
   participant_ = factory->create_participant(options.domain_id, qos, nullptr, fdds::StatusMask::none());
   if (!participant_) {
-    throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(options.domain_id));
+    throw std::runtime_error("cannot create DDS participant on domain " + std::to_string(options.domain_id) +
+                             (options.security_enclave.empty()
+                                  ? std::string()
+                                  : " with security enclave '" + options.security_enclave +
+                                        "' (`wsr security check` says whether its certificate and documents "
+                                        "are valid for this domain)"));
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

@@ -17,9 +17,9 @@ AoaEngineApp::AoaEngineApp(const service::ServiceContext& context)
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   bearings_ = participant_->CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      dds::kBearingTopic, dds::TopicKind::kBearing);
+      dds::BearingTopic(context.robot.name), dds::TopicKind::kBearing);
   profiles_ = participant_->CreateWriter<wsr_msgs::msg::AoaProfile, wsr_msgs::msg::AoaProfilePubSubType>(
-      dds::kAoaProfileTopic, dds::TopicKind::kAoaProfile);
+      dds::AoaProfileTopic(context.robot.name), dds::TopicKind::kAoaProfile);
   windows_in_ = participant_->CreateReader<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow, 64, &notifier_);
   requests_in_ = participant_->CreateReader<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(

@@ -2,7 +2,7 @@
 // aoa-engine: keeps the latest link windows of its robot (rt/wsr/<robot>/link_window), answers
 // BearingRequests (rt/wsr/bearing_request) with wsr::pipeline::BuildApertureFromPairs (each pair at the antenna
 // position the pairing-service sent with it) and wsr::pipeline::EstimateBearing, publishes Bearings
-// (rt/wsr/bearing) and, on request, AOA profiles; optionally one bearing per link after every window.
+// (rt/wsr/<robot>/bearing) and, on request, AOA profiles; optionally one bearing per link after every window.
 // Requests wait (bounded) until a matching window exists or their deadline passes; a failure is
 // always answered with a status code, never with an older window's numbers.
 

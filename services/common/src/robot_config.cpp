@@ -67,6 +67,7 @@ DdsConfig LoadDdsConfig(const Node& root) {
   c.profiles_file = d->Path("profiles_file", "");
   c.participant_profile = d->String("participant_profile", c.participant_profile);
   c.max_initial_peers_range = d->Int("max_initial_peers_range", 32, 1, 256);
+  c.security_enclave = d->Path("security_enclave", "");
   d->Close();
   return c;
 }

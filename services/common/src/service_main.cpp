@@ -14,6 +14,7 @@
 #include <CLI/CLI.hpp>
 
 #include "wsr/core/clock.hpp"
+#include "wsr/dds/security.hpp"
 #include "wsr/service/log_setup.hpp"
 
 namespace wsr::service {
@@ -47,6 +48,7 @@ dds::ParticipantOptions ServiceContext::ParticipantOptions() const {
   o.profiles_file = dds.profiles_file;
   o.participant_profile = dds.participant_profile;
   o.max_initial_peers_range = dds.max_initial_peers_range;
+  o.security_enclave = dds.security_enclave;
   return o;
 }
 
@@ -126,8 +128,13 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     if (!context.dds.profiles_file.empty()) {
       dds::LoadProfilesFile(context.dds.profiles_file, context.dds.participant_profile);
     }
-    logger->info("robot {} domain {} config {} transports {}", context.robot.name, context.dds.domain_id, config_path,
-                 context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file);
+    if (!context.dds.security_enclave.empty()) {
+      const std::string problem = dds::CheckEnclave(context.dds.security_enclave);
+      if (!problem.empty()) throw dds::ProfilesError("dds.security_enclave: " + problem);
+    }
+    logger->info("robot {} domain {} config {} transports {} security {}", context.robot.name, context.dds.domain_id,
+                 config_path, context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file,
+                 context.dds.security_enclave.empty() ? "off" : context.dds.security_enclave);
     app = make_app(context);
     for (const std::string& section : config::ServiceSections()) {
       if (section != config::SectionOf(service)) root.Skip(section);

@@ -17,7 +17,7 @@ LocalizerApp::LocalizerApp(const service::ServiceContext& context)
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   localization_ = participant_->CreateWriter<wsr_msgs::msg::Localization, wsr_msgs::msg::LocalizationPubSubType>(
-      dds::kLocalizationTopic, dds::TopicKind::kLocalization);
+      dds::LocalizationTopic(context.robot.name), dds::TopicKind::kLocalization);
   pose_estimate_ = participant_->CreateWriter<geometry_msgs::msg::PoseWithCovarianceStamped,
                                               geometry_msgs::msg::PoseWithCovarianceStampedPubSubType>(
       dds::PoseEstimateTopic(context.robot.name), dds::TopicKind::kPoseEstimate);
@@ -25,7 +25,7 @@ LocalizerApp::LocalizerApp(const service::ServiceContext& context)
       participant_->CreateWriter<visualization_msgs::msg::MarkerArray, visualization_msgs::msg::MarkerArrayPubSubType>(
           dds::MarkersTopic(context.robot.name), dds::TopicKind::kMarkers);
   bearings_ = participant_->CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      dds::kBearingTopic, dds::TopicKind::kBearing, 1024, &notifier_);
+      dds::BearingTopic(context.robot.name), dds::TopicKind::kBearing, 1024, &notifier_);
   status_->Watch(*bearings_);
   for (const auto& nb : context.robot.neighbours) {
     if (config_.positions_from_pose_topics) {
@@ -49,8 +49,14 @@ void LocalizerApp::HandleBearing(const wsr_msgs::msg::Bearing& msg) {
     if (logged_++ < 20) context_.logger->warn("malformed bearing dropped: {}", invalid);
     return;
   }
-  if (b->robot != context_.robot.name) return;  // another robot's bearing
   ++status_->counters().received;
+  if (b->robot != context_.robot.name) {
+    // On this robot's own topic, a bearing naming another robot is a forgery or a misconfigured writer.
+    ++status_->counters().rejected;
+    if (logged_++ < 20)
+      context_.logger->warn("bearing for robot '{}' on {}'s topic rejected", b->robot, context_.robot.name);
+    return;
+  }
   if (!context_.robot.FindNeighbour(b->neighbour)) {
     ++status_->counters().rejected;
     return;

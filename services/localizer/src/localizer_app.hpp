@@ -1,7 +1,7 @@
 #pragma once
-// localizer: collects this robot's accepted bearings (rt/wsr/bearing, robot == me) per motion window,
+// localizer: collects this robot's accepted bearings (rt/wsr/<me>/bearing) per motion window,
 // casts rays from the neighbours' known positions (config, or their rt/wsr/<nb>/pose topics) and
-// publishes wsr::localization::IntersectRays' position with covariance: rt/wsr/localization (with diagnostics) and
+// publishes wsr::localization::IntersectRays' position with covariance: rt/wsr/<me>/localization (with diagnostics) and
 // rt/wsr/<robot>/pose_estimate (geometry_msgs/PoseWithCovarianceStamped, only when it succeeded), and
 // draws the window's bearings (accepted and rejected) and the position on rt/wsr/<robot>/markers for RViz.
 

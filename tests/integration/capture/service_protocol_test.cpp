@@ -18,6 +18,7 @@
 #include <catch2/catch.hpp>
 
 #include "free_ports.hpp"
+#include "test_domain.hpp"
 
 #include <arpa/inet.h>
 #include <linux/capability.h>
@@ -70,8 +71,8 @@ using loopback_team::Team;
 constexpr uint32_t kSecondRange = 1'000'000'000;  // the second requester's first id
 constexpr int kSlotUs = 2000;                     // requester slot period in these runs
 
-// Domain and ports unique to this process (ctest runs tests in parallel; other tests use pid % 100 + 1).
-int Domain() { return static_cast<int>((::getpid() * 7) % 97) + 3; }
+// Domain and ports unique to this process (ctest runs tests in parallel).
+int Domain() { return wsr::test::ClaimTestDomain(); }
 int BasePort() {
   static const int base = wsr::test::FreeUdpPortBlock(8, 53);
   return base;

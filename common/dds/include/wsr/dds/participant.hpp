@@ -47,6 +47,9 @@ struct ParticipantOptions {
   std::string profiles_file;  // Fast DDS XML; "" = built-in loopback participant
   std::string participant_profile = "wsr_participant";
   int max_initial_peers_range = 32;  // built-in loopback: processes per host to announce to
+  // DDS Security enclave directory (wsr/dds/security.hpp); "" = an open participant. Applied on top of
+  // either participant (profiles file or built-in).
+  std::string security_enclave;
 };
 
 // DDS domain ids: 0..kMaxDomainId (the limit and why: wsr/core/names.hpp).

@@ -1,7 +1,9 @@
 #pragma once
 // DDS topic names. ROS 2 maps the ROS topic /wsr/x to the DDS topic rt/wsr/x, so every name here starts
-// with "rt/": a ROS 2 node subscribes to /wsr/bearing, /wsr/<robot>/pose, ... directly.
-// Per-robot topics carry the robot name as a path element; shared topics carry it in a field.
+// with "rt/": a ROS 2 node subscribes to /wsr/<robot>/bearing, /wsr/<robot>/pose, ... directly.
+// What a robot publishes is on per-robot topics (the robot name a path element), so that DDS Security's
+// access control can let each robot write only its own (docs/security.md); the shared topics carry the
+// robot in a field: requests (any requester, any robot), service status and the requester token.
 
 #include <string>
 
@@ -10,9 +12,6 @@
 namespace wsr::dds {
 
 inline constexpr const char* kBearingRequestTopic = "rt/wsr/bearing_request";
-inline constexpr const char* kBearingTopic = "rt/wsr/bearing";
-inline constexpr const char* kAoaProfileTopic = "rt/wsr/aoa_profile";
-inline constexpr const char* kLocalizationTopic = "rt/wsr/localization";
 inline constexpr const char* kStatusTopic = "rt/wsr/status";
 inline constexpr const char* kRequesterTokenTopic = "rt/wsr/requester_token";  // csi-capture requesters
 
@@ -21,6 +20,9 @@ inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robo
 inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
 inline std::string PoseEstimateTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose_estimate"; }
 inline std::string MarkersTopic(const std::string& robot) { return "rt/wsr/" + robot + "/markers"; }
+inline std::string BearingTopic(const std::string& robot) { return "rt/wsr/" + robot + "/bearing"; }
+inline std::string AoaProfileTopic(const std::string& robot) { return "rt/wsr/" + robot + "/aoa_profile"; }
+inline std::string LocalizationTopic(const std::string& robot) { return "rt/wsr/" + robot + "/localization"; }
 
 // The naming rule lives in the core (wsr/core/names.hpp): the config loaders need it without DDS.
 using ::wsr::IsValidRobotName;

@@ -37,6 +37,7 @@ struct DdsConfig {
   std::string profiles_file;  // "" = built-in loopback-only participant
   std::string participant_profile = "wsr_participant";
   int max_initial_peers_range = 32;
+  std::string security_enclave;  // DDS Security enclave directory (docs/security.md); "" = open participant
 };
 
 RobotConfig LoadRobotConfig(const Node& root);  // section `robot:` (required)
