@@ -6,6 +6,8 @@ set(WSR_SERVICES csi-capture pose-provider pairing-service aoa-engine localizer)
 
 # Units verified against a `cmake --install` of this build into a temporary prefix (needs the whole build).
 add_test(NAME system_units_verify COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/verify_units.sh ${CMAKE_BINARY_DIR})
+# ... and each service unit's `systemd-analyze security --offline` exposure at most 2.0 (issue 11).
+add_test(NAME system_units_security COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/units_security.sh ${CMAKE_BINARY_DIR})
 
 foreach(svc ${WSR_SERVICES})
   add_test(NAME system_sd_notify_${svc}

@@ -31,7 +31,8 @@ def skip_unless_engine_possible():
 
 
 class PrivateDocker:
-    def __init__(self, build_dir):
+    def __init__(self, build_dir, daemon_args=()):
+        self.daemon_args = list(daemon_args)  # more dockerd options, e.g. --cpu-rt-runtime
         self.data_root = os.path.join(build_dir, "engines", "docker")
         self.run_dir = tempfile.mkdtemp(prefix="wsr-dockerd-")
         self.host = "unix://" + os.path.join(self.run_dir, "docker.sock")
@@ -44,7 +45,7 @@ class PrivateDocker:
         self.proc = subprocess.Popen(
             ["dockerd", "--bridge=none", "--iptables=false", "--ip6tables=false", "--data-root", self.data_root,
              "--exec-root", os.path.join(self.run_dir, "exec"), "--host", self.host,
-             "--pidfile", os.path.join(self.run_dir, "docker.pid")],
+             "--pidfile", os.path.join(self.run_dir, "docker.pid"), *self.daemon_args],
             stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:

@@ -13,13 +13,25 @@ simulator (`source: simulated`), the units exactly as `cmake --install` wrote th
   - the journal has our lines with their severities: info lines at PRIORITY 6, and a config error
     (a robot whose config is missing) at PRIORITY 3 that `journalctl -p err` shows without the info
     lines; exit code 2 is not restarted (RestartPreventExitStatus=2, NRestarts stays 0);
-  - `systemctl stop wsr.target` stops wsr.target first, then the five services, all inactive.
-Prints the figures (boot, READY per service, watchdog kill -> restarted, stop).
+  - the sandbox of issue 11 is applied (docs/deploy.md, "Hardening"): seen from the host, each service
+    runs under seccomp (Seccomp 2, NoNewPrivs 1) with the filter `systemctl show` reports (no setuid,
+    mount, setrlimit, bpf; sched_setscheduler only for csi-capture), its /proc is mounted
+    hidepid=invisible,subset=pid and, listed as uid wsr, shows only the wsr services' pids and the self
+    links, its uid_map holds only root and wsr (PrivateUsers; csi-capture keeps the host's), RLIMIT_RTPRIO
+    is 20 for csi-capture and 0 for the others; IPAddressDeny/Allow are set and one drop-in in
+    wsr-.service.d/ widens all five (enforcement is checked where systemd can do cgroup BPF);
+  - `systemctl stop wsr.target` stops wsr.target first, then the five services, all inactive;
+  - realtime under the units' own sandbox (an ExecStartPre): csi-capture may take SCHED_FIFO 20 but not
+    21 (LimitRTPRIO=20, no CAP_SYS_NICE; where PID 1 cannot raise RLIMIT_RTPRIO, as here, 20 is checked
+    with CAP_SYS_NICE granted instead), aoa-engine not even 1 although granted CAP_SYS_NICE (EPERM from
+    RestrictRealtime/its filter).
+Prints the figures (boot, READY per service, each service's sandbox, watchdog kill -> restarted, stop).
 Container flags: see CONTAINER_FLAGS (cgroup v1 hosts need the cgroup tree and mount namespaces for
 the units' sandboxing). Usage: engine_systemd_test.py --source-dir SRC --build-dir BUILD  (77 = skip)"""
 import argparse
 import json
 import os
+import subprocess
 import sys
 import tempfile
 import time
@@ -37,8 +49,20 @@ SERVICES = ("csi-capture", "pose-provider", "pairing-service", "aoa-engine", "lo
 # unsandboxed ("assuming containerized execution": /tmp shared, /usr writable); the test checks that
 # the sandbox is really there. --privileged is neither needed nor possible here (runc cannot apply the
 # full capability set inside this machine's own sandbox).
+# CAP_SYS_PTRACE: with PrivateUsers=yes and ProtectProc=invisible, systemd 252 writes the new uid_map of a
+# process that already runs as wsr behind the hidepid /proc; without the capability it cannot see it and
+# the unit fails "Failed to set up user namespacing: No such file or directory" (217/USER). PID 1 on a
+# real host has it.
 CONTAINER_FLAGS = ["--tmpfs", "/run", "--tmpfs", "/run/lock", "-v", "/sys/fs/cgroup:/sys/fs/cgroup:rw",
-                   "--cap-add", "SYS_ADMIN"]
+                   "--cap-add", "SYS_ADMIN", "--cap-add", "SYS_PTRACE"]
+# On a kernel with RT group scheduling (CONFIG_RT_GROUP_SCHED, this machine's) a cgroup without real-time
+# budget refuses SCHED_FIFO to everyone; docker gives containers none unless asked. 50 ms a second, for the
+# realtime check below only (the daemon's --cpu-rt-runtime is the budget of docker's parent cgroup).
+RT_RUNTIME_US = 50000
+if os.path.exists("/sys/fs/cgroup/cpu/cpu.rt_runtime_us"):
+    CONTAINER_FLAGS += [f"--cpu-rt-runtime={RT_RUNTIME_US}"]
+# CAP_SYS_NICE in the container's bounding set: only the realtime check's drop-in grants it to a unit.
+CONTAINER_FLAGS += ["--cap-add", "SYS_NICE"]
 
 ROBOT_ENV = """WSR_ROBOT=rx
 WSR_CONFIG_DIR=/etc/wsr/robots
@@ -80,7 +104,11 @@ def main():
     src = os.path.abspath(args.source_dir)
     build = os.path.abspath(args.build_dir)
     failures = []
-    engine = engine_docker.PrivateDocker(build)
+    rt = [f"--cpu-rt-runtime={RT_RUNTIME_US}"] if f"--cpu-rt-runtime={RT_RUNTIME_US}" in CONTAINER_FLAGS else []
+    engine = engine_docker.PrivateDocker(build, rt)
+    # dockerd sets the budget of docker's parent cpu cgroup for the container; put it back afterwards.
+    parent_rt = "/sys/fs/cgroup/cpu/docker/cpu.rt_runtime_us"
+    parent_rt_before = open(parent_rt).read().strip() if rt and os.path.exists(parent_rt) else None
 
     def sh(cmd, check=True, timeout=120):
         return engine.docker("exec", NAME, "sh", "-c", cmd, check=check, timeout=timeout)
@@ -167,6 +195,7 @@ def main():
         # Seen from the host (root in the container may not look into another user's process): the
         # unit's processes from its cgroup (v1 name=systemd hierarchy under the container's own).
         info = json.loads(engine.docker("inspect", NAME).stdout)[0]
+        cid, init_pid = info["Id"], info["State"]["Pid"]
         cg = f"/sys/fs/cgroup/systemd/docker/{info['Id']}/system.slice"
         init_ns = os.readlink(f"/proc/{info['State']['Pid']}/ns/mnt")
         for s in SERVICES:
@@ -181,6 +210,108 @@ def main():
                 failures.append(f"wsr-{s} is not sandboxed: mount ns {own_ns} (systemd's {init_ns}), /usr {usr}")
         print("sandbox: every service in its own mount namespace, / and /usr read-only (ProtectSystem=strict)",
               flush=True)
+
+        # Issue 11's lines are really applied, seen from the host and from inside each service's /proc:
+        # a seccomp filter (Seccomp 2) whose set systemd reports, /proc mounted hidepid=invisible and
+        # subset=pid, a user namespace holding only root and wsr (not csi-capture: its capabilities
+        # must count in the host's namespaces), RLIMIT_RTPRIO 20 for csi-capture only.
+        uid, gid = sh("id -u wsr").stdout.strip(), sh("id -g wsr").stdout.strip()
+        main_pids = {s: show(f"wsr-{s}.service", "MainPID")["MainPID"] for s in SERVICES}
+        # systemd can lower RLIMIT_RTPRIO but raises it only with CAP_SYS_RESOURCE, which this machine's
+        # sandbox (and so the container) lacks: LimitRTPRIO=20 becomes min(20, PID 1's hard limit).
+        init_rtprio = [ln.split()[4] for ln in open(f"/proc/{init_pid}/limits")
+                       if ln.startswith("Max realtime priority")][0]
+        csi_rtprio = "20" if init_rtprio == "unlimited" or int(init_rtprio) >= 20 else init_rtprio
+        if csi_rtprio != "20":
+            print(f"NOTE: PID 1 of the container has RLIMIT_RTPRIO {init_rtprio} (no CAP_SYS_RESOURCE here): "
+                  f"csi-capture's LimitRTPRIO=20 is applied as {csi_rtprio}", flush=True)
+        for s in SERVICES:
+            p = show(f"wsr-{s}.service", "SystemCallFilter", "SystemCallErrorNumber", "ProtectProc", "ProcSubset",
+                     "PrivateUsers", "RestrictRealtime", "LimitRTPRIO", "IPAddressDeny", "IPAddressAllow")
+            allowed = set(p["SystemCallFilter"].split())
+            csi = s == "csi-capture"
+            if not {"read", "sendmsg", "recvmsg"} <= allowed or allowed & {"setuid", "mount", "setrlimit", "bpf"}:
+                failures.append(f"wsr-{s}: SystemCallFilter is not @system-service minus @privileged @resources: "
+                                f"{sorted(allowed)[:8]}... ({len(allowed)} calls)")
+            if ("sched_setscheduler" in allowed) != csi:
+                failures.append(f"wsr-{s}: sched_setscheduler {'not ' if csi else ''}in the filter")
+            expect = {"ProtectProc": "invisible", "ProcSubset": "pid", "PrivateUsers": "no" if csi else "yes",
+                      "RestrictRealtime": "no" if csi else "yes", "LimitRTPRIO": "20" if csi else "0"}
+            for k, v in expect.items():
+                if p[k] != v:
+                    failures.append(f"wsr-{s}: {k}={p[k]}, expected {v}")
+            if "0.0.0.0/0" not in p["IPAddressDeny"] or "127.0.0.0/8" not in p["IPAddressAllow"]:
+                failures.append(f"wsr-{s}: IPAddressDeny={p['IPAddressDeny']} IPAddressAllow={p['IPAddressAllow']}")
+            try:
+                pid = open(f"{cg}/wsr-{s}.service/cgroup.procs").read().split()[0]
+                status = dict(ln.split(":", 1) for ln in open(f"/proc/{pid}/status") if ":" in ln)
+                procfs = [ln.split(" - ")[1].split() for ln in open(f"/proc/{pid}/mountinfo")
+                          if ln.split()[4] == "/proc" and " - proc " in ln]
+                uid_map = open(f"/proc/{pid}/uid_map").read().split("\n")
+                rtprio = [ln.split()[3] for ln in open(f"/proc/{pid}/limits") if ln.startswith("Max realtime priority")]
+                # The service's own view of /proc: `ls` with its credentials, in its mount namespace and,
+                # for PrivateUsers, its user namespace (from the host, root may enter both); csi-capture's
+                # view needs its two capabilities too (a process whose capabilities are not a subset of
+                # the viewer's is hidden by hidepid, like one in another user namespace).
+                view = (["nsenter", "-t", pid, "-m", "--", "setpriv", f"--reuid={uid}", f"--regid={gid}",
+                         "--clear-groups", "--inh-caps=+net_admin,+net_raw", "--ambient-caps=+net_admin,+net_raw"]
+                        if csi else ["nsenter", "-t", pid, "-U", "-m", "-S", uid, "-G", gid, "--"])
+                seen = subprocess.run(view + ["ls", "-A", "/proc"], capture_output=True, text=True, timeout=30)
+            except (OSError, IndexError, ValueError) as e:
+                failures.append(f"wsr-{s}: cannot inspect its process from the host: {e}")
+                continue
+            if status.get("Seccomp", "").strip() != "2" or status.get("NoNewPrivs", "").strip() != "1":
+                failures.append(f"wsr-{s}: Seccomp {status.get('Seccomp')!r} NoNewPrivs {status.get('NoNewPrivs')!r}")
+            opts = procfs[-1][2].split(",") if procfs else []
+            if "hidepid=invisible" not in opts or "subset=pid" not in opts:
+                failures.append(f"wsr-{s}: /proc mounted {opts}, not hidepid=invisible,subset=pid")
+            entries = set(seen.stdout.split())
+            # ProcSubset=pid: nothing but pid directories and the self links. ProtectProc=invisible: only the
+            # processes the service could ptrace-read, i.e. its own: the other four run as wsr too, but each
+            # in its own user namespace (csi-capture: with capabilities the others lack), and systemd,
+            # journald and root's processes belong to another user.
+            if seen.returncode != 0 or entries != {main_pids[s], "self", "thread-self"}:
+                failures.append(f"wsr-{s}: its /proc shows {sorted(entries)} (rc {seen.returncode} "
+                                f"{seen.stderr.strip()}), expected only its own pid {main_pids[s]}, self, thread-self")
+            full_map = any(ln.split()[2:] == ["4294967295"] for ln in uid_map if ln.strip())
+            if full_map != csi or (not csi and len([ln for ln in uid_map if ln.strip()]) > 2):
+                failures.append(f"wsr-{s}: uid_map {uid_map} (PrivateUsers={'no' if csi else 'yes'} expected)")
+            if rtprio != [csi_rtprio if csi else "0"]:
+                failures.append(f"wsr-{s}: RLIMIT_RTPRIO {rtprio}")
+            print(f"wsr-{s}: Seccomp 2 ({len(allowed)} calls allowed), /proc {','.join(o for o in opts if '=' in o)} "
+                  f"shows {sorted(entries)}, uid_map {' | '.join(ln.strip() for ln in uid_map if ln.strip())}, "
+                  f"RLIMIT_RTPRIO {rtprio}", flush=True)
+
+        # The IP allow-list: the units' own list, widened for all five by one drop-in in wsr-.service.d/
+        # (docs/deploy.md). Enforced by cgroup BPF, which needs the unified cgroup hierarchy (v2):
+        # where systemd says it cannot, the test says so; where it can, a pose-provider without an
+        # allow-list must fall silent while the others are still heard.
+        sh("mkdir -p /run/systemd/system/wsr-.service.d && printf '[Service]\\nIPAddressAllow=multicast\\n' "
+           "> /run/systemd/system/wsr-.service.d/50-site.conf && systemctl daemon-reload")
+        for s in SERVICES:
+            allow = show(f"wsr-{s}.service", "IPAddressAllow")["IPAddressAllow"]
+            if "224.0.0.0/4" not in allow or "127.0.0.0/8" not in allow:
+                failures.append(f"wsr-{s}: the wsr-.service.d drop-in did not widen IPAddressAllow: {allow}")
+        sh("rm -r /run/systemd/system/wsr-.service.d && systemctl daemon-reload")
+        no_bpf = [json.loads(line).get("MESSAGE") for line in journal("_PID=1", "-g", "'firewall'")]
+        if no_bpf:
+            print(f"IP allow-list: NOT enforced on this host, systemd says: {no_bpf[0]}", flush=True)
+        else:
+            sh("mkdir -p /run/systemd/system/wsr-pose-provider.service.d && printf '[Service]\\nIPAddressAllow=\\n' "
+               "> /run/systemd/system/wsr-pose-provider.service.d/deny.conf && systemctl daemon-reload && "
+               "systemctl restart wsr-pose-provider", check=False)
+            status = sh("wsr status --listen 3 --json --domain 7 --profiles /usr/share/wsr/dds/loopback.xml",
+                        check=False)
+            try:
+                heard = {e.get("service") for e in json.loads(status.stdout) if e.get("robot") == "rx"}
+            except ValueError:
+                heard = set()
+            if "pose-provider" in heard or not {"csi-capture", "aoa-engine"} <= heard:
+                failures.append(f"IPAddressDeny=any without an allow-list: wsr status hears {sorted(heard)}")
+            print(f"IP allow-list enforced: pose-provider with IPAddressAllow= emptied is not heard; "
+                  f"heard {sorted(heard)}", flush=True)
+            sh("rm -r /run/systemd/system/wsr-pose-provider.service.d && systemctl daemon-reload && "
+               "systemctl restart wsr-pose-provider")
 
         # Watchdog: stall the localizer's loop (SIGSTOP the whole process).
         unit = "wsr-localizer.service"
@@ -256,6 +387,38 @@ def main():
             if t_idx is None or idx is None or idx < t_idx:
                 failures.append(f"stop order: wsr-{s} stopped before wsr.target or not at all")
         print(f"systemctl stop wsr.target: {stop_s:.1f} s, all five inactive", flush=True)
+
+        # Realtime, through the units' own sandbox (an ExecStartPre runs under the same user, filter and
+        # limits as the service): csi-capture may not take SCHED_FIFO 21 (above LimitRTPRIO=20, no
+        # CAP_SYS_NICE) and may take 20, through RLIMIT_RTPRIO where PID 1 can grant it; where it cannot
+        # (see the NOTE above), a drop-in granting CAP_SYS_NICE instead still shows that the unit's filter
+        # and RestrictRealtime=no let sched_setscheduler through. aoa-engine may not take even 1
+        # (RestrictRealtime=yes, no sched_setscheduler in its filter).
+        rt_budget = f"/sys/fs/cgroup/cpu/docker/{cid}/cpu.rt_runtime_us"
+        budget = open(rt_budget).read().strip() if os.path.exists(rt_budget) else "unlimited"
+        grant = "" if csi_rtprio == "20" else "AmbientCapabilities=CAP_SYS_NICE\\nCapabilityBoundingSet=CAP_SYS_NICE\\n"
+        if grant:
+            print(f"NOTE: RLIMIT_RTPRIO {csi_rtprio}: SCHED_FIFO 20 for csi-capture is checked with CAP_SYS_NICE "
+                  f"granted by the drop-in (container rt budget {budget} us/s)", flush=True)
+        csi_pre = (f"{grant}ExecStartPre=/usr/bin/chrt -f 20 /bin/true\\n" +
+                   ("" if grant else "ExecStartPre=/bin/sh -c \"! /usr/bin/chrt -f 21 /bin/true\"\\n"))
+        # aoa-engine gets CAP_SYS_NICE too, outside a user namespace (where it would not count): its
+        # refusal must come from the seccomp side of the sandbox, not from the rlimit.
+        nice = "AmbientCapabilities=CAP_SYS_NICE\\nCapabilityBoundingSet=CAP_SYS_NICE\\nPrivateUsers=no\\n"
+        for s, pre in (("csi-capture", csi_pre), ("aoa-engine", f"{nice}ExecStartPre=/usr/bin/chrt -f 1 /bin/true\\n")):
+            d = f"/run/systemd/system/wsr-{s}.service.d"
+            sh(f"mkdir -p {d} && printf '[Service]\\nRestart=no\\n{pre}' > {d}/rt.conf && systemctl daemon-reload")
+            rc = sh(f"systemctl start wsr-{s}", check=False, timeout=60).returncode
+            p = show(f"wsr-{s}.service", "ActiveState", "Result")
+            said = [json.loads(line).get("MESSAGE") for line in journal("-u", f"wsr-{s}", "-g", "'chrt'")]
+            print(f"wsr-{s} with drop-in '{pre.replace(chr(92) + 'n', '; ')}': start rc {rc}, {p['ActiveState']} "
+                  f"({p['Result']}); chrt said {said[-1:]}", flush=True)
+            if s == "csi-capture" and (rc != 0 or p["ActiveState"] != "active" or
+                                       (not grant and not any("not permitted" in str(m) for m in said))):
+                failures.append(f"wsr-csi-capture: SCHED_FIFO 20 refused (or 21 allowed): rc {rc}, {p}, {said}")
+            if s == "aoa-engine" and (rc == 0 or not any("not permitted" in str(m) for m in said)):
+                failures.append(f"wsr-aoa-engine was not refused SCHED_FIFO (EPERM): rc {rc}, {p}, {said}")
+            sh(f"systemctl stop wsr-{s}; rm -r {d} && systemctl daemon-reload && systemctl reset-failed", check=False)
     except Exception as e:  # noqa: BLE001 - report and clean up
         failures.append(f"{type(e).__name__}: {e}")
         if getattr(e, "stderr", None):
@@ -266,6 +429,11 @@ def main():
                 print(engine.docker("exec", NAME, "journalctl", "--no-pager", "-n", "60", check=False).stdout)
             engine.docker("rm", "-f", NAME, check=False)
         engine.stop()
+        if parent_rt_before is not None:
+            try:
+                open(parent_rt, "w").write(parent_rt_before)
+            except OSError as e:
+                print(f"NOTE: could not restore {parent_rt} to {parent_rt_before}: {e}", flush=True)
     for f in failures:
         print("FAIL: " + f)
     if failures:

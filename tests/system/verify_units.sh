@@ -3,7 +3,8 @@
 # `cmake --install` put in a temporary prefix, with no warning at all (verify exits 0 on many
 # mistakes, e.g. a bad Type=, and only prints them), and carries the deployment contract:
 # Type=notify + WatchdogSec, Restart=on-failure but not after exit 2 (a config error), the
-# EnvironmentFile, User=wsr, hardening, and capabilities only for csi-capture.
+# EnvironmentFile, User=wsr, hardening (syscall filter, /proc, IP allow-list), capabilities and realtime
+# only for csi-capture.
 # The units carry the paths of the prefix they were installed to (deploy/install_units.cmake), not the
 # configured one: ExecStart must be the temporary prefix's binary.
 # Usage: verify_units.sh BUILD_DIR        (exit 77 = skipped)
@@ -67,8 +68,22 @@ for s in $services; do
   # Fast DDS lists the interfaces with getifaddrs(), a netlink socket: every service needs AF_NETLINK.
   grep -q '^RestrictAddressFamilies=.* AF_NETLINK\( \|$\)' "$u" || bad "$u does not allow AF_NETLINK (getifaddrs)"
   grep -c '^AmbientCapabilities=\|^CapabilityBoundingSet=' "$u" | grep -qx 2 || bad "$u sets capabilities more than once"
-  score=$(systemd-analyze security --offline=yes "$u" 2>/dev/null | sed -n 's/.*Overall exposure level for [^:]*: \([0-9.]*\).*/\1/p')
-  echo "security $u: exposure $score (systemd-analyze security --offline; 0 = locked down, 10 = unprotected)"
+  # The sandbox of issue 11 (docs/deploy.md, "Hardening"; the exposure score is units_security.sh's).
+  for line in SystemCallFilter=@system-service "SystemCallFilter=~@privileged @resources" SystemCallErrorNumber=EPERM \
+      ProtectProc=invisible ProcSubset=pid RemoveIPC=yes IPAddressDeny=any; do
+    need "$u" "$line"
+  done
+  grep -q '^IPAddressAllow=.*localhost' "$u" || bad "$u does not allow localhost (IPAddressAllow=)"
+  if [ "$s" = csi-capture ]; then
+    # SCHED_FIFO for the responder through RLIMIT_RTPRIO, not CAP_SYS_NICE; capabilities need the host userns.
+    need "$u" "RestrictRealtime=no"
+    need "$u" "LimitRTPRIO=20"
+    need "$u" "SystemCallFilter=sched_setscheduler"
+    grep -q '^PrivateUsers=yes' "$u" && bad "$u has PrivateUsers=yes: its capabilities would not count"
+  else
+    need "$u" "RestrictRealtime=yes"
+    need "$u" "PrivateUsers=yes"
+  fi
 done
 for s in $services; do grep -q "wsr-$s.service" wsr.target || bad "wsr.target does not want wsr-$s.service"; done
 [ "$failures" -eq 0 ] && echo "PASS: 6 units verified" || exit 1

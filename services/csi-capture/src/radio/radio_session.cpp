@@ -2,6 +2,7 @@
 
 #include <pthread.h>
 #include <sched.h>
+#include <sys/resource.h>
 
 #include <linux/capability.h>
 #include <cerrno>
@@ -29,20 +30,34 @@ using capture::SidecarEntry;
 namespace {
 
 // Asks for SCHED_FIFO 'priority' for the calling thread. Returns "" on success, else a warning that
-// names CAP_SYS_NICE (the only way to get it without root) and what it costs.
+// says why the kernel refused and how the unit grants it. Without CAP_SYS_NICE a thread may take
+// SCHED_FIFO up to RLIMIT_RTPRIO (sched(7)); the shipped unit sets LimitRTPRIO=20 and RestrictRealtime=no
+// for this service, so a refusal within that limit is a sandbox (seccomp) or cgroup matter instead.
 std::string TryRealtimePriority(int priority) {
   if (priority <= 0) return "";
   sched_param p{};
   p.sched_priority = priority;
   const int rc = ::pthread_setschedparam(::pthread_self(), SCHED_FIFO, &p);
   if (rc == 0) return "";
-  const auto caps = CheckEffectiveCapabilities({CAP_SYS_NICE}, "to run the responder SCHED_FIFO");
-  std::string why = rc == EPERM ? (caps.ok() ? std::string("RLIMIT_RTPRIO or a cgroup without real-time budget")
-                                             : "CAP_SYS_NICE is missing")
-                                : std::strerror(rc);
-  return "responder.sched_fifo_priority " + std::to_string(priority) + ": SCHED_FIFO refused (" + why + ")" +
-         "; running at normal priority, so the user-space reply latency is not bounded (grant CAP_SYS_NICE, "
-         "e.g. AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE in the unit)";
+  rlimit rt{};
+  const long rtprio = ::getrlimit(RLIMIT_RTPRIO, &rt) == 0 ? static_cast<long>(rt.rlim_cur) : 0;
+  const bool nice = CheckEffectiveCapabilities({CAP_SYS_NICE}, "").ok();
+  std::string why;
+  if (rc != EPERM) {
+    why = std::strerror(rc);
+  } else if (!nice && rtprio < priority) {
+    why = "CAP_SYS_NICE is missing";
+  } else {
+    why = std::string("allowed by ") + (nice ? "CAP_SYS_NICE" : "RLIMIT_RTPRIO " + std::to_string(rtprio)) +
+          ", so blocked by RestrictRealtime=yes, a SystemCallFilter= without sched_setscheduler or a cgroup "
+          "without real-time budget";
+  }
+  return "responder.sched_fifo_priority " + std::to_string(priority) + ": SCHED_FIFO refused (" + why +
+         ") at RLIMIT_RTPRIO " + std::to_string(rtprio) +
+         "; running at normal priority, so the user-space reply latency is not bounded (raise LimitRTPRIO= to " +
+         std::to_string(priority) +
+         " in a drop-in of wsr-csi-capture.service, or grant CAP_SYS_NICE: "
+         "AmbientCapabilities=CAP_NET_ADMIN CAP_NET_RAW CAP_SYS_NICE)";
 }
 
 nlohmann::json LatencyJson(const LatencyStats& l) {

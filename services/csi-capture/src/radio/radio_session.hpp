@@ -43,7 +43,7 @@ struct RequesterSettings {
 struct ResponderSettings {
   bool enabled = false;  // user-space replies (stock kernel only; the WSR kernel replies itself)
   capture::ResponderConfig rule;
-  int sched_fifo_priority = 0;  // 1..99: SCHED_FIFO for the capture thread (needs CAP_SYS_NICE)
+  int sched_fifo_priority = 0;  // 1..99: SCHED_FIFO for the capture thread (RLIMIT_RTPRIO >= it, or CAP_SYS_NICE)
 };
 
 struct LoggerSettings {
