@@ -21,6 +21,9 @@ simulator (`source: simulated`), the units exactly as `cmake --install` wrote th
     is 20 for csi-capture and 0 for the others; IPAddressDeny/Allow are set and one drop-in in
     wsr-.service.d/ widens all five (enforcement is checked where systemd can do cgroup BPF);
   - `systemctl stop wsr.target` stops wsr.target first, then the five services, all inactive;
+  - the robots' profile robot.xml (shared memory) works in the sandbox: a listener running as wsr hears
+    the five; RemoveIPC keeps wsr's shared memory over one service's restart and removes it once
+    wsr.target is stopped;
   - realtime under the units' own sandbox (an ExecStartPre): csi-capture may take SCHED_FIFO 20 but not
     21 (LimitRTPRIO=20, no CAP_SYS_NICE; where PID 1 cannot raise RLIMIT_RTPRIO, as here, 20 is checked
     with CAP_SYS_NICE granted instead), aoa-engine not even 1 although granted CAP_SYS_NICE (EPERM from
@@ -419,6 +422,35 @@ def main():
             if s == "aoa-engine" and (rc == 0 or not any("not permitted" in str(m) for m in said)):
                 failures.append(f"wsr-aoa-engine was not refused SCHED_FIFO (EPERM): rc {rc}, {p}, {said}")
             sh(f"systemctl stop wsr-{s}; rm -r {d} && systemctl daemon-reload && systemctl reset-failed", check=False)
+
+        # The robots' own profile, robot.xml: shared memory between the services (/dev/shm, through
+        # PrivateDevices, PrivateUsers and ProcSubset), UDP multicast discovery. A listener running as wsr
+        # hears all five (as root it would not: Fast DDS makes its segments 0644, so the wsr services
+        # cannot write into root's). RemoveIPC=yes: a shared-memory object of wsr survives the restart
+        # of one service and is gone once the last wsr unit has stopped.
+        sh("sed -i 's|dds/loopback.xml|dds/robot.xml|' /etc/wsr/robot.env && systemctl start wsr.target", timeout=120)
+        as_wsr = "setpriv --reuid wsr --regid wsr --clear-groups "
+        status = sh(as_wsr + "wsr status --listen 3 --json --domain 7 --profiles /usr/share/wsr/dds/robot.xml",
+                    check=False)
+        try:
+            heard = {e.get("service"): e.get("state") for e in json.loads(status.stdout) if e.get("robot") == "rx"}
+        except ValueError:
+            heard = {}
+        segments = sh("find /dev/shm -user wsr -name 'fastrtps_*' | wc -l").stdout.strip()
+        print(f"robot.xml: wsr status (as wsr) hears {sorted(heard.items())}; {segments} Fast DDS files of wsr "
+              f"in /dev/shm", flush=True)
+        if any(heard.get(s) not in ("RUNNING", "FINISHED") for s in SERVICES) or segments == "0":
+            failures.append(f"robot.xml (shared memory): heard {heard}, {segments} segments of wsr")
+        sh(as_wsr + "touch /dev/shm/wsr-test-marker && systemctl restart wsr-localizer")
+        kept = sh("test -e /dev/shm/wsr-test-marker", check=False).returncode == 0
+        sh("systemctl stop wsr.target", timeout=60)
+        left = wait_for(lambda: (lambda n: n if n == "0" else None)(
+            sh("find /dev/shm -user wsr | wc -l").stdout.strip()), 10, 0.2)
+        print(f"RemoveIPC: the marker {'survived' if kept else 'did NOT survive'} restarting wsr-localizer; after "
+              f"stopping wsr.target {'no' if left else 'some'} files of wsr are left in /dev/shm", flush=True)
+        if not kept or not left:
+            failures.append(f"RemoveIPC: marker kept over one restart {kept}, /dev/shm of wsr empty after stop {left}: "
+                            + sh("ls -la /dev/shm", check=False).stdout)
     except Exception as e:  # noqa: BLE001 - report and clean up
         failures.append(f"{type(e).__name__}: {e}")
         if getattr(e, "stderr", None):
