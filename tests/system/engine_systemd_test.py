@@ -66,6 +66,9 @@ if os.path.exists("/sys/fs/cgroup/cpu/cpu.rt_runtime_us"):
     CONTAINER_FLAGS += [f"--cpu-rt-runtime={RT_RUNTIME_US}"]
 # CAP_SYS_NICE in the container's bounding set: only the realtime check's drop-in grants it to a unit.
 CONTAINER_FLAGS += ["--cap-add", "SYS_NICE"]
+# robot.xml gives every participant an 8 MB shared-memory segment in /dev/shm; docker's 64 MB /dev/shm
+# is full after a few of them plus one restart, and the next process to touch its segment dies of SIGBUS.
+CONTAINER_FLAGS += ["--shm-size", "512m"]
 
 ROBOT_ENV = """WSR_ROBOT=rx
 WSR_CONFIG_DIR=/etc/wsr/robots
@@ -430,15 +433,21 @@ def main():
         # of one service and is gone once the last wsr unit has stopped.
         sh("sed -i 's|dds/loopback.xml|dds/robot.xml|' /etc/wsr/robot.env && systemctl start wsr.target", timeout=120)
         as_wsr = "setpriv --reuid wsr --regid wsr --clear-groups "
-        status = sh(as_wsr + "wsr status --listen 3 --json --domain 7 --profiles /usr/share/wsr/dds/robot.xml",
-                    check=False)
-        try:
-            heard = {e.get("service"): e.get("state") for e in json.loads(status.stdout) if e.get("robot") == "rx"}
-        except ValueError:
-            heard = {}
+        # robot.xml keeps Fast DDS's discovery defaults (one initial announcement, then every 3 s): a
+        # listener may need more than one 3 s window to meet all five, so it listens up to 5 times.
+        heard, listens = {}, 0
+        while listens < 5 and any(heard.get(s) not in ("RUNNING", "FINISHED") for s in SERVICES):
+            listens += 1
+            status = sh(as_wsr + "wsr status --listen 3 --json --domain 7 --profiles /usr/share/wsr/dds/robot.xml",
+                        check=False)
+            try:
+                heard.update({e.get("service"): e.get("state") for e in json.loads(status.stdout)
+                              if e.get("robot") == "rx"})
+            except ValueError:
+                pass
         segments = sh("find /dev/shm -user wsr -name 'fastrtps_*' | wc -l").stdout.strip()
-        print(f"robot.xml: wsr status (as wsr) hears {sorted(heard.items())}; {segments} Fast DDS files of wsr "
-              f"in /dev/shm", flush=True)
+        print(f"robot.xml: wsr status (as wsr, {listens} x 3 s) hears {sorted(heard.items())}; {segments} Fast DDS "
+              f"files of wsr in /dev/shm", flush=True)
         if any(heard.get(s) not in ("RUNNING", "FINISHED") for s in SERVICES) or segments == "0":
             failures.append(f"robot.xml (shared memory): heard {heard}, {segments} segments of wsr")
         sh(as_wsr + "touch /dev/shm/wsr-test-marker && systemctl restart wsr-localizer")
