@@ -13,10 +13,14 @@ domain each time) on the simulator's default scenario or a dataset run, and repo
     last packet" (window close + pairing + DDS write) and the aoa-engine's profile time per link; the
     rest is transfer to the engine, waiting behind the other links, and the bearing's delivery;
   * CPU seconds (user + system) and memory (RSS at the end, peak RSS = VmHWM) of every service process,
-    sampled from /proc/<pid>/ of the demo's children every --sample-s seconds.
+    sampled from /proc/<pid>/ of the demo's children every --sample-s seconds;
+  * with --netns (root): each demo runs in a network namespace of its own (only its loopback), so the
+    bytes and packets its loopback carried are the team's DDS traffic alone (/proc/<pid>/net/dev).
+--secure runs the team with DDS Security (`wsr demo --secure`): run once with and once without it to
+compare latency, CPU and bytes.
 
 usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT] [--runs 5] [--speed 2]
-                                   [--services-dir DIR] [--json OUT.json] [--keep-logs]
+                                   [--secure] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
 A CMake target runs it on the build tree: `cmake --build BUILD --target dds_services_bench`.
 """
 import argparse, json, os, re, shutil, statistics, subprocess, sys, tempfile, time
@@ -62,6 +66,20 @@ PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .* published ([0-9.]+) ms af
 COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms\)")
 
 
+def loopback_bytes(pid):
+    """(bytes, packets) received on 'lo' in the network namespace of 'pid', or None."""
+    try:
+        with open(f"/proc/{pid}/net/dev") as f:
+            for line in f:
+                name, _, rest = line.partition(":")
+                if name.strip() == "lo":
+                    fields = rest.split()
+                    return int(fields[0]), int(fields[1])
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
 def parse_logs(work_dir):
     """{(robot, neighbour): {"pairing_ms": x, "compute_ms": y}} from the kept service logs."""
     out = {}
@@ -100,6 +118,9 @@ def main():
     ap.add_argument("--sample-s", type=float, default=0.1)
     ap.add_argument("--json", help="also write all figures to this JSON file")
     ap.add_argument("--keep-logs", action="store_true", help="keep each run's work directory")
+    ap.add_argument("--secure", action="store_true", help="the team with DDS Security (wsr demo --secure)")
+    ap.add_argument("--netns", action="store_true",
+                    help="each demo in a network namespace of its own (root): count its loopback bytes")
     a = ap.parse_args()
     if not os.access(a.wsr, os.X_OK):
         sys.exit(f"no wsr binary at {a.wsr} (use --wsr BUILD/tools/wsr/wsr)")
@@ -119,7 +140,13 @@ def main():
             cmd += ["--dataset", a.dataset]
         if a.run:
             cmd += ["--run", a.run]
+        if a.secure:
+            cmd += ["--secure"]
+        if a.netns:
+            # The demo (same pid: unshare and sh exec it) in a fresh namespace whose only link is its loopback.
+            cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$0" "$@"'] + cmd
         t0 = time.time()
+        wire = None
         p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env)
         seen = {}
         while p.poll() is None:
@@ -129,6 +156,8 @@ def main():
                     name, cpu, rss, hwm = s
                     prev = seen.get(c, (name, 0.0, 0, 0))
                     seen[c] = (name, max(prev[1], cpu), rss, max(prev[3], hwm))
+            if a.netns:
+                wire = loopback_bytes(p.pid) or wire
             time.sleep(a.sample_s)
         wall = time.time() - t0
         try:
@@ -146,7 +175,8 @@ def main():
                              "compute_ms": extra.get("compute_ms"), "error_deg": b.get("error_deg")})
         for name, cpu, rss, hwm in seen.values():
             stats.setdefault(name, []).append((cpu, rss, hwm))
-        runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work})
+        runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work,
+                     "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None})
         print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s): " +
               ", ".join(f"{b['robot']}->{b['neighbour']} {b.get('latency_ms', float('nan')):.1f} ms"
                         f" [{b.get('status')}]" for b in out["bearings"]), flush=True)
@@ -185,9 +215,14 @@ def main():
         hwm = max(h for _, _, h in v) / 1024
         services[name] = {"cpu_s": cpu, "rss_mb": rss, "peak_rss_mb": hwm, "runs": len(v)}
         print(f"  {name:26s} {cpu:12.2f} {rss:13.1f} {hwm:12.1f}")
+    wires = [r["loopback_bytes"] for r in runs if r.get("loopback_bytes")]
+    if wires:
+        pkts = [r["loopback_packets"] for r in runs if r.get("loopback_packets")]
+        print(f"\nDDS traffic of the team (its namespace's loopback, whole run): median {med(wires) / 1e6:.2f} MB, "
+              f"{med(pkts):.0f} packets per run ({len(wires)} runs)")
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"speed": a.speed, "dataset": a.dataset, "runs": runs, "bearings": bearings,
+            json.dump({"speed": a.speed, "secure": a.secure, "dataset": a.dataset, "runs": runs, "bearings": bearings,
                        "latency": summary, "services": services}, f, indent=1)
     if not a.keep_logs:
         shutil.rmtree(base, ignore_errors=True)
