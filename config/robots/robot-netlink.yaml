@@ -81,6 +81,8 @@ pairing_service:
   settle_s: 0.5                     # live robot: close the window once still this long after moving
   motion_threshold_m: 0.006
   reverse_wait_s: 3.0
+  max_speed_m_per_s: 10             # a pose faster than this from the last accepted one is rejected
+  max_pose_clock_ahead_s: 5         # poses stamped further ahead of this host's clock are rejected (s)
 
 aoa_engine:
   bearing:
@@ -88,6 +90,7 @@ aoa_engine:
     method: planar_free_scale       # ground robots; spatial for drones
     threads: 2
   auto_publish: true
+  max_pending_per_participant: 32   # requests one DDS participant may have waiting (of max_pending_requests)
 
 localizer:
   neighbour_positions: config       # robot.neighbours[].position_m; pose_topics when the neighbours move too

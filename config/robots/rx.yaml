@@ -90,6 +90,10 @@ pairing_service:
   stale_neighbour_s: 2.0            # a neighbour silent this long at close is reported as stopped
   max_frames_per_stream: 50000      # bounded memory: frames kept per CSI stream (oldest dropped)
   max_poses: 100000                 # poses kept per window
+  max_pose_clock_ahead_s: 5         # reject poses stamped further ahead of this host's clock (s)
+  max_speed_m_per_s: 10             # reject a pose further from the last accepted one than this speed allows
+  pose_jitter_m: 0.05               # tracking noise allowed on top of that (m)
+  max_csi_clock_ahead_s: 60         # reject CSI records stamped further ahead (neighbours' clocks differ)
   status_period_s: 1.0
 
 aoa_engine:
@@ -114,8 +118,9 @@ aoa_engine:
     threads: 2                      # profile worker threads
   auto_publish: true                # also publish a bearing per link after every window (request_id 0)
   default_timeout_s: 30             # deadline of requests that give timeout_s 0
-  max_clock_ahead_s: 60             # refuse requests stamped further ahead of our clock (s)
-  max_pending_requests: 256
+  max_clock_ahead_s: 60             # refuse requests (and link windows) stamped further ahead of our clock (s)
+  max_pending_requests: 256         # requests waiting for a window, in all
+  max_pending_per_participant: 32   # of those, per requesting DDS participant (TOO_MANY_REQUESTS beyond)
   windows_per_neighbour: 4          # windows kept per link for LATEST / time-window requests
   frame_id: odom                    # frame of the bearings when the poses name none (they do: it is kept)
   status_period_s: 1.0

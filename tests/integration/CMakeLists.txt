@@ -28,3 +28,10 @@ add_dependencies(cyclone_interop_test wsr-pose-provider wsr-aoa-engine wsr-local
 wsr_add_catch_test(ros2_wire_identity_test
   SOURCES ros2_wire_identity_test.cpp
   LIBS wsr_dds wsr_cyclone_types CycloneDDS::ddsc)
+
+# Hostile and implausible inputs to a running pairing-service and aoa-engine (issue 11): oversized samples
+# (with the process's VmHWM), poses out of physics, request floods, invalid requests.
+wsr_add_catch_test(dds_input_bounds_test
+  SOURCES input_bounds_test.cpp
+  LIBS wsr_dds)
+add_dependencies(dds_input_bounds_test wsr-pairing-service wsr-aoa-engine)

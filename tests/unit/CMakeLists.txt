@@ -1,7 +1,7 @@
 # One test file per core header.
 wsr_add_catch_test(unit_statistics SOURCES statistics_test.cpp LIBS wsr_base)
 wsr_add_catch_test(unit_csi SOURCES csi_record_test.cpp dat_io_test.cpp LIBS wsr_csi)
-wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp LIBS wsr_trajectory)
+wsr_add_catch_test(unit_trajectory SOURCES trajectory_test.cpp plausibility_test.cpp LIBS wsr_trajectory)
 wsr_add_catch_test(unit_channel SOURCES pairing_test.cpp LIBS wsr_channel)
 wsr_add_catch_test(unit_aoa SOURCES bartlett_profile_test.cpp peaks_test.cpp LIBS wsr_aoa)
 wsr_add_catch_test(unit_fast_aoa SOURCES fast_bartlett_test.cpp LIBS wsr_aoa)

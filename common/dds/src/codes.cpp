@@ -29,6 +29,7 @@ static_assert(N(BearingCode::kTimeout) == bearing::STATUS_TIMEOUT);
 static_assert(N(BearingCode::kBadRequest) == bearing::STATUS_BAD_REQUEST);
 static_assert(N(BearingCode::kNeighbourStreamStopped) == bearing::STATUS_NEIGHBOUR_STREAM_STOPPED);
 static_assert(N(BearingCode::kInternalError) == bearing::STATUS_INTERNAL_ERROR);
+static_assert(N(BearingCode::kTooManyRequests) == bearing::STATUS_TOO_MANY_REQUESTS);
 static_assert(N(RequestMode::kLatest) == request::MODE_LATEST);
 static_assert(N(RequestMode::kNextMotion) == request::MODE_NEXT_MOTION);
 static_assert(N(RequestMode::kTimeWindow) == request::MODE_TIME_WINDOW);
@@ -71,6 +72,8 @@ const char* ToString(BearingCode code) {
       return "NEIGHBOUR_STREAM_STOPPED";
     case BearingCode::kInternalError:
       return "INTERNAL_ERROR";
+    case BearingCode::kTooManyRequests:
+      return "TOO_MANY_REQUESTS";
   }
   return "UNKNOWN";
 }
@@ -111,6 +114,7 @@ std::optional<BearingCode> BearingCodeOf(int32_t code) {
     case BearingCode::kBadRequest:
     case BearingCode::kNeighbourStreamStopped:
     case BearingCode::kInternalError:
+    case BearingCode::kTooManyRequests:
       return c;
   }
   return std::nullopt;

@@ -9,11 +9,18 @@
 #include "wsr/core/statistics.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
+#include "wsr/trajectory/plausibility.hpp"
 
 namespace wsr::dds {
 namespace {
 
 bool Finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
+
+// Finite and within the positions bound (wsr/trajectory/plausibility.hpp: 1e4 m).
+bool InBounds3(double x, double y, double z) {
+  return trajectory::PositionWithinBounds(Eigen::Vector3d(x, y, z), trajectory::kMaxAbsPositionM);
+}
+const std::string kBoundText = "beyond |1e4| m";
 
 std::string Upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -188,6 +195,10 @@ std::optional<trajectory::PoseSample> PoseFrom(const builtin_interfaces::msg::Ti
     if (error) *error = "position is not finite";
     return std::nullopt;
   }
+  if (!InBounds3(p.x(), p.y(), p.z())) {
+    if (error) *error = "position is " + kBoundText;
+    return std::nullopt;
+  }
   if (stamp.nanosec() >= 1000000000u) {
     if (error) *error = "stamp.nanosec " + std::to_string(stamp.nanosec()) + " >= 1e9";
     return std::nullopt;
@@ -330,6 +341,9 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
     if (!std::isfinite(s.t_s) || !Finite3(s.position_m.x(), s.position_m.y(), s.position_m.z())) {
       return fail("pose " + std::to_string(i) + " is not finite");
     }
+    if (!InBounds3(s.position_m.x(), s.position_m.y(), s.position_m.z())) {
+      return fail("pose_position_m of pose " + std::to_string(i) + " is " + kBoundText);
+    }
     if (i > 0 && s.t_s < d.trajectory[i - 1].t_s) {
       return fail("pose_time_s goes backwards at pose " + std::to_string(i));
     }
@@ -355,6 +369,9 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
     if (inside ? !finite : !(finite || p.position_m.array().isNaN().all())) {
       return fail("packet_position_m[" + std::to_string(i) + "] is not " +
                   (inside ? "finite inside the trajectory" : "finite or NaN"));
+    }
+    if (finite && !InBounds3(p.position_m.x(), p.position_m.y(), p.position_m.z())) {
+      return fail("packet_position_m[" + std::to_string(i) + "] is " + kBoundText);
     }
   }
   return d;
@@ -603,6 +620,9 @@ std::optional<localization::LinkBearing> FromBearingMsg(const wsr_msgs::msg::Bea
   if (!Finite3(c.x(), c.y(), c.z())) return fail("aperture_centroid is not finite");
   const auto& o = b.origin_position();
   if (!Finite3(o.x(), o.y(), o.z())) return fail("origin_position is not finite");
+  if (!InBounds3(s.x(), s.y(), s.z())) return fail("start_position is " + kBoundText);
+  if (!InBounds3(c.x(), c.y(), c.z())) return fail("aperture_centroid is " + kBoundText);
+  if (!InBounds3(o.x(), o.y(), o.z())) return fail("origin_position is " + kBoundText);
   if (b.origin() > wsr_msgs::msg::Bearing_Constants::ORIGIN_END) {
     return fail("origin " + std::to_string(b.origin()) + " is unknown");
   }

@@ -109,12 +109,20 @@ DataWriterQos DefaultWriterQos(TopicKind kind) {
   qos.reliable_writer_qos().disable_heartbeat_piggyback = c.large;
   // Faster repair of lost fragments than the 3 s default heartbeat.
   qos.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100000000);
+  // Each sample's own size, freed once it leaves the history: in the default (preallocated) modes every
+  // payload would be at least the type's bound (CheckedPubSubType), 32 MB for a link window.
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
   return qos;
 }
 
 DataReaderQos DefaultReaderQos(TopicKind kind) {
+  const Choice c = ChoiceFor(kind);
   DataReaderQos qos;
-  ApplyCommon(qos, ChoiceFor(kind));
+  ApplyCommon(qos, c);
+  // Readers preallocate payloads of the type's bound (Participant::CreateReader): for the large kinds only
+  // one up front (the pool grows to the depth as needed), not 16 x 32 MB of address space.
+  if (c.large) qos.resource_limits().allocated_samples = 1;
+  qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
   return qos;
 }
 

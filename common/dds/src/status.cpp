@@ -50,15 +50,17 @@ void StatusReporter::PublishNow(ServiceState state, const std::string& detail) {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!watched_.empty()) {
-      uint64_t overflow = 0, lost = 0;
+      uint64_t overflow = 0, lost = 0, missed = 0;
       for (const ReaderLosses* r : watched_) {
         const uint64_t o = r->queue_overflow();
         overflow += o;
         lost += r->samples_lost();
+        missed += r->samples_missed();
         if (o > 0) extra_["queue_overflow:" + r->topic()] = o;
       }
       extra_["queue_overflow"] = overflow;
       extra_["samples_lost"] = lost;
+      extra_["samples_missed"] = missed;
     }
     for (const auto& [name, value] : extra_) {
       wsr_msgs::msg::Counter c;

@@ -1,4 +1,4 @@
-add_library(wsr_trajectory STATIC trajectory.cpp)
+add_library(wsr_trajectory STATIC trajectory.cpp plausibility.cpp)
 target_link_libraries(wsr_trajectory PUBLIC wsr_base)
 set_target_properties(wsr_trajectory PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_trajectory)

@@ -13,6 +13,7 @@ int32 STATUS_TIMEOUT=22
 int32 STATUS_BAD_REQUEST=23
 int32 STATUS_NEIGHBOUR_STREAM_STOPPED=24
 int32 STATUS_INTERNAL_ERROR=25
+int32 STATUS_TOO_MANY_REQUESTS=26  # the requesting participant already holds its share of the engine's pending requests
 
 uint8 ORIGIN_APERTURE_CENTROID=0  # plane-wave fit: the bearing from the mean antenna position
 uint8 ORIGIN_START=1              # from the antenna position at the motion window's start

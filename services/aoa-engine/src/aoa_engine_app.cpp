@@ -57,6 +57,17 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
     if (logged_++ < 20) context_.logger->warn("malformed link window dropped: {}", error);
     return;
   }
+  // A window claiming packets received in the future would satisfy every later "next motion" request.
+  const int64_t ahead_ns = data->last_packet_received_ns - WallClockNs();
+  if (ahead_ns > static_cast<int64_t>(config_.max_clock_ahead_s * kNsPerS)) {
+    ++status_->counters().rejected;
+    ++windows_ahead_;
+    if (logged_++ < 20) {
+      context_.logger->warn("link window {} for {}: last_packet_received {} s ahead of this host's clock: rejected",
+                            data->window_id, data->neighbour, ahead_ns / kNsPerS);
+    }
+    return;
+  }
   if (data->robot != context_.robot.name || !context_.robot.FindNeighbour(data->neighbour)) {
     ++status_->counters().rejected;
     if (logged_++ < 20) {
@@ -145,7 +156,7 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
   if (p.request.request_id != 0) ++answered_;
 }
 
-void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
+void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg, const dds::SenderId& sender) {
   ++status_->counters().received;
   std::string invalid;
   const std::optional<dds::BearingRequestData> request = dds::FromBearingRequestMsg(msg, &invalid);
@@ -156,6 +167,7 @@ void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
     }
     // Answer only when it is recognisably addressed to this robot.
     if (msg.robot() == context_.robot.name) {
+      ++bad_requests_;
       Fail(msg.request_id(), msg.requester(), msg.neighbour(), dds::BearingCode::kBadRequest, invalid);
     }
     return;
@@ -165,7 +177,7 @@ void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
     ++other_robot_;
     return;
   }
-  const auto key = std::make_pair(r.requester, r.request_id);
+  RequestKey key{sender, r.requester, r.request_id};
   if (!seen_requests_.insert(key).second) return;  // re-delivered
   seen_order_.push_back(key);
   if (seen_order_.size() > 4096) {
@@ -198,13 +210,30 @@ void AoaEngineApp::HandleRequest(const wsr_msgs::msg::BearingRequest& msg) {
          "'" + r.neighbour + "' is not a neighbour of " + context_.robot.name);
     return;
   }
+  // Keyed by the writing participant, not by the `requester` field: a flooder that varies the field is
+  // still one participant, and one that copies another's name does not use up that one's share.
+  std::size_t held = 0;
+  for (const Pending& p : pending_) held += p.sender == sender;
   for (const auto& nb : targets) {
-    if (pending_.size() >= static_cast<std::size_t>(config_.max_pending_requests)) {
+    if (held >= static_cast<std::size_t>(config_.max_pending_per_participant)) {
       ++status_->counters().rejected;
-      Fail(r.request_id, r.requester, nb, dds::BearingCode::kInternalError, "too many pending requests");
+      ++over_participant_cap_;
+      Fail(r.request_id, r.requester, nb, dds::BearingCode::kTooManyRequests,
+           "this requester's participant already has " + std::to_string(held) + " pending requests at " +
+               context_.robot.name + "'s aoa-engine (aoa_engine.max_pending_per_participant " +
+               std::to_string(config_.max_pending_per_participant) + ")");
       continue;
     }
-    pending_.push_back({r, nb, deadline});
+    if (pending_.size() >= static_cast<std::size_t>(config_.max_pending_requests)) {
+      ++status_->counters().rejected;
+      ++over_total_cap_;
+      Fail(r.request_id, r.requester, nb, dds::BearingCode::kTooManyRequests,
+           context_.robot.name + "'s aoa-engine has " + std::to_string(pending_.size()) +
+               " pending requests (aoa_engine.max_pending_requests)");
+      continue;
+    }
+    pending_.push_back({r, sender, nb, deadline});
+    ++held;
   }
 }
 
@@ -262,10 +291,7 @@ int AoaEngineApp::Run() {
       (void)rx_ns;
       HandleWindow(std::move(msg));
     }
-    for (auto& [msg, rx_ns] : requests_in_->queue().TakeAll()) {
-      (void)rx_ns;
-      HandleRequest(msg);
-    }
+    for (auto& received : requests_in_->queue().TakeAllWithSenders()) HandleRequest(received.sample, received.sender);
     ServicePending(WallClockNs());
     status_->SetCounter("pending_requests", pending_.size());
     status_->SetCounter("answered_requests", answered_);
@@ -274,6 +300,10 @@ int AoaEngineApp::Run() {
     status_->SetCounter("bearings_computed", computed_);
     status_->SetCounter("requests_for_other_robots", other_robot_);
     status_->SetCounter("window_id_reused", window_id_reused_);
+    status_->SetCounter("bad_requests", bad_requests_);
+    status_->SetCounter("requests_over_participant_cap", over_participant_cap_);
+    status_->SetCounter("requests_over_total_cap", over_total_cap_);
+    status_->SetCounter("windows_ahead_of_clock", windows_ahead_);
     status_->SetCounter("last_compute_us", static_cast<uint64_t>(last_compute_ms_ * 1000));
     status_->Tick(dds::ServiceState::kRunning, std::to_string(pending_.size()) + " pending", period);
     context_.notifier->Tick();

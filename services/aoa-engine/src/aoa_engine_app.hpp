@@ -13,6 +13,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <tuple>
 #include <utility>
 #include <vector>
 
@@ -48,12 +49,13 @@ class AoaEngineApp : public service::ServiceApp {
   };
   struct Pending {
     dds::BearingRequestData request;
+    dds::SenderId sender;   // the requesting participant: the pending caps count per sender
     std::string neighbour;  // resolved: one entry per neighbour
     int64_t deadline_ns = 0;
   };
 
   void HandleWindow(wsr_msgs::msg::LinkWindow&& msg);
-  void HandleRequest(const wsr_msgs::msg::BearingRequest& msg);
+  void HandleRequest(const wsr_msgs::msg::BearingRequest& msg, const dds::SenderId& sender);
   // The window a request is satisfied by, or nullptr (still pending).
   Window* Match(const Pending& pending);
   const Computed& Compute(Window& window);
@@ -74,10 +76,13 @@ class AoaEngineApp : public service::ServiceApp {
   std::unique_ptr<dds::Reader<wsr_msgs::msg::BearingRequest>> requests_in_;
   std::map<std::string, std::deque<Window>> windows_;
   std::vector<Pending> pending_;
-  std::set<std::pair<std::string, uint32_t>> seen_requests_;
-  std::deque<std::pair<std::string, uint32_t>> seen_order_;
+  // (sender, requester, request_id): a forged requester name cannot mark another participant's request as seen.
+  using RequestKey = std::tuple<dds::SenderId, std::string, uint32_t>;
+  std::set<RequestKey> seen_requests_;
+  std::deque<RequestKey> seen_order_;
   std::atomic<bool> stop_{false};
   uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0, window_id_reused_ = 0;
+  uint64_t bad_requests_ = 0, over_participant_cap_ = 0, over_total_cap_ = 0, windows_ahead_ = 0;
   double last_compute_ms_ = 0.0;
   uint64_t logged_ = 0;
 };

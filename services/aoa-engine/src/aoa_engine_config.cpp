@@ -10,6 +10,8 @@ AoaEngineConfig LoadAoaEngineConfig(const config::Node& s) {
   c.auto_publish = s.Bool("auto_publish", c.auto_publish);
   c.default_timeout_s = s.Double("default_timeout_s", c.default_timeout_s, 0.1, 3600.0);
   c.max_pending_requests = s.Int("max_pending_requests", c.max_pending_requests, 1, 100000);
+  c.max_pending_per_participant =
+      s.Int("max_pending_per_participant", c.max_pending_per_participant, 1, c.max_pending_requests);
   c.windows_per_neighbour = s.Int("windows_per_neighbour", c.windows_per_neighbour, 1, 1000);
   c.max_clock_ahead_s = s.Double("max_clock_ahead_s", c.max_clock_ahead_s, 0.0, 3600.0);
   c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);

@@ -14,9 +14,12 @@ struct AoaEngineConfig {
   bool auto_publish = true;         // a bearing (request_id 0) per link after every motion window
   double default_timeout_s = 30.0;  // for requests with timeout_s = 0
   int max_pending_requests = 256;
+  // Of those, what one requesting participant (DDS GUID prefix) may hold: one flooder cannot take them all.
+  int max_pending_per_participant = 32;
   int windows_per_neighbour = 4;
   // A request stamped further ahead of this robot's clock is refused (BAD_REQUEST): its deadline would
   // hold a pending slot that long. Requesters' clocks are other machines' (NTP-close, not equal).
+  // The same bound holds for a link window's last_packet_received (pairing-service host's clock).
   double max_clock_ahead_s = 60.0;
   double status_period_s = 1.0;
   std::string frame_id = "odom";  // the trajectory frame the azimuths are in, when the poses name none

@@ -11,7 +11,8 @@ namespace wsr::pairing_service {
 PairingApp::PairingApp(const service::ServiceContext& context)
     : context_(context),
       config_(LoadPairingConfig(context.root.Child("pairing_service"))),
-      assembler_(config_.assembler, LinksOf(context.robot), pairing::FirstWindowIdAt(WallClockNs())) {
+      assembler_(config_.assembler, LinksOf(context.robot), pairing::FirstWindowIdAt(WallClockNs())),
+      pose_gate_(config_.pose_gate) {
   const std::size_t cap = static_cast<std::size_t>(config_.assembler.max_frames_per_stream);
   participant_ = std::make_unique<dds::Participant>(context.ParticipantOptions());
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
@@ -53,6 +54,19 @@ void PairingApp::HandleFrame(const std::string& stream_robot, const wsr_msgs::ms
     }
     return;
   }
+  // A record stamped in the future would become the newest frame of its stream and make every real one
+  // look late (stock records carry no host time: 0).
+  const double host_time_s = decoded.record->HostTimeS();
+  if (host_time_s > 0.0 &&
+      trajectory::AheadOfClock(host_time_s, static_cast<double>(rx_ns) * 1e-9, config_.max_csi_clock_ahead_s)) {
+    ++counters.rejected;
+    ++frames_ahead_;
+    if (logged_drops_++ < 20) {
+      context_.logger->warn("frame {} from {} stamped {:.0f} s ahead of this host's clock: rejected", decoded.frame_seq,
+                            stream_robot, host_time_s - static_cast<double>(rx_ns) * 1e-9);
+    }
+    return;
+  }
   // Only frames that csi-capture could have published count towards its end-of-stream total, so that
   // a burst of garbage from another writer cannot close a window early.
   if (own) {
@@ -76,6 +90,16 @@ void PairingApp::Drain() {
     if (!pose) {
       ++status_->counters().dropped;
       if (logged_drops_++ < 20) context_.logger->warn("malformed pose dropped: {}", error);
+      continue;
+    }
+    const trajectory::PoseVerdict verdict = pose_gate_.Check(*pose, static_cast<double>(rx_ns) * 1e-9);
+    if (verdict != trajectory::PoseVerdict::kAccepted) {
+      ++status_->counters().rejected;
+      ++(verdict == trajectory::PoseVerdict::kAheadOfClock ? poses_ahead_ : poses_too_fast_);
+      if (logged_drops_++ < 20) {
+        context_.logger->warn("pose at {:.3f} s ({:.2f}, {:.2f}, {:.2f}) m rejected: {}", pose->t_s,
+                              pose->position_m.x(), pose->position_m.y(), pose->position_m.z(), ToString(verdict));
+      }
       continue;
     }
     assembler_.CountPoseMessage();
@@ -148,6 +172,9 @@ int PairingApp::Run() {
     status_->SetCounter("pre_motion_trimmed", st.pre_motion_trimmed);
     status_->SetCounter("partial_motion_discarded", st.partial_motion_discarded);
     status_->SetCounter("windows", st.windows);
+    status_->SetCounter("poses_ahead_of_clock", poses_ahead_);
+    status_->SetCounter("poses_too_fast", poses_too_fast_);
+    status_->SetCounter("frames_ahead_of_clock", frames_ahead_);
     status_->SetCounter("pending_links", assembler_.pending_links());
     status_->Tick(dds::ServiceState::kRunning, assembler_.window_open() ? "window open" : "idle", period);
     context_.notifier->Tick();

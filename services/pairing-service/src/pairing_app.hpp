@@ -42,6 +42,8 @@ class PairingApp : public service::ServiceApp {
   std::unique_ptr<dds::Reader<wsr_msgs::msg::ServiceStatus>> statuses_;
   std::atomic<bool> stop_{false};
   uint64_t logged_drops_ = 0;
+  trajectory::PoseGate pose_gate_;  // this robot's pose stream
+  uint64_t poses_ahead_ = 0, poses_too_fast_ = 0, frames_ahead_ = 0;
   std::string pose_frame_id_;  // header.frame_id of this robot's poses, carried by its windows
 };
 

@@ -16,6 +16,11 @@ PairingConfig LoadPairingConfig(const config::Node& s) {
   a.stale_neighbour_s = s.Double("stale_neighbour_s", a.stale_neighbour_s, 0.0, 3600.0);
   a.max_frames_per_stream = s.Int("max_frames_per_stream", a.max_frames_per_stream, 100, 10000000);
   a.max_poses = s.Int("max_poses", a.max_poses, 10, 10000000);
+  trajectory::PoseGateLimits& g = c.pose_gate;
+  g.max_clock_ahead_s = s.Double("max_pose_clock_ahead_s", g.max_clock_ahead_s, 0.0, 3600.0);
+  g.max_speed_m_per_s = s.Double("max_speed_m_per_s", g.max_speed_m_per_s, 0.01, 1000.0);
+  g.position_jitter_m = s.Double("pose_jitter_m", g.position_jitter_m, 0.0, 100.0);
+  c.max_csi_clock_ahead_s = s.Double("max_csi_clock_ahead_s", c.max_csi_clock_ahead_s, 0.0, 3600.0);
   c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
   if (a.idle_close_s == 0.0 && a.settle_s == 0.0) {
     s.Fail("idle_close_s", "idle_close_s and settle_s are both 0: windows would only close at a replay's end");

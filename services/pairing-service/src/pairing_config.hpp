@@ -5,11 +5,17 @@
 #include "wsr/config/node.hpp"
 #include "wsr/config/robot_config.hpp"
 #include "wsr/pairing/window_assembler.hpp"
+#include "wsr/trajectory/plausibility.hpp"
 
 namespace wsr::pairing_service {
 
 struct PairingConfig {
   pairing::AssemblerOptions assembler;  // idle_close_s, settle_s, motion_threshold_m, ... (same keys)
+  // This robot's poses: max_pose_clock_ahead_s, max_speed_m_per_s, pose_jitter_m.
+  trajectory::PoseGateLimits pose_gate;
+  // A CSI record whose host time is further ahead of this host's clock is refused: neighbours' clocks
+  // are other machines' (unsynchronised by up to a minute in the dataset), so wider than the poses'.
+  double max_csi_clock_ahead_s = 60.0;
   double status_period_s = 1.0;
 };
 

@@ -73,3 +73,31 @@ TEST_CASE("A sample with a non-zero first encapsulation byte is dropped, a good 
   bytes[0] = 1;
   CHECK_FALSE(Deserialize(checked, bytes, &out));
 }
+
+TEST_CASE("A sample larger than its type's bound is refused and counted, the largest real CSI frame is not") {
+  // The largest CSI frame a capture can publish: a record body of csi::kMaxRecordLength (4096) bytes.
+  wsr_msgs::msg::CsiFrame frame;
+  frame.robot("rx");
+  frame.header().frame_id("base_link");
+  frame.peer_mac("00:21:6A:3F:17:5A");
+  frame.payload(std::vector<uint8_t>(4096, 7));
+  wsr::dds::CheckedPubSubType<wsr_msgs::msg::CsiFramePubSubType> checked;
+  CHECK(checked.m_typeSize == wsr::dds::MaxSampleBytes("wsr_msgs::msg::dds_::CsiFrame_"));
+  auto round_trip = [&](wsr_msgs::msg::CsiFrame& f) {
+    wsr_msgs::msg::CsiFramePubSubType plain;
+    eprosima::fastrtps::rtps::SerializedPayload_t payload(plain.getSerializedSizeProvider(&f)());
+    REQUIRE(plain.serialize(&f, &payload));
+    wsr_msgs::msg::CsiFrame out;
+    return std::make_pair(payload.length, checked.deserialize(&payload, &out));
+  };
+  const auto [largest_bytes, largest_ok] = round_trip(frame);
+  CHECK(largest_bytes <= checked.m_typeSize);
+  CHECK(largest_ok);
+  CHECK(checked.oversized() == 0);
+  // 32 MB, as the attack sent four of.
+  frame.payload(std::vector<uint8_t>(32u << 20, 7));
+  const auto [big_bytes, big_ok] = round_trip(frame);
+  CHECK(big_bytes > checked.m_typeSize);
+  CHECK_FALSE(big_ok);
+  CHECK(checked.oversized() == 1);
+}

@@ -623,10 +623,42 @@ TEST_CASE("A bearing with a bad name, an unknown status or numbers out of range 
   CHECK(BearingError(b) == "start_position is not finite");
   // Every code of codes.hpp is known; a gap in the numbering is not.
   CHECK(wd::BearingCodeOf(25) == wd::BearingCode::kInternalError);
+  CHECK(wd::BearingCodeOf(26) == wd::BearingCode::kTooManyRequests);
   CHECK(wd::BearingCodeOf(6) == wd::BearingCode::kTrajectoryGap);
   CHECK_FALSE(wd::BearingCodeOf(7));
   CHECK_FALSE(wd::BearingCodeOf(-1));
   CHECK(wd::FromCore(wsr::pipeline::BearingStatus::kNoMotion) == wd::BearingCode::kNoMotion);
+}
+
+TEST_CASE("A pose, window or bearing position beyond 1e4 m is refused by field, one at 1e4 m is not") {
+  // Finite but absurd: a 1e154 m pose made an aoa-engine spend 34 s on one bearing.
+  wsr::trajectory::PoseSample p;
+  p.t_s = 10.0;
+  auto pose = wd::ToPoseMsg(p, "odom");
+  pose.pose().position().y(1e154);
+  CHECK(ErrorOf([&](std::string* e) { return wd::FromPoseMsg(pose, e); }) == "position is beyond |1e4| m");
+  pose.pose().position().y(-1e4);
+  CHECK(ErrorOf([&](std::string* e) { return wd::FromPoseMsg(pose, e); }) == "(accepted)");
+  nav_msgs::msg::Odometry odom;
+  odom.pose().pose().orientation().w(1.0);
+  odom.pose().pose().position().x(2e4);
+  CHECK(ErrorOf([&](std::string* e) { return wd::FromOdometryMsg(odom, e); }) == "position is beyond |1e4| m");
+
+  const wsr_msgs::msg::LinkWindow good = wd::ToLinkWindowMsg(Window());
+  auto m = good;
+  m.pose_position_m()[4] = 1.5e4;
+  CHECK(LinkWindowError(m) == "pose_position_m of pose 1 is beyond |1e4| m");
+  m = good;
+  m.packet_position_m()[3 * 5 + 2] = -1e154;
+  CHECK(LinkWindowError(m) == "packet_position_m[5] is beyond |1e4| m");
+
+  const wsr_msgs::msg::Bearing bearing = wd::ToBearingMsg(Context(), Estimate(), Aperture(), 1.0);
+  auto b = bearing;
+  b.origin_position().x(1e5);
+  CHECK(BearingError(b) == "origin_position is beyond |1e4| m");
+  b = bearing;
+  b.start_position().z(-2e4);
+  CHECK(BearingError(b) == "start_position is beyond |1e4| m");
 }
 
 TEST_CASE("An AOA profile goes out with its grid, values in float") {

@@ -26,6 +26,7 @@ enum class BearingCode : int32_t {
   kBadRequest = 23,              // malformed request (empty robot, bad window ...)
   kNeighbourStreamStopped = 24,  // the neighbour's CSI stream went silent during the window
   kInternalError = 25,
+  kTooManyRequests = 26,  // the requesting participant holds aoa_engine.max_pending_per_participant requests
 };
 const char* ToString(BearingCode code);
 BearingCode FromCore(pipeline::BearingStatus status);

@@ -54,8 +54,9 @@ CsiFrameDecode FromCsiFrameMsg(const wsr_msgs::msg::CsiFrame& frame);
 // ---- poses -------------------------------------------------------------------------------------
 // Orientation identity when the sample has none (mocap position-only rows).
 geometry_msgs::msg::PoseStamped ToPoseMsg(const trajectory::PoseSample& pose, const std::string& frame_id);
-// Rejects NaN/Inf positions and a non-unit quaternion (|q| outside [0.9, 1.1]); a zero quaternion
-// is accepted as "no orientation".
+// Rejects positions not finite or beyond ±trajectory::kMaxAbsPositionM (1e4 m) on any axis and a non-unit
+// quaternion (|q| outside [0.9, 1.1]); a zero quaternion is accepted as "no orientation". Time and speed
+// plausibility need the stream and the receiver's clock: trajectory::PoseGate, in the consumer.
 std::optional<trajectory::PoseSample> FromPoseMsg(const geometry_msgs::msg::PoseStamped& msg, std::string* error);
 std::optional<trajectory::PoseSample> FromOdometryMsg(const nav_msgs::msg::Odometry& msg, std::string* error);
 
@@ -64,7 +65,8 @@ std::optional<trajectory::PoseSample> FromOdometryMsg(const nav_msgs::msg::Odome
 BearingCode ToBearingCode(pairing::LinkStatus status);
 wsr_msgs::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& window);
 // Rejects sequences of the wrong size, non-finite times, products and poses, poses out of time order,
-// a pair inside the trajectory's span without a finite position, and an unknown status.
+// a pair inside the trajectory's span without a finite position, any position beyond ±1e4 m, and an
+// unknown status.
 std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWindow& msg, std::string* error);
 
 // ---- results -----------------------------------------------------------------------------------
@@ -119,7 +121,7 @@ inline constexpr double kMaxRequestTimeoutS = 3600.0;
 std::optional<BearingRequestData> FromBearingRequestMsg(const wsr_msgs::msg::BearingRequest& msg, std::string* error);
 
 // Rejects an invalid robot name, an unknown status code and, for a computed bearing, an invalid
-// neighbour name and angles, variance and positions that are not finite or out of range. A failure
+// neighbour name and angles, variance and positions that are not finite or out of range (±1e4 m). A failure
 // answer converts with ok = false and its neighbour as sent (the request's, possibly "").
 std::optional<localization::LinkBearing> FromBearingMsg(const wsr_msgs::msg::Bearing& msg, std::string* error);
 

@@ -91,26 +91,44 @@ class Notifier {
   uint64_t seen_ = 0;
 };
 
+// Who wrote a sample: the writing participant's GUID prefix (the RTPS message's source). Not the sample's
+// own claims (a `requester` field is whatever the sender typed); without DDS Security a raw RTPS sender can
+// still choose it, but one participant cannot pose as many without announcing many.
+using SenderId = eprosima::fastrtps::rtps::GuidPrefix_t;
+
+template <typename T>
+struct Received {
+  T sample;
+  int64_t received_ns = 0;  // wall clock when taken from DDS
+  SenderId sender;
+};
+
 // Bounded FIFO; when full the oldest sample is dropped and counted.
 template <typename T>
 class SampleQueue {
  public:
   SampleQueue(std::size_t capacity, Notifier* notifier) : capacity_(capacity), notifier_(notifier) {}
-  void Push(T&& sample, int64_t received_ns) {
+  void Push(T&& sample, int64_t received_ns, const SenderId& sender = SenderId()) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       if (queue_.size() >= capacity_) {
         queue_.pop_front();
         ++overflow_;
       }
-      queue_.emplace_back(std::move(sample), received_ns);
+      queue_.push_back({std::move(sample), received_ns, sender});
     }
     if (notifier_) notifier_->Notify();
   }
   // Moves out everything queued: (sample, wall-clock ns when taken from DDS).
   std::deque<std::pair<T, int64_t>> TakeAll() {
-    std::lock_guard<std::mutex> lock(mutex_);
     std::deque<std::pair<T, int64_t>> out;
+    for (Received<T>& r : TakeAllWithSenders()) out.emplace_back(std::move(r.sample), r.received_ns);
+    return out;
+  }
+  // The same, with each sample's writer.
+  std::deque<Received<T>> TakeAllWithSenders() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::deque<Received<T>> out;
     out.swap(queue_);
     return out;
   }
@@ -123,7 +141,7 @@ class SampleQueue {
   const std::size_t capacity_;
   Notifier* notifier_;
   mutable std::mutex mutex_;
-  std::deque<std::pair<T, int64_t>> queue_;
+  std::deque<Received<T>> queue_;
   uint64_t overflow_ = 0;
 };
 
@@ -178,6 +196,10 @@ class ReaderLosses {
   virtual const std::string& topic() const = 0;
   virtual uint64_t queue_overflow() const = 0;  // dropped by the bounded queue, oldest first
   virtual uint64_t samples_lost() const = 0;    // reported lost by Fast DDS (gaps, undecodable samples)
+  // Samples a writer numbered that never reached the queue: gaps in each writer's sequence numbers after the
+  // first sample taken from it. Among them the samples the reader discarded for their size, which Fast DDS
+  // reports nowhere (docs/dds.md, pitfall 17), and those a KEEP_LAST writer replaced before delivery.
+  virtual uint64_t samples_missed() const = 0;
 };
 
 // A typed DataReader whose listener moves every valid sample into a SampleQueue.
@@ -219,6 +241,7 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   const std::string& topic() const override { return topic_; }
   uint64_t queue_overflow() const override { return queue_.overflow(); }
   uint64_t samples_lost() const override { return lost_.load(); }
+  uint64_t samples_missed() const override { return missed_.load(); }
 
   void on_data_available(eprosima::fastdds::dds::DataReader* reader) override {
     T sample;
@@ -227,7 +250,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
     const bool from_live = IsVolatile(reader);
     while (reader->take_next_sample(&sample, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
       if (info.valid_data && !(from_live && HistoryReaderHas(info.publication_handle))) {
-        queue_.Push(std::move(sample), WallClockNs());
+        NoteSequence(info.sample_identity);
+        queue_.Push(std::move(sample), WallClockNs(), info.sample_identity.writer_guid().guidPrefix);
       }
       sample = T();
     }
@@ -251,6 +275,15 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   static bool IsVolatile(eprosima::fastdds::dds::DataReader* reader) {
     return reader->get_qos().durability().kind == eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
   }
+  void NoteSequence(const eprosima::fastrtps::rtps::SampleIdentity& id) {
+    const int64_t seq = static_cast<int64_t>(id.sequence_number().to64long());
+    std::lock_guard<std::mutex> lock(durable_writers_mutex_);
+    auto [it, first] = last_sequence_.emplace(id.writer_guid(), seq);
+    if (first) return;
+    // Only forward jumps: the history reader and its companion may hand the same writer's samples twice.
+    if (seq > it->second + 1) missed_ += static_cast<uint64_t>(seq - it->second - 1);
+    if (seq > it->second) it->second = seq;
+  }
   bool HistoryReaderHas(const eprosima::fastrtps::rtps::InstanceHandle_t& writer) {
     std::lock_guard<std::mutex> lock(durable_writers_mutex_);
     return durable_writers_.count(writer) > 0;
@@ -259,6 +292,8 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* live_ = nullptr;
   std::atomic<uint64_t> lost_{0};  // written by Fast DDS's listener thread
+  std::atomic<uint64_t> missed_{0};
+  std::map<eprosima::fastrtps::rtps::GUID_t, int64_t> last_sequence_;  // per writer; under durable_writers_mutex_
   std::mutex durable_writers_mutex_;
   std::set<eprosima::fastrtps::rtps::InstanceHandle_t> durable_writers_;  // matched by the history reader
 };
@@ -291,6 +326,9 @@ class Participant {
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
     eprosima::fastdds::dds::DataReaderQos qos = ReaderQos(kind);
     SetTypeHashUserData(qos, topic_ptr->get_type_name());  // the VOLATILE companion below copies it
+    // Every payload is exactly the type's bound (CheckedPubSubType): a larger sample is discarded before
+    // anything of its size is allocated, also when an XML profile chose another mode (docs/dds.md, pitfall 17).
+    qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
     const bool durable = qos.durability().kind != eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
     if (durable) mask << eprosima::fastdds::dds::StatusMask::subscription_matched();
     auto* dr = subscriber_->create_datareader(topic_ptr, qos, reader.get(), mask);

@@ -1,0 +1,374 @@
+// Inputs trusted only as far as they deserve (issue 11): a running pairing-service and aoa-engine, each its
+// own process, fed by real Fast DDS participants of this test over loopback. What they must refuse, count
+// and survive: samples far larger than their type can be, poses stamped in the future or beyond physics,
+// one participant flooding the engine's pending requests, and invalid requests.
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <catch2/catch.hpp>
+
+#include "wsr/core/clock.hpp"
+#include "wsr/dds/conversions.hpp"
+#include "wsr/dds/participant.hpp"
+#include "wsr/dds/topics.hpp"
+
+namespace {
+
+int TestDomain() { return static_cast<int>(::getpid() % 100) + 1; }
+
+// The services under test: this build's, or another build's given by $WSR_TEST_SERVICES_DIR (to run these
+// tests against an older build: they must fail there).
+std::string Service(const std::string& name) {
+  const char* dir = std::getenv("WSR_TEST_SERVICES_DIR");
+  const std::string root = dir ? std::string(dir) : std::string(WSR_BINARY_DIR) + "/services";
+  return root + "/" + name + "/wsr-" + name;
+}
+
+pid_t Spawn(const std::vector<std::string>& argv, const std::string& log) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> args;
+    for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+    args.push_back(nullptr);
+    ::execv(args[0], args.data());
+    std::_Exit(127);
+  }
+  return pid;
+}
+
+// Stops the child on every way out of a test (a failed REQUIRE included).
+struct Child {
+  pid_t pid;
+  ~Child() {
+    ::kill(pid, SIGTERM);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+  }
+};
+
+// A field of /proc/<pid>/status in kB ("VmHWM", "VmRSS").
+long ProcKb(pid_t pid, const std::string& field) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind(field + ":", 0) == 0) return std::stol(line.substr(field.size() + 1));
+  }
+  return -1;
+}
+
+// A robot config with one neighbour and the given extra section text.
+std::string WriteConfig(const std::string& dir, int domain, const std::string& sections) {
+  const std::string path = dir + "/rx.yaml";
+  std::ofstream c(path);
+  c << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n    - name: tx2\n      mac: "
+       "\"00:21:6A:3F:17:5A\"\n"
+    << "dds:\n  domain_id: " << domain << "\n"
+    << sections;
+  return path;
+}
+
+std::string TempDir(const std::string& tag) {
+  const std::string dir = "/tmp/wsr-bounds-" + tag + "-" + std::to_string(::getpid());
+  REQUIRE(std::system(("mkdir -p " + dir).c_str()) == 0);
+  return dir;
+}
+
+// The newest heartbeat of (robot rx, 'service'): its counters by name, plus dropped/rejected/received.
+struct Heartbeat {
+  bool seen = false;
+  std::map<std::string, uint64_t> counters;
+};
+
+class StatusWatch {
+ public:
+  StatusWatch(wsr::dds::Participant& p, std::string service)
+      : service_(std::move(service)),
+        reader_(p.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
+            wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 1000, &notifier_)) {}
+  // Polls until 'done' holds for the newest heartbeat or 'timeout' passes; returns that heartbeat.
+  template <typename Done>
+  Heartbeat WaitFor(Done done, std::chrono::seconds timeout) {
+    const auto start = std::chrono::steady_clock::now();
+    while (!(last_.seen && done(last_)) && std::chrono::steady_clock::now() - start < timeout) {
+      notifier_.Wait(std::chrono::milliseconds(100));
+      for (auto& [s, rx] : reader_->queue().TakeAll()) {
+        (void)rx;
+        if (s.robot() != "rx" || s.service() != service_) continue;
+        last_.seen = true;
+        last_.counters["received"] = s.received();
+        last_.counters["dropped"] = s.dropped();
+        last_.counters["rejected"] = s.rejected();
+        for (const auto& c : s.counters()) last_.counters[c.name()] = c.value();
+      }
+    }
+    return last_;
+  }
+
+ private:
+  std::string service_;
+  wsr::dds::Notifier notifier_;
+  std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::ServiceStatus>> reader_;
+  Heartbeat last_;
+};
+
+// A counter of a heartbeat, 0 when the service does not send it.
+uint64_t Count(const Heartbeat& h, const std::string& name) {
+  const auto it = h.counters.find(name);
+  return it == h.counters.end() ? 0 : it->second;
+}
+
+wsr::dds::ParticipantOptions Options(int domain, const std::string& name) {
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = domain;
+  o.name = name;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("Four 32 MB CSI frames are refused by a running pairing-service whose memory stays within a few MB") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("big");
+  const std::string config = WriteConfig(dir, domain, "pairing_service:\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/big"));
+  StatusWatch status(participant, "pairing-service");
+  Child pairing{Spawn({Service("pairing-service"), "--config", config}, dir + "/pairing-service.log")};
+  // History depth 1 (the markers' QoS on the CSI topic): each big sample replaces the one before in this
+  // writer, so the reader is told of the ones it never took and the small frame at the end gets through.
+  auto big = participant.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kMarkers);
+  REQUIRE(big->WaitForReaders(1, std::chrono::seconds(30)));
+  REQUIRE(status.WaitFor([](const Heartbeat&) { return true; }, std::chrono::seconds(30)).seen);
+  // Settled: the process's own start-up (participant, readers, first heartbeats) is behind it.
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const long hwm_before_kb = ProcKb(pairing.pid, "VmHWM");
+  const long rss_before_kb = ProcKb(pairing.pid, "VmRSS");
+  REQUIRE(hwm_before_kb > 0);
+
+  // One small frame first (malformed: no record decodes from 7 bytes, so it is counted as dropped): the
+  // reader then knows this writer's sequence, and counts the numbers it never gets.
+  auto small = [](uint32_t seq) {
+    wsr_msgs::msg::CsiFrame f;
+    f.robot("rx");
+    f.frame_seq(seq);
+    f.payload(std::vector<uint8_t>(7, 1));
+    return f;
+  };
+  REQUIRE(big->Write(small(0)));
+  REQUIRE(status.WaitFor([](const Heartbeat& h) { return Count(h, "dropped") >= 1; }, std::chrono::seconds(30)).seen);
+  constexpr int kBigFrames = 4;
+  constexpr std::size_t kBigBytes = 32u << 20;
+  for (int i = 0; i < kBigFrames; ++i) {
+    wsr_msgs::msg::CsiFrame f;
+    f.robot("rx");
+    f.frame_seq(static_cast<uint32_t>(i));
+    // Non-zero bytes: a reader that took the sample would have every page of it resident.
+    f.payload(std::vector<uint8_t>(kBigBytes, static_cast<uint8_t>(0x5a + i)));
+    REQUIRE(big->Write(f));
+  }
+  // Then another small one: it arrives once the reader gave up on the big ones.
+  REQUIRE(big->Write(small(99)));
+  const Heartbeat hb =
+      status.WaitFor([](const Heartbeat& h) { return Count(h, "dropped") >= 2; }, std::chrono::seconds(60));
+  const long hwm_after_kb = ProcKb(pairing.pid, "VmHWM");
+  const long rss_after_kb = ProcKb(pairing.pid, "VmRSS");
+  INFO("VmHWM before " << hwm_before_kb << " kB, after " << hwm_after_kb << " kB; VmRSS before " << rss_before_kb
+                       << " kB, after " << rss_after_kb << " kB; samples_missed " << Count(hb, "samples_missed")
+                       << ", samples_lost " << Count(hb, "samples_lost") << "; received " << Count(hb, "received"));
+  WARN("32 MB frames: VmHWM " << hwm_before_kb << " -> " << hwm_after_kb << " kB, VmRSS " << rss_before_kb << " -> "
+                              << rss_after_kb << " kB");
+  // Only the small frames reached the service, and were counted as malformed.
+  CHECK(Count(hb, "dropped") == 2);
+  CHECK(Count(hb, "received") == 2);
+  // The big ones are counted as never taken from this writer's sequence.
+  CHECK(Count(hb, "samples_missed") == kBigFrames);
+  // A reader that took even one of them would have 32 MB of it resident (plus its deserialized copy);
+  // 8 MB is margin for the fragments in flight and the process's own noise.
+  CHECK(hwm_after_kb - hwm_before_kb < 8 * 1024);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("A pose stamped in the future, one beyond 1e4 m and one jump are refused and counted, real poses go on") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("poses");
+  const std::string config = WriteConfig(dir, domain, "pairing_service:\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/poses"));
+  StatusWatch status(participant, "pairing-service");
+  Child pairing{Spawn({Service("pairing-service"), "--config", config}, dir + "/pairing-service.log")};
+  auto poses = participant.CreateWriter<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
+      wsr::dds::PoseTopic("rx"), wsr::dds::TopicKind::kPose);
+  REQUIRE(poses->WaitForReaders(1, std::chrono::seconds(30)));
+  auto pose = [](double t_s, double x_m) {
+    wsr::trajectory::PoseSample p;
+    p.t_s = t_s;
+    p.position_m = Eigen::Vector3d(x_m, 0.5, 0.2);
+    return wsr::dds::ToPoseMsg(p, "odom");
+  };
+  // A robot standing still 10 s ago, 100 poses at 100 Hz, with the attacks in between (all written at once:
+  // the service's receive clock is later than every real stamp).
+  const double t0 = static_cast<double>(wsr::WallClockNs()) * 1e-9 - 10.0;
+  constexpr int kReal = 100;
+  for (int i = 0; i < kReal; ++i) {
+    REQUIRE(poses->Write(pose(t0 + 0.01 * i, 1.0)));
+    if (i == 20) REQUIRE(poses->Write(pose(t0 + 1e6, 1.0)));       // 11.6 days ahead
+    if (i == 40) REQUIRE(poses->Write(pose(t0 + 0.405, 1e154)));   // beyond the bound (finite)
+    if (i == 60) REQUIRE(poses->Write(pose(t0 + 0.605, 1000.0)));  // 1 km in 5 ms
+  }
+  const Heartbeat hb =
+      status.WaitFor([](const Heartbeat& h) { return Count(h, "received") >= kReal + 3; }, std::chrono::seconds(30));
+  REQUIRE(hb.seen);
+  CHECK(Count(hb, "received") == kReal + 3);
+  CHECK(Count(hb, "dropped") == 1);  // 1e154 m: beyond the bound, named by the conversion
+  CHECK(Count(hb, "poses_ahead_of_clock") == 1);
+  CHECK(Count(hb, "poses_too_fast") == 1);
+  CHECK(Count(hb, "rejected") == 2);
+  // Every real pose reached the window assembler in order: none was taken as out of order behind a forged one.
+  CHECK(Count(hb, "poses") == kReal);
+  CHECK(Count(hb, "buffer_overflow") == 0);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+namespace {
+struct Answer {
+  int32_t status;
+  std::string message;
+};
+// Every bearing answered to 'requester', collected until 'count' arrived or 'timeout'.
+std::map<uint32_t, Answer> Collect(wsr::dds::Reader<wsr_msgs::msg::Bearing>& reader, wsr::dds::Notifier& notifier,
+                                   std::map<std::string, std::map<uint32_t, Answer>>& by_requester,
+                                   const std::string& requester, std::size_t count, std::chrono::seconds timeout) {
+  const auto start = std::chrono::steady_clock::now();
+  while (by_requester[requester].size() < count && std::chrono::steady_clock::now() - start < timeout) {
+    notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [b, rx] : reader.queue().TakeAll()) {
+      (void)rx;
+      by_requester[b.requester()][b.request_id()] = {b.status(), b.status_message()};
+    }
+  }
+  return by_requester[requester];
+}
+
+wsr_msgs::msg::BearingRequest Request(const std::string& requester, uint32_t id, double timeout_s) {
+  wsr_msgs::msg::BearingRequest r;
+  r.header().stamp(wsr::dds::WallClockNow());
+  r.request_id(id);
+  r.requester(requester);
+  r.robot("rx");
+  r.neighbour("tx2");
+  r.timeout_s(timeout_s);
+  return r;
+}
+}  // namespace
+
+TEST_CASE("One participant flooding the aoa-engine hits its own cap while another participant is still answered") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("flood");
+  // The shipped limits: 256 pending requests in all, 32 per participant (the defaults).
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n");
+  wsr::dds::Participant flooder(Options(domain, "wsr/test/flooder"));
+  wsr::dds::Participant other(Options(domain, "wsr/test/other"));
+  wsr::dds::Notifier notifier;
+  auto answers = other.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 100000, &notifier);
+  StatusWatch status(other, "aoa-engine");
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  auto flood = flooder.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  auto ask = other.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  // The engine's history reader and its VOLATILE companion.
+  REQUIRE(flood->WaitForReaders(2, std::chrono::seconds(30)));
+  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+
+  // More requests than the engine holds in all, each with another requester name (the cap is the
+  // participant's, whatever the field says), in bursts the writer's history (64) keeps until acknowledged.
+  constexpr uint32_t kFlood = 300;
+  for (uint32_t i = 0; i < kFlood; ++i) {
+    REQUIRE(flood->Write(Request("flood-" + std::to_string(i), 1000 + i, 600.0)));
+    if (i % 32 == 31) REQUIRE(flood->WaitForAcks(std::chrono::seconds(10)));
+  }
+  REQUIRE(flood->WaitForAcks(std::chrono::seconds(10)));
+  const Heartbeat hb =
+      status.WaitFor([&](const Heartbeat& h) { return Count(h, "pending_requests") + Count(h, "rejected") >= kFlood; },
+                     std::chrono::seconds(30));
+  CHECK(Count(hb, "pending_requests") == 32);
+  CHECK(Count(hb, "requests_over_participant_cap") == kFlood - 32);
+
+  // The other participant's request is held, and answered at its deadline (no window exists: NO_WINDOW).
+  REQUIRE(ask->Write(Request("other", 7, 1.0)));
+  std::map<std::string, std::map<uint32_t, Answer>> got;
+  const auto mine = Collect(*answers, notifier, got, "other", 1, std::chrono::seconds(30));
+  REQUIRE(mine.count(7) == 1);
+  INFO(mine.at(7).message);
+  CHECK(mine.at(7).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
+  // The flooder's refusals (those that reached us: a burst of answers may outrun the bearing writer's
+  // history) say why, by code and key.
+  std::size_t refusals = 0;
+  for (const auto& [name, by_id] : got) {
+    if (name.rfind("flood-", 0) != 0) continue;
+    for (const auto& [id, a] : by_id) {
+      INFO(name << " " << id << ": " << a.status << " " << a.message);
+      CHECK(a.status == wsr_msgs::msg::Bearing_Constants::STATUS_TOO_MANY_REQUESTS);
+      CHECK(a.message.find("max_pending_per_participant 32") != std::string::npos);
+      ++refusals;
+    }
+  }
+  CHECK(refusals > 0);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("A readable request with an invalid field is answered BAD_REQUEST naming the field") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("badreq");
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/badreq"));
+  wsr::dds::Notifier notifier;
+  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 1000, &notifier);
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  auto ask = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  struct Case {
+    uint32_t id;
+    wsr_msgs::msg::BearingRequest request;
+    std::string field;
+  };
+  std::vector<Case> cases;
+  cases.push_back({1, Request("bad", 1, 4000.0), "timeout_s"});
+  cases.push_back({2, Request("bad", 2, -1.0), "timeout_s"});
+  cases.push_back({3, Request("bad", 3, 1.0), "mode"});
+  cases.back().request.mode(9);
+  cases.push_back({4, Request("bad", 4, 1.0), "neighbour"});
+  cases.back().request.neighbour("no such name!");
+  cases.push_back({5, Request("bad", 5, 1.0), "window_end"});
+  cases.back().request.mode(wsr_msgs::msg::BearingRequest_Constants::MODE_TIME_WINDOW);
+  cases.back().request.window_start(wsr::dds::TimeFromNs(2000000000000000000));
+  cases.back().request.window_end(wsr::dds::TimeFromNs(1000000000000000000));
+  cases.push_back({6, Request("bad", 6, 1.0), "header.stamp"});
+  cases.back().request.header().stamp(wsr::dds::TimeFromNs(0));
+  for (const Case& c : cases) REQUIRE(ask->Write(c.request));
+  std::map<std::string, std::map<uint32_t, Answer>> got;
+  const auto answered = Collect(*answers, notifier, got, "bad", cases.size(), std::chrono::seconds(30));
+  for (const Case& c : cases) {
+    INFO("request " << c.id << " (" << c.field << ")");
+    REQUIRE(answered.count(c.id) == 1);
+    CHECK(answered.at(c.id).status == wsr_msgs::msg::Bearing_Constants::STATUS_BAD_REQUEST);
+    CHECK(answered.at(c.id).message.find(c.field) != std::string::npos);
+  }
+  std::system(("rm -rf " + dir).c_str());
+}
