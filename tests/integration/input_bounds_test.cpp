@@ -372,3 +372,32 @@ TEST_CASE("A readable request with an invalid field is answered BAD_REQUEST nami
   }
   std::system(("rm -rf " + dir).c_str());
 }
+
+TEST_CASE("A requester that restarts and numbers its requests from 1 again is answered, not taken for a re-delivery") {
+  // Requests are told from re-deliveries (durable history) by who wrote them as well as by the fields: the
+  // second process has another participant, so its request 1 is a new request.
+  const int domain = TestDomain();
+  const std::string dir = TempDir("restart");
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n");
+  wsr::dds::Participant listener(Options(domain, "wsr/test/listener"));
+  wsr::dds::Notifier notifier;
+  auto answers = listener.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 1000, &notifier);
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  int answered = 0;
+  for (int run = 0; run < 2; ++run) {
+    INFO("run " << run);
+    wsr::dds::Participant base(Options(domain, "wsr/test/base-station"));
+    auto ask = base.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+        wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+    REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+    REQUIRE(ask->Write(Request("base-station", 1, 0.5)));
+    std::map<std::string, std::map<uint32_t, Answer>> got;
+    const auto mine = Collect(*answers, notifier, got, "base-station", 1, std::chrono::seconds(20));
+    REQUIRE(mine.count(1) == 1);
+    CHECK(mine.at(1).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
+    ++answered;
+  }
+  CHECK(answered == 2);
+  std::system(("rm -rf " + dir).c_str());
+}
