@@ -19,6 +19,7 @@
 #include <catch2/catch.hpp>
 
 #include "wsr/core/clock.hpp"
+#include "wsr/csi/csi_record.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
@@ -239,6 +240,49 @@ TEST_CASE("A pose stamped in the future, one beyond 1e4 m and one jump are refus
   // Every real pose reached the window assembler in order: none was taken as out of order behind a forged one.
   CHECK(Count(hb, "poses") == kReal);
   CHECK(Count(hb, "buffer_overflow") == 0);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("A CSI record stamped 11 days ahead of the pairing-service's clock is refused and counted") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("csi");
+  const std::string config = WriteConfig(dir, domain, "pairing_service:\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/csi"));
+  StatusWatch status(participant, "pairing-service");
+  Child pairing{Spawn({Service("pairing-service"), "--config", config}, dir + "/pairing-service.log")};
+  auto csi = participant.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi);
+  REQUIRE(csi->WaitForReaders(1, std::chrono::seconds(30)));
+  // A WSR record from tx2 as rx's capture would publish it, stamped 'host_s' on rx's host clock.
+  auto frame = [](int64_t host_s, uint32_t id) {
+    wsr::csi::CsiRecord r;
+    r.format = wsr::csi::RecordFormat::kWsr;
+    r.nrx = 3;
+    r.ntx = 1;
+    r.antenna_sel = 0b100100;
+    r.noise_dbm = -92;
+    r.host_time_sec = static_cast<uint32_t>(host_s);
+    r.mac = {0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A};
+    r.packet_id = id;
+    r.iq.assign(2 * 30 * 3, 5);
+    wsr::capture::ConnectorMessage m;
+    m.code = wsr::csi::kBfeeCode;
+    m.body = wsr::csi::EncodeRecordBody(r);
+    std::string error;
+    const auto f = wsr::dds::ToCsiFrameMsg(m, "rx", "base_link", id, wsr::dds::SourceKind::kNetlink, &error);
+    REQUIRE(f);
+    return *f;
+  };
+  const int64_t now_s = wsr::WallClockNs() / 1000000000;
+  REQUIRE(csi->Write(frame(now_s + 1000000, 1)));
+  REQUIRE(csi->Write(frame(now_s - 1, 2)));
+  const Heartbeat hb =
+      status.WaitFor([](const Heartbeat& h) { return Count(h, "received") >= 2; }, std::chrono::seconds(30));
+  CHECK(Count(hb, "received") == 2);
+  CHECK(Count(hb, "frames_ahead_of_clock") == 1);
+  CHECK(Count(hb, "rejected") == 1);
+  CHECK(Count(hb, "dropped") == 0);
+  CHECK(Count(hb, "own_frames") + Count(hb, "foreign_frames") == 1);  // the frame from now was taken
   std::system(("rm -rf " + dir).c_str());
 }
 
