@@ -445,3 +445,44 @@ TEST_CASE("A requester that restarts and numbers its requests from 1 again is an
   CHECK(answered == 2);
   std::system(("rm -rf " + dir).c_str());
 }
+
+TEST_CASE("A link window received in the future is refused: it cannot answer the next-motion requests after it") {
+  const int domain = TestDomain();
+  const std::string dir = TempDir("window");
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/window"));
+  wsr::dds::Notifier notifier;
+  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::kBearingTopic, wsr::dds::TopicKind::kBearing, 1000, &notifier);
+  StatusWatch status(participant, "aoa-engine");
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
+      wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
+  auto ask = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
+  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  wsr::pairing::LinkWindow w;
+  w.robot = "rx";
+  w.neighbour = "tx2";
+  w.window_id = 1;
+  w.window_start_s = 1624839912.0;
+  w.window_end_s = 1624839915.0;
+  // Its last packet "received" 11.6 days from now (the pairing-service's wall clock).
+  w.last_packet_received_ns = wsr::WallClockNs() + int64_t{1000000} * 1000000000;
+  REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
+  const Heartbeat hb =
+      status.WaitFor([](const Heartbeat& h) { return Count(h, "rejected") >= 1; }, std::chrono::seconds(30));
+  CHECK(Count(hb, "windows_ahead_of_clock") == 1);
+  CHECK(Count(hb, "rejected") == 1);
+  // A request for the next motion window: none completes before its deadline.
+  wsr_msgs::msg::BearingRequest r = Request("next", 1, 1.0);
+  r.mode(wsr_msgs::msg::BearingRequest_Constants::MODE_NEXT_MOTION);
+  REQUIRE(ask->Write(r));
+  std::map<std::string, std::map<uint32_t, Answer>> got;
+  const auto answered = Collect(*answers, notifier, got, "next", 1, std::chrono::seconds(30));
+  REQUIRE(answered.count(1) == 1);
+  INFO(answered.at(1).message);
+  CHECK(answered.at(1).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
+  std::system(("rm -rf " + dir).c_str());
+}
