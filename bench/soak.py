@@ -9,7 +9,10 @@ in two semicircle windows, a pause after each, repeated for --duration-s), runs 
 samples /proc of every wsr-* service the demo started every --period-s. Output: samples.csv (one row
 per sample and process), summary.json (per process: RSS at 10 % of the run, at the end, and the growth
 over the last half; the demo's counts by status and latency) and rss.png (RSS over time, when Debian's
-python3-matplotlib is installed). A benchmark: it prints figures and never fails on them.
+python3-matplotlib is installed). --secure runs the team with DDS Security; --netns (root) runs it in a
+network namespace of its own and also reports its loopback traffic (the team's DDS bytes), in all and in
+the steady state (from 20 % of the run on, as the steady CPU figure). A benchmark: it prints figures and
+never fails on them.
 """
 
 import argparse
@@ -90,6 +93,25 @@ def sample(pid):
         return None
 
 
+def loopback_bytes(pid):
+    """Bytes received on 'lo' in the network namespace of 'pid', or None."""
+    try:
+        with open(f"/proc/{pid}/net/dev") as f:
+            for line in f:
+                name, _, rest = line.partition(":")
+                if name.strip() == "lo":
+                    return int(rest.split()[0])
+    except (OSError, ValueError, IndexError):
+        pass
+    return None
+
+
+def steady(points):
+    """The first sample at or after 20 % of the run (points are (t_s, ...) in time order)."""
+    end_t = points[-1][0]
+    return next(p for p in points if p[0] >= 0.2 * end_t)
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--wsr", required=True, help="the wsr command line (build/tools/wsr/wsr)")
@@ -98,6 +120,9 @@ def main():
     ap.add_argument("--wait-s", type=float, default=4.0, help="pause after each window, s")
     ap.add_argument("--period-s", type=float, default=10.0, help="sampling period, s")
     ap.add_argument("--out", required=True, help="output directory")
+    ap.add_argument("--secure", action="store_true", help="the team with DDS Security (wsr demo --secure)")
+    ap.add_argument("--netns", action="store_true",
+                    help="the demo in a network namespace of its own (root): its loopback bytes are the team's")
     args = ap.parse_args()
     os.makedirs(args.out, exist_ok=True)
     scenario = os.path.abspath(os.path.join(args.out, "soak_scenario.yaml"))
@@ -105,9 +130,15 @@ def main():
     print(f"soak: {windows} motion windows over ~{args.duration_s:.0f} s; samples every {args.period_s:.0f} s")
     demo_json = open(os.path.join(args.out, "demo.json"), "w")
     demo_log = open(os.path.join(args.out, "demo.log"), "w")
-    demo = subprocess.Popen([args.wsr, "demo", "--scenario", scenario, "--speed", "1", "--repeat", "--json",
-                             "--keep", "--work-dir", os.path.join(args.out, "work"),
-                             "--timeout", str(args.duration_s + 600)], stdout=demo_json, stderr=demo_log)
+    cmd = [args.wsr, "demo", "--scenario", scenario, "--speed", "1", "--repeat", "--json", "--keep",
+           "--work-dir", os.path.join(args.out, "work"), "--timeout", str(args.duration_s + 600)]
+    if args.secure:
+        cmd.append("--secure")
+    if args.netns:
+        # Same pid as the demo (unshare and sh exec it); a fresh namespace whose only link is its loopback.
+        cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$0" "$@"'] + cmd
+    demo = subprocess.Popen(cmd, stdout=demo_json, stderr=demo_log)
+    wire = []  # (t_s, loopback bytes) of the demo's namespace
     t0 = time.monotonic()
     rows = []
     with open(os.path.join(args.out, "samples.csv"), "w", newline="") as f:
@@ -120,6 +151,10 @@ def main():
                 if s:
                     rows.append((t, s[0], pid, s[1], s[2]))
                     w.writerow([f"{t:.1f}", s[0], pid, s[1], f"{s[2]:.2f}"])
+            if args.netns:
+                b = loopback_bytes(demo.pid)
+                if b is not None:
+                    wire.append((t, b))
             f.flush()
             time.sleep(args.period_s)
     demo_json.close()
@@ -145,13 +180,24 @@ def main():
             "rss_mb_max": round(max(p[1] for p in pts) / 1024.0, 1),
             "growth_mb_last_half": round(pts[-1][1] / 1024.0 - at(0.5), 1),
             "cpu_pct_of_one_core": round(100.0 * (pts[-1][2] - pts[0][2]) / max(end_t - pts[0][0], 1e-9), 1),
+            # From 20 % of the run on: the steady state, without start-up and discovery (or the handshakes).
+            "cpu_pct_steady": round(100.0 * (pts[-1][2] - steady(pts)[2]) / max(end_t - steady(pts)[0], 1e-9), 1),
         }
+    if len(wire) >= 2:
+        w0 = steady(wire)
+        summary["loopback_bytes_total"] = wire[-1][1]
+        summary["loopback_bytes_per_s_steady"] = round((wire[-1][1] - w0[1]) / max(wire[-1][0] - w0[0], 1e-9))
     with open(os.path.join(args.out, "summary.json"), "w") as f:
         json.dump(summary, f, indent=1)
-    print(f"{'process':28s} {'rss@10%':>8s} {'rss@50%':>8s} {'rss end':>8s} {'max':>8s} {'Δ 2nd half':>10s} {'cpu %':>6s}")
+    print(f"{'process':28s} {'rss@10%':>8s} {'rss@50%':>8s} {'rss end':>8s} {'max':>8s} {'Δ 2nd half':>10s} {'cpu %':>6s}"
+          f" {'steady':>6s}")
     for name, s in summary["processes"].items():
         print(f"{name:28s} {s['rss_mb_at_10pct']:8.1f} {s['rss_mb_at_50pct']:8.1f} {s['rss_mb_end']:8.1f} "
-              f"{s['rss_mb_max']:8.1f} {s['growth_mb_last_half']:10.1f} {s['cpu_pct_of_one_core']:6.1f}")
+              f"{s['rss_mb_max']:8.1f} {s['growth_mb_last_half']:10.1f} {s['cpu_pct_of_one_core']:6.1f}"
+              f" {s['cpu_pct_steady']:6.1f}")
+    if "loopback_bytes_total" in summary:
+        print(f"team DDS traffic (loopback of its namespace): {summary['loopback_bytes_total'] / 1e6:.1f} MB in all, "
+              f"{summary['loopback_bytes_per_s_steady'] / 1e3:.0f} kB/s in the steady state")
     if "demo" in summary:
         print("demo repeats:", json.dumps(summary["demo"].get("repeats", {})))
     try:

@@ -38,6 +38,10 @@ TEST_CASE("Malformed rows, NaN and zero quaternions are errors naming file, line
                     Catch::Contains("m.csv:2: column 4"));
   CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,nan,\n", TrajectoryFormat::kMocap, "m.csv"),
                     Catch::Contains("non-finite"));
+  // Finite but beyond any arena (a 1e154 m pose once stalled the aoa-engine for 34 s).
+  CHECK_THROWS_WITH(
+      wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,3,\n2,0,1e154,2,3,\n", TrajectoryFormat::kMocap, "m.csv"),
+      Catch::Contains("m.csv:2: position (columns 3-5) outside ±10000 m"));
   CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,\n", TrajectoryFormat::kMocap, "m.csv"),
                     Catch::Contains("4 values, the mocap layout has 5"));
   CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,3,0,0,0,0\n", TrajectoryFormat::kGeneric, "g.csv"),

@@ -1,5 +1,7 @@
 #include "wsr/trajectory/trajectory.hpp"
 
+#include "wsr/trajectory/plausibility.hpp"
+
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
@@ -105,6 +107,11 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
     PoseSample p;
     p.t_s = v[0] + 1e-9 * v[1];
     p.position_m = Eigen::Vector3d(v[2], v[3], v[4]);
+    // The same bound as every position taken from the wire (plausibility.hpp says why).
+    if (!PositionWithinBounds(p.position_m)) {
+      throw InputError(source_name + ":" + std::to_string(line_no) + ": position (columns 3-5) outside ±" +
+                       std::to_string(static_cast<int>(kMaxAbsPositionM)) + " m");
+    }
     if (format != TrajectoryFormat::kMocap) {
       const Eigen::Quaterniond q(v[8], v[5], v[6], v[7]);  // w, x, y, z
       if (q.norm() < 1e-6) {
