@@ -25,6 +25,8 @@ import time
 
 import yaml
 
+from dds_services_bench import loopback_bytes  # (bytes, packets) on lo of a pid's namespace
+
 PAGE_KB = os.sysconf("SC_PAGE_SIZE") // 1024
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
@@ -93,19 +95,6 @@ def sample(pid):
         return None
 
 
-def loopback_bytes(pid):
-    """Bytes received on 'lo' in the network namespace of 'pid', or None."""
-    try:
-        with open(f"/proc/{pid}/net/dev") as f:
-            for line in f:
-                name, _, rest = line.partition(":")
-                if name.strip() == "lo":
-                    return int(rest.split()[0])
-    except (OSError, ValueError, IndexError):
-        pass
-    return None
-
-
 def steady(points):
     """The first sample at or after 20 % of the run (points are (t_s, ...) in time order)."""
     end_t = points[-1][0]
@@ -154,7 +143,7 @@ def main():
             if args.netns:
                 b = loopback_bytes(demo.pid)
                 if b is not None:
-                    wire.append((t, b))
+                    wire.append((t, b[0]))
             f.flush()
             time.sleep(args.period_s)
     demo_json.close()

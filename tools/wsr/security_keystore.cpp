@@ -24,6 +24,7 @@
 
 #include "wsr/core/error.hpp"
 #include "wsr/core/names.hpp"
+#include "wsr/dds/openssl.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::cli::security {
@@ -31,26 +32,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <typename T, void (*Free)(T*)>
-struct Deleter {
-  void operator()(T* p) const { Free(p); }
-};
-using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using CertPtr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
+using dds::ssl::BioPtr;
+using dds::ssl::CertPtr;
+using dds::ssl::KeyPtr;
+using dds::ssl::Pkcs7Ptr;
 
-// OpenSSL's own reason for the last failure, for the error line.
-std::string SslError() {
-  const unsigned long code = ERR_get_error();
-  ERR_clear_error();
-  if (code == 0) return "unknown OpenSSL error";
-  char buffer[256];
-  ERR_error_string_n(code, buffer, sizeof buffer);
-  return buffer;
-}
-
-[[noreturn]] void Fail(const std::string& what) { throw InputError(what + ": " + SslError()); }
+[[noreturn]] void Fail(const std::string& what) { throw InputError(what + ": " + dds::ssl::LastError()); }
 
 struct Paths {
   fs::path root;
@@ -118,17 +105,13 @@ std::string CertPem(X509* cert) {
 }
 
 KeyPtr LoadKey(const fs::path& path) {
-  const std::string pem = ReadFile(path);
-  BioPtr bio(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())));
-  KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
+  KeyPtr key = dds::ssl::ReadKeyPem(ReadFile(path));
   if (!key) Fail("cannot read the private key '" + path.string() + "'");
   return key;
 }
 
 CertPtr LoadCert(const fs::path& path) {
-  const std::string pem = ReadFile(path);
-  BioPtr bio(BIO_new_mem_buf(pem.data(), static_cast<int>(pem.size())));
-  CertPtr cert(PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr));
+  CertPtr cert = dds::ssl::ReadCertPem(ReadFile(path));
   if (!cert) Fail("cannot read the certificate '" + path.string() + "'");
   return cert;
 }
@@ -197,7 +180,7 @@ CertPtr IssueCert(EVP_PKEY* key, X509_NAME* subject, X509* issuer, EVP_PKEY* iss
 // Access-Permissions plugin verifies against the permissions CA.
 std::string SignSmime(const std::string& document, X509* cert, EVP_PKEY* key) {
   const int flags = PKCS7_DETACHED | PKCS7_STREAM | PKCS7_TEXT;
-  BioPtr in(BIO_new_mem_buf(document.data(), static_cast<int>(document.size())));
+  BioPtr in = dds::ssl::MemoryBio(document);
   Pkcs7Ptr p7(PKCS7_sign(cert, key, nullptr, in.get(), flags));
   if (!p7) Fail("cannot sign a document");
   BioPtr out(BIO_new(BIO_s_mem()));

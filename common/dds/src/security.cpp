@@ -6,28 +6,15 @@
 #include <memory>
 #include <sstream>
 
-#include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
-#include <openssl/pkcs7.h>
-#include <openssl/x509.h>
-#include <openssl/x509_vfy.h>
+
+#include "wsr/dds/openssl.hpp"
 
 namespace wsr::dds {
-namespace {
+namespace ssl {
 
-template <typename T, void (*Free)(T*)>
-struct Deleter {
-  void operator()(T* p) const { Free(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Deleter<BIO, BIO_free_all>>;
-using CertPtr = std::unique_ptr<X509, Deleter<X509, X509_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Deleter<EVP_PKEY, EVP_PKEY_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Deleter<PKCS7, PKCS7_free>>;
-using StorePtr = std::unique_ptr<X509_STORE, Deleter<X509_STORE, X509_STORE_free>>;
-using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, Deleter<X509_STORE_CTX, X509_STORE_CTX_free>>;
-
-std::string SslError() {
+std::string LastError() {
   const unsigned long code = ERR_get_error();
   ERR_clear_error();
   if (code == 0) return "no reason given by OpenSSL";
@@ -36,15 +23,27 @@ std::string SslError() {
   return buffer;
 }
 
+BioPtr MemoryBio(const std::string& text) {
+  return BioPtr(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
+}
+
+CertPtr ReadCertPem(const std::string& pem) {
+  return CertPtr(PEM_read_bio_X509(MemoryBio(pem).get(), nullptr, nullptr, nullptr));
+}
+
+KeyPtr ReadKeyPem(const std::string& pem) {
+  return KeyPtr(PEM_read_bio_PrivateKey(MemoryBio(pem).get(), nullptr, nullptr, nullptr));
+}
+
+}  // namespace ssl
+
+namespace {
+
 std::string ReadAll(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::ostringstream out;
   out << in.rdbuf();
   return out.str();
-}
-
-BioPtr MemoryBio(const std::string& text) {
-  return BioPtr(BIO_new_mem_buf(text.data(), static_cast<int>(text.size())));
 }
 
 }  // namespace
@@ -88,19 +87,16 @@ std::string CheckEnclave(const std::string& enclave_dir) {
   const std::string missing = MissingEnclaveFile(enclave_dir);
   if (!missing.empty()) return missing;
   const EnclaveFiles f = EnclaveFilesIn(enclave_dir);
-  const auto cert_of = [](const std::string& path) {
-    const std::string pem = ReadAll(path);
-    return CertPtr(PEM_read_bio_X509(MemoryBio(pem).get(), nullptr, nullptr, nullptr));
-  };
+  using namespace ssl;
+  const auto cert_of = [](const std::string& path) { return ReadCertPem(ReadAll(path)); };
   CertPtr identity_ca = cert_of(f.identity_ca);
-  if (!identity_ca) return "'" + f.identity_ca + "' is not a PEM certificate: " + SslError();
+  if (!identity_ca) return "'" + f.identity_ca + "' is not a PEM certificate: " + LastError();
   CertPtr cert = cert_of(f.certificate);
-  if (!cert) return "'" + f.certificate + "' is not a PEM certificate: " + SslError();
+  if (!cert) return "'" + f.certificate + "' is not a PEM certificate: " + LastError();
   CertPtr permissions_ca = cert_of(f.permissions_ca);
-  if (!permissions_ca) return "'" + f.permissions_ca + "' is not a PEM certificate: " + SslError();
-  const std::string key_pem = ReadAll(f.private_key);
-  KeyPtr key(PEM_read_bio_PrivateKey(MemoryBio(key_pem).get(), nullptr, nullptr, nullptr));
-  if (!key) return "'" + f.private_key + "' is not an unencrypted PEM private key: " + SslError();
+  if (!permissions_ca) return "'" + f.permissions_ca + "' is not a PEM certificate: " + LastError();
+  KeyPtr key = ReadKeyPem(ReadAll(f.private_key));
+  if (!key) return "'" + f.private_key + "' is not an unencrypted PEM private key: " + LastError();
   if (X509_check_private_key(cert.get(), key.get()) != 1) {
     ERR_clear_error();
     return "'" + f.private_key + "' is not the key of '" + f.certificate + "'";
@@ -122,10 +118,10 @@ std::string CheckEnclave(const std::string& enclave_dir) {
     BIO* content = nullptr;
     Pkcs7Ptr p7(SMIME_read_PKCS7(MemoryBio(text).get(), &content));
     BioPtr content_owner(content);
-    if (!p7) return "'" + *doc + "' is not an S/MIME signed document: " + SslError();
+    if (!p7) return "'" + *doc + "' is not an S/MIME signed document: " + LastError();
     // The same call as the Access-Permissions plugin's.
     if (PKCS7_verify(p7.get(), nullptr, permissions_store.get(), content, nullptr, PKCS7_TEXT) != 1) {
-      return "'" + *doc + "' is not signed by '" + f.permissions_ca + "': " + SslError();
+      return "'" + *doc + "' is not signed by '" + f.permissions_ca + "': " + LastError();
     }
   }
   return "";
