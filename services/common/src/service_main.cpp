@@ -4,6 +4,7 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -51,6 +52,41 @@ dds::ParticipantOptions ServiceContext::ParticipantOptions() const {
   o.security_enclave = dds.security_enclave;
   return o;
 }
+
+namespace {
+
+// Debian's Fast DDS 2.9.1 (built with assertions) can abort() in PDP::check_remote_participant_liveliness
+// when a peer's lease timer fires while that peer is being removed — which happens while a whole team stops
+// at once (docs/dds.md, pitfall 18). Once this process is stopping, such an abort ends it with the exit
+// code it was going to return instead of 134 (the assertion's own line is already on stderr). Not in
+// sanitizer builds: there abort() is how a sanitizer report ends, and it must stay a failure.
+#if defined(__SANITIZE_ADDRESS__)
+constexpr bool kGuardStopAbort = false;
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+constexpr bool kGuardStopAbort = false;
+#else
+constexpr bool kGuardStopAbort = true;
+#endif
+#else
+constexpr bool kGuardStopAbort = true;
+#endif
+std::atomic<int> g_stopping_exit_code{-1};  // >= 0 once the service is stopping
+
+extern "C" void AbortWhileStopping(int) {
+  const int rc = g_stopping_exit_code.load();
+  if (rc >= 0) {
+    static const char kLine[] =
+        "abort() while stopping (Fast DDS 2.9.1's participant-removal race, docs/dds.md pitfall 18): "
+        "exiting with the service's own exit code\n";
+    (void)!::write(STDERR_FILENO, kLine, sizeof kLine - 1);
+    ::_exit(rc);
+  }
+  ::signal(SIGABRT, SIG_DFL);
+  ::raise(SIGABRT);
+}
+
+}  // namespace
 
 namespace {
 
@@ -108,6 +144,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  if (kGuardStopAbort) ::signal(SIGABRT, AbortWhileStopping);
 
   // One logger per service: the journal under systemd, else stderr text.
   const std::shared_ptr<spdlog::logger> logger = MakeServiceLogger(service, StderrIsJournal());
@@ -158,6 +195,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     while (!done.load()) {
       const int sig = sigtimedwait(&signals, nullptr, &poll);
       if (sig == SIGINT || sig == SIGTERM) {
+        g_stopping_exit_code = 0;  // a requested stop ends with 0
         logger->info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
         notifier.Stopping();
         app->Stop();
@@ -174,6 +212,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   }
   done = true;
   signal_thread.join();
+  g_stopping_exit_code = rc;
   app.reset();  // DDS entities go before the logger
   logger->info("stopped (exit {})", rc);
   return rc;
