@@ -19,9 +19,18 @@ set_target_properties(wsr_aoa PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_aoa)
 
 # Kernels: contract a·b + c into FMA where the ISA has it; never -ffast-math (the range reduction
-# relies on IEEE rounding).
+# relies on IEEE rounding). GCC contracts the single-channel kernel and the equal-wavenumber group
+# kernel alike, so each channel's sums are bitwise equal in both (docs/performance.md); clang 14 fuses
+# them differently (unit_fast_bartlett's per-channel identity checks fail), so under clang the kernels
+# are not contracted at all: the same separate multiplies and adds in both paths, slower, and only for
+# the clang sanitizer and fuzzing build (Debian's packages and CI's Release stage are GCC).
+if(CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(WSR_KERNEL_FP_CONTRACT -ffp-contract=off)
+else()
+  set(WSR_KERNEL_FP_CONTRACT -ffp-contract=fast)
+endif()
 set_property(SOURCE fast_bartlett_portable.cpp fast_bartlett_avx2.cpp fast_bartlett_avx512.cpp
-             APPEND PROPERTY COMPILE_OPTIONS -ffp-contract=fast)
+             APPEND PROPERTY COMPILE_OPTIONS ${WSR_KERNEL_FP_CONTRACT})
 if(WSR_AOA_ISA_KERNELS AND CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
   set_property(SOURCE fast_bartlett_avx2.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx2 -mfma)
   set_property(SOURCE fast_bartlett_avx512.cpp APPEND PROPERTY COMPILE_OPTIONS -mavx512f -mavx2 -mfma)

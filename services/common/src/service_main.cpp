@@ -4,11 +4,14 @@
 #include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <mutex>
 #include <thread>
 
 #include <systemd/sd-daemon.h>
@@ -56,22 +59,41 @@ dds::ParticipantOptions ServiceContext::ParticipantOptions() const {
 namespace {
 
 // Debian's Fast DDS 2.9.1 (built with assertions) can abort() in PDP::check_remote_participant_liveliness
-// when a peer's lease timer fires while that peer is being removed — which happens while a whole team stops
-// at once (docs/dds.md, pitfall 18). Once this process is stopping, such an abort ends it with the exit
-// code it was going to return instead of 134 (the assertion's own line is already on stderr). Not in
-// sanitizer builds: there abort() is how a sanitizer report ends, and it must stay a failure.
+// when a peer's lease timer fires while that peer is being removed, or deadlock in the same place, which
+// happens while a whole team stops at once (docs/dds.md, pitfall 18). Once this process is stopping, such
+// an abort ends it with the exit code it was going to return instead of 134 (the assertion's own line is
+// already on stderr), and a stop that has not ended within kStopBudget ends the same way, before
+// TimeoutStopSec's SIGKILL. Not in sanitizer builds: there abort() ends a sanitizer report and the leak
+// check runs at exit; both must stay failures.
 #if defined(__SANITIZE_ADDRESS__)
-constexpr bool kGuardStopAbort = false;
+constexpr bool kGuardStop = false;
 #elif defined(__has_feature)
 #if __has_feature(address_sanitizer)
-constexpr bool kGuardStopAbort = false;
+constexpr bool kGuardStop = false;
 #else
-constexpr bool kGuardStopAbort = true;
+constexpr bool kGuardStop = true;
 #endif
 #else
-constexpr bool kGuardStopAbort = true;
+constexpr bool kGuardStop = true;
 #endif
 std::atomic<int> g_stopping_exit_code{-1};  // >= 0 once the service is stopping
+// A stop takes 0.1–0.3 s (20 services of a team); the units' TimeoutStopSec is 5 s.
+constexpr std::chrono::milliseconds kStopBudget{2500};
+
+// Starts, once, the clock of a stop that began now.
+void StartStopBudget() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    std::thread([] {
+      std::this_thread::sleep_for(kStopBudget);
+      static const char kLine[] =
+          "stop not finished within 2.5 s (Fast DDS 2.9.1's participant-removal race, docs/dds.md pitfall 18): "
+          "exiting with the service's own exit code\n";
+      (void)!::write(STDERR_FILENO, kLine, sizeof kLine - 1);
+      ::_exit(std::max(g_stopping_exit_code.load(), 0));
+    }).detach();
+  });
+}
 
 extern "C" void AbortWhileStopping(int) {
   const int rc = g_stopping_exit_code.load();
@@ -144,7 +166,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   sigaddset(&signals, SIGINT);
   sigaddset(&signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
-  if (kGuardStopAbort) ::signal(SIGABRT, AbortWhileStopping);
+  if (kGuardStop) ::signal(SIGABRT, AbortWhileStopping);
 
   // One logger per service: the journal under systemd, else stderr text.
   const std::shared_ptr<spdlog::logger> logger = MakeServiceLogger(service, StderrIsJournal());
@@ -196,6 +218,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
       const int sig = sigtimedwait(&signals, nullptr, &poll);
       if (sig == SIGINT || sig == SIGTERM) {
         g_stopping_exit_code = 0;  // a requested stop ends with 0
+        if (kGuardStop) StartStopBudget();
         logger->info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
         notifier.Stopping();
         app->Stop();
@@ -213,6 +236,7 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
   done = true;
   signal_thread.join();
   g_stopping_exit_code = rc;
+  if (kGuardStop) StartStopBudget();
   app.reset();  // DDS entities go before the logger
   logger->info("stopped (exit {})", rc);
   return rc;
