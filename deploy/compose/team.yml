@@ -134,7 +134,7 @@ services:
       - >-
         pids=; for n in tx2 tx3 tx4; do wsr request --robot rx --neighbour $$n --mode next --timeout 120 & pids="$$pids $$!"; done;
         rc=0; for p in $$pids; do wait $$p || rc=1; done;
-        [ $$rc = 0 ] && wsr echo rt/wsr/localization --count 3 --timeout 30
+        [ $$rc = 0 ] && wsr echo rt/wsr/rx/localization --count 3 --timeout 30
     restart: "no"
 
 networks:
