@@ -119,9 +119,22 @@ TEST_CASE("wsr security writes enclaves that check, refuses to overwrite a CA, a
   fs::copy(enclaves + "tx2", dir + "/wrong_key");
   fs::copy_file(enclaves + "rx/key.pem", dir + "/wrong_key/key.pem", fs::copy_options::overwrite_existing);
   CHECK(wsr::dds::CheckEnclave(dir + "/wrong_key").find("is not the key of") != std::string::npos);
-  // A service refuses such an enclave as a config error naming the file, before any DDS entity exists.
+  // A participant refuses such an enclave naming the file, and a service exits with 2 (a config error,
+  // which systemd does not restart) saying the same.
   CHECK_THROWS_WITH(wsr::dds::Participant(Options("wsr/test/edited", dir + "/edited")),
                     Catch::Contains("permissions.p7s"));
+  {
+    std::ofstream c(dir + "/rx.yaml");
+    c << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n    - name: tx2\n      mac: "
+         "\"00:21:6A:3F:17:5A\"\n"
+      << "dds:\n  domain_id: " << TestDomain() << "\n  security_enclave: " << dir << "/edited\n"
+      << "aoa_engine:\n  auto_publish: false\n";
+  }
+  const auto service =
+      RunCommand(std::string(WSR_BINARY_DIR) + "/services/aoa-engine/wsr-aoa-engine --config " + dir + "/rx.yaml");
+  CHECK(service.exit_code == 2);
+  CHECK(service.err.find("config error") != std::string::npos);
+  CHECK(service.err.find("permissions.p7s' is not signed by") != std::string::npos);
 
   // Rotation: re-issuing rx gives a new key and certificate that check.
   const std::string old_cert = wsr::test::Slurp(enclaves + "rx/cert.pem");

@@ -18,7 +18,6 @@
 #include <CLI/CLI.hpp>
 
 #include "wsr/core/clock.hpp"
-#include "wsr/dds/security.hpp"
 #include "wsr/service/log_setup.hpp"
 
 namespace wsr::service {
@@ -186,10 +185,6 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
     // A profiles file that cannot be used is a config error, found before the app starts anything.
     if (!context.dds.profiles_file.empty()) {
       dds::LoadProfilesFile(context.dds.profiles_file, context.dds.participant_profile);
-    }
-    if (!context.dds.security_enclave.empty()) {
-      const std::string problem = dds::CheckEnclave(context.dds.security_enclave);
-      if (!problem.empty()) throw dds::ProfilesError("dds.security_enclave: " + problem);
     }
     logger->info("robot {} domain {} config {} transports {} security {}", context.robot.name, context.dds.domain_id,
                  config_path, context.dds.profiles_file.empty() ? "built-in loopback" : context.dds.profiles_file,
