@@ -114,6 +114,7 @@ def main():
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--speed", type=float, default=2.0, help="replay speed factor (the demo's default: 2)")
     ap.add_argument("--subcarriers", help="the demo's --subcarriers (aoa-engine mode), e.g. centre")
+    ap.add_argument("--profile-tolerance", help="the demo's --profile-tolerance (aoa-engine), e.g. 0 = every subcarrier")
     ap.add_argument("--services-dir", help="WSR_SERVICES_DIR for the demo (e.g. to compare two builds)")
     ap.add_argument("--sample-s", type=float, default=0.1)
     ap.add_argument("--json", help="also write all figures to this JSON file")
@@ -136,6 +137,8 @@ def main():
         cmd = [a.wsr, "demo", "--speed", str(a.speed), "--json", "--domain", str(domain), "--work-dir", work, "--keep"]
         if a.subcarriers:
             cmd += ["--subcarriers", a.subcarriers]
+        if a.profile_tolerance is not None:
+            cmd += ["--profile-tolerance", a.profile_tolerance]
         if a.dataset:
             cmd += ["--dataset", a.dataset]
         if a.run:

@@ -24,6 +24,9 @@ bearing:
   planar_polar_max_deg: 115
   # Outlier rejection: a bearing whose profile variance is at least this is rejected (0 = delta, 1 = flat).
   variance_threshold: 0.9
+  # The 30-subcarrier profile over its leading eigen-channels: every cell of the normalized profile
+  # stays within this fraction of its maximum of the all-subcarrier sum; 0 sums every subcarrier.
+  profile_tolerance: 0.01
   # Where the variance is measured for planar methods: azimuth (marginal, default), full (the steered
   # grid) or sphere (a full-sphere profile: a stronger outlier test with a higher natural scale).
   variance_domain: azimuth

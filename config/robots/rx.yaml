@@ -109,6 +109,7 @@ aoa_engine:
     planar_polar_min_deg: 50        # planar_free_scale polar window (the core's default: 65..115)
     planar_polar_max_deg: 130
     variance_threshold: 0.9         # profile variance >= this: rejected (outlier)
+    profile_tolerance: 0.01         # eigen-channel profile within this fraction of its max (0 = every subcarrier)
     variance_domain: azimuth        # azimuth | full | sphere: where the variance is measured
     min_packets: 50                 # fewer usable pairs: TOO_FEW_PACKETS
     max_packets: 0                  # 0 = all; else this many, evenly spread

@@ -328,3 +328,47 @@ TEST_CASE("A pair at the motion start's pose time is at the start position exact
   CHECK(a.data.displacement_m[0] == Eigen::Vector3d::Zero());
   CHECK(a.data.displacement_m[1].x() == Approx(0.02));
 }
+
+TEST_CASE("The default eigen-channel compression changes no bearing, peak or rejection on the real runs") {
+  // profile_tolerance bounds every cell of the normalized profile (aoa/channel_compression.hpp); on real
+  // windows it should also leave every decision the profile feeds unchanged.
+  const std::string root = wsr::test::RealRunsDir();
+  const wsr::pipeline::BearingConfig compressed;
+  REQUIRE(compressed.profile_tolerance == 0.01);
+  wsr::pipeline::BearingConfig exact;
+  exact.profile_tolerance = 0.0;
+  int links = 0;
+  for (const auto& [run, stamp] : {std::pair{kLosRun, kLosStamp}, std::pair{kNlosRun, kNlosStamp}}) {
+    const std::string dir = root + run;
+    const auto rx = wsr::csi::ReadDatFile(dir + "csi_rx_" + stamp + ".dat");
+    const auto poses = wsr::trajectory::ReadTrajectoryFile(dir + "rx_trajectory_" + stamp + "_.csv",
+                                                           wsr::trajectory::TrajectoryFormat::kMocap);
+    for (int tx = 2; tx <= 4; ++tx) {
+      INFO(run << " tx" << tx);
+      const auto txlog = wsr::csi::ReadDatFile(dir + "csi_tx" + std::to_string(tx) + "_" + stamp + ".dat");
+      const auto aperture = wsr::pipeline::BuildLinkAperture(wsr::channel::FilterByMac(rx.records, kTxMac[tx - 2]),
+                                                             wsr::channel::FilterByMac(txlog.records, kSarMac),
+                                                             poses, compressed);
+      REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
+      const auto a = wsr::pipeline::EstimateBearing(aperture, exact);
+      const auto b = wsr::pipeline::EstimateBearing(aperture, compressed);
+      CHECK(a.profile.channels_computed == 30);
+      CHECK(b.profile.channels_computed < 30);
+      double max_diff = 0.0;
+      for (std::size_t c = 0; c < a.profile.values.size(); ++c) {
+        max_diff = std::max(max_diff, std::abs(a.profile.values[c] - b.profile.values[c]));
+      }
+      CHECK(max_diff <= compressed.profile_tolerance + 1e-5);
+      CHECK(b.azimuth_deg == a.azimuth_deg);
+      CHECK(b.rejected == a.rejected);
+      CHECK(b.profile_variance == Approx(a.profile_variance).margin(1e-2));
+      REQUIRE(b.top_peaks.size() == a.top_peaks.size());
+      for (std::size_t p = 0; p < a.top_peaks.size(); ++p) {
+        CHECK(b.top_peaks[p].azimuth_index == a.top_peaks[p].azimuth_index);
+        CHECK(b.top_peaks[p].magnitude == Approx(a.top_peaks[p].magnitude).margin(compressed.profile_tolerance));
+      }
+      ++links;
+    }
+  }
+  CHECK(links == 6);
+}

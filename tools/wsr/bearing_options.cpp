@@ -22,6 +22,8 @@ const std::vector<std::pair<std::string, std::string>>& FlagHelp() {
       {"planar_polar_min_deg", "planar_free_scale polar window, lower edge (default 65)"},
       {"planar_polar_max_deg", "planar_free_scale polar window, upper edge (default 115)"},
       {"variance_threshold", "profile-variance rejection threshold (default 0.9)"},
+      {"profile_tolerance",
+       "largest error of the normalized profile the eigen-channel compression may add (default 0.01; 0 = exact)"},
       {"variance_domain", "where the variance is measured: azimuth (default), full or sphere"},
       {"min_packets", "fewer paired packets in the motion window: too_few_packets (default 50)"},
       {"max_packets", "at most this many packets, evenly spread (default 0 = all)"},

@@ -53,6 +53,7 @@ struct DemoArgs {
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
   std::string subcarriers;  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
+  std::optional<double> profile_tolerance;  // aoa-engine's profile_tolerance; unset = its default
   DemoFaults faults;
 };
 
@@ -144,6 +145,7 @@ void RunDemo(DemoArgs a) {
   }
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
+  settings.profile_tolerance = a.profile_tolerance;
   // Repeated rounds need one window per motion: each stop of 1 s closes it, as on a live robot.
   if (a.repeat) settings.settle_s = 1.0;
   plan.participant.name = "wsr/cli/demo";
@@ -240,6 +242,10 @@ void RegisterDemoCommand(CLI::App& app) {
                   "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
                   "centre (one profile per link, ~1/30 of the compute)")
       ->check(CLI::IsMember(SubcarrierModeNames(), CLI::ignore_case));
+  cmd->add_option("--profile-tolerance", args->profile_tolerance,
+                  "aoa-engine profile_tolerance: eigen-channel profile error bound, fraction of the maximum "
+                  "(default 0.01; 0 = every subcarrier)")
+      ->check(CLI::Range(0.0, wsr::config::kMaxProfileTolerance));
   cmd->add_flag("--replay-simulated", args->replay_simulated,
                 "Without --dataset: replay the simulated run's files instead of running the simulator live");
   cmd->add_option("--fault-restart-engine-after", args->faults.restart_engine_after_s,

@@ -119,6 +119,7 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
   o << YAML::Key << "threads" << YAML::Value << 2;
   if (team.spatial) o << YAML::Key << "method" << YAML::Value << "spatial";
   if (!s.subcarriers.empty()) o << YAML::Key << "subcarriers" << YAML::Value << s.subcarriers;
+  if (s.profile_tolerance) o << YAML::Key << "profile_tolerance" << YAML::Value << *s.profile_tolerance;
   o << YAML::EndMap << YAML::EndMap;
   o << YAML::Key << "localizer" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "neighbour_positions" << YAML::Value << "config" << YAML::EndMap;

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <map>
+#include <optional>
 #include <string>
 
 #include "demo_team.hpp"
@@ -18,6 +19,7 @@ struct DemoSettings {
   std::map<std::string, std::string> security_enclaves;
   double speed = 2.0;       // replay (or simulation) speed factor
   std::string subcarriers;  // the aoa-engine's subcarriers; "" = its default
+  std::optional<double> profile_tolerance;  // the aoa-engine's profile_tolerance; unset = its default
   // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
   // they replay the team's files.
   std::string scenario_file;

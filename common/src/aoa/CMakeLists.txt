@@ -7,6 +7,7 @@ option(WSR_AOA_ISA_KERNELS "Build the AVX2/AVX-512 fast AOA kernels (run-time di
 
 add_library(wsr_aoa STATIC
   bartlett_profile.cpp
+  channel_compression.cpp
   peaks.cpp
   reference_compat.cpp
   fast_bartlett.cpp

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "wsr/aoa/channel_compression.hpp"
 #include "wsr/aoa/fast_bartlett.hpp"
 #include "wsr/core/angles.hpp"
 
@@ -71,11 +72,13 @@ AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid,
     first = false;
   }
   if (first) profile.values.assign(one.size(), 0.0);
+  profile.channels_computed = static_cast<int>(data.channels.size());
   FinishProfile(profile, options.normalize_max);
   return profile;
 }
 
 AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options) {
+  if (CompressionApplies(data, options)) return ComputeProfileCompressed(data, grid, options);
   if (FastEngineSupports(data, grid, options)) return ComputeProfileFast(data, grid, options);
   return ComputeProfileDirect(data, grid, options);
 }

@@ -603,6 +603,7 @@ AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, c
   AoaProfile profile;
   profile.grid = plan.grid;
   profile.values.assign(static_cast<std::size_t>(plan.grid.Cells()), 0.0);
+  profile.channels_computed = static_cast<int>(data.channels.size());
   if (data.channels.empty()) {
     FinishProfile(profile, options.normalize_max);
     return profile;
@@ -789,6 +790,7 @@ AoaProfile IncrementalBartlett::Finish() {
   profile.grid = s.plan.grid;
   profile.values.assign(static_cast<std::size_t>(s.plan.grid.Cells()), 0.0);
   const int n_channels = static_cast<int>(s.kappas.size());
+  profile.channels_computed = n_channels;
   std::vector<double> row_powers(RowPowersSize(s.plan));
   for (int r = 0; r < static_cast<int>(s.plan.rows.size()); ++r) {
     const PolarRow& row = s.plan.rows[r];

@@ -69,6 +69,7 @@ BearingConfig CompatBearingConfig() {
   c.peaks.max_count = 5;
   c.peaks.min_relative_magnitude = 0.40;
   c.peaks.min_separation_deg = 4;
+  c.profile_tolerance = 0.0;  // the reference sums every channel
   return c;
 }
 
@@ -315,6 +316,7 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
   aoa::ProfileOptions options;
   options.threads = std::max(1, config.threads);
   options.normalize_max = true;
+  options.tolerance = config.profile_tolerance;
 
   if (config.compat) {
     // The reference's 2D mode: inclusive grid, planar steering, its peak and variance rules.

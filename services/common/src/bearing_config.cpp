@@ -45,6 +45,7 @@ const std::vector<std::string>& BearingKeys() {
                                              "planar_polar_min_deg",
                                              "planar_polar_max_deg",
                                              "variance_threshold",
+                                             "profile_tolerance",
                                              "variance_domain",
                                              "min_packets",
                                              "max_packets",
@@ -76,6 +77,7 @@ pipeline::BearingConfig LoadBearingConfig(const Node& s, const pipeline::Bearing
     s.Fail("planar_polar_max_deg", "must be above planar_polar_min_deg", ConfigErrorKind::kOutOfRange);
   }
   b.variance_threshold = s.Double("variance_threshold", b.variance_threshold, 0.0, 10.0);
+  b.profile_tolerance = s.Double("profile_tolerance", b.profile_tolerance, 0.0, kMaxProfileTolerance);
   b.variance_domain = s.Enum("variance_domain", VarianceDomainChoices(), b.variance_domain);
   b.min_packets = s.Int("min_packets", b.min_packets, 1, 1000000);
   b.max_packets = s.Int("max_packets", b.max_packets, 0, 1000000);

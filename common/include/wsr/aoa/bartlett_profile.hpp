@@ -44,6 +44,10 @@ struct ProfileOptions {
   ChannelCombine combine = ChannelCombine::kSum;
   bool normalize_max = true;  // scale so that max B = 1 (else raw power)
   int threads = 1;            // worker threads for the fast engine (≥ 1)
+  // ComputeProfile only: the largest error, as a fraction of the profile's maximum, that the
+  // eigen-channel compression (channel_compression.hpp) may add to a sum of channels of one
+  // wavenumber; 0 computes every channel.
+  double tolerance = 0.0;
 };
 
 // values[k·n_azimuth + i] for azimuth i, polar k (φ fastest). For kPlanar n_polar is 1.
@@ -51,6 +55,7 @@ struct AoaProfile {
   AngleGrid grid;
   std::vector<double> values;
   double raw_max = 0.0;  // max of the un-normalized profile (power units of |h|²)
+  int channels_computed = 0;  // channel profiles summed: the input's, or fewer eigen-channels
 
   double At(int i, int k) const { return values[static_cast<std::size_t>(k) * grid.n_azimuth + i]; }
 };
@@ -63,7 +68,9 @@ AngleGrid ProfileGrid(const AngleGrid& grid, ProfileDimension dimension);
 AoaProfile ComputeProfileDirect(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
 // The production entry point: the fast engine (fast_bartlett.hpp) when it supports the request,
-// the direct sum otherwise. Every caller (CLI, services) uses this.
+// the direct sum otherwise; with options.tolerance > 0, a sum of channels of one wavenumber is
+// computed over its leading eigen-channels (channel_compression.hpp). Every caller (CLI, services)
+// uses this.
 AoaProfile ComputeProfile(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options);
 
 }  // namespace wsr::aoa

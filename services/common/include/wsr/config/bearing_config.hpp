@@ -20,6 +20,8 @@ inline constexpr int kMinAzimuthBins = 8, kMaxAzimuthBins = 7200;
 inline constexpr int kMinPolarBins = 1, kMaxPolarBins = 3600;
 // A motion threshold beyond 1 m would never see a ~1 m aperture move.
 inline constexpr double kMaxMotionThresholdM = 1.0;
+// A profile tolerance of 10 % of the maximum would already move peaks (min_relative_magnitude 0.4).
+inline constexpr double kMaxProfileTolerance = 0.1;
 
 // The enum spellings (the ToString of each value), for loaders and flags alike.
 const std::vector<std::pair<std::string, pipeline::SteeringMethod>>& SteeringMethodChoices();
