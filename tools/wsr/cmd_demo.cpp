@@ -239,8 +239,8 @@ void RegisterDemoCommand(CLI::App& app) {
                 "After the first round, request every moving robot's next motion again each time a round is "
                 "answered, until the run ends (soak runs; give a --timeout longer than the run)");
   cmd->add_option("--subcarriers", args->subcarriers,
-                  "aoa-engine subcarriers: all_slope_removed (default: 30 profiles per link, most accurate) or "
-                  "centre (one profile per link, ~1/30 of the compute)")
+                  "aoa-engine subcarriers: all_slope_removed (default: all 30, as ~8 eigen-channel profiles per link; "
+                  "most accurate) or centre (one profile per link)")
       ->check(CLI::IsMember(SubcarrierModeNames(), CLI::ignore_case));
   cmd->add_option("--profile-tolerance", args->profile_tolerance,
                   "aoa-engine profile_tolerance: eigen-channel profile error bound, fraction of the maximum "
