@@ -129,6 +129,7 @@ TEST_CASE("config/offline.yaml loads and equals the core's defaults (it document
   CHECK(b.planar_polar_min_deg == d.planar_polar_min_deg);
   CHECK(b.planar_polar_max_deg == d.planar_polar_max_deg);
   CHECK(b.variance_threshold == d.variance_threshold);
+  CHECK(b.profile_tolerance == d.profile_tolerance);
   CHECK(b.variance_domain == d.variance_domain);
   CHECK(b.min_packets == d.min_packets);
   CHECK(b.max_packets == d.max_packets);
@@ -205,6 +206,8 @@ TEST_CASE("Every broken config under tests/data/bad_config fails naming file, li
        "aoa_engine.bearing.method: 'foo' is not one of: planar_free_scale, planar, spatial"},
       {"engine_motion_threshold_out_of_range.yaml", true, 8,
        "aoa_engine.bearing.motion_threshold_m: 5 is outside [0, 1]"},
+      {"engine_profile_tolerance_out_of_range.yaml", true, 8,
+       "aoa_engine.bearing.profile_tolerance: 0.5 is outside [0, 0.1]"},
       {"bad_robot_name.yaml", true, 2, "robot.name: '1rx' is not a robot name"},
       {"domain_out_of_range.yaml", true, 5, "dds.domain_id: 200 is outside [0, 101]"},
       {"pairing_negative_idle.yaml", true, 5, "pairing_service.idle_close_s: -3 is outside [0, 3600]"},
