@@ -78,6 +78,8 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
   settings.profiles_file = dir + "/profiles.xml";
   settings.speed = 4.0;
   settings.subcarriers = "centre";
+  settings.profile_tolerance = 0.005;
+  settings.max_initial_peers_range = 76;
   for (const cli::DemoRobot& r : team.robots) {
     INFO("robot " << r.name);
     const std::string yaml = cli::DemoConfigYaml(team, r, settings, 1700000000123);
@@ -99,6 +101,7 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
     const config::DdsConfig dds = config::LoadDdsConfig(again);
     CHECK(dds.domain_id == 42);
     CHECK(dds.profiles_file == settings.profiles_file);
+    CHECK(dds.max_initial_peers_range == 76);
 
     const Node csi = again.Child("csi_capture");
     CHECK(csi.Int("wait_for_readers", 0, 1000) == 3);
@@ -120,9 +123,20 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
     const aoa_engine::AoaEngineConfig engine = aoa_engine::LoadAoaEngineConfig(again.Child("aoa_engine"));
     CHECK(engine.bearing.channel == 108);
     CHECK(engine.bearing.subcarriers == pipeline::SubcarrierMode::kCentre);
+    CHECK(engine.bearing.profile_tolerance == 0.005);
     CHECK_FALSE(engine.auto_publish);
   }
   fs::remove_all(dir);
+}
+
+TEST_CASE("The demo sizes loopback discovery to its team") {
+  // Unicast loopback discovery reaches participant indexes 0..range-1 only (docs/dds.md, pitfall 7): a
+  // team of n robots is 5n service participants, plus the demo's and a user's tools.
+  CHECK(cli::DemoPeersRange(4) == 36);
+  CHECK(cli::DemoPeersRange(1) == 32);      // never below the services' default
+  CHECK(cli::DemoPeersRange(12) == 76);     // 60 services
+  CHECK(cli::DemoPeersRange(20) == 116);    // 100 services
+  CHECK(cli::DemoPeersRange(60) == 256);    // the key's limit
 }
 
 TEST_CASE("A neighbour's log starts the replay with the moving robot's lead, never before time zero") {

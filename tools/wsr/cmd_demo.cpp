@@ -166,6 +166,8 @@ void RunDemo(DemoArgs a) {
     Simulate(a, settings, say);
     resolve();
   }
+  settings.max_initial_peers_range = DemoPeersRange(team->robots.size());
+  plan.participant.max_initial_peers_range = settings.max_initial_peers_range;
   if (a.secure) {
     // One keystore for this run: the team's robots, and the demo's own participant as an operator.
     const std::string keystore = a.work_dir + "/keystore";

@@ -1,5 +1,6 @@
 #include "demo_config.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 
@@ -34,6 +35,7 @@ void RobotSection(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& robot
 void DdsSection(YAML::Emitter& o, const DemoSettings& s, const DemoRobot& robot) {
   o << YAML::Key << "dds" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "domain_id" << YAML::Value << s.domain_id;
+  o << YAML::Key << "max_initial_peers_range" << YAML::Value << s.max_initial_peers_range;
   if (!s.profiles_file.empty()) {
     o << YAML::Key << "profiles_file" << YAML::Value << YAML::DoubleQuoted << s.profiles_file;
   }
@@ -126,6 +128,12 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
 }
 
 }  // namespace
+
+int DemoPeersRange(std::size_t robots) {
+  constexpr std::size_t kServicesPerRobot = 5;  // csi-capture, pose-provider, pairing-service, aoa-engine, localizer
+  constexpr std::size_t kSpareParticipants = 16;
+  return static_cast<int>(std::clamp<std::size_t>(kServicesPerRobot * robots + kSpareParticipants, 32, 256));
+}
 
 std::string DemoConfigYaml(const DemoTeam& team, const DemoRobot& robot, const DemoSettings& settings,
                            int64_t start_at_unix_ms) {

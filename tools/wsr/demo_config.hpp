@@ -18,6 +18,9 @@ struct DemoSettings {
   // `wsr demo --secure`: each robot's DDS Security enclave (absolute); a robot not in it is open.
   std::map<std::string, std::string> security_enclaves;
   double speed = 2.0;       // replay (or simulation) speed factor
+  // Built-in loopback discovery announces to this many participant indexes per host (docs/dds.md,
+  // pitfall 7): every service of every robot is one, so the demo sizes it to its team.
+  int max_initial_peers_range = 32;
   std::string subcarriers;  // the aoa-engine's subcarriers; "" = its default
   std::optional<double> profile_tolerance;  // the aoa-engine's profile_tolerance; unset = its default
   // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
@@ -32,6 +35,11 @@ struct DemoSettings {
 // The YAML of 'robot's config. 'start_at_unix_ms' is the common instant the producers start at (0 for
 // the consumers' copy, which does not read it). Paths are written as given: pass absolute ones (a
 // service resolves a relative path against the config file's own directory).
+// max_initial_peers_range for a team of 'robots' on one host: five services per robot, the demo's own
+// participant and room for a user's tools (wsr bearings, a ROS 2 node); at least the services' default
+// 32, at most the key's 256. (With 32, the services of a 7th robot on the host were never discovered.)
+int DemoPeersRange(std::size_t robots);
+
 std::string DemoConfigYaml(const DemoTeam& team, const DemoRobot& robot, const DemoSettings& settings,
                            int64_t start_at_unix_ms);
 

@@ -1,6 +1,7 @@
 #include "pairing_app.hpp"
 
 #include <algorithm>
+#include <cstdio>
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
@@ -153,11 +154,17 @@ int PairingApp::Run() {
       } else {
         ++status_->counters().errors;
       }
+      // A window without packets has no last packet to measure from (its time is 0).
+      char after[64] = "without packets";
+      if (w.last_packet_received_ns > 0) {
+        std::snprintf(after, sizeof(after), "%.1f ms after its last packet",
+                      (WallClockNs() - w.last_packet_received_ns) * 1e-6);
+      }
       context_.logger->info(
-          "window {} {}->{}: {} forward, {} reverse, {} pairs, published {:.1f} ms after its last packet "
+          "window {} {}->{}: {} forward, {} reverse, {} pairs, published {} "
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
-          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
-          (WallClockNs() - w.last_packet_received_ns) * 1e-6, assembler_.last_close_reason(),
+          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(), after,
+          assembler_.last_close_reason(),
           assembler_.last_release_reason(), built_ms, w.status == pairing::LinkStatus::kOk ? "" : ", ",
           w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
