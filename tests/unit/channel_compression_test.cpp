@@ -125,6 +125,26 @@ TEST_CASE("With noise every cell stays within the tolerance of the all-subcarrie
   CHECK(b.raw_max <= a.raw_max * (1 + kEngineRounding));
 }
 
+TEST_CASE("Channel values of any magnitude give the same normalized profile and raw power in their units") {
+  // The decomposition works on values scaled to a largest |h| of 1: magnitudes far from 1 give the same
+  // normalized profile, the same rank, and the raw power in the input's units (factor² · that of 1).
+  const ApertureData unit = Multipath({{40, 1.0, 0}, {-70, 0.6, 30e-9}}, 300, 0.05, 0.0, 11);
+  ProfileOptions compressed;
+  compressed.tolerance = 1e-2;
+  const auto reference = wsr::aoa::ComputeProfile(unit, Window(), compressed);
+  for (const double factor : {1e150, 1e-150}) {
+    INFO("factor " << factor);
+    ApertureData scaled = unit;
+    for (auto& c : scaled.channels) {
+      for (auto& v : c.values) v *= factor;
+    }
+    const auto p = wsr::aoa::ComputeProfile(scaled, Window(), compressed);
+    CHECK(p.channels_computed == reference.channels_computed);
+    CHECK(MaxAbsDiff(p.values, reference.values) <= 1e-12);
+    CHECK(p.raw_max / (factor * factor) == Approx(reference.raw_max).epsilon(1e-12));
+  }
+}
+
 TEST_CASE("Incoherent channels keep the bound by keeping the channels") {
   // Pure noise: no direction is coherent (max B ≪ N·λ_0), so the test N·λ_r ≤ ε·max B needs almost
   // every channel; whatever rank it picks, the bound holds.

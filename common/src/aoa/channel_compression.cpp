@@ -16,7 +16,8 @@ constexpr double kTypicalCoherence = 0.1;
 constexpr int kGuessMargin = 6;
 
 struct Decomposition {
-  Eigen::MatrixXcd h;          // packets × channels
+  double scale = 1.0;          // h = input / scale: largest |value| 1, whatever the input's units
+  Eigen::MatrixXcd h;          // packets × channels, scaled
   Eigen::MatrixXcd basis;      // v_i, strongest first
   std::vector<double> energy;  // λ_i, descending, ≥ 0
 };
@@ -28,6 +29,11 @@ Decomposition Decompose(const ApertureData& data) {
   d.h.resize(n, k);
   for (Eigen::Index c = 0; c < k; ++c) {
     d.h.col(c) = Eigen::Map<const Eigen::VectorXcd>(data.channels[c].values.data(), n);
+  }
+  const double max_abs = d.h.cwiseAbs().maxCoeff();
+  if (max_abs > 0.0) {
+    d.scale = max_abs;
+    d.h /= max_abs;
   }
   Eigen::MatrixXcd gram = Eigen::MatrixXcd::Zero(k, k);
   gram.selfadjointView<Eigen::Lower>().rankUpdate(d.h.adjoint());  // HᴴH, lower half
@@ -81,7 +87,12 @@ bool CompressionApplies(const ApertureData& data, const ProfileOptions& options)
   return true;
 }
 
-std::vector<double> EigenChannelEnergies(const ApertureData& data) { return Decompose(data).energy; }
+std::vector<double> EigenChannelEnergies(const ApertureData& data) {
+  const Decomposition d = Decompose(data);
+  std::vector<double> energy = d.energy;
+  for (double& e : energy) e *= d.scale * d.scale;
+  return energy;
+}
 
 AoaProfile ComputeProfileCompressed(const ApertureData& data, const AngleGrid& grid, const ProfileOptions& options) {
   const Decomposition d = Decompose(data);
@@ -103,6 +114,8 @@ AoaProfile ComputeProfileCompressed(const ApertureData& data, const AngleGrid& g
     rank = needed;
   }
   profile.channels_computed = rank;
+  const double power_scale = d.scale * d.scale;
+  for (double& v : profile.values) v *= power_scale;
   FinishProfile(profile, options.normalize_max);
   return profile;
 }
