@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
@@ -195,6 +196,52 @@ TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, posit
   CHECK(team.channel == 108);
   CHECK_FALSE(team.spatial);  // a ground robot
   CHECK_THROWS_WITH(cli::SelectRun(runs, "no-such-run", root), Catch::Contains("no run 'no-such-run'"));
+}
+
+TEST_CASE("A supervisor's children end when the process that started them is killed") {
+  // A stand-in for `wsr demo` (a forked process with a supervisor) starts a sleeper, reports its pid
+  // and is SIGKILLed: no destructor runs, only the parent-death signal can end the sleeper.
+  const std::string dir = test::MakeTempDir("wsr_supervisor_orphan");
+  int fds[2];
+  REQUIRE(::pipe(fds) == 0);
+  const pid_t demo = ::fork();
+  REQUIRE(demo >= 0);
+  if (demo == 0) {
+    cli::ProcessSupervisor procs;
+    procs.Start("sleeps", {"/bin/sleep", "600"}, dir + "/sleeps.log");
+    const pid_t child = procs.children().front().pid;
+    if (::write(fds[1], &child, sizeof(child)) != sizeof(child)) std::_Exit(1);
+    ::pause();
+    std::_Exit(0);
+  }
+  pid_t sleeper = -1;
+  REQUIRE(::read(fds[0], &sleeper, sizeof(sleeper)) == sizeof(sleeper));
+  ::close(fds[0]);
+  ::close(fds[1]);
+  // Kill the demo only once the sleeper runs /bin/sleep (before its exec it would still be our fork).
+  const auto comm = [&] {
+    std::ifstream f("/proc/" + std::to_string(sleeper) + "/comm");
+    std::string c;
+    std::getline(f, c);
+    return c;
+  };
+  for (int i = 0; i < 1000 && comm() != "sleep"; ++i) ::usleep(10000);
+  REQUIRE(comm() == "sleep");
+  REQUIRE(::kill(demo, SIGKILL) == 0);
+  int status = 0;
+  REQUIRE(::waitpid(demo, &status, 0) == demo);
+  // Gone, or a zombie waiting for its new parent (a container's init may never reap it): state Z or X.
+  const auto ended = [&] {
+    std::ifstream stat("/proc/" + std::to_string(sleeper) + "/stat");
+    std::string pid_field, comm, state;
+    if (!(stat >> pid_field >> comm >> state)) return true;
+    return state == "Z" || state == "X";
+  };
+  bool gone = false;
+  for (int i = 0; i < 1000 && !(gone = ended()); ++i) ::usleep(10000);  // the signal is immediate; 10 s is slack
+  CHECK(gone);
+  if (!gone) ::kill(sleeper, SIGKILL);
+  fs::remove_all(dir);
 }
 
 TEST_CASE("The supervisor collects exit codes and output, and stops what still runs") {

@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -22,9 +23,15 @@ int ExitCodeOf(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 12
 
 pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path,
             const std::vector<std::string>& unset_env) {
+  const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("fork failed for " + argv.front());
   if (pid == 0) {
+    // Die with the demo: a demo ended by SIGTERM or SIGKILL (a harness's timeout, a soak's stop)
+    // otherwise left its whole team running. SIGTERM lets a service stop cleanly; the parent may
+    // already be gone by now, hence the check after the prctl.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) std::_Exit(128 + SIGTERM);
     const int fd = ::open(log_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);

@@ -26,7 +26,10 @@ class ProcessSupervisor {
   ~ProcessSupervisor();
 
   // Starts argv[0] (a path) with 'argv', stdout and stderr into 'log_path', an empty signal mask and
-  // without the environment variables 'unset_env'. Throws std::runtime_error when fork fails.
+  // without the environment variables 'unset_env'; the child gets SIGTERM when this process dies, so
+  // a demo killed from outside leaves nothing running. Call from the thread that outlives the
+  // children (the parent-death signal follows the forking thread). Throws std::runtime_error when
+  // fork fails.
   void Start(const std::string& name, const std::vector<std::string>& argv, const std::string& log_path,
              const std::vector<std::string>& unset_env = {});
   // The first child that has ended on its own (its exit code collected); nullopt while all run.
