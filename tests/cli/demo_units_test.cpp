@@ -134,10 +134,10 @@ TEST_CASE("The demo sizes loopback discovery to its team") {
   // Unicast loopback discovery reaches participant indexes 0..range-1 only (docs/dds.md, pitfall 7): a
   // team of n robots is 5n service participants, plus the demo's and a user's tools.
   CHECK(cli::DemoPeersRange(4) == 36);
-  CHECK(cli::DemoPeersRange(1) == 32);      // never below the services' default
-  CHECK(cli::DemoPeersRange(12) == 76);     // 60 services
-  CHECK(cli::DemoPeersRange(20) == 116);    // 100 services
-  CHECK(cli::DemoPeersRange(60) == 256);    // the key's limit
+  CHECK(cli::DemoPeersRange(1) == 32);    // never below the services' default
+  CHECK(cli::DemoPeersRange(12) == 76);   // 60 services
+  CHECK(cli::DemoPeersRange(20) == 116);  // 100 services
+  CHECK(cli::DemoPeersRange(60) == 256);  // the key's limit
 }
 
 TEST_CASE("A neighbour's log starts the replay with the moving robot's lead, never before time zero") {

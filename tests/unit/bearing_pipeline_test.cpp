@@ -346,9 +346,9 @@ TEST_CASE("The default eigen-channel compression changes no bearing, peak or rej
     for (int tx = 2; tx <= 4; ++tx) {
       INFO(run << " tx" << tx);
       const auto txlog = wsr::csi::ReadDatFile(dir + "csi_tx" + std::to_string(tx) + "_" + stamp + ".dat");
-      const auto aperture = wsr::pipeline::BuildLinkAperture(wsr::channel::FilterByMac(rx.records, kTxMac[tx - 2]),
-                                                             wsr::channel::FilterByMac(txlog.records, kSarMac),
-                                                             poses, compressed);
+      const auto aperture =
+          wsr::pipeline::BuildLinkAperture(wsr::channel::FilterByMac(rx.records, kTxMac[tx - 2]),
+                                           wsr::channel::FilterByMac(txlog.records, kSarMac), poses, compressed);
       REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
       const auto a = wsr::pipeline::EstimateBearing(aperture, exact);
       const auto b = wsr::pipeline::EstimateBearing(aperture, compressed);

@@ -52,7 +52,7 @@ struct DemoArgs {
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
-  std::string subcarriers;  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
+  std::string subcarriers;                  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
   std::optional<double> profile_tolerance;  // aoa-engine's profile_tolerance; unset = its default
   DemoFaults faults;
 };

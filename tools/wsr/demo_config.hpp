@@ -17,11 +17,11 @@ struct DemoSettings {
   std::string profiles_file;  // absolute; "" = the built-in loopback participant
   // `wsr demo --secure`: each robot's DDS Security enclave (absolute); a robot not in it is open.
   std::map<std::string, std::string> security_enclaves;
-  double speed = 2.0;       // replay (or simulation) speed factor
+  double speed = 2.0;  // replay (or simulation) speed factor
   // Built-in loopback discovery announces to this many participant indexes per host (docs/dds.md,
   // pitfall 7): every service of every robot is one, so the demo sizes it to its team.
   int max_initial_peers_range = 32;
-  std::string subcarriers;  // the aoa-engine's subcarriers; "" = its default
+  std::string subcarriers;                  // the aoa-engine's subcarriers; "" = its default
   std::optional<double> profile_tolerance;  // the aoa-engine's profile_tolerance; unset = its default
   // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
   // they replay the team's files.

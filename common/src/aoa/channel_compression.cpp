@@ -36,7 +36,7 @@ Decomposition Decompose(const ApertureData& data) {
     d.h /= max_abs;
   }
   Eigen::MatrixXcd gram = Eigen::MatrixXcd::Zero(k, k);
-  gram.selfadjointView<Eigen::Lower>().rankUpdate(d.h.adjoint());  // HᴴH, lower half
+  gram.selfadjointView<Eigen::Lower>().rankUpdate(d.h.adjoint());      // HᴴH, lower half
   const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXcd> solver(gram);  // reads the lower half
   d.basis = solver.eigenvectors().rowwise().reverse();                 // Eigen sorts ascending
   d.energy.resize(static_cast<std::size_t>(k));

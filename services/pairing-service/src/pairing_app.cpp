@@ -164,9 +164,8 @@ int PairingApp::Run() {
           "window {} {}->{}: {} forward, {} reverse, {} pairs, published {} "
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
           w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(), after,
-          assembler_.last_close_reason(),
-          assembler_.last_release_reason(), built_ms, w.status == pairing::LinkStatus::kOk ? "" : ", ",
-          w.status_message);
+          assembler_.last_close_reason(), assembler_.last_release_reason(), built_ms,
+          w.status == pairing::LinkStatus::kOk ? "" : ", ", w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
     }
     const pairing::AssemblerStats& st = assembler_.stats();

@@ -54,7 +54,7 @@ struct ProfileOptions {
 struct AoaProfile {
   AngleGrid grid;
   std::vector<double> values;
-  double raw_max = 0.0;  // max of the un-normalized profile (power units of |h|²)
+  double raw_max = 0.0;       // max of the un-normalized profile (power units of |h|²)
   int channels_computed = 0;  // channel profiles summed: the input's, or fewer eigen-channels
 
   double At(int i, int k) const { return values[static_cast<std::size_t>(k) * grid.n_azimuth + i]; }
