@@ -270,11 +270,12 @@ def main():
               flush=True)
 
         # The compose team's config templates are what `wsr demo` writes for this run (same keys and
-        # numbers), up to the paths, the start instant, the domain and the comment.
+        # numbers), up to the paths, the start instant, the dds section and the comment.
         def normalize(text, sim_root):
             text = text.replace(sim_root, "/team/sim")
             text = re.sub(r"start_at_unix_ms: \S+", "start_at_unix_ms: @START_MS@", text)
-            text = re.sub(r"^dds:\n  domain_id: \d+\n", "", text, flags=re.M)
+            # The team's dds section comes from the environment (domain, profiles), not the template.
+            text = re.sub(r"^dds:\n(?:  .*\n)*", "", text, flags=re.M)
             return [l for l in text.splitlines() if not l.startswith("#")]
         for r in ROBOTS:
             tmpl = os.path.join(args.source_dir, "deploy/compose/team", r + ".yaml.in")
