@@ -39,6 +39,7 @@ nlohmann::json SampleToJson(const dataset::Sample& s) {
     j["estimated_elevation_deg"] = s.estimated_elevation_deg;
     j["azimuth_error_deg"] = s.azimuth_error_deg;
     j["profile_variance"] = s.profile_variance;
+    j["profile_channels"] = s.profile_channels;
     j["origin"] = ToString(s.origin);
     j["origin_offset_m"] = {s.bearing_origin_m.x(), s.bearing_origin_m.y(), s.bearing_origin_m.z()};
     j["aperture_centroid_m"] = {s.aperture_centroid_m.x(), s.aperture_centroid_m.y(), s.aperture_centroid_m.z()};

@@ -26,6 +26,7 @@ void RecordEstimate(const pipeline::LinkAperture& aperture, const pipeline::Bear
   s.estimated_azimuth_deg = est.azimuth_deg;
   s.estimated_elevation_deg = est.elevation_deg();
   s.profile_variance = est.profile_variance;
+  s.profile_channels = est.profile.channels_computed;
   s.rejected = est.rejected;
   s.top_peaks = est.top_peaks;
   s.peaks_above_threshold = est.peaks_above_threshold;

@@ -33,6 +33,7 @@ struct Sample {
   double estimated_elevation_deg = 0.0;
   double azimuth_error_deg = 0.0;  // wrap(true − estimate), ∈ [−180, 180)
   double profile_variance = 1.0;
+  int profile_channels = 0;  // channel profiles summed: 30 subcarriers, or fewer eigen-channels
   bool rejected = true;
   int peaks_above_threshold = 0;
   std::vector<aoa::ProfilePeak> top_peaks;
