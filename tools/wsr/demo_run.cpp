@@ -22,7 +22,9 @@ namespace {
 
 constexpr const char* kConsumers[] = {"pairing-service", "aoa-engine", "localizer"};
 constexpr const char* kProducers[] = {"csi-capture", "pose-provider"};
-constexpr double kStartupTimeoutS = 30.0;
+// Every consumer must be up within this (at least 30 s; 3 s per robot: a 20-robot team on one 2-core
+// host starts 100 participants that all discover each other).
+double StartupTimeoutS(std::size_t robots) { return std::max(30.0, 3.0 * static_cast<double>(robots)); }
 
 double SecondsSince(int64_t start_ns) { return (MonotonicNs() - start_ns) * 1e-9; }
 
@@ -127,7 +129,8 @@ class DemoTeamRun {
     const std::size_t expected = team_.robots.size() * std::size(kConsumers);
     std::set<std::string> up;
     const int64_t start_ns = MonotonicNs();
-    while (up.size() < expected && SecondsSince(start_ns) < kStartupTimeoutS) {
+    const double timeout_s = StartupTimeoutS(team_.robots.size());
+    while (up.size() < expected && SecondsSince(start_ns) < timeout_s) {
       notifier_.Wait(std::chrono::milliseconds(50));
       for (auto& [s, rx_ns] : statuses_->queue().TakeAll()) {
         (void)rx_ns;
