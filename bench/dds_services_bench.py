@@ -254,6 +254,18 @@ def main():
         hwm = max(h for _, _, h in v) / 1024
         services[name] = {"cpu_s": cpu, "rss_mb": rss, "peak_rss_mb": hwm, "runs": len(v)}
         print(f"  {name:26s} {cpu:12.2f} {rss:13.1f} {hwm:12.1f}")
+    if len(services) > 10:
+        # A large team: per kind of service, over its robots (the requester's own listed above).
+        print(f"\nper kind of service over the robots (median / max of the per-process figures)")
+        print(f"  {'service':26s} {'CPU s med/max':>14s} {'RSS MB med/max':>15s}")
+        kinds = {}
+        for name, v in services.items():
+            kinds.setdefault(name.split("/", 1)[-1], []).append(v)
+        for kind in sorted(kinds):
+            v = kinds[kind]
+            cpu = [x["cpu_s"] for x in v]
+            rss = [x["peak_rss_mb"] for x in v]
+            print(f"  {kind:26s} {med(cpu):6.2f}/{max(cpu):<7.2f} {med(rss):7.1f}/{max(rss):<7.1f}")
     wires = [r["loopback_bytes"] for r in runs if r.get("loopback_bytes")]
     if wires:
         pkts = [r["loopback_packets"] for r in runs if r.get("loopback_packets")]
