@@ -216,7 +216,8 @@ def main():
         runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work,
                      "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None})
         print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s): " +
-              ", ".join(f"{b['robot']}->{b['neighbour']} {b.get('latency_ms', float('nan')):.1f} ms"
+              ", ".join(f"{b['robot']}->{b['neighbour']} " +
+                        (f"{b.get('latency_ms', float('nan')):.1f} ms" if b.get("status") == "OK" else "-") +
                         f" [{b.get('status')}]" for b in out["bearings"]), flush=True)
         if not a.keep_logs and p.returncode == 0:
             shutil.rmtree(work, ignore_errors=True)
