@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 
 #include <yaml-cpp/yaml.h>
@@ -130,7 +131,7 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
 }  // namespace
 
 int DemoPeersRange(std::size_t robots) {
-  constexpr std::size_t kServicesPerRobot = 5;  // csi-capture, pose-provider, pairing-service, aoa-engine, localizer
+  constexpr std::size_t kServicesPerRobot = std::size(kDemoConsumers) + std::size(kDemoProducers);
   constexpr std::size_t kSpareParticipants = 16;
   return static_cast<int>(std::clamp<std::size_t>(kServicesPerRobot * robots + kSpareParticipants, 32, 256));
 }

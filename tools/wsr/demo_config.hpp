@@ -35,7 +35,11 @@ struct DemoSettings {
 // The YAML of 'robot's config. 'start_at_unix_ms' is the common instant the producers start at (0 for
 // the consumers' copy, which does not read it). Paths are written as given: pass absolute ones (a
 // service resolves a relative path against the config file's own directory).
-// max_initial_peers_range for a team of 'robots' on one host: five services per robot, the demo's own
+// The services the demo runs per robot: the consumers start first, the producers once they are up.
+inline constexpr const char* kDemoConsumers[] = {"pairing-service", "aoa-engine", "localizer"};
+inline constexpr const char* kDemoProducers[] = {"csi-capture", "pose-provider"};
+
+// max_initial_peers_range for a team of 'robots' on one host: every service of every robot, the demo's own
 // participant and room for a user's tools (wsr bearings, a ROS 2 node); at least the services' default
 // 32, at most the key's 256. (With 32, the services of a 7th robot on the host were never discovered.)
 int DemoPeersRange(std::size_t robots);

@@ -20,8 +20,6 @@
 namespace wsr::cli {
 namespace {
 
-constexpr const char* kConsumers[] = {"pairing-service", "aoa-engine", "localizer"};
-constexpr const char* kProducers[] = {"csi-capture", "pose-provider"};
 // Every consumer must be up within this (at least 30 s; 3 s per robot: a 20-robot team on one 2-core
 // host starts 100 participants that all discover each other).
 double StartupTimeoutS(std::size_t robots) { return std::max(30.0, 3.0 * static_cast<double>(robots)); }
@@ -84,7 +82,7 @@ class DemoTeamRun {
     const int64_t t_start_ns = MonotonicNs();
     for (const DemoRobot& r : team_.robots) {
       const std::string cfg = WriteConfig(r, /*producers=*/false, 0);
-      for (const char* svc : kConsumers) Launch(r, svc, cfg);
+      for (const char* svc : kDemoConsumers) Launch(r, svc, cfg);
     }
     WaitForConsumers();
     say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
@@ -98,7 +96,7 @@ class DemoTeamRun {
     const int64_t start_ms = WallClockNs() / 1000000 + 1500;
     for (const DemoRobot& r : team_.robots) {
       const std::string cfg = WriteConfig(r, /*producers=*/true, start_ms);
-      for (const char* svc : kProducers) Launch(r, svc, cfg);
+      for (const char* svc : kDemoProducers) Launch(r, svc, cfg);
     }
     const bool live = !plan_.settings.scenario_file.empty();
     say_(std::string(live ? "simulating live (" : "replaying (") +
@@ -126,7 +124,7 @@ class DemoTeamRun {
 
   // Every consumer announces itself on rt/wsr/status once it runs.
   void WaitForConsumers() {
-    const std::size_t expected = team_.robots.size() * std::size(kConsumers);
+    const std::size_t expected = team_.robots.size() * std::size(kDemoConsumers);
     std::set<std::string> up;
     const int64_t start_ns = MonotonicNs();
     const double timeout_s = StartupTimeoutS(team_.robots.size());

@@ -70,7 +70,7 @@ struct BearingConfig {
   double variance_threshold = 0.9;  // τ
   // The subcarriers' profile over its leading eigen-channels: every cell of the normalized profile
   // within this fraction of its maximum of the all-subcarrier sum (aoa/channel_compression.hpp). On
-  // the real data 6–17 of 30 channels; no bearing, peak list or rejection changed (docs/performance.md).
+  // the real data 5–17 of 30 channels; no bearing, peak list or rejection changed (docs/performance.md).
   // 0 = every subcarrier.
   double profile_tolerance = 0.01;
   // Where the profile variance is measured for planar methods: the azimuth marginal (the paper's 2D
