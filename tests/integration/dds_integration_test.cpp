@@ -14,15 +14,19 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include <catch2/catch.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <nlohmann/json.hpp>
 
+#include "run_command.hpp"
 #include "test_data.hpp"
 #include "test_domain.hpp"
+#include "wsr/csi/dat_io.hpp"
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/dds/conversions.hpp"
+#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/dds/topics.hpp"
@@ -254,11 +258,28 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   // by this durable writer, for each of the 4 robots. Writing before rx's engine matched left it only the
   // last 64 of the burst (the history depth): 0 of 50 bad requests counted, 64 of 300 answered.
   REQUIRE(requests->WaitForReaders(8, std::chrono::seconds(30)));
+  // rx's neighbours read rx's CSI filtered to their own MACs (csi_filter.hpp), which rx's csi-capture
+  // names in its heartbeat: a quarter of the burst claims no transmitter, the rest each neighbour's.
+  std::vector<std::string> neighbour_macs;
+  const auto macs_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (neighbour_macs.size() < 3 && std::chrono::steady_clock::now() < macs_deadline) {
+    notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [s, rx] : status->queue().TakeAll()) {
+      (void)rx;
+      if (s.robot() != "rx" || s.service() != "csi-capture") continue;
+      neighbour_macs.clear();
+      for (const auto& c : s.counters()) {
+        if (c.name().rfind("published_from:", 0) == 0) neighbour_macs.push_back(c.name().substr(15));
+      }
+    }
+  }
+  REQUIRE(neighbour_macs.size() == 3);
   constexpr int kBadFrames = 200;
   constexpr int kBadRequests = 50;
   for (int i = 0; i < kBadFrames; ++i) {
     wsr_msgs::msg::CsiFrame f;
     f.robot("rx");
+    f.peer_mac(i % 4 < 3 ? neighbour_macs[static_cast<std::size_t>(i % 4)] : std::string());
     f.frame_seq(static_cast<uint32_t>(i));
     f.packet_id(static_cast<uint32_t>(i));
     f.payload(std::vector<uint8_t>(static_cast<std::size_t>(7 + i % 50), static_cast<uint8_t>(i)));  // no valid record
@@ -358,11 +379,12 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   CHECK(engine_dropped == kBadRequests);
   CHECK(future_answers == kFutureRequests);
   CHECK(future_refused == kFutureRequests);
-  // rx's neighbours read rx's CSI as reverse frames: they dropped the same burst.
+  // rx's neighbours read rx's CSI as reverse frames, each only the frames that name its MAC: each dropped
+  // its quarter of the burst, and the frames that name no transmitter reached none of them.
   CHECK(neighbour_pairing_dropped.size() == 3);
   for (const auto& [robot, dropped] : neighbour_pairing_dropped) {
     INFO(robot);
-    CHECK(dropped == kBadFrames);
+    CHECK(dropped == kBadFrames / 4);
   }
   // And the team still produced the offline bearings.
   std::ifstream in(out_path);
@@ -581,4 +603,97 @@ TEST_CASE("Samples a full reader queue drops are counted in the status, in total
   CHECK(counters["queue_overflow"] == kSent - 4);
   CHECK(counters[std::string("queue_overflow:") + wsr::dds::kBearingRequestTopic] == kSent - 4);
   CHECK(counters["samples_lost"] == 0);
+}
+
+TEST_CASE("A robot's CSI reaches each neighbour filtered by the writer to the frames of that neighbour's packets") {
+  // rx's log of the fixture run holds the frames of three transmitters. A real csi-capture replays it on
+  // rx's topic; three readers (as three neighbours' pairing-services subscribe) are filtered to one MAC
+  // each, a fourth reads everything. The reference is the file itself, counted by the offline reader.
+  const std::string dat = wsr::test::FixtureDir() +
+                          "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/"
+                          "csi_rx_2021-06-27_202550.dat";
+  const wsr::csi::DatReadResult file = wsr::csi::ReadDatFile(dat);
+  std::map<std::string, uint64_t> expected;  // frames per transmitter (WSR records)
+  for (const auto& r : file.records) {
+    if (r.format == wsr::csi::RecordFormat::kWsr) ++expected[wsr::csi::FormatMac(r.mac)];
+  }
+  const std::vector<std::string> macs = {"00:21:6A:3F:17:5A", "00:21:6A:30:D2:3C", "00:21:6A:B2:6E:FA"};
+  for (const auto& m : macs) REQUIRE(expected[m] > 100);  // each link has real traffic in the file
+  uint64_t total = 0;
+  for (const auto& [mac, n] : expected) total += n;
+
+  const std::string config = "/tmp/wsr-it-filter-" + std::to_string(::getpid()) + ".yaml";
+  {
+    std::ofstream o(config);
+    o << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n";
+    for (std::size_t i = 0; i < macs.size(); ++i) o << "    - {name: tx" << i + 2 << ", mac: \"" << macs[i] << "\"}\n";
+    o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: 4\n  wait_for_readers_timeout_s: 60\n"
+      << "  dat_replay:\n    file: " << dat << "\n    speed_factor: 0\n";
+  }
+  wsr::dds::ParticipantOptions o;
+  o.domain_id = TestDomain();
+  o.name = "wsr/test/csi_filter";
+  wsr::dds::Participant participant(o);
+  std::vector<std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::CsiFrame>>> filtered;
+  for (const auto& m : macs) {
+    filtered.push_back(participant.CreateFilteredReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+        wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 100000, nullptr,
+        {wsr::dds::kCsiPeerFilterClass, wsr::dds::kCsiPeerFilterExpression, {m}}));
+  }
+  auto all = participant.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 100000, nullptr);
+  auto statuses = participant.CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
+      wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 1000, nullptr);
+
+  const std::string bin = std::string(WSR_BINARY_DIR) + "/services/csi-capture/wsr-csi-capture";
+  const std::string log = "/tmp/wsr-it-filter-" + std::to_string(::getpid()) + ".log";
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    std::freopen(log.c_str(), "w", stderr);
+    ::execl(bin.c_str(), bin.c_str(), "--config", config.c_str(), "--domain", std::to_string(TestDomain()).c_str(),
+            static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  // Until csi-capture is FINISHED and every frame it counted has arrived (reliable readers, deep queues).
+  std::map<std::string, uint64_t> counters;
+  std::vector<std::vector<std::string>> got(macs.size());
+  uint64_t got_all = 0;
+  bool finished = false;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    for (auto& [s, rx_ns] : statuses->queue().TakeAll()) {
+      (void)rx_ns;
+      if (s.robot() != "rx" || s.service() != "csi-capture") continue;
+      finished = s.state() == static_cast<uint8_t>(wsr::dds::ServiceState::kFinished);
+      for (const auto& c : s.counters()) counters[c.name()] = c.value();
+    }
+    for (std::size_t i = 0; i < macs.size(); ++i) {
+      for (auto& [f, rx_ns] : filtered[i]->queue().TakeAll()) got[i].push_back(f.peer_mac());
+    }
+    got_all += all->queue().TakeAll().size();
+    if (finished && got_all >= total && got[0].size() >= expected[macs[0]] && got[1].size() >= expected[macs[1]] &&
+        got[2].size() >= expected[macs[2]]) {
+      break;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  INFO(wsr::test::Slurp(log));
+  REQUIRE(finished);
+  CHECK(got_all == total);
+  for (std::size_t i = 0; i < macs.size(); ++i) {
+    INFO(macs[i]);
+    CHECK(got[i].size() == expected[macs[i]]);
+    CHECK(std::all_of(got[i].begin(), got[i].end(), [&](const std::string& m) { return m == macs[i]; }));
+    // What a neighbour's pairing-service compares its count with.
+    CHECK(counters[wsr::dds::PublishedFromCounter(*wsr::csi::ParseMac(macs[i]))] == expected[macs[i]]);
+  }
+  // Filtered by the writer: csi-capture evaluated each frame once per filtered reader, and this process,
+  // which holds the readers, evaluated none (Fast DDS trusts the writer's verdict carried with the sample).
+  CHECK(counters["csi_filter_evaluations"] == total * macs.size());
+  CHECK(wsr::dds::CsiPeerFilterEvaluations() == 0);
+  std::remove(config.c_str());
+  std::remove(log.c_str());
 }

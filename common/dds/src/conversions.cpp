@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <string_view>
 
 #include "wsr/core/angles.hpp"
 #include "wsr/core/constants.hpp"
@@ -13,6 +14,8 @@
 
 namespace wsr::dds {
 namespace {
+
+constexpr std::string_view kPublishedFromPrefix = "published_from:";
 
 bool Finite3(double x, double y, double z) { return std::isfinite(x) && std::isfinite(y) && std::isfinite(z); }
 
@@ -662,7 +665,17 @@ std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr_msgs::msg::Servi
   d.service = m.service();
   d.state = static_cast<ServiceState>(m.state());
   d.published = m.published();
+  for (const auto& c : m.counters()) {
+    if (std::string_view(c.name()).substr(0, kPublishedFromPrefix.size()) != kPublishedFromPrefix) continue;
+    const auto mac = csi::ParseMac(c.name().substr(kPublishedFromPrefix.size()));
+    if (!mac) return fail("counter '" + c.name() + "' names no MAC address");
+    d.published_from[*mac] = c.value();
+  }
   return d;
+}
+
+std::string PublishedFromCounter(const csi::MacAddress& mac) {
+  return std::string(kPublishedFromPrefix) + csi::FormatMac(mac);
 }
 
 // ---- requester token ---------------------------------------------------------------------------

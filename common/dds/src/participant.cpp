@@ -9,6 +9,7 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/security.hpp"
 
 namespace wsr::dds {
@@ -85,6 +86,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     const std::string problem = CheckEnclave(options.security_enclave);
     if (!problem.empty()) throw ProfilesError(problem);
     ApplySecurity(options.security_enclave, qos);
+    secured_ = true;
   }
   // The default StatusMask would let on_data_on_readers swallow data (docs/dds.md, pitfall 2): no
   // participant listener at all.
@@ -96,6 +98,12 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
                                   : " with security enclave '" + options.security_enclave +
                                         "' (`wsr security check` says whether its certificate and documents "
                                         "are valid for this domain)"));
+  }
+  // Before any endpoint: a writer looks the class of a discovered reader's filter up here (csi_filter.hpp).
+  if (participant_->register_content_filter_factory(kCsiPeerFilterClass, &CsiPeerFilterFactoryInstance()) !=
+      ReturnCode_t::RETCODE_OK) {
+    factory->delete_participant(participant_);
+    throw std::runtime_error(std::string("cannot register the DDS content filter ") + kCsiPeerFilterClass);
   }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
@@ -126,13 +134,34 @@ fdds::Topic* Participant::GetTopic(const std::string& name, fdds::TypeSupport ty
   return topic;
 }
 
+fdds::TopicDescription* Participant::GetFilteredTopic(fdds::Topic* topic, const ContentFilter& filter) {
+  std::string key = topic->get_name() + "|" + filter.class_name + "|" + filter.expression;
+  for (const std::string& p : filter.parameters) key += "|" + p;
+  std::lock_guard<std::mutex> lock(topics_mutex_);
+  auto it = filtered_topics_.find(key);
+  if (it != filtered_topics_.end()) return it->second;
+  // A local name only (discovery announces the related topic and the filter): unique per participant.
+  const std::string name = topic->get_name() + "#filtered" + std::to_string(filtered_topics_.size());
+  fdds::ContentFilteredTopic* cft = participant_->create_contentfilteredtopic(
+      name, topic, filter.expression, filter.parameters, filter.class_name.c_str());
+  if (!cft) {
+    throw std::runtime_error("cannot create a " + filter.class_name + " content filter '" + filter.expression +
+                             "' on " + topic->get_name());
+  }
+  filtered_topics_[key] = cft;
+  return cft;
+}
+
 fdds::DataWriterQos Participant::WriterQos(TopicKind kind) const {
   fdds::DataWriterQos qos;
-  if (have_profiles_ &&
-      publisher_->get_datawriter_qos_from_profile(ProfileName(kind), qos) == ReturnCode_t::RETCODE_OK) {
-    return qos;
+  if (!have_profiles_ ||
+      publisher_->get_datawriter_qos_from_profile(ProfileName(kind), qos) != ReturnCode_t::RETCODE_OK) {
+    qos = DefaultWriterQos(kind);
   }
-  return DefaultWriterQos(kind);
+  // Fast DDS 2.9.1 with DDS Security loses samples of a writer that filters for its readers (docs/dds.md,
+  // pitfall 19): secured writers never do.
+  if (secured_) qos.writer_resource_limits().reader_filters_allocation.maximum = 0;
+  return qos;
 }
 
 fdds::DataReaderQos Participant::ReaderQos(TopicKind kind) const {

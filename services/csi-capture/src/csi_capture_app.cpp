@@ -4,6 +4,7 @@
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
+#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::csi_capture {
@@ -37,6 +38,7 @@ CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
+  for (const auto& nb : context.robot.neighbours) published_from_[nb.mac] = 0;
   context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
   if (made_.radio && config_.RunsRadio()) SetupRadio();
 }
@@ -106,6 +108,10 @@ void CsiCaptureApp::Publish(ConnectorMessage&& message) {
   if (writer_->Write(*frame)) {
     ++frame_seq_;
     ++counters.published;
+    if (const auto mac = csi::ParseMac(frame->peer_mac())) {
+      const auto it = published_from_.find(*mac);
+      if (it != published_from_.end()) ++it->second;
+    }
   } else {
     ++counters.errors;
   }
@@ -210,6 +216,7 @@ int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
         context_.logger->info("source finished: {} frames published, {} dropped, {} non-CSI",
                               status_->counters().published.load(), status_->counters().dropped.load(), non_csi_);
         status_->SetCounter("non_csi_messages", non_csi_);
+        SetSourceCounters();
         status_->PublishNow(dds::ServiceState::kFinished, source_->Describe());
         if (config_.exit_at_end) break;
       }
@@ -233,6 +240,10 @@ void CsiCaptureApp::SetSourceCounters() {
   status_->SetCounter("source_invalid", st.invalid);
   status_->SetCounter("source_skipped_bytes", st.skipped_bytes);
   status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
+  // A neighbour reads this stream filtered to its own packets (csi_filter.hpp): with FINISHED, its count
+  // tells it that it has them all.
+  for (const auto& [mac, n] : published_from_) status_->SetCounter(dds::PublishedFromCounter(mac), n);
+  status_->SetCounter("csi_filter_evaluations", dds::CsiPeerFilterEvaluations());
 }
 
 }  // namespace wsr::csi_capture

@@ -8,6 +8,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -59,6 +60,7 @@ class CsiCaptureApp : public service::ServiceApp {
   std::atomic<bool> stop_{false};
   uint32_t frame_seq_ = 0;
   uint64_t non_csi_ = 0;
+  std::map<csi::MacAddress, uint64_t> published_from_;  // frames published per neighbour's MAC
   uint64_t logged_drops_ = 0;
 };
 

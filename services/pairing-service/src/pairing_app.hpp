@@ -31,6 +31,7 @@ class PairingApp : public service::ServiceApp {
 
   service::ServiceContext context_;
   PairingConfig config_;
+  const bool per_link_csi_;  // neighbours' CSI read through the per-link filter (csi_filter.hpp)
   pairing::WindowAssembler assembler_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;

@@ -7,8 +7,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "wsr/core/constants.hpp"
 #include "wsr/dds/codes.hpp"
@@ -808,6 +811,29 @@ TEST_CASE("A status heartbeat converts to its values, a malformed one names the 
   bad.robot("");
   CHECK(ErrorOf([&](std::string* e) { return wd::FromServiceStatusMsg(bad, e); }) ==
         "robot '' is not a valid robot name");
+}
+
+TEST_CASE("csi-capture's frames per transmitter travel as named counters, one that names no MAC is refused") {
+  wsr_msgs::msg::ServiceStatus s;
+  s.robot("tx2");
+  s.service("csi-capture");
+  s.state(static_cast<uint8_t>(wd::ServiceState::kFinished));
+  const wsr::csi::MacAddress other{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
+  for (const auto& [name, value] : std::vector<std::pair<std::string, uint64_t>>{
+           {wd::PublishedFromCounter(kMac), 1544}, {wd::PublishedFromCounter(other), 0}, {"non_csi_messages", 7}}) {
+    wsr_msgs::msg::Counter c;
+    c.name(name);
+    c.value(value);
+    s.counters().push_back(c);
+  }
+  CHECK(wd::PublishedFromCounter(kMac) == "published_from:00:21:6A:3F:17:5A");
+  std::string error;
+  const auto d = wd::FromServiceStatusMsg(s, &error);
+  REQUIRE(d);
+  CHECK(d->published_from == std::map<wsr::csi::MacAddress, uint64_t>{{kMac, 1544}, {other, 0}});
+  s.counters()[1].name("published_from:00:21:6A");
+  CHECK(ErrorOf([&](std::string* e) { return wd::FromServiceStatusMsg(s, e); }) ==
+        "counter 'published_from:00:21:6A' names no MAC address");
 }
 
 TEST_CASE("A DDS domain id is digits only, 0 to 101") {

@@ -7,6 +7,7 @@
 #include <array>
 #include <complex>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -130,7 +131,13 @@ struct ServiceStatusData {
   std::string service;  // "csi-capture", ...
   ServiceState state = ServiceState::kStarting;
   uint64_t published = 0;  // samples written so far; final once the state is kFinished
+  // csi-capture: frames published per transmitter, for each configured neighbour's MAC
+  // (PublishedFromCounter), so that a reader filtered to one transmitter knows when it has them all.
+  std::map<csi::MacAddress, uint64_t> published_from;
 };
+// The name of csi-capture's status counter of frames published from transmitter 'mac':
+// "published_from:00:21:6A:3F:17:5A".
+std::string PublishedFromCounter(const csi::MacAddress& mac);
 // Rejects an invalid robot name, an empty service name and an unknown state.
 std::optional<ServiceStatusData> FromServiceStatusMsg(const wsr_msgs::msg::ServiceStatus& msg, std::string* error);
 
