@@ -30,11 +30,10 @@ PairingApp::PairingApp(const service::ServiceContext& context)
       dds::kCsiPeerFilterClass, dds::kCsiPeerFilterExpression, {csi::FormatMac(context.robot.mac)}};
   for (const auto& nb : context.robot.neighbours) {
     neighbour_csi_[nb.name] =
-        per_link_csi_
-            ? participant_->CreateFilteredReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-                  dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_, own_packets)
-            : participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-                  dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
+        per_link_csi_ ? participant_->CreateFilteredReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+                            dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_, own_packets)
+                      : participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+                            dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
   }
   poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
       dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.assembler.max_poses),
@@ -134,9 +133,8 @@ void PairingApp::Drain() {
       // never counts as finished (the time rules release the link).
       const auto from_me = s->published_from.find(context_.robot.mac);
       const bool counted = from_me != s->published_from.end();
-      assembler_.SetNeighbourEnd(s->robot, per_link_csi_ ? pairing::StreamEnd{end.finished && counted,
-                                                                              counted ? from_me->second : 0}
-                                                         : end);
+      assembler_.SetNeighbourEnd(
+          s->robot, per_link_csi_ ? pairing::StreamEnd{end.finished && counted, counted ? from_me->second : 0} : end);
     }
   }
 }
