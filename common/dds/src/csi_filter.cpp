@@ -1,6 +1,7 @@
 #include "wsr/dds/csi_filter.hpp"
 
 #include <atomic>
+#include <cctype>
 #include <cstring>
 
 #include <fastcdr/Cdr.h>
@@ -21,28 +22,46 @@ std::atomic<uint64_t> g_evaluations{0};
 
 class CsiPeerFilter final : public fdds::IContentFilter {
  public:
-  explicit CsiPeerFilter(const csi::MacAddress& mac) : mac_(mac) {}
+  explicit CsiPeerFilter(const csi::MacAddress& mac) : mac_text_(csi::FormatMac(mac)) {}
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
     g_evaluations.fetch_add(1, std::memory_order_relaxed);
-    // Compared as addresses, not text: a frame whose peer_mac does not parse (stock records: "") is not ours.
-    const std::optional<std::string> peer = PeerMacOfCsiPayload(payload);
-    if (!peer) return false;
-    const std::optional<csi::MacAddress> mac = csi::ParseMac(*peer);
-    return mac && *mac == mac_;
+    // The canonical text in any case, as FromCsiFrameMsg accepts it; a frame with no or another
+    // transmitter (stock records: "") is not ours. No allocation: the writer runs this per frame and reader.
+    const std::optional<std::string_view> peer = PeerMacOfCsiPayload(payload);
+    if (!peer || peer->size() != mac_text_.size()) return false;
+    for (std::size_t i = 0; i < mac_text_.size(); ++i) {
+      if (std::toupper(static_cast<unsigned char>((*peer)[i])) != mac_text_[i]) return false;
+    }
+    return true;
   }
-  void set_mac(const csi::MacAddress& mac) { mac_ = mac; }
+  void set_mac(const csi::MacAddress& mac) { mac_text_ = csi::FormatMac(mac); }
 
  private:
-  csi::MacAddress mac_;
+  std::string mac_text_;  // csi::FormatMac: upper case
 };
+
+// A CDR string (uint32 length with its terminating NUL, then the bytes) as a view into the buffer;
+// nullopt when its length runs past the end.
+std::optional<std::string_view> ReadStringView(eprosima::fastcdr::Cdr& cdr) {
+  uint32_t length = 0;
+  cdr >> length;
+  char* start = cdr.getCurrentPosition();
+  if (length == 0) return std::string_view(start, 0);
+  // A non-owning buffer cannot grow: false past the end. The last byte is read, not jumped: after a 4-byte
+  // read Fast CDR 1.0 skips the alignment of the next 4-byte field, which a jump does not reset.
+  if (!cdr.jump(length - 1)) return std::nullopt;
+  char last = 0;
+  cdr >> last;
+  return std::string_view(start, last == '\0' ? length - 1 : length);
+}
 
 }  // namespace
 
-std::optional<std::string> PeerMacOfCsiPayload(const eprosima::fastrtps::rtps::SerializedPayload_t& payload) {
+std::optional<std::string_view> PeerMacOfCsiPayload(const eprosima::fastrtps::rtps::SerializedPayload_t& payload) {
   if (payload.data == nullptr || payload.length < 4) return std::nullopt;
   // The fields before peer_mac, in the generated serializer's order (wsr_msgs/CsiFrame.msg):
   // header {stamp {int32 sec, uint32 nanosec}, string frame_id}, string robot, uint32 frame_seq,
-  // uint8 source_kind, uint8 format. Fast CDR checks every string length against the bytes left.
+  // uint8 source_kind, uint8 format. Fast CDR checks every fixed-size read against the bytes left.
   eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(payload.data), payload.length);
   eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN, eprosima::fastcdr::Cdr::DDS_CDR);
   try {
@@ -50,9 +69,10 @@ std::optional<std::string> PeerMacOfCsiPayload(const eprosima::fastrtps::rtps::S
     int32_t sec = 0;
     uint32_t nanosec = 0, frame_seq = 0;
     uint8_t source_kind = 0, format = 0;
-    std::string frame_id, robot, peer_mac;
-    cdr >> sec >> nanosec >> frame_id >> robot >> frame_seq >> source_kind >> format >> peer_mac;
-    return peer_mac;
+    cdr >> sec >> nanosec;
+    if (!ReadStringView(cdr) || !ReadStringView(cdr)) return std::nullopt;  // frame_id, robot
+    cdr >> frame_seq >> source_kind >> format;
+    return ReadStringView(cdr);
   } catch (const eprosima::fastcdr::exception::Exception&) {
     return std::nullopt;
   }

@@ -13,6 +13,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include <fastdds/dds/topic/IContentFilter.hpp>
 #include <fastdds/dds/topic/IContentFilterFactory.hpp>
@@ -25,9 +26,10 @@ inline constexpr const char* kCsiPeerFilterExpression = "peer_mac = %0";  // %0:
 // channel still gets per-link traffic.
 inline constexpr int kMaxFilteredCsiReaders = 256;
 
-// The peer_mac field of a serialized wsr_msgs/CsiFrame (CDR, encapsulation first), read without
-// deserializing the payload; nullopt when the bytes are not a CsiFrame prefix (short, bad lengths).
-std::optional<std::string> PeerMacOfCsiPayload(const eprosima::fastrtps::rtps::SerializedPayload_t& payload);
+// The peer_mac field of a serialized wsr_msgs/CsiFrame (CDR, encapsulation first), read in place without
+// deserializing the payload (a view into it); nullopt when the bytes are not a CsiFrame prefix (short, bad
+// lengths).
+std::optional<std::string_view> PeerMacOfCsiPayload(const eprosima::fastrtps::rtps::SerializedPayload_t& payload);
 
 // Creates filters for kCsiPeerFilterClass on the CsiFrame type: the expression must be
 // kCsiPeerFilterExpression, its one parameter a MAC address (any case). Stateless: one instance serves
