@@ -79,7 +79,7 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   auto& list = windows_[data->neighbour];
   for (auto it = list.begin(); it != list.end(); ++it) {
     if (it->data.window_id != data->window_id) continue;
-    if (it->data.window_start_s == data->window_start_s && it->data.packets.size() == data->packets.size()) {
+    if (it->data.window_start_s == data->window_start_s && it->pairs == data->packets.size()) {
       return;  // a re-delivery (late-joiner history)
     }
     // The same id for another window (a pairing-service whose clock went back): the newer one wins,
@@ -93,10 +93,11 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   // A frame name from the wire is kept if it is one (ROS names are short); else the configured frame.
   const std::string& frame = msg.header().frame_id();
   const bool frame_ok = !frame.empty() && frame.size() <= 256;
-  list.push_back({std::move(*data), frame_ok ? frame : config_.frame_id, std::nullopt});
+  const std::size_t pairs = data->packets.size();
+  list.push_back({std::move(*data), frame_ok ? frame : config_.frame_id, std::nullopt, pairs});
   while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
   Window& w = list.back();
-  context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.data.packets.size());
+  context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.pairs);
   if (config_.auto_publish) {
     Pending unasked;
     unasked.request.robot = context_.robot.name;
@@ -120,6 +121,14 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
   // the channel samples (30 subcarriers per packet).
   c.aperture.data.channels = {};
+  // Nor the window's pairs and poses: only Compute reads them, once. Kept, they were ~0.6 MB per window of
+  // a size that differs per window, held for windows_per_neighbour windows per link among the short-lived
+  // buffers of every later window (DDS sample, aperture, eigen-decomposition, 0.1-0.6 MB each): in the
+  // never-trimmed heap (KeepHeapWarm) their holes rarely fit the next window, so the heap grew in 0.5 MB
+  // steps for an hour (docs/performance.md, soak). Released here, every large buffer but the fixed-size
+  // profile lives for one window, and the next window's buffers reuse the same warm pages.
+  w.data.packets = std::vector<pipeline::PairedPacket>();
+  w.data.trajectory = std::vector<trajectory::PoseSample>();
   last_compute_ms_ = c.compute_ms;
   ++computed_;
   context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms)",

@@ -46,6 +46,7 @@ class AoaEngineApp : public service::ServiceApp {
     pairing::LinkWindow data;
     std::string frame_id;  // the poses' frame the window came in (the bearing's frame)
     std::optional<Computed> computed;
+    std::size_t pairs = 0;  // data.packets.size() on arrival: Compute releases the pairs
   };
   struct Pending {
     dds::BearingRequestData request;
