@@ -1,7 +1,7 @@
 // Inputs trusted only as far as they deserve (issue 11): a running pairing-service and aoa-engine, each its
 // own process, fed by real Fast DDS participants of this test over loopback. What they must refuse, count
 // and survive: samples far larger than their type can be, poses stamped in the future or beyond physics,
-// one participant flooding the engine's pending requests, and invalid requests.
+// one participant flooding the engine's pending requests, invalid requests, and a window delivered twice.
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -485,5 +485,64 @@ TEST_CASE("A link window received in the future is refused: it cannot answer the
   REQUIRE(answered.count(1) == 1);
   INFO(answered.at(1).message);
   CHECK(answered.at(1).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
+  std::system(("rm -rf " + dir).c_str());
+}
+
+TEST_CASE("A link window delivered again after its bearing was computed is not computed again but a reused id is") {
+  // The engine releases a window's pairs once its bearing is computed (docs/performance.md, soak), so a
+  // re-delivery (a late joiner's durable history) must still be told from another window by its start and
+  // its pair count as they arrived, not by the pairs it holds now.
+  const int domain = TestDomain();
+  const std::string dir = TempDir("redelivery");
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: true\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/redelivery"));
+  StatusWatch status(participant, "aoa-engine");
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
+      wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
+  REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
+  // 100 pairs and a robot that stands still: the engine computes (NO_MOTION), which is all this test counts.
+  auto make_window = [](uint32_t id, double start_s) {
+    wsr::pairing::LinkWindow w;
+    w.robot = "rx";
+    w.neighbour = "tx2";
+    w.window_id = id;
+    w.window_start_s = start_s;
+    w.window_end_s = start_s + 3.0;
+    w.last_packet_received_ns = wsr::WallClockNs();
+    w.packets_forward = w.packets_reverse = 100;
+    for (double t_s : {start_s, start_s + 3.0}) {
+      wsr::trajectory::PoseSample pose;
+      pose.t_s = t_s;
+      pose.position_m = Eigen::Vector3d(1, 2, 0);
+      w.trajectory.push_back(pose);
+    }
+    for (int i = 0; i < 100; ++i) {
+      wsr::pipeline::PairedPacket p;
+      p.t_s = start_s + 0.03 * i;
+      p.product.fill({1.0, 0.0});
+      p.position_m = Eigen::Vector3d(1, 2, 0);
+      w.packets.push_back(p);
+    }
+    return w;
+  };
+  auto send_and_wait = [&](const wsr::pairing::LinkWindow& w, uint64_t received) {
+    REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
+    REQUIRE(windows->WaitForAcks(std::chrono::seconds(10)));
+    return status.WaitFor([&](const Heartbeat& h) { return Count(h, "received") >= received; },
+                          std::chrono::seconds(30));
+  };
+  const wsr::pairing::LinkWindow first = make_window(1, 1624839912.0);
+  Heartbeat hb = send_and_wait(first, 1);
+  CHECK(Count(hb, "bearings_computed") == 1);
+  // The same window again: recognised, neither replaced nor computed.
+  hb = send_and_wait(first, 2);
+  CHECK(Count(hb, "bearings_computed") == 1);
+  CHECK(Count(hb, "window_id_reused") == 0);
+  // Id 1 again with another start (a pairing-service whose clock went back): replaced and computed.
+  hb = send_and_wait(make_window(1, 1624839930.0), 3);
+  CHECK(Count(hb, "window_id_reused") == 1);
+  CHECK(Count(hb, "bearings_computed") == 2);
+  CHECK(Count(hb, "dropped") + Count(hb, "rejected") == 0);
   std::system(("rm -rf " + dir).c_str());
 }
