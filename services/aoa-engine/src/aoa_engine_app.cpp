@@ -121,12 +121,10 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
   // the channel samples (30 subcarriers per packet).
   c.aperture.data.channels = {};
-  // Nor the window's pairs and poses: only Compute reads them, once. Kept, they were ~0.6 MB per window of
-  // a size that differs per window, held for windows_per_neighbour windows per link among the short-lived
-  // buffers of every later window (DDS sample, aperture, eigen-decomposition, 0.1-0.6 MB each): in the
-  // never-trimmed heap (KeepHeapWarm) their holes rarely fit the next window, so the heap grew in 0.5 MB
-  // steps for an hour (docs/performance.md, soak). Released here, every large buffer but the fixed-size
-  // profile lives for one window, and the next window's buffers reuse the same warm pages.
+  // Nor the window's pairs and poses (~0.6 MB, a size that differs per window): only this reads them. Held
+  // for windows_per_neighbour windows among later windows' short-lived buffers, their holes in the
+  // never-trimmed heap (KeepHeapWarm) rarely fitted again and RSS grew in 0.5 MB steps for an hour; a lower
+  // mmap threshold or malloc_trim would re-fault ~2.7 MB per link instead (docs/performance.md, soak).
   w.data.packets = std::vector<pipeline::PairedPacket>();
   w.data.trajectory = std::vector<trajectory::PoseSample>();
   last_compute_ms_ = c.compute_ms;

@@ -73,6 +73,8 @@ int RunService(int argc, char** argv, const std::string& service, const AppFacto
 // ~9 us per 4 KB page on the 2-vCPU VM, ~2 ms per buffer and window, more than the pairing itself —
 // so every thread allocates from one heap that is never trimmed or unmapped, pre-faulted once here.
 // Call first thing in main(); 'prefault_bytes' is the service's largest measured dynamic footprint.
+// Such a heap keeps the holes of freed blocks: hold a large buffer of per-window size no longer than it is
+// read (the aoa-engine's kept pairs grew it by 0.5 MB steps: docs/performance.md, soak).
 void KeepHeapWarm(std::size_t prefault_bytes);
 
 // Sleep-free wait helper for loops: true when 'stop' was set.
