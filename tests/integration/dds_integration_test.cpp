@@ -605,7 +605,7 @@ TEST_CASE("Samples a full reader queue drops are counted in the status, in total
   CHECK(counters["samples_lost"] == 0);
 }
 
-TEST_CASE("A robot's CSI reaches each neighbour filtered by the writer to the frames of that neighbour's packets") {
+TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that neighbour's packets") {
   // rx's log of the fixture run holds the frames of three transmitters. A real csi-capture replays it on
   // rx's topic; three readers (as three neighbours' pairing-services subscribe) are filtered to one MAC
   // each, a fourth reads everything. The reference is the file itself, counted by the offline reader.
@@ -690,10 +690,10 @@ TEST_CASE("A robot's CSI reaches each neighbour filtered by the writer to the fr
     // What a neighbour's pairing-service compares its count with.
     CHECK(counters[wsr::dds::PublishedFromCounter(*wsr::csi::ParseMac(macs[i]))] == expected[macs[i]]);
   }
-  // Filtered by the writer: csi-capture evaluated each frame once per filtered reader, and this process,
-  // which holds the readers, evaluated none (Fast DDS trusts the writer's verdict carried with the sample).
-  CHECK(counters["csi_filter_evaluations"] == total * macs.size());
-  CHECK(wsr::dds::CsiPeerFilterEvaluations() == 0);
+  // Filtered by the readers (docs/dds.md, pitfall 20): each of the three evaluated every frame once, and
+  // csi-capture's writer evaluated none.
+  CHECK(wsr::dds::CsiPeerFilterEvaluations() == total * macs.size());
+  CHECK(counters["csi_filter_evaluations"] == 0);
   std::remove(config.c_str());
   std::remove(log.c_str());
 }

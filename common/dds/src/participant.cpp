@@ -86,7 +86,6 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
     const std::string problem = CheckEnclave(options.security_enclave);
     if (!problem.empty()) throw ProfilesError(problem);
     ApplySecurity(options.security_enclave, qos);
-    secured_ = true;
   }
   // The default StatusMask would let on_data_on_readers swallow data (docs/dds.md, pitfall 2): no
   // participant listener at all.
@@ -99,7 +98,7 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
                                         "' (`wsr security check` says whether its certificate and documents "
                                         "are valid for this domain)"));
   }
-  // Before any endpoint: a writer looks the class of a discovered reader's filter up here (csi_filter.hpp).
+  // Before any endpoint: a reader's filter class is looked up here (csi_filter.hpp).
   if (participant_->register_content_filter_factory(kCsiPeerFilterClass, &CsiPeerFilterFactoryInstance()) !=
       ReturnCode_t::RETCODE_OK) {
     factory->delete_participant(participant_);
@@ -154,14 +153,11 @@ fdds::TopicDescription* Participant::GetFilteredTopic(fdds::Topic* topic, const 
 
 fdds::DataWriterQos Participant::WriterQos(TopicKind kind) const {
   fdds::DataWriterQos qos;
-  if (!have_profiles_ ||
-      publisher_->get_datawriter_qos_from_profile(ProfileName(kind), qos) != ReturnCode_t::RETCODE_OK) {
-    qos = DefaultWriterQos(kind);
+  if (have_profiles_ &&
+      publisher_->get_datawriter_qos_from_profile(ProfileName(kind), qos) == ReturnCode_t::RETCODE_OK) {
+    return qos;
   }
-  // Fast DDS 2.9.1 with DDS Security loses samples of a writer that filters for its readers (docs/dds.md,
-  // pitfall 19): secured writers never do.
-  if (secured_) qos.writer_resource_limits().reader_filters_allocation.maximum = 0;
-  return qos;
+  return DefaultWriterQos(kind);
 }
 
 fdds::DataReaderQos Participant::ReaderQos(TopicKind kind) const {

@@ -2,7 +2,6 @@
 
 #include <vector>
 
-#include "wsr/dds/csi_filter.hpp"
 #include "wsr_idl/type_hashes.hpp"
 
 namespace wsr::dds {
@@ -113,11 +112,10 @@ DataWriterQos DefaultWriterQos(TopicKind kind) {
   // Each sample's own size, freed once it leaves the history: in the default (preallocated) modes every
   // payload would be at least the type's bound (CheckedPubSubType), 32 MB for a link window.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-  // Each pairing-service reads a neighbour's CSI through a per-link filter (csi_filter.hpp) that this
-  // writer evaluates for up to this many readers; the list grows only as readers appear.
-  if (kind == TopicKind::kCsi) {
-    qos.writer_resource_limits().reader_filters_allocation.maximum = kMaxFilteredCsiReaders;
-  }
+  // The pairing-services' per-link filters (csi_filter.hpp) are evaluated by the readers: with the writer
+  // filtering for 11 readers, Fast DDS 2.9.1 held the frames of a 12-robot team back for a second
+  // (docs/dds.md, pitfall 20).
+  if (kind == TopicKind::kCsi) qos.writer_resource_limits().reader_filters_allocation.maximum = 0;
   return qos;
 }
 

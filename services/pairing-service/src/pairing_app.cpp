@@ -23,9 +23,9 @@ PairingApp::PairingApp(const service::ServiceContext& context)
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow);
   own_csi_ = participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi, cap, &notifier_);
-  // Of a neighbour's stream only its captures of this robot's packets (the reverse frames) are needed:
-  // filtered by the writer, so the traffic grows with the neighbours, not with the team squared. Not on a
-  // secured domain: Fast DDS 2.9.1 loses filtered samples there (docs/dds.md, pitfall 19).
+  // Of a neighbour's stream only its captures of this robot's packets (the reverse frames) are needed: the
+  // others are dropped inside Fast DDS, never deserialized or queued. Not on a secured domain: Fast DDS
+  // 2.9.1 loses filtered samples there (docs/dds.md, pitfall 19).
   const dds::ContentFilter own_packets{
       dds::kCsiPeerFilterClass, dds::kCsiPeerFilterExpression, {csi::FormatMac(context.robot.mac)}};
   for (const auto& nb : context.robot.neighbours) {
@@ -188,7 +188,7 @@ int PairingApp::Run() {
     status_->SetCounter("own_frames", st.own_frames);
     status_->SetCounter("reverse_frames", st.neighbour_frames);
     status_->SetCounter("foreign_frames", st.foreign_frames);
-    status_->SetCounter("csi_filter_evaluations", dds::CsiPeerFilterEvaluations());  // 0: the writers filter
+    status_->SetCounter("csi_filter_evaluations", dds::CsiPeerFilterEvaluations());
     status_->SetCounter("poses", st.poses);
     status_->SetCounter("buffer_overflow", st.overflow);
     status_->SetCounter("stale_reverse_frames", st.stale_reverse);

@@ -2,13 +2,11 @@
 // Per-link CSI: a content filter that passes only the frames of one transmitter.
 //
 // Robot j's CSI topic carries every frame j captured, from every robot on the channel; robot i's
-// pairing-service needs only the reverse frames of its own packets (peer_mac = i's MAC). Without a filter
-// every pairing-service receives every neighbour's whole stream, so the team's CSI traffic grows with the
-// team squared. Readers of a neighbour's stream therefore subscribe through a ContentFilteredTopic of
-// class kCsiPeerFilterClass, and every participant of ours registers the factory below: Fast DDS then
-// evaluates the filter on the writer's side and sends each reader only its own frames (the rest as GAPs),
-// up to kMaxFilteredCsiReaders readers per writer; further readers, and writers of other participants, are
-// filtered on the reader's side (same result, more traffic). docs/dds.md, "Per-link CSI".
+// pairing-service needs only the reverse frames of its own packets (peer_mac = i's MAC). Readers of a
+// neighbour's stream therefore subscribe through a ContentFilteredTopic of class kCsiPeerFilterClass,
+// whose factory every participant of ours registers. The readers evaluate it (the CSI writers do not
+// filter: Fast DDS 2.9.1 stalls a writer that filters for many readers, docs/dds.md pitfall 20), so a frame
+// of another link is dropped inside Fast DDS before it is deserialized or queued. docs/dds.md, "Per-link CSI".
 
 #include <memory>
 #include <optional>
@@ -22,9 +20,6 @@ namespace wsr::dds {
 
 inline constexpr const char* kCsiPeerFilterClass = "WSR_CSI_PEER_MAC";
 inline constexpr const char* kCsiPeerFilterExpression = "peer_mac = %0";  // %0: "00:21:6A:3F:17:5A"
-// Filters one CSI writer evaluates itself (Fast DDS's default is 32): a team of this many robots on one
-// channel still gets per-link traffic.
-inline constexpr int kMaxFilteredCsiReaders = 256;
 
 // The peer_mac field of a serialized wsr_msgs/CsiFrame (CDR, encapsulation first), read in place without
 // deserializing the payload (a view into it); nullopt when the bytes are not a CsiFrame prefix (short, bad
@@ -34,8 +29,7 @@ std::optional<std::string_view> PeerMacOfCsiPayload(const eprosima::fastrtps::rt
 // Creates filters for kCsiPeerFilterClass on the CsiFrame type: the expression must be
 // kCsiPeerFilterExpression, its one parameter a MAC address (any case). Stateless: one instance serves
 // every participant of the process (CsiPeerFilterFactoryInstance).
-// Filter evaluations in this process, for the status counters: a writer evaluates each frame once per
-// filtered reader; a reader that gets only frames its writer filtered evaluates none.
+// Filter evaluations in this process, for the status counters: once per frame and filtered reader.
 uint64_t CsiPeerFilterEvaluations();
 
 class CsiPeerFilterFactory : public eprosima::fastdds::dds::IContentFilterFactory {

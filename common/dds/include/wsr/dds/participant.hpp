@@ -339,8 +339,8 @@ class Participant {
                                           Notifier* notifier) {
     return MakeReader<T, PubSub>(topic, kind, capacity, notifier, nullptr);
   }
-  // A reader of only the samples 'filter' passes (the filter's class must be registered in every
-  // participant of ours, e.g. kCsiPeerFilterClass, so that the writers evaluate it: csi_filter.hpp).
+  // A reader of only the samples 'filter' passes (its class registered in every participant of ours, e.g.
+  // kCsiPeerFilterClass: csi_filter.hpp).
   template <typename T, typename PubSub>
   std::unique_ptr<Reader<T>> CreateFilteredReader(const std::string& topic, TopicKind kind, std::size_t capacity,
                                                   Notifier* notifier, const ContentFilter& filter) {
@@ -392,7 +392,6 @@ class Participant {
 
   int domain_id_ = 0;
   bool have_profiles_ = false;
-  bool secured_ = false;  // DDS Security on (options.security_enclave)
   eprosima::fastdds::dds::DomainParticipant* participant_ = nullptr;
   eprosima::fastdds::dds::Publisher* publisher_ = nullptr;
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
