@@ -26,7 +26,7 @@ class CsiPeerFilter final : public fdds::IContentFilter {
   bool evaluate(const SerializedPayload& payload, const FilterSampleInfo&, const GUID_t&) const override {
     g_evaluations.fetch_add(1, std::memory_order_relaxed);
     // The canonical text in any case, as FromCsiFrameMsg accepts it; a frame with no or another
-    // transmitter (stock records: "") is not ours. No allocation: the writer runs this per frame and reader.
+    // transmitter (stock records: "") is not ours. No allocation: this runs per frame and filtered reader.
     const std::optional<std::string_view> peer = PeerMacOfCsiPayload(payload);
     if (!peer || peer->size() != mac_text_.size()) return false;
     for (std::size_t i = 0; i < mac_text_.size(); ++i) {
