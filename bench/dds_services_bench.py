@@ -21,9 +21,12 @@ ring 3.2-3.8 m around it (the scenario is written to the run's directory; needs 
 latency grows with the links that close at once.
 --secure runs the team with DDS Security (`wsr demo --secure`): run once with and once without it to
 compare latency, CPU and bytes.
+--discovery-server runs the team with Fast DDS's Discovery Server (`wsr demo --discovery-server`: every
+participant a client of one server instead of announcing itself to every other); the server's CPU and RSS
+are reported as `discovery-server`.
 
 usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT | --neighbours N] [--runs 5] [--speed 2]
-                                   [--secure] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
+                                   [--secure] [--discovery-server] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
 A CMake target runs it on the build tree: `cmake --build BUILD --target dds_services_bench`.
 """
 import argparse, json, math, os, re, shutil, statistics, subprocess, sys, tempfile, time
@@ -80,6 +83,8 @@ def sample(pid):
                 elif line.startswith("VmHWM:"):
                     hwm = int(line.split()[1])
         exe = os.path.basename(argv[0])
+        if exe == "fast-discovery-server":
+            return "discovery-server", cpu, rss, hwm
         if "--config" not in argv or not exe.startswith("wsr-"):
             return None  # e.g. the demo's `wsr simulate` child
         robot = os.path.basename(argv[argv.index("--config") + 1]).split(".")[0].replace("-replay", "")
@@ -149,6 +154,8 @@ def main():
     ap.add_argument("--secure", action="store_true", help="the team with DDS Security (wsr demo --secure)")
     ap.add_argument("--netns", action="store_true",
                     help="each demo in a network namespace of its own (root): count its loopback bytes")
+    ap.add_argument("--discovery-server", action="store_true",
+                    help="the team with a Fast DDS Discovery Server (wsr demo --discovery-server)")
     a = ap.parse_args()
     if not os.access(a.wsr, os.X_OK):
         sys.exit(f"no wsr binary at {a.wsr} (use --wsr BUILD/tools/wsr/wsr)")
@@ -180,6 +187,8 @@ def main():
             cmd += ["--run", a.run]
         if a.secure:
             cmd += ["--secure"]
+        if a.discovery_server:
+            cmd += ["--discovery-server"]
         if a.netns:
             # The demo (same pid: unshare and sh exec it) in a fresh namespace whose only link is its loopback.
             cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$0" "$@"'] + cmd
@@ -274,7 +283,7 @@ def main():
               f"{med(pkts):.0f} packets per run ({len(wires)} runs)")
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"speed": a.speed, "secure": a.secure, "dataset": a.dataset, "runs": runs, "bearings": bearings,
+            json.dump({"speed": a.speed, "secure": a.secure, "discovery_server": a.discovery_server, "dataset": a.dataset, "runs": runs, "bearings": bearings,
                        "latency": summary, "services": services}, f, indent=1)
     if not a.keep_logs:
         shutil.rmtree(base, ignore_errors=True)

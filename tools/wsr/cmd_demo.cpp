@@ -1,6 +1,9 @@
 // wsr demo — a whole team on this machine: every robot's five services as separate processes over DDS
 // on loopback, replaying one run of a dataset, or stepping the simulator live (default); then every
 // bearing against ground truth, and the localization.
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <cstdio>
@@ -48,7 +51,8 @@ struct DemoArgs {
   bool json = false;
   bool keep = false;
   bool repeat = false;
-  bool secure = false;  // a DDS Security keystore of the demo's own, every participant authenticated
+  bool secure = false;            // a DDS Security keystore of the demo's own, every participant authenticated
+  bool discovery_server = false;  // every participant a client of a Fast DDS Discovery Server of the demo's own
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
@@ -124,6 +128,40 @@ std::string MakeWorkDir(const std::string& given) {
   return tmpl;
 }
 
+// A UDP port on 127.0.0.1 that nothing holds right now (the kernel's choice), for the Discovery Server:
+// a fixed 11811 would collide with a user's own server or a second demo.
+int FreeLoopbackUdpPort() {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) throw std::runtime_error("--discovery-server: cannot open a UDP socket");
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t len = sizeof addr;
+  const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
+                  ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
+  ::close(fd);
+  if (!ok) throw std::runtime_error("--discovery-server: no free UDP port on 127.0.0.1");
+  return ntohs(addr.sin_port);
+}
+
+// Fast DDS's Discovery Server (Debian's fastdds-tools) on loopback, and ROS_DISCOVERY_SERVER set for this
+// process and so for every service it starts: Fast DDS then makes each SIMPLE participant a client that
+// announces itself to the server only, instead of to every participant and every port of the peers range
+// (docs/dds.md, "Discovery at scale"). Returns "127.0.0.1:PORT".
+std::string StartDiscoveryServer(ProcessSupervisor& procs, const std::string& work_dir) {
+  const std::string server = FindInPath("fast-discovery-server");
+  if (server.empty()) {
+    throw InputError("--discovery-server: fast-discovery-server is not in PATH (Debian package fastdds-tools)");
+  }
+  const std::string port = std::to_string(FreeLoopbackUdpPort());
+  // SIGINT: the server exits 0 on it (on SIGTERM it dies with 143, which would count as unclean).
+  procs.Start("discovery-server", {server, "-i", "0", "-l", "127.0.0.1", "-p", port},
+              work_dir + "/discovery-server.log", {}, SIGINT);
+  const std::string locator = "127.0.0.1:" + port;
+  ::setenv("ROS_DISCOVERY_SERVER", locator.c_str(), 1);  // server id 0: the first (only) entry
+  return locator;
+}
+
 void RunDemo(DemoArgs a) {
   const int64_t t_start_ns = MonotonicNs();
   const Say say(a.json);
@@ -177,6 +215,13 @@ void RunDemo(DemoArgs a) {
     }
     plan.participant.security_enclave = security::AddMember(keystore, "demo", {security::Role::kOperator, 1});
   }
+  if (a.discovery_server && a.secure) {
+    throw InputError(
+        "--discovery-server with --secure: the server would run without DDS Security and could not authenticate the "
+        "team");
+  }
+  ProcessSupervisor procs;
+  const std::string discovery_server = a.discovery_server ? StartDiscoveryServer(procs, a.work_dir) : "";
   const bool live = !settings.scenario_file.empty();
   for (const std::string& line : team->left_out) say(line);
   char speed_text[32];
@@ -185,9 +230,8 @@ void RunDemo(DemoArgs a) {
       std::to_string(team->robots.size() * 5) + " service processes, DDS domain " + std::to_string(settings.domain_id) +
       (live ? ", simulator live at x" : ", replay speed x") + speed_text +
       (team->spatial ? ", 3D aperture (spatial steering)" : "") + (a.secure ? ", DDS Security on" : "") +
-      ", work dir " + a.work_dir);
+      (discovery_server.empty() ? "" : ", Discovery Server " + discovery_server) + ", work dir " + a.work_dir);
 
-  ProcessSupervisor procs;
   const DemoOutcome outcome = RunDemoTeam(*team, plan, procs, [&say](const std::string& s) { say(s); });
   const nlohmann::json report = DemoReportJson(*team, outcome);
   if (!a.json) PrintDemoReport(report, *team);
@@ -202,7 +246,7 @@ void RunDemo(DemoArgs a) {
       say("service " + c.name + " exited with " + std::to_string(c.exit_code));
     }
   }
-  say("\n" + std::to_string(procs.children().size()) + " services stopped in " + std::to_string(worst_s).substr(0, 5) +
+  say("\n" + std::to_string(procs.children().size()) + " processes stopped in " + std::to_string(worst_s).substr(0, 5) +
       " s (" + std::to_string(unclean) + " unclean); total " +
       std::to_string((MonotonicNs() - t_start_ns) * 1e-9).substr(0, 5) + " s");
   if (a.json) std::printf("%s\n", report.dump(2).c_str());
@@ -236,6 +280,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--secure", args->secure,
                 "DDS Security: a keystore for this run (work dir), every robot and the demo authenticated, "
                 "each robot allowed to publish only its own topics, all data encrypted (docs/security.md)");
+  cmd->add_flag("--discovery-server", args->discovery_server,
+                "Run a Fast DDS Discovery Server on 127.0.0.1 (fast-discovery-server) and make every participant "
+                "its client: discovery traffic grows with the participants, not with their square (large teams)");
   cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
   cmd->add_flag("--repeat", args->repeat,
                 "After the first round, request every moving robot's next motion again each time a round is "

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -57,10 +58,11 @@ pid_t Spawn(const std::vector<std::string>& argv, const std::string& log_path,
 ProcessSupervisor::~ProcessSupervisor() { StopAll(3.0); }
 
 void ProcessSupervisor::Start(const std::string& name, const std::vector<std::string>& argv,
-                              const std::string& log_path, const std::vector<std::string>& unset_env) {
+                              const std::string& log_path, const std::vector<std::string>& unset_env, int stop_signal) {
   Child c;
   c.name = name;
   c.log_path = log_path;
+  c.stop_signal = stop_signal;
   c.pid = Spawn(argv, log_path, unset_env);
   children_.push_back(c);
 }
@@ -92,7 +94,7 @@ bool ProcessSupervisor::Kill(const std::string& name) {
 
 void ProcessSupervisor::StopAll(double grace_s) {
   for (const Child& c : children_) {
-    if (c.pid > 0) ::kill(c.pid, SIGTERM);
+    if (c.pid > 0) ::kill(c.pid, c.stop_signal);
   }
   const int64_t start_ns = MonotonicNs();
   const auto since_start_s = [&] { return (MonotonicNs() - start_ns) * 1e-9; };
@@ -122,6 +124,20 @@ int RunToEnd(const std::vector<std::string>& argv, const std::string& log_path) 
   int status = 0;
   ::waitpid(pid, &status, 0);
   return ExitCodeOf(status);
+}
+
+std::string FindInPath(const std::string& name) {
+  const char* path = std::getenv("PATH");
+  std::string dirs = path ? path : "/usr/bin:/bin";
+  std::size_t begin = 0;
+  while (begin <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', begin), dirs.size());
+    const std::string dir = dirs.substr(begin, end - begin);
+    const std::string candidate = (dir.empty() ? std::string(".") : dir) + "/" + name;
+    if (::access(candidate.c_str(), X_OK) == 0) return candidate;
+    begin = end + 1;
+  }
+  return "";
 }
 
 std::string SelfPath() {
