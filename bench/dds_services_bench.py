@@ -14,6 +14,8 @@ domain each time) on the simulator's default scenario or a dataset run, and repo
     rest is transfer to the engine, waiting behind the other links, and the bearing's delivery;
   * CPU seconds (user + system) and memory (RSS at the end, peak RSS = VmHWM) of every service process,
     sampled from /proc/<pid>/ of the demo's children every --sample-s seconds;
+  * start-up: the demo's "consumers up after X s" (every robot's consumer services heard on rt/wsr/status
+    by the demo's own participant: discovery and start-up of the processes, not the full mesh);
   * with --netns (root): each demo runs in a network namespace of its own (only its loopback), so the
     bytes and packets its loopback carried are the team's DDS traffic alone (/proc/<pid>/net/dev).
 --neighbours N runs a larger simulated team: the default scenario's requester and N still neighbours on a
@@ -94,6 +96,7 @@ def sample(pid):
 
 
 PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .* published ([0-9.]+) ms after its last packet")
+CONSUMERS_UP = re.compile(r"consumers up after ([0-9.]+) s")
 COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms\)")
 
 
@@ -194,7 +197,9 @@ def main():
             cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$0" "$@"'] + cmd
         t0 = time.time()
         wire = None
-        p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.DEVNULL, text=True, env=env)
+        progress_path = os.path.join(base, f"run{i + 1}.progress")  # the demo's progress lines (stderr with --json)
+        with open(progress_path, "w") as progress:
+            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=progress, text=True, env=env)
         seen = {}
         while p.poll() is None:
             for c in children(p.pid):
@@ -207,6 +212,9 @@ def main():
                 wire = loopback_bytes(p.pid) or wire
             time.sleep(a.sample_s)
         wall = time.time() - t0
+        with open(progress_path, errors="replace") as f:
+            up = CONSUMERS_UP.search(f.read())
+        discovery_s = float(up.group(1)) if up else None
         try:
             out = json.loads(p.stdout.read())
         except json.JSONDecodeError:
@@ -222,9 +230,9 @@ def main():
                              "compute_ms": extra.get("compute_ms"), "error_deg": b.get("error_deg")})
         for name, cpu, rss, hwm in seen.values():
             stats.setdefault(name, []).append((cpu, rss, hwm))
-        runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work,
+        runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work, "discovery_s": discovery_s,
                      "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None})
-        print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s): " +
+        print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s, consumers up after {fmt(discovery_s, '.2f')} s): " +
               ", ".join(f"{b['robot']}->{b['neighbour']} " +
                         (f"{b.get('latency_ms', float('nan')):.1f} ms" if b.get("status") == "OK" else "-") +
                         f" [{b.get('status')}]" for b in out["bearings"]), flush=True)
@@ -276,6 +284,9 @@ def main():
             cpu = [x["cpu_s"] for x in v]
             rss = [x["peak_rss_mb"] for x in v]
             print(f"  {kind:26s} {med(cpu):6.2f}/{max(cpu):<7.2f} {med(rss):7.1f}/{max(rss):<7.1f}")
+    ups = [r["discovery_s"] for r in runs if r.get("discovery_s") is not None]
+    if ups:
+        print(f"\nconsumers up after (median / max over {len(ups)} runs): {med(ups):.2f} / {max(ups):.2f} s")
     wires = [r["loopback_bytes"] for r in runs if r.get("loopback_bytes")]
     if wires:
         pkts = [r["loopback_packets"] for r in runs if r.get("loopback_packets")]
