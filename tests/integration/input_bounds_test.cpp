@@ -546,3 +546,76 @@ TEST_CASE("A link window delivered again after its bearing was computed is not c
   CHECK(Count(hb, "dropped") + Count(hb, "rejected") == 0);
   std::system(("rm -rf " + dir).c_str());
 }
+
+TEST_CASE("Two requesters asking for one window get one computation, each answer with its own id and requester") {
+  // The engine builds a window's Bearing once and keeps only that (not the aperture it came from); each
+  // request's copy must carry that request's id and requester and the same measurement.
+  const int domain = TestDomain();
+  const std::string dir = TempDir("two-requesters");
+  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n");
+  wsr::dds::Participant participant(Options(domain, "wsr/test/two-requesters"));
+  wsr::dds::Notifier notifier;
+  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 1000, &notifier);
+  StatusWatch status(participant, "aoa-engine");
+  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
+  auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
+      wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
+  auto ask = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
+  REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
+  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  // A robot that stands still: the bearing is computed (NO_MOTION), which is all this test needs.
+  wsr::pairing::LinkWindow w;
+  w.robot = "rx";
+  w.neighbour = "tx2";
+  w.window_id = 7;
+  w.window_start_s = 1624839912.0;
+  w.window_end_s = w.window_start_s + 3.0;
+  w.last_packet_received_ns = wsr::WallClockNs();
+  w.packets_forward = w.packets_reverse = 100;
+  for (double t_s : {w.window_start_s, w.window_end_s}) {
+    wsr::trajectory::PoseSample pose;
+    pose.t_s = t_s;
+    pose.position_m = Eigen::Vector3d(1, 2, 0);
+    w.trajectory.push_back(pose);
+  }
+  for (int i = 0; i < 100; ++i) {
+    wsr::pipeline::PairedPacket p;
+    p.t_s = w.window_start_s + 0.03 * i;
+    p.product.fill({1.0, 0.0});
+    p.position_m = Eigen::Vector3d(1, 2, 0);
+    w.packets.push_back(p);
+  }
+  REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
+  REQUIRE(windows->WaitForAcks(std::chrono::seconds(10)));
+  REQUIRE(status.WaitFor([](const Heartbeat& h) { return Count(h, "received") >= 1; }, std::chrono::seconds(30)).seen);
+  REQUIRE(ask->Write(Request("alpha", 11, 5.0)));
+  REQUIRE(ask->Write(Request("beta", 22, 5.0)));
+  std::map<std::string, wsr_msgs::msg::Bearing> got;
+  const auto start = std::chrono::steady_clock::now();
+  while (got.size() < 2 && std::chrono::steady_clock::now() - start < std::chrono::seconds(30)) {
+    notifier.Wait(std::chrono::milliseconds(100));
+    for (auto& [b, rx] : answers->queue().TakeAll()) {
+      (void)rx;
+      got[b.requester()] = b;
+    }
+  }
+  REQUIRE(got.count("alpha") == 1);
+  REQUIRE(got.count("beta") == 1);
+  const wsr_msgs::msg::Bearing& a = got.at("alpha");
+  const wsr_msgs::msg::Bearing& b = got.at("beta");
+  CHECK(a.request_id() == 11);
+  CHECK(b.request_id() == 22);
+  CHECK(a.status() == wsr_msgs::msg::Bearing_Constants::STATUS_NO_MOTION);
+  CHECK(b.status() == a.status());
+  CHECK(a.window_id() == 7);
+  CHECK(b.window_id() == 7);
+  CHECK(b.status_message() == a.status_message());
+  CHECK(b.packets_forward() == 100);
+  CHECK(b.compute_time_ms() == a.compute_time_ms());  // the same computation, not two
+  const Heartbeat hb =
+      status.WaitFor([](const Heartbeat& h) { return Count(h, "bearings_computed") >= 1; }, std::chrono::seconds(30));
+  CHECK(Count(hb, "bearings_computed") == 1);
+  std::system(("rm -rf " + dir).c_str());
+}

@@ -106,47 +106,53 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   }
 }
 
+dds::BearingContext AoaEngineApp::WindowContext(const Window& w) const {
+  dds::BearingContext c;
+  c.robot = context_.robot.name;
+  c.neighbour = w.data.neighbour;
+  c.window_id = w.data.window_id;
+  c.window_start_s = w.data.window_start_s;
+  c.window_end_s = w.data.window_end_s;
+  c.last_packet_received_ns = w.data.last_packet_received_ns;
+  c.frame_id = w.frame_id;
+  return c;
+}
+
 const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   if (w.computed) return *w.computed;
   const int64_t begin_ns = MonotonicNs();
   Computed c;
   // Each pair carries the antenna position the pairing-service interpolated for it; the trajectory
   // gives the motion window and its start.
-  c.aperture = pipeline::BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
+  pipeline::LinkAperture aperture =
+      pipeline::BuildApertureFromPairs(w.data.packets, w.data.trajectory, config_.bearing);
   // The pairing-service's counts are the link's; the aperture only sees the pairs.
-  c.aperture.packets_forward = w.data.packets_forward;
-  c.aperture.packets_reverse = w.data.packets_reverse;
-  c.estimate = pipeline::EstimateBearing(c.aperture, config_.bearing);
-  c.compute_ms = static_cast<double>(MonotonicNs() - begin_ns) * 1e-6;
-  // Keep the counts and the displacements (the Bearing's aperture centroid, ~24 B per packet), not
-  // the channel samples (30 subcarriers per packet).
-  c.aperture.data.channels = {};
-  // Nor the window's pairs and poses (~0.6 MB, a size that differs per window): only this reads them. Held
-  // for windows_per_neighbour windows among later windows' short-lived buffers, their holes in the
-  // never-trimmed heap (KeepHeapWarm) rarely fitted again and RSS grew in 0.5 MB steps for an hour; a lower
-  // mmap threshold or malloc_trim would re-fault ~2.7 MB per link instead (docs/performance.md, soak).
+  aperture.packets_forward = w.data.packets_forward;
+  aperture.packets_reverse = w.data.packets_reverse;
+  c.estimate = pipeline::EstimateBearing(aperture, config_.bearing);
+  const double compute_ms = static_cast<double>(MonotonicNs() - begin_ns) * 1e-6;
+  c.bearing = dds::ToBearingMsg(WindowContext(w), c.estimate, aperture, compute_ms);
+  // Only the profile, the answer and the arrival count outlive this: the window's pairs and poses
+  // (~0.6 MB) and the aperture's displacements and times (~30 kB) are of a size that differs per window.
+  // Held for windows_per_neighbour windows among later windows' short-lived buffers, such blocks left
+  // holes in the never-trimmed heap (KeepHeapWarm) that rarely fitted again, and RSS grew in steps for an
+  // hour; a lower mmap threshold or malloc_trim would re-fault ~2.7 MB per link instead
+  // (docs/performance.md, soak).
   w.data.packets = std::vector<pipeline::PairedPacket>();
   w.data.trajectory = std::vector<trajectory::PoseSample>();
-  last_compute_ms_ = c.compute_ms;
+  last_compute_ms_ = compute_ms;
   ++computed_;
   context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms)",
                         context_.robot.name, w.data.neighbour, w.data.window_id, ToString(c.estimate.status),
-                        c.estimate.azimuth_deg, c.estimate.profile_variance, c.aperture.packets_used, c.compute_ms);
+                        c.estimate.azimuth_deg, c.estimate.profile_variance, aperture.packets_used, compute_ms);
   w.computed = std::move(c);
   return *w.computed;
 }
 
 void AoaEngineApp::Answer(const Pending& p, Window& w) {
-  dds::BearingContext c;
+  dds::BearingContext c = WindowContext(w);
   c.request_id = p.request.request_id;
   c.requester = p.request.requester;
-  c.robot = context_.robot.name;
-  c.neighbour = p.neighbour;
-  c.window_id = w.data.window_id;
-  c.window_start_s = w.data.window_start_s;
-  c.window_end_s = w.data.window_end_s;
-  c.last_packet_received_ns = w.data.last_packet_received_ns;
-  c.frame_id = w.frame_id;
   if (w.data.status != pairing::LinkStatus::kOk) {
     // The window itself is unusable (e.g. the neighbour's stream stopped): say so, compute nothing.
     wsr_msgs::msg::Bearing b = dds::ToBearingFailure(c, dds::ToBearingCode(w.data.status), w.data.status_message);
@@ -155,7 +161,10 @@ void AoaEngineApp::Answer(const Pending& p, Window& w) {
     Publish(b);
   } else {
     const Computed& r = Compute(w);
-    Publish(dds::ToBearingMsg(c, r.estimate, r.aperture, r.compute_ms));
+    wsr_msgs::msg::Bearing b = r.bearing;
+    b.request_id(c.request_id);
+    b.requester(c.requester);
+    Publish(b);
     if (p.request.want_profile && r.estimate.status == pipeline::BearingStatus::kOk) {
       if (profiles_->Write(dds::ToAoaProfileMsg(c, r.estimate.profile))) ++status_->counters().published;
     }

@@ -38,9 +38,10 @@ class AoaEngineApp : public service::ServiceApp {
 
  private:
   struct Computed {
-    pipeline::BearingEstimate estimate;
-    pipeline::LinkAperture aperture;  // counts, start position, displacements (channel samples released after use)
-    double compute_ms = 0.0;
+    pipeline::BearingEstimate estimate;  // status and the profile (a fixed size: the grid's)
+    // The answer, built once: each request gets a copy with its own id and requester. The aperture it
+    // came from (displacements and times, a size that differs per window) is not kept.
+    wsr_msgs::msg::Bearing bearing;
   };
   struct Window {
     pairing::LinkWindow data;
@@ -60,6 +61,8 @@ class AoaEngineApp : public service::ServiceApp {
   // The window a request is satisfied by, or nullptr (still pending).
   Window* Match(const Pending& pending);
   const Computed& Compute(Window& window);
+  // What a bearing of 'window' says of its window and robot; the request's fields are left empty.
+  dds::BearingContext WindowContext(const Window& window) const;
   void Answer(const Pending& pending, Window& window);
   void Fail(uint32_t request_id, const std::string& requester, const std::string& neighbour, dds::BearingCode code,
             const std::string& message);
