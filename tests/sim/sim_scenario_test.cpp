@@ -6,6 +6,7 @@
 #include <fstream>
 #include <regex>
 #include <set>
+#include <string>
 
 #include "sim_support.hpp"
 #include "wsr/config/scenario_loader.hpp"
@@ -91,8 +92,25 @@ TEST_CASE("the NLOS scenario's walls block the direct paths of tx2 and tx3 only"
   CHECK(blocked == 2);
 }
 
+TEST_CASE("the 20-robot scenario: 19 neighbours, the walls block exactly the six its comments call NLOS") {
+  const sim::Scenario s = config::LoadScenarioFile(kSource + "/config/scenarios/team20.yaml");
+  CHECK(s.name == "team20");
+  sim::SimulatedTeam team(s);
+  REQUIRE(team.neighbours().size() == 19);
+  const Eigen::Vector3d rx = team.TrueState(team.requester(), 0.0).position_m;
+  // tx8-tx10 sit behind the concrete wall (x = -4 m, y 2..9 m), tx11-tx13 behind the partition
+  // (x = 3 m, y -9..-3 m): the straight line from the requester crosses that segment and no other.
+  const std::set<std::string> nlos = {"tx8", "tx9", "tx10", "tx11", "tx12", "tx13"};
+  for (std::size_t nb : team.neighbours()) {
+    int crossings = 0;
+    team.channel().WallLossDb(rx, team.TrueState(nb, 0.0).position_m, &crossings);
+    INFO(s.robots[nb].name);
+    CHECK(crossings == (nlos.count(s.robots[nb].name) ? 1 : 0));
+  }
+}
+
 TEST_CASE("every key of the shipped scenarios carries a comment") {
-  for (const char* name : {"default", "nlos_office", "drone_3d"}) {
+  for (const char* name : {"default", "nlos_office", "drone_3d", "team20"}) {
     std::ifstream in(kSource + "/config/scenarios/" + name + ".yaml");
     REQUIRE(in);
     std::string line;
