@@ -148,11 +148,7 @@ int FreeLoopbackUdpPort() {
 // process and so for every service it starts: Fast DDS then makes each SIMPLE participant a client that
 // announces itself to the server only, instead of to every participant and every port of the peers range
 // (docs/dds.md, "Discovery at scale"). Returns "127.0.0.1:PORT".
-std::string StartDiscoveryServer(ProcessSupervisor& procs, const std::string& work_dir) {
-  const std::string server = FindInPath("fast-discovery-server");
-  if (server.empty()) {
-    throw InputError("--discovery-server: fast-discovery-server is not in PATH (Debian package fastdds-tools)");
-  }
+std::string StartDiscoveryServer(const std::string& server, ProcessSupervisor& procs, const std::string& work_dir) {
   const std::string port = std::to_string(FreeLoopbackUdpPort());
   // SIGINT: the server exits 0 on it (on SIGTERM it dies with 143, which would count as unclean).
   procs.Start("discovery-server", {server, "-i", "0", "-l", "127.0.0.1", "-p", port},
@@ -169,6 +165,15 @@ void RunDemo(DemoArgs a) {
   a.scenario = Absolute(a.scenario);
   const auto displacement = trajectory::ParseTrajectoryFormat(a.displacement);
   if (!displacement) throw InputError("--displacement: unknown format '" + a.displacement + "'");
+  const std::string server_exe = a.discovery_server ? FindInPath("fast-discovery-server") : "";
+  if (a.discovery_server && server_exe.empty()) {
+    throw InputError("--discovery-server: fast-discovery-server is not in PATH (Debian package fastdds-tools)");
+  }
+  if (a.discovery_server && a.secure) {
+    throw InputError(
+        "--discovery-server with --secure: the server would run without DDS Security and could not "
+        "authenticate the team");
+  }
 
   DemoPlan plan;
   plan.timeout_s = a.timeout_s;
@@ -215,13 +220,8 @@ void RunDemo(DemoArgs a) {
     }
     plan.participant.security_enclave = security::AddMember(keystore, "demo", {security::Role::kOperator, 1});
   }
-  if (a.discovery_server && a.secure) {
-    throw InputError(
-        "--discovery-server with --secure: the server would run without DDS Security and could not authenticate the "
-        "team");
-  }
   ProcessSupervisor procs;
-  const std::string discovery_server = a.discovery_server ? StartDiscoveryServer(procs, a.work_dir) : "";
+  const std::string discovery_server = a.discovery_server ? StartDiscoveryServer(server_exe, procs, a.work_dir) : "";
   const bool live = !settings.scenario_file.empty();
   for (const std::string& line : team->left_out) say(line);
   char speed_text[32];
