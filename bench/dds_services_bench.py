@@ -27,7 +27,7 @@ compare latency, CPU and bytes.
 participant a client of one server instead of announcing itself to every other); the server's CPU and RSS
 are reported as `discovery-server`.
 
-usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT | --neighbours N] [--runs 5] [--speed 2]
+usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT | --neighbours N | --scenario FILE] [--runs 5] [--speed 2]
                                    [--secure] [--discovery-server] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
 A CMake target runs it on the build tree: `cmake --build BUILD --target dds_services_bench`.
 """
@@ -146,6 +146,7 @@ def main():
     ap.add_argument("--dataset", help="dataset root (default: the demo simulates config/scenarios/default.yaml)")
     ap.add_argument("--run", help="run stamp or location directory (with --dataset)")
     ap.add_argument("--neighbours", type=int, help="simulate the requester with this many still neighbours")
+    ap.add_argument("--scenario", help="simulate this scenario file (e.g. config/scenarios/team20.yaml)")
     ap.add_argument("--runs", type=int, default=5)
     ap.add_argument("--speed", type=float, default=2.0, help="replay speed factor (the demo's default: 2)")
     ap.add_argument("--subcarriers", help="the demo's --subcarriers (aoa-engine mode), e.g. centre")
@@ -168,9 +169,11 @@ def main():
 
     base = tempfile.mkdtemp(prefix="wsr-dds-bench-")
     scenario = None
+    if sum(bool(x) for x in (a.neighbours, a.dataset, a.scenario)) > 1:
+        sys.exit("one of --dataset, --neighbours, --scenario")
+    if a.scenario:
+        scenario = os.path.abspath(a.scenario)
     if a.neighbours:
-        if a.dataset:
-            sys.exit("--neighbours simulates a team: no --dataset")
         scenario = os.path.join(base, f"ring{a.neighbours}.yaml")
         write_team_scenario(a.neighbours, scenario)
     bearings, stats, runs = [], {}, []
