@@ -23,12 +23,12 @@ ring 3.2-3.8 m around it (the scenario is written to the run's directory; needs 
 latency grows with the links that close at once.
 --secure runs the team with DDS Security (`wsr demo --secure`): run once with and once without it to
 compare latency, CPU and bytes.
---discovery-server runs the team with Fast DDS's Discovery Server (`wsr demo --discovery-server`: every
-participant a client of one server instead of announcing itself to every other); the server's CPU and RSS
-are reported as `discovery-server`.
+--discovery simple|server|auto is the demo's (`wsr demo --discovery`; auto, the default: a Fast DDS
+Discovery Server for teams of more than 8 robots, every participant its client instead of announcing
+itself to every other); the server's CPU and RSS are reported as `discovery-server`.
 
 usage: bench/dds_services_bench.py [--wsr BUILD/tools/wsr/wsr] [--dataset ROOT | --neighbours N | --scenario FILE] [--runs 5] [--speed 2]
-                                   [--secure] [--discovery-server] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
+                                   [--secure] [--discovery MODE] [--netns] [--services-dir DIR] [--json OUT.json] [--keep-logs]
 A CMake target runs it on the build tree: `cmake --build BUILD --target dds_services_bench`.
 """
 import argparse, json, math, os, re, shutil, statistics, subprocess, sys, tempfile, time
@@ -114,6 +114,17 @@ def loopback_bytes(pid):
     return None
 
 
+def udp_errors(pid):
+    """{"RcvbufErrors": n, ...} of the UDP counters in the network namespace of 'pid', or None."""
+    try:
+        with open(f"/proc/{pid}/net/snmp") as f:
+            rows = [line.split() for line in f if line.startswith("Udp:")]
+        return {k: int(v) for k, v in zip(rows[0][1:], rows[1][1:])
+                if k in ("InDatagrams", "InErrors", "RcvbufErrors", "SndbufErrors")}
+    except (OSError, ValueError, IndexError):
+        return None
+
+
 def parse_logs(work_dir):
     """{(robot, neighbour): {"pairing_ms": x, "compute_ms": y}} from the kept service logs."""
     out = {}
@@ -158,8 +169,8 @@ def main():
     ap.add_argument("--secure", action="store_true", help="the team with DDS Security (wsr demo --secure)")
     ap.add_argument("--netns", action="store_true",
                     help="each demo in a network namespace of its own (root): count its loopback bytes")
-    ap.add_argument("--discovery-server", action="store_true",
-                    help="the team with a Fast DDS Discovery Server (wsr demo --discovery-server)")
+    ap.add_argument("--discovery", choices=["auto", "simple", "server"], default="auto",
+                    help="the demo's DDS discovery (wsr demo --discovery; default auto)")
     a = ap.parse_args()
     if not os.access(a.wsr, os.X_OK):
         sys.exit(f"no wsr binary at {a.wsr} (use --wsr BUILD/tools/wsr/wsr)")
@@ -193,13 +204,12 @@ def main():
             cmd += ["--run", a.run]
         if a.secure:
             cmd += ["--secure"]
-        if a.discovery_server:
-            cmd += ["--discovery-server"]
+        cmd += ["--discovery", a.discovery]
         if a.netns:
             # The demo (same pid: unshare and sh exec it) in a fresh namespace whose only link is its loopback.
             cmd = ["unshare", "-n", "sh", "-c", 'ip link set lo up && exec "$0" "$@"'] + cmd
         t0 = time.time()
-        wire = None
+        wire = udp = None
         progress_path = os.path.join(base, f"run{i + 1}.progress")  # the demo's progress lines (stderr with --json)
         with open(progress_path, "w") as progress:
             p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=progress, text=True, env=env)
@@ -213,6 +223,7 @@ def main():
                     seen[c] = (name, max(prev[1], cpu), rss, max(prev[3], hwm))
             if a.netns:
                 wire = loopback_bytes(p.pid) or wire
+                udp = udp_errors(p.pid) or udp
             time.sleep(a.sample_s)
         wall = time.time() - t0
         with open(progress_path, errors="replace") as f:
@@ -234,7 +245,8 @@ def main():
         for name, cpu, rss, hwm in seen.values():
             stats.setdefault(name, []).append((cpu, rss, hwm))
         runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work, "discovery_s": discovery_s,
-                     "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None})
+                     "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None,
+                     "udp": udp})
         print(f"run {i + 1} (exit {p.returncode}, {wall:.1f} s, consumers up after {fmt(discovery_s, '.2f')} s): " +
               ", ".join(f"{b['robot']}->{b['neighbour']} " +
                         (f"{b.get('latency_ms', float('nan')):.1f} ms" if b.get("status") == "OK" else "-") +
@@ -295,9 +307,12 @@ def main():
         pkts = [r["loopback_packets"] for r in runs if r.get("loopback_packets")]
         print(f"\nDDS traffic of the team (its namespace's loopback, whole run): median {med(wires) / 1e6:.2f} MB, "
               f"{med(pkts):.0f} packets per run ({len(wires)} runs)")
+        for r in runs:
+            if r.get("udp"):
+                print(f"  run {r['run']} UDP: {r['udp']} (RcvbufErrors: datagrams a full socket buffer dropped)")
     if a.json:
         with open(a.json, "w") as f:
-            json.dump({"speed": a.speed, "secure": a.secure, "discovery_server": a.discovery_server, "dataset": a.dataset, "runs": runs, "bearings": bearings,
+            json.dump({"speed": a.speed, "secure": a.secure, "discovery": a.discovery, "dataset": a.dataset, "runs": runs, "bearings": bearings,
                        "latency": summary, "services": services}, f, indent=1)
     if not a.keep_logs:
         shutil.rmtree(base, ignore_errors=True)

@@ -3,7 +3,7 @@
 # concrete wall on the north-west side, an 8 dB partition on the south-east side). One requester shares
 # the channel with every neighbour in turn, so each link gets ≈ 1/19 of the requests (≈ 150 pairs over
 # the motion instead of ≈ 880 with three neighbours). Run it live: `wsr demo --scenario
-# config/scenarios/team20.yaml --discovery-server` (docs/performance.md, "Discovery at scale"). Keys not
+# config/scenarios/team20.yaml` (its Discovery Server: docs/performance.md, "Discovery at scale"). Keys not
 # set here take the values documented in default.yaml (same schema; units in the key names).
 
 name: team20                    # label used in messages and in sim_truth_<run>.json

@@ -54,11 +54,11 @@ TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 
   CHECK(no_scenario.exit_code == 2);
   CHECK(no_scenario.err.find("wsr simulate failed") != std::string::npos);
   fs::remove_all(work);
-  const auto secure_ds = RunCommand(kWsr + " demo --secure --discovery-server --domain " + Domain());
+  const auto secure_ds = RunCommand(kWsr + " demo --secure --discovery server --domain " + Domain());
   CHECK(secure_ds.exit_code == 2);
-  CHECK(secure_ds.err.find("--discovery-server with --secure") != std::string::npos);
+  CHECK(secure_ds.err.find("--discovery server with --secure") != std::string::npos);
   // A PATH without fastdds-tools: named before anything starts.
-  const auto no_server = RunCommand("PATH=/nonexistent " + kWsr + " demo --discovery-server --domain " + Domain());
+  const auto no_server = RunCommand("PATH=/nonexistent " + kWsr + " demo --discovery server --domain " + Domain());
   CHECK(no_server.exit_code == 2);
   CHECK(no_server.err.find("fast-discovery-server is not in PATH") != std::string::npos);
 }

@@ -217,14 +217,14 @@ TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the o
   team.Cleanup();
 }
 
-TEST_CASE("With --discovery-server the team discovers through the server alone and gives the offline bearings") {
+TEST_CASE("With --discovery server the team discovers through the server alone and gives the offline bearings") {
   if (wsr::test::RunCommand("command -v fast-discovery-server >/dev/null").exit_code != 0) {
     wsr::test::Skip("fast-discovery-server not installed (Debian's fastdds-tools)");
   }
   // The loopback profile with a unicast peers range of 1: a SIMPLE participant then announces itself to
   // the port of participant index 0 only. Index 0 (the demo's own participant, created first) learns of
   // everyone and answers them, but SIMPLE discovery relays nothing, so no two services ever meet: without
-  // --discovery-server every service comes up and reports to the demo, and every request ends NO_WINDOW
+  // --discovery server every service comes up and reports to the demo, and every request ends NO_WINDOW
   // (checked by hand). Through the Discovery Server every client meets every other one: the team can
   // only give its bearings if discovery really went through the server.
   const std::string dir = "/tmp/wsr-it-ds-" + std::to_string(::getpid());
@@ -239,7 +239,7 @@ TEST_CASE("With --discovery-server the team discovers through the server alone a
 
   const Team team = ChooseTeam("ds");
   int rc = 0;
-  const json demo = RunDemo("--discovery-server --profiles " + profile, &rc, team.demo_args);
+  const json demo = RunDemo("--discovery server --profiles " + profile, &rc, team.demo_args);
   CHECK(rc == 0);
   const auto offline = Offline(team.dataset_root);
   REQUIRE(offline.size() == 3);

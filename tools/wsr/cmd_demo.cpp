@@ -51,8 +51,10 @@ struct DemoArgs {
   bool json = false;
   bool keep = false;
   bool repeat = false;
-  bool secure = false;            // a DDS Security keystore of the demo's own, every participant authenticated
-  bool discovery_server = false;  // every participant a client of a Fast DDS Discovery Server of the demo's own
+  bool secure = false;  // a DDS Security keystore of the demo's own, every participant authenticated
+  // simple: Fast DDS's default; server: every participant a client of a Discovery Server of the demo's own;
+  // auto: server for teams larger than kAutoServerRobots (SIMPLE discovery does not scale to 20 on one host).
+  std::string discovery = "auto";
   // Without --dataset: the services run the simulator live (source: simulated); with this flag they
   // replay the files `wsr simulate` wrote instead (same scenario, same numbers).
   bool replay_simulated = false;
@@ -128,11 +130,15 @@ std::string MakeWorkDir(const std::string& given) {
   return tmpl;
 }
 
+// `--discovery auto` uses the Discovery Server above this many robots: SIMPLE discovery answered every
+// request of a 12-robot team on this 2-vCPU host but none of a 20-robot one (docs/performance.md).
+constexpr std::size_t kAutoServerRobots = 8;
+
 // A UDP port on 127.0.0.1 that nothing holds right now (the kernel's choice), for the Discovery Server:
 // a fixed 11811 would collide with a user's own server or a second demo.
 int FreeLoopbackUdpPort() {
   const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
-  if (fd < 0) throw std::runtime_error("--discovery-server: cannot open a UDP socket");
+  if (fd < 0) throw std::runtime_error("--discovery server: cannot open a UDP socket");
   sockaddr_in addr{};
   addr.sin_family = AF_INET;
   addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
@@ -140,7 +146,7 @@ int FreeLoopbackUdpPort() {
   const bool ok = ::bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof addr) == 0 &&
                   ::getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) == 0;
   ::close(fd);
-  if (!ok) throw std::runtime_error("--discovery-server: no free UDP port on 127.0.0.1");
+  if (!ok) throw std::runtime_error("--discovery server: no free UDP port on 127.0.0.1");
   return ntohs(addr.sin_port);
 }
 
@@ -165,13 +171,13 @@ void RunDemo(DemoArgs a) {
   a.scenario = Absolute(a.scenario);
   const auto displacement = trajectory::ParseTrajectoryFormat(a.displacement);
   if (!displacement) throw InputError("--displacement: unknown format '" + a.displacement + "'");
-  const std::string server_exe = a.discovery_server ? FindInPath("fast-discovery-server") : "";
-  if (a.discovery_server && server_exe.empty()) {
-    throw InputError("--discovery-server: fast-discovery-server is not in PATH (Debian package fastdds-tools)");
+  const std::string server_exe = a.discovery != "simple" ? FindInPath("fast-discovery-server") : "";
+  if (a.discovery == "server" && server_exe.empty()) {
+    throw InputError("--discovery server: fast-discovery-server is not in PATH (Debian package fastdds-tools)");
   }
-  if (a.discovery_server && a.secure) {
+  if (a.discovery == "server" && a.secure) {
     throw InputError(
-        "--discovery-server with --secure: the server would run without DDS Security and could not "
+        "--discovery server with --secure: the server would run without DDS Security and could not "
         "authenticate the team");
   }
 
@@ -221,7 +227,18 @@ void RunDemo(DemoArgs a) {
     plan.participant.security_enclave = security::AddMember(keystore, "demo", {security::Role::kOperator, 1});
   }
   ProcessSupervisor procs;
-  const std::string discovery_server = a.discovery_server ? StartDiscoveryServer(server_exe, procs, a.work_dir) : "";
+  // auto: the server for a large open team, unless the environment already names one (Fast DDS uses it).
+  const bool use_server =
+      a.discovery == "server" || (a.discovery == "auto" && team->robots.size() > kAutoServerRobots && !a.secure &&
+                                  !server_exe.empty() && !std::getenv("ROS_DISCOVERY_SERVER"));
+  const std::string discovery_server = use_server ? StartDiscoveryServer(server_exe, procs, a.work_dir) : "";
+  if (a.discovery == "auto" && !use_server && team->robots.size() > kAutoServerRobots) {
+    say("note: SIMPLE discovery for " + std::to_string(team->robots.size()) + " robots (" +
+        (a.secure                              ? "--secure"
+         : std::getenv("ROS_DISCOVERY_SERVER") ? "ROS_DISCOVERY_SERVER is set"
+                                               : "no fast-discovery-server in PATH") +
+        "); it may not cope with a team this large on one host");
+  }
   const bool live = !settings.scenario_file.empty();
   for (const std::string& line : team->left_out) say(line);
   char speed_text[32];
@@ -280,9 +297,11 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--secure", args->secure,
                 "DDS Security: a keystore for this run (work dir), every robot and the demo authenticated, "
                 "each robot allowed to publish only its own topics, all data encrypted (docs/security.md)");
-  cmd->add_flag("--discovery-server", args->discovery_server,
-                "Run a Fast DDS Discovery Server on 127.0.0.1 (fast-discovery-server) and make every participant "
-                "its client: discovery traffic grows with the participants, not with their square (large teams)");
+  cmd->add_option("--discovery", args->discovery,
+                  "DDS discovery: simple (Fast DDS's default), server (a Fast DDS Discovery Server on 127.0.0.1, "
+                  "fast-discovery-server, every participant its client) or auto (default: server for teams of more "
+                  "than 8 robots, whose SIMPLE discovery grows with the team squared)")
+      ->check(CLI::IsMember({"auto", "simple", "server"}));
   cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
   cmd->add_flag("--repeat", args->repeat,
                 "After the first round, request every moving robot's next motion again each time a round is "

@@ -40,6 +40,12 @@ Choice ChoiceFor(TopicKind kind) {
       return {true, true, 8, false};
     case TopicKind::kStatus:
       return {true, true, 4, false};
+    case TopicKind::kStatusFeed:
+      // Reader only. Each pairing-service follows every service's status (n services x n robots): reliable,
+      // each pair kept a 100 ms HEARTBEAT/ACKNACK exchange and a durable reader its VOLATILE companion, which
+      // on a starved 20-robot host overflowed the sockets (docs/dds.md, "Discovery at scale"). A lost
+      // heartbeat is replaced a second later.
+      return {false, false, 4, false};
     case TopicKind::kRequesterToken:
       return {true, true, 4, false};
     case TopicKind::kMarkers:
@@ -78,6 +84,8 @@ const char* ProfileName(TopicKind kind) {
       return "wsr.pose";
     case TopicKind::kOdometry:
       return "wsr.odometry";
+    case TopicKind::kStatusFeed:
+      return "wsr.status_feed";
     case TopicKind::kLinkWindow:
       return "wsr.link_window";
     case TopicKind::kBearingRequest:

@@ -39,7 +39,7 @@ PairingApp::PairingApp(const service::ServiceContext& context)
       dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.assembler.max_poses),
       &notifier_);
   statuses_ = participant_->CreateReader<wsr_msgs::msg::ServiceStatus, wsr_msgs::msg::ServiceStatusPubSubType>(
-      dds::kStatusTopic, dds::TopicKind::kStatus, 1000, &notifier_);
+      dds::kStatusTopic, dds::TopicKind::kStatusFeed, 1000, &notifier_);
   status_->Watch(*own_csi_);
   for (const auto& [name, reader] : neighbour_csi_) status_->Watch(*reader);
   status_->Watch(*poses_);

@@ -21,6 +21,7 @@ enum class TopicKind {
   kLocalization,    // latest result matters
   kPoseEstimate,    // latest result matters (ROS PoseWithCovarianceStamped)
   kStatus,          // heartbeats
+  kStatusFeed,      // reader only: a service following every status (BEST_EFFORT, VOLATILE: scales with the team)
   kRequesterToken,  // csi-capture channel token: late joiners must learn the holder
   kMarkers,         // RViz MarkerArray: the latest picture matters (a late RViz gets it)
 };
