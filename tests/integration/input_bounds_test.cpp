@@ -307,6 +307,33 @@ std::map<uint32_t, Answer> Collect(wsr::dds::Reader<wsr_msgs::msg::Bearing>& rea
   return by_requester[requester];
 }
 
+// A window of 100 pairs from a robot that stands still at (1, 2, 0) m for 3 s: the engine computes it
+// (NO_MOTION), which is all the tests below count.
+wsr::pairing::LinkWindow StillWindow(uint32_t id, double start_s) {
+  wsr::pairing::LinkWindow w;
+  w.robot = "rx";
+  w.neighbour = "tx2";
+  w.window_id = id;
+  w.window_start_s = start_s;
+  w.window_end_s = start_s + 3.0;
+  w.last_packet_received_ns = wsr::WallClockNs();
+  w.packets_forward = w.packets_reverse = 100;
+  for (double t_s : {start_s, start_s + 3.0}) {
+    wsr::trajectory::PoseSample pose;
+    pose.t_s = t_s;
+    pose.position_m = Eigen::Vector3d(1, 2, 0);
+    w.trajectory.push_back(pose);
+  }
+  for (int i = 0; i < 100; ++i) {
+    wsr::pipeline::PairedPacket p;
+    p.t_s = start_s + 0.03 * i;
+    p.product.fill({1.0, 0.0});
+    p.position_m = Eigen::Vector3d(1, 2, 0);
+    w.packets.push_back(p);
+  }
+  return w;
+}
+
 wsr_msgs::msg::BearingRequest Request(const std::string& requester, uint32_t id, double timeout_s) {
   wsr_msgs::msg::BearingRequest r;
   r.header().stamp(wsr::dds::WallClockNow());
@@ -501,38 +528,13 @@ TEST_CASE("A link window delivered again after its bearing was computed is not c
   auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
   REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
-  // 100 pairs and a robot that stands still: the engine computes (NO_MOTION), which is all this test counts.
-  auto make_window = [](uint32_t id, double start_s) {
-    wsr::pairing::LinkWindow w;
-    w.robot = "rx";
-    w.neighbour = "tx2";
-    w.window_id = id;
-    w.window_start_s = start_s;
-    w.window_end_s = start_s + 3.0;
-    w.last_packet_received_ns = wsr::WallClockNs();
-    w.packets_forward = w.packets_reverse = 100;
-    for (double t_s : {start_s, start_s + 3.0}) {
-      wsr::trajectory::PoseSample pose;
-      pose.t_s = t_s;
-      pose.position_m = Eigen::Vector3d(1, 2, 0);
-      w.trajectory.push_back(pose);
-    }
-    for (int i = 0; i < 100; ++i) {
-      wsr::pipeline::PairedPacket p;
-      p.t_s = start_s + 0.03 * i;
-      p.product.fill({1.0, 0.0});
-      p.position_m = Eigen::Vector3d(1, 2, 0);
-      w.packets.push_back(p);
-    }
-    return w;
-  };
   auto send_and_wait = [&](const wsr::pairing::LinkWindow& w, uint64_t received) {
     REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
     REQUIRE(windows->WaitForAcks(std::chrono::seconds(10)));
     return status.WaitFor([&](const Heartbeat& h) { return Count(h, "received") >= received; },
                           std::chrono::seconds(30));
   };
-  const wsr::pairing::LinkWindow first = make_window(1, 1624839912.0);
+  const wsr::pairing::LinkWindow first = StillWindow(1, 1624839912.0);
   Heartbeat hb = send_and_wait(first, 1);
   CHECK(Count(hb, "bearings_computed") == 1);
   // The same window again: recognised, neither replaced nor computed.
@@ -540,7 +542,7 @@ TEST_CASE("A link window delivered again after its bearing was computed is not c
   CHECK(Count(hb, "bearings_computed") == 1);
   CHECK(Count(hb, "window_id_reused") == 0);
   // Id 1 again with another start (a pairing-service whose clock went back): replaced and computed.
-  hb = send_and_wait(make_window(1, 1624839930.0), 3);
+  hb = send_and_wait(StillWindow(1, 1624839930.0), 3);
   CHECK(Count(hb, "window_id_reused") == 1);
   CHECK(Count(hb, "bearings_computed") == 2);
   CHECK(Count(hb, "dropped") + Count(hb, "rejected") == 0);
@@ -565,28 +567,7 @@ TEST_CASE("Two requesters asking for one window get one computation, each answer
       wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
   REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
   REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
-  // A robot that stands still: the bearing is computed (NO_MOTION), which is all this test needs.
-  wsr::pairing::LinkWindow w;
-  w.robot = "rx";
-  w.neighbour = "tx2";
-  w.window_id = 7;
-  w.window_start_s = 1624839912.0;
-  w.window_end_s = w.window_start_s + 3.0;
-  w.last_packet_received_ns = wsr::WallClockNs();
-  w.packets_forward = w.packets_reverse = 100;
-  for (double t_s : {w.window_start_s, w.window_end_s}) {
-    wsr::trajectory::PoseSample pose;
-    pose.t_s = t_s;
-    pose.position_m = Eigen::Vector3d(1, 2, 0);
-    w.trajectory.push_back(pose);
-  }
-  for (int i = 0; i < 100; ++i) {
-    wsr::pipeline::PairedPacket p;
-    p.t_s = w.window_start_s + 0.03 * i;
-    p.product.fill({1.0, 0.0});
-    p.position_m = Eigen::Vector3d(1, 2, 0);
-    w.packets.push_back(p);
-  }
+  const wsr::pairing::LinkWindow w = StillWindow(7, 1624839912.0);
   REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
   REQUIRE(windows->WaitForAcks(std::chrono::seconds(10)));
   REQUIRE(status.WaitFor([](const Heartbeat& h) { return Count(h, "received") >= 1; }, std::chrono::seconds(30)).seen);
