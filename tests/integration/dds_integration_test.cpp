@@ -113,6 +113,16 @@ void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s, double 
   CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - s.groundtruth_azimuth_deg) < 1e-9);
 }
 
+// Every offline sample has its demo bearing, equal to it (RequireEqualToOffline).
+void RequireAllEqualToOffline(const json& demo, const std::map<std::string, wsr::dataset::Sample>& offline,
+                              double variance_tolerance = 1e-9) {
+  for (const auto& [name, s] : offline) {
+    const json* b = Find(demo, name);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s, variance_tolerance);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localization") {
@@ -120,11 +130,7 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   const json demo = RunDemo("", &rc);
   const auto offline = Offline();
   REQUIRE(demo["bearings"].size() == offline.size());
-  for (const auto& [name, s] : offline) {
-    const json* b = Find(demo, name);
-    REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, s);
-  }
+  RequireAllEqualToOffline(demo, offline);
   REQUIRE(demo["localizations"].size() == 1);
   const json& loc = demo["localizations"][0];
   INFO(loc.dump());
@@ -190,11 +196,7 @@ TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending req
   const json demo = RunDemo("--fault-restart-engine-after 1.0", nullptr, team.demo_args);
   const auto offline = Offline(team.dataset_root);
   REQUIRE(offline.size() == 3);
-  for (const auto& [name, s] : offline) {
-    const json* b = Find(demo, name);
-    REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, s, team.variance_tolerance);
-  }
+  RequireAllEqualToOffline(demo, offline, team.variance_tolerance);
   team.Cleanup();
 }
 
@@ -243,11 +245,7 @@ TEST_CASE("With --discovery server the team discovers through the server alone a
   CHECK(rc == 0);
   const auto offline = Offline(team.dataset_root);
   REQUIRE(offline.size() == 3);
-  for (const auto& [name, s] : offline) {
-    const json* b = Find(demo, name);
-    REQUIRE(b != nullptr);
-    RequireEqualToOffline(*b, s, team.variance_tolerance);
-  }
+  RequireAllEqualToOffline(demo, offline, team.variance_tolerance);
   team.Cleanup();
   std::filesystem::remove_all(dir);
 }

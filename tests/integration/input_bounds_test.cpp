@@ -344,6 +344,39 @@ wsr_msgs::msg::BearingRequest Request(const std::string& requester, uint32_t id,
   r.timeout_s(timeout_s);
   return r;
 }
+
+// An aoa-engine (no auto-publish, 0.2 s heartbeats) with this test's participant as its only peer: the
+// engine's answers and status, and writers of link windows and requests, matched.
+struct EngineUnderTest {
+  explicit EngineUnderTest(const std::string& tag)
+      : domain(TestDomain()),
+        dir(TempDir(tag)),
+        participant(Options(domain, "wsr/test/" + tag)),
+        answers(participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
+            wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 1000, &notifier)),
+        status(participant, "aoa-engine"),
+        engine{Spawn({Service("aoa-engine"), "--config",
+                      WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n")},
+                     dir + "/aoa-engine.log")},
+        windows(participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
+            wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow)),
+        ask(participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
+            wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest)) {
+    REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
+    REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  }
+  ~EngineUnderTest() { std::system(("rm -rf " + dir).c_str()); }
+
+  int domain;
+  std::string dir;
+  wsr::dds::Participant participant;
+  wsr::dds::Notifier notifier;
+  std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::Bearing>> answers;
+  StatusWatch status;
+  Child engine;
+  std::unique_ptr<wsr::dds::Writer<wsr_msgs::msg::LinkWindow>> windows;
+  std::unique_ptr<wsr::dds::Writer<wsr_msgs::msg::BearingRequest>> ask;
+};
 }  // namespace
 
 TEST_CASE("One participant flooding the aoa-engine hits its own cap while another participant is still answered") {
@@ -475,21 +508,12 @@ TEST_CASE("A requester that restarts and numbers its requests from 1 again is an
 }
 
 TEST_CASE("A link window received in the future is refused: it cannot answer the next-motion requests after it") {
-  const int domain = TestDomain();
-  const std::string dir = TempDir("window");
-  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n");
-  wsr::dds::Participant participant(Options(domain, "wsr/test/window"));
-  wsr::dds::Notifier notifier;
-  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 1000, &notifier);
-  StatusWatch status(participant, "aoa-engine");
-  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
-  auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
-      wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
-  auto ask = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
-      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
-  REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
-  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  EngineUnderTest t("window");
+  auto& answers = t.answers;
+  auto& notifier = t.notifier;
+  auto& status = t.status;
+  auto& windows = t.windows;
+  auto& ask = t.ask;
   wsr::pairing::LinkWindow w;
   w.robot = "rx";
   w.neighbour = "tx2";
@@ -512,7 +536,6 @@ TEST_CASE("A link window received in the future is refused: it cannot answer the
   REQUIRE(answered.count(1) == 1);
   INFO(answered.at(1).message);
   CHECK(answered.at(1).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
-  std::system(("rm -rf " + dir).c_str());
 }
 
 TEST_CASE("A link window delivered again after its bearing was computed is not computed again but a reused id is") {
@@ -552,21 +575,12 @@ TEST_CASE("A link window delivered again after its bearing was computed is not c
 TEST_CASE("Two requesters asking for one window get one computation, each answer with its own id and requester") {
   // The engine builds a window's Bearing once and keeps only that (not the aperture it came from); each
   // request's copy must carry that request's id and requester and the same measurement.
-  const int domain = TestDomain();
-  const std::string dir = TempDir("two-requesters");
-  const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n  status_period_s: 0.2\n");
-  wsr::dds::Participant participant(Options(domain, "wsr/test/two-requesters"));
-  wsr::dds::Notifier notifier;
-  auto answers = participant.CreateReader<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
-      wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing, 1000, &notifier);
-  StatusWatch status(participant, "aoa-engine");
-  Child engine{Spawn({Service("aoa-engine"), "--config", config}, dir + "/aoa-engine.log")};
-  auto windows = participant.CreateWriter<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
-      wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow);
-  auto ask = participant.CreateWriter<wsr_msgs::msg::BearingRequest, wsr_msgs::msg::BearingRequestPubSubType>(
-      wsr::dds::kBearingRequestTopic, wsr::dds::TopicKind::kBearingRequest);
-  REQUIRE(windows->WaitForReaders(1, std::chrono::seconds(30)));
-  REQUIRE(ask->WaitForReaders(2, std::chrono::seconds(30)));
+  EngineUnderTest t("two-requesters");
+  auto& answers = t.answers;
+  auto& notifier = t.notifier;
+  auto& status = t.status;
+  auto& windows = t.windows;
+  auto& ask = t.ask;
   const wsr::pairing::LinkWindow w = StillWindow(7, 1624839912.0);
   REQUIRE(windows->Write(wsr::dds::ToLinkWindowMsg(w)));
   REQUIRE(windows->WaitForAcks(std::chrono::seconds(10)));
@@ -598,5 +612,4 @@ TEST_CASE("Two requesters asking for one window get one computation, each answer
   const Heartbeat hb =
       status.WaitFor([](const Heartbeat& h) { return Count(h, "bearings_computed") >= 1; }, std::chrono::seconds(30));
   CHECK(Count(hb, "bearings_computed") == 1);
-  std::system(("rm -rf " + dir).c_str());
 }
