@@ -226,7 +226,8 @@ TEST_CASE("The secured demo team gives the offline bearings while an outsider on
   const std::string work = wsr::test::MakeTempDir("wsr_secure_demo");
   const int domain = TestDomain();
   const std::string cmd = Wsr() + " demo --secure --dataset " + root + " --work-dir " + work +
-                          "/work --speed 4 --json --domain " + std::to_string(domain) + " 2>" + work + "/demo.log";
+                          "/work --keep --speed 4 --json --domain " + std::to_string(domain) + " 2>" + work +
+                          "/demo.log";
   std::string demo_out;
   int demo_rc = -1;
   std::thread demo([&] {
@@ -289,6 +290,9 @@ TEST_CASE("The secured demo team gives the offline bearings while an outsider on
   CHECK(max_matched == 0);  // and no secured participant ever matched it
 
   const auto demo_json = nlohmann::json::parse(demo_out);
+  // On a failure below, the moving robot's side of it (the work dir is kept: --keep).
+  INFO("rx pose-provider:\n" << wsr::test::Slurp(work + "/work/rx-pose-provider.log"));
+  INFO("rx pairing-service:\n" << wsr::test::Slurp(work + "/work/rx-pairing-service.log"));
   const auto runs = wsr::dataset::FindRuns(root);
   wsr::dataset::EvalOptions options;  // the demo's settings: T265, the default bearing config
   const auto offline = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);

@@ -143,6 +143,14 @@ void WindowAssembler::TrimPreMotion(int64_t now_ns) {
   }
 }
 
+// A silence closes only a window in which the robot moved. Before the motion there is nothing to close:
+// closing then answered the next-motion request NO_MOTION and split the motion that followed into a
+// window of its own (a secured replay whose streams stalled before the robot drove). Settle mode also
+// needs the robot seen still first; before that its data is only being trimmed.
+bool WindowAssembler::IdleRuleArmed() const {
+  return options_.idle_close_s > 0.0 && moved_ && (options_.settle_s <= 0.0 || seen_still_);
+}
+
 bool WindowAssembler::ShouldClose(int64_t now_ns) {
   if (own_frames_.empty() && poses_.empty()) return false;
   // A finite source announced its end and every frame it published has arrived.
@@ -155,8 +163,7 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
     close_reason_ = "settled";
     return true;
   }
-  // Settle mode: before the robot was seen still there is no window to close, only data being trimmed.
-  if (options_.idle_close_s > 0.0 && (options_.settle_s <= 0.0 || seen_still_)) {
+  if (IdleRuleArmed()) {
     const int64_t last = std::max(last_own_rx_ns_, last_pose_rx_ns_);
     if (SecondsBetween(now_ns, last) >= options_.idle_close_s) {
       close_reason_ = "idle";
@@ -343,7 +350,7 @@ std::optional<int64_t> WindowAssembler::NextDeadlineNs() const {
     if (!next || t < *next) next = t;
   };
   if (window_open()) {
-    if (options_.idle_close_s > 0.0) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(options_.idle_close_s));
+    if (IdleRuleArmed()) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(options_.idle_close_s));
     if (options_.settle_s > 0.0 && moved_) consider(still_since_ns_ + Ns(options_.settle_s));
   }
   for (const auto& w : closed_) {

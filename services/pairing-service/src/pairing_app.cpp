@@ -177,10 +177,10 @@ int PairingApp::Run() {
                       (WallClockNs() - w.last_packet_received_ns) * 1e-6);
       }
       context_.logger->info(
-          "window {} {}->{}: {} forward, {} reverse, {} pairs, published {} "
+          "window {} {}->{}: {} forward, {} reverse, {} pairs, {} poses, published {} "
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
-          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(), after,
-          assembler_.last_close_reason(), assembler_.last_release_reason(), built_ms,
+          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
+          w.trajectory.size(), after, assembler_.last_close_reason(), assembler_.last_release_reason(), built_ms,
           w.status == pairing::LinkStatus::kOk ? "" : ", ", w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
     }

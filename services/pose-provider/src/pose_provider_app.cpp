@@ -46,12 +46,14 @@ bool PoseProviderApp::Publish(const trajectory::PoseSample& pose) {
 int PoseProviderApp::Run() {
   status_->PublishNow(dds::ServiceState::kStarting, "starting");
   if (config_.wait_for_readers > 0) {
-    writer_->WaitForReaders(config_.wait_for_readers,
-                            std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
-                            [&] {
-                              Heartbeat(dds::ServiceState::kStarting, "waiting for readers");
-                              return !stop_.load();
-                            });
+    const bool ok = writer_->WaitForReaders(
+        config_.wait_for_readers,
+        std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)), [&] {
+          Heartbeat(dds::ServiceState::kStarting, "waiting for readers");
+          return !stop_.load();
+        });
+    context_.logger->info("{} of {} readers matched{}", writer_->MatchedReaders(), config_.wait_for_readers,
+                          ok ? "" : " (timeout: starting anyway)");
   }
   context_.notifier->Ready("publishing " + dds::PoseTopic(context_.robot.name));
   const std::string detail = source_->Describe();

@@ -226,6 +226,42 @@ TEST_CASE("Without end-of-stream marks the window closes after idle_close_s of s
   CHECK_FALSE(a.NextDeadlineNs().has_value());  // nothing open, nothing pending: wait for messages
 }
 
+TEST_CASE("A silence before the robot moved closes nothing: the window goes on into the motion") {
+  // A replay whose streams stall in the initial wait (seen under heavy load): ids 1..30 with the robot
+  // still, then 1.5 s of nothing (3 x idle_close_s), then ids 31..80 driving 1 mm per packet.
+  WindowAssembler a(ReplayConfig(), Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 30; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.0, now);
+  }
+  CHECK_FALSE(a.NextDeadlineNs().has_value());  // no idle deadline to wake up for
+  CHECK(a.Poll(WallNs(0.3 + 1.5)).empty());
+  const double resume_s = 1.8;
+  for (uint32_t id = 31; id <= 80; ++id) {
+    const int64_t now = WallNs(resume_s + (id - 30) * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * (id - 30), now);
+  }
+  const int64_t last = WallNs(resume_s + 0.5);
+  REQUIRE(a.NextDeadlineNs().has_value());
+  CHECK(*a.NextDeadlineNs() == last + kNsPerS / 2);  // once moved, the idle rule is armed again
+  const auto out = a.Poll(last + kNsPerS / 2);
+  REQUIRE(Find(out, "tx2"));
+  CHECK(a.last_close_reason() == "idle");
+  const LinkWindow& w = *Find(out, "tx2");
+  CHECK(w.window_id == 1);        // one window, not a still one and then the motion
+  CHECK(w.packets.size() == 80);  // every packet of the replay, the still start included
+  CHECK(w.trajectory.size() == 80);
+  // And the bearing pipeline sees the motion (before the fix the first window was ids 1..30: NO_MOTION).
+  wsr::pipeline::BearingConfig config;
+  const auto aperture = wsr::pipeline::BuildApertureFromPairs(w.packets, w.trajectory, config);
+  CHECK(aperture.status != wsr::pipeline::BearingStatus::kNoMotion);
+}
+
 TEST_CASE("A live robot's window closes settle_s after it stops, not while it moves slowly") {
   AssemblerOptions c = ReplayConfig();
   c.settle_s = 0.3;

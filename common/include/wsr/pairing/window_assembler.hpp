@@ -12,11 +12,12 @@
 //   2. settled (settle_s > 0, live robots): the robot moved (a pose left the window's first position by
 //      more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
 //      position for settle_s, in the poses' own time (a backlog delivered late is not a shorter pause);
-//   3. idle (idle_close_s > 0): own CSI and poses both silent for idle_close_s.
+//   3. idle (idle_close_s > 0): the robot moved, and own CSI and poses have both been silent for
+//      idle_close_s since (a silence before any motion closes nothing).
 // In settle mode a window opens only once the robot has been seen still for settle_s: a service started
 // (or restarted) while the robot moves never saw that motion's start, so the rest of that motion is
 // discarded (counted as partial_motion_discarded) instead of becoming a short window published as OK.
-// A robot that never moves closes no window under rules 2 and 3 while its pose source keeps publishing;
+// A robot that never moves closes no window under rules 2 and 3;
 // with settle_s > 0 its buffers then keep only the last pre_motion_keep_s of still data. Requests to it
 // are answered NO_WINDOW by the aoa-engine at their deadline (a finite replay without motion closes by
 // rule 1 and the engine answers NO_MOTION).
@@ -151,6 +152,7 @@ class WindowAssembler {
   };
 
   bool ShouldClose(int64_t now_ns);
+  bool IdleRuleArmed() const;
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
   LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
