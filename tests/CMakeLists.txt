@@ -17,14 +17,21 @@ target_compile_definitions(wsr_test_support INTERFACE
   WSR_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
   WSR_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
-# wsr_add_catch_test(<name> SOURCES ... LIBS ...): one executable, one ctest per TEST_CASE.
-# A test case that lacks its data exits with 77, which ctest counts as skipped.
+# wsr_add_catch_test(<name> SOURCES ... LIBS ... [SANITIZE_SPEC <catch test spec>]): one executable, one
+# ctest per TEST_CASE. A test case that lacks its data exits with 77, which ctest counts as skipped.
+# SANITIZE_SPEC: in the sanitizer build (WSR_SANITIZE) only the test cases it selects become ctests, e.g.
+# "[sanitize]" for the cases tagged so: the suites of real service processes cost 2-3x under ASan, so the
+# sanitizer stage runs the cases that reach every service and every input boundary once, not all of them.
 function(wsr_add_catch_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SANITIZE_SPEC" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain wsr_test_support ${ARG_LIBS})
   wsr_target_defaults(${name})
-  catch_discover_tests(${name} TEST_PREFIX "${name}: " PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  set(spec)
+  if(WSR_SANITIZE AND ARG_SANITIZE_SPEC)
+    set(spec TEST_SPEC "${ARG_SANITIZE_SPEC}")
+  endif()
+  catch_discover_tests(${name} ${spec} TEST_PREFIX "${name}: " PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endfunction()
 
 add_subdirectory(unit)
@@ -32,7 +39,8 @@ add_subdirectory(cli)
 add_subdirectory(robustness)
 add_subdirectory(sim)
 add_subdirectory(integration)
-if(WSR_BUILD_DDS)
+# Installed units, containers, namespaces and the ROS 2 build test what is deployed: the Release build.
+if(WSR_BUILD_DDS AND NOT WSR_SANITIZE)
   add_subdirectory(system)
   add_subdirectory(ros2)
 endif()

@@ -12,7 +12,8 @@ wsr_add_catch_test(cli_demo_units SOURCES demo_units_test.cpp
                         wsr_pairing_config wsr_pose_provider_config)
 if(WSR_BUILD_DDS)
   # The DDS subcommands as processes (wsr demo runs the services of this build tree).
-  wsr_add_catch_test(cli_dds SOURCES dds_cli_test.cpp LIBS wsr_dataset nlohmann_json::nlohmann_json)
+  wsr_add_catch_test(cli_dds SOURCES dds_cli_test.cpp LIBS wsr_dataset nlohmann_json::nlohmann_json
+                     SANITIZE_SPEC "[sanitize]")
   target_compile_definitions(cli_dds PRIVATE WSR_CLI_PATH="$<TARGET_FILE:wsr>")
   add_dependencies(cli_dds wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 endif()

@@ -29,7 +29,7 @@ std::string Domain() { return std::to_string(wsr::test::ClaimTestDomain()); }
 
 }  // namespace
 
-TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 2") {
+TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 2", "[sanitize]") {
   const auto high = RunCommand(kWsr + " status --listen 0.1 --domain 300");
   CHECK(high.exit_code == 2);
   CHECK(high.err.find("--domain: '300' is not a domain id 0..101") != std::string::npos);
@@ -63,7 +63,7 @@ TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 
   CHECK(no_server.err.find("fast-discovery-server is not in PATH") != std::string::npos);
 }
 
-TEST_CASE("No engine answering a request is a runtime failure with exit code 1") {
+TEST_CASE("No engine answering a request is a runtime failure with exit code 1", "[sanitize]") {
   const auto r = RunCommand(kWsr + " request --robot rx --timeout 0.5 --domain " + Domain());
   CHECK(r.exit_code == 1);
   CHECK(r.err.find("no answer from robot rx's aoa-engine") != std::string::npos);

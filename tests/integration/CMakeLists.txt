@@ -8,7 +8,8 @@ endif()
 
 wsr_add_catch_test(dds_integration_test
   SOURCES dds_integration_test.cpp
-  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json)
+  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json
+  SANITIZE_SPEC "[sanitize]")
 # The tests run `wsr demo` and the services from this build tree.
 add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 
@@ -16,7 +17,8 @@ add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-
 # secured demo team under attack.
 wsr_add_catch_test(security_test
   SOURCES security_test.cpp
-  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json)
+  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json
+  SANITIZE_SPEC "[sanitize]")
 add_dependencies(security_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)
 
 # The Cyclone DDS side of the interop test: its own code generator (idlc) on the IDL rewritten from
@@ -40,5 +42,6 @@ wsr_add_catch_test(ros2_wire_identity_test
 # (with the process's VmHWM), poses out of physics, request floods, invalid requests.
 wsr_add_catch_test(dds_input_bounds_test
   SOURCES input_bounds_test.cpp
-  LIBS wsr_dds)
+  LIBS wsr_dds
+  SANITIZE_SPEC "[sanitize]")
 add_dependencies(dds_input_bounds_test wsr-pairing-service wsr-aoa-engine)

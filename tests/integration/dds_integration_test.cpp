@@ -125,7 +125,7 @@ void RequireAllEqualToOffline(const json& demo, const std::map<std::string, wsr:
 
 }  // namespace
 
-TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localization") {
+TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localization", "[sanitize]") {
   int rc = 0;
   const json demo = RunDemo("", &rc);
   const auto offline = Offline();
@@ -146,7 +146,7 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   CHECK(rc == 0);
 }
 
-TEST_CASE("The default simulated team runs live through the five services and equals the offline run") {
+TEST_CASE("The default simulated team runs live through the five services and equals the offline run", "[sanitize]") {
   // No data needed: `wsr demo` without --dataset steps config/scenarios/default.yaml live in every
   // csi-capture and pose-provider (source: simulated) and also writes the run's files. The offline
   // pipeline on those files is the reference: same scenario and seed, so same samples, same numbers.
@@ -190,7 +190,7 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   std::filesystem::remove_all(work);
 }
 
-TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request") {
+TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request", "[sanitize]") {
   const Team team = ChooseTeam("restart");
   // Killed 1 s into the ~4.6 s run: the request was sent before, the window closes after.
   const json demo = RunDemo("--fault-restart-engine-after 1.0", nullptr, team.demo_args);
@@ -250,7 +250,7 @@ TEST_CASE("With --discovery server the team discovers through the server alone a
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("A burst of malformed messages is counted and dropped while the team keeps working") {
+TEST_CASE("A burst of malformed messages is counted and dropped while the team keeps working", "[sanitize]") {
   const Team team = ChooseTeam("burst");
   const int domain = TestDomain();
   // The demo runs in the background; this process injects garbage on the same domain meanwhile.
@@ -441,7 +441,7 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   team.Cleanup();
 }
 
-TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samples field for field") {
+TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samples field for field", "[sanitize]") {
   for (const std::string name : {"loopback.xml", "robot.xml"}) {
     const std::string path = std::string(WSR_SOURCE_DIR) + "/deploy/dds/" + name;
     INFO(path);
@@ -485,7 +485,8 @@ TEST_CASE("The shipped Fast DDS profiles load, and the loopback one carries samp
   CHECK(*got == sent);
 }
 
-TEST_CASE("A TRANSIENT_LOCAL reader hears a VOLATILE writer, gets a durable writer's history, each sample once") {
+TEST_CASE("A TRANSIENT_LOCAL reader hears a VOLATILE writer, gets a durable writer's history, each sample once",
+          "[sanitize]") {
   wsr::dds::ParticipantOptions o;
   o.domain_id = TestDomain();
   o.name = "wsr/test/companion";
@@ -566,7 +567,7 @@ TEST_CASE("Every service starts from the shipped robot configs and stops within 
   }
 }
 
-TEST_CASE("A config error names the file and the key and exits with 2") {
+TEST_CASE("A config error names the file and the key and exits with 2", "[sanitize]") {
   const std::string path = "/tmp/wsr-it-bad-" + std::to_string(::getpid()) + ".yaml";
   {
     std::ofstream o(path);
@@ -586,7 +587,7 @@ TEST_CASE("A config error names the file and the key and exits with 2") {
   std::remove(path.c_str());
 }
 
-TEST_CASE("Samples a full reader queue drops are counted in the status, in total and per topic") {
+TEST_CASE("Samples a full reader queue drops are counted in the status, in total and per topic", "[sanitize]") {
   // A reader whose service is busy: its bounded queue (capacity 4) keeps the newest 4 of 20 requests
   // and drops 16, oldest first. The writer waits for the reader's acks after each sample, so all 20
   // reached the reader's listener and only the queue can have dropped any.
@@ -638,7 +639,7 @@ TEST_CASE("Samples a full reader queue drops are counted in the status, in total
   CHECK(counters["samples_lost"] == 0);
 }
 
-TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that neighbour's packets") {
+TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that neighbour's packets", "[sanitize]") {
   // rx's log of the fixture run holds the frames of three transmitters. A real csi-capture replays it on
   // rx's topic; three readers (as three neighbours' pairing-services subscribe) are filtered to one MAC
   // each, a fourth reads everything. The reference is the file itself, counted by the offline reader.

@@ -204,7 +204,8 @@ TEST_CASE("Four 32 MB CSI frames are refused by a running pairing-service whose 
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("A pose stamped in the future, one beyond 1e4 m and one jump are refused and counted, real poses go on") {
+TEST_CASE("A pose stamped in the future, one beyond 1e4 m and one jump are refused and counted, real poses go on",
+          "[sanitize]") {
   const int domain = TestDomain();
   const std::string dir = TempDir("poses");
   const std::string config = WriteConfig(dir, domain, "pairing_service:\n  status_period_s: 0.2\n");
@@ -244,7 +245,7 @@ TEST_CASE("A pose stamped in the future, one beyond 1e4 m and one jump are refus
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("A CSI record stamped 11 days ahead of the pairing-service's clock is refused and counted") {
+TEST_CASE("A CSI record stamped 11 days ahead of the pairing-service's clock is refused and counted", "[sanitize]") {
   const int domain = TestDomain();
   const std::string dir = TempDir("csi");
   const std::string config = WriteConfig(dir, domain, "pairing_service:\n  status_period_s: 0.2\n");
@@ -379,7 +380,8 @@ struct EngineUnderTest {
 };
 }  // namespace
 
-TEST_CASE("One participant flooding the aoa-engine hits its own cap while another participant is still answered") {
+TEST_CASE("One participant flooding the aoa-engine hits its own cap while another participant is still answered",
+          "[sanitize]") {
   const int domain = TestDomain();
   const std::string dir = TempDir("flood");
   // The shipped limits: 256 pending requests in all, 32 per participant (the defaults).
@@ -436,7 +438,7 @@ TEST_CASE("One participant flooding the aoa-engine hits its own cap while anothe
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("A readable request with an invalid field is answered BAD_REQUEST naming the field") {
+TEST_CASE("A readable request with an invalid field is answered BAD_REQUEST naming the field", "[sanitize]") {
   const int domain = TestDomain();
   const std::string dir = TempDir("badreq");
   const std::string config = WriteConfig(dir, domain, "aoa_engine:\n  auto_publish: false\n");
@@ -478,7 +480,8 @@ TEST_CASE("A readable request with an invalid field is answered BAD_REQUEST nami
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("A requester that restarts and numbers its requests from 1 again is answered, not taken for a re-delivery") {
+TEST_CASE("A requester that restarts and numbers its requests from 1 again is answered, not taken for a re-delivery",
+          "[sanitize]") {
   // Requests are told from re-deliveries (durable history) by who wrote them as well as by the fields: the
   // second process has another participant, so its request 1 is a new request.
   const int domain = TestDomain();
@@ -507,7 +510,8 @@ TEST_CASE("A requester that restarts and numbers its requests from 1 again is an
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("A link window received in the future is refused: it cannot answer the next-motion requests after it") {
+TEST_CASE("A link window received in the future is refused: it cannot answer the next-motion requests after it",
+          "[sanitize]") {
   EngineUnderTest t("window");
   auto& answers = t.answers;
   auto& notifier = t.notifier;
@@ -538,7 +542,8 @@ TEST_CASE("A link window received in the future is refused: it cannot answer the
   CHECK(answered.at(1).status == wsr_msgs::msg::Bearing_Constants::STATUS_NO_WINDOW);
 }
 
-TEST_CASE("A link window delivered again after its bearing was computed is not computed again but a reused id is") {
+TEST_CASE("A link window delivered again after its bearing was computed is not computed again but a reused id is",
+          "[sanitize]") {
   // The engine releases a window's pairs once its bearing is computed (docs/performance.md, soak), so a
   // re-delivery (a late joiner's durable history) must still be told from another window by its start and
   // its pair count as they arrived, not by the pairs it holds now.
@@ -572,7 +577,8 @@ TEST_CASE("A link window delivered again after its bearing was computed is not c
   std::system(("rm -rf " + dir).c_str());
 }
 
-TEST_CASE("Two requesters asking for one window get one computation, each answer with its own id and requester") {
+TEST_CASE("Two requesters asking for one window get one computation, each answer with its own id and requester",
+          "[sanitize]") {
   // The engine builds a window's Bearing once and keeps only that (not the aperture it came from); each
   // request's copy must carry that request's id and requester and the same measurement.
   EngineUnderTest t("two-requesters");

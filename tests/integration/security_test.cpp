@@ -96,7 +96,8 @@ void Flip(const std::string& path, const std::string& from, const std::string& t
 
 }  // namespace
 
-TEST_CASE("wsr security writes enclaves that check, refuses to overwrite a CA, and names a tampered file") {
+TEST_CASE("wsr security writes enclaves that check, refuses to overwrite a CA, and names a tampered file",
+          "[sanitize]") {
   const std::string dir = wsr::test::MakeTempDir("wsr_keystore");
   const std::string enclaves = MakeKeystore(dir + "/ks", TestDomain());
   for (const char* member : {"rx", "tx2", "op"}) {
@@ -144,7 +145,7 @@ TEST_CASE("wsr security writes enclaves that check, refuses to overwrite a CA, a
   fs::remove_all(dir);
 }
 
-TEST_CASE("On a secured domain a participant without a certificate neither discovers, reads nor writes") {
+TEST_CASE("On a secured domain a participant without a certificate neither discovers, reads nor writes", "[sanitize]") {
   const std::string dir = wsr::test::MakeTempDir("wsr_secured");
   const std::string enclaves = MakeKeystore(dir + "/ks", TestDomain());
   wsr::dds::Participant rx(Options("wsr/test/rx", enclaves + "rx"));
@@ -186,7 +187,8 @@ TEST_CASE("On a secured domain a participant without a certificate neither disco
   fs::remove_all(dir);
 }
 
-TEST_CASE("A robot with a valid certificate cannot publish another robot's topics, and an operator may only request") {
+TEST_CASE("A robot with a valid certificate cannot publish another robot's topics, and an operator may only request",
+          "[sanitize]") {
   const std::string dir = wsr::test::MakeTempDir("wsr_grants");
   const std::string enclaves = MakeKeystore(dir + "/ks", TestDomain());
   wsr::dds::Participant tx2(Options("wsr/test/tx2", enclaves + "tx2"));

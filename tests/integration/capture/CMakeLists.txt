@@ -17,7 +17,8 @@ endif()
 
 # wsr-csi-capture processes, CSI checked over DDS as well.
 wsr_add_catch_test(integration_capture_service SOURCES service_protocol_test.cpp loopback_team.cpp
-  LIBS wsr_dds wsr_capture_os wsr_channel wsr_pipeline yaml-cpp nlohmann_json::nlohmann_json)
+  LIBS wsr_dds wsr_capture_os wsr_channel wsr_pipeline yaml-cpp nlohmann_json::nlohmann_json
+  SANITIZE_SPEC "[sanitize]")
 target_compile_definitions(integration_capture_service PRIVATE
   WSR_CSI_CAPTURE="$<TARGET_FILE:wsr-csi-capture>")
 add_dependencies(integration_capture_service wsr-csi-capture)

@@ -445,7 +445,7 @@ TEST_CASE("csi-capture service: stock kernel, user-space responders, 0xC1 pairin
   }
 }
 
-TEST_CASE("csi-capture service: radio config errors name the file and the key, exit code 2") {
+TEST_CASE("csi-capture service: radio config errors name the file and the key, exit code 2", "[sanitize]") {
   struct Bad {
     const char* robot;
     std::function<void(YAML::Node&)> edit;
@@ -484,7 +484,7 @@ TEST_CASE("csi-capture service: radio config errors name the file and the key, e
   }
 }
 
-TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP_SYS_NICE without it") {
+TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP_SYS_NICE without it", "[sanitize]") {
   Team team = WriteConfigs("fifo", 0.0, [&](Team& t) {
     YAML::Node c = t.config["B"]["csi_capture"];
     c["kernel"] = "stock";
@@ -547,7 +547,8 @@ TEST_CASE("csi-capture service: SCHED_FIFO responder, and the warning naming CAP
 // Mon0PacketSocketInjector on "mon0" — here one end of a veth pair whose other end this test reads
 // with an AF_PACKET socket. Every frame on the wire must be the radiotap header + the request MPDU
 // without FCS (docs/capture.md, "Request MPDU"), in the order and with the ids the sidecar says were sent.
-TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)") {
+TEST_CASE("csi-capture service on a robot: netlink source, requests injected on mon0 (veth in a private netns)",
+          "[sanitize]") {
   const std::string dir =
       std::string(WSR_BINARY_DIR) + "/test-output/capture-service-mon0-" + std::to_string(::getpid());
   std::filesystem::remove_all(dir);

@@ -58,7 +58,9 @@ constexpr const char* kType = "wsr_msgs::msg::dds_::CsiFrame_";
 TEST_CASE("The peer_mac read from a serialized CsiFrame is the one written, whatever precedes it") {
   for (const std::string& frame_id : std::vector<std::string>{"", "b", "rx/base_link", std::string(300, 'x')}) {
     for (const std::string& mac : std::vector<std::string>{"", "00:21:6A:3F:17:5A", "not a mac"}) {
-      const auto peer = wd::PeerMacOfCsiPayload(Serialize(Frame(mac, frame_id)));
+      // The view points into the payload: it must outlive the check (ASan found a temporary here).
+      const auto payload = Serialize(Frame(mac, frame_id));
+      const auto peer = wd::PeerMacOfCsiPayload(payload);
       REQUIRE(peer);
       CHECK(*peer == mac);
     }
