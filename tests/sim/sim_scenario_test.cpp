@@ -109,8 +109,27 @@ TEST_CASE("the 20-robot scenario: 19 neighbours, the walls block exactly the six
   }
 }
 
+TEST_CASE("team7: six neighbours, exactly the two its comments name behind the wall") {
+  const sim::Scenario s = config::LoadScenarioFile(kSource + "/config/scenarios/team7.yaml");
+  CHECK(s.name == "team7");
+  sim::SimulatedTeam team(s);
+  REQUIRE(team.neighbours().size() == 6);
+  // tx6 and tx7 sit behind the wall (x = 3.5 m, y 0.5..4.5 m): the straight line from the requester's
+  // start crosses it; the other four see the requester.
+  const std::set<std::string> nlos = {"tx6", "tx7"};
+  for (double t_s : {0.0, team.EndTimeS()}) {  // from the start and the end of the semicircle
+    const Eigen::Vector3d rx = team.TrueState(team.requester(), t_s).position_m;
+    for (std::size_t nb : team.neighbours()) {
+      int crossings = 0;
+      team.channel().WallLossDb(rx, team.TrueState(nb, t_s).position_m, &crossings);
+      INFO(s.robots[nb].name << " at t = " << t_s << " s");
+      CHECK(crossings == (nlos.count(s.robots[nb].name) ? 1 : 0));
+    }
+  }
+}
+
 TEST_CASE("every key of the shipped scenarios carries a comment") {
-  for (const char* name : {"default", "nlos_office", "drone_3d", "team20"}) {
+  for (const char* name : {"default", "nlos_office", "drone_3d", "team7", "team20"}) {
     std::ifstream in(kSource + "/config/scenarios/" + name + ".yaml");
     REQUIRE(in);
     std::string line;

@@ -27,8 +27,14 @@ std::vector<wsr::capture::ConnectorMessage> Drain(DatReplaySource& source) {
 }  // namespace
 
 TEST_CASE("dat replay resyncs past a bad length field like the offline reader: only the damaged record is lost") {
-  const std::string dir = wsr::test::RequireCsitool();
-  std::vector<uint8_t> bytes = ReadBytes(dir + "/test_count.dat");
+  // A real log from the in-repo fixture (every clone runs this). Like every log of the dataset it ends in
+  // a record torn at a 4 KiB boundary: cut that off first, so that the clean file has no issue at all.
+  std::vector<uint8_t> bytes = ReadBytes(wsr::test::FixtureDir() +
+                                         "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/"
+                                         "csi_tx2_2021-06-27_202550.dat");
+  const auto whole = wsr::csi::ParseDat(bytes.data(), bytes.size());
+  REQUIRE_FALSE(whole.spans.empty());
+  bytes.resize(whole.spans.back().offset + whole.spans.back().size);
   const auto clean = wsr::csi::ParseDat(bytes.data(), bytes.size());
   REQUIRE(clean.issues.empty());
   REQUIRE(clean.records.size() > 200);
