@@ -29,6 +29,9 @@ radio:                          # radio and exchange protocol (defaults in defau
   log_overheard: false          # true: neighbours also log frames not meant for them (the HEAD driver)
   torn_tail: true               # every .dat is cut at a 4 KiB boundary inside a record, like the dataset
   first_packet_id: 2            # first request's packet id (≥ 2; 1 was the old driver's sentinel)
+  token_turn_s: 2.0             # several requesters: hold the channel at most this long in s while another waits
+  token_handover_ms: 2.0        # several requesters: air left idle in ms when the token passes (0..1000)
+  motion_margin_s: 0.5          # request_when moving: ask from this long before a drive to this long after, s
 
 room:                           # rectangular room whose walls reflect (image sources)
   enabled: true                 # false = free space (direct path only, walls below still attenuate)
@@ -45,12 +48,14 @@ room:                           # rectangular room whose walls reflect (image so
 
 walls: []                       # obstacles (see nlos_office.yaml): {from_m: [x, y], to_m: [x, y], attenuation_db}
 
-robots:                         # REQUIRED: exactly one requester and at least one neighbour
+robots:                         # REQUIRED: one requester and at least one neighbour, or several requesters
+                                # (wsr simulate and wsr demo take one requester; docs/simulation.md)
   - name: rx                    # REQUIRED; the requester's log is csi_rx_<run>.dat whatever its name
     role: requester             # REQUIRED: requester (the moving SAR robot) | neighbour
     mac: "00:21:6A:53:89:D2"    # REQUIRED: six hex bytes, unique in the team
     clock_offset_s: 0.0         # host clock − simulation clock in s
     clock_drift_ppm: 0.0        # host clock rate error in ppm
+    request_when: always        # requesters: always (the whole run) | moving (around each drive)
     trajectory:                 # REQUIRED
       start_m: [0.05, -0.48, 0.20]   # REQUIRED: antenna position at t = 0 in m
       start_heading_deg: 0.0    # heading at t = 0, deg CCW from +x

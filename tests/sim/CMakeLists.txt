@@ -1,6 +1,6 @@
 # Simulator tests (wsr_sim): formats, channel physics, protocol/pairing, bearings, scenarios.
 set(WSR_SIM_LIBS wsr_sim wsr_csi wsr_trajectory wsr_channel wsr_pipeline)
-foreach(t channel format pairing bearing live)
+foreach(t channel format pairing bearing live multi_requester)
   wsr_add_catch_test(sim_${t} SOURCES sim_${t}_test.cpp LIBS ${WSR_SIM_LIBS} wsr_dataset wsr_service_base)
 endforeach()
 wsr_add_catch_test(sim_scenario SOURCES sim_scenario_test.cpp LIBS ${WSR_SIM_LIBS} wsr_service_base)

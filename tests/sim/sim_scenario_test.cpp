@@ -38,10 +38,13 @@ TEST_CASE("every bad scenario fails with the error it is named after, naming the
     }
     seen.insert(expected);
   }
-  // One example per error code (file_not_found is a missing file, tested below).
+  // One example per error code (file_not_found is a missing file, tested below; multiple_requesters is
+  // not a loading error).
   for (int c = 0; c <= static_cast<int>(sim::ScenarioErrorCode::kNotFinite); ++c) {
     const auto code = static_cast<sim::ScenarioErrorCode>(c);
     if (code == sim::ScenarioErrorCode::kFileNotFound) continue;
+    // Several requesters load; what needs one refuses them (sim_multi_requester_test).
+    if (code == sim::ScenarioErrorCode::kMultipleRequesters) continue;
     INFO(sim::ToString(code));
     CHECK(seen.count(sim::ToString(code)) == 1);
   }

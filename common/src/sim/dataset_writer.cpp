@@ -175,6 +175,8 @@ RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedReco
 }
 
 RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, const std::string& run_name) {
+  ValidateScenario(scenario);
+  scenario.RequesterIndex();  // the layout has one SAR robot per run: throws kMultipleRequesters before any work
   SimulatedTeam team(scenario);
   StepOutput all = team.RunToEnd();
   RunTruth truth = ComputeRunTruth(team, all.records);

@@ -49,6 +49,19 @@ bool MotionPath::Stationary() const {
   });
 }
 
+std::vector<std::pair<double, double>> MotionPath::DriveIntervalsS() const {
+  std::vector<std::pair<double, double>> out;
+  for (const Piece& p : pieces_) {
+    if (p.segment.kind == MotionSegment::Kind::kWait || PieceLengthM(p.segment) <= 0.0) continue;
+    if (!out.empty() && out.back().second >= p.t0_s) {
+      out.back().second = p.t1_s;
+    } else {
+      out.emplace_back(p.t0_s, p.t1_s);
+    }
+  }
+  return out;
+}
+
 MotionState MotionPath::Evaluate(const Piece& piece, double t_s) const {
   MotionState s = piece.start;
   const MotionSegment& seg = piece.segment;

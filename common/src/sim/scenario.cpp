@@ -56,21 +56,24 @@ const char* ToString(ScenarioErrorCode code) {
   return "unknown";
 }
 
-std::size_t Scenario::RequesterIndex() const {
-  std::size_t found = robots.size();
+std::vector<std::size_t> Scenario::RequesterIndices() const {
+  std::vector<std::size_t> out;
   for (std::size_t i = 0; i < robots.size(); ++i) {
-    if (robots[i].role != Role::kRequester) continue;
-    if (found != robots.size()) {
-      throw ScenarioError(ScenarioErrorCode::kMultipleRequesters,
-                          "robots: both '" + robots[found].name + "' and '" + robots[i].name +
-                              "' are requesters; exactly one robot may request");
-    }
-    found = i;
+    if (robots[i].role == Role::kRequester) out.push_back(i);
   }
-  if (found == robots.size()) {
-    throw ScenarioError(ScenarioErrorCode::kNoRequester, "robots: no robot has role 'requester'");
+  if (out.empty()) throw ScenarioError(ScenarioErrorCode::kNoRequester, "robots: no robot has role 'requester'");
+  return out;
+}
+
+std::size_t Scenario::RequesterIndex() const {
+  const std::vector<std::size_t> all = RequesterIndices();
+  if (all.size() > 1) {
+    throw ScenarioError(ScenarioErrorCode::kMultipleRequesters,
+                        "robots: '" + robots[all[0]].name + "' and '" + robots[all[1]].name +
+                            "' are both requesters; this needs exactly one (the dataset layout has one SAR "
+                            "robot per run)");
   }
-  return found;
+  return all.front();
 }
 
 std::vector<std::size_t> Scenario::NeighbourIndices() const {
@@ -280,8 +283,13 @@ void ValidateScenario(const Scenario& s) {
       }
     }
   }
-  s.RequesterIndex();  // throws kNoRequester / kMultipleRequesters
-  if (s.NeighbourIndices().empty()) Fail(ScenarioErrorCode::kNoNeighbours, "robots", "no robot has role 'neighbour'");
+  // Every requester asks every other robot (another requester answers too), so one requester needs a
+  // neighbour and two requesters need nobody else.
+  if (s.RequesterIndices().size() == 1 && s.NeighbourIndices().empty())
+    Fail(ScenarioErrorCode::kNoNeighbours, "robots", "no robot has role 'neighbour'");
+  Range("radio.token_turn_s", r.token_turn_s, 0.01, 3600.0);
+  Range("radio.token_handover_ms", r.token_handover_ms, 0.0, 1000.0);
+  Range("radio.motion_margin_s", r.motion_margin_s, 0.0, 60.0);
 
   CheckSensor("sensors.mocap", s.sensors.mocap);
   CheckSensor("sensors.t265", s.sensors.t265);

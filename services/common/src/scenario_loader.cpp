@@ -96,6 +96,9 @@ void LoadRadio(const Node& n, sim::RadioSpec* r) {
   Get(n, "log_overheard", &r->log_overheard);
   Get(n, "torn_tail", &r->torn_tail);
   Get(n, "first_packet_id", &r->first_packet_id);
+  Get(n, "token_turn_s", &r->token_turn_s);
+  Get(n, "token_handover_ms", &r->token_handover_ms);
+  Get(n, "motion_margin_s", &r->motion_margin_s);
   n.Close();
 }
 
@@ -169,6 +172,9 @@ sim::RobotSpec LoadRobot(const Node& n) {
   r.mac = *parsed;
   Get(n, "clock_offset_s", &r.clock_offset_s);
   Get(n, "clock_drift_ppm", &r.clock_drift_ppm);
+  r.request_when = n.Enum<sim::RequestWhen>(
+      "request_when", {{"always", sim::RequestWhen::kAlways}, {"moving", sim::RequestWhen::kMoving}},
+      sim::RequestWhen::kAlways);
   const Node t = n.Child("trajectory");
   r.trajectory.start_m = t.Vector3("start_m");
   Get(t, "start_heading_deg", &r.trajectory.start_heading_deg);

@@ -3,6 +3,7 @@
 // driven at constant speed. Heading follows the horizontal tangent (a ground robot; the drone of
 // the 3D scenario yaws with its path too) and is kept through waits.
 
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -25,6 +26,9 @@ class MotionPath {
   MotionState At(double t_s) const;
   double EndTimeS() const { return pieces_.empty() ? 0.0 : pieces_.back().t1_s; }
   bool Stationary() const;
+  // [start, end] of every drive (a line or arc of non-zero length), in time order; consecutive drives
+  // without a wait between them are one.
+  std::vector<std::pair<double, double>> DriveIntervalsS() const;
 
  private:
   struct Piece {

@@ -58,9 +58,14 @@ struct SensorSuite {
 
 enum class Role { kRequester, kNeighbour };
 
+// When a requester wants the channel: the whole run, or around each of its drives (from
+// RadioSpec::motion_margin_s before a drive starts to that long after it ends: drive, wait, drive again).
+enum class RequestWhen { kAlways, kMoving };
+
 struct RobotSpec {
   std::string name;  // requester: any ("rx"); neighbours: tx2, tx3, ... (file names)
   Role role = Role::kNeighbour;
+  RequestWhen request_when = RequestWhen::kAlways;  // requesters only
   csi::MacAddress mac{};
   double clock_offset_s = 0.0;   // host clock − simulation clock
   double clock_drift_ppm = 0.0;  // host clock rate error
@@ -107,6 +112,12 @@ struct RadioSpec {
   bool log_overheard = false;          // neighbours also log requests for others (HEAD driver)
   bool torn_tail = true;               // every .dat ends in a torn record at a 4 KiB boundary
   uint32_t first_packet_id = 2;
+  // Several requesters share the channel as csi-capture's requester token has them do: one holder at a
+  // time, which sends every request slot; it passes the token after holding it token_turn_s while
+  // another requester wants the channel, or when it no longer wants it.
+  double token_turn_s = 2.0;       // longest hold while another requester waits
+  double token_handover_ms = 2.0;  // air left idle when the token passes (the old holder's last reply clears)
+  double motion_margin_s = 0.5;    // request_when moving: ask this long before a drive and after it
 };
 
 struct OutputSpec {
@@ -126,10 +137,13 @@ struct Scenario {
   RoomSpec room;
   std::vector<Wall> walls;
   std::vector<RobotSpec> robots;
-  SensorSuite sensors;  // of the requester (the moving robot)
+  SensorSuite sensors;  // of every requester (the moving robots)
   OutputSpec output;
 
-  // Index of the requester; throws InputError when there is not exactly one.
+  // Every requester, in the file's order; throws ScenarioError (kNoRequester) when there is none.
+  std::vector<std::size_t> RequesterIndices() const;
+  // The only requester, for what handles one (the dataset layout has one SAR robot per run); throws
+  // ScenarioError (kNoRequester, kMultipleRequesters) otherwise.
   std::size_t RequesterIndex() const;
   std::vector<std::size_t> NeighbourIndices() const;
   double EffectiveDurationS() const;
@@ -154,7 +168,7 @@ enum class ScenarioErrorCode {
   kBadNeighbourName,  // neighbours must be named tx<N> (the dataset's file names)
   kUnknownRole,
   kNoRequester,
-  kMultipleRequesters,
+  kMultipleRequesters,  // several requesters where one is needed (wsr simulate, wsr demo)
   kNoNeighbours,
   kUnknownSegmentType,
   kBadRoom,           // min ≥ max, or ceiling below floor

@@ -12,7 +12,7 @@ SimulatedPoseSource::SimulatedPoseSource(const SimulatedPoseConfig& config, cons
   for (std::size_t i = 0; i < team_.scenario().robots.size(); ++i) {
     if (team_.scenario().robots[i].name == config_.robot) self_ = i;
   }
-  requester_ = self_ == team_.requester();
+  requester_ = team_.scenario().robots.at(self_).role == sim::Role::kRequester;
 }
 
 std::string SimulatedPoseSource::Describe() const {
@@ -25,7 +25,7 @@ void SimulatedPoseSource::Advance(double until_s) {
     // The pose sensors' noise and drift come from the team's random streams: step it.
     const sim::StepOutput out = team_.Step(until_s);
     for (const sim::PoseOutput& p : out.poses) {
-      if (p.sensor != config_.sensor) continue;
+      if (p.robot != self_ || p.sensor != config_.sensor) continue;
       ++stats_.received;
       if (!first_) first_ = p.sample;
       ready_.push_back(trajectory::ApplyAntennaOffset({*first_, p.sample}, antenna_offset_m_).back());
