@@ -227,6 +227,18 @@ TEST_CASE("Each requester's poses come from its own sensors; adding a requester 
   }
 }
 
+TEST_CASE("request_when on a neighbour is an error naming the field, not a setting silently ignored") {
+  sim::Scenario s = TwoRequesters(sim::RequestWhen::kAlways);
+  s.robots[2].request_when = sim::RequestWhen::kMoving;  // tx2, a neighbour
+  try {
+    sim::ValidateScenario(s);
+    FAIL("validated");
+  } catch (const sim::ScenarioError& e) {
+    CHECK(e.code() == sim::ScenarioErrorCode::kOutOfRange);
+    CHECK_THAT(e.what(), Catch::Contains("robots[2].request_when") && Catch::Contains("tx2"));
+  }
+}
+
 TEST_CASE("What handles one requester refuses two, naming both") {
   const sim::Scenario s = TwoRequesters(sim::RequestWhen::kAlways);
   sim::SimulatedTeam team(s);

@@ -244,6 +244,10 @@ void ValidateScenario(const Scenario& s) {
         Fail(ScenarioErrorCode::kBadNeighbourName, f + ".name",
              "'" + rb.name + "': neighbours are named tx<N> (tx2, tx3, ...)");
     }
+    if (rb.role == Role::kNeighbour && rb.request_when != RequestWhen::kAlways) {
+      Fail(ScenarioErrorCode::kOutOfRange, f + ".request_when",
+           "applies to requesters only; '" + rb.name + "' is a neighbour (it answers, it never asks)");
+    }
     Range(f + ".clock_offset_s", rb.clock_offset_s, -1e6, 1e6);
     Range(f + ".clock_drift_ppm", rb.clock_drift_ppm, -1000.0, 1000.0);
     const TrajectorySpec& t = rb.trajectory;
