@@ -46,6 +46,9 @@ TEST_CASE("Malformed rows, NaN and zero quaternions are errors naming file, line
                     Catch::Contains("4 values, the mocap layout has 5"));
   CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,3,0,0,0,0\n", TrajectoryFormat::kGeneric, "g.csv"),
                     Catch::Contains("zero norm"));
+  // Finite components whose norm overflows (a fuzz_trajectory_csv find): once the zero quaternion.
+  CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("1,0,1,2,3,0,0,1e160,1\n", TrajectoryFormat::kGeneric, "g.csv"),
+                    Catch::Contains("g.csv:1: quaternion (columns 6-9) has a norm beyond the double range"));
   CHECK_THROWS_WITH(wsr::trajectory::ParseTrajectoryCsv("\n\n", TrajectoryFormat::kMocap, "e.csv"),
                     Catch::Contains("no trajectory rows"));
   CHECK_THROWS_AS(wsr::trajectory::ReadTrajectoryFile("/nonexistent/t.csv", TrajectoryFormat::kMocap), wsr::InputError);

@@ -114,8 +114,12 @@ std::vector<PoseSample> ParseTrajectoryCsv(const std::string& text, TrajectoryFo
     }
     if (format != TrajectoryFormat::kMocap) {
       const Eigen::Quaterniond q(v[8], v[5], v[6], v[7]);  // w, x, y, z
-      if (q.norm() < 1e-6) {
-        throw InputError(source_name + ":" + std::to_string(line_no) + ": quaternion (columns 6-9) has zero norm");
+      // A component beyond ~1e154 overflows the norm to infinity, and normalizing then gives the zero
+      // quaternion (found by fuzz_trajectory_csv): no rotation at all, so refused like a zero norm.
+      const double norm = q.norm();
+      if (!(norm >= 1e-6) || !std::isfinite(norm)) {
+        throw InputError(source_name + ":" + std::to_string(line_no) + ": quaternion (columns 6-9) has " +
+                         (std::isfinite(norm) ? "zero norm" : "a norm beyond the double range"));
       }
       p.orientation = q.normalized();
     }
