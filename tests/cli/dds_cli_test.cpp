@@ -52,7 +52,7 @@ TEST_CASE("DDS flags and arguments out of range are usage errors with exit code 
   const auto no_scenario =
       RunCommand(kWsr + " demo --scenario /nonexistent/s.yaml --work-dir " + work + " --domain " + Domain());
   CHECK(no_scenario.exit_code == 2);
-  CHECK(no_scenario.err.find("wsr simulate failed") != std::string::npos);
+  CHECK(no_scenario.err.find("/nonexistent/s.yaml: cannot open the file") != std::string::npos);
   fs::remove_all(work);
   const auto secure_ds = RunCommand(kWsr + " demo --secure --discovery server --domain " + Domain());
   CHECK(secure_ds.exit_code == 2);

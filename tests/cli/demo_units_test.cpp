@@ -26,6 +26,7 @@
 #include "wsr/config/node.hpp"
 #include "wsr/config/robot_config.hpp"
 #include "wsr/dataset/evaluation.hpp"
+#include "wsr/sim/scenario.hpp"
 
 namespace fs = std::filesystem;
 using namespace wsr;
@@ -47,12 +48,22 @@ cli::DemoTeam SmallTeam(const std::string& dir) {
   team.rx_reference_time_s = 1624825551.123456789;
   team.lead_s = 0.25;
   team.duration_s = 40.0;
-  cli::DemoRobot rx{"rx", Mac("00:21:6A:53:89:D2"), dir + "/csi_rx.dat", std::nullopt, true, 1624825551.373456789};
-  cli::DemoRobot tx2{
-      "tx2", Mac("00:21:6A:3F:17:5A"), dir + "/csi_tx2.dat", Eigen::Vector3d(-2.42, 2.65, 0.72), false, 1624825560.1};
-  cli::DemoRobot tx3{
-      "tx3",       Mac("00:21:6A:30:D2:3C"), dir + "/csi_tx3.dat", Eigen::Vector3d(1.0 / 3, -2.65, 0.85), false,
-      1624825560.2};
+  const auto robot = [&dir](const std::string& name, const char* mac, std::optional<Eigen::Vector3d> position_m,
+                            double csi_first_s) {
+    cli::DemoRobot r;
+    r.name = name;
+    r.mac = Mac(mac);
+    r.csi_path = dir + "/csi_" + name + ".dat";
+    r.position_m = position_m;
+    r.moving = !position_m;
+    r.csi_first_s = csi_first_s;
+    return r;
+  };
+  cli::DemoRobot rx = robot("rx", "00:21:6A:53:89:D2", std::nullopt, 1624825551.373456789);
+  const cli::DemoRobot tx2 = robot("tx2", "00:21:6A:3F:17:5A", Eigen::Vector3d(-2.42, 2.65, 0.72), 1624825560.1);
+  const cli::DemoRobot tx3 = robot("tx3", "00:21:6A:30:D2:3C", Eigen::Vector3d(1.0 / 3, -2.65, 0.85), 1624825560.2);
+  rx.truth_origin_m = {1.0, 1.0, 0.72};
+  rx.neighbour_truth_m = {{"tx2", *tx2.position_m}, {"tx3", *tx3.position_m}};
   team.robots = {rx, tx2, tx3};
   return team;
 }
@@ -96,8 +107,11 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
       const cli::DemoRobot* written = team.Find(nb.name);
       REQUIRE(written != nullptr);
       CHECK(nb.mac == written->mac);
-      CHECK(nb.position_m.has_value() == written->position_m.has_value());
-      if (nb.position_m) CHECK(*nb.position_m == *written->position_m);  // exact: 17 significant digits
+      // A moving robot is given where its neighbours stand during its motion, a still one those that never move.
+      const std::optional<Eigen::Vector3d> expected_m =
+          r.moving ? team.NeighbourTruthM(r.name, nb.name) : written->position_m;
+      CHECK(nb.position_m.has_value() == expected_m.has_value());
+      if (nb.position_m) CHECK(*nb.position_m == *expected_m);  // exact: 17 significant digits
     }
     const config::DdsConfig dds = config::LoadDdsConfig(again);
     CHECK(dds.domain_id == 42);
@@ -151,8 +165,7 @@ TEST_CASE("A neighbour's log starts the replay with the moving robot's lead, nev
 
 TEST_CASE("The demo report measures each bearing and the localization from the truth origin") {
   cli::DemoTeam team = SmallTeam("/d");
-  team.truth_origin_m = {1.0, 1.0, 0.72};
-  team.robots[1].position_m = Eigen::Vector3d(2.0, 2.0, 0.72);  // 45 deg from the origin
+  team.robots[0].neighbour_truth_m["tx2"] = Eigen::Vector3d(2.0, 2.0, 0.72);  // 45 deg from rx's truth origin
   cli::DemoOutcome outcome;
   cli::DemoAnswer ok;
   ok.ok = true;
@@ -192,10 +205,93 @@ TEST_CASE("The team of a dev run is the one wsr eval evaluates: same MACs, posit
     REQUIRE(r->position_m);
     CHECK(*r->position_m == s.neighbour_position_m);
   }
-  CHECK(team.truth_origin_m == eval.samples.front().rx_start_position_m);
+  CHECK(team.robots.front().truth_origin_m == eval.samples.front().rx_start_position_m);
+  for (const dataset::Sample& s : eval.samples)
+    CHECK(*team.NeighbourTruthM("rx", s.neighbour) == s.neighbour_position_m);
   CHECK(team.channel == 108);
   CHECK_FALSE(team.spatial);  // a ground robot
   CHECK_THROWS_WITH(cli::SelectRun(runs, "no-such-run", root), Catch::Contains("no run 'no-such-run'"));
+}
+
+namespace {
+
+sim::MotionSegment Wait(double s) {
+  sim::MotionSegment w;
+  w.kind = sim::MotionSegment::Kind::kWait;
+  w.duration_s = s;
+  return w;
+}
+
+sim::MotionSegment HalfCircle(double radius_m) {
+  sim::MotionSegment a;
+  a.kind = sim::MotionSegment::Kind::kArc;
+  a.radius_m = radius_m;
+  a.sweep_deg = 180.0;
+  return a;
+}
+
+// The default office with requesters a (drives 1–9 s) and b (from 'b_drive_at_s'), tx2 and tx3 still.
+sim::Scenario TwoRequesters(double b_drive_at_s) {
+  sim::Scenario s = sim::DefaultScenario();
+  s.robots.resize(4);  // rx, tx2, tx3, tx4 → a, tx2, tx3, b
+  s.robots[0].name = "a";
+  s.robots[0].trajectory.start_m = {0.05, -0.48, 0.20};
+  s.robots[0].trajectory.start_heading_deg = 0.0;
+  s.robots[0].trajectory.speed_mps = 0.13;
+  s.robots[0].trajectory.segments = {Wait(1.0), HalfCircle(0.32), Wait(12.0)};
+  sim::RobotSpec& b = s.robots[3];
+  b.name = "b";
+  b.role = sim::Role::kRequester;
+  b.trajectory.start_m = {-1.5, 1.2, 0.25};
+  b.trajectory.speed_mps = 0.13;
+  b.trajectory.segments = {Wait(b_drive_at_s), HalfCircle(0.32), Wait(1.0)};
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("A scenario's team: every requester moving, its truth from where its first drive starts") {
+  const sim::Scenario s = TwoRequesters(10.0);
+  const cli::DemoTeam team = cli::ResolveScenarioTeam(s, trajectory::TrajectoryFormat::kT265);
+  REQUIRE(team.robots.size() == 4);
+  // Requesters first in the file's order, then the neighbours by name; the services step each as itself.
+  CHECK(team.robots[0].name == "a");
+  CHECK(team.robots[1].name == "b");
+  CHECK(team.robots[2].name == "tx2");
+  CHECK(team.robots[3].name == "tx3");
+  for (const cli::DemoRobot& r : team.robots) {
+    CHECK(r.sim_name == r.name);
+    CHECK(r.moving == (r.name == "a" || r.name == "b"));
+    CHECK(r.position_m.has_value() == !r.moving);  // a requester has no one position
+  }
+  CHECK(team.channel == s.radio.channel);
+  CHECK(team.antenna_offset_m == s.sensors.t265.antenna_offset_m);
+  CHECK_FALSE(team.spatial);  // both drive at constant height
+  const cli::DemoRobot& a = team.robots[0];
+  const cli::DemoRobot& b = team.robots[1];
+  // a starts where it stands; b stands at its start during a's drive.
+  CHECK((a.truth_origin_m - s.robots[0].trajectory.start_m).norm() < 1e-12);  // the arc's start, evaluated
+  CHECK(*team.NeighbourTruthM("a", "b") == s.robots[3].trajectory.start_m);
+  CHECK(*team.NeighbourTruthM("a", "tx2") == s.robots[1].trajectory.start_m);
+  // b's drive starts after a's: a is then at the far end of its half circle, one diameter to its left
+  // (heading +x, CCW): start + (0, 2r).
+  const Eigen::Vector3d a_end_m = s.robots[0].trajectory.start_m + Eigen::Vector3d(0.0, 0.64, 0.0);
+  CHECK((*team.NeighbourTruthM("b", "a") - a_end_m).norm() < 1e-9);
+  CHECK((b.truth_origin_m - s.robots[3].trajectory.start_m).norm() < 1e-12);
+  CHECK_FALSE(team.NeighbourTruthM("tx2", "a"));  // a still robot is asked nothing
+
+  // b driving while a drives: a's view of b has no truth (and its localizer is not given b's position).
+  const cli::DemoTeam overlap = cli::ResolveScenarioTeam(TwoRequesters(3.0), trajectory::TrajectoryFormat::kT265);
+  CHECK_FALSE(overlap.NeighbourTruthM("a", "b"));
+  CHECK(overlap.NeighbourTruthM("a", "tx2"));
+  const std::string yaml = cli::DemoConfigYaml(overlap, overlap.robots[0], cli::DemoSettings{}, 0);
+  const config::RobotConfig robot = config::LoadRobotConfig(Node::Parse(yaml, "a.yaml", "/"));
+  for (const config::NeighbourConfig& nb : robot.neighbours) CHECK(nb.position_m.has_value() == (nb.name != "b"));
+
+  sim::Scenario still = TwoRequesters(10.0);
+  still.robots[3].trajectory.segments = {Wait(20.0)};
+  CHECK_THROWS_WITH(cli::ResolveScenarioTeam(still, trajectory::TrajectoryFormat::kT265),
+                    Catch::Contains("'b' is a requester that never drives"));
 }
 
 TEST_CASE("A supervisor's children end when the process that started them is killed") {

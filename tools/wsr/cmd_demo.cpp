@@ -97,12 +97,24 @@ std::string FindDefaultScenario() {
   return "";
 }
 
-// Without --dataset: simulates the scenario into WORK/sim and, unless --replay-simulated, has the
-// team step the same scenario live (settings.scenario_file, sim_requester).
-void Simulate(DemoArgs& a, DemoSettings& settings, const Say& say) {
+// Without --dataset, one requester: simulates the scenario into WORK/sim (the team and its truth are that
+// run's) and, unless --replay-simulated, has the team step the same scenario live. Several requesters: the
+// team comes from the scenario itself (ResolveScenarioTeam) and steps it live. Returns the live team, or
+// nullopt when the team is to be resolved from WORK/sim.
+std::optional<DemoTeam> Simulate(DemoArgs& a, DemoSettings& settings, trajectory::TrajectoryFormat displacement,
+                                 const Say& say) {
   if (a.scenario.empty()) a.scenario = FindDefaultScenario();
   if (a.scenario.empty()) {
     throw InputError("no --dataset given and config/scenarios/default.yaml not found (use --scenario FILE)");
+  }
+  const sim::Scenario scenario = config::LoadScenarioFile(a.scenario);
+  if (scenario.RequesterIndices().size() > 1) {
+    if (a.replay_simulated) {
+      throw InputError("--replay-simulated: " + a.scenario +
+                       " has several requesters; the demo replays a run of one (it steps them live)");
+    }
+    settings.scenario_file = a.scenario;
+    return ResolveScenarioTeam(scenario, displacement);
   }
   a.dataset = a.work_dir + "/sim";
   say("simulating " + a.scenario + " into " + a.dataset);
@@ -114,10 +126,14 @@ void Simulate(DemoArgs& a, DemoSettings& settings, const Say& say) {
     if (rc == kExitUsage) throw InputError(why);
     throw std::runtime_error(why);
   }
-  if (a.replay_simulated) return;
-  const sim::Scenario scenario = config::LoadScenarioFile(a.scenario);
-  settings.scenario_file = a.scenario;
-  settings.sim_requester = scenario.robots.at(scenario.RequesterIndex()).name;
+  if (!a.replay_simulated) settings.scenario_file = a.scenario;
+  return std::nullopt;
+}
+
+// A live team resolved from WORK/sim: its requester "rx" is the scenario's requester, the rest keep their
+// names.
+void NameSimulatedRobots(DemoTeam& team, const sim::Scenario& scenario) {
+  for (DemoRobot& r : team.robots) r.sim_name = r.moving ? scenario.robots.at(scenario.RequesterIndex()).name : r.name;
 }
 
 std::string MakeWorkDir(const std::string& given) {
@@ -195,8 +211,6 @@ void RunDemo(DemoArgs a) {
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
   settings.profile_tolerance = a.profile_tolerance;
-  // Repeated rounds need one window per motion: each stop of 1 s closes it, as on a live robot.
-  if (a.repeat) settings.settle_s = 1.0;
   plan.participant.name = "wsr/cli/demo";
   plan.participant.domain_id = settings.domain_id;
   plan.participant.profiles_file = settings.profiles_file;
@@ -212,9 +226,17 @@ void RunDemo(DemoArgs a) {
   a.work_dir = MakeWorkDir(a.work_dir.empty() ? a.work_dir : fs::absolute(a.work_dir).string());
   plan.work_dir = a.work_dir;
   if (a.dataset.empty()) {
-    Simulate(a, settings, say);
-    resolve();
+    team = Simulate(a, settings, *displacement, say);
+    if (!team) {
+      resolve();
+      if (!settings.scenario_file.empty()) NameSimulatedRobots(*team, config::LoadScenarioFile(a.scenario));
+    }
   }
+  // Repeated rounds need one window per motion, and so do several requesters (a robot's stream goes on
+  // while the others ask it): each stop of 1 s closes it, as on a live robot.
+  const auto moving =
+      std::count_if(team->robots.begin(), team->robots.end(), [](const DemoRobot& r) { return r.moving; });
+  if (a.repeat || moving > 1) settings.settle_s = 1.0;
   settings.max_initial_peers_range = DemoPeersRange(team->robots.size());
   plan.participant.max_initial_peers_range = settings.max_initial_peers_range;
   if (a.secure) {
@@ -251,7 +273,7 @@ void RunDemo(DemoArgs a) {
 
   const DemoOutcome outcome = RunDemoTeam(*team, plan, procs, [&say](const std::string& s) { say(s); });
   const nlohmann::json report = DemoReportJson(*team, outcome);
-  if (!a.json) PrintDemoReport(report, *team);
+  if (!a.json) PrintDemoReport(report);
 
   procs.StopAll(3.0);
   double worst_s = 0.0;

@@ -24,9 +24,13 @@ void RobotSection(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& robot
     o << YAML::BeginMap;
     o << YAML::Key << "name" << YAML::Value << nb.name;
     o << YAML::Key << "mac" << YAML::Value << YAML::DoubleQuoted << csi::FormatMac(nb.mac);
-    if (nb.position_m) {
+    // A moving robot's localizer is given where each neighbour stands during its first motion; a still
+    // robot's, the positions of the robots that never move.
+    const std::optional<Eigen::Vector3d> position_m =
+        robot.moving ? team.NeighbourTruthM(robot.name, nb.name) : nb.position_m;
+    if (position_m) {
       o << YAML::Key << "position_m" << YAML::Value;
-      Vec(o, *nb.position_m);
+      Vec(o, *position_m);
     }
     o << YAML::EndMap;
   }
@@ -60,9 +64,8 @@ void Producers(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& r, const
   o << YAML::Key << "wait_for_readers" << YAML::Value << team.robots.size();
   o << YAML::Key << "wait_for_readers_timeout_s" << YAML::Value << 10;
   if (live) {
-    const std::string sim_name = r.moving ? s.sim_requester : r.name;
     o << YAML::Key << "simulated" << YAML::Value << YAML::BeginMap;
-    SimulatedKeys(o, s, sim_name);
+    SimulatedKeys(o, s, r.sim_name);
     o << YAML::Key << "speed_factor" << YAML::Value << s.speed;
     o << YAML::Key << "start_at_unix_ms" << YAML::Value << start_ms << YAML::EndMap;
   } else {
@@ -77,14 +80,13 @@ void Producers(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& r, const
   o << YAML::Key << "pose_provider" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "wait_for_readers" << YAML::Value << 1;
   if (live) {
-    const std::string sim_name = r.moving ? s.sim_requester : r.name;
     o << YAML::Key << "source" << YAML::Value << "simulated";
     if (r.moving) {
       o << YAML::Key << "antenna_offset_m" << YAML::Value;
       Vec(o, team.antenna_offset_m);
     }
     o << YAML::Key << "simulated" << YAML::Value << YAML::BeginMap;
-    SimulatedKeys(o, s, sim_name);
+    SimulatedKeys(o, s, r.sim_name);
     o << YAML::Key << "sensor" << YAML::Value << ToString(team.displacement);
     o << YAML::Key << "speed_factor" << YAML::Value << s.speed;
     o << YAML::Key << "start_at_unix_ms" << YAML::Value << start_ms << YAML::EndMap;

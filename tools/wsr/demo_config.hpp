@@ -23,10 +23,9 @@ struct DemoSettings {
   int max_initial_peers_range = 32;
   std::string subcarriers;                  // the aoa-engine's subcarriers; "" = its default
   std::optional<double> profile_tolerance;  // the aoa-engine's profile_tolerance; unset = its default
-  // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path); "" =
-  // they replay the team's files.
+  // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path), as the
+  // scenario robot DemoRobot::sim_name; "" = they replay the team's files.
   std::string scenario_file;
-  std::string sim_requester;  // the scenario's name of the moving robot
   // > 0: the pairing-service closes a window once the robot was still this long (every stop ends a
   // window, as on a live robot); 0: windows end when the logs go silent (one window per run).
   double settle_s = 0.0;

@@ -31,9 +31,10 @@ json BearingJson(const DemoTeam& team, const std::string& robot, const std::stri
   j["elevation_deg"] = b.elevation_deg;
   j["profile_variance"] = b.profile_variance;
   j["accepted"] = b.accepted;
-  const DemoRobot* nb = team.Find(neighbour);
-  if (nb && nb->position_m) {
-    const pipeline::TrueBearing truth = pipeline::BearingBetween(team.truth_origin_m, *nb->position_m);
+  const DemoRobot* from = team.Find(robot);
+  const std::optional<Eigen::Vector3d> nb_m = team.NeighbourTruthM(robot, neighbour);
+  if (from && nb_m) {
+    const pipeline::TrueBearing truth = pipeline::BearingBetween(from->truth_origin_m, *nb_m);
     j["groundtruth_azimuth_deg"] = truth.azimuth_deg;
     if (team.spatial) {
       const double truth_elevation_deg = 90.0 - truth.polar_deg;
@@ -57,9 +58,11 @@ json LocalizationJson(const DemoTeam& team, const std::string& robot, const Demo
   j["ok"] = l.ok;
   j["status"] = l.ok ? "ok" : l.status_message;
   j["rays_used"] = l.rays_used;
-  if (l.ok) {
+  const DemoRobot* r = team.Find(robot);
+  if (r) j["truth"] = {r->truth_origin_m.x(), r->truth_origin_m.y()};
+  if (l.ok && r) {
     j["position"] = {l.x_m, l.y_m};
-    j["error_m"] = (Eigen::Vector2d(l.x_m, l.y_m) - team.truth_origin_m.head<2>()).norm();
+    j["error_m"] = (Eigen::Vector2d(l.x_m, l.y_m) - r->truth_origin_m.head<2>()).norm();
   }
   return j;
 }
@@ -117,7 +120,7 @@ bool AnyUnanswered(const DemoOutcome& outcome) {
   return false;
 }
 
-void PrintDemoReport(const json& report, const DemoTeam& team) {
+void PrintDemoReport(const json& report) {
   std::printf("\n%-4s %-4s %10s %10s %9s %9s %-9s %6s %10s  %s\n", "from", "to", "az_deg", "truth_deg", "error_deg",
               "variance", "accepted", "pkts", "latency_ms", "status");
   for (const json& b : report["bearings"]) PrintBearingRow(b);
@@ -126,7 +129,7 @@ void PrintDemoReport(const json& report, const DemoTeam& team) {
     if (l["ok"].get<bool>()) {
       std::printf("\nlocalization %s: (%.3f, %.3f) m from %d rays, truth (%.3f, %.3f) m, error %.3f m\n", robot.c_str(),
                   l["position"][0].get<double>(), l["position"][1].get<double>(), l["rays_used"].get<int>(),
-                  team.truth_origin_m.x(), team.truth_origin_m.y(), l["error_m"].get<double>());
+                  l["truth"][0].get<double>(), l["truth"][1].get<double>(), l["error_m"].get<double>());
     } else {
       std::printf("\nlocalization %s: failed: %s\n", robot.c_str(), l["status"].get<std::string>().c_str());
     }

@@ -59,6 +59,6 @@ nlohmann::json DemoReportJson(const DemoTeam& team, const DemoOutcome& outcome);
 // True when some request got no answer.
 bool AnyUnanswered(const DemoOutcome& outcome);
 // The report as a table on stdout.
-void PrintDemoReport(const nlohmann::json& report, const DemoTeam& team);
+void PrintDemoReport(const nlohmann::json& report);
 
 }  // namespace wsr::cli

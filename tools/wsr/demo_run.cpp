@@ -249,11 +249,13 @@ class DemoTeamRun {
       const bool done = std::all_of(outcome_.answers.begin(), outcome_.answers.end(),
                                     [](const auto& kv) { return kv.second.has_value(); });
       if (done && !all_answered_ns) all_answered_ns = MonotonicNs();
-      // The localizer solves after each accepted bearing: wait for the one that used all of them.
-      int accepted = 0;
-      for (const auto& [k, v] : outcome_.answers) accepted += v && v->ok && v->accepted;
-      const auto rx = outcome_.located.find("rx");
-      const bool located_all = rx != outcome_.located.end() && rx->second.ok && rx->second.rays_used >= accepted;
+      // Each localizer solves after each accepted bearing: wait for the ones that used all of them.
+      std::map<std::string, int> accepted;
+      for (const auto& [k, v] : outcome_.answers) accepted[k.first] += v && v->ok && v->accepted;
+      const bool located_all = std::all_of(accepted.begin(), accepted.end(), [this](const auto& kv) {
+        const auto it = outcome_.located.find(kv.first);
+        return it != outcome_.located.end() && it->second.ok && it->second.rays_used >= kv.second;
+      });
       if (all_answered_ns && (SecondsSince(*all_answered_ns) > 2.0 || located_all)) break;
     }
   }
