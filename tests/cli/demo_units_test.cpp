@@ -139,8 +139,11 @@ TEST_CASE("Every demo robot's config is read by the services' loaders with the v
     CHECK(engine.bearing.channel == 108);
     CHECK(engine.bearing.subcarriers == pipeline::SubcarrierMode::kCentre);
     CHECK(engine.bearing.profile_tolerance == 0.005);
-    CHECK_FALSE(engine.auto_publish);
+    CHECK_FALSE(engine.auto_publish);  // the demo's requests only
   }
+  settings.auto_publish = true;  // --team-mode
+  const Node team_mode = Node::Parse(cli::DemoConfigYaml(team, team.robots[0], settings, 0), "rx.yaml", "/");
+  CHECK(aoa_engine::LoadAoaEngineConfig(team_mode.Child("aoa_engine")).auto_publish);
   fs::remove_all(dir);
 }
 

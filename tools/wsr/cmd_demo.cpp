@@ -51,7 +51,8 @@ struct DemoArgs {
   bool json = false;
   bool keep = false;
   bool repeat = false;
-  bool secure = false;  // a DDS Security keystore of the demo's own, every participant authenticated
+  bool team_mode = false;  // the engines publish every window's bearings unasked (auto_publish); no requests
+  bool secure = false;     // a DDS Security keystore of the demo's own, every participant authenticated
   // simple: Fast DDS's default; server: every participant a client of a Discovery Server of the demo's own;
   // auto: server for teams larger than kAutoServerRobots (SIMPLE discovery does not scale to 20 on one host).
   std::string discovery = "auto";
@@ -208,6 +209,10 @@ void RunDemo(DemoArgs a) {
   if (!a.dds.security_enclave.empty()) {
     throw InputError("--security-enclave: wsr demo issues its team's enclaves itself (use --secure)");
   }
+  if (a.team_mode && a.repeat) {
+    throw InputError("--team-mode with --repeat: team mode reports each link's first window (no rounds to repeat)");
+  }
+  settings.auto_publish = a.team_mode;
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
   settings.profile_tolerance = a.profile_tolerance;
@@ -328,6 +333,9 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--repeat", args->repeat,
                 "After the first round, request every moving robot's next motion again each time a round is "
                 "answered, until the run ends (soak runs; give a --timeout longer than the run)");
+  cmd->add_flag("--team-mode", args->team_mode,
+                "Team mode: every robot's aoa-engine publishes its bearings to all neighbours after each of its "
+                "motion windows (aoa_engine.auto_publish) and the demo asks nothing; reports each link's first");
   cmd->add_option("--subcarriers", args->subcarriers,
                   "aoa-engine subcarriers: all_slope_removed (default: all 30, as ~8 eigen-channel profiles per link; "
                   "most accurate) or centre (one profile per link)")

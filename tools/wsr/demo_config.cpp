@@ -110,7 +110,7 @@ void Producers(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& r, const
 }
 
 void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
-  // Margins wider than the services' defaults (0.5, 2.0, 1.0 s); the engine answers requests only.
+  // Margins wider than the services' defaults (0.5, 2.0, 1.0 s).
   o << YAML::Key << "pairing_service" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "idle_close_s" << YAML::Value << 1.0;
   o << YAML::Key << "reverse_wait_s" << YAML::Value << 3.0;
@@ -118,7 +118,7 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
   if (s.settle_s > 0) o << YAML::Key << "settle_s" << YAML::Value << s.settle_s;
   o << YAML::EndMap;
   o << YAML::Key << "aoa_engine" << YAML::Value << YAML::BeginMap;
-  o << YAML::Key << "auto_publish" << YAML::Value << false;
+  o << YAML::Key << "auto_publish" << YAML::Value << s.auto_publish;
   o << YAML::Key << "bearing" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "channel" << YAML::Value << team.channel;
   o << YAML::Key << "threads" << YAML::Value << 2;

@@ -29,6 +29,9 @@ struct DemoSettings {
   // > 0: the pairing-service closes a window once the robot was still this long (every stop ends a
   // window, as on a live robot); 0: windows end when the logs go silent (one window per run).
   double settle_s = 0.0;
+  // Team mode: every aoa-engine publishes a bearing per link after each of its robot's windows
+  // (auto_publish) and the demo asks nothing; false: the engines answer requests only.
+  bool auto_publish = false;
 };
 
 // The YAML of 'robot's config. 'start_at_unix_ms' is the common instant the producers start at (0 for

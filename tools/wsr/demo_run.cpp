@@ -153,12 +153,17 @@ class DemoTeamRun {
     }
   }
 
-  // Every moving robot, every neighbour, the next motion window: one round.
+  // Every moving robot, every neighbour, the next motion window: one round. In team mode the engines
+  // publish each window's bearings unasked: the round only lists what is expected.
   void Request() {
     round_ids_.clear();
     round_answers_.clear();
     for (const DemoRobot& r : team_.robots) {
       if (!r.moving) continue;
+      for (const DemoRobot& nb : team_.robots) {
+        if (nb.name != r.name) round_answers_[{r.name, nb.name}] = std::nullopt;
+      }
+      if (plan_.settings.auto_publish) continue;
       wsr_msgs::msg::BearingRequest q;
       q.header().stamp(dds::WallClockNow());
       q.request_id(next_id_);
@@ -169,9 +174,6 @@ class DemoTeamRun {
       q.timeout_s(request_timeout_s_);
       requests_->Write(q);
       round_ids_.insert(next_id_++);
-      for (const DemoRobot& nb : team_.robots) {
-        if (nb.name != r.name) round_answers_[{r.name, nb.name}] = std::nullopt;
-      }
     }
     if (round_ == 0) outcome_.answers = round_answers_;
   }
@@ -227,7 +229,11 @@ class DemoTeamRun {
       statuses_->queue().TakeAll();
       for (auto& reader : bearings_) {
         for (auto& [b, rx_ns] : reader->queue().TakeAll()) {
-          if (b.requester() != Requester() || !round_ids_.count(b.request_id())) continue;
+          // Team mode: the first unasked bearing (request_id 0) of each link; else the answers to this round.
+          const bool ours = plan_.settings.auto_publish
+                                ? b.request_id() == 0
+                                : b.requester() == Requester() && round_ids_.count(b.request_id());
+          if (!ours) continue;
           auto it = round_answers_.find({b.robot(), b.neighbour()});
           if (it == round_answers_.end() || it->second) continue;
           it->second = AnswerOf(b, rx_ns);

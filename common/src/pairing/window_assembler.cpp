@@ -15,6 +15,8 @@ constexpr double kNsPerS = 1e9;
 constexpr uint32_t kRestartDrop = 1000;
 int64_t Ns(double s) { return static_cast<int64_t>(s * kNsPerS); }
 double SecondsBetween(int64_t later_ns, int64_t earlier_ns) { return (later_ns - earlier_ns) / kNsPerS; }
+// Poses averaged for the motion and stillness decisions (AddPose).
+constexpr std::size_t kMotionSmoothingPoses = 5;
 bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshold_m) {
   return ((a - b).cwiseAbs().array() > threshold_m).any();
 }
@@ -70,9 +72,19 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
   // call a slow robot with a fast pose source (0.1 m/s at 200 Hz: 0.5 mm per pose) still while moving.
   // How long the robot stood is measured in the poses' own time: a service catching up on a backlog receives
   // a pause faster than it lasted, and must not see it shorter.
+  // Motion and stillness are judged on the mean of the last few poses, not on single samples: a T265's
+  // ~1 mm of white noise per axis against the 6 mm threshold put two raw samples of a still robot more
+  // than 6 mm apart on some axis about once in 15 000 (4.2 σ of their 1.4 mm difference), i.e. every
+  // ~2.5 min at 100 Hz, and each time a window of a robot that never moved closed as settled (NO_MOTION
+  // for a team whose robots wait their turn to drive). The mean of 5 divides the noise by √5 (9.5 σ).
+  recent_m_.push_back(pose.position_m);
+  if (recent_m_.size() > kMotionSmoothingPoses) recent_m_.pop_front();
+  Eigen::Vector3d smoothed_m = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : recent_m_) smoothed_m += p;
+  smoothed_m /= static_cast<double>(recent_m_.size());
   latest_pose_t_s_ = pose.t_s;
-  if (poses_.empty() || Departs(pose.position_m, still_anchor_m_, options_.motion_threshold_m)) {
-    still_anchor_m_ = pose.position_m;
+  if (poses_.empty() || Departs(smoothed_m, still_anchor_m_, options_.motion_threshold_m)) {
+    still_anchor_m_ = smoothed_m;
     still_since_ns_ = now_ns;
     still_since_t_s_ = pose.t_s;
   }
@@ -84,20 +96,22 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
     DropBefore(still_since_ns_);
   }
   if ((!settle || seen_still_) && !poses_.empty() && !moved_ &&
-      Departs(pose.position_m, poses_.front().position_m, options_.motion_threshold_m)) {
+      Departs(smoothed_m, pose_smoothed_m_.front(), options_.motion_threshold_m)) {
     moved_ = true;
     // Moving now, whatever the still anchor says: with jittering poses the anchor and the window's first
     // pose differ by up to the threshold, and a stillness dated from before the motion would close the
     // window as "settled" the moment it starts.
-    still_anchor_m_ = pose.position_m;
+    still_anchor_m_ = smoothed_m;
     still_since_ns_ = now_ns;
     still_since_t_s_ = pose.t_s;
   }
   poses_.push_back(pose);
   pose_rx_ns_.push_back(now_ns);
+  pose_smoothed_m_.push_back(smoothed_m);
   if (poses_.size() > static_cast<std::size_t>(options_.max_poses)) {
     poses_.pop_front();
     pose_rx_ns_.pop_front();
+    pose_smoothed_m_.pop_front();
     ++stats_.overflow;
   }
   last_pose_rx_ns_ = now_ns;
@@ -112,6 +126,7 @@ void WindowAssembler::DropBefore(int64_t rx_ns) {
   while (!poses_.empty() && pose_rx_ns_.front() < rx_ns) {
     poses_.pop_front();
     pose_rx_ns_.pop_front();
+    pose_smoothed_m_.pop_front();
     ++stats_.partial_motion_discarded;
   }
 }
@@ -129,6 +144,7 @@ void WindowAssembler::TrimPreMotion(int64_t now_ns) {
   while (poses_.size() > 1 && pose_rx_ns_.front() < keep_from) {
     poses_.pop_front();
     pose_rx_ns_.pop_front();
+    pose_smoothed_m_.pop_front();
     ++stats_.pre_motion_trimmed;
   }
   if (closed_.empty()) {
@@ -202,6 +218,7 @@ void WindowAssembler::Close(int64_t now_ns) {
   own_frames_.clear();
   poses_.clear();
   pose_rx_ns_.clear();
+  pose_smoothed_m_.clear();
   moved_ = false;
   // After a silence the robot's state is unknown: the next window again waits until it is seen still.
   if (options_.settle_s > 0.0 && close_reason_ == "idle") seen_still_ = false;

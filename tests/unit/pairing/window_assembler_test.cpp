@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <set>
 
 #include "wsr/pairing/window_assembler.hpp"
@@ -287,11 +288,12 @@ TEST_CASE("A live robot's window closes settle_s after it stops, not while it mo
   REQUIRE(closed_at_s.has_value());
   CHECK(a.last_close_reason() == "settled");
   CHECK(a.stats().partial_motion_discarded == 0);  // the motion started after the robot was seen still
-  // The still anchor moves on the last pose more than 6 mm from the previous anchor; at 1 mm per pose
-  // that is within 7 poses (70 ms) of the stop at t = 1.4 s. The window closes on the first Poll at
-  // least settle_s after that: t ∈ [1.4 − 0.07 + 0.3, 1.4 + 0.3 + one pose period].
+  // Stillness is judged on the mean of the last 5 poses, which reaches the stop position 4 poses (40 ms)
+  // after the stop at t = 1.4 s. The still anchor moves on the last such mean more than 6 mm from the
+  // previous anchor; at 1 mm per pose that is within 7 poses (70 ms) before it. The window closes on the
+  // first Poll at least settle_s after that: t ∈ [1.4 − 0.07 + 0.3, 1.4 + 0.04 + 0.3 + one pose period].
   CHECK(*closed_at_s >= 1.4 - 0.07 + 0.3 - 1e-9);
-  CHECK(*closed_at_s <= 1.4 + 0.3 + kPacketPeriodS + 1e-9);
+  CHECK(*closed_at_s <= 1.4 + 0.04 + 0.3 + kPacketPeriodS + 1e-9);
   const auto* tx2 = Find(out, "tx2");
   REQUIRE(tx2);
   const uint32_t last_id = static_cast<uint32_t>(std::lround(*closed_at_s / kPacketPeriodS));
@@ -474,6 +476,48 @@ TEST_CASE("A robot that never moves closes no live window and its buffers stay b
   // forward frames are ids n − 94 .. id (±1 for that rounding and the boundary sample).
   CHECK(tx2->packets_forward >= (id - n) + 95 - 2);
   CHECK(tx2->packets_forward <= (id - n) + 95 + 2);
+}
+
+TEST_CASE("A still robot's sensor noise is not motion: ten minutes of T265-like jitter close no window") {
+  AssemblerOptions c = ReplayConfig();
+  c.settle_s = 1.0;
+  c.idle_close_s = 1.0;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // A robot that waits its turn to drive, its pose source a T265 with 1 mm of white noise per axis at
+  // 100 Hz. Two raw samples differ by σ = 1.41 mm per axis, so the 6 mm threshold is 4.24 σ: P = 2.2e-5
+  // per axis, 6.7e-5 per sample against the window's first sample: over 60 000 samples the first such
+  // crossing is all but certain, and it closed a window as settled with a robot that never moved (this
+  // seed did so on single samples). Means of 5 differ by σ = 0.63 mm: 9.5 σ, never.
+  std::mt19937_64 rng(16);
+  std::normal_distribution<double> noise_m(0.0, 0.001);
+  const auto jitter = [&] { return Eigen::Vector3d(noise_m(rng), noise_m(rng), noise_m(rng)); };
+  const uint32_t n = 60000;
+  for (uint32_t id = 1; id <= n; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    if (id % 10 == 0) f.Own(kTx2Mac, id, now);  // another robot's requests keep its stream alive
+    a.CountPoseMessage();
+    wsr::trajectory::PoseSample p = Pose(RobotTime(id), 0.5);
+    p.position_m += jitter();
+    a.AddPose(p, now);
+    a.Poll(now);
+  }
+  CHECK(a.stats().windows == 0);
+  // Its own drive then closes one window, as settled.
+  uint32_t id = n;
+  while (a.stats().windows == 0 && id < n + 400) {
+    ++id;
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    a.CountPoseMessage();
+    wsr::trajectory::PoseSample p = Pose(RobotTime(id), 0.5 + 0.001 * std::min<uint32_t>(id - n, 100));
+    p.position_m += jitter();
+    a.AddPose(p, now);
+    a.Poll(now);
+  }
+  CHECK(a.stats().windows == 1);
+  CHECK(a.last_close_reason() == "settled");
 }
 
 TEST_CASE("A finite replay without motion closes at its end and the engine's aperture says NO_MOTION") {

@@ -9,9 +9,10 @@
 // When a window closes (first rule that holds, checked on every Poll):
 //   1. end of stream: this robot's csi-capture and pose-provider both announced FINISHED with their
 //      published counts and that many messages have arrived (finite replays; no waiting at all);
-//   2. settled (settle_s > 0, live robots): the robot moved (a pose left the window's first position by
-//      more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
-//      position for settle_s, in the poses' own time (a backlog delivered late is not a shorter pause);
+//   2. settled (settle_s > 0, live robots): the robot moved (its position left the window's first position
+//      by more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
+//      position for settle_s, in the poses' own time (a backlog delivered late is not a shorter pause).
+//      "Position" here is the mean of the last 5 poses, so that sensor noise is not motion;
 //   3. idle (idle_close_s > 0): the robot moved, and own CSI and poses have both been silent for
 //      idle_close_s since (a silence before any motion closes nothing).
 // In settle mode a window opens only once the robot has been seen still for settle_s: a service started
@@ -164,6 +165,10 @@ class WindowAssembler {
   std::deque<Timed> own_frames_;
   std::deque<trajectory::PoseSample> poses_;
   std::deque<int64_t> pose_rx_ns_;  // parallel to poses_
+  // Parallel to poses_: the mean of the last kMotionSmoothingPoses positions when each arrived (the
+  // motion decisions' view of where the robot was; the window itself keeps every raw pose).
+  std::deque<Eigen::Vector3d> pose_smoothed_m_;
+  std::deque<Eigen::Vector3d> recent_m_;  // the last kMotionSmoothingPoses positions, across windows
   int64_t last_own_rx_ns_ = 0;
   int64_t last_pose_rx_ns_ = 0;
   // Settle detection: the robot is "still" while it stays within the threshold of still_anchor_m_.
