@@ -1,11 +1,12 @@
 # Simulator tests (wsr_sim): formats, channel physics, protocol/pairing, bearings, scenarios.
 set(WSR_SIM_LIBS wsr_sim wsr_csi wsr_trajectory wsr_channel wsr_pipeline)
 foreach(t channel format pairing bearing live multi_requester)
-  wsr_add_catch_test(sim_${t} SOURCES sim_${t}_test.cpp LIBS ${WSR_SIM_LIBS} wsr_dataset wsr_service_base)
+  wsr_add_catch_test(sim_${t} SOURCES sim_${t}_test.cpp LIBS ${WSR_SIM_LIBS} wsr_dataset wsr_service_base
+                     nlohmann_json::nlohmann_json)
 endforeach()
 wsr_add_catch_test(sim_scenario SOURCES sim_scenario_test.cpp LIBS ${WSR_SIM_LIBS} wsr_service_base)
 # The real binary: wsr simulate, then wsr eval on its output.
-wsr_add_catch_test(sim_cli SOURCES sim_cli_test.cpp LIBS wsr_dataset)
+wsr_add_catch_test(sim_cli SOURCES sim_cli_test.cpp LIBS wsr_dataset nlohmann_json::nlohmann_json)
 add_dependencies(sim_cli wsr)
 # Not a test: prints the accuracy table of docs/simulation.md.
 add_executable(sim_accuracy_table sim_accuracy_table.cpp)

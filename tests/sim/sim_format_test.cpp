@@ -129,8 +129,8 @@ TEST_CASE("round-robin protocol: ids, MACs and unsynchronised clocks as in the d
 TEST_CASE("WriteDataset writes the published layout that the dataset reader finds") {
   const std::string root = TempDir("layout");
   sim::Scenario s = ShortTeam();
-  const sim::RunTruth truth = sim::WriteDataset(s, root);
-  CHECK(truth.run_name == "2021-06-28_002512");  // 1624839912 s, UTC
+  const sim::RunTruth truth = sim::WriteDataset(s, root).at(0);  // one requester: one run
+  CHECK(truth.run_name == "2021-06-28_002512");                  // 1624839912 s, UTC
 
   const auto runs = dataset::FindRuns(root);
   REQUIRE(runs.size() == 1);

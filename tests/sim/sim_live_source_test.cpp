@@ -38,7 +38,7 @@ TEST_CASE("Simulated source delivers each robot's log as wsr simulate writes it"
   s.duration_s = 2.5;  // one second of motion is enough to exercise every link
   const std::string dir =
       (std::filesystem::temp_directory_path() / ("wsr-sim-src-" + std::to_string(::getpid()))).string();
-  const sim::RunTruth truth = sim::WriteDataset(s, dir);
+  const sim::RunTruth truth = sim::WriteDataset(s, dir).at(0);  // one requester: one run
   std::size_t compared = 0;
   for (const auto& robot : s.robots) {
     const bool requester = robot.role == sim::Role::kRequester;

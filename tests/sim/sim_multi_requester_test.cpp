@@ -4,14 +4,22 @@
 // the scenario the test builds: the drive times, the slot period and the token settings.
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
 #include "sim_support.hpp"
+#include "wsr/dataset/evaluation.hpp"
+#include "wsr/dataset/team.hpp"
 #include "wsr/sim/motion.hpp"
 
 using namespace wsr;
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -242,12 +250,214 @@ TEST_CASE("request_when on a neighbour is an error naming the field, not a setti
 TEST_CASE("What handles one requester refuses two, naming both") {
   const sim::Scenario s = TwoRequesters(sim::RequestWhen::kAlways);
   sim::SimulatedTeam team(s);
-  CHECK_THROWS_AS(team.requester(), sim::ScenarioError);
   try {
-    sim::WriteDataset(s, "/nonexistent/wsr-sim-out");
-    FAIL("written");
+    team.requester();
+    FAIL("one requester");
   } catch (const sim::ScenarioError& e) {
     CHECK(e.code() == sim::ScenarioErrorCode::kMultipleRequesters);
     CHECK_THAT(e.what(), Catch::Contains("'a' and 'b'"));
   }
+}
+
+namespace {
+
+std::string TempRoot(const std::string& tag) {
+  const fs::path p = fs::temp_directory_path() / ("wsr_sim_multi_" + tag + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p.string();
+}
+
+const dataset::RunFiles& RunAt(const std::vector<dataset::RunFiles>& runs, const std::string& location) {
+  for (const dataset::RunFiles& r : runs) {
+    if (r.location == location) return r;
+  }
+  FAIL("no run in " << location);
+  return runs.front();
+}
+
+std::vector<std::string> NamesOf(const dataset::RunFiles& r) {
+  std::vector<std::string> v;
+  for (const dataset::NeighbourFiles& n : r.neighbours) v.push_back(n.name);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("Several requesters: one run each, in a location of its own, that the dataset reader resolves") {
+  const std::string root = TempRoot("runs");
+  // First a lone requester's run into the same DIR: its rx MAC stays the file's, the others' are per location.
+  sim::Scenario lone = sim::DefaultScenario();
+  lone.duration_s = 4.0;
+  CHECK(sim::WriteDataset(lone, root).size() == 1);
+  const sim::Scenario s = TwoRequesters(sim::RequestWhen::kMoving);
+  // Still neighbours keep tx2..tx4; the requesters 'a' and 'b' are numbered after them in the file's order.
+  CHECK(sim::TxNames(s) == std::vector<std::string>{"tx5", "tx6", "tx2", "tx3", "tx4"});
+  const std::vector<sim::RunTruth> truths = sim::WriteDataset(s, root);
+  REQUIRE(truths.size() == 2);
+  CHECK(truths[0].requester == 0);
+  CHECK(truths[1].requester == 1);
+
+  const auto runs = dataset::FindRuns(root);
+  REQUIRE(runs.size() == 3);
+  const dataset::RunFiles& ra = RunAt(runs, "sim_default_L1_a");
+  const dataset::RunFiles& rb = RunAt(runs, "sim_default_L1_b");
+  CHECK(NamesOf(ra) == std::vector<std::string>{"tx2", "tx3", "tx4", "tx6"});
+  CHECK(NamesOf(rb) == std::vector<std::string>{"tx2", "tx3", "tx4", "tx5"});
+  CHECK(ra.trajectories.size() == 3);
+  CHECK(rb.trajectories.size() == 3);
+  // Each location has its own number, so the published protocol never joins two requesters' runs.
+  CHECK(dataset::ReadGroundTruth(ra.groundtruth_path).rx_id == s.output.true_rx_position);
+  CHECK(dataset::ReadGroundTruth(rb.groundtruth_path).rx_id == s.output.true_rx_position + 1);
+
+  // dataset.json: one MAC per name for the whole DIR, the moving robot per location.
+  const dataset::DatasetConfig cfg = dataset::ReadDatasetConfig(root);
+  REQUIRE(cfg.rx_mac.has_value());
+  CHECK(*cfg.rx_mac == lone.robots[0].mac);
+  CHECK(cfg.neighbour_macs.at("tx5") == s.robots[0].mac);
+  CHECK(cfg.neighbour_macs.at("tx6") == s.robots[1].mac);
+  CHECK(cfg.neighbour_macs.at("tx2") == s.robots[2].mac);
+  CHECK(*dataset::RxMacOf(cfg, ra) == s.robots[0].mac);
+  CHECK(*dataset::RxMacOf(cfg, rb) == s.robots[1].mac);
+  CHECK(*dataset::RxMacOf(cfg, RunAt(runs, "sim_default_L1")) == lone.robots[0].mac);
+
+  // Each run as eval reads it: its requester's MAC, every other robot's MAC and truth, the truth's
+  // origin at its requester's start of motion (mocap noise 0.3 mm).
+  sim::SimulatedTeam team(s);
+  team.RunToEnd();
+  for (std::size_t k = 0; k < 2; ++k) {
+    const dataset::RunFiles& r = k == 0 ? ra : rb;
+    INFO(r.location);
+    const dataset::RunTeam rt = dataset::ReadRunTeam(r, cfg, 0.006);
+    CHECK(rt.team.rx_mac == s.robots[k].mac);
+    REQUIRE(rt.team.truth_origin_m.has_value());
+    CHECK((*rt.team.truth_origin_m - truths[k].rx_start_m).norm() < 0.002);
+    const double drive_start_s = sim::MotionPath(s.robots[k].trajectory).DriveIntervalsS().front().first;
+    CHECK((truths[k].rx_start_m - team.TrueState(k, drive_start_s).position_m).norm() < 0.01);  // 6 mm rule
+    for (const sim::LinkTruth& l : truths[k].links) {
+      INFO(l.name);
+      const dataset::TeamNeighbour* n = rt.team.Find(l.name);
+      REQUIRE(n != nullptr);
+      REQUIRE(n->mac.has_value());
+      CHECK(*n->mac == s.robots[l.robot].mac);
+      REQUIRE(n->position_m.has_value());
+      // The drives do not overlap: everyone else stands still; the other requester where it stands then
+      // ('a' after its drive in b's run).
+      CHECK_FALSE(l.moves_during_motion);
+      CHECK((*n->position_m - team.TrueState(l.robot, truths[k].motion_start_sim_s).position_m).norm() < 1e-9);
+    }
+  }
+  CHECK((truths[1].links[0].position_m - team.TrueState(0, team.EndTimeS()).position_m).norm() < 1e-9);
+
+  // eval's own path: every requester's bearing to every other robot. Its truth is the bearing from the
+  // requester's start pose (the simulator's within 0.2 degrees: mocap noise where motion is detected); the
+  // plane-wave estimate is the bearing from the aperture centroid, 0.38 m from the start on a 0.32 m
+  // semicircle (a parallax of up to 15 degrees for b's 1.8 m to tx2), so it is checked against the
+  // simulator's bearing from the centroid: within 4 degrees, as a lone requester's at these positions
+  // (the test above), 5 under 2 m, where the plane-wave fit's near-field bias grows (measured: b's 1.8 m
+  // links to tx2 and to a are 3.1 and 4.4 degrees off).
+  dataset::EvalOptions options;
+  options.displacement = trajectory::TrajectoryFormat::kMocap;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const dataset::RunFiles& r = k == 0 ? ra : rb;
+    const dataset::RunResult result = dataset::EvaluateRun(r, cfg, options);
+    REQUIRE(result.samples.size() == 4);
+    for (const dataset::Sample& smp : result.samples) {
+      INFO(r.location << " " << smp.neighbour);
+      REQUIRE(smp.status == pipeline::BearingStatus::kOk);
+      const sim::LinkTruth* l = nullptr;
+      for (const sim::LinkTruth& t : truths[k].links) {
+        if (t.name == smp.neighbour) l = &t;
+      }
+      REQUIRE(l != nullptr);
+      CHECK(std::abs(WrapDeg180(smp.groundtruth_azimuth_deg - l->azimuth_from_start_deg)) < 0.2);
+      const double tolerance_deg = l->range_from_start_m < 2.0 ? 5.0 : 4.0;
+      CHECK(std::abs(WrapDeg180(l->azimuth_from_centroid_deg - smp.estimated_azimuth_deg)) < tolerance_deg);
+      CHECK(smp.packets_used > 500);
+    }
+  }
+  fs::remove_all(root);
+}
+
+TEST_CASE("A robot that moves during a requester's motion is marked, and its truth is its mean position") {
+  sim::Scenario s = TwoRequesters(sim::RequestWhen::kAlways);
+  s.robots[1].trajectory.segments = {Wait(4.0), Arc(0.32, -180), Wait(6.0)};  // b drives while a does
+  const std::string root = TempRoot("moving");
+  const std::vector<sim::RunTruth> truths = sim::WriteDataset(s, root);
+  REQUIRE(truths.size() == 2);
+  sim::SimulatedTeam team(s);
+  team.RunToEnd();
+  const sim::RunTruth& ta = truths[0];
+  const sim::LinkTruth* b = nullptr;
+  for (const sim::LinkTruth& l : ta.links) {
+    if (l.robot == 1) b = &l;
+    if (l.robot != 1) CHECK_FALSE(l.moves_during_motion);
+  }
+  REQUIRE(b != nullptr);
+  CHECK(b->name == "tx6");
+  CHECK(b->requester);
+  CHECK(b->moves_during_motion);
+  // The mean over a's motion window, by the midpoint rule on its own grid.
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  const int n = 2000;
+  for (int i = 0; i < n; ++i) {
+    const double t = ta.motion_start_sim_s + (ta.motion_end_sim_s - ta.motion_start_sim_s) * (i + 0.5) / n;
+    mean += team.TrueState(1, t).position_m;
+  }
+  mean /= n;
+  CHECK((b->position_m - mean).norm() < 0.003);
+  CHECK((b->position_m - team.TrueState(1, ta.motion_start_sim_s).position_m).norm() > 0.1);
+  // The files say the same: groundtruth_positions.json holds the mean, sim_truth marks the link.
+  const auto runs = dataset::FindRuns(root);
+  const dataset::RunFiles& ra = RunAt(runs, "sim_default_L1_a");
+  CHECK((dataset::ReadGroundTruth(ra.groundtruth_path).neighbour_positions_m.at("tx6") - b->position_m).norm() < 1e-9);
+  std::ifstream in(ra.dir + "/sim_truth_" + ra.run + ".json");
+  const nlohmann::json st = nlohmann::json::parse(in);
+  CHECK(st.at("requester") == "a");
+  CHECK(st.at("links").at("tx6").at("robot") == "b");
+  CHECK(st.at("links").at("tx6").at("moves_during_motion") == true);
+  CHECK(st.at("links").at("tx2").at("moves_during_motion") == false);
+  fs::remove_all(root);
+}
+
+TEST_CASE("Both exchanges of a link measure one reciprocal channel: a's bearing to b is the same from either") {
+  // a's log from b holds b's replies to a and b's requests to a; b's log from a holds a's requests and
+  // a's replies. Pairing by id joins the two frames of each exchange, whoever asked, and both give
+  // h(a,b)·h(b,a) with the oscillator phase cancelled (+φ on the reply, −φ on the request). With both
+  // always asking, b's requests fall in a's drive too (b stands): a's bearing to b from only its own
+  // exchanges and from all of them agree with the geometry alike.
+  const sim::Scenario s = TwoRequesters(sim::RequestWhen::kAlways);
+  sim::SimulatedTeam team(s);
+  const sim::StepOutput out = team.RunToEnd();
+  std::vector<trajectory::PoseSample> poses;
+  for (const sim::PoseOutput& p : out.poses) {
+    if (p.robot == 0 && p.sensor == sim::PoseSensor::kMocap) poses.push_back(p.sample);
+  }
+  std::vector<csi::CsiRecord> all_fwd, all_rev, own_fwd, own_rev;
+  for (const sim::LoggedRecord& r : out.records) {
+    if (r.robot == 0 && r.transmitter == 1) {
+      all_fwd.push_back(r.record);
+      if (r.kind == sim::FrameKind::kReply) own_fwd.push_back(r.record);
+    }
+    if (r.robot == 1 && r.transmitter == 0) {
+      all_rev.push_back(r.record);
+      if (r.kind == sim::FrameKind::kRequest) own_rev.push_back(r.record);
+    }
+  }
+  const pipeline::BearingConfig config = simtest::ConfigFor(s, false);
+  const pipeline::LinkAperture all = pipeline::BuildLinkAperture(all_fwd, all_rev, poses, config);
+  const pipeline::LinkAperture own = pipeline::BuildLinkAperture(own_fwd, own_rev, poses, config);
+  REQUIRE(all.status == pipeline::BearingStatus::kOk);
+  REQUIRE(own.status == pipeline::BearingStatus::kOk);
+  // a asks b in a quarter of its turns' slots, b asks a in a quarter of its own: about twice the pairs.
+  CHECK(all.packets_used > own.packets_used * 3 / 2);
+  const pipeline::BearingEstimate e_all = pipeline::EstimateBearing(all, config);
+  const pipeline::BearingEstimate e_own = pipeline::EstimateBearing(own, config);
+  REQUIRE(e_all.status == pipeline::BearingStatus::kOk);
+  REQUIRE(e_own.status == pipeline::BearingStatus::kOk);
+  const sim::RunTruth truth = sim::ComputeRunTruth(team, out.records, 0);
+  const sim::LinkTruth& b = truth.links.front();
+  REQUIRE(b.robot == 1);
+  CHECK(std::abs(WrapDeg180(b.azimuth_from_centroid_deg - e_own.azimuth_deg)) < 3.0);
+  CHECK(std::abs(WrapDeg180(b.azimuth_from_centroid_deg - e_all.azimuth_deg)) < 3.0);
+  CHECK(std::abs(WrapDeg180(e_all.azimuth_deg - e_own.azimuth_deg)) <= 2.0);
 }

@@ -10,6 +10,8 @@
 
 #include "sim_support.hpp"
 #include "wsr/config/scenario_loader.hpp"
+#include "wsr/core/constants.hpp"
+#include "wsr/sim/motion.hpp"
 
 using namespace wsr;
 namespace fs = std::filesystem;
@@ -131,8 +133,38 @@ TEST_CASE("team7: six neighbours, exactly the two its comments name behind the w
   }
 }
 
+TEST_CASE("team4_all_ask: four requesters, each asking around its own drive, the drives one after another") {
+  const sim::Scenario s = config::LoadScenarioFile(kSource + "/config/scenarios/team4_all_ask.yaml");
+  REQUIRE(s.RequesterIndices().size() == 4);
+  CHECK(s.NeighbourIndices().empty());
+  CHECK(sim::TxNames(s) == std::vector<std::string>{"tx2", "tx3", "tx4", "tx5"});  // as its comments say
+  const double m = s.radio.motion_margin_s;
+  std::vector<std::pair<double, double>> drives;
+  for (const sim::RobotSpec& r : s.robots) {
+    INFO(r.name);
+    CHECK(r.request_when == sim::RequestWhen::kMoving);
+    const sim::MotionPath path(r.trajectory);
+    const auto d = path.DriveIntervalsS();
+    REQUIRE(d.size() == 1);
+    CHECK(d.front().second - d.front().first == Approx(kPi * 0.32 / 0.13).margin(1e-6));  // 7.7 s semicircle
+    CHECK(path.EndTimeS() == Approx(41.23).margin(0.01));  // the waits make every path as long
+    // The default semicircle: it ends 0.64 m from where it starts.
+    CHECK((path.At(path.EndTimeS()).position_m - r.trajectory.start_m).norm() == Approx(0.64).margin(1e-6));
+    drives.push_back(d.front());
+  }
+  for (std::size_t i = 0; i < drives.size(); ++i) {
+    CHECK(drives[i].first == Approx(1.5 + 10.0 * static_cast<double>(i)));
+    // Nobody wants the air while another does: each drive with its margins ends before the next one's begins.
+    if (i + 1 < drives.size()) CHECK(drives[i].second + m < drives[i + 1].first - m);
+  }
+  // Line of sight: no walls, the default office.
+  CHECK(s.walls.empty());
+  CHECK(s.room.x_max_m - s.room.x_min_m == 10.0);
+  CHECK(s.room.y_max_m - s.room.y_min_m == 9.0);
+}
+
 TEST_CASE("every key of the shipped scenarios carries a comment") {
-  for (const char* name : {"default", "nlos_office", "drone_3d", "team7", "team20"}) {
+  for (const char* name : {"default", "nlos_office", "drone_3d", "team7", "team20", "team4_all_ask"}) {
     std::ifstream in(kSource + "/config/scenarios/" + name + ".yaml");
     REQUIRE(in);
     std::string line;

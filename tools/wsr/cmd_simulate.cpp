@@ -1,8 +1,10 @@
 // wsr simulate — writes a simulated team's run in the published dataset layout.
 //   wsr simulate --scenario config/scenarios/default.yaml --out DIR [--seed N] [--run NAME]
+// One run per requester (several requesters: one location each, docs/simulation.md).
 // The result reads like the real dataset: `wsr eval --dataset DIR` runs on it unchanged.
 #include <cstdio>
 #include <string>
+#include <vector>
 
 #include "commands.hpp"
 #include "wsr/config/scenario_loader.hpp"
@@ -36,26 +38,29 @@ void RunSimulate(const SimulateArgs& a) {
     std::fprintf(stderr, "wsr simulate: %s\n", e.what());
     throw CLI::RuntimeError(2);
   }
-  sim::RunTruth truth;
+  std::vector<sim::RunTruth> truths;
   try {
-    truth = sim::WriteDataset(scenario, a.out_dir, a.run_name);
+    truths = sim::WriteDataset(scenario, a.out_dir, a.run_name);
   } catch (const InputError& e) {
     std::fprintf(stderr, "wsr simulate: %s\n", e.what());
     throw CLI::RuntimeError(1);
   }
   if (a.quiet) return;
-  std::printf("scenario %s (seed %llu): run %s in %s\n", scenario.name.c_str(),
-              static_cast<unsigned long long>(scenario.seed), truth.run_name.c_str(), truth.location_dir.c_str());
-  std::printf("requests %llu, lost requests %llu, lost replies %llu\n",
-              static_cast<unsigned long long>(truth.stats.requests),
-              static_cast<unsigned long long>(truth.stats.requests_lost),
-              static_cast<unsigned long long>(truth.stats.replies_lost));
-  for (const sim::LinkTruth& l : truth.links) {
-    std::printf(
-        "  %s %s: forward %zu, reverse %zu records; true azimuth %.2f deg, polar %.2f deg (from motion start)\n",
-        l.name.c_str(), csi::FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records, l.azimuth_from_start_deg,
-        l.polar_from_start_deg);
+  for (const sim::RunTruth& truth : truths) {
+    std::printf("scenario %s (seed %llu): run %s of %s in %s\n", scenario.name.c_str(),
+                static_cast<unsigned long long>(scenario.seed), truth.run_name.c_str(),
+                scenario.robots[truth.requester].name.c_str(), truth.location_dir.c_str());
+    for (const sim::LinkTruth& l : truth.links) {
+      std::printf(
+          "  %s %s: forward %zu, reverse %zu records; true azimuth %.2f deg, polar %.2f deg (from motion start)%s\n",
+          l.name.c_str(), csi::FormatMac(l.mac).c_str(), l.forward_records, l.reverse_records, l.azimuth_from_start_deg,
+          l.polar_from_start_deg, l.moves_during_motion ? "; moves meanwhile: its mean position" : "");
+    }
   }
+  const sim::TeamStats& stats = truths.front().stats;
+  std::printf("requests %llu, lost requests %llu, lost replies %llu\n", static_cast<unsigned long long>(stats.requests),
+              static_cast<unsigned long long>(stats.requests_lost),
+              static_cast<unsigned long long>(stats.replies_lost));
 }
 
 }  // namespace

@@ -151,6 +151,14 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
       cfg.rx_mac = mac;
     }
   }
+  if (j.contains("rx_mac_by_location")) {
+    const nlohmann::json by_location = j["rx_mac_by_location"].value("value", nlohmann::json::object());
+    for (const auto& [location, mac_text] : by_location.items()) {
+      const auto mac = mac_text.is_string() ? csi::ParseMac(mac_text.get<std::string>()) : std::nullopt;
+      if (!mac) throw InputError(path + ": rx_mac_by_location.value." + location + " is not a MAC address");
+      cfg.rx_mac_by_location[location] = *mac;
+    }
+  }
   if (j.contains("input_TX_channel_csi_fn")) {
     // Named: iterating items() of the temporary that value() returns would dangle.
     const nlohmann::json tx_value = j["input_TX_channel_csi_fn"].value("value", nlohmann::json::object());
@@ -177,6 +185,11 @@ DatasetConfig ReadDatasetConfig(const std::string& root) {
     }
   }
   return cfg;
+}
+
+std::optional<csi::MacAddress> RxMacOf(const DatasetConfig& config, const RunFiles& run) {
+  const auto it = config.rx_mac_by_location.find(run.set + "/" + run.location);
+  return it != config.rx_mac_by_location.end() ? std::optional<csi::MacAddress>(it->second) : config.rx_mac;
 }
 
 csi::MacAddress InferRxMac(const std::vector<std::vector<csi::CsiRecord>>& neighbour_logs) {

@@ -70,7 +70,7 @@ RunTeam ReadRunTeam(const RunFiles& run, const DatasetConfig& config, double mot
   for (std::size_t i = 0; i < run.neighbours.size(); ++i) {
     in.neighbour_logs.emplace_back(run.neighbours[i].name, &out.neighbours[i].records);
   }
-  in.rx_mac = config.rx_mac;
+  in.rx_mac = RxMacOf(config, run);
   in.neighbour_macs = config.neighbour_macs;
   in.neighbour_positions_m = out.groundtruth.neighbour_positions_m;
   in.truth_trajectory = &out.mocap;

@@ -108,7 +108,7 @@ TEST_CASE("The compose team's config templates load with every service's loader"
 
 TEST_CASE("Every shipped scenario loads") {
   const auto files = Files(kSource + "/config/scenarios", ".yaml");
-  REQUIRE(files.size() == 5);  // default, nlos_office, drone_3d, team7, team20
+  REQUIRE(files.size() == 6);  // default, nlos_office, drone_3d, team7, team20, team4_all_ask
   for (const auto& f : files) {
     INFO(f.string());
     const wsr::sim::Scenario s = wsr::config::LoadScenarioFile(f.string());

@@ -50,12 +50,17 @@ GroundTruth ReadGroundTruth(const std::string& path);
 
 struct DatasetConfig {
   std::optional<csi::MacAddress> rx_mac;
+  // "<set>/<location>" → the moving robot's MAC of that location's runs, where it is not the file's one
+  // rx_mac (rx_mac_by_location: `wsr simulate` of several requesters writes one location per requester).
+  std::map<std::string, csi::MacAddress> rx_mac_by_location;
   std::map<std::string, csi::MacAddress> neighbour_macs;                     // "tx2" → MAC
   std::map<trajectory::TrajectoryFormat, Eigen::Vector3d> antenna_offset_m;  // per displacement source
 };
 // Reads ROOT/config_files/dataset.json when present (missing keys stay empty); the published
 // antenna offsets are the defaults.
 DatasetConfig ReadDatasetConfig(const std::string& root);
+// The moving robot's MAC of 'run' if the config knows it: its location's, else the file's rx_mac.
+std::optional<csi::MacAddress> RxMacOf(const DatasetConfig& config, const RunFiles& run);
 Eigen::Vector3d DefaultAntennaOffset(trajectory::TrajectoryFormat format);
 
 // Without a config: the moving robot's MAC is the one most common in the neighbours' logs; each

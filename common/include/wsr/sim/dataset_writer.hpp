@@ -7,6 +7,10 @@
 //       sim_truth_<run>.json (what the simulator knows and the dataset does not: not read by eval)
 //   DIR/config_files/dataset.json  (the real file's structure; MACs of every robot; merged when
 //                                   several scenarios write into the same DIR)
+// With several requesters there is one run per requester, each in a location of its own,
+// <location>_<requester>: that requester's log is csi_rx, its sensors the trajectories, and every other
+// robot is a tx<N> (TxNames); dataset.json then gives each location's moving robot in
+// rx_mac_by_location (docs/simulation.md, "Several requesters: one run each").
 
 #include <cstdint>
 #include <string>
@@ -27,11 +31,21 @@ std::string RunNameFromEpoch(double epoch_s);
 // falls inside a record, as log_to_file's stdio buffer leaves it when the logger is killed.
 std::vector<uint8_t> EncodeLog(const std::vector<csi::CsiRecord>& records, bool torn_tail);
 
+// The name each robot has as a neighbour in a run (its log csi_<name>_<run>.dat): a neighbour's own
+// (tx<N>); a requester's own when it is tx<N>, else tx<M+1>, tx<M+2>, ... in the file's order, M the
+// highest tx number in the team (1 when there is none). The same in every run of the team.
+std::vector<std::string> TxNames(const Scenario& scenario);
+
 // What the simulator knows about one link.
 struct LinkTruth {
-  std::string name;  // tx<N>
+  std::string name;        // tx<N> (TxNames)
+  std::size_t robot = 0;   // index into Scenario::robots
+  bool requester = false;  // the other end asks too
   csi::MacAddress mac{};
-  Eigen::Vector3d position_m{0, 0, 0};  // neighbour antenna at the start of the requester's motion
+  // Antenna at the start of the requester's motion; for a robot that itself moves during that motion
+  // (moves_during_motion: farther than 6 mm from there) its mean position over the motion.
+  Eigen::Vector3d position_m{0, 0, 0};
+  bool moves_during_motion = false;
   std::size_t forward_records = 0;      // in the requester's log (replies)
   std::size_t reverse_records = 0;      // in the neighbour's log (requests)
   double azimuth_from_start_deg = 0.0;  // from the requester's antenna where its motion starts
@@ -43,6 +57,7 @@ struct LinkTruth {
 };
 
 struct RunTruth {
+  std::size_t requester = 0;  // index into Scenario::robots
   std::string run_name;
   std::string location_dir;  // absolute or as given: DIR/Dataset/.../<location>
   std::vector<std::string> files;
@@ -53,13 +68,17 @@ struct RunTruth {
   TeamStats stats;
 };
 
-// Ground truth of a finished (or never started) team; the motion window is where the requester's
-// path is moving.
+// Ground truth of a finished (or never started) team for the run of 'requester' (index into
+// Scenario::robots): the motion window is where its path is moving, the links go to every other robot
+// in the file's order. Without 'requester': the only one (throws ScenarioError with several).
+RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedRecord>& records, std::size_t requester);
 RunTruth ComputeRunTruth(const SimulatedTeam& team, const std::vector<LoggedRecord>& records);
 
-// Runs 'scenario' to the end and writes it under 'out_dir'. 'run_name' overrides the name derived
-// from start_epoch_s. Throws InputError naming the file on I/O failure or on a dataset.json in
-// 'out_dir' whose MAC for a robot name disagrees with this scenario.
-RunTruth WriteDataset(const Scenario& scenario, const std::string& out_dir, const std::string& run_name = "");
+// Runs 'scenario' to the end and writes it under 'out_dir': one run per requester, in the file's
+// order. 'run_name' overrides the name derived from start_epoch_s. Throws InputError naming the file
+// on I/O failure or on a dataset.json in 'out_dir' whose MAC for a robot name (or a location's moving
+// robot) disagrees with this scenario.
+std::vector<RunTruth> WriteDataset(const Scenario& scenario, const std::string& out_dir,
+                                   const std::string& run_name = "");
 
 }  // namespace wsr::sim
