@@ -49,7 +49,8 @@ room:                           # rectangular room whose walls reflect (image so
 walls: []                       # obstacles (see nlos_office.yaml): {from_m: [x, y], to_m: [x, y], attenuation_db}
 
 robots:                         # REQUIRED: one requester and at least one neighbour, or several requesters
-                                # (wsr simulate and wsr demo take one requester; docs/simulation.md)
+                                # (wsr simulate writes one run per requester, see team4_all_ask.yaml;
+                                # wsr demo takes one requester; docs/simulation.md)
   - name: rx                    # REQUIRED; the requester's log is csi_rx_<run>.dat whatever its name
     role: requester             # REQUIRED: requester (the moving SAR robot) | neighbour
     mac: "00:21:6A:53:89:D2"    # REQUIRED: six hex bytes, unique in the team
@@ -110,6 +111,6 @@ sensors:                        # pose sensors of the requester, written as the 
 
 output:                         # where the run goes in the dataset layout
   set: LOS_Set_Sim              # Dataset/2D-Displacement_raw_data/<set>/ ("NLOS" in the name marks NLOS)
-  location: sim_default_L1      # .../<set>/<location>/
+  location: sim_default_L1      # .../<set>/<location>/ (several requesters: <location>_<requester>/ each)
   run: ""                       # run stamp YYYY-MM-DD_HHMMSS; "" = from start_epoch_s (UTC)
-  true_rx_position: 1           # groundtruth_positions.json true_rx_position (location number)
+  true_rx_position: 1           # groundtruth_positions.json true_rx_position (location number; + k for the k-th requester)

@@ -168,7 +168,7 @@ enum class ScenarioErrorCode {
   kBadNeighbourName,  // neighbours must be named tx<N> (the dataset's file names)
   kUnknownRole,
   kNoRequester,
-  kMultipleRequesters,  // several requesters where one is needed (wsr simulate, wsr demo)
+  kMultipleRequesters,  // several requesters where one is needed (SimulatedTeam::requester(), wsr demo)
   kNoNeighbours,
   kUnknownSegmentType,
   kBadRoom,           // min ≥ max, or ceiling below floor
