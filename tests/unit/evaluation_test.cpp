@@ -127,3 +127,35 @@ TEST_CASE("A ground-truth file whose channel is not a 5 GHz channel number is an
   }
   std::filesystem::remove(path);
 }
+
+TEST_CASE("rx_mac_by_location gives a location's moving robot; a bad entry is an error naming file and key") {
+  const std::filesystem::path root =
+      std::filesystem::temp_directory_path() / ("wsr-ds-rxloc-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(root / "config_files");
+  const std::string path = (root / "config_files" / "dataset.json").string();
+  auto write = [&](const std::string& entry) {
+    std::ofstream(path) << R"({"input_RX_channel_csi_fn": {"value": {"mac_id": "00:21:6A:53:89:D2"}},)"
+                        << R"( "rx_mac_by_location": {"value": {"S/L_b": )" << entry << "}}}";
+  };
+  write(R"("02:57:53:00:00:0b")");
+  const dataset::DatasetConfig cfg = dataset::ReadDatasetConfig(root.string());
+  dataset::RunFiles run;
+  run.set = "S";
+  run.location = "L_b";
+  CHECK(csi::FormatMac(*dataset::RxMacOf(cfg, run)) == "02:57:53:00:00:0B");
+  run.location = "L";  // not listed: the file's one moving robot
+  CHECK(csi::FormatMac(*dataset::RxMacOf(cfg, run)) == "00:21:6A:53:89:D2");
+  for (const std::string bad : {R"("02:57:53")", "7"}) {
+    INFO(bad);
+    write(bad);
+    try {
+      dataset::ReadDatasetConfig(root.string());
+      FAIL("accepted " << bad);
+    } catch (const InputError& e) {
+      const std::string what = e.what();
+      CHECK(what.find(path) != std::string::npos);
+      CHECK(what.find("rx_mac_by_location.value.S/L_b") != std::string::npos);
+    }
+  }
+  std::filesystem::remove_all(root);
+}
