@@ -96,6 +96,25 @@ def every_robot_asks(path_in, path_out, slot_s):
         yaml.safe_dump(scenario, f, sort_keys=False)
 
 
+def crosses_wall(scenario, robot, neighbour):
+    """Whether the segment between the two robots' start positions crosses one of the scenario's walls
+    (the link is then NLOS; every robot of these teams stands at its start while another drives)."""
+    pos = {r["name"]: r["trajectory"]["start_m"] for r in scenario["robots"]}
+    if robot not in pos or neighbour not in pos:
+        return False
+    (ax, ay), (bx, by) = pos[robot][:2], pos[neighbour][:2]
+
+    def side(px, py, qx, qy, rx, ry):
+        return (qx - px) * (ry - py) - (qy - py) * (rx - px)
+
+    for w in scenario.get("walls") or []:
+        (cx, cy), (dx, dy) = w["from_m"], w["to_m"]
+        if side(ax, ay, bx, by, cx, cy) * side(ax, ay, bx, by, dx, dy) < 0 and \
+           side(cx, cy, dx, dy, ax, ay) * side(cx, cy, dx, dy, bx, by) < 0:
+            return True
+    return False
+
+
 def children(pid):
     try:
         with open(f"/proc/{pid}/task/{pid}/children") as f:
@@ -233,6 +252,13 @@ def main():
         scenario = os.path.join(base, "all_ask.yaml")
         every_robot_asks(source, scenario, a.slot_s)
     bearings, stats, runs = [], {}, []
+    robots_cpu, robots_rx, asked, errors, located = [], [], [], {}, []
+    scenario_doc = None
+    if scenario:
+        import yaml  # Debian's python3-yaml
+
+        with open(scenario) as f:
+            scenario_doc = yaml.safe_load(f)
     for i in range(a.runs):
         domain = (os.getpid() + i) % 100 + 1
         work = os.path.join(base, f"run{i + 1}")
@@ -289,6 +315,23 @@ def main():
                              "compute_ms": extra.get("compute_ms"), "error_deg": b.get("error_deg")})
         for name, cpu, rss, hwm in seen.values():
             stats.setdefault(name, []).append((cpu, rss, hwm))
+        # Per robot: its five services' CPU as a share of one core over the run.
+        stacks = {}
+        for name, cpu, _, _ in seen.values():
+            if "/" in name:
+                stacks[name.split("/", 1)[0]] = stacks.get(name.split("/", 1)[0], 0.0) + cpu
+        robots_cpu.extend(100.0 * cpu / wall for cpu in stacks.values())
+        if wire and stacks:
+            robots_rx.append(wire[0] / len(stacks) / wall)  # the team's loopback bytes shared by its robots
+        answered = sum(1 for b in out["bearings"] if b.get("status") == "OK")
+        asked.append((answered, len(out["bearings"])))
+        for b in out["bearings"]:
+            if "error_deg" in b:
+                nlos = scenario_doc is not None and crosses_wall(scenario_doc, b["robot"], b["neighbour"])
+                errors.setdefault("NLOS" if nlos else "LOS", []).append(abs(b["error_deg"]))
+        for loc in out.get("localizations", []):
+            if "error_m" in loc:
+                located.append(loc["error_m"])
         runs.append({"run": i + 1, "exit": p.returncode, "wall_s": wall, "work_dir": work, "discovery_s": discovery_s,
                      "loopback_bytes": wire[0] if wire else None, "loopback_packets": wire[1] if wire else None,
                      "udp": udp})
@@ -344,6 +387,29 @@ def main():
             cpu = [x["cpu_s"] for x in v]
             rss = [x["peak_rss_mb"] for x in v]
             print(f"  {kind:26s} {med(cpu):6.2f}/{max(cpu):<7.2f} {med(rss):7.1f}/{max(rss):<7.1f}")
+    team = {}
+    if asked:
+        ok_n, all_n = sum(a for a, _ in asked), sum(n for _, n in asked)
+        team["answered"] = [ok_n, all_n]
+        print(f"\nrequests answered OK: {ok_n} of {all_n} ({100.0 * ok_n / max(all_n, 1):.1f} %)")
+    for kind in sorted(errors):
+        e = sorted(errors[kind])
+        team[f"error_{kind}_deg"] = {"n": len(e), "mean": statistics.mean(e), "median": med(e),
+                                     "p90": percentile(e, 0.9)}
+        print(f"|azimuth error| against the truth, {kind}: n {len(e)}, mean {statistics.mean(e):.2f}, "
+              f"median {med(e):.2f}, p90 {percentile(e, 0.9):.2f} deg")
+    if located:
+        team["localization_m"] = {"n": len(located), "median": med(located), "max": max(located)}
+        print(f"localization error per robot: n {len(located)}, median {med(located):.3f} m, max {max(located):.3f} m")
+    if robots_cpu:
+        team["robot_cpu_percent"] = {"median": med(robots_cpu), "max": max(robots_cpu)}
+        print(f"per robot (its five services, over the run's wall time): CPU median {med(robots_cpu):.1f} %, "
+              f"max {max(robots_cpu):.1f} % of one core")
+    if robots_rx:
+        # Every datagram crosses the namespace's loopback once: received bytes per robot on average.
+        team["robot_rx_bytes_per_s"] = med(robots_rx)
+        print(f"DDS bytes received per robot (the team's loopback bytes / robots / wall time): "
+              f"{med(robots_rx) / 1e6:.2f} MB/s")
     ups = [r["discovery_s"] for r in runs if r.get("discovery_s") is not None]
     if ups:
         print(f"\nconsumers up after (median / max over {len(ups)} runs): {med(ups):.2f} / {max(ups):.2f} s")
@@ -358,7 +424,7 @@ def main():
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"speed": a.speed, "secure": a.secure, "discovery": a.discovery, "dataset": a.dataset, "runs": runs, "bearings": bearings,
-                       "latency": summary, "services": services}, f, indent=1)
+                       "latency": summary, "services": services, "team": team}, f, indent=1)
     if not a.keep_logs:
         shutil.rmtree(base, ignore_errors=True)
     else:

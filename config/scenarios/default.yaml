@@ -50,7 +50,7 @@ walls: []                       # obstacles (see nlos_office.yaml): {from_m: [x,
 
 robots:                         # REQUIRED: one requester and at least one neighbour, or several requesters
                                 # (wsr simulate writes one run per requester, see team4_all_ask.yaml;
-                                # wsr demo takes one requester; docs/simulation.md)
+                                # wsr demo runs them all live; docs/simulation.md)
   - name: rx                    # REQUIRED; the requester's log is csi_rx_<run>.dat whatever its name
     role: requester             # REQUIRED: requester (the moving SAR robot) | neighbour
     mac: "00:21:6A:53:89:D2"    # REQUIRED: six hex bytes, unique in the team

@@ -8,7 +8,7 @@ endif()
 
 wsr_add_catch_test(dds_integration_test
   SOURCES dds_integration_test.cpp
-  LIBS wsr_dds wsr_dataset nlohmann_json::nlohmann_json
+  LIBS wsr_dds wsr_dataset wsr_service_base nlohmann_json::nlohmann_json
   SANITIZE_SPEC "[sanitize]")
 # The tests run `wsr demo` and the services from this build tree.
 add_dependencies(dds_integration_test wsr wsr-csi-capture wsr-pose-provider wsr-pairing-service wsr-aoa-engine wsr-localizer)

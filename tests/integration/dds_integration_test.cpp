@@ -23,6 +23,7 @@
 #include "run_command.hpp"
 #include "test_data.hpp"
 #include "test_domain.hpp"
+#include "wsr/config/scenario_loader.hpp"
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/dds/conversions.hpp"
@@ -187,6 +188,64 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   REQUIRE(result.localization.ok);
   CHECK(std::abs(demo["localizations"][0]["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-4);
   CHECK(std::abs(demo["localizations"][0]["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-4);
+  std::filesystem::remove_all(work);
+}
+
+TEST_CASE("Every robot of a team asks: each one's bearings to all the others equal the offline runs", "[sanitize]") {
+  // config/scenarios/team4_all_ask.yaml: four requesters that drive in turn while the others stand.
+  // `wsr demo` runs them live (the team from the scenario, every robot asked for its next window), and
+  // `wsr simulate` writes the same scenario as one run per requester; `wsr eval`'s pipeline on those runs
+  // is the reference: same seed, same samples. The live window is cut by the pairing-service's settle
+  // rule and the offline one by the trajectory's motion threshold, so a window may hold a few packets
+  // more or less (measured: up to 6 of ~900); the azimuth cell must be the same.
+  const std::string scenario = std::string(WSR_SOURCE_DIR) + "/config/scenarios/team4_all_ask.yaml";
+  const std::string work = "/tmp/wsr-it-allask-" + std::to_string(::getpid());
+  const json demo = RunDemo("--keep --work-dir " + work, nullptr, "--scenario '" + scenario + "'");
+  const std::string sim = work + "/offline";
+  REQUIRE(
+      wsr::test::RunCommand(WsrBinary() + " simulate --quiet --scenario '" + scenario + "' --out " + sim).exit_code ==
+      0);
+  const wsr::sim::Scenario s = wsr::config::LoadScenarioFile(scenario);
+  std::map<std::string, std::string> name_of_mac;
+  for (const auto& r : s.robots) name_of_mac[wsr::csi::FormatMac(r.mac)] = r.name;
+
+  REQUIRE(demo["bearings"].size() == 12);  // 4 robots × 3 neighbours
+  std::map<std::pair<std::string, std::string>, json> live;
+  for (const auto& b : demo["bearings"]) live[{b["robot"], b["neighbour"]}] = b;
+  const auto runs = wsr::dataset::FindRuns(sim);
+  REQUIRE(runs.size() == 4);
+  wsr::dataset::EvalOptions options;
+  options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
+  const auto config = wsr::dataset::ReadDatasetConfig(sim);
+  std::size_t compared = 0;
+  for (const auto& run : runs) {
+    const auto result = wsr::dataset::EvaluateRun(run, config, options);
+    REQUIRE(result.samples.size() == 3);
+    const auto rx_mac = wsr::dataset::RxMacOf(config, run);
+    REQUIRE(rx_mac.has_value());
+    const std::string robot = name_of_mac.at(wsr::csi::FormatMac(*rx_mac));
+    for (const auto& off : result.samples) {
+      const std::string neighbour = name_of_mac.at(off.mac);
+      INFO(robot << " -> " << neighbour);
+      const json& b = live.at({robot, neighbour});
+      REQUIRE(b["status"] == "OK");
+      REQUIRE(off.status == wsr::pipeline::BearingStatus::kOk);
+      CHECK(std::abs(b["azimuth_deg"].get<double>() - off.estimated_azimuth_deg) < 1e-9);
+      CHECK(std::abs(static_cast<double>(b["packets_used"].get<std::size_t>()) - off.packets_used) <= 20.0);
+      CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - off.groundtruth_azimuth_deg) < 0.2);
+      // The physics, as for the default team (same positions): < 8° against the start pose.
+      CHECK(std::abs(b["error_deg"].get<double>()) < 8.0);
+      ++compared;
+    }
+  }
+  CHECK(compared == 12);
+  // Each robot located from its three still neighbours (the default team's 0.1 m, with margin).
+  REQUIRE(demo["localizations"].size() == 4);
+  for (const auto& l : demo["localizations"]) {
+    INFO(l.dump());
+    CHECK(l["ok"].get<bool>());
+    CHECK(l["error_m"].get<double>() < 0.5);
+  }
   std::filesystem::remove_all(work);
 }
 
