@@ -116,6 +116,13 @@ TEST_CASE("wsr simulate of four requesters writes a run each; wsr eval evaluates
   const uint64_t requests = any.at("requests"), lost_requests = any.at("requests_lost"),
                  lost_replies = any.at("replies_lost");
   CHECK(logged == 2 * (requests - lost_requests) - lost_replies);
+  // The drives are 10 s apart and never overlap: the token passes from each requester to the next, three
+  // times. Every request is on the air 70 µs (radio.airtime_us), and so is the reply to each that was
+  // not lost (a lost reply was still sent).
+  CHECK(any.at("token_handovers").get<uint64_t>() == 3);
+  const double frames = static_cast<double>(2 * requests - lost_requests);
+  CHECK(any.at("air_busy_s").get<double>() == Approx(frames * 70e-6).epsilon(1e-9));
+  CHECK(any.at("air_busy_s").get<double>() < any.at("duration_s").get<double>());
 
   const Result eval = Run(kWsr + " eval --dataset " + out + " --displacement mocap --out " + out + "/eval --jobs 1");
   INFO(eval.output);

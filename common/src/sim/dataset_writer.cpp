@@ -357,6 +357,11 @@ std::vector<RunTruth> WriteDataset(const Scenario& scenario, const std::string& 
       st["requester"] = scenario.robots[rq].name;
       st["requests_sent"] = truth.stats.requests_sent[rq];
       st["records_logged"] = truth.stats.records_logged[rq];
+      // The shared channel over the whole run (the same in every requester's file).
+      st["token_handovers"] = truth.stats.token_handovers;
+      st["idle_slots"] = truth.stats.idle_slots;
+      st["air_busy_s"] = truth.stats.air_busy_s;
+      st["duration_s"] = team.EndTimeS();
     }
     st["motion_start_host_s"] = team.HostTimeS(rq, truth.motion_start_sim_s);
     st["motion_end_host_s"] = team.HostTimeS(rq, truth.motion_end_sim_s);
