@@ -7,8 +7,9 @@ domain each time) on the simulator's default scenario or a dataset run, and repo
   * last packet -> bearing on the requester's side: the demo's latency_ms, i.e. the requester's wall
     clock when the Bearing sample arrived minus the wall clock at which the pairing-service received
     the last packet used in the window (Bearing.last_packet_received), at the aoa-engine's grid
-    (360x180 by default). Median / min / max over all bearings, and per answer rank within a run (the
-    engine answers its links one after another, so the k-th bearing waits for k - 1 profiles);
+    (360x180 by default). Median / min / max over all bearings, and per answer rank among the links of
+    one requester in a run (its engine answers them one after another, so the k-th bearing waits for
+    k - 1 profiles);
   * where that time goes, from the services' logs: the pairing-service's "published X ms after its
     last packet" (window close + pairing + DDS write) and the aoa-engine's profile time per link; the
     rest is transfer to the engine, waiting behind the other links, and the bearing's delivery;
@@ -21,6 +22,11 @@ domain each time) on the simulator's default scenario or a dataset run, and repo
 --neighbours N runs a larger simulated team: the default scenario's requester and N still neighbours on a
 ring 3.2-3.8 m around it (the scenario is written to the run's directory; needs python3-yaml), to see how
 latency grows with the links that close at once.
+--every-robot-asks makes every robot of the team a requester that drives the default semicircle in turn
+(--slot-s apart), while the others stand: the team as issue 16 runs it. Then also: the requests answered,
+|azimuth error| LOS / NLOS (a link is NLOS when the line between the two robots crosses a wall), each
+robot's localization error, its five services' CPU as a share of one core, the DDS bytes received per
+robot (with --netns), and the channel's token handovers and airtime (from `wsr simulate`).
 --secure runs the team with DDS Security (`wsr demo --secure`): run once with and once without it to
 compare latency, CPU and bytes.
 --discovery simple|server|auto is the demo's (`wsr demo --discovery`; auto, the default: a Fast DDS
@@ -113,6 +119,23 @@ def crosses_wall(scenario, robot, neighbour):
            side(cx, cy, dx, dy, ax, ay) * side(cx, cy, dx, dy, bx, by) < 0:
             return True
     return False
+
+
+def channel_use(wsr, scenario, out):
+    """The simulated channel of a team with several requesters: token handovers, airtime and requests over
+    the run, from the sim_truth files `wsr simulate` writes (None for one requester, whose files lack them)."""
+    if subprocess.run([wsr, "simulate", "--quiet", "--scenario", scenario, "--out", out]).returncode != 0:
+        return None
+    for root, _, files in os.walk(out):
+        for name in files:
+            if name.startswith("sim_truth_"):
+                with open(os.path.join(root, name)) as f:
+                    st = json.load(f)
+                if "token_handovers" in st:
+                    shutil.rmtree(out, ignore_errors=True)
+                    return {k: st[k] for k in ("token_handovers", "idle_slots", "air_busy_s", "duration_s", "requests")}
+    shutil.rmtree(out, ignore_errors=True)
+    return None
 
 
 def children(pid):
@@ -251,6 +274,14 @@ def main():
         source = scenario or os.path.join(HERE, "..", "config", "scenarios", "default.yaml")
         scenario = os.path.join(base, "all_ask.yaml")
         every_robot_asks(source, scenario, a.slot_s)
+    channel = None
+    if scenario:
+        channel = channel_use(a.wsr, scenario, os.path.join(base, "sim"))
+        if channel:
+            print(f"channel (wsr simulate of the scenario): {channel['token_handovers']} token handovers, "
+                  f"air busy {channel['air_busy_s']:.1f} s of {channel['duration_s']:.1f} s "
+                  f"({100.0 * channel['air_busy_s'] / channel['duration_s']:.1f} %), {channel['requests']} requests",
+                  flush=True)
     bearings, stats, runs = [], {}, []
     robots_cpu, robots_rx, asked, errors, located = [], [], [], {}, []
     scenario_doc = None
@@ -308,7 +339,13 @@ def main():
             continue
         logs = parse_logs(work) if os.path.isdir(work) else {}
         ok = sorted((b for b in out["bearings"] if b.get("status") == "OK"), key=lambda b: b["latency_ms"])
-        for rank, b in enumerate(ok, 1):
+        # The rank of each answer among its requester's links (one window: they close at once).
+        ranks = {}
+        for b in ok:
+            ranks[b["robot"]] = ranks.get(b["robot"], 0) + 1
+            b["_rank"] = ranks[b["robot"]]
+        for b in ok:
+            rank = b["_rank"]
             extra = logs.get((b["robot"], b["neighbour"]), {})
             bearings.append({"run": i + 1, "rank": rank, "robot": b["robot"], "neighbour": b["neighbour"],
                              "latency_ms": b["latency_ms"], "pairing_ms": extra.get("pairing_ms"),
@@ -424,7 +461,7 @@ def main():
     if a.json:
         with open(a.json, "w") as f:
             json.dump({"speed": a.speed, "secure": a.secure, "discovery": a.discovery, "dataset": a.dataset, "runs": runs, "bearings": bearings,
-                       "latency": summary, "services": services, "team": team}, f, indent=1)
+                       "latency": summary, "services": services, "team": team, "channel": channel}, f, indent=1)
     if not a.keep_logs:
         shutil.rmtree(base, ignore_errors=True)
     else:

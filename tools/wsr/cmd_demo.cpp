@@ -237,11 +237,18 @@ void RunDemo(DemoArgs a) {
       if (!settings.scenario_file.empty()) NameSimulatedRobots(*team, config::LoadScenarioFile(a.scenario));
     }
   }
-  // Repeated rounds need one window per motion, and so do several requesters (a robot's stream goes on
-  // while the others ask it): each stop of 1 s closes it, as on a live robot.
+  // Repeated rounds need one window per motion: each stop of 1 s closes it, as on a live robot. So do
+  // several requesters (a robot's stream goes on while the others ask it); there the window closes after
+  // 0.4 s of stillness, within the 0.5 s the simulated requester goes on asking after its drive
+  // (radio.motion_margin_s), so that it closes while its robot still asks, as a live robot always does,
+  // and its last packet is not up to a settle time old.
   const auto moving =
       std::count_if(team->robots.begin(), team->robots.end(), [](const DemoRobot& r) { return r.moving; });
-  if (a.repeat || moving > 1) settings.settle_s = 1.0;
+  if (a.repeat) {
+    settings.settle_s = 1.0;
+  } else if (moving > 1) {
+    settings.settle_s = 0.4;
+  }
   settings.max_initial_peers_range = DemoPeersRange(team->robots.size());
   plan.participant.max_initial_peers_range = settings.max_initial_peers_range;
   if (a.secure) {
