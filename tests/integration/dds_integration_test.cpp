@@ -249,6 +249,34 @@ TEST_CASE("Every robot of a team asks: each one's bearings to all the others equ
   std::filesystem::remove_all(work);
 }
 
+TEST_CASE("A requester's radio killed mid-drive: its requests are answered, its neighbours' fail with a status") {
+  // team4_all_ask at speed 4: bravo drives 11.5–19.2 s simulated, i.e. 2.9–4.8 s after the producers
+  // start, which is 1.5 s after the demo starts collecting: 4.4–6.3 s. Its csi-capture (the radio that
+  // holds the channel while it drives) is killed at 5.2 s, mid-drive. Nothing may be lost: bravo's own
+  // request is answered from the part of the drive it captured (or with a failure status), charlie and
+  // delta, who drive after the kill, get NEIGHBOUR_STREAM_STOPPED for bravo naming it, and every other
+  // link is answered OK as without the fault.
+  const std::string scenario = std::string(WSR_SOURCE_DIR) + "/config/scenarios/team4_all_ask.yaml";
+  int rc = 0;
+  const json demo = RunDemo("--fault-stop-csi bravo --fault-stop-csi-after 5.2", &rc, "--scenario '" + scenario + "'");
+  REQUIRE(demo["bearings"].size() == 12);
+  for (const auto& b : demo["bearings"]) {
+    const std::string robot = b["robot"], neighbour = b["neighbour"];
+    INFO(b.dump());
+    REQUIRE(b["status"] != "NO_ANSWER");
+    if (robot == "bravo") {
+      if (b["status"] != "OK") CHECK_FALSE(b["status_message"].get<std::string>().empty());
+    } else if (neighbour == "bravo" && robot != "alpha") {
+      CHECK(b["status"] == "NEIGHBOUR_STREAM_STOPPED");
+      CHECK(b["status_message"].get<std::string>().find("bravo") != std::string::npos);
+    } else {
+      CHECK(b["status"] == "OK");
+      CHECK(std::abs(b["error_deg"].get<double>()) < 8.0);
+    }
+  }
+  CHECK(rc == 0);  // every request answered
+}
+
 TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending request", "[sanitize]") {
   const Team team = ChooseTeam("restart");
   // Killed 1 s into the ~4.6 s run: the request was sent before, the window closes after.
