@@ -313,8 +313,11 @@ def main():
         t0 = time.time()
         wire = udp = None
         progress_path = os.path.join(base, f"run{i + 1}.progress")  # the demo's progress lines (stderr with --json)
-        with open(progress_path, "w") as progress:
-            p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=progress, text=True, env=env)
+        # The JSON goes to a file: a large team's report is more than a pipe holds, and the demo would
+        # block writing it while this loop waits for it to exit.
+        report_path = os.path.join(base, f"run{i + 1}.json")
+        with open(progress_path, "w") as progress, open(report_path, "w") as report:
+            p = subprocess.Popen(cmd, stdout=report, stderr=progress, text=True, env=env)
         seen = {}
         while p.poll() is None:
             for c in children(p.pid):
@@ -332,7 +335,8 @@ def main():
             up = CONSUMERS_UP.search(f.read())
         discovery_s = float(up.group(1)) if up else None
         try:
-            out = json.loads(p.stdout.read())
+            with open(report_path) as f:
+                out = json.load(f)
         except json.JSONDecodeError:
             print(f"run {i + 1}: wsr demo exited {p.returncode} without JSON (logs in {work})", flush=True)
             runs.append({"run": i + 1, "exit": p.returncode, "work_dir": work})
