@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <new>
 #include <stdexcept>
 #include <thread>
@@ -210,6 +211,82 @@ std::vector<ChannelGroup> GroupChannels(const std::vector<double>& kappas) {
   return groups;
 }
 
+// A ladder: consecutive groups of one channel (distinct κ), all planar or all not, whose
+// wavenumbers step by one or two units Δκ: κ_k = κ_a + m_k·Δκ, m_k − m_{k−1} ∈ {±1, ±2} (the Intel 5300
+// table: indices −28, −26, …, −2, −1, 1, …, 27, 28 at 312.5 kHz). Channel k's phasor is its
+// predecessor's rotated by the step's phasor W = e^{−jΔκ d_t·u} or W² (row_ladder), so each packet
+// and cell costs two sin/cos (the first channel's and W) instead of one per channel. A channel
+// whose step is not ±1, ±2 units, or every kLadderAnchorEvery-th one, is an anchor: its own sin/cos.
+//
+// Error (float, u = 2⁻²⁴ ≈ 6·10⁻⁸). An anchor's phasor is 'row''s: |P − e^{jα}| ≤ e_p = 5·10⁻⁸ (the
+// polynomials) for the float phase α. W comes from the same polynomials (phase error ≤ 5.4·10⁻⁸),
+// then one Newton step scales it to modulus 1 within ~2u: |W − e^{jδ}| ≤ e_w = 1.8·10⁻⁷ for the float
+// step phase δ; the square W·W adds 2e_w and its own rounding (≤ 2.3u): e_w2 = 5·10⁻⁷. A rotation P·W
+// (|P| ≈ 1; per component a product and an FMA) rounds by ≤ 2√2·u = 1.7·10⁻⁷. So n rotations after
+// the anchor, |P_n − e^{j(α + m_n δ)}| ≤ ε_n = e_p + n·6.7·10⁻⁷; kLadderAnchorEvery = 32 keeps n ≤ 31,
+// ε ≤ 2.1·10⁻⁵ (the 5300 table: one ladder, n ≤ 29, no anchor but the first). The rounding of the
+// float phases (≈ 3u·|m δ| for the offset, as for any channel's own phase) is the engine's usual
+// float error and not counted here. Each channel's sum F = Σ g_t P_t then moves by ≤ ε·Σ|g_t|, its
+// power by ≤ 2ε|F|Σ|g| + (εΣ|g|)² ≤ (2ε + ε²)·(Σ|g|)²: for channel values of modulus ≤ 1 (scaled so)
+// and a plane wave (max |F| = Σ|g|) within 4.2·10⁻⁵ of that channel's maximum power; for a product of
+// K channels the relative errors add, K·4.2·10⁻⁵. Measured: ≈ 10⁻⁶ (fast_bartlett_test, wsr bench),
+// the size of the engine's error without ladders. The κ model itself: a channel joins only if
+// |κ_k − κ_a − m_k·Δκ| ≤ 10⁻¹²·|κ_k|, a phase error ≤ 10⁻¹²·2π·128 rad in the fast range.
+constexpr int kLadderMinChannels = 3;   // two channels cost two sin/cos either way
+constexpr int kLadderAnchorEvery = 32;  // the bound above: at most 31 rotations since the last anchor
+constexpr double kLadderKappaRelTol = 1e-12;
+
+struct Ladder {
+  int first_group = 0;
+  int n_channels = 0;      // groups first_group … first_group + n_channels − 1, one channel each
+  double delta_kappa = 0;  // Δκ, rad/m
+  std::vector<int> steps;  // per channel: m_k − m_{k−1} ∈ {±1, ±2}, or 0 for an anchor (k = 0 always)
+};
+
+std::vector<Ladder> FindLadders(const std::vector<ChannelGroup>& groups, const std::vector<double>& kappas) {
+  std::vector<Ladder> ladders;
+  const int n = static_cast<int>(groups.size());
+  const auto kappa = [&](int g) { return kappas[groups[g].begin]; };
+  for (int i = 0; i < n;) {
+    int e = i;
+    while (e < n && groups[e].size() == 1 && groups[e].planar == groups[i].planar) ++e;
+    if (e - i < kLadderMinChannels) {
+      i = std::max(e, i + 1);
+      continue;
+    }
+    double unit = std::numeric_limits<double>::infinity();  // the run's smallest step
+    for (int g = i + 1; g < e; ++g) unit = std::min(unit, std::abs(kappa(g) - kappa(g - 1)));
+    if (!(unit > 0.0) || !std::isfinite(unit)) {
+      i = e;
+      continue;
+    }
+    Ladder ladder{i, 1, unit, {0}};
+    int anchor = i;
+    long m = 0;  // units since the anchor
+    for (int g = i + 1; g < e; ++g) {
+      const long d = std::lround((kappa(g) - kappa(g - 1)) / unit);
+      const bool fits = (d == 1 || d == -1 || d == 2 || d == -2) &&
+                        std::abs(kappa(g) - (kappa(anchor) + static_cast<double>(m + d) * unit)) <=
+                            kLadderKappaRelTol * std::abs(kappa(g));
+      if (fits && g - anchor < kLadderAnchorEvery) {
+        m += d;
+        ladder.steps.push_back(static_cast<int>(d));
+      } else {
+        anchor = g;
+        m = 0;
+        ladder.steps.push_back(0);
+      }
+      ++ladder.n_channels;
+    }
+    // Each rotation saves a sin/cos, the step costs one.
+    if (std::count_if(ladder.steps.begin(), ladder.steps.end(), [](int d) { return d != 0; }) >= 2) {
+      ladders.push_back(std::move(ladder));
+    }
+    i = e;
+  }
+  return ladders;
+}
+
 struct PackedPackets {
   int n = 0;
   int n_padded = 0;
@@ -323,12 +400,22 @@ struct Workspace {
   std::vector<double> row_powers;  // batch: CombineRowPowers
   std::vector<const float*> w_re, w_im;
   std::vector<float*> w_sums;
-  // The z-factor buffers only for groups that are not planar (fresh pages are expensive).
-  void Reserve(const Plan& plan, const PackedPackets& packets) {
+  std::vector<const float*> x_ptrs, y_ptrs;  // a ladder's per-channel geometry
+  // The z-factor buffers only for groups that are not planar (fresh pages are expensive). A ladder
+  // counts as one group of its channels.
+  void Reserve(const Plan& plan, const PackedPackets& packets, const std::vector<Ladder>& ladders = {}) {
     int max_group = 1, max_spatial_group = 0;
     for (const ChannelGroup& g : packets.groups) {
       max_group = std::max(max_group, g.size());
       if (!plan.planar && !g.planar) max_spatial_group = std::max(max_spatial_group, g.size());
+    }
+    for (const Ladder& l : ladders) {
+      max_group = std::max(max_group, l.n_channels);
+      if (!plan.planar && !packets.groups[l.first_group].planar) {
+        max_spatial_group = std::max(max_spatial_group, l.n_channels);
+      }
+      x_ptrs.resize(std::max<std::size_t>(x_ptrs.size(), l.n_channels));
+      y_ptrs.resize(x_ptrs.size());
     }
     const std::size_t g_size = static_cast<std::size_t>(packets.n_padded) * max_spatial_group;
     for (FloatBuffer* b : {&g_re, &g_im, &gm_re, &gm_im}) b->resize(g_size);
@@ -354,47 +441,54 @@ void SetRowCoefficients(const Plan& plan, const PolarRow& row, Workspace& ws) {
 // layout: 4 planes, then the mirror row's 4 when the row has one and 'mirror_planes'; without, the
 // caller reads the row's own planes for the mirror, which a planar group allows).
 // SetRowCoefficients(row) must have run.
+// Appends channel c (of group i) to the kernel's weight sets: g, and g_mirror when 'mirror', with
+// its sums (4 planes, the mirror's 4 after them). 'slot' is its place in the z-factor buffers.
+void AddChannelWeights(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
+                       int i, int c, int slot, bool mirror, float* sums, Workspace& ws, int& n_weights) {
+  const ChannelGroup& group = packets.groups[i];
+  // 2D: g = h; a planar group in 3D: g was computed once (WeightPlanarGroups) and g_mirror == g.
+  const bool g_is_h = plan.planar || (group.planar && packets.planar_groups_weighted);
+  const std::size_t plane = plan.n_phi_padded();
+  const std::size_t o = static_cast<std::size_t>(slot) * packets.n_padded;
+  const float* g_re = packets.At(packets.h_re, c);
+  const float* g_im = packets.At(packets.h_im, c);
+  const float* gm_re = g_re;
+  const float* gm_im = g_im;
+  if (!g_is_h) {
+    kernels::ZFactorArgs z;
+    z.n_packets_padded = packets.n_padded;
+    z.z_turns = packets.At(packets.z, i);
+    z.c = static_cast<float>(plan.z_sign * row.cos_theta);
+    z.h_re = g_re;
+    z.h_im = g_im;
+    z.g_re = ws.g_re.data() + o;
+    z.g_im = ws.g_im.data() + o;
+    z.g_mirror_re = mirror ? ws.gm_re.data() + o : nullptr;
+    z.g_mirror_im = mirror ? ws.gm_im.data() + o : nullptr;
+    kernels.z_factor(z);
+    g_re = z.g_re;
+    g_im = z.g_im;
+    gm_re = z.g_mirror_re;
+    gm_im = z.g_mirror_im;
+  }
+  ws.w_re[n_weights] = g_re;
+  ws.w_im[n_weights] = g_im;
+  ws.w_sums[n_weights++] = sums;
+  if (mirror) {
+    ws.w_re[n_weights] = gm_re;
+    ws.w_im[n_weights] = gm_im;
+    ws.w_sums[n_weights++] = sums + 4 * plane;
+  }
+}
+
 template <typename SumsFn>
 void AccumulateRows(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
                     int i, bool mirror_planes, Workspace& ws, SumsFn sums_for) {
   const ChannelGroup& group = packets.groups[i];
   const bool mirror = row.mirror >= 0 && mirror_planes;
-  // 2D: g = h; a planar group in 3D: g was computed once (WeightPlanarGroups) and g_mirror == g.
-  const bool g_is_h = plan.planar || (group.planar && packets.planar_groups_weighted);
-  const std::size_t plane = plan.n_phi_padded();
   int n_weights = 0;
   for (int c = group.begin; c < group.end; ++c) {
-    const std::size_t o = static_cast<std::size_t>(c - group.begin) * packets.n_padded;
-    const float* g_re = packets.At(packets.h_re, c);
-    const float* g_im = packets.At(packets.h_im, c);
-    const float* gm_re = g_re;
-    const float* gm_im = g_im;
-    if (!g_is_h) {
-      kernels::ZFactorArgs z;
-      z.n_packets_padded = packets.n_padded;
-      z.z_turns = packets.At(packets.z, i);
-      z.c = static_cast<float>(plan.z_sign * row.cos_theta);
-      z.h_re = g_re;
-      z.h_im = g_im;
-      z.g_re = ws.g_re.data() + o;
-      z.g_im = ws.g_im.data() + o;
-      z.g_mirror_re = mirror ? ws.gm_re.data() + o : nullptr;
-      z.g_mirror_im = mirror ? ws.gm_im.data() + o : nullptr;
-      kernels.z_factor(z);
-      g_re = z.g_re;
-      g_im = z.g_im;
-      gm_re = z.g_mirror_re;
-      gm_im = z.g_mirror_im;
-    }
-    float* sums = sums_for(c);
-    ws.w_re[n_weights] = g_re;
-    ws.w_im[n_weights] = g_im;
-    ws.w_sums[n_weights++] = sums;
-    if (mirror) {
-      ws.w_re[n_weights] = gm_re;
-      ws.w_im[n_weights] = gm_im;
-      ws.w_sums[n_weights++] = sums + 4 * plane;
-    }
+    AddChannelWeights(plan, packets, kernels, row, i, c, c - group.begin, mirror, sums_for(c), ws, n_weights);
   }
   if (group.size() == 1) {
     // Nothing to share: the fused kernel keeps sin/cos in registers.
@@ -426,6 +520,39 @@ void AccumulateRows(const Plan& plan, const PackedPackets& packets, const Kernel
   a.sums = ws.w_sums.data();
   a.scratch = ws.scratch.data();
   kernels.row_multi(a);
+}
+
+// AccumulateRows for the channels of a ladder (one per group): row_ladder with the ladder's steps.
+template <typename SumsFn>
+void AccumulateLadder(const Plan& plan, const PackedPackets& packets, const KernelTable& kernels, const PolarRow& row,
+                      const Ladder& ladder, const FloatBuffer& dx, const FloatBuffer& dy, bool mirror_planes,
+                      Workspace& ws, SumsFn sums_for) {
+  const bool mirror = row.mirror >= 0 && mirror_planes;
+  int n_weights = 0;
+  for (int k = 0; k < ladder.n_channels; ++k) {
+    const int i = ladder.first_group + k;
+    const int c = packets.groups[i].begin;
+    AddChannelWeights(plan, packets, kernels, row, i, c, k, mirror, sums_for(c), ws, n_weights);
+    ws.x_ptrs[k] = packets.At(packets.x, i);
+    ws.y_ptrs[k] = packets.At(packets.y, i);
+  }
+  kernels::LadderRowArgs a;
+  a.n_packets = packets.n;
+  a.x_turns = ws.x_ptrs.data();
+  a.y_turns = ws.y_ptrs.data();
+  a.dx_turns = dx.data();
+  a.dy_turns = dy.data();
+  a.n_phi_padded = plan.n_phi_padded();
+  a.coef_a = ws.coef_a.data();
+  a.coef_b = ws.coef_b.data();
+  a.n_channels = ladder.n_channels;
+  a.steps = ladder.steps.data();
+  a.sets_per_channel = mirror ? 2 : 1;
+  a.w_re = ws.w_re.data();
+  a.w_im = ws.w_im.data();
+  a.sums = ws.w_sums.data();
+  a.scratch = ws.scratch.data();
+  kernels.row_ladder(a);
 }
 
 enum class CombineMode { kAssign, kSum, kProduct };
@@ -620,10 +747,28 @@ AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, c
   const auto channel_stride = [&](const ChannelGroup& g) { return (g.planar ? 4 : 8) * plane; };
   std::size_t sums_size = 0;
   for (const ChannelGroup& g : packets.groups) sums_size = std::max(sums_size, channel_stride(g) * g.size());
+  // Ladders of distinct κ, with their step geometry Δκ·(d_t − origin)/2π (the origin of Pack).
+  const std::vector<Ladder> ladders = FindLadders(packets.groups, kappas);
+  std::vector<int> ladder_at(packets.groups.size(), -1);
+  std::vector<FloatBuffer> ladder_dx, ladder_dy;
+  const Eigen::Vector3d origin = BoxCentre(data.displacement_m);
+  for (std::size_t l = 0; l < ladders.size(); ++l) {
+    const Ladder& ladder = ladders[l];
+    ladder_at[ladder.first_group] = static_cast<int>(l);
+    sums_size = std::max(sums_size, channel_stride(packets.groups[ladder.first_group]) * ladder.n_channels);
+    const double turns_per_m = ladder.delta_kappa / (2.0 * kPi);
+    ladder_dx.emplace_back(packets.n_padded, 0.0f);
+    ladder_dy.emplace_back(packets.n_padded, 0.0f);
+    for (int t = 0; t < packets.n; ++t) {
+      const Eigen::Vector3d r = data.displacement_m[t] - origin;
+      ladder_dx.back()[t] = static_cast<float>(turns_per_m * r.x());
+      ladder_dy.back()[t] = static_cast<float>(turns_per_m * r.y());
+    }
+  }
   const int workers = WorkerCount(options, plan, packets.n);
   std::vector<Workspace> spaces(static_cast<std::size_t>(workers));
   for (Workspace& ws : spaces) {
-    ws.Reserve(plan, packets);
+    ws.Reserve(plan, packets, ladders);
     ws.sums.resize(sums_size);
   }
   ParallelFor(static_cast<int>(plan.rows.size()), workers, [&](int r, int worker) {
@@ -634,6 +779,21 @@ AoaProfile ComputeProfileFast(const ApertureData& data, const AngleGrid& grid, c
       const ChannelGroup& group = packets.groups[i];
       const std::size_t stride = channel_stride(group);
       float* sums = ws.sums.data();
+      if (ladder_at[i] >= 0) {
+        const int l = ladder_at[i];
+        const Ladder& ladder = ladders[l];
+        std::fill_n(sums, stride * ladder.n_channels, 0.0f);
+        // Groups of one: channel c is the ladder's (c − group.begin)-th.
+        AccumulateLadder(plan, packets, kernels, row, ladder, ladder_dx[l], ladder_dy[l], !group.planar, ws,
+                         [&](int c) { return sums + (c - group.begin) * stride; });
+        for (int k = 0; k < ladder.n_channels; ++k) {
+          const int c = group.begin + k;
+          CombineRowPowers(plan, row, sums + k * stride, group.planar, packets.power_scale[c], options.combine, c == 0,
+                           ws.row_powers.data());
+        }
+        i += ladder.n_channels - 1;
+        continue;
+      }
       std::fill_n(sums, stride * group.size(), 0.0f);
       AccumulateRows(plan, packets, kernels, row, i, !group.planar, ws,
                      [&](int c) { return sums + (c - group.begin) * stride; });

@@ -6,7 +6,7 @@
 
 namespace wsr::aoa::kernels {
 namespace {
-constexpr KernelTable kAvx2Table{"avx2", &Row, &RowMulti, &ZFactor, &NearField};
+constexpr KernelTable kAvx2Table{"avx2", &Row, &RowMulti, &RowLadder, &ZFactor, &NearField};
 }  // namespace
 const KernelTable* Avx2Kernels() { return &kAvx2Table; }
 }  // namespace wsr::aoa::kernels

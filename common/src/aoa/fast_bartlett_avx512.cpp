@@ -6,7 +6,7 @@
 
 namespace wsr::aoa::kernels {
 namespace {
-constexpr KernelTable kAvx512Table{"avx512", &Row, &RowMulti, &ZFactor, &NearField};
+constexpr KernelTable kAvx512Table{"avx512", &Row, &RowMulti, &RowLadder, &ZFactor, &NearField};
 }  // namespace
 const KernelTable* Avx512Kernels() { return &kAvx512Table; }
 }  // namespace wsr::aoa::kernels

@@ -91,10 +91,39 @@ struct NearFieldArgs {
   float* scratch = nullptr;      // n_weights · 4 · kMaxPassJobs floats
 };
 
+// One polar row for a ladder of channels of distinct wavenumbers κ_k = κ_a + m_k·Δκ (m_k integers
+// relative to the last anchor a): the phase of channel k is a_t + m_k·δ_t with a_t the anchor's own
+// x_t·A_j + y_t·B_j and δ_t = dx_t·A_j + dy_t·B_j (Δκ turns), so e^{j2π(a_t + m_k δ_t)} =
+// e^{j2πa_t}·(e^{j2πδ_t})^{m_k}: per packet and job one sin/cos for the step and one per anchor, and
+// per other channel a complex rotation by the step or its square (conjugated for a negative step)
+// instead of a sin/cos. Sums as row_multi's, per weight set. The rotations round differently from
+// 'row' (the bound is derived in fast_bartlett.cpp, at Ladder), so these sums are close to, not
+// bitwise, those of 'row'.
+struct LadderRowArgs {
+  int n_packets = 0;
+  const float* const* x_turns = nullptr;  // [n_channels] → κ_k·x_t/2π (read for anchors only)
+  const float* const* y_turns = nullptr;
+  const float* dx_turns = nullptr;  // Δκ·x_t/2π
+  const float* dy_turns = nullptr;
+  int n_phi_padded = 0;
+  const float* coef_a = nullptr;
+  const float* coef_b = nullptr;
+  int n_channels = 0;
+  const int* steps = nullptr;  // [n_channels]: m_k − m_{k−1} ∈ {−2, −1, 1, 2}, or 0: an anchor (always for k = 0)
+  int sets_per_channel = 1;  // 1, or 2: the channel's row weights, then its mirror row's
+  // [n_channels · sets_per_channel] → n_packets floats, and → 4 accumulated (+=) planes of
+  // n_phi_padded floats (C.re, C.im, S.re, S.im), in the order channel 0 set 0, channel 0 set 1, ...
+  const float* const* w_re = nullptr;
+  const float* const* w_im = nullptr;
+  float* const* sums = nullptr;
+  float* scratch = nullptr;  // n_channels · sets_per_channel · 4 · kMaxPassJobs floats
+};
+
 struct KernelTable {
   const char* name;
   void (*row)(const RowArgs& args);
   void (*row_multi)(const MultiRowArgs& args);
+  void (*row_ladder)(const LadderRowArgs& args);
   void (*z_factor)(const ZFactorArgs& args);
   void (*near_field)(const NearFieldArgs& args);
 };

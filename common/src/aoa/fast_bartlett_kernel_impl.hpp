@@ -255,6 +255,191 @@ void RowMulti(const MultiRowArgs& p) {
   for (; j < p.n_phi_padded; j += kLanes) MultiPass<1>(p, j);
 }
 
+// row_ladder (LadderRowArgs). Per pass of kBlocks lane blocks and chunk of packets: the unit step
+// e^{j2πδ_t} and its square go to small buffers (L1); then channel by channel each packet's phasor
+// is set (an anchor: its own sin/cos) or rotated in place by the channel's step, and summed into the
+// channel's accumulators, held in registers for the chunk.
+#ifndef WSR_FAST_AOA_LADDER_BLOCKS
+#define WSR_FAST_AOA_LADDER_BLOCKS 1
+#endif
+constexpr int kLadderBlocks = WSR_FAST_AOA_LADDER_BLOCKS;
+static_assert(kLadderBlocks * kLanes <= kMaxPassJobs, "LadderRowArgs::scratch holds kMaxPassJobs per plane");
+
+// phasor: per packet kJobs cos then kJobs sin, rotated in place by 'step' (same layout: the unit
+// step or its square; kStep's sign conjugates it). With two sets (8 accumulators per block) on 16
+// registers this is a loop of its own before SweepChunk: fused, GCC spilled an accumulator on AVX2
+// (a store-to-load chain per packet; 148 → 183 ms for the 30-channel benchmark).
+template <int kBlocks, int kStep>
+inline void LadderRotate(float* phasor, const float* step, int n_t) {
+  constexpr int kJobs = kBlocks * kLanes;
+  for (int t = 0; t < n_t; ++t) {
+    float* row = phasor + t * 2 * kJobs;
+    const float* w = step + t * 2 * kJobs;
+    for (int b = 0; b < kBlocks; ++b) {
+      const Vf cs = Load(row + b * kLanes), sn = Load(row + kJobs + b * kLanes);
+      const Vf w_cs = Load(w + b * kLanes);
+      const Vf w_sn = kStep > 0 ? Load(w + kJobs + b * kLanes) : -Load(w + kJobs + b * kLanes);
+      Store(row + b * kLanes, cs * w_cs - sn * w_sn);
+      Store(row + kJobs + b * kLanes, sn * w_cs + cs * w_sn);
+    }
+  }
+}
+
+// LadderRotate and SweepChunk in one loop (the rotated phasor goes straight to the sums): where the
+// accumulators leave registers to spare (one set, or AVX-512's 32 registers).
+template <int kBlocks, int kSets, int kStep>
+inline void LadderSweepFused(float* phasor, const float* step, int n_t, const float* const* w_re,
+                             const float* const* w_im, int t0, float* acc_mem) {
+  constexpr int kJobs = kBlocks * kLanes;
+  Vf acc[kSets][kBlocks][4];
+  const float* re[kSets];
+  const float* im[kSets];
+  for (int w = 0; w < kSets; ++w) {
+    re[w] = w_re[w] + t0;
+    im[w] = w_im[w] + t0;
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int q = 0; q < 4; ++q) acc[w][b][q] = Load(acc_mem + (w * 4 + q) * kJobs + b * kLanes);
+    }
+  }
+  for (int t = 0; t < n_t; ++t) {
+    float* row = phasor + t * 2 * kJobs;
+    const float* wt = step + t * 2 * kJobs;
+    Vf cs[kBlocks], sn[kBlocks];
+    for (int b = 0; b < kBlocks; ++b) {
+      const Vf c0 = Load(row + b * kLanes), s0 = Load(row + kJobs + b * kLanes);
+      const Vf w_cs = Load(wt + b * kLanes);
+      const Vf w_sn = kStep > 0 ? Load(wt + kJobs + b * kLanes) : -Load(wt + kJobs + b * kLanes);
+      cs[b] = c0 * w_cs - s0 * w_sn;
+      sn[b] = s0 * w_cs + c0 * w_sn;
+      Store(row + b * kLanes, cs[b]);
+      Store(row + kJobs + b * kLanes, sn[b]);
+    }
+    for (int w = 0; w < kSets; ++w) {
+      const float g_re = re[w][t], g_im = im[w][t];
+      for (int b = 0; b < kBlocks; ++b) {
+        acc[w][b][0] += g_re * cs[b];
+        acc[w][b][1] += g_im * cs[b];
+        acc[w][b][2] += g_re * sn[b];
+        acc[w][b][3] += g_im * sn[b];
+      }
+    }
+  }
+  for (int w = 0; w < kSets; ++w) {
+    for (int b = 0; b < kBlocks; ++b) {
+      for (int q = 0; q < 4; ++q) Store(acc_mem + (w * 4 + q) * kJobs + b * kLanes, acc[w][b][q]);
+    }
+  }
+}
+
+// One channel of a chunk: rotate by the step (none for an anchor), then sum.
+template <int kBlocks, int kSets, int kStep>
+inline void LadderChannel(float* phasor, const float* step, int n_t, const float* const* w_re, const float* const* w_im,
+                          int t0, float* acc_mem) {
+  if (kStep == 0) {
+    SweepChunk<kBlocks, kSets>(phasor, n_t, w_re, w_im, t0, acc_mem);
+  } else if (kSets * kBlocks == 1 || kLanes == 16) {
+    LadderSweepFused<kBlocks, kSets, kStep>(phasor, step, n_t, w_re, w_im, t0, acc_mem);
+  } else {
+    LadderRotate<kBlocks, kStep>(phasor, step, n_t);
+    SweepChunk<kBlocks, kSets>(phasor, n_t, w_re, w_im, t0, acc_mem);
+  }
+}
+
+template <int kBlocks, int kSets>
+void LadderPass(const LadderRowArgs& p, int j) {
+  constexpr int kJobs = kBlocks * kLanes;
+  Vf coef_a[kBlocks], coef_b[kBlocks];
+  for (int b = 0; b < kBlocks; ++b) {
+    coef_a[b] = 2.0f * Load(p.coef_a + j + b * kLanes);  // exact: a power of two
+    coef_b[b] = 2.0f * Load(p.coef_b + j + b * kLanes);
+  }
+  const int n_sets = p.n_channels * kSets;
+  float* const acc = p.scratch;
+  for (int i = 0; i < n_sets * 4 * kJobs; ++i) acc[i] = 0.0f;
+  alignas(64) float phasor[kChunkPackets * 2 * kJobs];
+  alignas(64) float step1[kChunkPackets * 2 * kJobs];
+  alignas(64) float step2[kChunkPackets * 2 * kJobs];
+  for (int t0 = 0; t0 < p.n_packets; t0 += kChunkPackets) {
+    const int n_t = p.n_packets - t0 < kChunkPackets ? p.n_packets - t0 : kChunkPackets;
+    for (int t = 0; t < n_t; ++t) {
+      const float dx = p.dx_turns[t0 + t], dy = p.dy_turns[t0 + t];
+      for (int b = 0; b < kBlocks; ++b) {
+        Vf w_sn, w_cs;
+        SinCosHalfTurns(dx * coef_a[b] + dy * coef_b[b], w_sn, w_cs);
+        // The polynomials' modulus is 1 within ~5e-8 (cos(0) = 1 − 4.7e-8): one Newton step towards
+        // 1/|w| leaves ~1 float rounding, so that the modulus does not drift over the rotations.
+        const Vf n2 = w_cs * w_cs + w_sn * w_sn;
+        const Vf k = 1.5f - 0.5f * n2;
+        w_cs *= k;
+        w_sn *= k;
+        Store(step1 + t * 2 * kJobs + b * kLanes, w_cs);
+        Store(step1 + t * 2 * kJobs + kJobs + b * kLanes, w_sn);
+        Store(step2 + t * 2 * kJobs + b * kLanes, w_cs * w_cs - w_sn * w_sn);
+        Store(step2 + t * 2 * kJobs + kJobs + b * kLanes, 2.0f * w_cs * w_sn);
+      }
+    }
+    for (int c = 0; c < p.n_channels; ++c) {
+      const float* const* w_re = p.w_re + c * kSets;
+      const float* const* w_im = p.w_im + c * kSets;
+      float* a = acc + c * kSets * 4 * kJobs;
+      const int step = c == 0 ? 0 : p.steps[c];
+      if (step == 0) {  // an anchor: the channel's own phase, as in RowBlocks
+        const float* xs = p.x_turns[c] + t0;
+        const float* ys = p.y_turns[c] + t0;
+        for (int t = 0; t < n_t; ++t) {
+          for (int b = 0; b < kBlocks; ++b) {
+            Vf sn, cs;
+            SinCosHalfTurns(xs[t] * coef_a[b] + ys[t] * coef_b[b], sn, cs);
+            Store(phasor + t * 2 * kJobs + b * kLanes, cs);
+            Store(phasor + t * 2 * kJobs + kJobs + b * kLanes, sn);
+          }
+        }
+      }
+      switch (step) {
+        case 0:
+          LadderChannel<kBlocks, kSets, 0>(phasor, step1, n_t, w_re, w_im, t0, a);
+          break;
+        case 1:
+          LadderChannel<kBlocks, kSets, 1>(phasor, step1, n_t, w_re, w_im, t0, a);
+          break;
+        case -1:
+          LadderChannel<kBlocks, kSets, -1>(phasor, step1, n_t, w_re, w_im, t0, a);
+          break;
+        case 2:
+          LadderChannel<kBlocks, kSets, 2>(phasor, step2, n_t, w_re, w_im, t0, a);
+          break;
+        default:  // −2 (the driver builds no other step)
+          LadderChannel<kBlocks, kSets, -2>(phasor, step2, n_t, w_re, w_im, t0, a);
+          break;
+      }
+    }
+  }
+  for (int w = 0; w < n_sets; ++w) {
+    for (int q = 0; q < 4; ++q) {
+      for (int b = 0; b < kBlocks; ++b) {
+        float* out = p.sums[w] + q * static_cast<long>(p.n_phi_padded) + j + b * kLanes;
+        Store(out, Load(out) + Load(acc + (w * 4 + q) * kJobs + b * kLanes));
+      }
+    }
+  }
+}
+
+template <int kSets>
+void RowLadderImpl(const LadderRowArgs& p) {
+  int j = 0;
+  for (; j + kLadderBlocks * kLanes <= p.n_phi_padded; j += kLadderBlocks * kLanes)
+    LadderPass<kLadderBlocks, kSets>(p, j);
+  for (; j < p.n_phi_padded; j += kLanes) LadderPass<1, kSets>(p, j);
+}
+
+void RowLadder(const LadderRowArgs& p) {
+  if (p.sets_per_channel == 2) {
+    RowLadderImpl<2>(p);
+  } else {
+    RowLadderImpl<1>(p);
+  }
+}
+
 // IEEE square root per lane (the vector extensions have none).
 inline Vf Sqrt(Vf v) {
 #if WSR_FAST_AOA_LANES == 16 && defined(__AVX512F__)

@@ -8,7 +8,7 @@
 
 namespace wsr::aoa::kernels {
 namespace {
-constexpr KernelTable kPortableTable{"portable", &Row, &RowMulti, &ZFactor, &NearField};
+constexpr KernelTable kPortableTable{"portable", &Row, &RowMulti, &RowLadder, &ZFactor, &NearField};
 }  // namespace
 
 const KernelTable* PortableKernels() { return &kPortableTable; }
