@@ -330,6 +330,119 @@ TEST_CASE("fast engine: runs of equal wavenumbers interleaved with distinct ones
   }
 }
 
+// Channels of distinct wavenumber that step by one or two units Δκ (a "ladder": κ_k = κ_a + m_k·Δκ)
+// take the row_ladder kernel, which rotates one channel's phasors into the next instead of a sin/cos
+// each. Its rounding is bounded at Ladder in fast_bartlett.cpp: per channel within (2ε + ε²) of that
+// channel's maximum power, ε ≤ 2.1·10⁻⁵ (a plane wave of unit values), so 4.2·10⁻⁵ for a sum; the
+// relative errors of a product of K channels add, K times that.
+constexpr double kLadderTolerance = 4.2e-5;
+
+double LadderTolerance(aoa::ChannelCombine combine, std::size_t n_channels) {
+  return combine == aoa::ChannelCombine::kProduct ? kLadderTolerance * static_cast<double>(n_channels)
+                                                  : kLadderTolerance;
+}
+
+// One plane wave per wavenumber, each with its own amplitude, phase offset and noise.
+void AddDistinctChannels(aoa::ApertureData& data, const std::vector<double>& kappas, const Eigen::Vector3d& u) {
+  for (double kappa : kappas) {
+    const int s = static_cast<int>(data.channels.size());
+    aoa::SubcarrierChannel ch = PlaneWave(data.displacement_m, kappa, u, 1.0 + 0.1 * (s % 7), 0.2, 80 + s);
+    for (std::complex<double>& h : ch.values) h *= std::polar(1.0, 0.61 * s);
+    data.channels.push_back(std::move(ch));
+  }
+}
+
+// The Intel 5300's 30 reported subcarriers at their true frequencies (subcarriers: all_true_frequency).
+std::vector<double> Ht20Kappas(double centre_hz) {
+  std::vector<double> kappas;
+  for (int s = 0; s < kNumSubcarriers; ++s)
+    kappas.push_back(TwoWayWavenumberRadPerM(centre_hz + SubcarrierOffsetHz(s)));
+  return kappas;
+}
+
+TEST_CASE("fast engine: the 30 subcarriers at their true frequencies (a ladder), 3D and planar apertures") {
+  for (unsigned seed : {1u, 2u}) {
+    for (bool planar : {false, true}) {
+      INFO("seed " << seed << ", planar aperture " << planar);
+      aoa::ApertureData data;
+      data.displacement_m = RandomAperture(150 + 20 * static_cast<int>(seed), 40 + seed, 0.6, planar);
+      AddDistinctChannels(data, Ht20Kappas(5.54e9), Direction(-35.0 + 70.0 * seed, 70.0));
+      for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+        INFO("combine " << static_cast<int>(combine));
+        aoa::ProfileOptions options;
+        options.combine = combine;
+        const double tolerance = LadderTolerance(combine, data.channels.size());
+        const aoa::AngleGrid grid = aoa::FullSphereGrid(48, 24);
+        if (planar) {
+          const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+          for (const std::string& isa : aoa::AvailableFastIsas()) {
+            INFO("isa " << isa);
+            CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref, tolerance);
+          }
+        } else {
+          CheckAgainstDirect(data, grid, options, tolerance);
+          CheckAgainstDirect(data, PlanarFreeScaleGrid(), options, tolerance);
+        }
+        options.dimension = aoa::ProfileDimension::kPlanar;
+        CheckAgainstDirect(data, aoa::FullSphereGrid(), options, tolerance);
+      }
+    }
+  }
+}
+
+TEST_CASE("fast engine: ladders of any unit, descending, with gaps, and broken by equal wavenumbers") {
+  // Δκ of 1 MHz: steps −1, −2, −1, a gap of 7 units (an anchor), −2, +1, +2; then two channels of one κ
+  // (a group, not a ladder), then a ladder of 5 at 2.5 MHz, then a lone channel.
+  const double unit_hz = 1e6;
+  std::vector<double> offsets_hz;
+  for (int m : {0, -1, -3, -4, -11, -13, -12, -10}) offsets_hz.push_back(m * unit_hz);
+  offsets_hz.push_back(3e6);
+  offsets_hz.push_back(3e6);
+  for (int m : {0, 1, 2, 4, 5}) offsets_hz.push_back(-20e6 + m * 2.5e6);
+  offsets_hz.push_back(7.77e6);
+  std::vector<double> kappas;
+  for (double f : offsets_hz) kappas.push_back(TwoWayWavenumberRadPerM(5.18e9 + f));
+  for (bool planar : {false, true}) {
+    INFO("planar aperture " << planar);
+    aoa::ApertureData data;
+    data.displacement_m = RandomAperture(130, planar ? 61 : 62, 0.5, planar);
+    AddDistinctChannels(data, kappas, Direction(100.0, 75.0));
+    for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+      INFO("combine " << static_cast<int>(combine));
+      aoa::ProfileOptions options;
+      options.combine = combine;
+      const double tolerance = LadderTolerance(combine, data.channels.size());
+      const aoa::AngleGrid grid = aoa::FullSphereGrid(60, 30);
+      if (planar) {
+        const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+        for (const std::string& isa : aoa::AvailableFastIsas()) {
+          INFO("isa " << isa);
+          CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref, tolerance);
+        }
+      } else {
+        CheckAgainstDirect(data, grid, options, tolerance);
+      }
+      options.dimension = aoa::ProfileDimension::kPlanar;
+      CheckAgainstDirect(data, aoa::FullSphereGrid(), options, tolerance);
+    }
+  }
+}
+
+// Distinct wavenumbers that form no ladder (no integer ratio of their steps) keep the single-channel
+// kernel: the profile is bitwise the per-channel combination.
+TEST_CASE("fast engine: distinct wavenumbers without a common step are computed channel by channel") {
+  std::vector<double> kappas;
+  for (double f : {0.0, 1.0e6, 2.7e6, 3.1e6, 5.3e6}) kappas.push_back(TwoWayWavenumberRadPerM(5.54e9 + f));
+  aoa::ApertureData data;
+  data.displacement_m = RandomAperture(120, 71, 0.5, false);
+  AddDistinctChannels(data, kappas, Direction(20.0, 100.0));
+  for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+    aoa::ProfileOptions options;
+    options.combine = combine;
+    CheckEqualsPerChannel(data, aoa::FullSphereGrid(48, 24), options);
+  }
+}
+
 TEST_CASE("fast engine: planar aperture in 3D, the mirror rows reuse the row's sums exactly") {
   for (int n_channels : {1, 5, 30}) {
     INFO(n_channels << " channels");
