@@ -272,6 +272,7 @@ static_assert(kLadderBlocks * kLanes <= kMaxPassJobs, "LadderRowArgs::scratch ho
 template <int kBlocks, int kStep>
 inline void LadderRotate(float* phasor, const float* step, int n_t) {
   constexpr int kJobs = kBlocks * kLanes;
+#pragma GCC unroll 4  // measured: 137 → 119 ms CPU for the 30-channel AVX2 benchmark (loop overhead)
   for (int t = 0; t < n_t; ++t) {
     float* row = phasor + t * 2 * kJobs;
     const float* w = step + t * 2 * kJobs;
@@ -301,6 +302,7 @@ inline void LadderSweepFused(float* phasor, const float* step, int n_t, const fl
       for (int q = 0; q < 4; ++q) acc[w][b][q] = Load(acc_mem + (w * 4 + q) * kJobs + b * kLanes);
     }
   }
+#pragma GCC unroll 2  // measured: 3–8 % faster on AVX-512
   for (int t = 0; t < n_t; ++t) {
     float* row = phasor + t * 2 * kJobs;
     const float* wt = step + t * 2 * kJobs;
