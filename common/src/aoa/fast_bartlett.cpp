@@ -264,10 +264,10 @@ std::vector<Ladder> FindLadders(const std::vector<ChannelGroup>& groups, const s
     int anchor = i;
     long m = 0;  // units since the anchor
     for (int g = i + 1; g < e; ++g) {
-      const long d = std::lround((kappa(g) - kappa(g - 1)) / unit);
-      const bool fits = (d == 1 || d == -1 || d == 2 || d == -2) &&
-                        std::abs(kappa(g) - (kappa(anchor) + static_cast<double>(m + d) * unit)) <=
-                            kLadderKappaRelTol * std::abs(kappa(g));
+      const double ratio = (kappa(g) - kappa(g - 1)) / unit;
+      const long d = std::abs(ratio) < 2.5 ? std::lround(ratio) : 0;  // lround only in range
+      const bool fits = d != 0 && std::abs(kappa(g) - (kappa(anchor) + static_cast<double>(m + d) * unit)) <=
+                                      kLadderKappaRelTol * std::abs(kappa(g));
       if (fits && g - anchor < kLadderAnchorEvery) {
         m += d;
         ladder.steps.push_back(static_cast<int>(d));
