@@ -268,7 +268,7 @@ static_assert(kLadderBlocks * kLanes <= kMaxPassJobs, "LadderRowArgs::scratch ho
 // phasor: per packet kJobs cos then kJobs sin, rotated in place by 'step' (same layout: the unit
 // step or its square; kStep's sign conjugates it). With two sets (8 accumulators per block) on 16
 // registers this is a loop of its own before SweepChunk: fused, GCC spilled an accumulator on AVX2
-// (a store-to-load chain per packet; 148 → 183 ms for the 30-channel benchmark).
+// (a store-to-load chain per packet; before the unrolling below: 148 ms split, 183 ms fused).
 template <int kBlocks, int kStep>
 inline void LadderRotate(float* phasor, const float* step, int n_t) {
   constexpr int kJobs = kBlocks * kLanes;
