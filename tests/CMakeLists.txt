@@ -31,7 +31,10 @@ function(wsr_add_catch_test name)
   if(WSR_SANITIZE AND ARG_SANITIZE_SPEC)
     set(spec TEST_SPEC "${ARG_SANITIZE_SPEC}")
   endif()
-  catch_discover_tests(${name} ${spec} TEST_PREFIX "${name}: " PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+  # "-w NoTests": a ctest whose name selects no test case fails instead of passing empty. (A ';' in a
+  # TEST_CASE name splits it into two ctest names that match nothing: six cases never ran that way.)
+  catch_discover_tests(${name} ${spec} TEST_PREFIX "${name}: " EXTRA_ARGS -w NoTests
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
 endfunction()
 
 add_subdirectory(unit)

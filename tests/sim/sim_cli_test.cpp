@@ -78,7 +78,7 @@ double WrapDeg(double d) { return std::remainder(d, 360.0); }
 
 }  // namespace
 
-TEST_CASE("wsr simulate of four requesters writes a run each; wsr eval evaluates every requester's links") {
+TEST_CASE("wsr simulate of four requesters writes a run each, and wsr eval evaluates every requester's links") {
   const std::string out = TempDir("team4");
   const Result sim =
       Run(kWsr + " simulate --scenario " + kSource + "/config/scenarios/team4_all_ask.yaml --out " + out);
@@ -116,13 +116,17 @@ TEST_CASE("wsr simulate of four requesters writes a run each; wsr eval evaluates
   const uint64_t requests = any.at("requests"), lost_requests = any.at("requests_lost"),
                  lost_replies = any.at("replies_lost");
   CHECK(logged == 2 * (requests - lost_requests) - lost_replies);
-  // The drives are 10 s apart and never overlap: the token passes from each requester to the next, three
-  // times. Every request is on the air 70 µs (radio.airtime_us), and so is the reply to each that was
-  // not lost (a lost reply was still sent).
-  CHECK(any.at("token_handovers").get<uint64_t>() == 3);
+  // The drives are 10 s apart and a requester wants the air only from 0.5 s before its drive to 0.5 s
+  // after (motion_margin_s): between two drives nobody does, so the token is never passed from one to
+  // another (each requester finds the channel free). Every request is on the air 70 µs (radio.airtime_us), and so is
+  // the reply to each that was not lost (a lost reply was still sent).
+  CHECK(any.at("token_handovers").get<uint64_t>() == 0);
   const double frames = static_cast<double>(2 * requests - lost_requests);
   CHECK(any.at("air_busy_s").get<double>() == Approx(frames * 70e-6).epsilon(1e-9));
   CHECK(any.at("air_busy_s").get<double>() < any.at("duration_s").get<double>());
+  // Every request slot (radio.request_period_ms = 2.7 ms) carries a request or is idle.
+  const double slots = any.at("duration_s").get<double>() / 2.7e-3;
+  CHECK(std::abs(static_cast<double>(requests + any.at("idle_slots").get<uint64_t>()) - slots) <= 2.0);
 
   const Result eval = Run(kWsr + " eval --dataset " + out + " --displacement mocap --out " + out + "/eval --jobs 1");
   INFO(eval.output);

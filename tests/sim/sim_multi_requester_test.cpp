@@ -209,7 +209,7 @@ TEST_CASE("A requester that asks only around its drives leaves the air to the ot
   }
 }
 
-TEST_CASE("Each requester's poses come from its own sensors; adding a requester changes nobody's poses") {
+TEST_CASE("Each requester's poses come from its own sensors, and adding a requester changes nobody's poses") {
   sim::Scenario two = TwoRequesters(sim::RequestWhen::kAlways);
   sim::Scenario one = two;
   one.robots[1].role = sim::Role::kNeighbour;

@@ -128,7 +128,7 @@ TEST_CASE("A ground-truth file whose channel is not a 5 GHz channel number is an
   std::filesystem::remove(path);
 }
 
-TEST_CASE("rx_mac_by_location gives a location's moving robot; a bad entry is an error naming file and key") {
+TEST_CASE("rx_mac_by_location gives a location's moving robot, and a bad entry is an error naming file and key") {
   const std::filesystem::path root =
       std::filesystem::temp_directory_path() / ("wsr-ds-rxloc-" + std::to_string(::getpid()));
   std::filesystem::create_directories(root / "config_files");

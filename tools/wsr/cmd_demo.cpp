@@ -47,7 +47,7 @@ struct DemoArgs {
   std::string displacement = "t265";
   std::string work_dir;
   double speed = 2.0;
-  double timeout_s = 120.0;
+  double timeout_s = 0.0;  // 0: the run's length at the chosen speed + 30 s
   bool json = false;
   bool keep = false;
   bool repeat = false;
@@ -325,7 +325,9 @@ void RegisterDemoCommand(CLI::App& app) {
       ->check(CLI::IsMember({"t265", "mocap", "odom"}));
   cmd->add_option("--speed", args->speed, "Replay speed factor (default 2; 1 = recorded pace)")
       ->check(CLI::Range(0.1, 100.0));
-  cmd->add_option("--timeout", args->timeout_s, "Give up after S seconds (default 120)");
+  cmd->add_option("--timeout", args->timeout_s,
+                  "Give up on answers after S seconds (default 0: the run's length at the chosen speed + 30 s)")
+      ->check(CLI::Range(0.0, 86400.0));
   cmd->add_option("--work-dir", args->work_dir, "Where configs and service logs go (default: a new /tmp dir)");
   cmd->add_flag("--keep", args->keep, "Keep the work directory");
   cmd->add_flag("--secure", args->secure,
@@ -339,7 +341,7 @@ void RegisterDemoCommand(CLI::App& app) {
   cmd->add_flag("--json", args->json, "End with one JSON object on stdout");
   cmd->add_flag("--repeat", args->repeat,
                 "After the first round, request every moving robot's next motion again each time a round is "
-                "answered, until the run ends (soak runs; give a --timeout longer than the run)");
+                "answered, until the run ends (soak runs)");
   cmd->add_flag("--team-mode", args->team_mode,
                 "Team mode: every robot's aoa-engine publishes its bearings to all neighbours after each of its "
                 "motion windows (aoa_engine.auto_publish) and the demo asks nothing; reports each link's first");

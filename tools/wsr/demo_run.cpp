@@ -87,9 +87,12 @@ class DemoTeamRun {
     WaitForConsumers();
     say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
     run_s_ = team_.duration_s / std::max(plan_.settings.speed, 0.01);
-    const double timeout_s = plan_.repeat ? plan_.timeout_s : std::min(run_s_ + 30.0, plan_.timeout_s);
+    // A given timeout bounds everything; by default the run's length and 30 s more (a 20-robot team whose
+    // robots drive in turn runs for minutes).
+    const double limit_s = plan_.timeout_s > 0 ? plan_.timeout_s : run_s_ + 30.0;
+    const double timeout_s = plan_.repeat ? limit_s : std::min(run_s_ + 30.0, limit_s);
     // A request waits for its window at most the run's length, within the engine's limit.
-    request_timeout_s_ = std::min({run_s_ + 30.0, plan_.timeout_s, dds::kMaxRequestTimeoutS});
+    request_timeout_s_ = std::min({run_s_ + 30.0, limit_s, dds::kMaxRequestTimeoutS});
     Request();
 
     // The producers start together, 1.5 s from now.

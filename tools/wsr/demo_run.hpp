@@ -27,7 +27,7 @@ struct DemoPlan {
   std::string work_dir;  // configs and service logs go here
   DemoSettings settings;
   dds::ParticipantOptions participant;  // the demo's own participant (same domain as the team's)
-  double timeout_s = 120.0;             // give up on answers after this long
+  double timeout_s = 0.0;               // give up on answers after this long; 0 = the run's length + 30 s
   // After the first round, request every moving robot's next motion again each time a round is answered,
   // until the run ends (soak runs); the later rounds are counted in DemoOutcome::repeats.
   bool repeat = false;

@@ -154,7 +154,7 @@ TEST_CASE("token: equal claims are decided by name whatever the delivery order")
   }
 }
 
-TEST_CASE("token: a holder that dies loses the token after its lease; the other claims it") {
+TEST_CASE("token: a holder that dies loses the token after its lease, and the other claims it") {
   Net net;
   net.Add("A");
   net.Add("B");
@@ -266,7 +266,7 @@ TEST_CASE("token: release, not wanting, end of turn") {
   }
 }
 
-TEST_CASE("token: stale, foreign-channel and own samples are ignored; a restarted holder does not resume") {
+TEST_CASE("token: stale, foreign-channel and own samples are ignored, and a restarted holder does not resume") {
   ChannelTokenArbiter a(Cfg("A"), 0);
   TokenMessage m;
   m.channel = 36;  // another channel

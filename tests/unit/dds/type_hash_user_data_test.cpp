@@ -18,7 +18,7 @@ std::string Bytes(const eprosima::fastdds::dds::UserDataQosPolicy& user_data) {
 
 }  // namespace
 
-TEST_CASE("TypeHashUserData is typehash=RIHS01_<hex>; for a registered type name, empty for others") {
+TEST_CASE("TypeHashUserData is typehash=RIHS01_<hex> for a registered type name, empty for others") {
   CHECK(wsr::dds::TypeHashUserData("geometry_msgs::msg::dds_::PoseStamped_") == kPoseStampedUserData);
   CHECK(wsr::dds::TypeHashUserData("geometry_msgs::msg::PoseStamped").empty());
 }
