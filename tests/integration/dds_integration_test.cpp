@@ -191,7 +191,7 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   std::filesystem::remove_all(work);
 }
 
-TEST_CASE("Every robot of a team asks: each one's bearings to all the others equal the offline runs", "[sanitize]") {
+TEST_CASE("Every robot of a team asks: each one's bearings to all the others equal the offline runs") {
   // config/scenarios/team4_all_ask.yaml: four requesters that drive in turn while the others stand.
   // `wsr demo` runs them live (the team from the scenario, every robot asked for its next window), and
   // `wsr simulate` writes the same scenario as one run per requester; `wsr eval`'s pipeline on those runs

@@ -38,6 +38,9 @@ void WindowAssembler::AddOwnFrame(const csi::CsiRecord& record, int64_t now_ns) 
     ++stats_.overflow;
   }
   last_own_rx_ns_ = now_ns;
+  if (record.format == csi::RecordFormat::kWsr && record.HostTimeS() > 0.0) {
+    latest_own_host_t_s_ = std::max(latest_own_host_t_s_, record.HostTimeS());
+  }
   ++stats_.own_frames;
 }
 
@@ -167,6 +170,16 @@ bool WindowAssembler::IdleRuleArmed() const {
   return options_.idle_close_s > 0.0 && moved_ && (options_.settle_s <= 0.0 || seen_still_);
 }
 
+// The poses say when the robot stopped; the window also needs its own CSI up to that instant. The two
+// streams come from two processes, and on a loaded host the CSI can lag the poses by seconds: closing on
+// the poses alone then cut the motion's last frames off (a 20-robot team on 2 cores got ~30 of ~150
+// pairs per link, TOO_FEW_PACKETS). Caught up: a frame stamped (robot clock) at or after the stop, or own
+// CSI silent for idle_close_s (a stream that ended), or a source without host times (stock records).
+bool WindowAssembler::OwnCsiCaughtUp(int64_t now_ns) const {
+  if (latest_own_host_t_s_ <= 0.0 || latest_own_host_t_s_ >= still_since_t_s_) return true;
+  return SecondsBetween(now_ns, last_own_rx_ns_) >= options_.idle_close_s;
+}
+
 bool WindowAssembler::ShouldClose(int64_t now_ns) {
   if (own_frames_.empty() && poses_.empty()) return false;
   // A finite source announced its end and every frame it published has arrived.
@@ -175,7 +188,8 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
     close_reason_ = "end of stream";
     return true;
   }
-  if (options_.settle_s > 0.0 && moved_ && latest_pose_t_s_ - still_since_t_s_ >= options_.settle_s) {
+  if (options_.settle_s > 0.0 && moved_ && latest_pose_t_s_ - still_since_t_s_ >= options_.settle_s &&
+      OwnCsiCaughtUp(now_ns)) {
     close_reason_ = "settled";
     return true;
   }
@@ -368,7 +382,10 @@ std::optional<int64_t> WindowAssembler::NextDeadlineNs() const {
   };
   if (window_open()) {
     if (IdleRuleArmed()) consider(std::max(last_own_rx_ns_, last_pose_rx_ns_) + Ns(options_.idle_close_s));
-    if (options_.settle_s > 0.0 && moved_) consider(still_since_ns_ + Ns(options_.settle_s));
+    if (options_.settle_s > 0.0 && moved_) {
+      consider(still_since_ns_ + Ns(options_.settle_s));
+      consider(last_own_rx_ns_ + Ns(options_.idle_close_s));  // settled, own CSI behind and then silent
+    }
   }
   for (const auto& w : closed_) {
     for (const auto& link : w.links) {

@@ -478,6 +478,41 @@ TEST_CASE("A robot that never moves closes no live window and its buffers stay b
   CHECK(tx2->packets_forward <= (id - n) + 95 + 2);
 }
 
+TEST_CASE("A live window waits for its own CSI when the CSI lags the poses: the motion's frames are all in") {
+  AssemblerOptions c = ReplayConfig();
+  c.settle_s = 0.3;
+  c.idle_close_s = 1.0;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  // Poses at 100 Hz arrive on time; the robot's own CSI (one tx2 frame per pose period, host time =
+  // robot time) arrives 2 s late, as from a csi-capture behind on a loaded host. Still 2.5 s, then 1 mm
+  // per pose for 1 s (ids 251..350), then still. The poses say "settled" about 0.34 s after the stop
+  // (id ≈ 384), when the frames delivered reach id ≈ 184: closing on the poses would keep none of the
+  // motion's frames. The window must wait for a frame stamped after the stop (id 354, the stop's 5-pose
+  // mean), which arrives at id 554.
+  const uint32_t lag = 200;  // pose periods
+  std::optional<uint32_t> closed_at;
+  std::vector<LinkWindow> out;
+  for (uint32_t id = 1; id <= 900 && !closed_at; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.PoseAt(RobotTime(id), 0.001 * std::clamp<int>(static_cast<int>(id) - 250, 0, 100), now);
+    if (id > lag) f.Own(kTx2Mac, id - lag, now);
+    f.Reverse("tx2", id, now);
+    out = a.Poll(now);
+    if (a.stats().windows > 0) closed_at = id;
+  }
+  REQUIRE(closed_at.has_value());
+  CHECK(a.last_close_reason() == "settled");
+  CHECK(*closed_at >= 350 + lag);
+  CHECK(*closed_at <= 354 + lag + 1);
+  const auto* tx2 = Find(out, "tx2");
+  REQUIRE(tx2);
+  CHECK(tx2->status == LinkStatus::kOk);
+  // Every frame of the motion (ids 251..350) is in the window.
+  CHECK(tx2->packets_forward >= 100);
+  CHECK(tx2->packets.size() >= 100);
+}
+
 TEST_CASE("A still robot's sensor noise is not motion: ten minutes of T265-like jitter close no window") {
   AssemblerOptions c = ReplayConfig();
   c.settle_s = 1.0;

@@ -12,7 +12,9 @@
 //   2. settled (settle_s > 0, live robots): the robot moved (its position left the window's first position
 //      by more than motion_threshold_m on some axis) and has since stayed within motion_threshold_m of one
 //      position for settle_s, in the poses' own time (a backlog delivered late is not a shorter pause).
-//      "Position" here is the mean of the last 5 poses, so that sensor noise is not motion;
+//      "Position" here is the mean of the last 5 poses, so that sensor noise is not motion. The close
+//      also waits for own CSI stamped at or after the stop (or its silence for idle_close_s): the CSI may
+//      lag the poses;
 //   3. idle (idle_close_s > 0): the robot moved, and own CSI and poses have both been silent for
 //      idle_close_s since (a silence before any motion closes nothing).
 // In settle mode a window opens only once the robot has been seen still for settle_s: a service started
@@ -153,6 +155,7 @@ class WindowAssembler {
   };
 
   bool ShouldClose(int64_t now_ns);
+  bool OwnCsiCaughtUp(int64_t now_ns) const;
   bool IdleRuleArmed() const;
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
@@ -170,6 +173,7 @@ class WindowAssembler {
   std::deque<Eigen::Vector3d> pose_smoothed_m_;
   std::deque<Eigen::Vector3d> recent_m_;  // the last kMotionSmoothingPoses positions, across windows
   int64_t last_own_rx_ns_ = 0;
+  double latest_own_host_t_s_ = 0.0;  // newest own WSR record's host time (robot clock); 0: none had one
   int64_t last_pose_rx_ns_ = 0;
   // Settle detection: the robot is "still" while it stays within the threshold of still_anchor_m_.
   Eigen::Vector3d still_anchor_m_{0, 0, 0};
