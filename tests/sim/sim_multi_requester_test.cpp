@@ -330,7 +330,10 @@ TEST_CASE("Several requesters: one run each, in a location of its own, that the 
     const dataset::RunTeam rt = dataset::ReadRunTeam(r, cfg, 0.006);
     CHECK(rt.team.rx_mac == s.robots[k].mac);
     REQUIRE(rt.team.truth_origin_m.has_value());
-    CHECK((*rt.team.truth_origin_m - truths[k].rx_start_m).norm() < 0.002);
+    // Both pick the first mocap sample 6 mm from the start; the CSV's µm rounding can move a sample that
+    // sits at the threshold to the next one (seen with clang's floating-point contraction): one sample
+    // period of the drive, 0.13 m/s / 44 Hz · 1.05 (jitter) = 3.1 mm, plus the 0.3 mm noise.
+    CHECK((*rt.team.truth_origin_m - truths[k].rx_start_m).norm() < 0.004);
     const double drive_start_s = sim::MotionPath(s.robots[k].trajectory).DriveIntervalsS().front().first;
     CHECK((truths[k].rx_start_m - team.TrueState(k, drive_start_s).position_m).norm() < 0.01);  // 6 mm rule
     for (const sim::LinkTruth& l : truths[k].links) {
