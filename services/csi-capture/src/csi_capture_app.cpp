@@ -167,6 +167,10 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
     token_writer_->WaitForAcks(std::chrono::milliseconds(200));
   }
   radio_->Close();
+  // The last frames (those Close() read off the socket) must reach the readers before the participant
+  // goes: a datagram lost on a loaded loopback is repaired only while the writer lives. Bounded, within
+  // TimeoutStopSec. (integration_capture_service once saw 9704 of 9705 logged frames under load.)
+  writer_->WaitForAcks(std::chrono::milliseconds(300));
   WriteSummary(true);
   context_.logger->info("radio stopped: {} records logged, {} frames published", radio_->records_logged(),
                         status_->counters().published.load());
@@ -229,6 +233,7 @@ int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
     status_->Tick(finished ? dds::ServiceState::kFinished : dds::ServiceState::kRunning, source_->Describe(), period);
     context_.notifier->Tick();
   }
+  writer_->WaitForAcks(std::chrono::milliseconds(300));  // as in RunRadio: the last frames reach the readers
   status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
   return 0;
 }
