@@ -360,6 +360,31 @@ std::vector<double> Ht20Kappas(double centre_hz) {
   return kappas;
 }
 
+// A ladder aperture against the direct sum, by sum and by product, within the ladder's bound: on 'grid'
+// (planar apertures: ComputeProfileFast per ISA against the direct profile, as CheckPlanarSpatial does;
+// else CheckAgainstDirect, and also on the free-scale window when 'with_free_scale'), then 2D.
+void CheckLadderAgainstDirect(const aoa::ApertureData& data, bool planar, const aoa::AngleGrid& grid,
+                              bool with_free_scale) {
+  for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
+    INFO("combine " << static_cast<int>(combine));
+    aoa::ProfileOptions options;
+    options.combine = combine;
+    const double tolerance = LadderTolerance(combine, data.channels.size());
+    if (planar) {
+      const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
+      for (const std::string& isa : aoa::AvailableFastIsas()) {
+        INFO("isa " << isa);
+        CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref, tolerance);
+      }
+    } else {
+      CheckAgainstDirect(data, grid, options, tolerance);
+      if (with_free_scale) CheckAgainstDirect(data, PlanarFreeScaleGrid(), options, tolerance);
+    }
+    options.dimension = aoa::ProfileDimension::kPlanar;
+    CheckAgainstDirect(data, aoa::FullSphereGrid(), options, tolerance);
+  }
+}
+
 TEST_CASE("fast engine: the 30 subcarriers at their true frequencies (a ladder), 3D and planar apertures") {
   for (unsigned seed : {1u, 2u}) {
     for (bool planar : {false, true}) {
@@ -367,25 +392,7 @@ TEST_CASE("fast engine: the 30 subcarriers at their true frequencies (a ladder),
       aoa::ApertureData data;
       data.displacement_m = RandomAperture(150 + 20 * static_cast<int>(seed), 40 + seed, 0.6, planar);
       AddDistinctChannels(data, Ht20Kappas(5.54e9), Direction(-35.0 + 70.0 * seed, 70.0));
-      for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
-        INFO("combine " << static_cast<int>(combine));
-        aoa::ProfileOptions options;
-        options.combine = combine;
-        const double tolerance = LadderTolerance(combine, data.channels.size());
-        const aoa::AngleGrid grid = aoa::FullSphereGrid(48, 24);
-        if (planar) {
-          const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
-          for (const std::string& isa : aoa::AvailableFastIsas()) {
-            INFO("isa " << isa);
-            CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref, tolerance);
-          }
-        } else {
-          CheckAgainstDirect(data, grid, options, tolerance);
-          CheckAgainstDirect(data, PlanarFreeScaleGrid(), options, tolerance);
-        }
-        options.dimension = aoa::ProfileDimension::kPlanar;
-        CheckAgainstDirect(data, aoa::FullSphereGrid(), options, tolerance);
-      }
+      CheckLadderAgainstDirect(data, planar, aoa::FullSphereGrid(48, 24), /*with_free_scale=*/true);
     }
   }
 }
@@ -407,24 +414,7 @@ TEST_CASE("fast engine: ladders of any unit, descending, with gaps, and broken b
     aoa::ApertureData data;
     data.displacement_m = RandomAperture(130, planar ? 61 : 62, 0.5, planar);
     AddDistinctChannels(data, kappas, Direction(100.0, 75.0));
-    for (aoa::ChannelCombine combine : {aoa::ChannelCombine::kSum, aoa::ChannelCombine::kProduct}) {
-      INFO("combine " << static_cast<int>(combine));
-      aoa::ProfileOptions options;
-      options.combine = combine;
-      const double tolerance = LadderTolerance(combine, data.channels.size());
-      const aoa::AngleGrid grid = aoa::FullSphereGrid(60, 30);
-      if (planar) {
-        const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
-        for (const std::string& isa : aoa::AvailableFastIsas()) {
-          INFO("isa " << isa);
-          CheckPlanarSpatial(aoa::ComputeProfileFast(data, grid, options, isa), ref, tolerance);
-        }
-      } else {
-        CheckAgainstDirect(data, grid, options, tolerance);
-      }
-      options.dimension = aoa::ProfileDimension::kPlanar;
-      CheckAgainstDirect(data, aoa::FullSphereGrid(), options, tolerance);
-    }
+    CheckLadderAgainstDirect(data, planar, aoa::FullSphereGrid(60, 30), /*with_free_scale=*/false);
   }
 }
 
