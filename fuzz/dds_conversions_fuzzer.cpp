@@ -2,15 +2,12 @@
 // then through our From*Msg validation. Input: [type][CDR bytes], type = byte % kWireTypes
 // (dds_wire_types.hpp). A sample that does not deserialize is dropped; one that does must convert or be
 // rejected with a message, never crash or allocate beyond the input's size, and serialize again.
-#include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <string>
 
 #include "dds_wire_types.hpp"
 #include "fuzz_support.hpp"
 #include "wsr/dds/conversions.hpp"
-#include "wsr/dds/csi_filter.hpp"
 
 namespace {
 
@@ -43,14 +40,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using wsr::fuzz::WireType;
   switch (type) {
     case WireType::kCsiFrame: {
-      // What a writer's per-link filter reads of the same bytes (csi_filter.hpp): for every sample that
-      // deserializes, the same peer_mac as the generated type.
-      eprosima::fastrtps::rtps::SerializedPayload_t payload(static_cast<uint32_t>(std::max<std::size_t>(n, 1)));
-      if (n > 0) std::memcpy(payload.data, cdr, n);
-      payload.length = static_cast<uint32_t>(n);
-      const auto peer = wsr::dds::PeerMacOfCsiPayload(payload);
-      Receive<msgs::CsiFramePubSubType, msgs::CsiFrame>(cdr, n, [&](const msgs::CsiFrame& m, std::string* error) {
-        if (!peer || *peer != m.peer_mac()) Violated("the per-link filter reads another peer_mac than the type");
+      Receive<msgs::CsiFramePubSubType, msgs::CsiFrame>(cdr, n, [](const msgs::CsiFrame& m, std::string* error) {
         CheckTime(m.header().stamp());
         const wsr::dds::CsiFrameDecode d = wsr::dds::FromCsiFrameMsg(m);
         *error = d.error;

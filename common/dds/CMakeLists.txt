@@ -3,7 +3,6 @@
 add_library(wsr_dds STATIC
   src/codes.cpp
   src/conversions.cpp
-  src/csi_filter.cpp
   src/markers.cpp
   src/participant.cpp
   src/qos.cpp

@@ -27,7 +27,6 @@
 #include "wsr/csi/dat_io.hpp"
 #include "wsr/dataset/evaluation.hpp"
 #include "wsr/dds/conversions.hpp"
-#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/status.hpp"
 #include "wsr/dds/topics.hpp"
@@ -372,38 +371,45 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   // On an open domain anyone may write rx's bearing topic (docs/security.md: the secured team refuses it).
   auto forged = participant.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       wsr::dds::BearingTopic("rx"), wsr::dds::TopicKind::kBearing);
-  // Wait for the 4 pairing-services that read rx's CSI (its own and the 3 neighbours') and the engines.
-  REQUIRE(csi->WaitForReaders(4, std::chrono::seconds(30)));
+  // Wait for rx's own pairing-service, which reads rx's whole CSI stream, and the engines.
+  REQUIRE(csi->WaitForReaders(1, std::chrono::seconds(30)));
   // Every engine's request reader: a TRANSIENT_LOCAL history reader and its VOLATILE companion, both matched
   // by this durable writer, for each of the 4 robots. Writing before rx's engine matched left it only the
   // last 64 of the burst (the history depth): 0 of 50 bad requests counted, 64 of 300 answered.
   REQUIRE(requests->WaitForReaders(8, std::chrono::seconds(30)));
-  // rx's neighbours read rx's CSI filtered to their own MACs (csi_filter.hpp), which rx's csi-capture
-  // names in its heartbeat: a quarter of the burst claims no transmitter, the rest each neighbour's.
-  std::vector<std::string> neighbour_macs;
-  const auto macs_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
-  while (neighbour_macs.size() < 3 && std::chrono::steady_clock::now() < macs_deadline) {
+  // rx's neighbours read rx's CSI of their own packets on their links' topics (docs/dds.md, "Per-link
+  // CSI"): a quarter of the burst goes to each of them there, with its MAC, and rx's own pairing-service
+  // gets the whole burst.
+  std::set<std::string> seen;  // rx's neighbours, by their pairing-services' heartbeats
+  const auto names_deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (seen.size() < 3 && std::chrono::steady_clock::now() < names_deadline) {
     notifier.Wait(std::chrono::milliseconds(100));
-    for (auto& [s, rx] : status->queue().TakeAll()) {
+    for (auto& [st, rx] : status->queue().TakeAll()) {
       (void)rx;
-      if (s.robot() != "rx" || s.service() != "csi-capture") continue;
-      neighbour_macs.clear();
-      for (const auto& c : s.counters()) {
-        if (c.name().rfind("published_from:", 0) == 0) neighbour_macs.push_back(c.name().substr(15));
-      }
+      if (st.robot() != "rx" && st.service() == "pairing-service") seen.insert(st.robot());
     }
   }
-  REQUIRE(neighbour_macs.size() == 3);
+  REQUIRE(seen.size() == 3);
+  const std::vector<std::string> neighbours(seen.begin(), seen.end());
+  std::vector<std::unique_ptr<wsr::dds::Writer<wsr_msgs::msg::CsiFrame>>> link_csi;
+  for (const std::string& nb : neighbours) {
+    link_csi.push_back(participant.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+        wsr::dds::LinkCsiTopic("rx", nb), wsr::dds::TopicKind::kCsi));
+  }
+  for (std::size_t i = 0; i < neighbours.size(); ++i) {
+    INFO(neighbours[i]);
+    REQUIRE(link_csi[i]->WaitForReaders(1, std::chrono::seconds(30)));
+  }
   constexpr int kBadFrames = 200;
   constexpr int kBadRequests = 50;
   for (int i = 0; i < kBadFrames; ++i) {
     wsr_msgs::msg::CsiFrame f;
     f.robot("rx");
-    f.peer_mac(i % 4 < 3 ? neighbour_macs[static_cast<std::size_t>(i % 4)] : std::string());
     f.frame_seq(static_cast<uint32_t>(i));
     f.packet_id(static_cast<uint32_t>(i));
     f.payload(std::vector<uint8_t>(static_cast<std::size_t>(7 + i % 50), static_cast<uint8_t>(i)));  // no valid record
     csi->Write(f);
+    if (i % 4 < 3) link_csi[static_cast<std::size_t>(i % 4)]->Write(f);
   }
   for (int i = 0; i < kBadRequests; ++i) {
     wsr_msgs::msg::BearingRequest r;
@@ -499,8 +505,8 @@ TEST_CASE("A burst of malformed messages is counted and dropped while the team k
   CHECK(engine_dropped == kBadRequests);
   CHECK(future_answers == kFutureRequests);
   CHECK(future_refused == kFutureRequests);
-  // rx's neighbours read rx's CSI as reverse frames, each only the frames that name its MAC: each dropped
-  // its quarter of the burst, and the frames that name no transmitter reached none of them.
+  // rx's neighbours read rx's CSI as reverse frames, each on its own link: each dropped its quarter of the
+  // burst, and the frames that went only on rx's whole stream reached none of them.
   CHECK(neighbour_pairing_dropped.size() == 3);
   for (const auto& [robot, dropped] : neighbour_pairing_dropped) {
     INFO(robot);
@@ -726,10 +732,12 @@ TEST_CASE("Samples a full reader queue drops are counted in the status, in total
   CHECK(counters["samples_lost"] == 0);
 }
 
-TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that neighbour's packets", "[sanitize]") {
+TEST_CASE("A robot's CSI reaches each neighbour on that link's topic, the frames of its packets alone", "[sanitize]") {
   // rx's log of the fixture run holds the frames of three transmitters. A real csi-capture replays it on
-  // rx's topic; three readers (as three neighbours' pairing-services subscribe) are filtered to one MAC
-  // each, a fourth reads everything. The reference is the file itself, counted by the offline reader.
+  // rx's topic and on one topic per neighbour; three readers (as the three neighbours' pairing-services
+  // subscribe) read one link each, a fourth the whole stream. The reference is the file itself, counted
+  // by the offline reader. Only two of the three are listed as rx's neighbours: the third one's frames
+  // go on the whole stream only.
   const std::string dat = wsr::test::FixtureDir() +
                           "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/"
                           "csi_rx_2021-06-27_202550.dat";
@@ -743,23 +751,23 @@ TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that n
   uint64_t total = 0;
   for (const auto& [mac, n] : expected) total += n;
 
-  const std::string config = "/tmp/wsr-it-filter-" + std::to_string(::getpid()) + ".yaml";
+  const std::size_t kListed = 2;  // tx2 and tx3; the third transmitter is not in robot.neighbours
+  const std::string config = "/tmp/wsr-it-links-" + std::to_string(::getpid()) + ".yaml";
   {
     std::ofstream o(config);
     o << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n";
-    for (std::size_t i = 0; i < macs.size(); ++i) o << "    - {name: tx" << i + 2 << ", mac: \"" << macs[i] << "\"}\n";
-    o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: 4\n  wait_for_readers_timeout_s: 60\n"
+    for (std::size_t i = 0; i < kListed; ++i) o << "    - {name: tx" << i + 2 << ", mac: \"" << macs[i] << "\"}\n";
+    o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: 3\n  wait_for_readers_timeout_s: 60\n"
       << "  dat_replay:\n    file: " << dat << "\n    speed_factor: 0\n";
   }
   wsr::dds::ParticipantOptions o;
   o.domain_id = TestDomain();
-  o.name = "wsr/test/csi_filter";
+  o.name = "wsr/test/link_csi";
   wsr::dds::Participant participant(o);
-  std::vector<std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::CsiFrame>>> filtered;
-  for (const auto& m : macs) {
-    filtered.push_back(participant.CreateFilteredReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-        wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 100000, nullptr,
-        {wsr::dds::kCsiPeerFilterClass, wsr::dds::kCsiPeerFilterExpression, {m}}));
+  std::vector<std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::CsiFrame>>> links;
+  for (std::size_t i = 0; i < macs.size(); ++i) {  // the third link's topic has no writer
+    links.push_back(participant.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+        wsr::dds::LinkCsiTopic("rx", "tx" + std::to_string(i + 2)), wsr::dds::TopicKind::kCsi, 100000, nullptr));
   }
   auto all = participant.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 100000, nullptr);
@@ -767,7 +775,7 @@ TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that n
       wsr::dds::kStatusTopic, wsr::dds::TopicKind::kStatus, 1000, nullptr);
 
   const std::string bin = std::string(WSR_BINARY_DIR) + "/services/csi-capture/wsr-csi-capture";
-  const std::string log = "/tmp/wsr-it-filter-" + std::to_string(::getpid()) + ".log";
+  const std::string log = "/tmp/wsr-it-links-" + std::to_string(::getpid()) + ".log";
   const pid_t pid = ::fork();
   if (pid == 0) {
     std::freopen(log.c_str(), "w", stderr);
@@ -789,11 +797,10 @@ TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that n
       for (const auto& c : s.counters()) counters[c.name()] = c.value();
     }
     for (std::size_t i = 0; i < macs.size(); ++i) {
-      for (auto& [f, rx_ns] : filtered[i]->queue().TakeAll()) got[i].push_back(f.peer_mac());
+      for (auto& [f, rx_ns] : links[i]->queue().TakeAll()) got[i].push_back(f.peer_mac());
     }
     got_all += all->queue().TakeAll().size();
-    if (finished && got_all >= total && got[0].size() >= expected[macs[0]] && got[1].size() >= expected[macs[1]] &&
-        got[2].size() >= expected[macs[2]]) {
+    if (finished && got_all >= total && got[0].size() >= expected[macs[0]] && got[1].size() >= expected[macs[1]]) {
       break;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -804,17 +811,19 @@ TEST_CASE("A robot's CSI reaches each neighbour filtered to the frames of that n
   INFO(wsr::test::Slurp(log));
   REQUIRE(finished);
   CHECK(got_all == total);
-  for (std::size_t i = 0; i < macs.size(); ++i) {
+  for (std::size_t i = 0; i < kListed; ++i) {
     INFO(macs[i]);
     CHECK(got[i].size() == expected[macs[i]]);
     CHECK(std::all_of(got[i].begin(), got[i].end(), [&](const std::string& m) { return m == macs[i]; }));
     // What a neighbour's pairing-service compares its count with.
     CHECK(counters[wsr::dds::PublishedFromCounter(*wsr::csi::ParseMac(macs[i]))] == expected[macs[i]]);
   }
-  // Filtered by the readers (docs/dds.md, pitfall 20): each of the three evaluated every frame once, and
-  // csi-capture's writer evaluated none.
-  CHECK(wsr::dds::CsiPeerFilterEvaluations() == total * macs.size());
-  CHECK(counters["csi_filter_evaluations"] == 0);
+  // The unlisted transmitter: no link topic, no count, its frames on the whole stream only.
+  CHECK(got[2].empty());
+  CHECK(counters.count(wsr::dds::PublishedFromCounter(*wsr::csi::ParseMac(macs[2]))) == 0);
+  CHECK(counters["unlisted_peer_frames"] == expected[macs[2]]);
+  // This test's reader of the whole stream + one per listed link: what wait_for_readers counted.
+  CHECK(counters["matched_readers"] == 1 + kListed);
   std::remove(config.c_str());
   std::remove(log.c_str());
 }

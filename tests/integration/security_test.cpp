@@ -207,11 +207,19 @@ TEST_CASE("A robot with a valid certificate cannot publish another robot's topic
   wsr::dds::Notifier notifier;
   CHECK_THROWS((tx2.CreateReader<wsr_msgs::msg::LinkWindow, wsr_msgs::msg::LinkWindowPubSubType>(
       wsr::dds::LinkWindowTopic("rx"), wsr::dds::TopicKind::kLinkWindow, 4, &notifier)));
-  // Its own topics, and reading the neighbours' CSI it pairs with, are allowed.
+  // Of rx's CSI only rx's frames of tx2's own packets (their link), not rx's whole stream or rx's frames
+  // of another robot's packets.
+  CHECK_THROWS((tx2.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 4, &notifier)));
+  CHECK_THROWS((tx2.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::LinkCsiTopic("rx", "tx3"), wsr::dds::TopicKind::kCsi, 4, &notifier)));
+  // Its own topics (its links' CSI among them), and reading the neighbours' CSI it pairs with, are allowed.
   CHECK_NOTHROW((tx2.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
       wsr::dds::BearingTopic("tx2"), wsr::dds::TopicKind::kBearing)));
+  CHECK_NOTHROW((tx2.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::LinkCsiTopic("tx2", "rx"), wsr::dds::TopicKind::kCsi)));
   CHECK_NOTHROW((tx2.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-      wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi, 4, &notifier)));
+      wsr::dds::LinkCsiTopic("rx", "tx2"), wsr::dds::TopicKind::kCsi, 4, &notifier)));
 
   wsr::dds::Participant op(Options("wsr/test/op", enclaves + "op"));
   CHECK_THROWS((op.CreateWriter<wsr_msgs::msg::Bearing, wsr_msgs::msg::BearingPubSubType>(
@@ -253,6 +261,8 @@ TEST_CASE("The secured demo team gives the offline bearings while an outsider on
       wsr::dds::PoseTopic("rx"), wsr::dds::TopicKind::kPose);
   auto csi = outsider.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       wsr::dds::CsiTopic("rx"), wsr::dds::TopicKind::kCsi);
+  auto link_csi = outsider.CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+      wsr::dds::LinkCsiTopic("rx", "tx2"), wsr::dds::TopicKind::kCsi);  // what tx2 pairs with
   const int64_t ten_years_ns = int64_t{10} * 365 * 24 * 3600 * 1000000000;
   int rounds = 0;
   int max_matched = 0;
@@ -280,8 +290,9 @@ TEST_CASE("The secured demo team gives the offline bearings while an outsider on
     f.packet_id(static_cast<uint32_t>(rounds));
     f.payload(std::vector<uint8_t>(64, 0xBB));
     csi->Write(f);
+    link_csi->Write(f);
     max_matched = std::max({max_matched, bearings->MatchedReaders(), requests->MatchedReaders(),
-                            poses->MatchedReaders(), csi->MatchedReaders()});
+                            poses->MatchedReaders(), csi->MatchedReaders(), link_csi->MatchedReaders()});
     ++rounds;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }

@@ -250,11 +250,13 @@ std::string PermissionsXml(const std::string& name, Role role, const std::string
   std::vector<std::string> subscribe;
   if (role == Role::kRobot) {
     // Its own per-robot topics (CSI, pose, link windows, bearings, profiles, localization, markers),
+    // of the other robots only their CSI of its own packets (its links) and their poses,
     // the shared status and requester token, and its own ROS stack's topics (rt/NAME/..., e.g. the
     // odometry its pose-provider reads), so a ROS 2 node on the robot can use the robot's enclave.
     publish = {"rt/wsr/" + name + "/*", "rt/" + name + "/*", dds::kStatusTopic, dds::kRequesterTokenTopic};
-    subscribe = {"rt/wsr/" + name + "/*",   "rt/" + name + "/*",       dds::CsiTopic("*"), dds::PoseTopic("*"),
-                 dds::kBearingRequestTopic, dds::kRequesterTokenTopic, dds::kStatusTopic};
+    subscribe = {"rt/wsr/" + name + "/*", "rt/" + name + "/*",       dds::LinkCsiTopic("*", name),
+                 dds::PoseTopic("*"),     dds::kBearingRequestTopic, dds::kRequesterTokenTopic,
+                 dds::kStatusTopic};
   } else {
     publish = {dds::kBearingRequestTopic};
     subscribe = {"rt/wsr/*"};

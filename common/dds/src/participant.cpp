@@ -9,7 +9,6 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
-#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/security.hpp"
 
 namespace wsr::dds {
@@ -98,12 +97,6 @@ Participant::Participant(const ParticipantOptions& options) : domain_id_(options
                                         "' (`wsr security check` says whether its certificate and documents "
                                         "are valid for this domain)"));
   }
-  // Before any endpoint: a reader's filter class is looked up here (csi_filter.hpp).
-  if (participant_->register_content_filter_factory(kCsiPeerFilterClass, &CsiPeerFilterFactoryInstance()) !=
-      ReturnCode_t::RETCODE_OK) {
-    factory->delete_participant(participant_);
-    throw std::runtime_error(std::string("cannot register the DDS content filter ") + kCsiPeerFilterClass);
-  }
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
   subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
   if (!publisher_ || !subscriber_) {
@@ -131,24 +124,6 @@ fdds::Topic* Participant::GetTopic(const std::string& name, fdds::TypeSupport ty
   if (!topic) throw std::runtime_error("cannot create topic " + name);
   topics_[name] = topic;
   return topic;
-}
-
-fdds::TopicDescription* Participant::GetFilteredTopic(fdds::Topic* topic, const ContentFilter& filter) {
-  std::string key = topic->get_name() + "|" + filter.class_name + "|" + filter.expression;
-  for (const std::string& p : filter.parameters) key += "|" + p;
-  std::lock_guard<std::mutex> lock(topics_mutex_);
-  auto it = filtered_topics_.find(key);
-  if (it != filtered_topics_.end()) return it->second;
-  // A local name only (discovery announces the related topic and the filter): unique per participant.
-  const std::string name = topic->get_name() + "#filtered" + std::to_string(filtered_topics_.size());
-  fdds::ContentFilteredTopic* cft = participant_->create_contentfilteredtopic(
-      name, topic, filter.expression, filter.parameters, filter.class_name.c_str());
-  if (!cft) {
-    throw std::runtime_error("cannot create a " + filter.class_name + " content filter '" + filter.expression +
-                             "' on " + topic->get_name());
-  }
-  filtered_topics_[key] = cft;
-  return cft;
 }
 
 fdds::DataWriterQos Participant::WriterQos(TopicKind kind) const {

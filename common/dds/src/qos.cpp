@@ -120,10 +120,6 @@ DataWriterQos DefaultWriterQos(TopicKind kind) {
   // Each sample's own size, freed once it leaves the history: in the default (preallocated) modes every
   // payload would be at least the type's bound (CheckedPubSubType), 32 MB for a link window.
   qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
-  // The pairing-services' per-link filters (csi_filter.hpp) are evaluated by the readers: with the writer
-  // filtering for 11 readers, Fast DDS 2.9.1 held the frames of a 12-robot team back for a second
-  // (docs/dds.md, pitfall 20).
-  if (kind == TopicKind::kCsi) qos.writer_resource_limits().reader_filters_allocation.maximum = 0;
   return qos;
 }
 

@@ -4,7 +4,6 @@
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
-#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::csi_capture {
@@ -38,8 +37,14 @@ CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
   status_ = std::make_unique<dds::StatusReporter>(*participant_, context.robot.name, context.service);
   writer_ = participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
-  for (const auto& nb : context.robot.neighbours) published_from_[nb.mac] = 0;
-  context_.logger->info("source: {}; publishing on {}", source_->Describe(), dds::CsiTopic(context.robot.name));
+  for (const auto& nb : context.robot.neighbours) {
+    links_[nb.mac] = {nb.name,
+                      participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+                          dds::LinkCsiTopic(context.robot.name, nb.name), dds::TopicKind::kCsi),
+                      0};
+  }
+  context_.logger->info("source: {}; publishing on {} and per neighbour on {}", source_->Describe(),
+                        dds::CsiTopic(context.robot.name), dds::LinkCsiTopic(context.robot.name, "<neighbour>"));
   if (made_.radio && config_.RunsRadio()) SetupRadio();
 }
 
@@ -108,29 +113,63 @@ void CsiCaptureApp::Publish(ConnectorMessage&& message) {
   if (writer_->Write(*frame)) {
     ++frame_seq_;
     ++counters.published;
-    if (const auto mac = csi::ParseMac(frame->peer_mac())) {
-      const auto it = published_from_.find(*mac);
-      if (it != published_from_.end()) ++it->second;
-    }
   } else {
     ++counters.errors;
   }
+  // The link's copy is what the neighbour pairs with: written whether or not the whole stream took it.
+  const auto mac = csi::ParseMac(frame->peer_mac());
+  const auto link = mac ? links_.find(*mac) : links_.end();
+  if (link == links_.end()) {
+    // Other transmitters on the channel (access points, foreign frames) or a robot missing from
+    // robot.neighbours, which then cannot pair with this robot.
+    ++unlisted_peer_frames_;
+    if (mac && unlisted_peers_logged_.size() < 8 && unlisted_peers_logged_.insert(*mac).second) {
+      context_.logger->info("frames of {}, which is not in robot.neighbours, go on {} only", frame->peer_mac(),
+                            dds::CsiTopic(context_.robot.name));
+    }
+    return;
+  }
+  if (link->second.writer->Write(*frame))
+    ++link->second.published;
+  else
+    ++counters.errors;
+}
+
+int CsiCaptureApp::MatchedReaders() const {
+  int n = writer_->MatchedReaders();
+  for (const auto& [mac, link] : links_) n += link.writer->MatchedReaders();
+  return n;
+}
+
+// The last frames must reach the readers before the participant goes: a datagram lost on a loaded
+// loopback is repaired only while its writer lives. One budget for all writers, within TimeoutStopSec.
+// (integration_capture_service once saw 9704 of 9705 logged frames under load.)
+void CsiCaptureApp::WaitForCsiAcks(std::chrono::milliseconds budget) {
+  const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(budget).count();
+  const auto wait = [&](dds::Writer<wsr_msgs::msg::CsiFrame>& w) {
+    const int64_t left_ms = (deadline_ns - MonotonicNs()) / 1'000'000;
+    if (left_ms > 0) w.WaitForAcks(std::chrono::milliseconds(left_ms));
+  };
+  wait(*writer_);
+  for (auto& [mac, link] : links_) wait(*link.writer);
 }
 
 // STARTING until the configured readers matched (or the timeout), then READY. False when stopped.
 bool CsiCaptureApp::Start(std::chrono::milliseconds period) {
   status_->PublishNow(dds::ServiceState::kStarting, source_->Describe());
   if (config_.wait_for_readers > 0) {
-    const bool ok = writer_->WaitForReaders(
-        config_.wait_for_readers,
-        std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)), [&] {
-          status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
-          context_.notifier->Tick();
-          return !stop_.load();
-        });
+    // Readers of the whole stream and of the links together: the robot's own pairing-service reads the
+    // first, each neighbour's its link (VOLATILE: what is written before a match is lost, pitfall 3).
+    const int64_t deadline_ns = MonotonicNs() + static_cast<int64_t>(config_.wait_for_readers_timeout_s * 1e9);
+    while (MatchedReaders() < config_.wait_for_readers && MonotonicNs() < deadline_ns && !stop_) {
+      status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
+      context_.notifier->Tick();
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
     if (stop_) return false;
-    context_.logger->info("{} of {} readers matched{}", writer_->MatchedReaders(), config_.wait_for_readers,
-                          ok ? "" : " (timeout: starting anyway)");
+    const int matched = MatchedReaders();
+    context_.logger->info("{} of {} readers matched{}", matched, config_.wait_for_readers,
+                          matched >= config_.wait_for_readers ? "" : " (timeout: starting anyway)");
   }
   context_.notifier->Ready(source_->Describe());
   return true;
@@ -167,10 +206,7 @@ int CsiCaptureApp::RunRadio(std::chrono::milliseconds period) {
     token_writer_->WaitForAcks(std::chrono::milliseconds(200));
   }
   radio_->Close();
-  // The last frames (those Close() read off the socket) must reach the readers before the participant
-  // goes: a datagram lost on a loaded loopback is repaired only while the writer lives. Bounded, within
-  // TimeoutStopSec. (integration_capture_service once saw 9704 of 9705 logged frames under load.)
-  writer_->WaitForAcks(std::chrono::milliseconds(300));
+  WaitForCsiAcks(std::chrono::milliseconds(300));  // with the frames Close() read off the socket
   WriteSummary(true);
   context_.logger->info("radio stopped: {} records logged, {} frames published", radio_->records_logged(),
                         status_->counters().published.load());
@@ -229,11 +265,11 @@ int CsiCaptureApp::RunPlain(std::chrono::milliseconds period) {
     }
     SetSourceCounters();
     status_->SetCounter("non_csi_messages", non_csi_);
-    status_->SetCounter("matched_readers", static_cast<uint64_t>(writer_->MatchedReaders()));
+    status_->SetCounter("matched_readers", static_cast<uint64_t>(MatchedReaders()));
     status_->Tick(finished ? dds::ServiceState::kFinished : dds::ServiceState::kRunning, source_->Describe(), period);
     context_.notifier->Tick();
   }
-  writer_->WaitForAcks(std::chrono::milliseconds(300));  // as in RunRadio: the last frames reach the readers
+  WaitForCsiAcks(std::chrono::milliseconds(300));
   status_->PublishNow(dds::ServiceState::kStopping, "shutting down");
   return 0;
 }
@@ -245,10 +281,9 @@ void CsiCaptureApp::SetSourceCounters() {
   status_->SetCounter("source_invalid", st.invalid);
   status_->SetCounter("source_skipped_bytes", st.skipped_bytes);
   status_->SetCounter("source_bfee_gaps", st.bfee_gaps);
-  // A neighbour reads this stream filtered to its own packets (csi_filter.hpp): with FINISHED, its count
-  // tells it that it has them all.
-  for (const auto& [mac, n] : published_from_) status_->SetCounter(dds::PublishedFromCounter(mac), n);
-  status_->SetCounter("csi_filter_evaluations", dds::CsiPeerFilterEvaluations());
+  // A neighbour reads its link's topic: with FINISHED, this count tells it that it has every frame.
+  for (const auto& [mac, link] : links_) status_->SetCounter(dds::PublishedFromCounter(mac), link.published);
+  status_->SetCounter("unlisted_peer_frames", unlisted_peer_frames_);
 }
 
 }  // namespace wsr::csi_capture

@@ -1,7 +1,8 @@
 #pragma once
 // csi-capture: takes connector messages from the configured CsiSource and publishes every 0xBB record as
-// a CsiFrame on rt/wsr/<robot>/csi. Other codes are counted and not published; malformed records are
-// logged, counted and dropped. With the radio configured (source loopback_radio, or netlink with a
+// a CsiFrame on rt/wsr/<robot>/csi, and those of a neighbour's packets also on that link's
+// rt/wsr/<robot>/csi/<neighbour> (docs/dds.md, "Per-link CSI"). Other codes are counted and not published; malformed
+// records are logged, counted and dropped. With the radio configured (source loopback_radio, or netlink with a
 // requester/responder/logger section) the loop also runs the round-robin requester every slot, the
 // user-space responder (stock kernel), the .dat logger, and the requester token on
 // rt/wsr/requester_token (docs/capture.md).
@@ -11,6 +12,8 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "csi_capture_config.hpp"
 #include "radio/radio_session.hpp"
@@ -39,6 +42,8 @@ class CsiCaptureApp : public service::ServiceApp {
   void WriteToken(const capture::TokenMessage& m);
   void WriteSummary(bool stopped_by_signal) const;
   void SetSourceCounters();
+  int MatchedReaders() const;  // over the whole stream's writer and every link's
+  void WaitForCsiAcks(std::chrono::milliseconds budget);
 
   service::ServiceContext context_;
   CsiCaptureConfig config_;
@@ -48,7 +53,13 @@ class CsiCaptureApp : public service::ServiceApp {
   // Declaration order = destruction order reversed: endpoints go before the participant.
   std::unique_ptr<dds::Participant> participant_;
   std::unique_ptr<dds::StatusReporter> status_;
-  std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer_;
+  std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer_;  // every frame
+  struct LinkStream {
+    std::string neighbour;
+    std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer;
+    uint64_t published = 0;  // reported as published_from:<MAC>, the count its reader ends at
+  };
+  std::map<csi::MacAddress, LinkStream> links_;  // per configured neighbour's MAC
   // Radio side (null when not configured).
   std::unique_ptr<RadioSession> radio_;
   std::optional<capture::ChannelTokenArbiter> token_;
@@ -60,7 +71,8 @@ class CsiCaptureApp : public service::ServiceApp {
   std::atomic<bool> stop_{false};
   uint32_t frame_seq_ = 0;
   uint64_t non_csi_ = 0;
-  std::map<csi::MacAddress, uint64_t> published_from_;  // frames published per neighbour's MAC
+  uint64_t unlisted_peer_frames_ = 0;  // frames of a transmitter not in robot.neighbours: whole stream only
+  std::set<csi::MacAddress> unlisted_peers_logged_;
   uint64_t logged_drops_ = 0;
 };
 

@@ -5,7 +5,6 @@
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/conversions.hpp"
-#include "wsr/dds/csi_filter.hpp"
 #include "wsr/dds/topics.hpp"
 
 namespace wsr::pairing_service {
@@ -13,7 +12,6 @@ namespace wsr::pairing_service {
 PairingApp::PairingApp(const service::ServiceContext& context)
     : context_(context),
       config_(LoadPairingConfig(context.root.Child("pairing_service"))),
-      per_link_csi_(context.dds.security_enclave.empty()),
       assembler_(config_.assembler, LinksOf(context.robot), pairing::FirstWindowIdAt(WallClockNs())),
       pose_gate_(config_.pose_gate) {
   const std::size_t cap = static_cast<std::size_t>(config_.assembler.max_frames_per_stream);
@@ -23,17 +21,11 @@ PairingApp::PairingApp(const service::ServiceContext& context)
       dds::LinkWindowTopic(context.robot.name), dds::TopicKind::kLinkWindow);
   own_csi_ = participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi, cap, &notifier_);
-  // Of a neighbour's stream only its captures of this robot's packets (the reverse frames) are needed: the
-  // others are dropped inside Fast DDS, never deserialized or queued. Not on a secured domain: Fast DDS
-  // 2.9.1 loses filtered samples there (docs/dds.md, pitfall 19).
-  const dds::ContentFilter own_packets{
-      dds::kCsiPeerFilterClass, dds::kCsiPeerFilterExpression, {csi::FormatMac(context.robot.mac)}};
+  // Of a neighbour's CSI only its captures of this robot's packets (the reverse frames), on that link's
+  // own topic: the rest of its stream never reaches this robot (docs/dds.md, "Per-link CSI").
   for (const auto& nb : context.robot.neighbours) {
-    neighbour_csi_[nb.name] =
-        per_link_csi_ ? participant_->CreateFilteredReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-                            dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_, own_packets)
-                      : participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
-                            dds::CsiTopic(nb.name), dds::TopicKind::kCsi, cap, &notifier_);
+    neighbour_csi_[nb.name] = participant_->CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+        dds::LinkCsiTopic(nb.name, context.robot.name), dds::TopicKind::kCsi, cap, &notifier_);
   }
   poses_ = participant_->CreateReader<geometry_msgs::msg::PoseStamped, geometry_msgs::msg::PoseStampedPubSubType>(
       dds::PoseTopic(context.robot.name), dds::TopicKind::kPose, static_cast<std::size_t>(config_.assembler.max_poses),
@@ -129,12 +121,11 @@ void PairingApp::Drain() {
     if (s->robot == context_.robot.name && s->service == "csi-capture") assembler_.SetOwnCsiEnd(end);
     if (s->robot == context_.robot.name && s->service == "pose-provider") assembler_.SetPoseEnd(end);
     if (s->service == "csi-capture" && context_.robot.FindNeighbour(s->robot)) {
-      // A reader filtered to this robot's packets ends at their count; a neighbour that does not report it
-      // never counts as finished (the time rules release the link).
+      // The link's topic ends at the neighbour's count of this robot's frames; a neighbour that does not
+      // report it never counts as finished (the time rules release the link).
       const auto from_me = s->published_from.find(context_.robot.mac);
       const bool counted = from_me != s->published_from.end();
-      assembler_.SetNeighbourEnd(
-          s->robot, per_link_csi_ ? pairing::StreamEnd{end.finished && counted, counted ? from_me->second : 0} : end);
+      assembler_.SetNeighbourEnd(s->robot, {end.finished && counted, counted ? from_me->second : 0});
     }
   }
 }
@@ -188,7 +179,6 @@ int PairingApp::Run() {
     status_->SetCounter("own_frames", st.own_frames);
     status_->SetCounter("reverse_frames", st.neighbour_frames);
     status_->SetCounter("foreign_frames", st.foreign_frames);
-    status_->SetCounter("csi_filter_evaluations", dds::CsiPeerFilterEvaluations());
     status_->SetCounter("poses", st.poses);
     status_->SetCounter("buffer_overflow", st.overflow);
     status_->SetCounter("stale_reverse_frames", st.stale_reverse);

@@ -1,8 +1,8 @@
 #pragma once
-// pairing-service: subscribes to this robot's CSI, each neighbour's CSI, this robot's poses and the
-// status heartbeats (end-of-stream marks), converts them at the boundary, and the core's
-// pairing::WindowAssembler turns them into link windows published on rt/wsr/<robot>/link_window for the
-// aoa-engine.
+// pairing-service: subscribes to this robot's CSI, each neighbour's CSI of this robot's packets (its
+// link topic), this robot's poses and the status heartbeats (end-of-stream marks), converts them at the
+// boundary, and the core's pairing::WindowAssembler turns them into link windows published on
+// rt/wsr/<robot>/link_window for the aoa-engine.
 
 #include <atomic>
 #include <map>
@@ -31,7 +31,6 @@ class PairingApp : public service::ServiceApp {
 
   service::ServiceContext context_;
   PairingConfig config_;
-  const bool per_link_csi_;  // neighbours' CSI read through the per-link filter (csi_filter.hpp)
   pairing::WindowAssembler assembler_;
   dds::Notifier notifier_;
   std::unique_ptr<dds::Participant> participant_;

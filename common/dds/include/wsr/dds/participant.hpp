@@ -28,7 +28,6 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/topic/ContentFilteredTopic.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
@@ -152,14 +151,6 @@ class SampleQueue {
 
 class Participant;
 
-// A content filter for Participant::CreateFilteredReader: Fast DDS's filter class name, expression and
-// parameters (%0, %1, ...).
-struct ContentFilter {
-  std::string class_name;
-  std::string expression;
-  std::vector<std::string> parameters;
-};
-
 // A typed DataWriter. T is the generated type, PubSub its PubSubType.
 template <typename T>
 class Writer {
@@ -225,9 +216,8 @@ class ReaderLosses {
 template <typename T>
 class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderLosses {
  public:
-  // 'filtered': the reader subscribes through a content filter (Participant::CreateFilteredReader).
-  Reader(std::string topic, std::size_t capacity, Notifier* notifier, bool filtered = false)
-      : topic_(std::move(topic)), queue_(capacity, notifier), filtered_(filtered) {}
+  Reader(std::string topic, std::size_t capacity, Notifier* notifier)
+      : topic_(std::move(topic)), queue_(capacity, notifier) {}
   ~Reader() override {
     if (live_) subscriber_->delete_datareader(live_);
     if (reader_) subscriber_->delete_datareader(reader_);
@@ -290,8 +280,6 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
     return reader->get_qos().durability().kind == eprosima::fastdds::dds::VOLATILE_DURABILITY_QOS;
   }
   void NoteSequence(const eprosima::fastrtps::rtps::SampleIdentity& id) {
-    // A filtered reader is handed a subset of each writer's sequence numbers by design: gaps say nothing.
-    if (filtered_) return;
     const int64_t seq = static_cast<int64_t>(id.sequence_number().to64long());
     std::lock_guard<std::mutex> lock(durable_writers_mutex_);
     auto [it, first] = last_sequence_.emplace(id.writer_guid(), seq);
@@ -307,7 +295,6 @@ class Reader : public eprosima::fastdds::dds::DataReaderListener, public ReaderL
 
   eprosima::fastdds::dds::DataReader* reader_ = nullptr;
   eprosima::fastdds::dds::DataReader* live_ = nullptr;
-  const bool filtered_;
   std::atomic<uint64_t> lost_{0};  // written by Fast DDS's listener thread
   std::atomic<uint64_t> missed_{0};
   std::map<eprosima::fastrtps::rtps::GUID_t, int64_t> last_sequence_;  // per writer; under durable_writers_mutex_
@@ -337,14 +324,7 @@ class Participant {
   template <typename T, typename PubSub>
   std::unique_ptr<Reader<T>> CreateReader(const std::string& topic, TopicKind kind, std::size_t capacity,
                                           Notifier* notifier) {
-    return MakeReader<T, PubSub>(topic, kind, capacity, notifier, nullptr);
-  }
-  // A reader of only the samples 'filter' passes (its class registered in every participant of ours, e.g.
-  // kCsiPeerFilterClass: csi_filter.hpp).
-  template <typename T, typename PubSub>
-  std::unique_ptr<Reader<T>> CreateFilteredReader(const std::string& topic, TopicKind kind, std::size_t capacity,
-                                                  Notifier* notifier, const ContentFilter& filter) {
-    return MakeReader<T, PubSub>(topic, kind, capacity, notifier, &filter);
+    return MakeReader<T, PubSub>(topic, kind, capacity, notifier);
   }
 
   // QoS for a kind: the XML profile "wsr.<kind>" when the loaded profiles define it, else the default.
@@ -354,22 +334,16 @@ class Participant {
 
  private:
   eprosima::fastdds::dds::Topic* GetTopic(const std::string& name, eprosima::fastdds::dds::TypeSupport type);
-  // One ContentFilteredTopic per (topic, filter), kept for the participant's life.
-  eprosima::fastdds::dds::TopicDescription* GetFilteredTopic(eprosima::fastdds::dds::Topic* topic,
-                                                             const ContentFilter& filter);
 
   template <typename T, typename PubSub>
   std::unique_ptr<Reader<T>> MakeReader(const std::string& topic, TopicKind kind, std::size_t capacity,
-                                        Notifier* notifier, const ContentFilter* filter) {
-    auto* base_topic = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new CheckedPubSubType<PubSub>()));
-    eprosima::fastdds::dds::TopicDescription* topic_ptr =
-        filter ? GetFilteredTopic(base_topic, *filter)
-               : static_cast<eprosima::fastdds::dds::TopicDescription*>(base_topic);
-    auto reader = std::make_unique<Reader<T>>(topic, capacity, notifier, filter != nullptr);
+                                        Notifier* notifier) {
+    auto* topic_ptr = GetTopic(topic, eprosima::fastdds::dds::TypeSupport(new CheckedPubSubType<PubSub>()));
+    auto reader = std::make_unique<Reader<T>>(topic, capacity, notifier);
     eprosima::fastdds::dds::StatusMask mask = eprosima::fastdds::dds::StatusMask::data_available();
     mask << eprosima::fastdds::dds::StatusMask::sample_lost();
     eprosima::fastdds::dds::DataReaderQos qos = ReaderQos(kind);
-    SetTypeHashUserData(qos, base_topic->get_type_name());  // the VOLATILE companion below copies it
+    SetTypeHashUserData(qos, topic_ptr->get_type_name());  // the VOLATILE companion below copies it
     // Every payload is exactly the type's bound (CheckedPubSubType): a larger sample is discarded before
     // anything of its size is allocated, also when an XML profile chose another mode (docs/dds.md, pitfall 17).
     qos.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
@@ -397,7 +371,6 @@ class Participant {
   eprosima::fastdds::dds::Subscriber* subscriber_ = nullptr;
   std::mutex topics_mutex_;
   std::map<std::string, eprosima::fastdds::dds::Topic*> topics_;
-  std::map<std::string, eprosima::fastdds::dds::ContentFilteredTopic*> filtered_topics_;  // under topics_mutex_
 };
 
 // Builds the loopback-only participant QoS described in ParticipantOptions (also used by tests).

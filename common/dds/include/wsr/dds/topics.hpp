@@ -15,7 +15,14 @@ inline constexpr const char* kBearingRequestTopic = "rt/wsr/bearing_request";
 inline constexpr const char* kStatusTopic = "rt/wsr/status";
 inline constexpr const char* kRequesterTokenTopic = "rt/wsr/requester_token";  // csi-capture requesters
 
+// Every frame the robot's radio captured, whoever sent it (recorders, ROS 2 tools, its own pairing-service).
 inline std::string CsiTopic(const std::string& robot) { return "rt/wsr/" + robot + "/csi"; }
+// The same robot's frames of one peer's packets only: what that peer's pairing-service pairs with (the
+// reverse frames), so a robot receives the CSI of its own links, not the whole team's (docs/dds.md,
+// "Per-link CSI"). 'peer' is a robot name: the topic exists for every robot in robot.neighbours.
+inline std::string LinkCsiTopic(const std::string& robot, const std::string& peer) {
+  return CsiTopic(robot) + "/" + peer;
+}
 inline std::string PoseTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose"; }
 inline std::string LinkWindowTopic(const std::string& robot) { return "rt/wsr/" + robot + "/link_window"; }
 inline std::string PoseEstimateTopic(const std::string& robot) { return "rt/wsr/" + robot + "/pose_estimate"; }
