@@ -152,7 +152,11 @@ double PairRate(const Result& r, const std::string& req, const std::string& n, s
   for (const auto& rec : wsr::channel::FilterByMac(r.dat.at(req).records, Mac(r, n))) {
     if (rec.packet_id >= ids.first && rec.packet_id <= ids.second) forward.push_back(rec);
   }
-  const auto reverse = wsr::channel::FilterByMac(r.dat.at(n).records, Mac(r, req));
+  // A requester that also answers (its kernel replies to the other requesters) puts their ids under its MAC.
+  std::vector<wsr::csi::CsiRecord> reverse;
+  for (const auto& rec : wsr::channel::FilterByMac(r.dat.at(n).records, Mac(r, req))) {
+    if (rec.packet_id >= ids.first && rec.packet_id <= ids.second) reverse.push_back(rec);
+  }
   const auto p = wsr::channel::PairByPacketId(forward, reverse);
   const double rate = sent ? static_cast<double>(p.pairs.size()) / static_cast<double>(sent) : 0.0;
   std::printf("  link %s-%s: sent %zu, forward %zu, reverse %zu (incl. overheard), pairs %zu, rate %.2f %%\n",

@@ -69,7 +69,8 @@ void CheckIds(const Result& r, const std::string& requester, const std::vector<S
 // SIGKILL), and holds as many records as the summary says were logged.
 void CheckDatByteExact(const Result& r, const std::string& name);
 // Pairs per request sent on one link. With two requesters a responder's replies to both land in each
-// requester's log under the same MAC: 'ids' keeps the forward records of this requester's own range.
+// requester's log under the same MAC, and a requester that answers the others logs their ids under its
+// MAC in the neighbour's log: 'ids' keeps the records (both sides) of this requester's own range.
 double PairRate(const Result& r, const std::string& requester, const std::string& neighbour, std::size_t sent,
                 std::pair<uint32_t, uint32_t> ids = {0, UINT32_MAX});
 // Bearings of A's links from the logs against the geometry of the air as configured (a plane wave

@@ -12,7 +12,9 @@
 //  * bearings from the logs match the geometry of the plane-wave channel (the neighbours'
 //    directions from the requester's start);
 //  * with two requesters: the token keeps their request intervals apart, hands over, and a
-//    requester killed while holding loses the channel after its lease.
+//    requester killed while holding loses the channel after its lease;
+//  * with three (each also answering the others): round-robin turns, the holder killed mid-turn,
+//    one claim winner by the token's rule, the survivors alternating, never overlapping.
 // The team and the checks on its logs are shared with the protocol test (loopback_team.hpp).
 
 #include <catch2/catch.hpp>
@@ -54,6 +56,7 @@
 #include "wsr/capture/mpdu.hpp"
 #include "wsr/core/clock.hpp"
 #include "wsr/csi/dat_io.hpp"
+#include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
 #include "wsr_idl/wsr_interfacesPubSubTypes.h"
@@ -108,11 +111,19 @@ pid_t Spawn(const std::string& config, const std::string& log) {
   return pid;
 }
 
-// The test's own DDS participant: one reader per robot's CSI topic.
+// A requester-token sample as the test's reader received it (wall clock at reception).
+struct TokenSeen {
+  wsr::capture::TokenMessage m;
+  int64_t received_ns;
+};
+
+// The test's own DDS participant: one reader per robot's CSI topic, and one of the requester token.
 struct CsiTap {
   wsr::dds::Participant participant;
   std::map<std::string, std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::CsiFrame>>> readers;
+  std::unique_ptr<wsr::dds::Reader<wsr_msgs::msg::RequesterToken>> token_reader;
   std::map<std::string, std::vector<wsr_msgs::msg::CsiFrame>> frames;
+  std::vector<TokenSeen> tokens;
   static wsr::dds::ParticipantOptions Options() {
     wsr::dds::ParticipantOptions o;
     o.domain_id = Domain();
@@ -125,10 +136,16 @@ struct CsiTap {
       readers[n] = participant.CreateReader<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
           wsr::dds::CsiTopic(n), wsr::dds::TopicKind::kCsi, 1 << 20, nullptr);
     }
+    token_reader = participant.CreateReader<wsr_msgs::msg::RequesterToken, wsr_msgs::msg::RequesterTokenPubSubType>(
+        wsr::dds::kRequesterTokenTopic, wsr::dds::TopicKind::kRequesterToken, 1 << 16, nullptr);
   }
   void Drain() {
     for (auto& [n, r] : readers) {
       for (auto& [f, t] : r->queue().TakeAll()) frames[n].push_back(std::move(f));
+    }
+    for (auto& [msg, t] : token_reader->queue().TakeAll()) {
+      std::string error;
+      if (const auto m = wsr::dds::FromTokenMsg(msg, &error)) tokens.push_back({*m, t});
     }
   }
 };
@@ -136,6 +153,7 @@ struct CsiTap {
 // What the team left, and the CSI frames the test received over DDS.
 struct Result : loopback_team::Result {
   std::map<std::string, std::vector<wsr_msgs::msg::CsiFrame>> frames;
+  std::vector<TokenSeen> tokens;  // every requester-token sample, in order of reception
 };
 
 // Runs the team until t0 + run_s, then SIGTERM; 'during' may act meanwhile (returns robots it killed).
@@ -201,6 +219,7 @@ Result Run(Team& t, double run_s, const std::function<std::set<std::string>(Team
   Result r;
   static_cast<loopback_team::Result&>(r) = loopback_team::Load(t, killed);
   r.frames = tap.frames;
+  r.tokens = tap.tokens;
   return r;
 }
 
@@ -226,6 +245,48 @@ int64_t LastRequestNs(const std::string& dir, const std::string& requester) {
     end = start;
   }
   return 0;
+}
+
+// A turn on the channel as the requests show it: a run of consecutive requests (all requesters'
+// merged in time) of one requester.
+struct Turn {
+  std::string requester;
+  int64_t first_ns = 0, last_ns = 0;
+  std::size_t requests = 0;
+};
+std::vector<Turn> Turns(const std::map<std::string, std::vector<Sent>>& sent) {
+  std::vector<std::pair<int64_t, std::string>> all;
+  for (const auto& [name, list] : sent) {
+    for (const Sent& s : list) all.emplace_back(s.realtime_ns, name);
+  }
+  std::sort(all.begin(), all.end());
+  std::vector<Turn> turns;
+  for (const auto& [t, name] : all) {
+    if (turns.empty() || turns.back().requester != name) turns.push_back({name, t, t, 0});
+    turns.back().last_ns = t;
+    ++turns.back().requests;
+  }
+  return turns;
+}
+// Silence between two turns: the previous holder's last request to the next one's first.
+double GapMs(const Turn& before, const Turn& after) {
+  return 1e-6 * static_cast<double>(after.first_ns - before.last_ns);
+}
+// A request occupies [t, t + 1 ms) (request, turnaround and reply take ~0.3 ms): turns closer than
+// 'gap_min_s' overlap on the air. Two free-running 2 ms schedules would put about half of their
+// neighbouring requests closer.
+std::size_t Overlaps(const std::vector<Turn>& turns, double gap_min_s) {
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < turns.size(); ++i) n += GapMs(turns[i - 1], turns[i]) < gap_min_s * 1e3;
+  return n;
+}
+// "min a ms, median b ms, max c ms" of handover gaps.
+std::string GapFigures(std::vector<double> ms) {
+  std::sort(ms.begin(), ms.end());
+  char buf[96];
+  std::snprintf(buf, sizeof(buf), "min %.2f ms, median %.2f ms, max %.2f ms", ms.empty() ? 0.0 : ms.front(),
+                ms.empty() ? 0.0 : ms[ms.size() / 2], ms.empty() ? 0.0 : ms.back());
+  return buf;
 }
 
 // The .dat bodies, exactly as framed on disk: [BE16 L][code][body].
@@ -349,28 +410,15 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
   CHECK(a.back().id < d.front().id);
   for (const std::string& n : kNames) CheckByteExact(r, n, n != "A");  // A's DDS stream ended with a kill
 
-  // Merge both requesters' requests in time; a request occupies [t, t + 1 ms) (request, turnaround
-  // and reply take ~0.3 ms). Consecutive requests of different requesters must be 1 ms apart; two
-  // free-running 2 ms schedules would put about half of their neighbouring requests closer.
-  std::vector<std::pair<int64_t, char>> all;
-  for (const Sent& s : a) all.emplace_back(s.realtime_ns, 'A');
-  for (const Sent& s : d) all.emplace_back(s.realtime_ns, 'D');
-  std::sort(all.begin(), all.end());
-  std::size_t switches = 0, overlaps = 0;
+  // Consecutive requests of different requesters must be 1 ms apart (Overlaps).
+  const auto turns = Turns({{"A", a}, {"D", d}});
+  const std::size_t overlaps = Overlaps(turns, gap_min_s);
   std::vector<double> handover_ms;
-  for (std::size_t i = 1; i < all.size(); ++i) {
-    if (all[i].second == all[i - 1].second) continue;
-    ++switches;
-    const double gap_ms = 1e-6 * static_cast<double>(all[i].first - all[i - 1].first);
-    if (gap_ms < gap_min_s * 1e3) ++overlaps;
-    if (all[i - 1].first < a.back().realtime_ns) handover_ms.push_back(gap_ms);  // not the kill's gap
+  for (std::size_t i = 1; i < turns.size(); ++i) {  // all but the kill's gap
+    if (turns[i - 1].last_ns < a.back().realtime_ns) handover_ms.push_back(GapMs(turns[i - 1], turns[i]));
   }
-  std::sort(handover_ms.begin(), handover_ms.end());
-  std::printf(
-      "two requesters: A %zu requests, D %zu, %zu switches, %zu overlapping; handover gap min %.2f ms, "
-      "median %.2f ms, max %.2f ms\n",
-      a.size(), d.size(), switches, overlaps, handover_ms.empty() ? 0.0 : handover_ms.front(),
-      handover_ms.empty() ? 0.0 : handover_ms[handover_ms.size() / 2], handover_ms.empty() ? 0.0 : handover_ms.back());
+  std::printf("two requesters: A %zu requests, D %zu, %zu switches, %zu overlapping; handover gap %s\n", a.size(),
+              d.size(), turns.size() - 1, overlaps, GapFigures(handover_ms).c_str());
   CHECK(overlaps == 0);
   // ~5 s of 1 s turns before the kill: at least 3 handovers, and not many more (no ping-pong).
   CHECK(handover_ms.size() >= 3);
@@ -413,6 +461,209 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
   for (const char* n : {"B", "C"}) {
     INFO("link A-" << n);
     CHECK(PairRate(r, "A", n, to[n], {a.front().id, a.back().id}) >= 0.95);
+  }
+}
+
+TEST_CASE("csi-capture service: three requesters share the channel, the holder is killed mid-turn") {
+  const double gap_min_s = 1e-3;                                // a request + turnaround + reply takes ~0.3 ms
+  const std::vector<std::string> requesters = {"A", "C", "D"};  // handovers go round-robin in name order
+  const std::map<std::string, uint32_t> first_id = {{"A", 2}, {"C", kSecondRange / 2}, {"D", kSecondRange}};
+  Team team = WriteConfigs("token3", kLeadS, [&](Team& t) {
+    // C and D become requesters too (A's requester section, their own id state and disjoint id ranges),
+    // turns of 1 s. Each visits every other robot on the air (the default list): B, and the two other
+    // requesters, whose emulated WSR kernels answer while they do not hold the token.
+    for (const char* n : {"C", "D"}) {
+      YAML::Node req = YAML::Clone(t.config["A"]["csi_capture"]["requester"]);
+      req["packet_id_state_file"] = t.dir + "/packet_id_" + n + ".state";
+      req["first_packet_id"] = first_id.at(n);
+      t.config[n]["csi_capture"]["requester"] = req;
+    }
+    for (const std::string& n : requesters) t.config[n]["csi_capture"]["requester"]["token"]["turn_s"] = 1.0;
+  });
+  // The bounds below follow from the token timing as configured (the shipped lease 0.5 s, heartbeat
+  // 50 ms, claim wait 0.15 s, peer timeout 1 s; turns of 1 s).
+  const YAML::Node tok = team.config.at("A")["csi_capture"]["requester"]["token"];
+  const double lease_s = tok["lease_ms"].as<double>() / 1e3, heartbeat_s = tok["heartbeat_ms"].as<double>() / 1e3;
+  const double claim_s = tok["claim_wait_ms"].as<double>() / 1e3, turn_s = tok["turn_s"].as<double>();
+  const double peer_timeout_s = tok["peer_timeout_ms"].as<double>() / 1e3;
+  // The new holder's first turn ends >= lease - heartbeat + claim + turn after the dead one was last
+  // heard: by then the dead one is no candidate for a handover (else that handover would cost a lease).
+  REQUIRE(peer_timeout_s + 0.1 < lease_s - heartbeat_s + claim_s + turn_s);
+
+  std::string killed;
+  int64_t kill_ns = 0;
+  const Result r = Run(team, 11.0, [&](Team& t) {
+    // From t0 + 4 s (first slot at t0 + 0.3 s, 1 s turns: all three have had turns), SIGKILL (no
+    // release) the requester transmitting now, 0.2-0.6 s after the previous holder's last request: its
+    // turn began after that request, so it is less than 0.6 s into its 1 s turn and has not handed over.
+    std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(t.t0_ns)) +
+                                  std::chrono::seconds(4));
+    const int64_t give_up = t.t0_ns + 7'000'000'000;
+    // The latest request seen of each: a sidecar's tail loses it soon after the turn (received frames follow).
+    std::map<std::string, int64_t> last;
+    while (wsr::WallClockNs() < give_up) {
+      for (const std::string& n : requesters) last[n] = std::max(last[n], LastRequestNs(t.dir, n));
+      const auto holder =
+          std::max_element(last.begin(), last.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
+      int64_t previous = INT64_MAX;  // the previous holder's last request
+      for (const auto& [n, ns] : last) {
+        if (n != holder->first) previous = previous == INT64_MAX ? ns : std::max(previous, ns);
+      }
+      const bool all_had_turns = std::all_of(last.begin(), last.end(), [](const auto& x) { return x.second > 0; });
+      const int64_t now = wsr::WallClockNs();
+      if (all_had_turns && now - holder->second < 20'000'000 && now - previous >= 200'000'000 &&
+          now - previous < 600'000'000) {
+        ::kill(t.pid[holder->first], SIGKILL);
+        kill_ns = wsr::WallClockNs();
+        killed = holder->first;
+        return std::set<std::string>{killed};
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return std::set<std::string>{};
+  });
+  REQUIRE(kill_ns > 0);  // a holder was seen transmitting and killed
+  std::map<std::string, std::vector<Sent>> sent;
+  std::vector<std::string> survivors;
+  for (const std::string& n : requesters) {
+    sent[n] = SentRequests(r.dir, n);
+    REQUIRE(!sent[n].empty());
+    if (n != killed) survivors.push_back(n);
+  }
+  // Each requester's ids only grow, from its own first id, and the ranges never meet.
+  for (const std::string& n : requesters) {
+    INFO("requester " << n);
+    CHECK(sent[n].front().id == first_id.at(n));
+    for (std::size_t i = 1; i < sent[n].size(); ++i) CHECK(sent[n][i].id > sent[n][i - 1].id);
+  }
+  CHECK(sent["A"].back().id < first_id.at("C"));
+  CHECK(sent["C"].back().id < first_id.at("D"));
+  for (const std::string& n : kNames) CheckByteExact(r, n, n != killed);  // the killed one's DDS stream ended early
+
+  // (1) No two requests of different requesters closer than the guard, before or after the kill.
+  const auto turns = Turns(sent);
+  const std::size_t overlaps = Overlaps(turns, gap_min_s);
+  const int64_t dead_last = sent[killed].back().realtime_ns;
+  std::size_t k = 0;  // the killed holder's last turn
+  while (k < turns.size() && !(turns[k].requester == killed && turns[k].last_ns == dead_last)) ++k;
+  REQUIRE(k + 1 < turns.size());  // someone transmitted after it
+  std::vector<double> before_ms, after_ms;
+  for (std::size_t i = 1; i <= k; ++i) before_ms.push_back(GapMs(turns[i - 1], turns[i]));
+  for (std::size_t i = k + 2; i < turns.size(); ++i) after_ms.push_back(GapMs(turns[i - 1], turns[i]));
+  const std::string winner = turns[k + 1].requester;
+  const double takeover_s = 1e-3 * GapMs(turns[k], turns[k + 1]);
+  std::map<std::string, std::size_t> before_kill;
+  for (std::size_t i = 0; i <= k; ++i) before_kill[turns[i].requester] += turns[i].requests;
+  std::printf(
+      "three requesters: A %zu requests, C %zu, D %zu; %zu turns, %zu overlapping; %s killed %.1f ms after its "
+      "last request, %.3f s into its turn; before the kill %zu handovers, gap %s\n",
+      sent["A"].size(), sent["C"].size(), sent["D"].size(), turns.size(), overlaps, killed.c_str(),
+      1e-6 * static_cast<double>(kill_ns - dead_last), 1e-9 * static_cast<double>(dead_last - turns[k].first_ns),
+      before_ms.size(), GapFigures(before_ms).c_str());
+  std::printf(
+      "  %s transmits %.3f s after %s's last request (lease %.2f s + claim %.2f s); then %zu handovers, gap %s\n",
+      winner.c_str(), takeover_s, killed.c_str(), lease_s, claim_s, after_ms.size(), GapFigures(after_ms).c_str());
+  CHECK(overlaps == 0);
+
+  // (2) Before the kill all three took turns, in the round-robin order (the next name after the
+  // holder's, wrapping), each turn ending by a handover: one that failed would wait for a lease and a
+  // claim (>= 0.55 s, below). Each had >= 0.7 s of turns (~350 slots of 2 ms; a loaded machine skips some).
+  for (const std::string& n : requesters) {
+    INFO("requests of " << n << " before the kill");
+    CHECK(before_kill[n] > 100);
+  }
+  const auto next_of = [&](const std::string& n) {
+    const auto it = std::upper_bound(requesters.begin(), requesters.end(), n);
+    return it == requesters.end() ? requesters.front() : *it;
+  };
+  for (std::size_t i = 1; i <= k; ++i) {
+    INFO("turn " << i << " of " << turns[i].requester << " after " << turns[i - 1].requester);
+    CHECK(turns[i].requester == next_of(turns[i - 1].requester));
+  }
+  CHECK(before_ms.size() >= 2);  // the three visited each other
+  for (double g : before_ms) CHECK(g < 450.0);
+  // Every turn lasts turn_s from its acquisition: not more handovers than whole turns fit, plus one.
+  CHECK(static_cast<double>(before_ms.size()) <=
+        1e-9 * static_cast<double>(dead_last - turns[0].first_ns) / turn_s + 1.0);
+
+  // (3) Takeover: a survivor's view of the dead holder's lease ends >= lease after its last heartbeat,
+  // which it sent <= 1 heartbeat before its last request; then the claim wait. 50 ms of slack for
+  // the time between a token poll and the stamp of the request after it (as in the two-requester test).
+  // Upper bound: lease + claim, a second claim wait if a late claim of a smaller name wins, and a
+  // loaded machine's slow loops.
+  CHECK(takeover_s >= lease_s - heartbeat_s + claim_s - 0.05);
+  CHECK(takeover_s < lease_s + 2 * claim_s + 1.2);
+  // Then the survivors alternate by handovers: the dead one's peer timeout has passed before the new
+  // holder's turn ends (REQUIRE above), so no handover goes to it. The run leaves >= 11 - 7 - 2 = 2 s
+  // after the takeover: >= 1 handover.
+  CHECK(after_ms.size() >= 1);
+  for (double g : after_ms) CHECK(g < 450.0);
+  for (std::size_t i = k + 1; i < turns.size(); ++i) CHECK(turns[i].requester != killed);
+
+  // (4) On the token topic as the test received it: the dead one's last sample names itself the
+  // holder (seq s); the claims of seq s + 1 come from survivors only; equal claims go to the smaller
+  // name, and claim_wait exists so that every claim is heard before the claimant transmits: the
+  // smallest claimant is the one that took over, both survivors end up naming it, and it (not a
+  // second holder) hands seq s + 1 on, by handover, to the other survivor.
+  const TokenSeen* dead_sample = nullptr;
+  for (const TokenSeen& s : r.tokens) {
+    if (s.m.sender == killed) dead_sample = &s;
+  }
+  REQUIRE(dead_sample != nullptr);
+  CHECK(dead_sample->m.holder == killed);
+  const uint64_t s_dead = dead_sample->m.seq;
+  std::set<std::string> claimants;
+  std::map<std::string, std::string> named;  // survivor -> holder of seq s + 1 in its last such sample
+  const TokenSeen* handover = nullptr;       // the first sample of seq s + 2
+  for (const TokenSeen& s : r.tokens) {
+    if (s.m.seq == s_dead + 1) {
+      CHECK(s.m.origin == wsr::capture::TokenOrigin::kClaim);
+      if (s.m.holder == s.m.sender) claimants.insert(s.m.sender);
+      named[s.m.sender] = s.m.holder;
+    }
+    if (s.m.seq == s_dead + 2 && !handover) handover = &s;
+  }
+  std::string claim_list;
+  for (const auto& c : claimants) claim_list += c + " ";
+  std::printf("  token: %s held seq %llu; claims of seq %llu by %s; %zu samples seen\n", killed.c_str(),
+              static_cast<unsigned long long>(s_dead), static_cast<unsigned long long>(s_dead + 1), claim_list.c_str(),
+              r.tokens.size());
+  REQUIRE(!claimants.empty());
+  CHECK(claimants.count(killed) == 0);
+  CHECK(*claimants.begin() == winner);
+  for (const std::string& n : survivors) {
+    INFO("survivor " << n << "'s last view of seq s + 1");
+    CHECK(named[n] == winner);
+  }
+  REQUIRE(handover != nullptr);
+  CHECK(handover->m.origin == wsr::capture::TokenOrigin::kHandover);
+  CHECK(handover->m.sender == winner);
+  CHECK(handover->m.holder != winner);
+  CHECK(handover->m.holder != killed);
+  // The same in the survivors' summaries: the winner saw the lease expire and acquired by claim; a
+  // survivor whose claim lost to the winner's counted it.
+  const auto& wt = r.summary.at(winner)["token"];
+  CHECK(wt["expiries_seen"].get<int>() >= 1);
+  CHECK(wt["acquired_by_claim"].get<int>() >= 1);
+  for (const std::string& n : survivors) {
+    if (n != winner && claimants.count(n)) CHECK(r.summary.at(n)["token"]["claims_lost"].get<int>() >= 1);
+    CHECK(r.summary.at(n)["token"]["acquired_by_handover"].get<int>() >= 1);
+  }
+
+  // (5) Every request inside the turns was answered (0 % loss): pairing >= 95 % per link, inside the
+  // requester's own id range; a link to the killed robot counts only the requests sent before the kill.
+  for (const std::string& n : requesters) {
+    std::map<std::string, std::pair<std::size_t, uint32_t>> to;  // neighbour -> (requests, last id)
+    for (const Sent& s : sent[n]) {
+      if (s.neighbour == killed && s.realtime_ns >= kill_ns) continue;
+      ++to[s.neighbour].first;
+      to[s.neighbour].second = s.id;
+    }
+    for (const std::string& nb : kNames) {
+      if (nb == n) continue;
+      INFO("link " << n << "-" << nb);
+      CHECK(PairRate(r, n, nb, to[nb].first, {first_id.at(n), to[nb].second}) >= 0.95);
+    }
   }
 }
 
