@@ -567,10 +567,11 @@ TEST_CASE("csi-capture service: three requesters share the channel, the holder i
 
   // (2) Before the kill all three took turns, in the round-robin order (the next name after the
   // holder's, wrapping), each turn ending by a handover: one that failed would wait for a lease and a
-  // claim (>= 0.55 s, below). Each had >= 0.7 s of turns (~350 slots of 2 ms; a loaded machine skips some).
+  // claim (>= 0.55 s, below). The killed turn began >= t0 + 3.4 s, so the three turns before it began
+  // after the first slot (t0 + 0.3 s): each requester had a whole turn, less what a loaded machine skips.
   for (const std::string& n : requesters) {
     INFO("requests of " << n << " before the kill");
-    CHECK(before_kill[n] > 100);
+    CHECK(static_cast<double>(before_kill[n]) > turn_s * 1e6 / kSlotUs * kRateFloor);
   }
   const auto next_of = [&](const std::string& n) {
     const auto it = std::upper_bound(requesters.begin(), requesters.end(), n);
