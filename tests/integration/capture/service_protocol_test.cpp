@@ -494,8 +494,11 @@ TEST_CASE("csi-capture service: three requesters share the channel, the holder i
   int64_t kill_ns = 0;
   const Result r = Run(team, 11.0, [&](Team& t) {
     // From t0 + 4 s (first slot at t0 + 0.3 s, 1 s turns: all three have had turns), SIGKILL (no
-    // release) the requester transmitting now, 0.2-0.6 s after the previous holder's last request: its
-    // turn began after that request, so it is less than 0.6 s into its 1 s turn and has not handed over.
+    // release) the requester transmitting now, 'from'-0.6 s after the previous holder's last request:
+    // its turn began after that request, so it is less than 0.6 s into its 1 s turn and has not handed
+    // over. 'from' (0.2-0.5 s) varies with the pid in steps prime to the 50 ms heartbeat period, so
+    // runs kill at different phases of the holder's heartbeats (takeover 0.6-0.65 s).
+    const int64_t from_ns = 200'000'000 + 43'000'000 * (::getpid() % 8);
     std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(t.t0_ns)) +
                                   std::chrono::seconds(4));
     const int64_t give_up = t.t0_ns + 7'000'000'000;
@@ -505,13 +508,13 @@ TEST_CASE("csi-capture service: three requesters share the channel, the holder i
       for (const std::string& n : requesters) last[n] = std::max(last[n], LastRequestNs(t.dir, n));
       const auto holder =
           std::max_element(last.begin(), last.end(), [](const auto& x, const auto& y) { return x.second < y.second; });
-      int64_t previous = INT64_MAX;  // the previous holder's last request
+      int64_t previous = 0;  // the previous holder's last request
       for (const auto& [n, ns] : last) {
-        if (n != holder->first) previous = previous == INT64_MAX ? ns : std::max(previous, ns);
+        if (n != holder->first) previous = std::max(previous, ns);
       }
       const bool all_had_turns = std::all_of(last.begin(), last.end(), [](const auto& x) { return x.second > 0; });
       const int64_t now = wsr::WallClockNs();
-      if (all_had_turns && now - holder->second < 20'000'000 && now - previous >= 200'000'000 &&
+      if (all_had_turns && now - holder->second < 20'000'000 && now - previous >= from_ns &&
           now - previous < 600'000'000) {
         ::kill(t.pid[holder->first], SIGKILL);
         kill_ns = wsr::WallClockNs();
