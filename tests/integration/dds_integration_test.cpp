@@ -249,15 +249,14 @@ TEST_CASE("Every robot of a team asks: each one's bearings to all the others equ
 }
 
 TEST_CASE("A requester's radio killed mid-drive: its requests are answered, its neighbours' fail with a status") {
-  // team4_all_ask at speed 4: bravo drives 11.5–19.2 s simulated, i.e. 2.9–4.8 s after the producers
-  // start, which is 1.5 s after the demo starts collecting: 4.4–6.3 s. Its csi-capture (the radio that
-  // holds the channel while it drives) is killed at 5.2 s, mid-drive. Nothing may be lost: bravo's own
-  // request is answered from the part of the drive it captured (or with a failure status), charlie and
+  // team4_all_ask at speed 4: bravo drives 11.5–19.2 s simulated, i.e. 2.9–4.8 s of replay. Its
+  // csi-capture (the radio that holds the channel while it drives) is killed at 3.7 s, mid-drive. Nothing may be lost:
+  // bravo's own request is answered from the part of the drive it captured (or with a failure status), charlie and
   // delta, who drive after the kill, get NEIGHBOUR_STREAM_STOPPED for bravo naming it, and every other
   // link is answered OK as without the fault.
   const std::string scenario = std::string(WSR_SOURCE_DIR) + "/config/scenarios/team4_all_ask.yaml";
   int rc = 0;
-  const json demo = RunDemo("--fault-stop-csi bravo --fault-stop-csi-after 5.2", &rc, "--scenario '" + scenario + "'");
+  const json demo = RunDemo("--fault-stop-csi bravo --fault-stop-csi-after 3.7", &rc, "--scenario '" + scenario + "'");
   REQUIRE(demo["bearings"].size() == 12);
   for (const auto& b : demo["bearings"]) {
     const std::string robot = b["robot"], neighbour = b["neighbour"];
@@ -289,7 +288,8 @@ TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending req
 TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the others are unaffected") {
   const Team team = ChooseTeam("stop");
   int rc = 0;
-  const json demo = RunDemo("--fault-stop-csi tx3 --fault-stop-csi-after 0.5", &rc, team.demo_args);
+  // Killed as the replay starts: tx3 never captures a frame of the moving robot's packets.
+  const json demo = RunDemo("--fault-stop-csi tx3 --fault-stop-csi-after 0", &rc, team.demo_args);
   const auto offline = Offline(team.dataset_root);
   const json* stopped = Find(demo, "tx3");
   REQUIRE(stopped != nullptr);

@@ -16,6 +16,7 @@
 
 #include "commands.hpp"
 #include "dds_options.hpp"
+#include "demo_config.hpp"
 #include "demo_report.hpp"
 #include "demo_run.hpp"
 #include "demo_team.hpp"
@@ -171,10 +172,53 @@ int FreeLoopbackUdpPort() {
 // process and so for every service it starts: Fast DDS then makes each SIMPLE participant a client that
 // announces itself to the server only, instead of to every participant and every port of the peers range
 // (docs/dds.md, "Discovery at scale"). Returns "127.0.0.1:PORT".
+//
+// The server runs with a profile of its own (written to the work directory): loopback only, as the
+// services' participants, and their 4 MB socket buffers. With the system's default receive buffer
+// (212 KB on Debian) the start of a 20-robot team, 100 participants announcing some 1500 endpoints at once,
+// overflowed the server's socket, and Fast DDS 2.9's server drops for good the endpoints of a participant
+// whose own announcement it lost (docs/dds.md, pitfall 21).
+std::string DiscoveryServerXml(const std::string& port) {
+  return R"(<?xml version="1.0" encoding="UTF-8" ?>
+<!-- written by wsr demo: the Discovery Server's participant (server id 0), loopback only -->
+<dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
+  <profiles>
+    <transport_descriptors>
+      <transport_descriptor>
+        <transport_id>wsr_udp_loopback</transport_id>
+        <type>UDPv4</type>
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
+        <interfaceWhiteList><address>127.0.0.1</address></interfaceWhiteList>
+      </transport_descriptor>
+    </transport_descriptors>
+    <participant profile_name="wsr_discovery_server" is_default_profile="true">
+      <rtps>
+        <prefix>44.53.00.5f.45.50.52.4f.53.49.4d.41</prefix>
+        <userTransports><transport_id>wsr_udp_loopback</transport_id></userTransports>
+        <useBuiltinTransports>false</useBuiltinTransports>
+        <sendSocketBufferSize>4194304</sendSocketBufferSize>
+        <listenSocketBufferSize>4194304</listenSocketBufferSize>
+        <builtin>
+          <discovery_config><discoveryProtocol>SERVER</discoveryProtocol></discovery_config>
+          <metatrafficUnicastLocatorList>
+            <locator><udpv4><address>127.0.0.1</address><port>)" +
+         port + R"(</port></udpv4></locator>
+          </metatrafficUnicastLocatorList>
+        </builtin>
+      </rtps>
+    </participant>
+  </profiles>
+</dds>
+)";
+}
+
 std::string StartDiscoveryServer(const std::string& server, ProcessSupervisor& procs, const std::string& work_dir) {
   const std::string port = std::to_string(FreeLoopbackUdpPort());
+  const std::string profile = work_dir + "/discovery-server.xml";
+  WriteTextFile(profile, DiscoveryServerXml(port));
   // SIGINT: the server exits 0 on it (on SIGTERM it dies with 143, which would count as unclean).
-  procs.Start("discovery-server", {server, "-i", "0", "-l", "127.0.0.1", "-p", port},
+  procs.Start("discovery-server", {server, "-i", "0", "-l", "127.0.0.1", "-p", port, "-x", profile},
               work_dir + "/discovery-server.log", {}, SIGINT);
   const std::string locator = "127.0.0.1:" + port;
   ::setenv("ROS_DISCOVERY_SERVER", locator.c_str(), 1);  // server id 0: the first (only) entry

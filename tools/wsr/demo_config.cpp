@@ -10,6 +10,8 @@
 namespace wsr::cli {
 namespace {
 
+constexpr double kDemoReaderWaitS = 60.0;  // producers' wait for their readers (csi-capture, pose-provider)
+
 void Vec(YAML::Emitter& o, const Eigen::Vector3d& v) {
   o << YAML::Flow << YAML::BeginSeq << v.x() << v.y() << v.z() << YAML::EndSeq;
 }
@@ -61,8 +63,12 @@ void Producers(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& r, const
   const bool live = !s.scenario_file.empty();
   o << YAML::Key << "csi_capture" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "source" << YAML::Value << (live ? "simulated" : "dat_replay");
+  // The whole team's readers (its own pairing-service and each neighbour's, on the link topics) before the
+  // first frame: a frame written before its reader matched is lost (VOLATILE). A large team's discovery
+  // can outlast the start time (20 robots: ~12 s through the Discovery Server); the source then catches up
+  // on the frames due meanwhile, late but complete. The timeout only ends a wait for a team that never forms.
   o << YAML::Key << "wait_for_readers" << YAML::Value << team.robots.size();
-  o << YAML::Key << "wait_for_readers_timeout_s" << YAML::Value << 10;
+  o << YAML::Key << "wait_for_readers_timeout_s" << YAML::Value << kDemoReaderWaitS;
   if (live) {
     o << YAML::Key << "simulated" << YAML::Value << YAML::BeginMap;
     SimulatedKeys(o, s, r.sim_name);
@@ -79,6 +85,7 @@ void Producers(YAML::Emitter& o, const DemoTeam& team, const DemoRobot& r, const
 
   o << YAML::Key << "pose_provider" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "wait_for_readers" << YAML::Value << 1;
+  o << YAML::Key << "wait_for_readers_timeout_s" << YAML::Value << kDemoReaderWaitS;
   if (live) {
     o << YAML::Key << "source" << YAML::Value << "simulated";
     if (r.moving) {

@@ -85,25 +85,32 @@ class DemoTeamRun {
       for (const char* svc : kDemoConsumers) Launch(r, svc, cfg);
     }
     WaitForConsumers();
-    say_("consumers up after " + std::to_string(SecondsSince(t_start_ns)) + " s; requesting bearings");
+    const double consumers_up_s = SecondsSince(t_start_ns);
+    say_("consumers up after " + std::to_string(consumers_up_s) + " s; requesting bearings");
+    // The producers start together, once they can have met their readers: 1.5 s from now, or three times
+    // what the consumers took to come up if longer. The producers' participants hold most endpoints (a
+    // csi-capture writes one topic per link), so a large team's discovery takes them longer: at 20 robots
+    // the consumers were up after 5 s and the last csi-capture met its readers 14 s after its start. A frame
+    // due before that is written late (the source catches up), but a requester's window may close without it.
+    const double lead_s = std::max(1.5, 3.0 * consumers_up_s);
     run_s_ = team_.duration_s / std::max(plan_.settings.speed, 0.01);
-    // A given timeout bounds everything; by default the run's length and 30 s more (a 20-robot team whose
-    // robots drive in turn runs for minutes).
-    const double limit_s = plan_.timeout_s > 0 ? plan_.timeout_s : run_s_ + 30.0;
-    const double timeout_s = plan_.repeat ? limit_s : std::min(run_s_ + 30.0, limit_s);
+    // A given timeout bounds everything; by default the lead, the run's length and 30 s more (a 20-robot
+    // team whose robots drive in turn runs for minutes).
+    const double limit_s = plan_.timeout_s > 0 ? plan_.timeout_s : lead_s + run_s_ + 30.0;
+    const double timeout_s = plan_.repeat ? limit_s : std::min(lead_s + run_s_ + 30.0, limit_s);
     // A request waits for its window at most the run's length, within the engine's limit.
-    request_timeout_s_ = std::min({run_s_ + 30.0, limit_s, dds::kMaxRequestTimeoutS});
+    request_timeout_s_ = std::min({lead_s + run_s_ + 30.0, limit_s, dds::kMaxRequestTimeoutS});
     Request();
 
-    // The producers start together, 1.5 s from now.
-    const int64_t start_ms = WallClockNs() / 1000000 + 1500;
+    replay_start_ns_ = WallClockNs() + static_cast<int64_t>(lead_s * 1e9);
+    const int64_t start_ms = replay_start_ns_ / 1000000;
     for (const DemoRobot& r : team_.robots) {
       const std::string cfg = WriteConfig(r, /*producers=*/true, start_ms);
       for (const char* svc : kDemoProducers) Launch(r, svc, cfg);
     }
     const bool live = !plan_.settings.scenario_file.empty();
-    say_(std::string(live ? "simulating live (" : "replaying (") +
-         std::to_string(team_.duration_s / std::max(plan_.settings.speed, 0.01)) + " s)...");
+    say_(std::string(live ? "simulating live (" : "replaying (") + std::to_string(run_s_) + " s, starting in " +
+         std::to_string(lead_s) + " s)...");
     Collect(timeout_s);
     return outcome_;
   }
@@ -228,7 +235,7 @@ class DemoTeamRun {
     const int64_t start_ns = MonotonicNs();
     while (SecondsSince(start_ns) < timeout_s + 5.0) {
       notifier_.Wait(std::chrono::milliseconds(50));
-      InjectFaults(SecondsSince(start_ns));
+      InjectFaults(1e-9 * static_cast<double>(WallClockNs() - replay_start_ns_));  // seconds of replay
       statuses_->queue().TakeAll();
       for (auto& reader : bearings_) {
         for (auto& [b, rx_ns] : reader->queue().TakeAll()) {
@@ -244,7 +251,7 @@ class DemoTeamRun {
         }
       }
       if (plan_.repeat) {
-        const bool run_over = SecondsSince(start_ns) > run_s_ + 5.0;
+        const bool run_over = WallClockNs() - replay_start_ns_ > static_cast<int64_t>((run_s_ + 5.0) * 1e9);
         if (round_ > 0 && (RoundAnswered() || run_over)) CountRound();
         if (run_over) break;
         if (RoundAnswered()) {
@@ -285,6 +292,7 @@ class DemoTeamRun {
   std::map<std::pair<std::string, std::string>, std::optional<DemoAnswer>> round_answers_;
   double run_s_ = 0.0;              // the run's length in wall-clock s at the chosen speed
   double request_timeout_s_ = 0.0;  // each request's timeout_s
+  int64_t replay_start_ns_ = 0;     // wall clock at which the producers' replay (or simulation) starts
   DemoOutcome outcome_;
   bool engine_restarted_ = false, csi_stopped_ = false;
 };

@@ -380,13 +380,18 @@ TEST_CASE("csi-capture service: two requesters share the channel through the tok
   });
   int64_t kill_ns = 0;
   const Result r = Run(team, 9.0, [&](Team& t) {
-    // From t0 + 5 s, kill A (SIGKILL: no release) the moment its sidecar shows it transmitting.
+    // From t0 + 5 s, kill A (SIGKILL: no release) while it transmits, 0.2-0.6 s after D's last request:
+    // A's turn began after that request, so it is inside its 1 s turn and has not handed over (a kill
+    // just after a handover would let D go on at once, not after the lease).
     std::this_thread::sleep_until(std::chrono::system_clock::time_point(std::chrono::nanoseconds(t.t0_ns)) +
                                   std::chrono::seconds(5));
     const int64_t give_up = wsr::WallClockNs() + 3'000'000'000;
+    int64_t d_last = 0;  // the latest seen: a sidecar's tail loses it soon after the turn
     while (wsr::WallClockNs() < give_up) {
       const int64_t last = LastRequestNs(t.dir, "A");
-      if (last > 0 && wsr::WallClockNs() - last < 20'000'000) {  // A transmitted within the last 20 ms
+      d_last = std::max(d_last, LastRequestNs(t.dir, "D"));
+      const int64_t now = wsr::WallClockNs();
+      if (last > d_last && now - last < 20'000'000 && now - d_last >= 200'000'000 && now - d_last < 600'000'000) {
         ::kill(t.pid["A"], SIGKILL);
         kill_ns = wsr::WallClockNs();
         return std::set<std::string>{"A"};
