@@ -38,8 +38,7 @@ CsiCaptureApp::CsiCaptureApp(const service::ServiceContext& context)
   writer_ = participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
       dds::CsiTopic(context.robot.name), dds::TopicKind::kCsi);
   for (const auto& nb : context.robot.neighbours) {
-    links_[nb.mac] = {nb.name,
-                      participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
+    links_[nb.mac] = {participant_->CreateWriter<wsr_msgs::msg::CsiFrame, wsr_msgs::msg::CsiFramePubSubType>(
                           dds::LinkCsiTopic(context.robot.name, nb.name), dds::TopicKind::kCsi),
                       0};
   }

@@ -1,11 +1,11 @@
 #pragma once
 // csi-capture: takes connector messages from the configured CsiSource and publishes every 0xBB record as
 // a CsiFrame on rt/wsr/<robot>/csi, and those of a neighbour's packets also on that link's
-// rt/wsr/<robot>/csi/<neighbour> (docs/dds.md, "Per-link CSI"). Other codes are counted and not published; malformed
-// records are logged, counted and dropped. With the radio configured (source loopback_radio, or netlink with a
-// requester/responder/logger section) the loop also runs the round-robin requester every slot, the
-// user-space responder (stock kernel), the .dat logger, and the requester token on
-// rt/wsr/requester_token (docs/capture.md).
+// rt/wsr/<robot>/csi/<neighbour> (docs/dds.md, "Per-link CSI"). Other codes are counted and not
+// published; malformed records are logged, counted and dropped. With the radio configured (source
+// loopback_radio, or netlink with a requester/responder/logger section) the loop also runs the
+// round-robin requester every slot, the user-space responder (stock kernel), the .dat logger, and the
+// requester token on rt/wsr/requester_token (docs/capture.md).
 
 #include <atomic>
 #include <chrono>
@@ -13,7 +13,6 @@
 #include <memory>
 #include <optional>
 #include <set>
-#include <string>
 
 #include "csi_capture_config.hpp"
 #include "radio/radio_session.hpp"
@@ -55,7 +54,6 @@ class CsiCaptureApp : public service::ServiceApp {
   std::unique_ptr<dds::StatusReporter> status_;
   std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer_;  // every frame
   struct LinkStream {
-    std::string neighbour;
     std::unique_ptr<dds::Writer<wsr_msgs::msg::CsiFrame>> writer;
     uint64_t published = 0;  // reported as published_from:<MAC>, the count its reader ends at
   };
