@@ -96,10 +96,11 @@ class DemoTeamRun {
     run_s_ = team_.duration_s / std::max(plan_.settings.speed, 0.01);
     // A given timeout bounds everything; by default the lead, the run's length and 30 s more (a 20-robot
     // team whose robots drive in turn runs for minutes).
-    const double limit_s = plan_.timeout_s > 0 ? plan_.timeout_s : lead_s + run_s_ + 30.0;
-    const double timeout_s = plan_.repeat ? limit_s : std::min(lead_s + run_s_ + 30.0, limit_s);
+    const double run_and_margin_s = lead_s + run_s_ + 30.0;
+    const double limit_s = plan_.timeout_s > 0 ? plan_.timeout_s : run_and_margin_s;
+    const double timeout_s = plan_.repeat ? limit_s : std::min(run_and_margin_s, limit_s);
     // A request waits for its window at most the run's length, within the engine's limit.
-    request_timeout_s_ = std::min({lead_s + run_s_ + 30.0, limit_s, dds::kMaxRequestTimeoutS});
+    request_timeout_s_ = std::min({run_and_margin_s, limit_s, dds::kMaxRequestTimeoutS});
     Request();
 
     replay_start_ns_ = WallClockNs() + static_cast<int64_t>(lead_s * 1e9);

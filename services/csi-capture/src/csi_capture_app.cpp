@@ -159,16 +159,17 @@ bool CsiCaptureApp::Start(std::chrono::milliseconds period) {
   if (config_.wait_for_readers > 0) {
     // Readers of the whole stream and of the links together: the robot's own pairing-service reads the
     // first, each neighbour's its link (VOLATILE: what is written before a match is lost, pitfall 3).
-    const int64_t deadline_ns = MonotonicNs() + static_cast<int64_t>(config_.wait_for_readers_timeout_s * 1e9);
-    while (MatchedReaders() < config_.wait_for_readers && MonotonicNs() < deadline_ns && !stop_) {
-      status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
-      context_.notifier->Tick();
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
+    const bool ok =
+        dds::WaitUntil([&] { return MatchedReaders() >= config_.wait_for_readers; },
+                       std::chrono::milliseconds(static_cast<int>(config_.wait_for_readers_timeout_s * 1000)),
+                       [&] {
+                         status_->Tick(dds::ServiceState::kStarting, "waiting for readers", period);
+                         context_.notifier->Tick();
+                         return !stop_.load();
+                       });
     if (stop_) return false;
-    const int matched = MatchedReaders();
-    context_.logger->info("{} of {} readers matched{}", matched, config_.wait_for_readers,
-                          matched >= config_.wait_for_readers ? "" : " (timeout: starting anyway)");
+    context_.logger->info("{} of {} readers matched{}", MatchedReaders(), config_.wait_for_readers,
+                          ok ? "" : " (timeout: starting anyway)");
   }
   context_.notifier->Ready(source_->Describe());
   return true;

@@ -151,6 +151,19 @@ class SampleQueue {
 
 class Participant;
 
+// Polls 'reached' every 5 ms until it holds (true), 'timeout' has passed or 'keep_waiting' says to stop
+// (false): waiting for endpoints to match, which Fast DDS reports only as a count.
+inline bool WaitUntil(const std::function<bool()>& reached, std::chrono::milliseconds timeout,
+                      const std::function<bool()>& keep_waiting = {}) {
+  const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(timeout).count();
+  while (!reached()) {
+    if (MonotonicNs() >= deadline_ns) return false;
+    if (keep_waiting && !keep_waiting()) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
 // A typed DataWriter. T is the generated type, PubSub its PubSubType.
 template <typename T>
 class Writer {
@@ -174,13 +187,7 @@ class Writer {
   // match are lost). True when reached.
   bool WaitForReaders(int count, std::chrono::milliseconds timeout,
                       const std::function<bool()>& keep_waiting = {}) const {
-    const int64_t deadline_ns = MonotonicNs() + std::chrono::nanoseconds(timeout).count();
-    while (MatchedReaders() < count) {
-      if (MonotonicNs() >= deadline_ns) return false;
-      if (keep_waiting && !keep_waiting()) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-    return true;
+    return WaitUntil([&] { return MatchedReaders() >= count; }, timeout, keep_waiting);
   }
   // Blocks until every matched reliable reader acknowledged what was written, or 'timeout'.
   bool WaitForAcks(std::chrono::milliseconds timeout) {
