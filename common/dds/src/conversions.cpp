@@ -260,6 +260,8 @@ std::optional<pairing::LinkStatus> LinkStatusOf(int32_t code) {
 wsr_msgs::msg::LinkWindow ToLinkWindowMsg(const pairing::LinkWindow& d) {
   wsr_msgs::msg::LinkWindow m;
   m.header().stamp(ToTimeMsg(d.window_end_s));  // frame_id: the caller's (its poses' frame)
+  m.kind(static_cast<uint8_t>(d.kind));
+  m.part_index(d.part_index);
   m.robot(d.robot);
   m.neighbour(d.neighbour);
   m.window_id(d.window_id);
@@ -316,12 +318,21 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
     return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) + " values, expected 3 x " +
                 std::to_string(np));
   }
+  if (m.kind() > static_cast<uint8_t>(pairing::LinkWindowKind::kClose)) {
+    return fail("kind " + std::to_string(m.kind()) + " is not a link window kind (0, 1 or 2)");
+  }
+  const auto kind = static_cast<pairing::LinkWindowKind>(m.kind());
   const std::optional<pairing::LinkStatus> status = LinkStatusOf(m.status());
   if (!status) return fail("status " + std::to_string(m.status()) + " is not a link window status (0, 1 or 24)");
+  if (kind == pairing::LinkWindowKind::kPart && *status != pairing::LinkStatus::kOk) {
+    return fail("a part has status " + std::to_string(m.status()) + " (a part's status is 0)");
+  }
   for (const auto* stamp : {&m.window_start(), &m.window_end(), &m.last_packet_received()}) {
     if (stamp->nanosec() >= 1000000000u) return fail("a window time has nanosec " + std::to_string(stamp->nanosec()));
   }
   pairing::LinkWindow d;
+  d.kind = kind;
+  d.part_index = m.part_index();
   d.robot = m.robot();
   d.neighbour = m.neighbour();
   d.window_id = m.window_id();
@@ -366,12 +377,20 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
     }
     p.position_m = Eigen::Vector3d(m.packet_position_m()[3 * i], m.packet_position_m()[3 * i + 1],
                                    m.packet_position_m()[3 * i + 2]);
-    // NaN marks a pair outside the trajectory; inside it a position must be given.
-    const bool inside = np > 0 && p.t_s >= d.trajectory.front().t_s && p.t_s <= d.trajectory.back().t_s;
+    // NaN marks a pair outside the trajectory; inside it a position must be given. A part carries
+    // only the poses since the previous part, but only pairs positioned inside the window so far.
     const bool finite = p.position_m.allFinite();
-    if (inside ? !finite : !(finite || p.position_m.array().isNaN().all())) {
-      return fail("packet_position_m[" + std::to_string(i) + "] is not " +
-                  (inside ? "finite inside the trajectory" : "finite or NaN"));
+    if (kind == pairing::LinkWindowKind::kPart) {
+      if (!finite || p.t_s < d.window_start_s || p.t_s > d.window_end_s) {
+        return fail("packet_position_m[" + std::to_string(i) +
+                    "] of a part is not a finite position inside [window_start, window_end]");
+      }
+    } else {
+      const bool inside = np > 0 && p.t_s >= d.trajectory.front().t_s && p.t_s <= d.trajectory.back().t_s;
+      if (inside ? !finite : !(finite || p.position_m.array().isNaN().all())) {
+        return fail("packet_position_m[" + std::to_string(i) + "] is not " +
+                    (inside ? "finite inside the trajectory" : "finite or NaN"));
+      }
     }
     if (finite && !InBounds3(p.position_m.x(), p.position_m.y(), p.position_m.z())) {
       return fail("packet_position_m[" + std::to_string(i) + "] is " + kBoundText);

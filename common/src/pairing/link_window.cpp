@@ -14,4 +14,16 @@ const char* ToString(LinkStatus status) {
   return "unknown";
 }
 
+const char* ToString(LinkWindowKind kind) {
+  switch (kind) {
+    case LinkWindowKind::kComplete:
+      return "complete";
+    case LinkWindowKind::kPart:
+      return "part";
+    case LinkWindowKind::kClose:
+      return "close";
+  }
+  return "unknown";
+}
+
 }  // namespace wsr::pairing

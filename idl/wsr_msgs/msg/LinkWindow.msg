@@ -1,7 +1,17 @@
 # pairing-service -> aoa-engine: one link's paired packets of one motion window, with the poses.
 # Topic /wsr/<robot>/link_window (internal to a robot, but an ordinary topic).
 # stamp = the window's end (robot clock); frame_id = the trajectory's frame.
+# While a window is open its pairs can come in parts, so that the engine sums the profile as they arrive:
+# parts 0, 1, ... (KIND_PART), then one KIND_CLOSE with the rest. A window never sent in parts is one
+# KIND_COMPLETE message, as are windows whose parts the pairing-service withdrew (the final pairing
+# disagreed with a part; the engine then forgets that window's parts).
+uint8 KIND_COMPLETE=0        # the whole window: every pair, the whole trajectory, the counts and status
+uint8 KIND_PART=1            # an open window: the pairs made since the previous part, and the poses since it;
+                             # window_start = the window's first pose, window_end = its latest; status 0
+uint8 KIND_CLOSE=2           # the window's end: the pairs not sent in parts, the whole trajectory, counts, status
 std_msgs/Header header
+uint8 kind                   # KIND_*
+uint32 part_index            # KIND_PART: 0, 1, ... per (neighbour, window_id); KIND_CLOSE: how many parts came before
 string robot
 string neighbour
 uint32 window_id
@@ -18,7 +28,8 @@ uint32 restarts
 float64[] packet_time_s      # per pair: forward record host time, robot clock
 float64[] product            # per pair 30 x (re, im) of F[s]*R[s], subcarrier-major
 float64[] packet_position_m  # per pair (x, y, z): the antenna position at packet_time_s, interpolated
-                             # over the poses below; NaN outside them. Required (3 per pair): the
-                             # aoa-engine steers each pair from it and does not interpolate again
+                             # over the window's poses; NaN outside them (a part holds positioned pairs
+                             # only). Required (3 per pair): the aoa-engine steers each pair from it and
+                             # does not interpolate again
 float64[] pose_time_s        # the window's trajectory (antenna positions): its motion window and start
 float64[] pose_position_m    # 3 per pose

@@ -20,11 +20,21 @@ enum class LinkStatus {
 };
 const char* ToString(LinkStatus status);  // "ok", "no_forward_packets", "neighbour_stream_stopped"
 
+// How a window travels (wsr_msgs LinkWindow KIND_*): whole, or in parts while it is open and then a close.
+enum class LinkWindowKind {
+  kComplete,  // every pair and the whole trajectory (no parts came before, or they are withdrawn)
+  kPart,      // an open window's pairs made since the previous part and the poses since it
+  kClose,     // the pairs not sent in parts, the whole trajectory, counts and status
+};
+const char* ToString(LinkWindowKind kind);  // "complete", "part", "close"
+
 struct LinkWindow {
+  LinkWindowKind kind = LinkWindowKind::kComplete;
+  uint32_t part_index = 0;  // kPart: 0, 1, ... within the window; kClose: the number of parts sent before it
   std::string robot;      // the moving robot (whose CSI holds the forward frames)
   std::string neighbour;  // the other end of the link
   uint32_t window_id = 0;
-  double window_start_s = 0.0;  // first and last pose of the window, robot clock
+  double window_start_s = 0.0;  // first and last pose of the window (of a part: so far), robot clock
   double window_end_s = 0.0;
   int64_t last_packet_received_ns = 0;  // wall clock at which the last frame of the link arrived
   LinkStatus status = LinkStatus::kOk;
@@ -37,7 +47,8 @@ struct LinkWindow {
   // Per pair: forward host time, F·R product and the antenna position at that time (PositionPackets
   // over 'trajectory').
   std::vector<pipeline::PairedPacket> packets;
-  std::vector<trajectory::PoseSample> trajectory;  // the window's antenna positions, sorted by time
+  // The window's antenna positions, sorted by time (a part: those since the previous part).
+  std::vector<trajectory::PoseSample> trajectory;
 };
 
 }  // namespace wsr::pairing
