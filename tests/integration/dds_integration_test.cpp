@@ -78,17 +78,35 @@ json RunDemo(const std::string& extra, int* exit_code = nullptr, const std::stri
   return json::parse(out);
 }
 
+// The offline results for one sample, both ways the aoa-engine may compute it: 'batch' as `wsr eval` does
+// (the default eigen-channel profile), 'streamed' over every channel (profile_tolerance 0), what a
+// profile summed while the window's parts arrived gives (pipeline::StreamingBearing). Which one a live
+// bearing took depends on whether a part of its window came before the close, so both are references.
+struct OfflineSample {
+  wsr::dataset::Sample batch;
+  wsr::dataset::Sample streamed;
+};
+using OfflineSamples = std::map<std::string, OfflineSample>;
+
+OfflineSamples OfflineOf(const wsr::dataset::RunFiles& run, const wsr::dataset::DatasetConfig& config,
+                         wsr::dataset::EvalOptions options) {
+  OfflineSamples out;
+  const auto batch = wsr::dataset::EvaluateRun(run, config, options);
+  options.bearing.profile_tolerance = 0.0;
+  const auto streamed = wsr::dataset::EvaluateRun(run, config, options);
+  for (const auto& s : batch.samples) out[s.neighbour].batch = s;
+  for (const auto& s : streamed.samples) out[s.neighbour].streamed = s;
+  return out;
+}
+
 // The offline results for the demo's run (the first run of the dataset) with the demo's settings:
 // T265 displacement, default BearingConfig, channel from the ground truth.
-std::map<std::string, wsr::dataset::Sample> Offline(const std::string& dataset_root = "") {
+OfflineSamples Offline(const std::string& dataset_root = "") {
   const std::string root = dataset_root.empty() ? wsr::test::RealRunsDir() : dataset_root;
   const auto runs = wsr::dataset::FindRuns(root);
   wsr::dataset::EvalOptions options;
   options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
-  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);
-  std::map<std::string, wsr::dataset::Sample> out;
-  for (const auto& s : result.samples) out[s.neighbour] = s;
-  return out;
+  return OfflineOf(runs.front(), wsr::dataset::ReadDatasetConfig(root), options);
 }
 
 const json* Find(const json& demo, const std::string& neighbour) {
@@ -100,22 +118,46 @@ const json* Find(const json& demo, const std::string& neighbour) {
 
 // 'variance_tolerance': 1e-9 for a replay of the same files; a live simulator publishes poses at full
 // precision while the files hold them rounded to the trajectory CSV's digits, which moves the
-// variance in the 7th digit (and leaves the grid cell of the maximum unchanged).
-void RequireEqualToOffline(const json& b, const wsr::dataset::Sample& s, double variance_tolerance = 1e-9) {
+// variance in the 7th digit (and leaves the grid cell of the maximum unchanged). A streamed bearing's
+// sums are float32 blocks rather than the batch's one pass: its variance agrees to 1e-5 (the profiles to
+// ~2e-6 of the maximum, streaming_bearing_test).
+void RequireEqualToOffline(const json& b, const OfflineSample& offline, double variance_tolerance = 1e-9) {
+  const wsr::dataset::Sample& s = offline.batch;
   INFO("neighbour " << s.neighbour << ": " << b.dump());
   REQUIRE(b["status"] == "OK");
   REQUIRE(s.status == wsr::pipeline::BearingStatus::kOk);
+  REQUIRE(offline.streamed.status == wsr::pipeline::BearingStatus::kOk);
   // Same samples → same numbers: the grid cell is identical, the variance equal to rounding.
-  CHECK(std::abs(b["azimuth_deg"].get<double>() - s.estimated_azimuth_deg) < 1e-9);
-  CHECK(std::abs(b["profile_variance"].get<double>() - s.profile_variance) < variance_tolerance);
+  const double variance = b["profile_variance"].get<double>();
+  const bool as_batch = std::abs(variance - s.profile_variance) < variance_tolerance;
+  const bool as_streamed = std::abs(variance - offline.streamed.profile_variance) < std::max(variance_tolerance, 1e-5);
+  INFO("offline variance " << s.profile_variance << " (batch), " << offline.streamed.profile_variance << " (streamed)");
+  CHECK((as_batch || as_streamed));
+  const wsr::dataset::Sample& same = as_batch ? s : offline.streamed;
+  CHECK(std::abs(b["azimuth_deg"].get<double>() - same.estimated_azimuth_deg) < 1e-9);
   CHECK(b["packets_used"].get<std::size_t>() == s.packets_used);
-  CHECK(b["accepted"].get<bool>() == !s.rejected);
+  CHECK(b["accepted"].get<bool>() == !same.rejected);
   CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - s.groundtruth_azimuth_deg) < 1e-9);
 }
 
+// The demo's localization is the offline one of the same rays, batch or streamed (as its bearings).
+void RequireOfflineLocalization(const json& loc, const wsr::dataset::RunFiles& run,
+                                const wsr::dataset::DatasetConfig& config, wsr::dataset::EvalOptions options,
+                                double tolerance_m) {
+  const auto batch = wsr::dataset::EvaluateRun(run, config, options);
+  options.bearing.profile_tolerance = 0.0;
+  const auto streamed = wsr::dataset::EvaluateRun(run, config, options);
+  REQUIRE(batch.localization.ok);
+  REQUIRE(streamed.localization.ok);
+  const Eigen::Vector2d live(loc["position"][0].get<double>(), loc["position"][1].get<double>());
+  INFO("offline " << batch.localization.rx_est_m.transpose() << " (batch), "
+                  << streamed.localization.rx_est_m.transpose() << " (streamed)");
+  CHECK(((live - batch.localization.rx_est_m.head<2>()).cwiseAbs().maxCoeff() < tolerance_m ||
+         (live - streamed.localization.rx_est_m.head<2>()).cwiseAbs().maxCoeff() < tolerance_m));
+}
+
 // Every offline sample has its demo bearing, equal to it (RequireEqualToOffline).
-void RequireAllEqualToOffline(const json& demo, const std::map<std::string, wsr::dataset::Sample>& offline,
-                              double variance_tolerance = 1e-9) {
+void RequireAllEqualToOffline(const json& demo, const OfflineSamples& offline, double variance_tolerance = 1e-9) {
   for (const auto& [name, s] : offline) {
     const json* b = Find(demo, name);
     REQUIRE(b != nullptr);
@@ -137,12 +179,7 @@ TEST_CASE("Dev run replayed over DDS gives the offline bearings and a localizati
   CHECK(loc["ok"].get<bool>());
   // The offline localization of the same rays (wsr eval's); the services must find the same point.
   const auto runs = wsr::dataset::FindRuns(wsr::test::RealRunsDir());
-  wsr::dataset::EvalOptions options;
-  const auto result =
-      wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::RealRunsDir()), options);
-  REQUIRE(result.localization.ok);
-  CHECK(std::abs(loc["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-6);
-  CHECK(std::abs(loc["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-6);
+  RequireOfflineLocalization(loc, runs.front(), wsr::dataset::ReadDatasetConfig(wsr::test::RealRunsDir()), {}, 1e-6);
   CHECK(rc == 0);
 }
 
@@ -170,11 +207,11 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   REQUIRE(runs.size() == 1);
   wsr::dataset::EvalOptions options;
   options.displacement = wsr::trajectory::TrajectoryFormat::kT265;
-  const auto result = wsr::dataset::EvaluateRun(runs.front(), wsr::dataset::ReadDatasetConfig(work + "/sim"), options);
-  REQUIRE(result.samples.size() == 3);
+  const auto offline = OfflineOf(runs.front(), wsr::dataset::ReadDatasetConfig(work + "/sim"), options);
+  REQUIRE(offline.size() == 3);
   REQUIRE(demo["bearings"].size() == 3);
-  for (const auto& s : result.samples) {
-    const json* b = Find(demo, s.neighbour);
+  for (const auto& [neighbour, s] : offline) {
+    const json* b = Find(demo, neighbour);
     REQUIRE(b != nullptr);
     RequireEqualToOffline(*b, s, 1e-5);
     // The physics: LOS at 3.6-4 m, 20 dB. Against the start pose the error is dominated by the
@@ -184,9 +221,8 @@ TEST_CASE("The default simulated team runs live through the five services and eq
   }
   REQUIRE(demo["localizations"].size() == 1);
   CHECK(demo["localizations"][0]["ok"].get<bool>());
-  REQUIRE(result.localization.ok);
-  CHECK(std::abs(demo["localizations"][0]["position"][0].get<double>() - result.localization.rx_est_m.x()) < 1e-4);
-  CHECK(std::abs(demo["localizations"][0]["position"][1].get<double>() - result.localization.rx_est_m.y()) < 1e-4);
+  RequireOfflineLocalization(demo["localizations"][0], runs.front(), wsr::dataset::ReadDatasetConfig(work + "/sim"),
+                             options, 1e-4);
   std::filesystem::remove_all(work);
 }
 
@@ -218,18 +254,21 @@ TEST_CASE("Every robot of a team asks: each one's bearings to all the others equ
   const auto config = wsr::dataset::ReadDatasetConfig(sim);
   std::size_t compared = 0;
   for (const auto& run : runs) {
-    const auto result = wsr::dataset::EvaluateRun(run, config, options);
-    REQUIRE(result.samples.size() == 3);
+    const OfflineSamples result = OfflineOf(run, config, options);
+    REQUIRE(result.size() == 3);
     const auto rx_mac = wsr::dataset::RxMacOf(config, run);
     REQUIRE(rx_mac.has_value());
     const std::string robot = name_of_mac.at(wsr::csi::FormatMac(*rx_mac));
-    for (const auto& off : result.samples) {
+    for (const auto& [name, both] : result) {
+      const wsr::dataset::Sample& off = both.batch;
       const std::string neighbour = name_of_mac.at(off.mac);
       INFO(robot << " -> " << neighbour);
       const json& b = live.at({robot, neighbour});
       REQUIRE(b["status"] == "OK");
       REQUIRE(off.status == wsr::pipeline::BearingStatus::kOk);
+      // Batch or streamed (OfflineSample): on these runs both give the same cell.
       CHECK(std::abs(b["azimuth_deg"].get<double>() - off.estimated_azimuth_deg) < 1e-9);
+      CHECK(both.streamed.estimated_azimuth_deg == off.estimated_azimuth_deg);
       CHECK(std::abs(static_cast<double>(b["packets_used"].get<std::size_t>()) - off.packets_used) <= 20.0);
       CHECK(std::abs(b["groundtruth_azimuth_deg"].get<double>() - off.groundtruth_azimuth_deg) < 0.2);
       // The physics, as for the default team (same positions): < 8° against the start pose.

@@ -918,6 +918,8 @@ void IncrementalBartlett::Reset() {
 
 std::size_t IncrementalBartlett::packet_count() const { return state_->packets.displacement_m.size(); }
 
+const ApertureData& IncrementalBartlett::packets() const { return state_->packets; }
+
 void IncrementalBartlett::AddPacket(const Eigen::Vector3d& displacement_m,
                                     const std::vector<std::complex<double>>& values) {
   State& s = *state_;

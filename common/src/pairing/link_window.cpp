@@ -20,8 +20,6 @@ const char* ToString(LinkWindowKind kind) {
       return "complete";
     case LinkWindowKind::kPart:
       return "part";
-    case LinkWindowKind::kClose:
-      return "close";
   }
   return "unknown";
 }

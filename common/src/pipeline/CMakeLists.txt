@@ -1,4 +1,4 @@
-add_library(wsr_pipeline STATIC bearing_pipeline.cpp)
+add_library(wsr_pipeline STATIC bearing_pipeline.cpp streaming_bearing.cpp)
 target_link_libraries(wsr_pipeline PUBLIC wsr_base wsr_channel wsr_trajectory wsr_aoa)
 set_target_properties(wsr_pipeline PROPERTIES POSITION_INDEPENDENT_CODE ON)
 wsr_target_defaults(wsr_pipeline)

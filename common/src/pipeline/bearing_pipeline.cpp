@@ -154,6 +154,43 @@ void PositionPackets(const std::vector<trajectory::PoseSample>& trajectory, std:
   }
 }
 
+std::vector<double> ChannelWavenumbers(const BearingConfig& config) {
+  const double fc = ChannelCentreHz(config.channel);
+  const SubcarrierMode mode = config.compat ? SubcarrierMode::kCentre : config.subcarriers;
+  if (mode == SubcarrierMode::kCentre) {
+    return {TwoWayWavenumberRadPerM(config.compat ? fc + kCompatFrequencyShiftHz : fc)};
+  }
+  std::vector<double> kappas(30);
+  for (int s = 0; s < 30; ++s) {
+    // After the slope is removed every subcarrier carries the carrier phase; raw products keep their own.
+    kappas[s] = mode == SubcarrierMode::kAllTrueFrequency ? TwoWayWavenumberRadPerM(fc + SubcarrierOffsetHz(s))
+                                                          : TwoWayWavenumberRadPerM(fc);
+  }
+  return kappas;
+}
+
+void ChannelValues(const PairedPacket& packet, const BearingConfig& config, std::vector<std::complex<double>>* values) {
+  const SubcarrierMode mode = config.compat ? SubcarrierMode::kCentre : config.subcarriers;
+  values->clear();
+  if (mode == SubcarrierMode::kAllSlopeRemoved) {
+    const auto flat = channel::RemoveDelaySlope(packet.product);
+    values->assign(flat.begin(), flat.end());
+  } else if (mode == SubcarrierMode::kAllTrueFrequency) {
+    values->assign(packet.product.begin(), packet.product.end());
+  } else {
+    values->push_back(channel::CentreValue(
+        packet.product, config.compat ? channel::CentreValueRule::kCompat : channel::CentreValueRule::kFix));
+  }
+}
+
+Eigen::Vector3d PacketDisplacementM(const PairedPacket& packet, double motion_start_s,
+                                    const Eigen::Vector3d& start_position_m) {
+  // A packet at the motion start's own time is at the start position. Interpolated over the whole
+  // trajectory it comes out as previous + (start − previous), which may round differently.
+  return packet.t_s == motion_start_s ? Eigen::Vector3d(Eigen::Vector3d::Zero())
+                                      : Eigen::Vector3d(packet.position_m - start_position_m);
+}
+
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
                                     const std::vector<trajectory::PoseSample>& trajectory_in,
                                     const BearingConfig& config) {
@@ -224,36 +261,21 @@ LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,
     for (std::size_t j = 0; j < cap; ++j) selected.push_back(first + j * out.packets_used / cap);
   }
 
-  const double fc = ChannelCentreHz(config.channel);
-  const SubcarrierMode mode = config.compat ? SubcarrierMode::kCentre : config.subcarriers;
-  const bool all_subcarriers = mode != SubcarrierMode::kCentre;
-  out.data.channels.assign(all_subcarriers ? 30 : 1, aoa::SubcarrierChannel{});
-  const double kappa = TwoWayWavenumberRadPerM(config.compat ? fc + kCompatFrequencyShiftHz : fc);
-  for (int s = 0; s < static_cast<int>(out.data.channels.size()); ++s) {
-    // After the slope is removed every subcarrier carries the carrier phase; raw products keep their own.
-    out.data.channels[s].wavenumber_rad_per_m =
-        mode == SubcarrierMode::kAllTrueFrequency ? TwoWayWavenumberRadPerM(fc + SubcarrierOffsetHz(s)) : kappa;
+  const std::vector<double> kappas = ChannelWavenumbers(config);
+  out.data.channels.assign(kappas.size(), aoa::SubcarrierChannel{});
+  for (std::size_t s = 0; s < kappas.size(); ++s) {
+    out.data.channels[s].wavenumber_rad_per_m = kappas[s];
     out.data.channels[s].values.reserve(selected.size());
   }
   out.data.displacement_m.reserve(selected.size());
+  std::vector<std::complex<double>> values;
   for (std::size_t idx : selected) {
     const PairedPacket& p = packets[idx];
     if (!p.position_m.allFinite()) continue;  // not inside the trajectory: cannot happen for a positioned packet
-    // A packet at the motion start's own time is at the start position. Interpolated over the whole
-    // trajectory it comes out as previous + (start − previous), which may round differently.
-    const Eigen::Vector3d displacement_m =
-        p.t_s == t0 ? Eigen::Vector3d(Eigen::Vector3d::Zero()) : Eigen::Vector3d(p.position_m - out.start_position_m);
-    out.data.displacement_m.push_back(displacement_m);
+    out.data.displacement_m.push_back(PacketDisplacementM(p, t0, out.start_position_m));
     out.packet_times_s.push_back(p.t_s);
-    if (mode == SubcarrierMode::kAllSlopeRemoved) {
-      const auto flat = channel::RemoveDelaySlope(p.product);
-      for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(flat[s]);
-    } else if (mode == SubcarrierMode::kAllTrueFrequency) {
-      for (int s = 0; s < 30; ++s) out.data.channels[s].values.push_back(p.product[s]);
-    } else {
-      out.data.channels[0].values.push_back(channel::CentreValue(
-          p.product, config.compat ? channel::CentreValueRule::kCompat : channel::CentreValueRule::kFix));
-    }
+    ChannelValues(p, config, &values);
+    for (std::size_t s = 0; s < values.size(); ++s) out.data.channels[s].values.push_back(values[s]);
   }
   return out;
 }
@@ -307,57 +329,82 @@ void RefineNearField(const LinkAperture& aperture, const BearingConfig& config, 
 
 }  // namespace
 
-BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config) {
-  BearingEstimate est;
-  est.status = aperture.status;
-  est.detail = aperture.detail;
-  if (aperture.status != BearingStatus::kOk) return est;
-
-  aoa::ProfileOptions options;
-  options.threads = std::max(1, config.threads);
-  options.normalize_max = true;
-  options.tolerance = config.profile_tolerance;
-
-  if (config.compat) {
-    // The reference's 2D mode: inclusive grid, planar steering, its peak and variance rules.
-    options.dimension = aoa::ProfileDimension::kPlanar;
-    est.profile = aoa::ComputeProfile(aperture.data, CompatGrid(), options);
-    const std::vector<double>& v = est.profile.values;
-    const int radius = std::max(1, static_cast<int>(std::lround(config.peaks.min_separation_deg)));
-    const std::vector<int> rows = aoa::compat::TopPeakRows(v, config.peaks.max_count, radius);
-    for (int r : rows) {
-      aoa::ProfilePeak p;
-      p.azimuth_index = r;
-      p.azimuth_deg = est.profile.grid.AzimuthDeg(r);
-      p.magnitude = v[r];
-      est.top_peaks.push_back(p);
-    }
-    est.azimuth_deg = est.top_peaks.front().azimuth_deg;
-    est.polar_deg = 90.0;
-    est.peaks_above_threshold = aoa::compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
-    est.profile_variance = aoa::compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
-    est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
-    est.plane_azimuth_deg = est.azimuth_deg;
-    est.origin_m = ApertureCentroidM(aperture);  // a plane wave's, whatever the reference calls it
-    return est;
-  }
-
-  aoa::AngleGrid grid = config.grid;
-  aoa::AoaProfile azimuth_profile;
+ProfileSetup BearingProfileSetup(const BearingConfig& config) {
+  ProfileSetup setup;
+  setup.grid = config.grid;
+  setup.options.threads = std::max(1, config.threads);
+  setup.options.normalize_max = true;
+  setup.options.tolerance = config.profile_tolerance;
   switch (config.method) {
     case SteeringMethod::kPlanar:
-      options.dimension = aoa::ProfileDimension::kPlanar;
-      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
-      azimuth_profile = est.profile;
+      setup.options.dimension = aoa::ProfileDimension::kPlanar;
       break;
     case SteeringMethod::kPlanarFreeScale: {
       // sinθ scales the whole planar phase: searching θ near the horizon is an aperture-scale search.
+      aoa::AngleGrid& grid = setup.grid;
       const double step = grid.n_polar > 0 ? (grid.polar_max_deg - grid.polar_min_deg) / grid.n_polar : 1.0;
       grid.polar_min_deg = config.planar_polar_min_deg;
       grid.polar_max_deg = config.planar_polar_max_deg;
       grid.n_polar = std::max(1, static_cast<int>(std::lround((grid.polar_max_deg - grid.polar_min_deg) / step)));
-      options.dimension = aoa::ProfileDimension::kSpatial;
-      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
+      setup.options.dimension = aoa::ProfileDimension::kSpatial;
+      break;
+    }
+    case SteeringMethod::kSpatial:
+      setup.options.dimension = aoa::ProfileDimension::kSpatial;
+      break;
+  }
+  return setup;
+}
+
+BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config) {
+  if (aperture.status != BearingStatus::kOk) return EstimateFromProfile(aperture, config, {});  // the status alone
+  if (!config.compat) {
+    const ProfileSetup setup = BearingProfileSetup(config);
+    return EstimateFromProfile(aperture, config, aoa::ComputeProfile(aperture.data, setup.grid, setup.options));
+  }
+  BearingEstimate est;
+  aoa::ProfileOptions options;
+  options.threads = std::max(1, config.threads);
+  options.normalize_max = true;
+  options.tolerance = config.profile_tolerance;
+  // The reference's 2D mode: inclusive grid, planar steering, its peak and variance rules.
+  options.dimension = aoa::ProfileDimension::kPlanar;
+  est.profile = aoa::ComputeProfile(aperture.data, CompatGrid(), options);
+  const std::vector<double>& v = est.profile.values;
+  const int radius = std::max(1, static_cast<int>(std::lround(config.peaks.min_separation_deg)));
+  const std::vector<int> rows = aoa::compat::TopPeakRows(v, config.peaks.max_count, radius);
+  for (int r : rows) {
+    aoa::ProfilePeak p;
+    p.azimuth_index = r;
+    p.azimuth_deg = est.profile.grid.AzimuthDeg(r);
+    p.magnitude = v[r];
+    est.top_peaks.push_back(p);
+  }
+  est.azimuth_deg = est.top_peaks.front().azimuth_deg;
+  est.polar_deg = 90.0;
+  est.peaks_above_threshold = aoa::compat::PeaksAboveThreshold(v, rows, 100.0 * config.peaks.min_relative_magnitude);
+  est.profile_variance = aoa::compat::ProfileVariance(v, std::max(1, config.grid.n_polar));
+  est.rejected = aoa::RejectByVariance(est.profile_variance, config.variance_threshold);
+  est.plane_azimuth_deg = est.azimuth_deg;
+  est.origin_m = ApertureCentroidM(aperture);  // a plane wave's, whatever the reference calls it
+  return est;
+}
+
+BearingEstimate EstimateFromProfile(const LinkAperture& aperture, const BearingConfig& config, aoa::AoaProfile profile) {
+  BearingEstimate est;
+  est.status = aperture.status;
+  est.detail = aperture.detail;
+  if (aperture.status != BearingStatus::kOk) return est;
+  const ProfileSetup setup = BearingProfileSetup(config);
+  const aoa::ProfileOptions& options = setup.options;
+  est.profile = std::move(profile);
+  aoa::AoaProfile azimuth_profile;
+  switch (config.method) {
+    case SteeringMethod::kPlanar:
+      azimuth_profile = est.profile;
+      break;
+    case SteeringMethod::kPlanarFreeScale: {
+      const aoa::AngleGrid& grid = setup.grid;
       azimuth_profile.grid = grid;
       azimuth_profile.grid.n_polar = 1;
       azimuth_profile.grid.polar_min_deg = azimuth_profile.grid.polar_max_deg = 90.0;
@@ -370,8 +417,6 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
       break;
     }
     case SteeringMethod::kSpatial:
-      options.dimension = aoa::ProfileDimension::kSpatial;
-      est.profile = aoa::ComputeProfile(aperture.data, grid, options);
       break;
   }
 

@@ -1,17 +1,16 @@
 # pairing-service -> aoa-engine: one link's paired packets of one motion window, with the poses.
 # Topic /wsr/<robot>/link_window (internal to a robot, but an ordinary topic).
 # stamp = the window's end (robot clock); frame_id = the trajectory's frame.
-# While a window is open its pairs can come in parts, so that the engine sums the profile as they arrive:
-# parts 0, 1, ... (KIND_PART), then one KIND_CLOSE with the rest. A window never sent in parts is one
-# KIND_COMPLETE message, as are windows whose parts the pairing-service withdrew (the final pairing
-# disagreed with a part; the engine then forgets that window's parts).
+# While a window is open its pairs can also come in parts, so that the engine sums the profile as they
+# arrive (KIND_PART 0, 1, ...). The window itself is always one KIND_COMPLETE message at its close, with
+# every pair: the engine checks what it summed against it and adds what it missed, so a lost part, an
+# engine started mid-window or a pairing that changed at the close costs time, never a wrong bearing.
 uint8 KIND_COMPLETE=0        # the whole window: every pair, the whole trajectory, the counts and status
 uint8 KIND_PART=1            # an open window: the pairs made since the previous part, and the poses since it;
                              # window_start = the window's first pose, window_end = its latest; status 0
-uint8 KIND_CLOSE=2           # the window's end: the pairs not sent in parts, the whole trajectory, counts, status
 std_msgs/Header header
 uint8 kind                   # KIND_*
-uint32 part_index            # KIND_PART: 0, 1, ... per (neighbour, window_id); KIND_CLOSE: how many parts came before
+uint32 part_index            # KIND_PART: 0, 1, ... per (neighbour, window_id); KIND_COMPLETE: the parts sent before it
 string robot
 string neighbour
 uint32 window_id

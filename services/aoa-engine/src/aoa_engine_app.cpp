@@ -76,6 +76,10 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
     }
     return;
   }
+  if (data->kind == pairing::LinkWindowKind::kPart) {
+    HandlePart(std::move(*data));
+    return;
+  }
   auto& list = windows_[data->neighbour];
   for (auto it = list.begin(); it != list.end(); ++it) {
     if (it->data.window_id != data->window_id) continue;
@@ -93,16 +97,92 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   // A frame name from the wire is kept if it is one (ROS names are short); else the configured frame.
   const std::string& frame = msg.header().frame_id();
   const bool frame_ok = !frame.empty() && frame.size() <= 256;
-  const std::size_t pairs = data->packets.size();
-  list.push_back({std::move(*data), frame_ok ? frame : config_.frame_id, std::nullopt, pairs});
+  Window arrived;
+  arrived.frame_id = frame_ok ? frame : config_.frame_id;
+  arrived.pairs = data->packets.size();
+  // The window's parts are done; what was summed from them is checked against it in Compute.
+  const auto open = open_.find({data->neighbour, data->window_id});
+  if (open != open_.end()) {
+    if (open->second.window_start_s == data->window_start_s) arrived.stream = std::move(open->second.stream);
+    open_.erase(open);
+  }
+  arrived.data = std::move(*data);
+  list.push_back(std::move(arrived));
   while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
   Window& w = list.back();
-  context_.logger->info("window {} for {}: {} pairs", w.data.window_id, w.data.neighbour, w.pairs);
+  context_.logger->info("window {} for {}: {} pairs{}", w.data.window_id, w.data.neighbour, w.pairs,
+                        w.stream ? " (profile summed while it was open)" : "");
   if (config_.auto_publish) {
     Pending unasked;
     unasked.request.robot = context_.robot.name;
     unasked.neighbour = w.data.neighbour;
     Answer(unasked, w);
+  }
+}
+
+void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
+  ++parts_;
+  const std::string neighbour = part.neighbour;
+  auto it = open_.find({neighbour, part.window_id});
+  if (it != open_.end() && it->second.window_start_s != part.window_start_s) {
+    open_.erase(it);  // the id of another window (a restarted pairing-service's clock went back)
+    it = open_.end();
+  }
+  if (it == open_.end()) {
+    // A new window of this link. Older ones still open never got their close (their pairing-service
+    // restarted): keep at most the previous one, whose close may still be on its way.
+    for (auto o = open_.begin(); o != open_.end();) {
+      const bool stale = o->first.first == neighbour && o->first.second + 1 < part.window_id;
+      if (stale) ++abandoned_;
+      o = stale ? open_.erase(o) : std::next(o);
+    }
+    it = open_.emplace(std::make_pair(neighbour, part.window_id), OpenWindow{}).first;
+    it->second.window_start_s = part.window_start_s;
+  }
+  OpenWindow& o = it->second;
+  if (part.part_index < o.next_part) return;  // a re-delivery
+  if (part.part_index > o.next_part) ++part_gaps_;  // the close fills in what the lost parts had
+  o.next_part = part.part_index + 1;
+  const std::size_t max_poses = static_cast<std::size_t>(config_.max_open_window_poses);
+  if (o.poses.size() + part.trajectory.size() > max_poses ||
+      (o.stream && o.stream->added_packets() + o.stream->waiting_packets() + part.packets.size() >
+                       static_cast<std::size_t>(config_.max_open_window_pairs))) {
+    // Over the bounds: this window is computed at its close, as if it had come whole.
+    ++stream_overflow_;
+    o.poses = std::vector<trajectory::PoseSample>();
+    o.stream.reset();
+    o.next_part = UINT32_MAX;  // ignore its further parts
+    return;
+  }
+  o.poses.insert(o.poses.end(), part.trajectory.begin(), part.trajectory.end());
+  if (o.stream) {
+    o.stream->AddPoses(part.trajectory);
+    o.stream->AddPairs(part.packets);
+  }
+}
+
+bool AoaEngineApp::Wanted(const std::string& neighbour) const {
+  if (config_.auto_publish) return true;
+  return std::any_of(pending_.begin(), pending_.end(), [&](const Pending& p) { return p.neighbour == neighbour; });
+}
+
+std::size_t AoaEngineApp::StreamingLinks() const {
+  std::size_t n = 0;
+  for (const auto& [name, o] : open_) n += o.stream != nullptr;
+  for (const auto& [name, list] : windows_) {
+    for (const Window& w : list) n += w.stream != nullptr;
+  }
+  return n;
+}
+
+void AoaEngineApp::StartWantedStreams() {
+  if (config_.max_streaming_links <= 0 || !pipeline::StreamingBearing::Supports(config_.bearing)) return;
+  for (auto& [key, o] : open_) {
+    if (o.stream || o.next_part == UINT32_MAX || !Wanted(key.first)) continue;
+    if (StreamingLinks() >= static_cast<std::size_t>(config_.max_streaming_links)) return;
+    // From the window's first pose on; the pairs of the parts before now are added at the close.
+    o.stream = std::make_unique<pipeline::StreamingBearing>(config_.bearing);
+    o.stream->AddPoses(o.poses);
   }
 }
 
@@ -129,7 +209,15 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   // The pairing-service's counts are the link's; the aperture only sees the pairs.
   aperture.packets_forward = w.data.packets_forward;
   aperture.packets_reverse = w.data.packets_reverse;
-  c.estimate = pipeline::EstimateBearing(aperture, config_.bearing);
+  const bool streamed = w.stream != nullptr;
+  if (streamed) {
+    c.estimate = w.stream->Finish(aperture);
+    refolds_ += w.stream->refolds();
+    w.stream.reset();
+    ++streamed_;
+  } else {
+    c.estimate = pipeline::EstimateBearing(aperture, config_.bearing);
+  }
   const double compute_ms = static_cast<double>(MonotonicNs() - begin_ns) * 1e-6;
   c.bearing = dds::ToBearingMsg(WindowContext(w), c.estimate, aperture, compute_ms);
   // Only the profile, the answer and the arrival count outlive this: the window's pairs and poses
@@ -142,9 +230,10 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   w.data.trajectory = std::vector<trajectory::PoseSample>();
   last_compute_ms_ = compute_ms;
   ++computed_;
-  context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms)",
+  context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms{})",
                         context_.robot.name, w.data.neighbour, w.data.window_id, ToString(c.estimate.status),
-                        c.estimate.azimuth_deg, c.estimate.profile_variance, aperture.packets_used, compute_ms);
+                        c.estimate.azimuth_deg, c.estimate.profile_variance, aperture.packets_used, compute_ms,
+                        streamed ? ", streamed" : "");
   w.computed = std::move(c);
   return *w.computed;
 }
@@ -308,7 +397,15 @@ int AoaEngineApp::Run() {
       HandleWindow(std::move(msg));
     }
     for (auto& received : requests_in_->queue().TakeAllWithSenders()) HandleRequest(received.sample, received.sender);
+    StartWantedStreams();
     ServicePending(WallClockNs());
+    // A closed window's sums are kept only for an answer now: nobody asked, so free them (a later
+    // request computes it at once).
+    for (auto& [neighbour, list] : windows_) {
+      for (Window& w : list) {
+        if (!w.computed) w.stream.reset();
+      }
+    }
     status_->SetCounter("pending_requests", pending_.size());
     status_->SetCounter("answered_requests", answered_);
     status_->SetCounter("timeouts", timeouts_);
@@ -320,6 +417,13 @@ int AoaEngineApp::Run() {
     status_->SetCounter("requests_over_participant_cap", over_participant_cap_);
     status_->SetCounter("requests_over_total_cap", over_total_cap_);
     status_->SetCounter("windows_ahead_of_clock", windows_ahead_);
+    status_->SetCounter("window_parts", parts_);
+    status_->SetCounter("bearings_streamed", streamed_);
+    status_->SetCounter("streaming_links", StreamingLinks());
+    status_->SetCounter("window_part_gaps", part_gaps_);
+    status_->SetCounter("abandoned_open_windows", abandoned_);
+    status_->SetCounter("open_windows_over_bounds", stream_overflow_);
+    status_->SetCounter("stream_refolds", refolds_);
     status_->SetCounter("last_compute_us", static_cast<uint64_t>(last_compute_ms_ * 1000));
     status_->Tick(dds::ServiceState::kRunning, std::to_string(pending_.size()) + " pending", period);
     context_.notifier->Tick();

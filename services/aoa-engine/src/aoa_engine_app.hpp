@@ -3,6 +3,10 @@
 // BearingRequests (rt/wsr/bearing_request) with wsr::pipeline::BuildApertureFromPairs (each pair at the antenna
 // position the pairing-service sent with it) and wsr::pipeline::EstimateBearing, publishes Bearings
 // (rt/wsr/<robot>/bearing) and, on request, AOA profiles; optionally one bearing per link after every window.
+// While a window is open its pairs may also come in parts (LinkWindow KIND_PART): when a request for that
+// link is pending (or auto_publish is on), its profile is summed as they arrive (pipeline::StreamingBearing,
+// at most max_streaming_links at once), so the complete window at the close leaves little to compute. The
+// complete window stays the reference: what the parts missed is added then.
 // Requests wait (bounded) until a matching window exists or their deadline passes; a failure is
 // always answered with a status code, never with an older window's numbers.
 
@@ -23,6 +27,7 @@
 #include "wsr/dds/status.hpp"
 #include "wsr/pairing/link_window.hpp"
 #include "wsr/pipeline/bearing_pipeline.hpp"
+#include "wsr/pipeline/streaming_bearing.hpp"
 #include "wsr/service/service_main.hpp"
 
 namespace wsr::aoa_engine {
@@ -48,6 +53,16 @@ class AoaEngineApp : public service::ServiceApp {
     std::string frame_id;  // the poses' frame the window came in (the bearing's frame)
     std::optional<Computed> computed;
     std::size_t pairs = 0;  // data.packets.size() on arrival: Compute releases the pairs
+    // The profile summed while the window was open (released after Compute or when nobody asked).
+    std::unique_ptr<pipeline::StreamingBearing> stream;
+  };
+  // A window of one link whose parts are arriving: its poses so far (a stream started later needs the
+  // window's first pose) and, when the link is wanted, the profile summed so far.
+  struct OpenWindow {
+    double window_start_s = 0.0;
+    uint32_t next_part = 0;
+    std::vector<trajectory::PoseSample> poses;
+    std::unique_ptr<pipeline::StreamingBearing> stream;
   };
   struct Pending {
     dds::BearingRequestData request;
@@ -57,6 +72,11 @@ class AoaEngineApp : public service::ServiceApp {
   };
 
   void HandleWindow(wsr_msgs::msg::LinkWindow&& msg);
+  void HandlePart(pairing::LinkWindow&& part);
+  // Starts summing the open windows of links that a pending request (or auto_publish) waits for.
+  void StartWantedStreams();
+  bool Wanted(const std::string& neighbour) const;
+  std::size_t StreamingLinks() const;
   void HandleRequest(const wsr_msgs::msg::BearingRequest& msg, const dds::SenderId& sender);
   // The window a request is satisfied by, or nullptr (still pending).
   Window* Match(const Pending& pending);
@@ -79,6 +99,8 @@ class AoaEngineApp : public service::ServiceApp {
   std::unique_ptr<dds::Reader<wsr_msgs::msg::LinkWindow>> windows_in_;
   std::unique_ptr<dds::Reader<wsr_msgs::msg::BearingRequest>> requests_in_;
   std::map<std::string, std::deque<Window>> windows_;
+  // Per (neighbour, window id): a link's next window can open before the previous one is released.
+  std::map<std::pair<std::string, uint32_t>, OpenWindow> open_;
   std::vector<Pending> pending_;
   // (sender, requester, request_id): a forged requester name cannot mark another participant's request as seen.
   using RequestKey = std::tuple<dds::SenderId, std::string, uint32_t>;
@@ -87,6 +109,7 @@ class AoaEngineApp : public service::ServiceApp {
   std::atomic<bool> stop_{false};
   uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0, window_id_reused_ = 0;
   uint64_t bad_requests_ = 0, over_participant_cap_ = 0, over_total_cap_ = 0, windows_ahead_ = 0;
+  uint64_t parts_ = 0, part_gaps_ = 0, streamed_ = 0, abandoned_ = 0, stream_overflow_ = 0, refolds_ = 0;
   double last_compute_ms_ = 0.0;
   uint64_t logged_ = 0;
 };

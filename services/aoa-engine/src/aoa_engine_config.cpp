@@ -13,6 +13,9 @@ AoaEngineConfig LoadAoaEngineConfig(const config::Node& s) {
   c.max_pending_per_participant =
       s.Int("max_pending_per_participant", c.max_pending_per_participant, 1, c.max_pending_requests);
   c.windows_per_neighbour = s.Int("windows_per_neighbour", c.windows_per_neighbour, 1, 1000);
+  c.max_streaming_links = s.Int("max_streaming_links", c.max_streaming_links, 0, 1000);
+  c.max_open_window_pairs = s.Int("max_open_window_pairs", c.max_open_window_pairs, 1, 1000000);
+  c.max_open_window_poses = s.Int("max_open_window_poses", c.max_open_window_poses, 1, 10000000);
   c.max_clock_ahead_s = s.Double("max_clock_ahead_s", c.max_clock_ahead_s, 0.0, 3600.0);
   c.status_period_s = s.Double("status_period_s", c.status_period_s, 0.05, 60.0);
   c.frame_id = s.String("frame_id", c.frame_id);

@@ -17,6 +17,13 @@ struct AoaEngineConfig {
   // Of those, what one requesting participant (DDS GUID prefix) may hold: one flooder cannot take them all.
   int max_pending_per_participant = 32;
   int windows_per_neighbour = 4;
+  // Links whose profile is summed while their window's parts arrive (pipeline::StreamingBearing), so that
+  // only the last block is left at the close. Each costs ≈ 4 floats per grid cell and channel (≈ 4.5 MB
+  // on the default grid) while its window is open; further links are computed at the close. 0 = off.
+  int max_streaming_links = 4;
+  // An open window's parts are held until its close: at most this many pairs (≈ 0.5 kB each) and poses.
+  int max_open_window_pairs = 50000;
+  int max_open_window_poses = 100000;
   // A request stamped further ahead of this robot's clock is refused (BAD_REQUEST): its deadline would
   // hold a pending slot that long. Requesters' clocks are other machines' (NTP-close, not equal).
   // The same bound holds for a link window's last_packet_received (pairing-service host's clock).

@@ -69,6 +69,8 @@ class IncrementalBartlett {
   // be added afterwards.
   AoaProfile Finish();
   std::size_t packet_count() const;
+  // The packets added so far, in order (the channels in the wavenumbers' order).
+  const ApertureData& packets() const;
   void Reset();
 
  private:

@@ -20,17 +20,17 @@ enum class LinkStatus {
 };
 const char* ToString(LinkStatus status);  // "ok", "no_forward_packets", "neighbour_stream_stopped"
 
-// How a window travels (wsr_msgs LinkWindow KIND_*): whole, or in parts while it is open and then a close.
+// How a window travels (wsr_msgs LinkWindow KIND_*): while it is open, optionally in parts (for an engine
+// that sums as they arrive); at its close always whole, with every pair.
 enum class LinkWindowKind {
-  kComplete,  // every pair and the whole trajectory (no parts came before, or they are withdrawn)
+  kComplete,  // the closed window: every pair, the whole trajectory, counts and status
   kPart,      // an open window's pairs made since the previous part and the poses since it
-  kClose,     // the pairs not sent in parts, the whole trajectory, counts and status
 };
-const char* ToString(LinkWindowKind kind);  // "complete", "part", "close"
+const char* ToString(LinkWindowKind kind);  // "complete", "part"
 
 struct LinkWindow {
   LinkWindowKind kind = LinkWindowKind::kComplete;
-  uint32_t part_index = 0;  // kPart: 0, 1, ... within the window; kClose: the number of parts sent before it
+  uint32_t part_index = 0;  // kPart: 0, 1, ... within the window; kComplete: the number of parts sent before it
   std::string robot;      // the moving robot (whose CSI holds the forward frames)
   std::string neighbour;  // the other end of the link
   uint32_t window_id = 0;

@@ -146,6 +146,14 @@ void PositionPackets(const std::vector<trajectory::PoseSample>& trajectory, std:
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets,
                                     const std::vector<trajectory::PoseSample>& trajectory, const BearingConfig& config);
 
+// The pieces of an aperture, one packet at a time (what BuildApertureFromPairs and StreamingBearing share):
+// the channels' wavenumbers (rad/m, one per channel value), a pair's channel values in that order, and its
+// displacement from the motion start (time motion_start_s, position start_position_m).
+std::vector<double> ChannelWavenumbers(const BearingConfig& config);
+void ChannelValues(const PairedPacket& packet, const BearingConfig& config, std::vector<std::complex<double>>* values);
+Eigen::Vector3d PacketDisplacementM(const PairedPacket& packet, double motion_start_s,
+                                    const Eigen::Vector3d& start_position_m);
+
 struct BearingEstimate {
   BearingStatus status = BearingStatus::kOk;
   std::string detail;
@@ -171,6 +179,18 @@ struct BearingEstimate {
 
 // Profile, peaks and variance of a built aperture.
 BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfig& config);
+
+// The grid and options of the bearing profile of a non-compat 'config' (the method's steering; the
+// free-scale polar window): what EstimateBearing computes, and what a StreamingBearing sums.
+struct ProfileSetup {
+  aoa::AngleGrid grid;
+  aoa::ProfileOptions options;
+};
+ProfileSetup BearingProfileSetup(const BearingConfig& config);
+
+// EstimateBearing from an already computed profile of 'aperture' over BearingProfileSetup(config),
+// normalized to its maximum: peaks, variance, the near-field refinement (non-compat configs).
+BearingEstimate EstimateFromProfile(const LinkAperture& aperture, const BearingConfig& config, aoa::AoaProfile profile);
 
 // Ground-truth bearing from 'from' to 'to' in degrees: azimuth CCW from +x, polar angle from +z.
 struct TrueBearing {
