@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -18,9 +19,13 @@
 
 #include <catch2/catch.hpp>
 
+#include "test_data.hpp"
 #include "test_domain.hpp"
+#include "wsr/channel/pairing.hpp"
+#include "wsr/core/angles.hpp"
 #include "wsr/core/clock.hpp"
 #include "wsr/csi/csi_record.hpp"
+#include "wsr/csi/dat_io.hpp"
 #include "wsr/dds/conversions.hpp"
 #include "wsr/dds/participant.hpp"
 #include "wsr/dds/topics.hpp"
@@ -618,4 +623,142 @@ TEST_CASE("Two requesters asking for one window get one computation, each answer
   const Heartbeat hb =
       status.WaitFor([](const Heartbeat& h) { return Count(h, "bearings_computed") >= 1; }, std::chrono::seconds(30));
   CHECK(Count(hb, "bearings_computed") == 1);
+}
+
+namespace {
+
+// One real link (the fixture's LOS run, rx ← tx2, mocap poses) as the pairing-service sends it: parts of
+// the pairs and poses every 0.5 s of pose time (pairs only once a later pose positions them), then the
+// complete window.
+struct PartedWindow {
+  std::vector<wsr::pairing::LinkWindow> parts;
+  wsr::pairing::LinkWindow complete;
+};
+
+PartedWindow FixtureLink(uint32_t id) {
+  const std::string dir =
+      wsr::test::RealRunsDir() + "/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1/";
+  const std::string stamp = "2021-06-27_202550";
+  const wsr::csi::MacAddress rx_mac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
+  const wsr::csi::MacAddress tx2_mac{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A};
+  const auto forward =
+      wsr::channel::FilterByMac(wsr::csi::ReadDatFile(dir + "csi_rx_" + stamp + ".dat").records, tx2_mac);
+  const auto reverse =
+      wsr::channel::FilterByMac(wsr::csi::ReadDatFile(dir + "csi_tx2_" + stamp + ".dat").records, rx_mac);
+  PartedWindow out;
+  wsr::pairing::LinkWindow& w = out.complete;
+  w.robot = "rx";
+  w.neighbour = "tx2";
+  w.window_id = id;
+  w.trajectory = wsr::trajectory::ReadTrajectoryFile(dir + "rx_trajectory_" + stamp + "_.csv",
+                                                     wsr::trajectory::TrajectoryFormat::kMocap);
+  w.window_start_s = w.trajectory.front().t_s;
+  w.window_end_s = w.trajectory.back().t_s;
+  w.packets_forward = static_cast<uint32_t>(forward.size());
+  w.packets_reverse = static_cast<uint32_t>(reverse.size());
+  for (const auto& p : wsr::channel::PairByPacketId(forward, reverse).pairs) {
+    wsr::pipeline::PairedPacket pk;
+    pk.t_s = p.t_s;
+    pk.product = wsr::channel::ChannelProduct(forward[p.forward], reverse[p.reverse]);
+    w.packets.push_back(pk);
+  }
+  wsr::pipeline::PositionPackets(w.trajectory, &w.packets);
+  std::size_t next_pose = 0, next_pair = 0;
+  for (double cut = w.window_start_s + 0.5; next_pose < w.trajectory.size(); cut += 0.5) {
+    wsr::pairing::LinkWindow part;
+    part.kind = wsr::pairing::LinkWindowKind::kPart;
+    part.part_index = static_cast<uint32_t>(out.parts.size());
+    part.robot = w.robot;
+    part.neighbour = w.neighbour;
+    part.window_id = id;
+    part.window_start_s = w.window_start_s;
+    while (next_pose < w.trajectory.size() && w.trajectory[next_pose].t_s <= cut) {
+      part.trajectory.push_back(w.trajectory[next_pose++]);
+    }
+    part.window_end_s = w.trajectory[next_pose - 1].t_s;
+    while (next_pair < w.packets.size() && w.packets[next_pair].t_s <= part.window_end_s) {
+      if (w.packets[next_pair].t_s >= w.window_start_s) part.packets.push_back(w.packets[next_pair]);
+      ++next_pair;
+    }
+    out.parts.push_back(std::move(part));
+  }
+  w.part_index = static_cast<uint32_t>(out.parts.size());
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("A window summed from its parts gives the complete window's bearing, with parts lost or contradicted",
+          "[sanitize]") {
+  // The engine sums a wanted link's profile as its parts arrive and checks the sums against the complete
+  // window at the close (pipeline::StreamingBearing). The reference is the core on the complete window,
+  // every channel (what the sums are): the same cell, the variance to float32 rounding. A lost part's pairs
+  // are added at the close; a part whose pair differs from the complete window's is summed over again.
+  EngineUnderTest t("parts");
+  wsr::pipeline::BearingConfig exact;  // the engine's bearing config: the core's defaults
+  exact.profile_tolerance = 0.0;
+  const PartedWindow reference_window = FixtureLink(1);
+  const auto reference =
+      wsr::pipeline::EstimateBearing(wsr::pipeline::BuildApertureFromPairs(reference_window.complete.packets,
+                                                                           reference_window.complete.trajectory, exact),
+                                     exact);
+  REQUIRE(reference.status == wsr::pipeline::BearingStatus::kOk);
+  REQUIRE(reference_window.parts.size() >= 10);
+
+  // Parts a third and two thirds into the pairs (the motion's middle).
+  std::vector<std::size_t> with_pairs;
+  for (const auto& part : reference_window.parts) {
+    if (part.packets.size() > 10) with_pairs.push_back(part.part_index);
+  }
+  REQUIRE(with_pairs.size() >= 6);
+  const std::size_t lost = with_pairs[with_pairs.size() / 3], contradicting = with_pairs[2 * with_pairs.size() / 3];
+  struct Case {
+    const char* what;
+    uint32_t id;
+    bool lose;
+    bool contradict;
+  };
+  uint32_t request_id = 100;
+  for (const Case& c : {Case{"every part", 11, false, false}, Case{"a part lost", 12, true, false},
+                        Case{"a part contradicts the complete window", 13, false, true}}) {
+    INFO(c.what);
+    PartedWindow w = FixtureLink(c.id);
+    // The request waits for the next window, so the link is wanted before its first part.
+    wsr_msgs::msg::BearingRequest r = Request("alpha", ++request_id, 60.0);
+    r.mode(wsr_msgs::msg::BearingRequest_Constants::MODE_NEXT_MOTION);
+    REQUIRE(t.ask->Write(r));
+    REQUIRE(
+        t.status.WaitFor([](const Heartbeat& h) { return Count(h, "pending_requests") == 1; }, std::chrono::seconds(30))
+            .seen);
+    for (wsr::pairing::LinkWindow& part : w.parts) {
+      if (c.lose && part.part_index == lost) continue;
+      if (c.contradict && part.part_index == contradicting) part.packets.front().product[0] *= -1.0;
+      REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(part)));
+      REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
+    }
+    w.complete.last_packet_received_ns = wsr::WallClockNs();
+    REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(w.complete)));
+    std::optional<wsr_msgs::msg::Bearing> got;
+    const auto start = std::chrono::steady_clock::now();
+    while (!got && std::chrono::steady_clock::now() - start < std::chrono::seconds(30)) {
+      t.notifier.Wait(std::chrono::milliseconds(100));
+      for (auto& [b, rx] : t.answers->queue().TakeAll()) {
+        (void)rx;
+        if (b.request_id() == request_id) got = b;
+      }
+    }
+    REQUIRE(got.has_value());
+    INFO(got->status_message());
+    REQUIRE(got->status() == wsr_msgs::msg::Bearing_Constants::STATUS_OK);
+    CHECK(got->window_id() == c.id);
+    CHECK(got->azimuth_rad() == wsr::DegToRad(wsr::WrapDeg180(reference.azimuth_deg)));
+    CHECK(std::abs(got->profile_variance() - reference.profile_variance) < 1e-5);
+  }
+  const Heartbeat hb =
+      t.status.WaitFor([](const Heartbeat& h) { return Count(h, "bearings_streamed") >= 3; }, std::chrono::seconds(30));
+  CHECK(Count(hb, "bearings_streamed") == 3);
+  CHECK(Count(hb, "bearings_computed") == 3);
+  CHECK(Count(hb, "window_part_gaps") == 1);
+  CHECK(Count(hb, "stream_refolds") == 1);
+  CHECK(Count(hb, "window_parts") == 3 * reference_window.parts.size() - 1);
 }
