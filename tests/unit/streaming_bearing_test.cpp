@@ -21,9 +21,8 @@ using wsr::pipeline::PairedPacket;
 using wsr::trajectory::PoseSample;
 
 const wsr::csi::MacAddress kSarMac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
-const wsr::csi::MacAddress kTxMac[3] = {{0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A},
-                                        {0x00, 0x21, 0x6A, 0x30, 0xD2, 0x3C},
-                                        {0x00, 0x21, 0x6A, 0xB2, 0x6E, 0xFA}};
+const wsr::csi::MacAddress kTxMac[3] = {
+    {0x00, 0x21, 0x6A, 0x3F, 0x17, 0x5A}, {0x00, 0x21, 0x6A, 0x30, 0xD2, 0x3C}, {0x00, 0x21, 0x6A, 0xB2, 0x6E, 0xFA}};
 
 // What a streamed window saw before its close, and its estimate.
 struct Streamed {
@@ -91,8 +90,8 @@ std::vector<PairedPacket> PlaneWavePairs(const std::vector<PoseSample>& path, do
     const Eigen::Vector3d pos = *wsr::trajectory::InterpolatePosition(path, t, &hint);
     for (int s = 0; s < 30; ++s) {
       const double f = wsr::ChannelCentreHz(108) + wsr::SubcarrierOffsetHz(s);
-      pk.product[s] = std::polar(1.0, wsr::TwoWayWavenumberRadPerM(f) * pos.dot(u)) +
-                      std::complex<double>(noise(rng), noise(rng));
+      pk.product[s] =
+          std::polar(1.0, wsr::TwoWayWavenumberRadPerM(f) * pos.dot(u)) + std::complex<double>(noise(rng), noise(rng));
     }
     pairs.push_back(pk);
   }

@@ -390,7 +390,8 @@ BearingEstimate EstimateBearing(const LinkAperture& aperture, const BearingConfi
   return est;
 }
 
-BearingEstimate EstimateFromProfile(const LinkAperture& aperture, const BearingConfig& config, aoa::AoaProfile profile) {
+BearingEstimate EstimateFromProfile(const LinkAperture& aperture, const BearingConfig& config,
+                                    aoa::AoaProfile profile) {
   BearingEstimate est;
   est.status = aperture.status;
   est.detail = aperture.detail;

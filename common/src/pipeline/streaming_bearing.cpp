@@ -84,7 +84,8 @@ BearingEstimate StreamingBearing::Finish(const LinkAperture& aperture) {
   const aoa::ApertureData& added = profile_.packets();
   std::vector<std::size_t> order(added_t_s_.size());
   for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return added_t_s_[a] < added_t_s_[b]; });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return added_t_s_[a] < added_t_s_[b]; });
   const auto same_packet = [&](std::size_t a, std::size_t i) {
     if (added.displacement_m[a] != aperture.data.displacement_m[i]) return false;
     for (std::size_t c = 0; c < added.channels.size(); ++c) {

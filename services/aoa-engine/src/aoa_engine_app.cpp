@@ -140,7 +140,7 @@ void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
     it->second.window_start_s = part.window_start_s;
   }
   OpenWindow& o = it->second;
-  if (part.part_index < o.next_part) return;  // a re-delivery
+  if (part.part_index < o.next_part) return;        // a re-delivery
   if (part.part_index > o.next_part) ++part_gaps_;  // the close fills in what the lost parts had
   o.next_part = part.part_index + 1;
   const std::size_t max_poses = static_cast<std::size_t>(config_.max_open_window_poses);

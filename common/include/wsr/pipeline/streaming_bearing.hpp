@@ -61,9 +61,9 @@ class StreamingBearing {
   BearingConfig config_;
   aoa::IncrementalBartlett profile_;
   std::vector<trajectory::PoseSample> poses_;
-  std::optional<std::size_t> motion_begin_;  // index into poses_
-  std::deque<PairedPacket> waiting_;         // not yet known to be inside
-  std::vector<double> added_t_s_;            // parallel to profile_.packets()
+  std::optional<std::size_t> motion_begin_;   // index into poses_
+  std::deque<PairedPacket> waiting_;          // not yet known to be inside
+  std::vector<double> added_t_s_;             // parallel to profile_.packets()
   std::vector<std::complex<double>> values_;  // scratch
   std::size_t refolds_ = 0;
 };
