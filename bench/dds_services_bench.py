@@ -239,6 +239,8 @@ def main():
     ap.add_argument("--speed", type=float, default=2.0, help="replay speed factor (the demo's default: 2)")
     ap.add_argument("--subcarriers", help="the demo's --subcarriers (aoa-engine mode), e.g. centre")
     ap.add_argument("--profile-tolerance", help="the demo's --profile-tolerance (aoa-engine), e.g. 0 = every subcarrier")
+    ap.add_argument("--streaming-links", help="the demo's --streaming-links (aoa-engine), 0 = profiles at the close")
+    ap.add_argument("--part-interval-s", help="the demo's --part-interval-s (pairing-service), 0 = no parts")
     ap.add_argument("--services-dir", help="WSR_SERVICES_DIR for the demo (e.g. to compare two builds)")
     ap.add_argument("--sample-s", type=float, default=0.1)
     ap.add_argument("--json", help="also write all figures to this JSON file")
@@ -298,6 +300,10 @@ def main():
             cmd += ["--subcarriers", a.subcarriers]
         if a.profile_tolerance is not None:
             cmd += ["--profile-tolerance", a.profile_tolerance]
+        if a.streaming_links is not None:
+            cmd += ["--streaming-links", a.streaming_links]
+        if a.part_interval_s is not None:
+            cmd += ["--part-interval-s", a.part_interval_s]
         if a.dataset:
             cmd += ["--dataset", a.dataset]
         if scenario:

@@ -125,6 +125,9 @@ aoa_engine:
   max_pending_requests: 256         # requests waiting for a window, in all
   max_pending_per_participant: 32   # of those, per requesting DDS participant (TOO_MANY_REQUESTS beyond)
   windows_per_neighbour: 4          # windows kept per link for LATEST / time-window requests
+  max_streaming_links: 4            # links whose profile is summed while their window is open (~4.5 MB each); 0 = off
+  max_open_window_pairs: 50000      # an open window summed beyond this many pairs is computed at its close instead
+  max_open_window_poses: 100000     # the same for its poses
   frame_id: odom                    # frame of the bearings when the poses name none (they do: it is kept)
   status_period_s: 1.0
 

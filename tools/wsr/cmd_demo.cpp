@@ -62,6 +62,8 @@ struct DemoArgs {
   bool replay_simulated = false;
   std::string subcarriers;                  // aoa-engine's subcarriers mode; "" = its default (all_slope_removed)
   std::optional<double> profile_tolerance;  // aoa-engine's profile_tolerance; unset = its default
+  std::optional<int> streaming_links;       // aoa-engine's max_streaming_links; unset = its default
+  std::optional<double> part_interval_s;    // pairing-service's part_interval_s; unset = its default
   DemoFaults faults;
 };
 
@@ -260,6 +262,8 @@ void RunDemo(DemoArgs a) {
   settings.speed = a.speed;
   settings.subcarriers = a.subcarriers;
   settings.profile_tolerance = a.profile_tolerance;
+  settings.streaming_links = a.streaming_links;
+  settings.part_interval_s = a.part_interval_s;
   plan.participant.name = "wsr/cli/demo";
   plan.participant.domain_id = settings.domain_id;
   plan.participant.profiles_file = settings.profiles_file;
@@ -397,6 +401,14 @@ void RegisterDemoCommand(CLI::App& app) {
                   "aoa-engine profile_tolerance: eigen-channel profile error bound, fraction of the maximum "
                   "(default 0.01; 0 = every subcarrier)")
       ->check(CLI::Range(0.0, wsr::config::kMaxProfileTolerance));
+  cmd->add_option("--streaming-links", args->streaming_links,
+                  "aoa-engine max_streaming_links: links whose profile is summed while their window is open "
+                  "(default 4; 0 = every profile at the window's close)")
+      ->check(CLI::Range(0, 1000));
+  cmd->add_option("--part-interval-s", args->part_interval_s,
+                  "pairing-service part_interval_s: how often an open window's new pairs are sent (default 0.5 s; "
+                  "0 = only the complete window at its close)")
+      ->check(CLI::Range(0.0, 60.0));
   cmd->add_flag("--replay-simulated", args->replay_simulated,
                 "Without --dataset: replay the simulated run's files instead of running the simulator live");
   cmd->add_option("--fault-restart-engine-after", args->faults.restart_engine_after_s,

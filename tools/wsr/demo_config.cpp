@@ -123,9 +123,11 @@ void Consumers(YAML::Emitter& o, const DemoTeam& team, const DemoSettings& s) {
   o << YAML::Key << "reverse_wait_s" << YAML::Value << 3.0;
   o << YAML::Key << "stale_neighbour_s" << YAML::Value << 2.0;
   if (s.settle_s > 0) o << YAML::Key << "settle_s" << YAML::Value << s.settle_s;
+  if (s.part_interval_s) o << YAML::Key << "part_interval_s" << YAML::Value << *s.part_interval_s;
   o << YAML::EndMap;
   o << YAML::Key << "aoa_engine" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "auto_publish" << YAML::Value << s.auto_publish;
+  if (s.streaming_links) o << YAML::Key << "max_streaming_links" << YAML::Value << *s.streaming_links;
   o << YAML::Key << "bearing" << YAML::Value << YAML::BeginMap;
   o << YAML::Key << "channel" << YAML::Value << team.channel;
   o << YAML::Key << "threads" << YAML::Value << 2;

@@ -23,6 +23,8 @@ struct DemoSettings {
   int max_initial_peers_range = 32;
   std::string subcarriers;                  // the aoa-engine's subcarriers; "" = its default
   std::optional<double> profile_tolerance;  // the aoa-engine's profile_tolerance; unset = its default
+  std::optional<int> streaming_links;       // the aoa-engine's max_streaming_links; unset = its default
+  std::optional<double> part_interval_s;    // the pairing-service's part_interval_s; unset = its default
   // Live simulation: every csi-capture and pose-provider steps this scenario (absolute path), as the
   // scenario robot DemoRobot::sim_name; "" = they replay the team's files.
   std::string scenario_file;
