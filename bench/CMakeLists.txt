@@ -52,3 +52,9 @@ if(WSR_BUILD_DDS)
   add_custom_target(dds_services_bench_dev COMMAND ${_dds_bench} --dataset ${WSR_DEV_DATASET_DIR}
                     DEPENDS ${_dds_bench_deps} USES_TERMINAL)
 endif()
+
+# wsr-pairing-parts-bench: the pairing core's cost of link window parts (a Poll making one part per link
+# of a ~1000-frame window, and the closing Poll with parts on and off). Prints figures; never a test.
+add_executable(wsr-pairing-parts-bench pairing_parts_bench.cpp)
+target_link_libraries(wsr-pairing-parts-bench PRIVATE wsr_pairing)
+wsr_target_defaults(wsr-pairing-parts-bench)

@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
+#include <set>
 
 #include "wsr/channel/pairing.hpp"
 
@@ -20,6 +22,43 @@ constexpr std::size_t kMotionSmoothingPoses = 5;
 bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshold_m) {
   return ((a - b).cwiseAbs().array() > threshold_m).any();
 }
+
+// FNV-1a over the bits of a pair's product and position: what the engine summed from a part, so the close
+// can tell whether the final pairing gives that pair exactly the same (a digest instead of 480 bytes a pair).
+uint64_t Digest(const pipeline::PairedPacket& p) {
+  uint64_t h = 1469598103934665603ULL;
+  const auto mix = [&](double v) {
+    uint64_t bits = 0;
+    std::memcpy(&bits, &v, sizeof bits);
+    for (int b = 0; b < 8; ++b) {
+      h ^= (bits >> (8 * b)) & 0xFF;
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const auto& c : p.product) {
+    mix(c.real());
+    mix(c.imag());
+  }
+  for (int k = 0; k < 3; ++k) mix(p.position_m[k]);
+  return h;
+}
+
+// Marks which of a pairing's pairs ('pairs', with their 'packets') were sent in parts. False when the parts
+// disagree with it: a shipped pair is missing or its product or position differs.
+template <typename Shipped>
+bool MatchShipped(const Shipped& shipped, const std::vector<channel::PacketPair>& pairs,
+                  const std::vector<pipeline::PairedPacket>& packets, std::vector<char>* was_shipped) {
+  was_shipped->assign(pairs.size(), 0);
+  std::set<typename Shipped::key_type> matched;
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const typename Shipped::key_type key{pairs[k].packet_id, packets[k].t_s};
+    const auto it = shipped.find(key);
+    if (it == shipped.end() || !matched.insert(key).second) continue;
+    if (it->second != Digest(packets[k])) return false;
+    (*was_shipped)[k] = 1;
+  }
+  return matched.size() == shipped.size();
+}
 }  // namespace
 
 uint32_t FirstWindowIdAt(int64_t now_ns) {
@@ -29,7 +68,7 @@ uint32_t FirstWindowIdAt(int64_t now_ns) {
 }
 
 WindowAssembler::WindowAssembler(AssemblerOptions options, RobotLinks robot, uint32_t first_window_id)
-    : options_(options), robot_(std::move(robot)), next_window_id_(first_window_id) {}
+    : options_(options), robot_(std::move(robot)), parts_(robot_.neighbours.size()), next_window_id_(first_window_id) {}
 
 void WindowAssembler::AddOwnFrame(const csi::CsiRecord& record, int64_t now_ns) {
   own_frames_.push_back({record, now_ns});
@@ -101,6 +140,7 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
   if ((!settle || seen_still_) && !poses_.empty() && !moved_ &&
       Departs(smoothed_m, pose_smoothed_m_.front(), options_.motion_threshold_m)) {
     moved_ = true;
+    for (LinkParts& link : parts_) link.next_part_ns = now_ns + Ns(options_.part_interval_s);
     // Moving now, whatever the still anchor says: with jittering poses the anchor and the window's first
     // pose differ by up to the threshold, and a stillness dated from before the motion would close the
     // window as "settled" the moment it starts.
@@ -116,6 +156,13 @@ void WindowAssembler::AddPose(const trajectory::PoseSample& pose, int64_t now_ns
     pose_rx_ns_.pop_front();
     pose_smoothed_m_.pop_front();
     ++stats_.overflow;
+    // The window's start moved: the parts sent carried poses (and positions) the close no longer has.
+    for (LinkParts& link : parts_) {
+      if (link.sent > 0 && !link.withdrawn) {
+        link.withdrawn = true;
+        link.shipped.clear();
+      }
+    }
   }
   last_pose_rx_ns_ = now_ns;
   ++stats_.poses;
@@ -205,12 +252,15 @@ bool WindowAssembler::ShouldClose(int64_t now_ns) {
 
 void WindowAssembler::Close(int64_t now_ns) {
   ClosedWindow w;
-  w.id = next_window_id_++;
+  w.id = open_window_id_ ? *open_window_id_ : next_window_id_++;
+  open_window_id_.reset();
   w.closed_ns = now_ns;
   w.poses.assign(poses_.begin(), poses_.end());
-  for (const auto& nb : robot_.neighbours) {
+  for (std::size_t i = 0; i < robot_.neighbours.size(); ++i) {
     ClosedLink link;
-    link.neighbour = nb.name;
+    link.neighbour = robot_.neighbours[i].name;
+    link.parts = std::move(parts_[i]);
+    parts_[i] = LinkParts{};
     w.links.push_back(std::move(link));
   }
   // One pass over the window's own frames, moved (not copied) into their link (copied as well into
@@ -314,6 +364,23 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   // Each pair's antenna position travels with it: the engine takes it from here instead of
   // interpolating again.
   pipeline::PositionPackets(w.poses, &d.packets);
+  if (link.parts.sent > 0) {
+    // The engine holds the parts' pairs already: the close carries the rest, unless this pairing
+    // contradicts one of them (then every pair, and the engine drops the parts).
+    std::vector<char> was_shipped;
+    if (!link.parts.withdrawn && MatchShipped(link.parts.shipped, pr.pairs, d.packets, &was_shipped)) {
+      d.kind = LinkWindowKind::kClose;
+      d.part_index = link.parts.sent;
+      std::size_t kept = 0;
+      for (std::size_t k = 0; k < d.packets.size(); ++k) {
+        if (!was_shipped[k]) d.packets[kept++] = std::move(d.packets[k]);
+      }
+      d.packets.resize(kept);
+    } else {
+      ++stats_.parts_withdrawn;
+    }
+    link.parts.shipped.clear();
+  }
 
   // A neighbour whose stream went silent before covering the window is reported as such, instead of
   // whatever the remaining packets would give.
@@ -366,7 +433,96 @@ std::vector<LinkWindow> WindowAssembler::Poll(int64_t now_ns, std::size_t max_li
     }
   }
   while (!closed_.empty() && closed_.front().links.empty()) closed_.pop_front();
+  if (PartsDue()) {
+    for (std::size_t i = 0; i < parts_.size() && out.size() < max_links; ++i) {
+      LinkParts& link = parts_[i];
+      if (link.withdrawn || now_ns < link.next_part_ns) continue;
+      // From this Poll, not from the due time: a service that fell behind sends one part, not a burst.
+      link.next_part_ns = now_ns + Ns(options_.part_interval_s);
+      if (std::optional<LinkWindow> part = MakePart(i)) out.push_back(std::move(*part));
+    }
+  }
   return out;
+}
+
+bool WindowAssembler::PartsDue() const { return options_.part_interval_s > 0.0 && moved_ && window_open(); }
+
+// A part re-pairs the whole window so far (PairByPacketId sorts both id lists: O(n log n) in the link's
+// frames), instead of keeping an incremental pairing: that way a part is by construction what the close
+// will compute, epochs, duplicates and reordering included, and the close's check stays a comparison.
+// That is acceptable for the windows this serves (~1000 frames per link, ten seconds of motion at
+// 100 Hz): one part costs ~0.9 ms per link there (wsr-pairing-parts-bench, docs/performance.md "Link
+// window parts"), i.e. < 1 % of a core per link at the service's 2 parts a second, and a window long
+// enough to make it matter is bounded by max_frames_per_stream.
+std::optional<LinkWindow> WindowAssembler::MakePart(std::size_t i) {
+  LinkParts& link = parts_[i];
+  const NeighbourLink& nb = robot_.neighbours[i];
+  // The same forward frames as Close() selects, and the same reverse buffer as Build() pairs with.
+  std::vector<csi::CsiRecord> forward;
+  int64_t last_forward_rx_ns = 0;
+  for (const Timed& f : own_frames_) {
+    if (f.record.format != csi::RecordFormat::kWsr || f.record.mac != nb.mac) continue;
+    forward.push_back(f.record);
+    last_forward_rx_ns = std::max(last_forward_rx_ns, f.rx_ns);
+  }
+  std::vector<csi::CsiRecord> reverse;
+  std::vector<int64_t> reverse_rx;
+  uint32_t max_reverse_id = 0;
+  const auto buffer = reverse_.find(nb.name);
+  if (buffer != reverse_.end()) {
+    reverse.reserve(buffer->second.size());
+    reverse_rx.reserve(buffer->second.size());
+    for (const Timed& t : buffer->second) {
+      reverse.push_back(t.record);
+      reverse_rx.push_back(t.rx_ns);
+      max_reverse_id = std::max(max_reverse_id, t.record.packet_id);
+    }
+  }
+  const channel::PairingResult pr = channel::PairByPacketId(forward, reverse);
+  const std::vector<trajectory::PoseSample> poses(poses_.begin(), poses_.end());
+  std::vector<pipeline::PairedPacket> packets(pr.pairs.size());
+  for (std::size_t k = 0; k < pr.pairs.size(); ++k) {
+    packets[k].t_s = pr.pairs[k].t_s;
+    packets[k].product = channel::ChannelProduct(forward[pr.pairs[k].forward], reverse[pr.pairs[k].reverse]);
+  }
+  pipeline::PositionPackets(poses, &packets);
+  std::vector<char> was_shipped;
+  if (!MatchShipped(link.shipped, pr.pairs, packets, &was_shipped)) {
+    // The pairing changed under pairs already sent (an id restart, a dropped frame): the close will
+    // withdraw them, so sending more would only be forgotten too.
+    link.withdrawn = true;
+    link.shipped.clear();
+    return std::nullopt;
+  }
+  LinkWindow d;
+  d.kind = LinkWindowKind::kPart;
+  d.robot = robot_.name;
+  d.neighbour = nb.name;
+  d.window_start_s = poses.front().t_s;
+  d.window_end_s = poses.back().t_s;
+  d.last_packet_received_ns = last_forward_rx_ns;
+  // The counts and status are the close's (a part's status is kOk, its counts 0).
+  for (std::size_t k = 0; k < pr.pairs.size(); ++k) {
+    const pipeline::PairedPacket& p = packets[k];
+    // Final only: the reverse stream has passed this id (a lower reverse id can still arrive reordered,
+    // but no reverse epoch that would take this forward frame away), and later poses cannot move it.
+    if (was_shipped[k] || pr.pairs[k].packet_id > max_reverse_id || p.t_s < d.window_start_s ||
+        p.t_s > d.window_end_s || !p.position_m.allFinite()) {
+      continue;
+    }
+    link.shipped.emplace(ShippedKey{pr.pairs[k].packet_id, p.t_s}, Digest(p));
+    d.last_packet_received_ns = std::max(d.last_packet_received_ns, reverse_rx[pr.pairs[k].reverse]);
+    d.packets.push_back(p);
+  }
+  d.trajectory.assign(poses.begin() + static_cast<std::ptrdiff_t>(std::min(link.poses_sent, poses.size())),
+                      poses.end());
+  if (d.packets.empty() && d.trajectory.empty()) return std::nullopt;
+  link.poses_sent = poses.size();
+  if (!open_window_id_) open_window_id_ = next_window_id_++;
+  d.window_id = *open_window_id_;
+  d.part_index = link.sent++;
+  ++stats_.parts;
+  return d;
 }
 
 std::size_t WindowAssembler::pending_links() const {
@@ -385,6 +541,11 @@ std::optional<int64_t> WindowAssembler::NextDeadlineNs() const {
     if (options_.settle_s > 0.0 && moved_) {
       consider(still_since_ns_ + Ns(options_.settle_s));
       consider(last_own_rx_ns_ + Ns(options_.idle_close_s));  // settled, own CSI behind and then silent
+    }
+  }
+  if (PartsDue()) {
+    for (const LinkParts& link : parts_) {
+      if (!link.withdrawn) consider(link.next_part_ns);
     }
   }
   for (const auto& w : closed_) {

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <map>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -716,4 +719,334 @@ TEST_CASE("A pause delivered as a backlog still ends the window: settle_s is mea
   }
   CHECK(a.stats().windows == 2);
   CHECK(a.last_close_reason() == "settled");
+}
+
+// ---- parts: a window's pairs sent while it is open ----------------------------------------------------
+
+namespace {
+
+using wsr::pairing::LinkWindowKind;
+
+bool SameBits(const wsr::pipeline::PairedPacket& a, const wsr::pipeline::PairedPacket& b) {
+  return std::memcmp(&a.t_s, &b.t_s, sizeof a.t_s) == 0 &&
+         std::memcmp(a.product.data(), b.product.data(), sizeof a.product) == 0 &&
+         std::memcmp(a.position_m.data(), b.position_m.data(), 3 * sizeof(double)) == 0;
+}
+
+// Every link window of a run, with what the assembler had been given when Poll returned it.
+struct Returned {
+  LinkWindow w;
+  std::map<std::string, uint32_t> reverse_high;  // highest reverse id fed per neighbour
+  double first_pose_t_s = 0.0;                   // the open window's first and latest pose
+  double latest_pose_t_s = 0.0;
+};
+
+// Two motion windows of a replay with tx2 and tx3, polled every 10 ms (wall clock = the packets' pace).
+// Window A: ids 1..300, window B: ids 301..600, each still for 30 poses and then driving 1 mm per pose.
+// tx2's reverse frames arrive with the forward ones; tx3's run 40 ids behind, so part of each window's
+// reverse stream arrives after its close (A's while B is open, B's after B closed).
+std::vector<Returned> DriveTwoWindows(double part_interval_s) {
+  AssemblerOptions c = ReplayConfig();
+  c.part_interval_s = part_interval_s;
+  WindowAssembler a(c, Robot(), 7);
+  Feeder f{&a};
+  std::vector<Returned> out;
+  std::map<std::string, uint32_t> high;
+  double first_t = 0.0, latest_t = 0.0;
+  const auto poll = [&](int64_t now) {
+    for (LinkWindow& w : a.Poll(now)) out.push_back({std::move(w), high, first_t, latest_t});
+  };
+  constexpr uint32_t kLag = 40;
+  const auto tx3_reverse = [&](uint32_t id, int64_t now) {
+    f.Reverse("tx3", id, now);
+    high["tx3"] = id;
+  };
+  double wall0_s = 0.0;
+  for (uint32_t first : {1u, 301u}) {
+    first_t = RobotTime(first);
+    int64_t now = 0;
+    for (uint32_t id = first; id < first + 300; ++id) {
+      now = WallNs(wall0_s + (id - first + 1) * kPacketPeriodS);
+      f.Own(kTx2Mac, id, now);
+      f.Own(kTx3Mac, id, now);
+      f.Reverse("tx2", id, now);
+      high["tx2"] = id;
+      if (id > kLag) tx3_reverse(id - kLag, now);
+      const double start_m = first == 1 ? 0.0 : 0.269;  // B starts where A stopped
+      const double x_m = start_m + 0.001 * std::max<int>(0, static_cast<int>(id - first) - 30);
+      f.PoseAt(RobotTime(id), x_m, now);
+      latest_t = RobotTime(id);
+      poll(now);
+    }
+    now += kNsPerS / 2;
+    poll(now);  // idle close: tx2 is released at once, tx3 waits for its reverse stream
+    wall0_s = (now - kWall0) / 1e9 + 0.1;
+  }
+  for (uint32_t id = 600 - kLag + 1; id <= 600; ++id) tx3_reverse(id, WallNs(wall0_s));
+  poll(WallNs(wall0_s));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("Parts and their close carry, pair for pair and bit for bit, the window sent whole without parts") {
+  const std::vector<Returned> whole = DriveTwoWindows(0.0);
+  const std::vector<Returned> parted = DriveTwoWindows(0.1);
+  REQUIRE(whole.size() == 4);  // 2 windows x 2 links
+  std::size_t parts_seen = 0;
+  for (const Returned& ref : whole) {
+    const LinkWindow& c = ref.w;
+    INFO(c.neighbour << " window " << c.window_id);
+    CHECK(c.kind == LinkWindowKind::kComplete);
+    CHECK(c.status == LinkStatus::kOk);
+    CHECK(c.packets.size() == 300);
+    std::vector<wsr::pipeline::PairedPacket> joined;
+    std::vector<wsr::trajectory::PoseSample> poses;
+    const LinkWindow* close = nullptr;
+    uint32_t next_index = 0;
+    for (const Returned& r : parted) {
+      if (r.w.neighbour != c.neighbour || r.w.window_id != c.window_id) continue;
+      REQUIRE(close == nullptr);  // nothing of a window after its close
+      if (r.w.kind == LinkWindowKind::kClose) {
+        close = &r.w;
+      } else {
+        REQUIRE(r.w.kind == LinkWindowKind::kPart);
+        ++parts_seen;
+        CHECK(r.w.part_index == next_index++);
+        CHECK(r.w.status == LinkStatus::kOk);
+        // A part spans the window so far, and holds only pairs the close cannot change: both frames
+        // arrived (the id is within the reverse stream so far) and the pose after the pair's time too.
+        CHECK(r.w.window_start_s == r.first_pose_t_s);
+        CHECK(r.w.window_end_s == r.latest_pose_t_s);
+        for (const auto& p : r.w.packets) {
+          CHECK(IdOf(p.t_s) <= r.reverse_high.at(c.neighbour));
+          CHECK(p.t_s >= r.first_pose_t_s);
+          CHECK(p.t_s <= r.latest_pose_t_s);
+        }
+      }
+      joined.insert(joined.end(), r.w.packets.begin(), r.w.packets.end());
+      if (r.w.kind == LinkWindowKind::kPart) poses.insert(poses.end(), r.w.trajectory.begin(), r.w.trajectory.end());
+    }
+    REQUIRE(close != nullptr);
+    CHECK(next_index > 10);  // ~2.6 s of motion at one part per 0.1 s
+    CHECK(close->part_index == next_index);
+    CHECK(close->packets.size() < c.packets.size());
+    // The close is the whole window's in everything but the pairs already sent.
+    CHECK(close->status == c.status);
+    CHECK(close->window_start_s == c.window_start_s);
+    CHECK(close->window_end_s == c.window_end_s);
+    CHECK(close->packets_forward == c.packets_forward);
+    CHECK(close->packets_reverse == c.packets_reverse);
+    CHECK(close->last_packet_received_ns == c.last_packet_received_ns);
+    REQUIRE(close->trajectory.size() == c.trajectory.size());
+    REQUIRE(poses.size() <= close->trajectory.size());
+    for (std::size_t i = 0; i < poses.size(); ++i) {
+      CHECK(poses[i].t_s == close->trajectory[i].t_s);
+      CHECK(poses[i].position_m == close->trajectory[i].position_m);
+    }
+    std::stable_sort(joined.begin(), joined.end(), [](const auto& x, const auto& y) { return x.t_s < y.t_s; });
+    REQUIRE(joined.size() == c.packets.size());
+    for (std::size_t i = 0; i < joined.size(); ++i) {
+      if (!SameBits(joined[i], c.packets[i])) FAIL_CHECK("pair " << i << " differs from the whole window's");
+    }
+  }
+  CHECK(parts_seen > 40);
+}
+
+TEST_CASE("Parts bookkeeping: counts, no withdrawal, window ids as without parts") {
+  AssemblerOptions c = ReplayConfig();
+  c.part_interval_s = 0.1;
+  WindowAssembler a(c, Robot(), 7);
+  Feeder f{&a};
+  std::vector<LinkWindow> out;
+  for (uint32_t id = 1; id <= 200; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+    for (auto& w : a.Poll(now)) out.push_back(std::move(w));
+  }
+  for (auto& w : a.Poll(WallNs(2.0 + 0.5))) out.push_back(std::move(w));  // idle close
+  for (auto& w : a.Poll(WallNs(2.5 + 0.5))) out.push_back(std::move(w));  // tx3, silent: released 0.5 s later
+  const std::size_t parts = static_cast<std::size_t>(
+      std::count_if(out.begin(), out.end(), [](const LinkWindow& w) { return w.kind == LinkWindowKind::kPart; }));
+  CHECK(a.stats().parts == parts);
+  CHECK(a.stats().parts_withdrawn == 0);
+  CHECK(a.stats().windows == 1);
+  for (const auto& w : out) CHECK(w.window_id == 7);
+  // tx3 sent nothing in my CSI: its parts carry poses only, and its close says NO_FORWARD_PACKETS.
+  const auto tx3_close = std::find_if(out.begin(), out.end(), [](const LinkWindow& w) {
+    return w.neighbour == "tx3" && w.kind != LinkWindowKind::kPart;
+  });
+  REQUIRE(tx3_close != out.end());
+  CHECK(tx3_close->kind == LinkWindowKind::kClose);
+  CHECK(tx3_close->status == LinkStatus::kNoForwardPackets);
+  for (const auto& w : out) {
+    if (w.neighbour == "tx3") CHECK(w.packets.empty());
+  }
+}
+
+TEST_CASE("No part is sent before the robot moved, then one per link per part_interval_s") {
+  AssemblerOptions c = ReplayConfig();
+  c.part_interval_s = 0.1;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  for (uint32_t id = 1; id <= 100; ++id) {  // one second standing still
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.0, now);
+    CHECK(a.Poll(now).empty());
+  }
+  CHECK(a.stats().parts == 0);
+  CHECK_FALSE(a.NextDeadlineNs().has_value());  // nothing to wake up for
+  std::optional<int64_t> moved_at;
+  std::vector<int64_t> part_times;
+  for (uint32_t id = 101; id <= 200; ++id) {  // then a 5 cm step and 1 mm per pose
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.05 + 0.001 * (id - 101), now);
+    // The mean of the last 5 poses is 1 cm at once (0, 0, 0, 0, 5 cm): more than 6 mm, moved at id 101.
+    if (!moved_at) moved_at = now;
+    for (const auto& w : a.Poll(now)) {
+      REQUIRE(w.kind == LinkWindowKind::kPart);
+      if (w.neighbour == "tx2") part_times.push_back(now);
+      REQUIRE(a.NextDeadlineNs().has_value());
+      CHECK(*a.NextDeadlineNs() <= now + kNsPerS / 10);  // the next part is a deadline to wake for
+    }
+  }
+  REQUIRE(moved_at.has_value());
+  REQUIRE(part_times.size() >= 8);
+  CHECK(part_times.front() == *moved_at + kNsPerS / 10);
+  for (std::size_t i = 1; i < part_times.size(); ++i) CHECK(part_times[i] - part_times[i - 1] == kNsPerS / 10);
+}
+
+TEST_CASE("Reverse frames that arrive late are sent in a part once both frames exist, and only once") {
+  AssemblerOptions c = ReplayConfig();
+  c.part_interval_s = 0.1;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  std::vector<LinkWindow> out;
+  const auto poll = [&](int64_t now) {
+    for (auto& w : a.Poll(now)) {
+      if (w.neighbour == "tx2") out.push_back(std::move(w));
+    }
+  };
+  // The robot drives from the start; tx2's CSI of it is held up until 1 s, then arrives all at once.
+  for (uint32_t id = 1; id <= 200; ++id) {
+    const int64_t now = WallNs(id * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    f.PoseAt(RobotTime(id), 0.001 * id, now);
+    if (id == 100) {
+      for (uint32_t r = 1; r <= 100; ++r) f.Reverse("tx2", r, now);
+    } else if (id > 100) {
+      f.Reverse("tx2", id, now);
+    }
+    poll(now);
+  }
+  poll(WallNs(2.0 + 0.5));
+  REQUIRE(out.size() > 10);
+  std::set<uint32_t> ids;
+  for (const auto& w : out) {
+    const bool before_burst = w.kind == LinkWindowKind::kPart && w.window_end_s < RobotTime(100);
+    if (before_burst) CHECK(w.packets.empty());                             // no reverse frame yet: poses only
+    for (const auto& p : w.packets) CHECK(ids.insert(IdOf(p.t_s)).second);  // no pair twice
+  }
+  CHECK(out.back().kind == LinkWindowKind::kClose);
+  CHECK(ids.size() == 200);
+  CHECK(*ids.begin() == 1);
+  CHECK(*ids.rbegin() == 200);
+}
+
+namespace {
+
+// tx2's ids 5000..5100 while the robot drives; its reverse frames of 5000..5050 arrive with them, so parts
+// send pairs up to 5050. Then, still within the window, tx2's reverse stream restarts: ids 3000..3100
+// and then 'second' (an id falling back by more than 1000 starts a new epoch in PairByPacketId, and each
+// forward epoch takes the reverse epoch sharing most ids with it). Returns tx2's release.
+LinkWindow RestartedReverse(double part_interval_s, const std::vector<uint32_t>& second, int8_t second_iq,
+                            wsr::pairing::AssemblerStats* stats) {
+  AssemblerOptions c = ReplayConfig();
+  c.part_interval_s = part_interval_s;
+  WindowAssembler a(c, Robot());
+  Feeder f{&a};
+  std::optional<LinkWindow> released;
+  const auto poll = [&](int64_t now) {
+    for (auto& w : a.Poll(now)) {
+      if (w.neighbour == "tx2" && w.kind != LinkWindowKind::kPart) released = std::move(w);
+    }
+  };
+  int64_t now = 0;
+  for (uint32_t id = 5000; id <= 5100; ++id) {
+    now = WallNs((id - 4999) * kPacketPeriodS);
+    f.Own(kTx2Mac, id, now);
+    if (id <= 5050) f.Reverse("tx2", id, now);
+    f.PoseAt(RobotTime(id), 0.002 * (id - 5000), now);
+    poll(now);
+  }
+  const uint64_t parts_before = a.stats().parts;
+  for (uint32_t id = 3000; id <= 3100; ++id) f.Reverse("tx2", id, now);
+  for (uint32_t id : second) {
+    wsr::csi::CsiRecord r = Frame(kRxMac, id);
+    if (second_iq != 0) r.iq.assign(60, second_iq);
+    a.CountNeighbourMessage("tx2");
+    a.AddNeighbourFrame("tx2", r, now);
+  }
+  for (int step = 1; step <= 50; ++step) poll(now + step * kNsPerS / 100);  // 0.5 s: the idle close
+  REQUIRE(released.has_value());
+  if (part_interval_s > 0.0) CHECK(parts_before > 0);
+  *stats = a.stats();
+  return *released;
+}
+
+std::vector<uint32_t> Ids(uint32_t from, uint32_t to) {
+  std::vector<uint32_t> v;
+  for (uint32_t id = from; id <= to; ++id) v.push_back(id);
+  return v;
+}
+
+void CheckSamePairs(const LinkWindow& a, const LinkWindow& b) {
+  REQUIRE(a.packets.size() == b.packets.size());
+  for (std::size_t i = 0; i < a.packets.size(); ++i) {
+    if (!SameBits(a.packets[i], b.packets[i])) FAIL_CHECK("pair " << i << " differs");
+  }
+}
+
+}  // namespace
+
+TEST_CASE("A restart that re-pairs the window withdraws its parts: the release is whole, with every pair") {
+  wsr::pairing::AssemblerStats off, on;
+  // The restarted epoch 3000..3100, 5040..5100 shares 61 ids with the forward window, the first only 51:
+  // the final pairing is 5040..5100 against the second epoch, and the parts' 5000..5039 are not in it.
+  const LinkWindow whole = RestartedReverse(0.0, Ids(5040, 5100), 0, &off);
+  const LinkWindow parted = RestartedReverse(0.1, Ids(5040, 5100), 0, &on);
+  CHECK(whole.kind == LinkWindowKind::kComplete);
+  CHECK(whole.restarts == 1);
+  CHECK(whole.packets.size() == 61);
+  CHECK(IdOf(whole.packets.front().t_s) == 5040);
+  CHECK(parted.kind == LinkWindowKind::kComplete);
+  CheckSamePairs(parted, whole);
+  CHECK(on.parts_withdrawn == 1);
+  CHECK(off.parts_withdrawn == 0);
+}
+
+TEST_CASE("Parts are withdrawn when the final pairing gives a sent pair another product") {
+  wsr::pairing::AssemblerStats on;
+  // The restarted epoch 3000..3100, 5000..5100 shares all 101 ids: every forward frame now pairs with the
+  // second epoch's record of its id. Same ids and times as the parts sent, but the second epoch's I/Q is
+  // another (3 + 3j): the products the engine summed are not the final ones.
+  const LinkWindow parted = RestartedReverse(0.1, Ids(5000, 5100), 3, &on);
+  wsr::pairing::AssemblerStats off;
+  const LinkWindow whole = RestartedReverse(0.0, Ids(5000, 5100), 3, &off);
+  CHECK(whole.packets.size() == 101);
+  CHECK(parted.kind == LinkWindowKind::kComplete);
+  CheckSamePairs(parted, whole);
+  CHECK(on.parts_withdrawn == 1);
+  // The same restart with the same records as before re-pairs to the very same products: the parts stand.
+  wsr::pairing::AssemblerStats same;
+  const LinkWindow kept = RestartedReverse(0.1, Ids(5000, 5100), 0, &same);
+  CHECK(kept.kind == LinkWindowKind::kClose);
+  CHECK(same.parts_withdrawn == 0);
+  CHECK(kept.part_index > 0);
 }

@@ -31,8 +31,8 @@ const char* ToString(LinkWindowKind kind);  // "complete", "part", "close"
 struct LinkWindow {
   LinkWindowKind kind = LinkWindowKind::kComplete;
   uint32_t part_index = 0;  // kPart: 0, 1, ... within the window; kClose: the number of parts sent before it
-  std::string robot;      // the moving robot (whose CSI holds the forward frames)
-  std::string neighbour;  // the other end of the link
+  std::string robot;        // the moving robot (whose CSI holds the forward frames)
+  std::string neighbour;    // the other end of the link
   uint32_t window_id = 0;
   double window_start_s = 0.0;  // first and last pose of the window (of a part: so far), robot clock
   double window_end_s = 0.0;

@@ -33,6 +33,15 @@
 //   d. reverse_wait_s passed since the close.
 // Reverse frames up to a released window's last forward id are used up and dropped; later frames (and
 // any that arrive late for an already released window) never enter another window's pairs.
+//
+// Parts (part_interval_s > 0): while a window is open and the robot has moved, each link also sends, at
+// most once per part_interval_s, the pairs made since its previous part (kPart), so that the aoa-engine
+// sums the profile as pairs arrive. A part pairs the window so far exactly as the close will, and ships
+// only pairs that the close can no longer change: a forward id ≤ the neighbour's highest reverse id so far,
+// and a time inside the window's poses so far (later poses come after it, so its position is final). The
+// release then sends kClose with the remaining pairs; if the final pairing disagrees with a pair already
+// shipped (missing, or another product or position), it sends kComplete with every pair instead and the
+// engine forgets the parts (counted as parts_withdrawn). A link that sent no part gets kComplete as ever.
 
 #include <cstddef>
 #include <cstdint>
@@ -40,6 +49,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "wsr/csi/csi_record.hpp"
@@ -59,6 +69,7 @@ struct AssemblerOptions {
   double stale_neighbour_s = 1.0;  // a neighbour silent this long at close "stopped"
   int max_frames_per_stream = 50000;
   int max_poses = 100000;
+  double part_interval_s = 0.0;  // while moving, send each link's new pairs this often (0 = off: kComplete only)
 };
 
 // The robot whose windows are assembled, and its links: a neighbour's frames are told apart by the
@@ -92,6 +103,8 @@ struct AssemblerStats {
   uint64_t partial_motion_discarded = 0;
   uint64_t windows = 0;
   uint64_t links_published = 0;
+  uint64_t parts = 0;            // kPart link windows made
+  uint64_t parts_withdrawn = 0;  // links whose parts the final pairing contradicted (sent kComplete)
 };
 
 // The first window id of a pairing-service started at wall-clock 'now_ns': whole seconds since
@@ -118,12 +131,14 @@ class WindowAssembler {
   void SetPoseEnd(StreamEnd end) { pose_end_ = end; }
   void SetNeighbourEnd(const std::string& neighbour, StreamEnd end) { neighbour_end_[neighbour] = end; }
 
-  // Closes the open window when complete and returns the link windows that are ready, at most
+  // Closes the open window when complete and returns the link windows that are ready (released links,
+  // then the parts that are due), at most
   // 'max_links' of them (the rest stay ready for the next call: a caller can publish each link as soon
   // as it is built instead of after all of them).
   std::vector<LinkWindow> Poll(int64_t now_ns, std::size_t max_links = SIZE_MAX);
 
-  // The earliest wall-clock time at which a time-based rule (idle, settle, reverse waits) could fire;
+  // The earliest wall-clock time at which a time-based rule (idle, settle, reverse waits, a link's next
+  // part) could fire;
   // nullopt when only a new message can change anything. Count-based rules fire on the Poll that
   // follows the message, so a caller waits for messages until this time, not on a fixed tick.
   std::optional<int64_t> NextDeadlineNs() const;
@@ -141,8 +156,20 @@ class WindowAssembler {
     csi::CsiRecord record;
     int64_t rx_ns = 0;
   };
+  // A pair sent in a part: (forward packet id, t_s), and a digest of its product and position.
+  using ShippedKey = std::pair<uint32_t, double>;
+  // One link's parts of the open window (moved into its ClosedLink at the close). 'shipped' holds only
+  // pairs of forward frames still in the window (every part checks it), so it is bounded by the frame cap.
+  struct LinkParts {
+    int64_t next_part_ns = 0;
+    uint32_t sent = 0;           // parts made
+    std::size_t poses_sent = 0;  // the window's poses already sent in parts (a prefix of poses_)
+    bool withdrawn = false;      // the pairing contradicted a part: no more parts, kComplete at release
+    std::map<ShippedKey, uint64_t> shipped;
+  };
   struct ClosedLink {
     std::string neighbour;
+    LinkParts parts;
     std::vector<csi::CsiRecord> forward;
     int64_t last_forward_rx_ns = 0;
     uint32_t max_forward_id = 0;
@@ -160,6 +187,8 @@ class WindowAssembler {
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
   LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
+  bool PartsDue() const;
+  std::optional<LinkWindow> MakePart(std::size_t link);
   void TrimPreMotion(int64_t now_ns);
   void DropBefore(int64_t rx_ns);
 
@@ -193,6 +222,10 @@ class WindowAssembler {
   StreamEnd pose_end_;
   bool ends_consumed_ = false;  // a window was already closed by these end-of-stream marks
   std::deque<ClosedWindow> closed_;
+  std::vector<LinkParts> parts_;  // per neighbour (robot_.neighbours' order), of the open window
+  // The open window's id once its first part carried it (the close then keeps it); unset otherwise,
+  // and the close takes the next id then.
+  std::optional<uint32_t> open_window_id_;
   uint32_t next_window_id_ = 1;
   AssemblerStats stats_;
   std::string close_reason_;
