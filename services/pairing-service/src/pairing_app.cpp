@@ -156,10 +156,20 @@ int PairingApp::Run() {
       const double built_ms = (WallClockNs() - poll_ns) * 1e-6;
       wsr_msgs::msg::LinkWindow m = dds::ToLinkWindowMsg(w);
       m.header().frame_id(pose_frame_id_);
-      if (writer_->Write(m)) {
-        ++status_->counters().published;
-      } else {
+      const bool written = writer_->Write(m);
+      if (!written) {
         ++status_->counters().errors;
+      } else if (w.kind == pairing::LinkWindowKind::kPart) {
+        ++parts_published_;
+      } else {
+        ++status_->counters().published;
+      }
+      if (w.kind == pairing::LinkWindowKind::kPart) {
+        // A part every part_interval_s per link: the log keeps to the windows.
+        context_.logger->debug("window {} {}->{}: part {}, {} pairs, {} poses (built in {:.1f} ms)", w.window_id,
+                               w.robot, w.neighbour, w.part_index, w.packets.size(), w.trajectory.size(), built_ms);
+        Drain();
+        continue;
       }
       // A window without packets has no last packet to measure from (its time is 0).
       char after[64] = "without packets";
@@ -167,10 +177,14 @@ int PairingApp::Run() {
         std::snprintf(after, sizeof(after), "%.1f ms after its last packet",
                       (WallClockNs() - w.last_packet_received_ns) * 1e-6);
       }
+      // A close carries only the pairs that no part sent before it.
+      const std::string sent = w.kind == pairing::LinkWindowKind::kClose
+                                   ? " (the rest after " + std::to_string(w.part_index) + " parts)"
+                                   : "";
       context_.logger->info(
-          "window {} {}->{}: {} forward, {} reverse, {} pairs, {} poses, published {} "
+          "window {} {}->{}: {} forward, {} reverse, {} pairs{}, {} poses, published {} "
           "(closed: {}; released: {}; built in {:.1f} ms){}{}",
-          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(),
+          w.window_id, w.robot, w.neighbour, w.packets_forward, w.packets_reverse, w.packets.size(), sent,
           w.trajectory.size(), after, assembler_.last_close_reason(), assembler_.last_release_reason(), built_ms,
           w.status == pairing::LinkStatus::kOk ? "" : ", ", w.status_message);
       Drain();  // frames that arrived meanwhile belong to the next window: keep the queues short
@@ -185,6 +199,8 @@ int PairingApp::Run() {
     status_->SetCounter("pre_motion_trimmed", st.pre_motion_trimmed);
     status_->SetCounter("partial_motion_discarded", st.partial_motion_discarded);
     status_->SetCounter("windows", st.windows);
+    status_->SetCounter("parts_published", parts_published_);
+    status_->SetCounter("parts_withdrawn", st.parts_withdrawn);
     status_->SetCounter("poses_ahead_of_clock", poses_ahead_);
     status_->SetCounter("poses_too_fast", poses_too_fast_);
     status_->SetCounter("frames_ahead_of_clock", frames_ahead_);

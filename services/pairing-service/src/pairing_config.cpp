@@ -16,6 +16,7 @@ PairingConfig LoadPairingConfig(const config::Node& s) {
   a.stale_neighbour_s = s.Double("stale_neighbour_s", a.stale_neighbour_s, 0.0, 3600.0);
   a.max_frames_per_stream = s.Int("max_frames_per_stream", a.max_frames_per_stream, 100, 10000000);
   a.max_poses = s.Int("max_poses", a.max_poses, 10, 10000000);
+  a.part_interval_s = s.Double("part_interval_s", a.part_interval_s, 0.0, 60.0);
   trajectory::PoseGateLimits& g = c.pose_gate;
   g.max_clock_ahead_s = s.Double("max_pose_clock_ahead_s", g.max_clock_ahead_s, 0.0, 3600.0);
   g.max_speed_m_per_s = s.Double("max_speed_m_per_s", g.max_speed_m_per_s, 0.01, 1000.0);

@@ -161,6 +161,15 @@ TEST_CASE("The bearing origin and the near-field range grid load, and a bad grid
       Catch::Contains("range_max_m"));
 }
 
+TEST_CASE("The pairing-service sends parts every 0.5 s unless part_interval_s says otherwise, 0 = off") {
+  using wsr::pairing_service::LoadPairingConfig;
+  // The core's default is off (a replay's or a test's assembler sends whole windows); the service's is on.
+  CHECK(wsr::pairing::AssemblerOptions{}.part_interval_s == 0.0);
+  CHECK(LoadPairingConfig(Node::Parse("idle_close_s: 1\n", "t.yaml")).assembler.part_interval_s == 0.5);
+  CHECK(LoadPairingConfig(Node::Parse("part_interval_s: 0\n", "t.yaml")).assembler.part_interval_s == 0.0);
+  CHECK(LoadPairingConfig(Node::Parse("part_interval_s: 0.2\n", "t.yaml")).assembler.part_interval_s == 0.2);
+}
+
 TEST_CASE("compat true starts from the published settings, and keys given still win") {
   const auto only = wsr::config::LoadBearingConfig(Node::Parse("compat: true\n", "t.yaml"));
   CHECK(only.compat);
@@ -211,6 +220,7 @@ TEST_CASE("Every broken config under tests/data/bad_config fails naming file, li
       {"bad_robot_name.yaml", true, 2, "robot.name: '1rx' is not a robot name"},
       {"domain_out_of_range.yaml", true, 5, "dds.domain_id: 200 is outside [0, 101]"},
       {"pairing_negative_idle.yaml", true, 5, "pairing_service.idle_close_s: -3 is outside [0, 3600]"},
+      {"pairing_part_interval_out_of_range.yaml", true, 5, "pairing_service.part_interval_s: 120 is outside [0, 60]"},
       {"pose_unknown_source.yaml", true, 5,
        "pose_provider.source: 'gps' is not one of: trajectory_file, odometry_topic, static, simulated"},
   };
