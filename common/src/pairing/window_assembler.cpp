@@ -504,8 +504,9 @@ std::optional<LinkWindow> WindowAssembler::MakePart(std::size_t i) {
   // The counts and status are the close's (a part's status is kOk, its counts 0).
   for (std::size_t k = 0; k < pr.pairs.size(); ++k) {
     const pipeline::PairedPacket& p = packets[k];
-    // Final only: the reverse stream has passed this id (a lower reverse id can still arrive reordered,
-    // but no reverse epoch that would take this forward frame away), and later poses cannot move it.
+    // Final only: both frames are in (a pair by id always has its id within the reverse stream so far;
+    // checked as the wire contract states it), and the pair lies inside the poses so far, so later poses
+    // cannot move its interpolated position.
     if (was_shipped[k] || pr.pairs[k].packet_id > max_reverse_id || p.t_s < d.window_start_s ||
         p.t_s > d.window_end_s || !p.position_m.allFinite()) {
       continue;
