@@ -1050,3 +1050,46 @@ TEST_CASE("Parts are withdrawn when the final pairing gives a sent pair another 
   CHECK(same.parts_withdrawn == 0);
   CHECK(kept.part_index > 0);
 }
+
+TEST_CASE("A frame cap that drops a sent pair's frame withdraws the parts, and stops them: memory stays bounded") {
+  // 150 ids for tx2 with a cap of 100 own frames: from id 101 on, the oldest frames (whose pairs parts have
+  // sent) leave the window, so the close cannot contain those pairs.
+  const auto run = [](int cap, wsr::pairing::AssemblerStats* stats) {
+    AssemblerOptions c = ReplayConfig();
+    c.part_interval_s = 0.1;
+    c.max_frames_per_stream = cap;
+    WindowAssembler a(c, Robot());
+    Feeder f{&a};
+    std::vector<LinkWindow> out;
+    for (uint32_t id = 1; id <= 150; ++id) {
+      const int64_t now = WallNs(id * kPacketPeriodS);
+      f.Own(kTx2Mac, id, now);
+      f.Reverse("tx2", id, now);
+      f.PoseAt(RobotTime(id), 0.001 * id, now);
+      for (auto& w : a.Poll(now)) {
+        if (w.neighbour == "tx2") out.push_back(std::move(w));
+      }
+    }
+    for (auto& w : a.Poll(WallNs(1.5 + 0.5))) {
+      if (w.neighbour == "tx2") out.push_back(std::move(w));
+    }
+    *stats = a.stats();
+    return out;
+  };
+  wsr::pairing::AssemblerStats capped_stats, free_stats;
+  const std::vector<LinkWindow> capped = run(100, &capped_stats);
+  const std::vector<LinkWindow> free = run(1000, &free_stats);
+  REQUIRE_FALSE(capped.empty());
+  const LinkWindow& release = capped.back();
+  CHECK(release.kind == LinkWindowKind::kComplete);
+  CHECK(capped_stats.parts_withdrawn == 1);
+  CHECK(release.packets.size() == 100);  // ids 51..150: what the cap kept
+  CHECK(IdOf(release.packets.front().t_s) == 51);
+  CHECK(free.back().kind == LinkWindowKind::kClose);
+  CHECK(free_stats.parts_withdrawn == 0);
+  // The first part after the drop finds its pairs gone and sends none; no tx2 part follows it.
+  for (const auto& w : capped) {
+    if (w.kind == LinkWindowKind::kPart) CHECK(w.window_end_s <= RobotTime(101 + 10) + 1e-9);
+  }
+  CHECK(capped.size() < free.size());
+}
