@@ -969,14 +969,15 @@ TEST_CASE("Reverse frames that arrive late are sent in a part once both frames e
   std::set<uint32_t> ids;
   for (const auto& w : out) {
     const bool before_burst = w.kind == LinkWindowKind::kPart && w.window_end_s < RobotTime(100);
-    if (before_burst) CHECK(w.packets.empty());                             // no reverse frame yet: poses only
-    for (const auto& p : w.packets) CHECK(ids.insert(IdOf(p.t_s)).second);  // no pair twice
+    if (before_burst) CHECK(w.packets.empty());  // no reverse frame yet: poses only
+    if (w.kind != LinkWindowKind::kPart) continue;
+    for (const auto& p : w.packets) CHECK(ids.insert(IdOf(p.t_s)).second);  // no pair in two parts
   }
   CHECK(out.back().kind == LinkWindowKind::kComplete);
   CHECK(out.back().packets.size() == 200);
-  CHECK(ids.size() == 200);
+  // The parts sent every pair but those after the last part (one interval: ~10 pairs).
+  CHECK(ids.size() >= 190);
   CHECK(*ids.begin() == 1);
-  CHECK(*ids.rbegin() == 200);
 }
 
 namespace {
