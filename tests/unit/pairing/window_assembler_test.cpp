@@ -1027,7 +1027,6 @@ std::vector<uint32_t> Ids(uint32_t from, uint32_t to) {
   return v;
 }
 
-
 }  // namespace
 
 TEST_CASE("A restart that re-pairs the window withdraws its parts: the release is whole, with every pair") {
