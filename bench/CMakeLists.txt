@@ -58,3 +58,9 @@ endif()
 add_executable(wsr-pairing-parts-bench pairing_parts_bench.cpp)
 target_link_libraries(wsr-pairing-parts-bench PRIVATE wsr_pairing)
 wsr_target_defaults(wsr-pairing-parts-bench)
+
+# wsr-streaming-bench: a real link's close computed at the close against summed from its parts (figures only).
+add_executable(wsr-streaming-bench streaming_bench.cpp)
+target_link_libraries(wsr-streaming-bench PRIVATE wsr_pipeline)
+target_compile_definitions(wsr-streaming-bench PRIVATE WSR_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+wsr_target_defaults(wsr-streaming-bench)

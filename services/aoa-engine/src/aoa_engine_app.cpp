@@ -210,6 +210,7 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   aperture.packets_forward = w.data.packets_forward;
   aperture.packets_reverse = w.data.packets_reverse;
   const bool streamed = w.stream != nullptr;
+  const std::size_t summed_before = streamed ? w.stream->added_packets() : 0;
   if (streamed) {
     c.estimate = w.stream->Finish(aperture);
     refolds_ += w.stream->refolds();
@@ -233,7 +234,7 @@ const AoaEngineApp::Computed& AoaEngineApp::Compute(Window& w) {
   context_.logger->info("bearing {}->{} window {}: {} az {:.2f} deg var {:.3f} ({} packets, {:.1f} ms{})",
                         context_.robot.name, w.data.neighbour, w.data.window_id, ToString(c.estimate.status),
                         c.estimate.azimuth_deg, c.estimate.profile_variance, aperture.packets_used, compute_ms,
-                        streamed ? ", streamed" : "");
+                        streamed ? fmt::format(", streamed: {} summed before the close", summed_before) : "");
   w.computed = std::move(c);
   return *w.computed;
 }
