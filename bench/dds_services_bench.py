@@ -174,7 +174,7 @@ def sample(pid):
 
 PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .* published ([0-9.]+) ms after its last packet")
 CONSUMERS_UP = re.compile(r"consumers up after ([0-9.]+) s")
-COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms\)")
+COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms[,)]")
 
 
 def loopback_bytes(pid):

@@ -39,9 +39,10 @@ double Percentile(std::vector<double> v, double q) {
 
 int main(int argc, char** argv) {
   const std::string dir =
-      argc > 1 ? argv[1]
-               : std::string(WSR_SOURCE_DIR) +
-                     "/tests/data/wsr-dataset-fixture/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1";
+      argc > 1
+          ? argv[1]
+          : std::string(WSR_SOURCE_DIR) +
+                "/tests/data/wsr-dataset-fixture/Dataset/2D-Displacement_raw_data/LOS_Set_A/0627_2D-multi-link_A_L1";
   const std::string stamp = argc > 2 ? argv[2] : "2021-06-27_202550";
   const int reps = argc > 3 ? std::max(1, std::atoi(argv[3])) : 30;
   const wsr::csi::MacAddress rx_mac{0x00, 0x21, 0x6A, 0x53, 0x89, 0xD2};
@@ -95,7 +96,8 @@ int main(int argc, char** argv) {
           wsr::pipeline::EstimateBearing(wsr::pipeline::BuildApertureFromPairs(pairs, poses, config), config);
       batch_ms.push_back(MsSince(t));
       used = streamed_aperture.packets_used;
-      if (streamed.azimuth_deg != batch.azimuth_deg) std::fprintf(stderr, "%s: the two bearings differ\n", name.c_str());
+      if (streamed.azimuth_deg != batch.azimuth_deg)
+        std::fprintf(stderr, "%s: the two bearings differ\n", name.c_str());
     }
     std::printf(
         "{\"link\": \"%s\", \"packets_used\": %zu, \"summed_before_close\": %zu, \"reps\": %d, "
@@ -104,8 +106,7 @@ int main(int argc, char** argv) {
         "\"isa\": \"%s\"}\n",
         name.c_str(), used, summed_before, reps, Percentile(batch_ms, 0.5), Percentile(batch_ms, 0.99),
         Percentile(streamed_ms, 0.5), Percentile(streamed_ms, 0.99), Percentile(aperture_ms, 0.5),
-        Percentile(open_cpu_ms, 0.5),
-        wsr::aoa::ActiveFastIsa().c_str());
+        Percentile(open_cpu_ms, 0.5), wsr::aoa::ActiveFastIsa().c_str());
   }
   return 0;
 }

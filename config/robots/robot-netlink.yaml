@@ -81,7 +81,7 @@ pose_provider:
 pairing_service:
   idle_close_s: 1.0
   settle_s: 0.5                     # live robot: close the window once still this long after moving
-  part_interval_s: 0.5              # s: while moving, send each link's new pairs this often (0 = off)
+  part_interval_s: 0                # s: while moving, send each link's new pairs this often for the engine to sum (0 = off)
   motion_threshold_m: 0.006
   reverse_wait_s: 3.0
   max_speed_m_per_s: 10             # a pose faster than this from the last accepted one is rejected

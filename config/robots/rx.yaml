@@ -92,7 +92,7 @@ pairing_service:
   stale_neighbour_s: 2.0            # a neighbour silent this long at close is reported as stopped
   max_frames_per_stream: 50000      # bounded memory: frames kept per CSI stream (oldest dropped)
   max_poses: 100000                 # poses kept per window
-  part_interval_s: 0.5              # s: while moving, send each link's new pairs this often (0 = whole windows only)
+  part_interval_s: 0                # s: while moving, send each link's new pairs this often for the engine to sum (0 = off)
   max_pose_clock_ahead_s: 5         # reject poses stamped further ahead of this host's clock (s)
   max_speed_m_per_s: 10             # reject a pose further from the last accepted one than this speed allows
   pose_jitter_m: 0.05               # tracking noise allowed on top of that (m)

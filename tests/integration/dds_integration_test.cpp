@@ -324,6 +324,36 @@ TEST_CASE("aoa-engine killed and restarted mid-run still answers the pending req
   team.Cleanup();
 }
 
+TEST_CASE("With link window parts every link is summed while its window is open and equals the offline run") {
+  // pairing_service.part_interval_s 0.5: the requester's engine sums each link's profile from the parts
+  // (the demo's requests wait for the next window, so every link is wanted from its first part) and
+  // checks it against the complete window at the close. Each bearing must then be the streamed
+  // reference (every subcarrier), not the one computed at the close.
+  const Team team = ChooseTeam("parts");
+  const std::string logs = team.work.empty() ? "/tmp/wsr-it-parts-logs-" + std::to_string(::getpid()) : team.work;
+  const std::string keep = team.work.empty() ? " --keep --work-dir " + logs : "";
+  int rc = 0;
+  const json demo = RunDemo("--part-interval-s 0.5" + keep, &rc, team.demo_args);
+  CHECK(rc == 0);
+  const auto offline = Offline(team.dataset_root);
+  REQUIRE(offline.size() == 3);
+  for (const auto& [name, s] : offline) {
+    const json* b = Find(demo, name);
+    REQUIRE(b != nullptr);
+    RequireEqualToOffline(*b, s, team.variance_tolerance);
+    CHECK(std::abs((*b)["profile_variance"].get<double>() - s.streamed.profile_variance) < 1e-5);
+    CHECK(std::abs((*b)["azimuth_deg"].get<double>() - s.streamed.estimated_azimuth_deg) < 1e-9);
+  }
+  std::ifstream log(logs + "/rx-aoa-engine.log");
+  REQUIRE(log.good());
+  std::string line;
+  int streamed = 0;
+  while (std::getline(log, line))
+    streamed += line.find("ok az") != std::string::npos && line.find("streamed:") != std::string::npos;
+  CHECK(streamed == 3);
+  std::filesystem::remove_all(logs);
+}
+
 TEST_CASE("A neighbour's CSI stream stops: its bearing has a clear status, the others are unaffected") {
   const Team team = ChooseTeam("stop");
   int rc = 0;

@@ -406,8 +406,8 @@ void RegisterDemoCommand(CLI::App& app) {
                   "(default 4; 0 = every profile at the window's close)")
       ->check(CLI::Range(0, 1000));
   cmd->add_option("--part-interval-s", args->part_interval_s,
-                  "pairing-service part_interval_s: how often an open window's new pairs are sent (default 0.5 s; "
-                  "0 = only the complete window at its close)")
+                  "pairing-service part_interval_s: how often an open window's new pairs are sent for the aoa-engine "
+                  "to sum while it is open (default 0 = off: only the complete window at its close)")
       ->check(CLI::Range(0.0, 60.0));
   cmd->add_flag("--replay-simulated", args->replay_simulated,
                 "Without --dataset: replay the simulated run's files instead of running the simulator live");

@@ -10,13 +10,10 @@
 namespace wsr::pairing_service {
 
 struct PairingConfig {
-  // idle_close_s, settle_s, motion_threshold_m, ... (same keys): the core's defaults, but a service sends
-  // parts (every 0.5 s), so that the aoa-engine sums each window's profile while the robot moves.
-  pairing::AssemblerOptions assembler = [] {
-    pairing::AssemblerOptions a;
-    a.part_interval_s = 0.5;
-    return a;
-  }();
+  // idle_close_s, settle_s, motion_threshold_m, part_interval_s, ... (same keys): the core's defaults.
+  // Parts stay off by default: with the complete window still sent at the close they made the live
+  // latency no better on the teams measured (docs/performance.md, "Streaming").
+  pairing::AssemblerOptions assembler;
   // This robot's poses: max_pose_clock_ahead_s, max_speed_m_per_s, pose_jitter_m.
   trajectory::PoseGateLimits pose_gate;
   // A CSI record whose host time is further ahead of this host's clock is refused: neighbours' clocks

@@ -161,11 +161,11 @@ TEST_CASE("The bearing origin and the near-field range grid load, and a bad grid
       Catch::Contains("range_max_m"));
 }
 
-TEST_CASE("The pairing-service sends parts every 0.5 s unless part_interval_s says otherwise, 0 = off") {
+TEST_CASE("The pairing-service sends parts only when part_interval_s asks for them") {
   using wsr::pairing_service::LoadPairingConfig;
   // The core's default is off (a replay's or a test's assembler sends whole windows); the service's is on.
   CHECK(wsr::pairing::AssemblerOptions{}.part_interval_s == 0.0);
-  CHECK(LoadPairingConfig(Node::Parse("idle_close_s: 1\n", "t.yaml")).assembler.part_interval_s == 0.5);
+  CHECK(LoadPairingConfig(Node::Parse("idle_close_s: 1\n", "t.yaml")).assembler.part_interval_s == 0.0);
   CHECK(LoadPairingConfig(Node::Parse("part_interval_s: 0\n", "t.yaml")).assembler.part_interval_s == 0.0);
   CHECK(LoadPairingConfig(Node::Parse("part_interval_s: 0.2\n", "t.yaml")).assembler.part_interval_s == 0.2);
 }
