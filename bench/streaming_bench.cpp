@@ -58,14 +58,8 @@ int main(int argc, char** argv) {
     const auto forward = wsr::channel::FilterByMac(rx.records, mac);
     const auto reverse =
         wsr::channel::FilterByMac(wsr::csi::ReadDatFile(dir + "/csi_" + name + "_" + stamp + ".dat").records, rx_mac);
-    std::vector<wsr::pipeline::PairedPacket> pairs;
-    for (const auto& p : wsr::channel::PairByPacketId(forward, reverse).pairs) {
-      wsr::pipeline::PairedPacket pk;
-      pk.t_s = p.t_s;
-      pk.product = wsr::channel::ChannelProduct(forward[p.forward], reverse[p.reverse]);
-      pairs.push_back(pk);
-    }
-    wsr::pipeline::PositionPackets(poses, &pairs);
+    const std::vector<wsr::pipeline::PairedPacket> pairs =
+        wsr::pipeline::PairedPackets(wsr::channel::PairByPacketId(forward, reverse), forward, reverse, poses);
     std::vector<double> batch_ms, streamed_ms, aperture_ms, open_cpu_ms;
     std::size_t summed_before = 0, used = 0;
     for (int r = 0; r < reps; ++r) {

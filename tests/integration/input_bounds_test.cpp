@@ -656,13 +656,8 @@ PartedWindow FixtureLink(uint32_t id) {
   w.window_end_s = w.trajectory.back().t_s;
   w.packets_forward = static_cast<uint32_t>(forward.size());
   w.packets_reverse = static_cast<uint32_t>(reverse.size());
-  for (const auto& p : wsr::channel::PairByPacketId(forward, reverse).pairs) {
-    wsr::pipeline::PairedPacket pk;
-    pk.t_s = p.t_s;
-    pk.product = wsr::channel::ChannelProduct(forward[p.forward], reverse[p.reverse]);
-    w.packets.push_back(pk);
-  }
-  wsr::pipeline::PositionPackets(w.trajectory, &w.packets);
+  w.packets =
+      wsr::pipeline::PairedPackets(wsr::channel::PairByPacketId(forward, reverse), forward, reverse, w.trajectory);
   std::size_t next_pose = 0, next_pair = 0;
   for (double cut = w.window_start_s + 0.5; next_pose < w.trajectory.size(); cut += 0.5) {
     wsr::pairing::LinkWindow part;

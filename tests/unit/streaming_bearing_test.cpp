@@ -118,15 +118,8 @@ TEST_CASE("A window summed as its pairs arrive gives the closed window's bearing
       const auto txlog = wsr::csi::ReadDatFile(dir + "csi_tx" + std::to_string(tx) + "_" + stamp + ".dat");
       const auto forward = wsr::channel::FilterByMac(rx.records, kTxMac[tx - 2]);
       const auto reverse = wsr::channel::FilterByMac(txlog.records, kSarMac);
-      const wsr::channel::PairingResult paired = wsr::channel::PairByPacketId(forward, reverse);
-      std::vector<PairedPacket> pairs;
-      for (const auto& p : paired.pairs) {
-        PairedPacket pk;
-        pk.t_s = p.t_s;
-        pk.product = wsr::channel::ChannelProduct(forward[p.forward], reverse[p.reverse]);
-        pairs.push_back(pk);
-      }
-      wsr::pipeline::PositionPackets(poses, &pairs);
+      const std::vector<PairedPacket> pairs =
+          wsr::pipeline::PairedPackets(wsr::channel::PairByPacketId(forward, reverse), forward, reverse, poses);
       const auto aperture = wsr::pipeline::BuildApertureFromPairs(pairs, poses, config);
       REQUIRE(aperture.status == wsr::pipeline::BearingStatus::kOk);
       const BearingEstimate batch = wsr::pipeline::EstimateBearing(aperture, config);

@@ -353,17 +353,12 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   d.duplicate_forward = static_cast<uint32_t>(pr.stats.duplicate_forward);
   d.duplicate_reverse = static_cast<uint32_t>(pr.stats.duplicate_reverse);
   d.restarts = static_cast<uint32_t>(pr.stats.restarts);
-  d.packets.reserve(pr.pairs.size());
   for (const channel::PacketPair& p : pr.pairs) {
-    pipeline::PairedPacket packet;
-    packet.t_s = p.t_s;
-    packet.product = channel::ChannelProduct(link.forward[p.forward], reverse[p.reverse]);
-    d.packets.push_back(packet);
     d.last_packet_received_ns = std::max(d.last_packet_received_ns, reverse_rx[p.reverse]);
   }
   // Each pair's antenna position travels with it: the engine takes it from here instead of
   // interpolating again.
-  pipeline::PositionPackets(w.poses, &d.packets);
+  d.packets = pipeline::PairedPackets(pr, link.forward, reverse, w.poses);
   if (link.parts.sent > 0) {
     // The release is the whole window all the same: the engine checks what it summed from the parts
     // against it. Counted here when this pairing contradicts a part (the engine then sums again).
@@ -473,12 +468,7 @@ std::optional<LinkWindow> WindowAssembler::MakePart(std::size_t i) {
   }
   const channel::PairingResult pr = channel::PairByPacketId(forward, reverse);
   const std::vector<trajectory::PoseSample> poses(poses_.begin(), poses_.end());
-  std::vector<pipeline::PairedPacket> packets(pr.pairs.size());
-  for (std::size_t k = 0; k < pr.pairs.size(); ++k) {
-    packets[k].t_s = pr.pairs[k].t_s;
-    packets[k].product = channel::ChannelProduct(forward[pr.pairs[k].forward], reverse[pr.pairs[k].reverse]);
-  }
-  pipeline::PositionPackets(poses, &packets);
+  const std::vector<pipeline::PairedPacket> packets = pipeline::PairedPackets(pr, forward, reverse, poses);
   std::vector<char> was_shipped;
   if (!MatchShipped(link.shipped, pr.pairs, packets, &was_shipped)) {
     // The pairing changed under pairs already sent (an id restart, a dropped frame): the close will

@@ -122,19 +122,10 @@ LinkAperture BuildLinkAperture(const std::vector<csi::CsiRecord>& forward, const
                  (by_id ? " reverse records share no packet id" : " reverse stock records pair by no timestamp");
     return out;
   }
-  std::vector<PairedPacket> packets;
-  packets.reserve(pairing.pairs.size());
-  for (const channel::PacketPair& pair : pairing.pairs) {
-    PairedPacket packet;
-    packet.t_s = pair.t_s;
-    packet.product = channel::ChannelProduct(forward[pair.forward], reverse[pair.reverse]);
-    packets.push_back(packet);
-  }
   std::vector<trajectory::PoseSample> sorted = trajectory;
   std::stable_sort(sorted.begin(), sorted.end(),
                    [](const trajectory::PoseSample& a, const trajectory::PoseSample& b) { return a.t_s < b.t_s; });
-  PositionPackets(sorted, &packets);
-  LinkAperture built = BuildApertureFromPairs(packets, sorted, config);
+  LinkAperture built = BuildApertureFromPairs(PairedPackets(pairing, forward, reverse, sorted), sorted, config);
   built.packets_forward = forward.size();
   built.packets_reverse = reverse.size();
   built.pairing = pairing.stats;
@@ -189,6 +180,19 @@ Eigen::Vector3d PacketDisplacementM(const PairedPacket& packet, double motion_st
   // trajectory it comes out as previous + (start − previous), which may round differently.
   return packet.t_s == motion_start_s ? Eigen::Vector3d(Eigen::Vector3d::Zero())
                                       : Eigen::Vector3d(packet.position_m - start_position_m);
+}
+
+std::vector<PairedPacket> PairedPackets(const channel::PairingResult& pairing,
+                                        const std::vector<csi::CsiRecord>& forward,
+                                        const std::vector<csi::CsiRecord>& reverse,
+                                        const std::vector<trajectory::PoseSample>& trajectory) {
+  std::vector<PairedPacket> packets(pairing.pairs.size());
+  for (std::size_t k = 0; k < pairing.pairs.size(); ++k) {
+    packets[k].t_s = pairing.pairs[k].t_s;
+    packets[k].product = channel::ChannelProduct(forward[pairing.pairs[k].forward], reverse[pairing.pairs[k].reverse]);
+  }
+  PositionPackets(trajectory, &packets);
+  return packets;
 }
 
 LinkAperture BuildApertureFromPairs(const std::vector<PairedPacket>& packets_in,

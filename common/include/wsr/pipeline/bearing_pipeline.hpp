@@ -140,6 +140,13 @@ struct PairedPacket {
 // time): what the pairing-service ships with each pair, and what the offline path does the same way.
 void PositionPackets(const std::vector<trajectory::PoseSample>& trajectory, std::vector<PairedPacket>* packets);
 
+// The pairs of 'pairing' (indices into 'forward' / 'reverse') as channel products F·R, in its order,
+// each positioned over 'trajectory' (sorted by time; PositionPackets).
+std::vector<PairedPacket> PairedPackets(const channel::PairingResult& pairing,
+                                        const std::vector<csi::CsiRecord>& forward,
+                                        const std::vector<csi::CsiRecord>& reverse,
+                                        const std::vector<trajectory::PoseSample>& trajectory);
+
 // The same from already paired and positioned packets (used by the services, where pairing happens in
 // another process): 'trajectory' gives the motion window and its start position; each packet's
 // displacement is its position_m minus that start (a packet without a position is skipped).
