@@ -757,3 +757,30 @@ TEST_CASE("A window summed from its parts gives the complete window's bearing, w
   CHECK(Count(hb, "stream_refolds") == 1);
   CHECK(Count(hb, "window_parts") == 3 * reference_window.parts.size() - 1);
 }
+
+TEST_CASE("Parts of ever new windows keep at most two open windows per link in the aoa-engine", "[sanitize]") {
+  // A writer may send parts under any window ids. Descending ids never make an older window stale, so
+  // only the per-link cap bounds them: the two highest ids stay open, every further new id is dropped at
+  // once (abandoned_open_windows = parts − 2).
+  EngineUnderTest t("open-windows");
+  constexpr uint32_t kParts = 200;
+  for (uint32_t i = 0; i < kParts; ++i) {
+    wsr::pairing::LinkWindow part;
+    part.kind = wsr::pairing::LinkWindowKind::kPart;
+    part.robot = "rx";
+    part.neighbour = "tx2";
+    part.window_id = 1000000 - i;
+    part.window_start_s = part.window_end_s = 1624839912.0 + i;
+    wsr::trajectory::PoseSample pose;
+    pose.t_s = part.window_start_s;
+    part.trajectory.push_back(pose);
+    REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(part)));
+    if (i % 8 == 7) REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
+  }
+  REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
+  const Heartbeat hb =
+      t.status.WaitFor([](const Heartbeat& h) { return Count(h, "window_parts") >= kParts; }, std::chrono::seconds(30));
+  CHECK(Count(hb, "window_parts") == kParts);
+  CHECK(Count(hb, "abandoned_open_windows") == kParts - 2);
+  CHECK(Count(hb, "dropped") == 0);
+}

@@ -130,7 +130,8 @@ void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
   }
   if (it == open_.end()) {
     // A new window of this link. Older ones still open never got their close (their pairing-service
-    // restarted): keep at most the previous one, whose close may still be on its way.
+    // restarted): keep at most the previous one, whose close may still be on its way. Whatever the ids
+    // (a writer may send any), a link holds at most two open windows: the lowest ids go first.
     for (auto o = open_.begin(); o != open_.end();) {
       const bool stale = o->first.first == neighbour && o->first.second + 1 < part.window_id;
       if (stale) ++abandoned_;
@@ -138,6 +139,13 @@ void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
     }
     it = open_.emplace(std::make_pair(neighbour, part.window_id), OpenWindow{}).first;
     it->second.window_start_s = part.window_start_s;
+    const auto first = open_.lower_bound({neighbour, 0});
+    if (std::distance(first, open_.upper_bound({neighbour, UINT32_MAX})) > 2) {
+      ++abandoned_;
+      const bool newest_is_lowest = first == it;
+      open_.erase(first);
+      if (newest_is_lowest) return;
+    }
   }
   OpenWindow& o = it->second;
   if (part.part_index < o.next_part) return;        // a re-delivery
