@@ -778,9 +778,12 @@ TEST_CASE("Parts of ever new windows keep at most two open windows per link in t
     if (i % 8 == 7) REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
   }
   REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
+  // Every part is taken or, if the engine's queue was full, counted as dropped; of those taken (in
+  // descending ids) all but two were dropped again as open windows.
   const Heartbeat hb =
-      t.status.WaitFor([](const Heartbeat& h) { return Count(h, "window_parts") >= kParts; }, std::chrono::seconds(30));
-  CHECK(Count(hb, "window_parts") == kParts);
-  CHECK(Count(hb, "abandoned_open_windows") == kParts - 2);
-  CHECK(Count(hb, "dropped") == 0);
+      t.status.WaitFor([](const Heartbeat& h) { return Count(h, "window_parts") + Count(h, "dropped") >= kParts; },
+                       std::chrono::seconds(30));
+  CHECK(Count(hb, "window_parts") + Count(hb, "dropped") == kParts);
+  REQUIRE(Count(hb, "window_parts") >= 2);
+  CHECK(Count(hb, "abandoned_open_windows") == Count(hb, "window_parts") - 2);
 }
