@@ -23,8 +23,8 @@ bool Departs(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double threshol
   return ((a - b).cwiseAbs().array() > threshold_m).any();
 }
 
-// FNV-1a over the bits of a pair's product and position: what the engine summed from a part, so the close
-// can tell whether the final pairing gives that pair exactly the same (a digest instead of 480 bytes a pair).
+// FNV-1a over the bits of a pair's product and position: what the engine summed from a part, so a later
+// part can tell whether the pairing still gives that pair exactly the same (a digest instead of 480 bytes).
 uint64_t Digest(const pipeline::PairedPacket& p) {
   uint64_t h = 1469598103934665603ULL;
   const auto mix = [&](double v) {
@@ -359,16 +359,11 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   // Each pair's antenna position travels with it: the engine takes it from here instead of
   // interpolating again.
   d.packets = pipeline::PairedPackets(pr, link.forward, reverse, w.poses);
-  if (link.parts.sent > 0) {
-    // The release is the whole window all the same: the engine checks what it summed from the parts
-    // against it. Counted here when this pairing contradicts a part (the engine then sums again).
-    d.part_index = link.parts.sent;
-    std::vector<char> was_shipped;
-    if (link.parts.withdrawn || !MatchShipped(link.parts.shipped, pr.pairs, d.packets, &was_shipped)) {
-      ++stats_.parts_withdrawn;
-    }
-    link.parts.shipped.clear();
-  }
+  // The release is the whole window all the same: the engine checks what it summed from the parts
+  // against it (and counts what it had to sum again), so the close does not check the parts a second time.
+  d.part_index = link.parts.sent;
+  if (link.parts.withdrawn) ++stats_.parts_withdrawn;
+  link.parts.shipped.clear();
 
   // A neighbour whose stream went silent before covering the window is reported as such, instead of
   // whatever the remaining packets would give.

@@ -40,8 +40,8 @@
 // only pairs that the close can no longer change: a forward id ≤ the neighbour's highest reverse id so far,
 // and a time inside the window's poses so far (later poses come after it, so its position is final). The
 // release is the complete window as ever (kComplete, every pair, part_index = the parts sent): the engine
-// checks its sums against it. When the final pairing disagrees with a pair already shipped (missing, or
-// another product or position) the link's parts stop and it is counted as parts_withdrawn.
+// checks its sums against it. When a later part's pairing disagrees with a pair already shipped (missing,
+// or another product or position) the link's parts stop and it is counted as parts_withdrawn.
 
 #include <cstddef>
 #include <cstdint>
@@ -104,7 +104,7 @@ struct AssemblerStats {
   uint64_t windows = 0;
   uint64_t links_published = 0;
   uint64_t parts = 0;            // kPart link windows made
-  uint64_t parts_withdrawn = 0;  // links whose parts the final pairing contradicted (the engine sums again)
+  uint64_t parts_withdrawn = 0;  // released links whose parts stopped: a later pairing contradicted one
 };
 
 // The first window id of a pairing-service started at wall-clock 'now_ns': whole seconds since
