@@ -68,10 +68,18 @@ double MaxAbsDiffRel(const aoa::AoaProfile& a, const aoa::AoaProfile& ref) {
 
 std::vector<int> Threads() { return {1, 2}; }
 
-// Every kernel and thread count against the direct sum: 1e-5 of the maximum, the same maximum
-// cell, the same top peaks, the same grid and raw maximum.
+// The fast engine against the double direct sum, per channel power, relative to its maximum. The hot
+// loops' sin/cos are within e = 7.9e-6 of e^{jα} (fast_bartlett_kernel_impl.hpp), so a channel's power
+// |Σ g P|² moves by ≤ (2e + e²)(Σ|g|)², 1.6e-5 of a plane wave's maximum; the float32 rounding of the
+// phases and sums adds ≤ 1e-5 on these tests' apertures (the whole bound while the sin/cos were exact
+// to float).
+constexpr double kSinCosPowerError = 1.6e-5;
+constexpr double kEngineTolerance = kSinCosPowerError + 1e-5;
+
+// Every kernel and thread count against the direct sum: kEngineTolerance of the maximum, the same
+// maximum cell, the same top peaks, the same grid and raw maximum.
 void CheckAgainstDirect(const aoa::ApertureData& data, const aoa::AngleGrid& grid, aoa::ProfileOptions options,
-                        double tolerance = 1e-5) {
+                        double tolerance = kEngineTolerance) {
   REQUIRE(aoa::FastEngineSupports(data, grid, options));
   const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
   const aoa::ProfilePeak ref_max = aoa::FindMaximum(ref);
@@ -154,7 +162,7 @@ int MirrorRow(const aoa::AngleGrid& g, int k) {
 // A planar aperture in 3D: B(θ) = B(180° − θ). The fast engine computes both rows from the same sums
 // (bitwise equal rows) and its maximum is the lower row of the pair; the direct sum breaks the tie by
 // rounding noise, so its maximum may be either row.
-void CheckPlanarSpatial(const aoa::AoaProfile& fast, const aoa::AoaProfile& ref, double tolerance = 1e-5) {
+void CheckPlanarSpatial(const aoa::AoaProfile& fast, const aoa::AoaProfile& ref, double tolerance = kEngineTolerance) {
   const aoa::AngleGrid& g = fast.grid;
   REQUIRE(fast.values.size() == ref.values.size());
   CHECK(MaxAbsDiffRel(fast, ref) <= tolerance);
@@ -172,9 +180,12 @@ void CheckPlanarSpatial(const aoa::AoaProfile& fast, const aoa::AoaProfile& ref,
   CHECK(fast_max.polar_index == (ref_mirror >= 0 ? std::min(ref_max.polar_index, ref_mirror) : ref_max.polar_index));
 }
 
-// A product of n channel powers carries n float32 roundings (1–2.5·10⁻⁶ each): the bound grows with n.
+// A product of n channel powers carries n relative errors, each the sin/cos bound plus a float32
+// rounding (1–2.5·10⁻⁶ each, measured): the bound grows with n.
 double Tolerance(aoa::ChannelCombine combine, std::size_t n_channels) {
-  return combine == aoa::ChannelCombine::kProduct ? std::max(1e-5, 4e-6 * static_cast<double>(n_channels)) : 1e-5;
+  return combine == aoa::ChannelCombine::kProduct
+             ? std::max(kEngineTolerance, (kSinCosPowerError + 4e-6) * static_cast<double>(n_channels))
+             : kEngineTolerance;
 }
 
 // The default bearing profile's grid: 360/5 azimuths, polar window 65..115° (mirror rows 66..114°).
@@ -333,9 +344,9 @@ TEST_CASE("fast engine: runs of equal wavenumbers interleaved with distinct ones
 // Channels of distinct wavenumber that step by one or two units Δκ (a "ladder": κ_k = κ_a + m_k·Δκ)
 // take the row_ladder kernel, which rotates one channel's phasors into the next instead of a sin/cos
 // each. Its rounding is bounded at Ladder in fast_bartlett.cpp: per channel within (2ε + ε²) of that
-// channel's maximum power, ε ≤ 2.1·10⁻⁵ (a plane wave of unit values), so 4.2·10⁻⁵ for a sum; the
+// channel's maximum power, ε ≤ 2.9·10⁻⁵ (a plane wave of unit values), so 5.8·10⁻⁵ for a sum; the
 // relative errors of a product of K channels add, K times that.
-constexpr double kLadderTolerance = 4.2e-5;
+constexpr double kLadderTolerance = 5.8e-5;
 
 double LadderTolerance(aoa::ChannelCombine combine, std::size_t n_channels) {
   return combine == aoa::ChannelCombine::kProduct ? kLadderTolerance * static_cast<double>(n_channels)
@@ -525,11 +536,13 @@ TEST_CASE("fast engine: tiny apertures and unnormalized profiles") {
     data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(-60.0, 45.0), 3.0, 0.5, n));
     aoa::ProfileOptions options;
     options.normalize_max = false;
-    // A single packet gives a flat profile: ties everywhere, so compare values only.
-    if (n == 1) {
+    // One packet gives a flat profile and two a fringe pattern |g₁ + g₂e^{jα}|² whose maxima are all
+    // (|g₁| + |g₂|)²: ties everywhere, broken by rounding, so compare values only.
+    if (n <= 2) {
       const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(24, 12), options);
       for (const std::string& isa : aoa::AvailableFastIsas()) {
-        CHECK(MaxAbsDiffRel(aoa::ComputeProfileFast(data, aoa::FullSphereGrid(24, 12), options, isa), ref) <= 1e-5);
+        CHECK(MaxAbsDiffRel(aoa::ComputeProfileFast(data, aoa::FullSphereGrid(24, 12), options, isa), ref) <=
+              kEngineTolerance);
       }
     } else {
       CheckAgainstDirect(data, aoa::FullSphereGrid(24, 12), options);
@@ -583,7 +596,7 @@ TEST_CASE("fast engine: ComputeProfile dispatches to it and matches the direct s
   data.channels.push_back(PlaneWave(data.displacement_m, kKappa, Direction(150.0, 30.0)));
   const aoa::AoaProfile a = aoa::ComputeProfile(data, aoa::FullSphereGrid(60, 30), aoa::ProfileOptions{});
   const aoa::AoaProfile b = aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(60, 30), aoa::ProfileOptions{});
-  CHECK(MaxAbsDiffRel(a, b) <= 1e-5);
+  CHECK(MaxAbsDiffRel(a, b) <= kEngineTolerance);
   CHECK(MaxAbsDiffRel(a, b) > 0.0);  // float engine: not bit-identical, so this really was the fast path
 }
 
@@ -620,8 +633,8 @@ TEST_CASE("incremental: equals the direct sum on the packets so far, for any blo
             const aoa::AoaProfile ref = aoa::ComputeProfileDirect(data, grid, options);
             const aoa::AoaProfile got = inc.Finish();
             CHECK(inc.packet_count() == static_cast<std::size_t>(t + 1));
-            CHECK(MaxAbsDiffRel(got, ref) <= 1e-5);
-            CHECK(got.raw_max == Approx(ref.raw_max).epsilon(1e-5));
+            CHECK(MaxAbsDiffRel(got, ref) <= kEngineTolerance);
+            CHECK(got.raw_max == Approx(ref.raw_max).epsilon(kEngineTolerance));
             CHECK(aoa::FindMaximum(got).azimuth_index == aoa::FindMaximum(ref).azimuth_index);
             CHECK(aoa::FindMaximum(got).polar_index == aoa::FindMaximum(ref).polar_index);
           }
@@ -705,7 +718,8 @@ TEST_CASE("incremental: planar, reset, wrong value count, long-aperture fallback
   CHECK(inc.Finish().raw_max == 0.0);  // nothing yet
   for (int t = 0; t < 90; ++t) inc.AddPacket(d[t], ch.values[t]);
   aoa::ApertureData data{d, {ch}};
-  CHECK(MaxAbsDiffRel(inc.Finish(), aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(), options)) <= 1e-5);
+  CHECK(MaxAbsDiffRel(inc.Finish(), aoa::ComputeProfileDirect(data, aoa::FullSphereGrid(), options)) <=
+        kEngineTolerance);
   CHECK(aoa::FindMaximum(inc.Finish()).azimuth_deg == Approx(20.0).margin(1e-9));
   CHECK_THROWS_AS(inc.AddPacket(d[0], std::vector<std::complex<double>>{1.0, 2.0}), std::invalid_argument);
   inc.Reset();

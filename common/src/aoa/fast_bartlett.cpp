@@ -218,18 +218,19 @@ std::vector<ChannelGroup> GroupChannels(const std::vector<double>& kappas) {
 // and cell costs two sin/cos (the first channel's and W) instead of one per channel. A channel
 // whose step is not ±1, ±2 units, or every kLadderAnchorEvery-th one, is an anchor: its own sin/cos.
 //
-// Error (float, u = 2⁻²⁴ ≈ 6·10⁻⁸). An anchor's phasor is 'row''s: |P − e^{jα}| ≤ e_p = 5·10⁻⁸ (the
-// polynomials) for the float phase α. W comes from the same polynomials (phase error ≤ 5.4·10⁻⁸),
-// then one Newton step scales it to modulus 1 within ~2u: |W − e^{jδ}| ≤ e_w = 1.8·10⁻⁷ for the float
-// step phase δ; the square W·W adds 2e_w and its own rounding (≤ 2.3u): e_w2 = 5·10⁻⁷. A rotation P·W
+// Error (float, u = 2⁻²⁴ ≈ 6·10⁻⁸). An anchor's phasor is 'row''s: |P − e^{jα}| ≤ e_p = 7.9·10⁻⁶ (the
+// hot loops' short polynomials) for the float phase α. W comes from the fine polynomials (phase error
+// ≤ 5.4·10⁻⁸: its error is multiplied by every rotation), then one Newton step scales it to modulus 1
+// within ~2u: |W − e^{jδ}| ≤ e_w = 1.8·10⁻⁷ for the float step phase δ; the square W·W adds 2e_w and its own rounding
+// (≤ 2.3u): e_w2 = 5·10⁻⁷. A rotation P·W
 // (|P| ≈ 1; per component a product and an FMA) rounds by ≤ 2√2·u = 1.7·10⁻⁷. So n rotations after
 // the anchor, |P_n − e^{j(α + m_n δ)}| ≤ ε_n = e_p + n·6.7·10⁻⁷; kLadderAnchorEvery = 32 keeps n ≤ 31,
-// ε ≤ 2.1·10⁻⁵ (the 5300 table: one ladder, n ≤ 29, no anchor but the first). The rounding of the
+// ε ≤ 2.9·10⁻⁵ (the 5300 table: one ladder, n ≤ 29, no anchor but the first). The rounding of the
 // float phases (≈ 3u·|m δ| for the offset, as for any channel's own phase) is the engine's usual
 // float error and not counted here. Each channel's sum F = Σ g_t P_t then moves by ≤ ε·Σ|g_t|, its
 // power by ≤ 2ε|F|Σ|g| + (εΣ|g|)² ≤ (2ε + ε²)·(Σ|g|)²: for channel values of modulus ≤ 1 (scaled so)
-// and a plane wave (max |F| = Σ|g|) within 4.2·10⁻⁵ of that channel's maximum power; for a product of
-// K channels the relative errors add, K·4.2·10⁻⁵. Measured: ≈ 10⁻⁶ (fast_bartlett_test, wsr bench),
+// and a plane wave (max |F| = Σ|g|) within 5.8·10⁻⁵ of that channel's maximum power; for a product of
+// K channels the relative errors add, K·5.8·10⁻⁵. Measured: ≈ 10⁻⁶ (fast_bartlett_test, wsr bench),
 // the size of the engine's error without ladders. The κ model itself: a channel joins only if
 // |κ_k − κ_a − m_k·Δκ| ≤ 10⁻¹²·|κ_k|, a phase error ≤ 10⁻¹²·2π·128 rad in the fast range.
 constexpr int kLadderMinChannels = 3;   // two channels cost two sin/cos either way

@@ -4,8 +4,12 @@
 // Includes only the plain kernel interface and the vector intrinsics (for the square root).
 //
 // sin/cos of a phase in half-turns h: r = h − round(h) ∈ [−½, ½] is exact in float, πr ∈ [−π/2, π/2]
-// takes short polynomials (sin πr = r·P(r²), cos πr = Q(r²), near-minimax fits with |error| < 4e-9
-// and 5e-8, i.e. below float rounding), and the parity of round(h) gives the sign.
+// takes short polynomials (sin πr = r·P(r²), cos πr = Q(r²), minimax fits), and the parity of
+// round(h) gives the sign. Two pairs: the hot loops take degree 7/6 (|error| ≤ 5.9e-7 / 7.9e-6, with
+// cos 0 = 1 exactly so that short apertures, whose phases are all near 0, lose nothing; two
+// FMAs fewer per packet and cell, which is 10 % of the single-channel kernel: it is bound by the FMA
+// ports); where an error is multiplied — the ladder's step phasor, rotated up to 31 times — or where
+// the cost is per row rather than per cell (the z-factors), degree 9/8 (≤ 3.4e-9 / 4.7e-8).
 
 #ifndef WSR_FAST_AOA_LANES
 #error "define WSR_FAST_AOA_LANES before including fast_bartlett_kernel_impl.hpp"
@@ -59,26 +63,36 @@ typedef int Vi __attribute__((vector_size(sizeof(float) * WSR_FAST_AOA_LANES)));
 // sin 2πa and cos 2πa from h = 2a in half-turns: h = n + r with n = round(h), r ∈ [−½, ½], so
 // sin/cos 2πa = (−1)^n · sin/cos πr. The magic-number rounding leaves n's parity in the lowest
 // mantissa bit of (h + 1.5·2^23), which becomes the sign bit; only adds, a shift and xors besides
-// the two polynomials, so the FMA units are left for the sums.
-inline void SinCosHalfTurns(Vf h, Vf& sin_out, Vf& cos_out) {
+// the two polynomials, so the FMA units are left for the sums. kFine picks the degree 9/8 pair.
+template <bool kFine>
+inline void SinCosHalfTurnsOf(Vf h, Vf& sin_out, Vf& cos_out) {
   const Vf shifted = h + kRoundMagic;
   const Vf r = h - (shifted - kRoundMagic);
   const Vi sign = (Vi)shifted << 31;
   const Vf u = r * r;
-  const Vf s =
-      r *
-      (3.141592580045e+00f +
-       u * (-5.167706878926e+00f + u * (2.550031377276e+00f + u * (-5.980451741010e-01f + u * 7.722012891564e-02f))));
-  const Vf c =
-      9.999999534666e-01f +
-      u * (-4.934792858675e+00f + u * (4.058411914160e+00f + u * (-1.331880161207e+00f + u * 2.196967985200e-01f)));
+  Vf s, c;
+  if (kFine) {
+    s = r *
+        (3.141592580045e+00f +
+         u * (-5.167706878926e+00f + u * (2.550031377276e+00f + u * (-5.980451741010e-01f + u * 7.722012891564e-02f))));
+    c = 9.999999534666e-01f +
+        u * (-4.934792858675e+00f + u * (4.058411914160e+00f + u * (-1.331880161207e+00f + u * 2.196967985200e-01f)));
+  } else {
+    s = r * (3.141582022151e+00f + u * (-5.167142796391e+00f + u * (2.541899027774e+00f + u * -5.546361975267e-01f)));
+    c = 1.0f + u * (-4.934166901334e+00f + u * (4.043165653549e+00f + u * -1.226494172206e+00f));
+  }
   const Vi s_bits = (Vi)s ^ sign;
   const Vi c_bits = (Vi)c ^ sign;
   sin_out = (Vf)s_bits;
   cos_out = (Vf)c_bits;
 }
 
-inline void SinCos2Pi(Vf a_turns, Vf& sin_out, Vf& cos_out) { SinCosHalfTurns(a_turns + a_turns, sin_out, cos_out); }
+inline void SinCosHalfTurns(Vf h, Vf& sin_out, Vf& cos_out) { SinCosHalfTurnsOf<false>(h, sin_out, cos_out); }
+inline void SinCosHalfTurnsFine(Vf h, Vf& sin_out, Vf& cos_out) { SinCosHalfTurnsOf<true>(h, sin_out, cos_out); }
+
+inline void SinCos2PiFine(Vf a_turns, Vf& sin_out, Vf& cos_out) {
+  SinCosHalfTurnsFine(a_turns + a_turns, sin_out, cos_out);
+}
 
 // Vectorized over azimuth jobs (lanes = consecutive j), looping over packets: no horizontal sums,
 // and the per-packet values enter as broadcasts. kBlocks vectors of jobs per pass share those
@@ -367,8 +381,8 @@ void LadderPass(const LadderRowArgs& p, int j) {
       const float dx = p.dx_turns[t0 + t], dy = p.dy_turns[t0 + t];
       for (int b = 0; b < kBlocks; ++b) {
         Vf w_sn, w_cs;
-        SinCosHalfTurns(dx * coef_a[b] + dy * coef_b[b], w_sn, w_cs);
-        // The polynomials' modulus is 1 within ~5e-8 (cos(0) = 1 − 4.7e-8): one Newton step towards
+        SinCosHalfTurnsFine(dx * coef_a[b] + dy * coef_b[b], w_sn, w_cs);
+        // The fine polynomials' modulus is 1 within ~5e-8 (cos(0) = 1 − 4.7e-8): one Newton step towards
         // 1/|w| leaves ~1 float rounding, so that the modulus does not drift over the rotations.
         const Vf n2 = w_cs * w_cs + w_sn * w_sn;
         const Vf k = 1.5f - 0.5f * n2;
@@ -498,7 +512,7 @@ void ZFactor(const ZFactorArgs& p) {
   const Vf c = Splat(p.c);
   for (int t = 0; t < p.n_packets_padded; t += kLanes) {
     Vf sn, cs;
-    SinCos2Pi(Load(p.z_turns + t) * c, sn, cs);
+    SinCos2PiFine(Load(p.z_turns + t) * c, sn, cs);
     const Vf h_re = Load(p.h_re + t);
     const Vf h_im = Load(p.h_im + t);
     // h·e^{−jβ} and h·e^{+jβ}, β = 2π z c.
