@@ -172,7 +172,8 @@ def sample(pid):
         return None
 
 
-PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .* published ([0-9.]+) ms after its last packet")
+# The first of a link's lines counts: its close (when it had parts), else its complete window.
+PUBLISHED = re.compile(r"window (\d+) (\S+)->(\S+): .*(?:published |, )([0-9.]+) ms after its last packet")
 CONSUMERS_UP = re.compile(r"consumers up after ([0-9.]+) s")
 COMPUTED = re.compile(r"bearing (\S+)->(\S+) window (\d+): .*\((\d+) packets, ([0-9.]+) ms[,)]")
 
@@ -409,8 +410,9 @@ def main():
                           "rest_median_ms": med(rest)}
         print(f"  {label:14s} {len(g):3d} {fmt(med(lat)):>8s} {fmt(percentile(lat, 0.99)):>8s} {fmt(lat[0]):>8s} {fmt(lat[-1]):>8s}   "
               f"{fmt(med(pairing)):>8s} {fmt(med(compute)):>8s} {fmt(med(rest)):>8s}")
-    print("  pairing = last packet -> link window written (close + pair + DDS write); compute = profile,\n"
-          "  peaks, variance in the aoa-engine; rest = transfer, waiting behind earlier links, delivery.")
+    print("  pairing = last packet -> link window written (close + pair + DDS write; with parts: its KIND_CLOSE);\n"
+          "  compute = profile, peaks, variance in the aoa-engine; rest = transfer, waiting behind earlier links,\n"
+          "  delivery.")
 
     print(f"\nper service process (sampled every {a.sample_s} s; CPU = user + system seconds over the whole replay)")
     print(f"  {'service':26s} {'CPU s (mean)':>12s} {'RSS MB (end)':>13s} {'peak RSS MB':>12s}")

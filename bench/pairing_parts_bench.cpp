@@ -45,6 +45,7 @@ struct Figures {
   std::vector<double> part_poll_ms;
   double release_ms = 0.0;
   std::size_t released = 0;
+  std::size_t closes = 0;  // KIND_CLOSE windows on that Poll
   std::size_t parts = 0;
 };
 
@@ -73,10 +74,15 @@ Figures Run(uint32_t frames, double part_interval_s) {
     // The steady state: parts of ~part_interval_s of new pairs each, around 'frames' per link.
     if (n == 3 && per_part > 0 && id + 50 >= frames) fig.part_poll_ms.push_back(Ms(t0, t1));
   }
-  // The idle close: the window closes and its 3 links are released on this Poll (reverse caught up).
+  // The idle close: the window closes and its 3 links are released on this Poll (reverse caught up): with
+  // parts, each as its close and then its complete window.
   const auto t0 = std::chrono::steady_clock::now();
-  fig.released = a.Poll(now + kNsPerS).size();
+  const std::vector<wsr::pairing::LinkWindow> out = a.Poll(now + kNsPerS);
   fig.release_ms = Ms(t0, std::chrono::steady_clock::now());
+  fig.released = static_cast<std::size_t>(std::count_if(out.begin(), out.end(), [](const wsr::pairing::LinkWindow& w) {
+    return w.kind == wsr::pairing::LinkWindowKind::kComplete;
+  }));
+  fig.closes = out.size() - fig.released;
   return fig;
 }
 
@@ -93,7 +99,7 @@ int main(int argc, char** argv) {
       std::printf("; a Poll making 3 parts at %u +- 50 frames per link: median %.2f ms, max %.2f ms (%zu Polls)",
                   frames, f.part_poll_ms[f.part_poll_ms.size() / 2], f.part_poll_ms.back(), f.part_poll_ms.size());
     }
-    std::printf("; the closing Poll (%zu links released): %.2f ms\n", f.released, f.release_ms);
+    std::printf("; the closing Poll (%zu links released, %zu closes): %.2f ms\n", f.released, f.closes, f.release_ms);
   }
   return 0;
 }

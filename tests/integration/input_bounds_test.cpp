@@ -629,9 +629,10 @@ namespace {
 
 // One real link (the fixture's LOS run, rx ← tx2, mocap poses) as the pairing-service sends it: parts of
 // the pairs and poses every 0.5 s of pose time (pairs only once a later pose positions them), then the
-// complete window.
+// close (the pairs no part had) and the complete window.
 struct PartedWindow {
   std::vector<wsr::pairing::LinkWindow> parts;
+  wsr::pairing::LinkWindow close;
   wsr::pairing::LinkWindow complete;
 };
 
@@ -659,6 +660,7 @@ PartedWindow FixtureLink(uint32_t id) {
   w.packets =
       wsr::pipeline::PairedPackets(wsr::channel::PairByPacketId(forward, reverse), forward, reverse, w.trajectory);
   std::size_t next_pose = 0, next_pair = 0;
+  std::vector<char> shipped(w.packets.size(), 0);
   for (double cut = w.window_start_s + 0.5; next_pose < w.trajectory.size(); cut += 0.5) {
     wsr::pairing::LinkWindow part;
     part.kind = wsr::pairing::LinkWindowKind::kPart;
@@ -672,23 +674,38 @@ PartedWindow FixtureLink(uint32_t id) {
     }
     part.window_end_s = w.trajectory[next_pose - 1].t_s;
     while (next_pair < w.packets.size() && w.packets[next_pair].t_s <= part.window_end_s) {
-      if (w.packets[next_pair].t_s >= w.window_start_s) part.packets.push_back(w.packets[next_pair]);
+      if (w.packets[next_pair].t_s >= w.window_start_s) {
+        part.packets.push_back(w.packets[next_pair]);
+        shipped[next_pair] = 1;
+      }
       ++next_pair;
     }
     out.parts.push_back(std::move(part));
   }
   w.part_index = static_cast<uint32_t>(out.parts.size());
+  std::vector<wsr::pipeline::PairedPacket> all = std::move(w.packets);
+  out.close = w;
+  out.close.kind = wsr::pairing::LinkWindowKind::kClose;
+  for (std::size_t k = 0; k < all.size(); ++k) {
+    if (!shipped[k]) out.close.packets.push_back(all[k]);
+  }
+  w.packets = std::move(all);
   return out;
 }
 
 }  // namespace
 
-TEST_CASE("A window summed from its parts gives the complete window's bearing, with parts lost or contradicted",
-          "[sanitize]") {
+TEST_CASE(
+    "A window summed from its parts gives the complete window's bearing, from its close or with parts lost "
+    "or contradicted",
+    "[sanitize]") {
   // The engine sums a wanted link's profile as its parts arrive and checks the sums against the complete
   // window at the close (pipeline::StreamingBearing). The reference is the core on the complete window,
-  // every channel (what the sums are): the same cell, the variance to float32 rounding. A lost part's pairs
-  // are added at the close; a part whose pair differs from the complete window's is summed over again.
+  // every channel (what the sums are): the same cell, the variance to float32 rounding. The close joined
+  // to the parts is that window, so it is answered without the complete one (whose copy is then skipped);
+  // after a lost part the close waits for the complete window, which adds the lost part's pairs. A part
+  // whose pair differs from the complete window's is summed over again (the pairing-service then sends no
+  // close: its parts are withdrawn).
   EngineUnderTest t("parts");
   wsr::pipeline::BearingConfig exact;  // the engine's bearing config: the core's defaults
   exact.profile_tolerance = 0.0;
@@ -712,10 +729,14 @@ TEST_CASE("A window summed from its parts gives the complete window's bearing, w
     uint32_t id;
     bool lose;
     bool contradict;
+    bool send_close;
+    bool send_complete;
   };
   uint32_t request_id = 100;
-  for (const Case& c : {Case{"every part", 11, false, false}, Case{"a part lost", 12, true, false},
-                        Case{"a part contradicts the complete window", 13, false, true}}) {
+  for (const Case& c : {Case{"every part, then the close alone", 11, false, false, true, false},
+                        Case{"every part, the close and the complete window", 12, false, false, true, true},
+                        Case{"a part lost, the close and the complete window", 13, true, false, true, true},
+                        Case{"a part contradicts the complete window", 14, false, true, false, true}}) {
     INFO(c.what);
     PartedWindow w = FixtureLink(c.id);
     // The request waits for the next window, so the link is wanted before its first part.
@@ -731,8 +752,9 @@ TEST_CASE("A window summed from its parts gives the complete window's bearing, w
       REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(part)));
       REQUIRE(t.windows->WaitForAcks(std::chrono::seconds(10)));
     }
-    w.complete.last_packet_received_ns = wsr::WallClockNs();
-    REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(w.complete)));
+    w.close.last_packet_received_ns = w.complete.last_packet_received_ns = wsr::WallClockNs();
+    if (c.send_close) REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(w.close)));
+    if (c.send_complete) REQUIRE(t.windows->Write(wsr::dds::ToLinkWindowMsg(w.complete)));
     std::optional<wsr_msgs::msg::Bearing> got;
     const auto start = std::chrono::steady_clock::now();
     while (!got && std::chrono::steady_clock::now() - start < std::chrono::seconds(30)) {
@@ -749,13 +771,17 @@ TEST_CASE("A window summed from its parts gives the complete window's bearing, w
     CHECK(got->azimuth_rad() == wsr::DegToRad(wsr::WrapDeg180(reference.azimuth_deg)));
     CHECK(std::abs(got->profile_variance() - reference.profile_variance) < 1e-5);
   }
-  const Heartbeat hb =
-      t.status.WaitFor([](const Heartbeat& h) { return Count(h, "bearings_streamed") >= 3; }, std::chrono::seconds(30));
-  CHECK(Count(hb, "bearings_streamed") == 3);
-  CHECK(Count(hb, "bearings_computed") == 3);
+  const Heartbeat hb = t.status.WaitFor(
+      [](const Heartbeat& h) { return Count(h, "bearings_streamed") >= 4 && Count(h, "complete_copies_skipped") >= 1; },
+      std::chrono::seconds(30));
+  CHECK(Count(hb, "bearings_streamed") == 4);
+  CHECK(Count(hb, "bearings_computed") == 4);
   CHECK(Count(hb, "window_part_gaps") == 1);
   CHECK(Count(hb, "stream_refolds") == 1);
-  CHECK(Count(hb, "window_parts") == 3 * reference_window.parts.size() - 1);
+  CHECK(Count(hb, "window_parts") == 4 * reference_window.parts.size() - 1);
+  CHECK(Count(hb, "window_closes_joined") == 2);
+  CHECK(Count(hb, "window_closes_unjoined") == 1);
+  CHECK(Count(hb, "complete_copies_skipped") == 1);
 }
 
 TEST_CASE("Parts of ever new windows keep at most two open windows per link in the aoa-engine", "[sanitize]") {

@@ -318,8 +318,8 @@ std::optional<pairing::LinkWindow> FromLinkWindowMsg(const wsr_msgs::msg::LinkWi
     return fail("pose_position_m has " + std::to_string(m.pose_position_m().size()) + " values, expected 3 x " +
                 std::to_string(np));
   }
-  if (m.kind() > static_cast<uint8_t>(pairing::LinkWindowKind::kPart)) {
-    return fail("kind " + std::to_string(m.kind()) + " is not a link window kind (0 or 1)");
+  if (m.kind() > static_cast<uint8_t>(pairing::LinkWindowKind::kClose)) {
+    return fail("kind " + std::to_string(m.kind()) + " is not a link window kind (0, 1 or 2)");
   }
   const auto kind = static_cast<pairing::LinkWindowKind>(m.kind());
   const std::optional<pairing::LinkStatus> status = LinkStatusOf(m.status());

@@ -1,5 +1,8 @@
 #include "wsr/pairing/link_window.hpp"
 
+#include <algorithm>
+#include <iterator>
+
 namespace wsr::pairing {
 
 const char* ToString(LinkStatus status) {
@@ -20,8 +23,20 @@ const char* ToString(LinkWindowKind kind) {
       return "complete";
     case LinkWindowKind::kPart:
       return "part";
+    case LinkWindowKind::kClose:
+      return "close";
   }
   return "unknown";
+}
+
+LinkWindow JoinParts(LinkWindow close, std::vector<pipeline::PairedPacket> part_packets) {
+  part_packets.insert(part_packets.end(), std::make_move_iterator(close.packets.begin()),
+                      std::make_move_iterator(close.packets.end()));
+  std::stable_sort(part_packets.begin(), part_packets.end(),
+                   [](const pipeline::PairedPacket& a, const pipeline::PairedPacket& b) { return a.t_s < b.t_s; });
+  close.packets = std::move(part_packets);
+  close.kind = LinkWindowKind::kComplete;
+  return close;
 }
 
 }  // namespace wsr::pairing

@@ -318,7 +318,8 @@ bool WindowAssembler::ReverseComplete(const ClosedLink& link, int64_t now_ns, in
   return false;
 }
 
-LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64_t now_ns) {
+LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64_t now_ns,
+                                  std::optional<LinkWindow>* close) {
   LinkWindow d;
   d.robot = robot_.name;
   d.neighbour = link.neighbour;
@@ -359,9 +360,17 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
   // Each pair's antenna position travels with it: the engine takes it from here instead of
   // interpolating again.
   d.packets = pipeline::PairedPackets(pr, link.forward, reverse, w.poses);
-  // The release is the whole window all the same: the engine checks what it summed from the parts
-  // against it (and counts what it had to sum again), so the close does not check the parts a second time.
   d.part_index = link.parts.sent;
+  // A close stands for this window only if the parts' pairs are all in it unchanged (one lookup and
+  // digest per pair, against the 1.2 MB it saves on the wire before the engine can answer) and the pairs'
+  // order by time is unique (so that JoinParts orders them as here).
+  std::vector<char> was_shipped;
+  bool closes = link.parts.sent > 0 && !link.parts.withdrawn;
+  if (closes && !MatchShipped(link.parts.shipped, pr.pairs, d.packets, &was_shipped)) {
+    link.parts.withdrawn = true;
+    closes = false;
+  }
+  for (std::size_t k = 1; closes && k < d.packets.size(); ++k) closes = d.packets[k].t_s != d.packets[k - 1].t_s;
   if (link.parts.withdrawn) ++stats_.parts_withdrawn;
   link.parts.shipped.clear();
 
@@ -395,6 +404,17 @@ LinkWindow WindowAssembler::Build(const ClosedWindow& w, ClosedLink& link, int64
                buffer.end());
   if (!link.forward.empty()) released_through_id_[link.neighbour] = link.max_forward_id;
   ++stats_.links_published;
+  if (closes) {
+    std::vector<pipeline::PairedPacket> all = std::move(d.packets);
+    LinkWindow c = d;
+    c.kind = LinkWindowKind::kClose;
+    for (std::size_t k = 0; k < all.size(); ++k) {
+      if (!was_shipped[k]) c.packets.push_back(all[k]);
+    }
+    d.packets = std::move(all);
+    *close = std::move(c);
+    ++stats_.closes;
+  }
   return d;
 }
 
@@ -408,7 +428,14 @@ std::vector<LinkWindow> WindowAssembler::Poll(int64_t now_ns, std::size_t max_li
   for (auto& w : closed_) {
     for (auto it = w.links.begin(); it != w.links.end() && out.size() < max_links;) {
       if (ReverseComplete(*it, now_ns, w.closed_ns)) {
-        out.push_back(Build(w, *it, now_ns));
+        std::optional<LinkWindow> close;
+        LinkWindow whole = Build(w, *it, now_ns, &close);
+        if (close) {
+          out.push_back(std::move(*close));
+          after_close_.push_back(std::move(whole));
+        } else {
+          out.push_back(std::move(whole));
+        }
         it = w.links.erase(it);
       } else {
         ++it;
@@ -416,6 +443,10 @@ std::vector<LinkWindow> WindowAssembler::Poll(int64_t now_ns, std::size_t max_li
     }
   }
   while (!closed_.empty() && closed_.front().links.empty()) closed_.pop_front();
+  while (!after_close_.empty() && out.size() < max_links) {
+    out.push_back(std::move(after_close_.front()));
+    after_close_.pop_front();
+  }
   if (PartsDue()) {
     for (std::size_t i = 0; i < parts_.size() && out.size() < max_links; ++i) {
       LinkParts& link = parts_[i];

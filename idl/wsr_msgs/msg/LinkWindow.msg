@@ -5,12 +5,18 @@
 # arrive (KIND_PART 0, 1, ...). The window itself is always one KIND_COMPLETE message at its close, with
 # every pair: the engine checks what it summed against it and adds what it missed, so a lost part, an
 # engine started mid-window or a pairing that changed at the close costs time, never a wrong bearing.
+# After parts, a KIND_CLOSE comes first: the window without the pairs its parts carried. An engine that
+# has every part joins them (sorted by packet_time_s, which are then distinct) and answers at once; the
+# KIND_COMPLETE that follows is then a copy it skips. A reader that only wants whole windows skips
+# KIND_PART and KIND_CLOSE.
 uint8 KIND_COMPLETE=0        # the whole window: every pair, the whole trajectory, the counts and status
 uint8 KIND_PART=1            # an open window: the pairs made since the previous part, and the poses since it;
                              # window_start = the window's first pose, window_end = its latest; status 0
+uint8 KIND_CLOSE=2           # the closed window after parts 0 ... part_index - 1: as KIND_COMPLETE, but only
+                             # the pairs that none of those parts had
 std_msgs/Header header
 uint8 kind                   # KIND_*
-uint32 part_index            # KIND_PART: 0, 1, ... per (neighbour, window_id); KIND_COMPLETE: the parts sent before it
+uint32 part_index            # KIND_PART: 0, 1, ... per (neighbour, window_id); else: the parts sent before it
 string robot
 string neighbour
 uint32 window_id

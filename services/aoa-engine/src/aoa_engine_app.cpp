@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <iterator>
 
 #include "wsr/core/clock.hpp"
 #include "wsr/dds/topics.hpp"
@@ -48,8 +49,50 @@ void AoaEngineApp::Fail(uint32_t request_id, const std::string& requester, const
   ++answered_;
 }
 
+bool AoaEngineApp::JoinedCopy(const wsr_msgs::msg::LinkWindow& msg) const {
+  if (msg.kind() != static_cast<uint8_t>(pairing::LinkWindowKind::kComplete)) return false;
+  const auto list = windows_.find(msg.neighbour());
+  if (list == windows_.end()) return false;
+  return std::any_of(list->second.begin(), list->second.end(), [&](const Window& w) {
+    return w.joined && w.data.window_id == msg.window_id() && w.pairs == msg.packet_time_s().size() &&
+           w.data.window_start_s == dds::FromTimeMsg(msg.window_start());
+  });
+}
+
+bool AoaEngineApp::JoinClose(pairing::LinkWindow* close) {
+  const auto open = open_.find({close->neighbour, close->window_id});
+  const char* why = nullptr;
+  if (open == open_.end()) {
+    why = "none of its parts arrived";
+  } else if (open->second.window_start_s != close->window_start_s) {
+    why = "its parts belong to another window of that id";
+  } else if (open->second.next_part == UINT32_MAX) {
+    why = "its parts were over the bounds";
+  } else if (open->second.gap || open->second.next_part != close->part_index) {
+    why = "a part was lost";
+  } else if (open->second.packets.size() + close->packets.size() >
+             static_cast<std::size_t>(config_.max_open_window_pairs)) {
+    why = "it has more pairs than max_open_window_pairs";
+  }
+  if (why != nullptr) {
+    ++closes_unjoined_;
+    if (logged_++ < 20) {
+      context_.logger->info("window {} for {}: its close waits for the complete window ({})", close->window_id,
+                            close->neighbour, why);
+    }
+    return false;
+  }
+  *close = pairing::JoinParts(std::move(*close), std::move(open->second.packets));
+  ++closes_joined_;
+  return true;
+}
+
 void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   ++status_->counters().received;
+  if (JoinedCopy(msg)) {
+    ++copies_skipped_;
+    return;
+  }
   std::string error;
   auto data = dds::FromLinkWindowMsg(msg, &error);
   if (!data) {
@@ -80,6 +123,8 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
     HandlePart(std::move(*data));
     return;
   }
+  const bool joined = data->kind == pairing::LinkWindowKind::kClose;
+  if (joined && !JoinClose(&*data)) return;
   auto& list = windows_[data->neighbour];
   for (auto it = list.begin(); it != list.end(); ++it) {
     if (it->data.window_id != data->window_id) continue;
@@ -100,6 +145,7 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   Window arrived;
   arrived.frame_id = frame_ok ? frame : config_.frame_id;
   arrived.pairs = data->packets.size();
+  arrived.joined = joined;
   // The window's parts are done; what was summed from them is checked against it in Compute.
   const auto open = open_.find({data->neighbour, data->window_id});
   if (open != open_.end()) {
@@ -110,7 +156,8 @@ void AoaEngineApp::HandleWindow(wsr_msgs::msg::LinkWindow&& msg) {
   list.push_back(std::move(arrived));
   while (list.size() > static_cast<std::size_t>(config_.windows_per_neighbour)) list.pop_front();
   Window& w = list.back();
-  context_.logger->info("window {} for {}: {} pairs{}", w.data.window_id, w.data.neighbour, w.pairs,
+  context_.logger->info("window {} for {}: {} pairs{}{}", w.data.window_id, w.data.neighbour, w.pairs,
+                        joined ? " (its close joined to its parts)" : "",
                         w.stream ? " (profile summed while it was open)" : "");
   if (config_.auto_publish) {
     Pending unasked;
@@ -148,16 +195,19 @@ void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
     }
   }
   OpenWindow& o = it->second;
-  if (part.part_index < o.next_part) return;        // a re-delivery
-  if (part.part_index > o.next_part) ++part_gaps_;  // the close fills in what the lost parts had
+  if (part.part_index < o.next_part) return;  // a re-delivery
+  if (part.part_index > o.next_part) {
+    ++part_gaps_;  // the complete window fills in what the lost parts had
+    o.gap = true;
+  }
   o.next_part = part.part_index + 1;
   const std::size_t max_poses = static_cast<std::size_t>(config_.max_open_window_poses);
   if (o.poses.size() + part.trajectory.size() > max_poses ||
-      (o.stream && o.stream->added_packets() + o.stream->waiting_packets() + part.packets.size() >
-                       static_cast<std::size_t>(config_.max_open_window_pairs))) {
-    // Over the bounds: this window is computed at its close, as if it had come whole.
+      o.packets.size() + part.packets.size() > static_cast<std::size_t>(config_.max_open_window_pairs)) {
+    // Over the bounds: this window is computed from the complete window, as if it had come whole.
     ++stream_overflow_;
     o.poses = std::vector<trajectory::PoseSample>();
+    o.packets = std::vector<pipeline::PairedPacket>();
     o.stream.reset();
     o.next_part = UINT32_MAX;  // ignore its further parts
     return;
@@ -167,6 +217,8 @@ void AoaEngineApp::HandlePart(pairing::LinkWindow&& part) {
     o.stream->AddPoses(part.trajectory);
     o.stream->AddPairs(part.packets);
   }
+  o.packets.insert(o.packets.end(), std::make_move_iterator(part.packets.begin()),
+                   std::make_move_iterator(part.packets.end()));
 }
 
 bool AoaEngineApp::Wanted(const std::string& neighbour) const {
@@ -430,6 +482,9 @@ int AoaEngineApp::Run() {
     status_->SetCounter("bearings_streamed", streamed_);
     status_->SetCounter("streaming_links", StreamingLinks());
     status_->SetCounter("window_part_gaps", part_gaps_);
+    status_->SetCounter("window_closes_joined", closes_joined_);
+    status_->SetCounter("window_closes_unjoined", closes_unjoined_);
+    status_->SetCounter("complete_copies_skipped", copies_skipped_);
     status_->SetCounter("abandoned_open_windows", abandoned_);
     status_->SetCounter("open_windows_over_bounds", stream_overflow_);
     status_->SetCounter("stream_refolds", refolds_);

@@ -6,7 +6,10 @@
 // While a window is open its pairs may also come in parts (LinkWindow KIND_PART): when a request for that
 // link is pending (or auto_publish is on), its profile is summed as they arrive (pipeline::StreamingBearing,
 // at most max_streaming_links at once), so the complete window at the close leaves little to compute. The
-// complete window stays the reference: what the parts missed is added then.
+// complete window stays the reference: what the parts missed is added then. Every link's parts are kept
+// until the close, so that the window's KIND_CLOSE (only the pairs no part had) makes the whole window
+// with them and is answered before the complete window arrives; after a lost part the close waits for
+// the complete window.
 // Requests wait (bounded) until a matching window exists or their deadline passes; a failure is
 // always answered with a status code, never with an older window's numbers.
 
@@ -53,6 +56,7 @@ class AoaEngineApp : public service::ServiceApp {
     std::string frame_id;  // the poses' frame the window came in (the bearing's frame)
     std::optional<Computed> computed;
     std::size_t pairs = 0;  // data.packets.size() on arrival: Compute releases the pairs
+    bool joined = false;    // made from its close and parts: the complete window that follows is a copy
     // The profile summed while the window was open (released after Compute or when nobody asked).
     std::unique_ptr<pipeline::StreamingBearing> stream;
   };
@@ -60,8 +64,10 @@ class AoaEngineApp : public service::ServiceApp {
   // window's first pose) and, when the link is wanted, the profile summed so far.
   struct OpenWindow {
     double window_start_s = 0.0;
-    uint32_t next_part = 0;
+    uint32_t next_part = 0;  // UINT32_MAX: over the bounds, its further parts are ignored
+    bool gap = false;        // a part was lost: the close cannot make the whole window
     std::vector<trajectory::PoseSample> poses;
+    std::vector<pipeline::PairedPacket> packets;  // every part's pairs, for the close
     std::unique_ptr<pipeline::StreamingBearing> stream;
   };
   struct Pending {
@@ -73,6 +79,11 @@ class AoaEngineApp : public service::ServiceApp {
 
   void HandleWindow(wsr_msgs::msg::LinkWindow&& msg);
   void HandlePart(pairing::LinkWindow&& part);
+  // Makes 'close' its whole window from the parts kept for it; false when they do not add up (a lost
+  // part, the bounds): the complete window that follows is taken instead.
+  bool JoinClose(pairing::LinkWindow* close);
+  // True for a complete window that a joined close already gave: skipped without converting its pairs.
+  bool JoinedCopy(const wsr_msgs::msg::LinkWindow& msg) const;
   // Starts summing the open windows of links that a pending request (or auto_publish) waits for.
   void StartWantedStreams();
   bool Wanted(const std::string& neighbour) const;
@@ -110,6 +121,7 @@ class AoaEngineApp : public service::ServiceApp {
   uint64_t answered_ = 0, timeouts_ = 0, expired_ = 0, computed_ = 0, other_robot_ = 0, window_id_reused_ = 0;
   uint64_t bad_requests_ = 0, over_participant_cap_ = 0, over_total_cap_ = 0, windows_ahead_ = 0;
   uint64_t parts_ = 0, part_gaps_ = 0, streamed_ = 0, abandoned_ = 0, stream_overflow_ = 0, refolds_ = 0;
+  uint64_t closes_joined_ = 0, closes_unjoined_ = 0, copies_skipped_ = 0;
   double last_compute_ms_ = 0.0;
   uint64_t logged_ = 0;
 };

@@ -161,8 +161,19 @@ int PairingApp::Run() {
         ++status_->counters().errors;
       } else if (w.kind == pairing::LinkWindowKind::kPart) {
         ++parts_published_;
+      } else if (w.kind == pairing::LinkWindowKind::kClose) {
+        ++closes_published_;
       } else {
         ++status_->counters().published;
+      }
+      if (w.kind == pairing::LinkWindowKind::kClose) {
+        context_.logger->info(
+            "window {} {}->{}: close after {} parts, {} pairs the parts did not have (built in "
+            "{:.1f} ms, {:.1f} ms after its last packet)",
+            w.window_id, w.robot, w.neighbour, w.part_index, w.packets.size(), built_ms,
+            (WallClockNs() - w.last_packet_received_ns) * 1e-6);
+        Drain();
+        continue;
       }
       if (w.kind == pairing::LinkWindowKind::kPart) {
         // A part every part_interval_s per link: the log keeps to the windows.
@@ -198,6 +209,7 @@ int PairingApp::Run() {
     status_->SetCounter("windows", st.windows);
     status_->SetCounter("parts_published", parts_published_);
     status_->SetCounter("parts_withdrawn", st.parts_withdrawn);
+    status_->SetCounter("closes_published", closes_published_);
     status_->SetCounter("poses_ahead_of_clock", poses_ahead_);
     status_->SetCounter("poses_too_fast", poses_too_fast_);
     status_->SetCounter("frames_ahead_of_clock", frames_ahead_);

@@ -44,8 +44,9 @@ class PairingApp : public service::ServiceApp {
   uint64_t logged_drops_ = 0;
   trajectory::PoseGate pose_gate_;  // this robot's pose stream
   uint64_t poses_ahead_ = 0, poses_too_fast_ = 0, frames_ahead_ = 0;
-  uint64_t parts_published_ = 0;  // LinkWindow parts written (the complete windows: 'published')
-  std::string pose_frame_id_;     // header.frame_id of this robot's poses, carried by its windows
+  // LinkWindow parts and closes written (the complete windows: 'published').
+  uint64_t parts_published_ = 0, closes_published_ = 0;
+  std::string pose_frame_id_;  // header.frame_id of this robot's poses, carried by its windows
 };
 
 }  // namespace wsr::pairing_service

@@ -64,8 +64,18 @@ TEST_CASE("Every part and close the pairing core makes passes FromLinkWindowMsg 
     if (w.kind == wsr::pairing::LinkWindowKind::kPart) pairs += w.packets.size();
   }
   CHECK(out.front().kind == wsr::pairing::LinkWindowKind::kPart);
+  REQUIRE(out.size() >= 2);
+  const wsr::pairing::LinkWindow& close = out[out.size() - 2];
+  CHECK(close.kind == wsr::pairing::LinkWindowKind::kClose);
+  CHECK(close.packets.size() == 150 - pairs);  // what no part had
   CHECK(out.back().kind == wsr::pairing::LinkWindowKind::kComplete);
   CHECK(out.back().packets.size() == 150);  // the release is the whole window
   CHECK(pairs > 0);
   CHECK(pairs <= 150);
+  // A kind beyond KIND_CLOSE is refused by name.
+  wsr_msgs::msg::LinkWindow m = wsr::dds::ToLinkWindowMsg(close);
+  m.kind(3);
+  std::string error;
+  CHECK_FALSE(wsr::dds::FromLinkWindowMsg(m, &error));
+  CHECK(error == "kind 3 is not a link window kind (0, 1 or 2)");
 }

@@ -798,7 +798,9 @@ std::vector<Returned> DriveTwoWindows(double part_interval_s) {
 
 }  // namespace
 
-TEST_CASE("Parts carry, bit for bit, pairs of the complete window, which is the window sent without parts") {
+TEST_CASE(
+    "Parts carry, bit for bit, pairs of the complete window, the window sent without parts, and their "
+    "close joined to them is that window") {
   const std::vector<Returned> whole = DriveTwoWindows(0.0);
   const std::vector<Returned> parted = DriveTwoWindows(0.1);
   REQUIRE(whole.size() == 4);  // 2 windows x 2 links
@@ -811,15 +813,20 @@ TEST_CASE("Parts carry, bit for bit, pairs of the complete window, which is the 
     CHECK(c.packets.size() == 300);
     std::vector<wsr::pipeline::PairedPacket> joined;
     std::vector<wsr::trajectory::PoseSample> poses;
-    const LinkWindow* close = nullptr;
+    const LinkWindow* close = nullptr;    // kClose: what the parts did not have
+    const LinkWindow* release = nullptr;  // kComplete, after it
     uint32_t next_index = 0;
     for (const Returned& r : parted) {
       if (r.w.neighbour != c.neighbour || r.w.window_id != c.window_id) continue;
-      REQUIRE(close == nullptr);  // nothing of a window after its close
+      REQUIRE(release == nullptr);  // nothing of a window after its whole window
       if (r.w.kind == LinkWindowKind::kComplete) {
+        release = &r.w;
+      } else if (r.w.kind == LinkWindowKind::kClose) {
+        REQUIRE(close == nullptr);
         close = &r.w;
       } else {
         REQUIRE(r.w.kind == LinkWindowKind::kPart);
+        REQUIRE(close == nullptr);  // no part after the close
         ++parts_seen;
         CHECK(r.w.part_index == next_index++);
         CHECK(r.w.status == LinkStatus::kOk);
@@ -838,22 +845,30 @@ TEST_CASE("Parts carry, bit for bit, pairs of the complete window, which is the 
         poses.insert(poses.end(), r.w.trajectory.begin(), r.w.trajectory.end());
       }
     }
+    REQUIRE(release != nullptr);
     REQUIRE(close != nullptr);
     CHECK(next_index > 10);  // ~2.6 s of motion at one part per 0.1 s
+    CHECK(release->part_index == next_index);
     CHECK(close->part_index == next_index);
-    // The release is the whole window, as without parts, in every field and pair.
-    CheckSamePairsOf(*close, c);
-    CHECK(close->status == c.status);
-    CHECK(close->window_start_s == c.window_start_s);
-    CHECK(close->window_end_s == c.window_end_s);
-    CHECK(close->packets_forward == c.packets_forward);
-    CHECK(close->packets_reverse == c.packets_reverse);
-    CHECK(close->last_packet_received_ns == c.last_packet_received_ns);
-    REQUIRE(close->trajectory.size() == c.trajectory.size());
-    REQUIRE(poses.size() <= close->trajectory.size());
-    for (std::size_t i = 0; i < poses.size(); ++i) {
-      CHECK(poses[i].t_s == close->trajectory[i].t_s);
-      CHECK(poses[i].position_m == close->trajectory[i].position_m);
+    // The release is the whole window, as without parts, in every field and pair; and so is its close
+    // joined to the parts' pairs.
+    const LinkWindow rebuilt = wsr::pairing::JoinParts(*close, joined);
+    CHECK(close->packets.size() + joined.size() == c.packets.size());
+    CHECK(rebuilt.kind == LinkWindowKind::kComplete);
+    for (const LinkWindow* w : {release, &rebuilt}) {
+      CheckSamePairsOf(*w, c);
+      CHECK(w->status == c.status);
+      CHECK(w->window_start_s == c.window_start_s);
+      CHECK(w->window_end_s == c.window_end_s);
+      CHECK(w->packets_forward == c.packets_forward);
+      CHECK(w->packets_reverse == c.packets_reverse);
+      CHECK(w->last_packet_received_ns == c.last_packet_received_ns);
+      REQUIRE(w->trajectory.size() == c.trajectory.size());
+      REQUIRE(poses.size() <= w->trajectory.size());
+      for (std::size_t i = 0; i < poses.size(); ++i) {
+        CHECK(poses[i].t_s == w->trajectory[i].t_s);
+        CHECK(poses[i].position_m == w->trajectory[i].position_m);
+      }
     }
     // Every pair a part sent is the whole window's pair of that time, bit for bit, and sent once. What the
     // parts did not send came too late for them: tx3's reverse frames lag by kLag ids, and the pairs of
@@ -893,12 +908,21 @@ TEST_CASE("Parts bookkeeping: counts, no withdrawal, window ids as without parts
   CHECK(a.stats().parts_withdrawn == 0);
   CHECK(a.stats().windows == 1);
   for (const auto& w : out) CHECK(w.window_id == 7);
+  // Each link's release: its close, then its whole window.
+  CHECK(a.stats().closes == 2);
+  for (const char* link : {"tx2", "tx3"}) {
+    std::vector<LinkWindowKind> releases;
+    for (const auto& w : out) {
+      if (w.neighbour == link && w.kind != LinkWindowKind::kPart) releases.push_back(w.kind);
+    }
+    CHECK(releases == std::vector<LinkWindowKind>{LinkWindowKind::kClose, LinkWindowKind::kComplete});
+  }
   // tx3 sent nothing in my CSI: its parts carry poses only, and its close says NO_FORWARD_PACKETS.
   const auto tx3_close = std::find_if(out.begin(), out.end(), [](const LinkWindow& w) {
     return w.neighbour == "tx3" && w.kind != LinkWindowKind::kPart;
   });
   REQUIRE(tx3_close != out.end());
-  CHECK(tx3_close->kind == LinkWindowKind::kComplete);
+  CHECK(tx3_close->kind == LinkWindowKind::kClose);
   CHECK(tx3_close->status == LinkStatus::kNoForwardPackets);
   for (const auto& w : out) {
     if (w.neighbour == "tx3") CHECK(w.packets.empty());
@@ -1042,6 +1066,7 @@ TEST_CASE("A restart that re-pairs the window withdraws its parts: the release i
   CHECK(parted.kind == LinkWindowKind::kComplete);
   CheckSamePairsOf(parted, whole);
   CHECK(on.parts_withdrawn == 1);
+  CHECK(on.closes == 0);  // withdrawn parts: the whole window alone
   CHECK(off.parts_withdrawn == 0);
 }
 
@@ -1057,11 +1082,13 @@ TEST_CASE("Parts are withdrawn when the final pairing gives a sent pair another 
   CHECK(parted.kind == LinkWindowKind::kComplete);
   CheckSamePairsOf(parted, whole);
   CHECK(on.parts_withdrawn == 1);
+  CHECK(on.closes == 0);
   // The same restart with the same records as before re-pairs to the very same products: the parts stand.
   wsr::pairing::AssemblerStats same;
   const LinkWindow kept = RestartedReverse(0.1, Ids(5000, 5100), 0, &same);
   CHECK(kept.kind == LinkWindowKind::kComplete);
   CHECK(same.parts_withdrawn == 0);
+  CHECK(same.closes == 1);
   CHECK(kept.part_index > 0);
 }
 
@@ -1097,10 +1124,12 @@ TEST_CASE("A frame cap that drops a sent pair's frame withdraws the parts, and s
   const LinkWindow& release = capped.back();
   CHECK(release.kind == LinkWindowKind::kComplete);
   CHECK(capped_stats.parts_withdrawn == 1);
+  CHECK(capped_stats.closes == 0);
   CHECK(release.packets.size() == 100);  // ids 51..150: what the cap kept
   CHECK(IdOf(release.packets.front().t_s) == 51);
   CHECK(free.back().kind == LinkWindowKind::kComplete);
   CHECK(free_stats.parts_withdrawn == 0);
+  CHECK(free_stats.closes == 1);
   // The first part after the drop finds its pairs gone and sends none; no tx2 part follows it.
   for (const auto& w : capped) {
     if (w.kind == LinkWindowKind::kPart) CHECK(w.window_end_s <= RobotTime(101 + 10) + 1e-9);

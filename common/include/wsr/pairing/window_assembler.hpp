@@ -38,10 +38,14 @@
 // most once per part_interval_s, the pairs made since its previous part (kPart), so that the aoa-engine
 // sums the profile as pairs arrive. A part pairs the window so far exactly as the close will, and ships
 // only pairs that the close can no longer change: a forward id ≤ the neighbour's highest reverse id so far,
-// and a time inside the window's poses so far (later poses come after it, so its position is final). The
-// release is the complete window as ever (kComplete, every pair, part_index = the parts sent): the engine
-// checks its sums against it. When a later part's pairing disagrees with a pair already shipped (missing,
-// or another product or position) the link's parts stop and it is counted as parts_withdrawn.
+// and a time inside the window's poses so far (later poses come after it, so its position is final). When a
+// later part's pairing disagrees with a pair already shipped (missing, or another product or position) the
+// link's parts stop and it is counted as parts_withdrawn. The release of a link with parts is two windows:
+// first a kClose with only the pairs no part had (when the final pairing still has every shipped pair
+// unchanged and no two pairs share a time, so that JoinParts rebuilds the whole window exactly), then the
+// whole window as ever (kComplete, every pair, part_index = the parts sent), returned by a later Poll after
+// the closes of the links released meanwhile: an engine that has every part answers from the close, one
+// that missed a part (or any other reader) takes the whole window.
 
 #include <cstddef>
 #include <cstdint>
@@ -105,6 +109,7 @@ struct AssemblerStats {
   uint64_t links_published = 0;
   uint64_t parts = 0;            // kPart link windows made
   uint64_t parts_withdrawn = 0;  // released links whose parts stopped: a later pairing contradicted one
+  uint64_t closes = 0;           // kClose link windows made (each followed by its kComplete)
 };
 
 // The first window id of a pairing-service started at wall-clock 'now_ns': whole seconds since
@@ -186,7 +191,8 @@ class WindowAssembler {
   bool IdleRuleArmed() const;
   void Close(int64_t now_ns);
   bool ReverseComplete(const ClosedLink& link, int64_t now_ns, int64_t closed_ns);
-  LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns);
+  // The released link's whole window and, when its parts allow (above), its kClose in 'close'.
+  LinkWindow Build(const ClosedWindow& window, ClosedLink& link, int64_t now_ns, std::optional<LinkWindow>* close);
   bool PartsDue() const;
   std::optional<LinkWindow> MakePart(std::size_t link);
   void TrimPreMotion(int64_t now_ns);
@@ -222,7 +228,8 @@ class WindowAssembler {
   StreamEnd pose_end_;
   bool ends_consumed_ = false;  // a window was already closed by these end-of-stream marks
   std::deque<ClosedWindow> closed_;
-  std::vector<LinkParts> parts_;  // per neighbour (robot_.neighbours' order), of the open window
+  std::deque<LinkWindow> after_close_;  // whole windows whose kClose went out, due after the next closes
+  std::vector<LinkParts> parts_;        // per neighbour (robot_.neighbours' order), of the open window
   // The open window's id once its first part carried it (the close then keeps it); unset otherwise,
   // and the close takes the next id then.
   std::optional<uint32_t> open_window_id_;
