@@ -1136,3 +1136,50 @@ TEST_CASE("A frame cap that drops a sent pair's frame withdraws the parts, and s
   }
   CHECK(capped.size() < free.size());
 }
+
+TEST_CASE("Two pairs of one time make no close: the whole window alone, since a join could order them otherwise") {
+  // tx2's frames 1..200 while the robot drives, parts every 0.1 s; in the second run frame 150 carries
+  // frame 149's host time. Sorted by time, the two could come out in either order from the parts and the
+  // close, so the release is the complete window alone (the parts still stand: nothing contradicts them).
+  const auto run = [](bool tie, wsr::pairing::AssemblerStats* stats) {
+    AssemblerOptions c = ReplayConfig();
+    c.part_interval_s = 0.1;
+    WindowAssembler a(c, Robot());
+    Feeder f{&a};
+    std::vector<LinkWindow> out;
+    for (uint32_t id = 1; id <= 200; ++id) {
+      const int64_t now = WallNs(id * kPacketPeriodS);
+      wsr::csi::CsiRecord own = Frame(kTx2Mac, id);
+      if (tie && id == 150) {
+        const wsr::csi::CsiRecord earlier = Frame(kTx2Mac, 149);
+        own.host_time_sec = earlier.host_time_sec;
+        own.host_time_usec = earlier.host_time_usec;
+      }
+      a.CountOwnMessage();
+      a.AddOwnFrame(own, now);
+      f.Reverse("tx2", id, now);
+      f.PoseAt(RobotTime(id), 0.001 * id, now);
+      for (auto& w : a.Poll(now)) {
+        if (w.neighbour == "tx2" && w.kind != LinkWindowKind::kPart) out.push_back(std::move(w));
+      }
+    }
+    for (auto& w : a.Poll(WallNs(2.0 + 0.5))) {
+      if (w.neighbour == "tx2" && w.kind != LinkWindowKind::kPart) out.push_back(std::move(w));
+    }
+    *stats = a.stats();
+    return out;
+  };
+  wsr::pairing::AssemblerStats tied_stats, plain_stats;
+  const std::vector<LinkWindow> tied = run(true, &tied_stats);
+  const std::vector<LinkWindow> plain = run(false, &plain_stats);
+  REQUIRE(tied.size() == 1);
+  CHECK(tied.front().kind == LinkWindowKind::kComplete);
+  CHECK(tied.front().packets.size() == 200);
+  CHECK(tied.front().part_index > 0);
+  CHECK(tied_stats.closes == 0);
+  CHECK(tied_stats.parts_withdrawn == 0);
+  REQUIRE(plain.size() == 2);
+  CHECK(plain.front().kind == LinkWindowKind::kClose);
+  CHECK(plain.back().kind == LinkWindowKind::kComplete);
+  CHECK(plain_stats.closes == 1);
+}
