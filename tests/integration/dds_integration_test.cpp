@@ -826,8 +826,12 @@ TEST_CASE("A robot's CSI reaches each neighbour on that link's topic, the frames
     std::ofstream o(config);
     o << "robot:\n  name: rx\n  mac: \"00:21:6A:53:89:D2\"\n  neighbours:\n";
     for (std::size_t i = 0; i < kListed; ++i) o << "    - {name: tx" << i + 2 << ", mac: \"" << macs[i] << "\"}\n";
+    // Four times the recorded pace (3.2 s for the file's 4640 frames over 12.8 s). As fast as possible, the
+    // whole stream's burst would outgrow the CSI writer's history (4096 samples, docs/dds.md QoS): a reader
+    // held up on a loaded machine then loses the oldest frames, which is the stream's design, not the
+    // topic routing this test checks (it lost 43 so on CI with the sanitizer build running alongside).
     o << "csi_capture:\n  source: dat_replay\n  wait_for_readers: 3\n  wait_for_readers_timeout_s: 60\n"
-      << "  dat_replay:\n    file: " << dat << "\n    speed_factor: 0\n";
+      << "  dat_replay:\n    file: " << dat << "\n    speed_factor: 4\n";
   }
   wsr::dds::ParticipantOptions o;
   o.domain_id = TestDomain();
