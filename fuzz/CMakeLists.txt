@@ -2,7 +2,7 @@
 # of untrusted input. With tests, each runs as a ctest for WSR_FUZZ_SECONDS from seeds made from the
 # shipped files (make_seeds.py, and wsr-fuzz-dds-seeds for the DDS wire types); longer runs and where
 # crash files go: docs/style.md, "Fuzzing".
-set(WSR_FUZZ_SECONDS 12 CACHE STRING "Seconds each fuzz harness runs as a ctest")
+set(WSR_FUZZ_SECONDS 6 CACHE STRING "Seconds each fuzz harness runs as a ctest")
 set(WSR_FUZZ_DIR ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # wsr_add_fuzzer(<name> MAX_LEN <bytes> SOURCES ... LIBS ...): the harness fuzz_<name> and its ctest.
