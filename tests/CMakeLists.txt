@@ -27,13 +27,9 @@ function(wsr_add_catch_test name)
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE Catch2::Catch2WithMain wsr_test_support ${ARG_LIBS})
   wsr_target_defaults(${name})
-  # Test units are not the product: they compile at -O0 in the process, CLI and simulator suites and at -O1
-  # in tests/unit/, in every build, while the libraries they call keep the build's level (-O3 Release, -O1
-  # sanitizers). A suite unit is Catch2 assertions and setup around processes and library calls, and
-  # compiles 2.3-2.5x faster so (dds_integration_test.cpp: GCC -O3 21.8 -> 9.3 s, clang -O1 ASan 27.7 ->
-  # 10.9 s); CI builds everything twice from nothing on two cores and is CPU-bound (docs/style.md, "Build
-  # time"). The unit tests' own loops compare whole profiles cell by cell, so they keep -O1 (unit_fast_aoa
-  # under ASan: 29 s at -O1, 106 s at -O0). The sanitizers check the same accesses at any level.
+  # Test units are not the product, and CI is CPU-bound: the suites' units compile at -O0, the unit tests'
+  # at -O1 (their own loops compare whole profiles); the libraries keep the build's level (docs/style.md,
+  # "Build time", has the figures).
   if(NOT CMAKE_CURRENT_SOURCE_DIR MATCHES "/tests/unit(/|$)")
     target_compile_options(${name} PRIVATE -O0)
   else()
